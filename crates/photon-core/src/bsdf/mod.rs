@@ -1,0 +1,292 @@
+//! Surface scattering: diffuse, perfect mirror, smooth dielectric and modified Phong.
+//!
+//! A closed set, so an enum matched explicitly. Every function works in the local shading frame
+//! (`z` is the normal) with both directions pointing away from the surface. One-sided BSDFs are
+//! black from behind, as in Mitsuba; `twosided` mirrors the back side onto the front.
+
+mod fresnel;
+
+pub use fresnel::{fresnel_dielectric, fresnel_transmittance};
+
+use crate::math::{Rgb, phong_lobe_pdf, sample_cosine_hemisphere, sample_phong_lobe, Frame};
+use glam::{Vec2, Vec3};
+use std::f32::consts::FRAC_1_PI;
+
+/// The scattering model of a surface.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BsdfKind {
+    /// Lambertian reflection.
+    Diffuse {
+        /// Albedo per channel.
+        reflectance: Rgb,
+    },
+    /// A perfect mirror (`conductor` with `material="none"`).
+    Mirror,
+    /// A smooth glass interface with Fresnel reflection and refraction.
+    Dielectric {
+        /// Relative index `int_ior / ext_ior`.
+        eta: f32,
+    },
+    /// Energy-conserving modified Phong (Lafortune & Willems): `kd/π + ks (n+2)/(2π) cosⁿ α`.
+    Phong {
+        /// Diffuse albedo.
+        diffuse: Rgb,
+        /// Specular albedo; `diffuse + specular ≤ 1` per channel.
+        specular: Rgb,
+        /// The Phong exponent n.
+        exponent: f32,
+    },
+}
+
+/// A BSDF and whether it reflects on both sides.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bsdf {
+    /// The scattering model.
+    pub kind: BsdfKind,
+    /// Wrapped in `twosided`: the back side behaves like the front.
+    pub twosided: bool,
+}
+
+/// Transport mode: radiance (eye pass) or importance/power (photon pass). They differ only in
+/// the `1/η²` scaling of radiance on refraction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Tracing from the camera.
+    Radiance,
+    /// Tracing photons from the lights.
+    Power,
+}
+
+/// A sampled scattering direction.
+#[derive(Clone, Copy, Debug)]
+pub struct BsdfSample {
+    /// The new direction, local frame.
+    pub wi: Vec3,
+    /// `f cos θ / pdf`, or the delta lobe's weight.
+    pub weight: Rgb,
+    /// True for mirror and glass (delta) lobes.
+    pub specular: bool,
+    /// True when the direction crossed the surface.
+    pub transmitted: bool,
+}
+
+impl Bsdf {
+    /// A one-sided diffuse BSDF.
+    pub fn diffuse(reflectance: Rgb) -> Self {
+        Self { kind: BsdfKind::Diffuse { reflectance }, twosided: false }
+    }
+
+    /// True for mirrors and glass: only delta lobes, no photons stored.
+    pub fn is_specular(&self) -> bool {
+        matches!(self.kind, BsdfKind::Mirror | BsdfKind::Dielectric { .. })
+    }
+
+    /// The diffuse albedo (zero for specular BSDFs); photons are stored where it is non-zero.
+    pub fn diffuse_reflectance(&self) -> Rgb {
+        match self.kind {
+            BsdfKind::Diffuse { reflectance } => reflectance,
+            BsdfKind::Phong { diffuse, .. } => diffuse,
+            _ => Rgb::ZERO,
+        }
+    }
+
+    /// Folds a local direction pair onto the front side for two-sided BSDFs; `None` if the
+    /// outgoing direction sees the black back of a one-sided BSDF.
+    fn orient(&self, wo: Vec3, wi: Vec3) -> Option<(Vec3, Vec3)> {
+        if wo.z > 0.0 {
+            Some((wo, wi))
+        } else if self.twosided && wo.z < 0.0 {
+            let flip = Vec3::new(1.0, 1.0, -1.0);
+            Some((wo * flip, wi * flip))
+        } else {
+            None
+        }
+    }
+
+    /// The non-delta part of `f(wo, wi)` (no cosine). Zero for delta BSDFs.
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        let Some((wo, wi)) = self.orient(wo, wi) else { return Rgb::ZERO };
+        if wi.z <= 0.0 {
+            return Rgb::ZERO;
+        }
+        match self.kind {
+            BsdfKind::Diffuse { reflectance } => reflectance * FRAC_1_PI,
+            BsdfKind::Phong { diffuse, specular, exponent } => {
+                diffuse * FRAC_1_PI + specular * phong_lobe(wo, wi, exponent)
+            }
+            BsdfKind::Mirror | BsdfKind::Dielectric { .. } => Rgb::ZERO,
+        }
+    }
+
+    /// The diffuse part of `f(wo, wi)`: what a photon-map estimate multiplies photon power with.
+    pub fn eval_diffuse(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        let Some((_, wi)) = self.orient(wo, wi) else { return Rgb::ZERO };
+        if wi.z <= 0.0 { Rgb::ZERO } else { self.diffuse_reflectance() * FRAC_1_PI }
+    }
+
+    /// Samples a direction for `wo` with two uniform numbers (`u.x` also picks the lobe).
+    pub fn sample(&self, wo: Vec3, u: Vec2, mode: Mode) -> Option<BsdfSample> {
+        let flip = if wo.z < 0.0 && self.twosided { -1.0 } else { 1.0 };
+        match self.kind {
+            BsdfKind::Mirror => {
+                let (wo, _) = self.orient(wo, Vec3::Z)?;
+                let wi = Vec3::new(-wo.x, -wo.y, wo.z * flip);
+                Some(BsdfSample { wi, weight: Rgb::ONE, specular: true, transmitted: false })
+            }
+            BsdfKind::Dielectric { eta } => Some(sample_dielectric(wo, eta, u.x, mode)),
+            BsdfKind::Diffuse { .. } | BsdfKind::Phong { .. } => {
+                let (wo_f, _) = self.orient(wo, Vec3::Z)?;
+                let (kd, ks, n) = self.phong_parts();
+                let pd = kd.element_sum() / (kd.element_sum() + ks.element_sum()).max(1e-12);
+                let wi = if u.x < pd || ks == Rgb::ZERO {
+                    sample_cosine_hemisphere(Vec2::new((u.x / pd.max(1e-12)).min(0.999_999), u.y))
+                } else {
+                    let ur = Vec2::new(((u.x - pd) / (1.0 - pd)).min(0.999_999), u.y);
+                    let r = Vec3::new(-wo_f.x, -wo_f.y, wo_f.z);
+                    Frame::from_normal(r).to_world(sample_phong_lobe(ur, n))
+                };
+                if wi.z <= 0.0 {
+                    return None;
+                }
+                let pdf = pd * wi.z * FRAC_1_PI
+                    + (1.0 - pd) * phong_lobe_pdf(Frame::from_normal(Vec3::new(-wo_f.x, -wo_f.y, wo_f.z)).to_local(wi), n);
+                let f = kd * FRAC_1_PI + ks * phong_lobe(wo_f, wi, n);
+                let weight = f * wi.z / pdf;
+                Some(BsdfSample { wi: wi * Vec3::new(1.0, 1.0, flip), weight, specular: false, transmitted: false })
+            }
+        }
+    }
+
+    /// Samples the glossy lobe of a Phong BSDF alone (the eye pass traces it while the diffuse
+    /// part comes from the photon maps). Weight is `f_glossy cos θ / pdf`.
+    pub fn sample_glossy(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+        let BsdfKind::Phong { specular, exponent, .. } = self.kind else { return None };
+        let flip = if wo.z < 0.0 && self.twosided { -1.0 } else { 1.0 };
+        let (wo, _) = self.orient(wo, Vec3::Z)?;
+        let r = Vec3::new(-wo.x, -wo.y, wo.z);
+        let wi = Frame::from_normal(r).to_world(sample_phong_lobe(u, exponent));
+        if wi.z <= 0.0 {
+            return None;
+        }
+        let weight = specular * ((exponent + 2.0) / (exponent + 1.0) * wi.z);
+        Some(BsdfSample { wi: wi * Vec3::new(1.0, 1.0, flip), weight, specular: false, transmitted: false })
+    }
+
+    /// `(kd, ks, n)`: diffuse and glossy albedo and exponent (diffuse BSDFs have `ks = 0`).
+    pub fn phong_parts(&self) -> (Rgb, Rgb, f32) {
+        match self.kind {
+            BsdfKind::Diffuse { reflectance } => (reflectance, Rgb::ZERO, 1.0),
+            BsdfKind::Phong { diffuse, specular, exponent } => (diffuse, specular, exponent),
+            _ => (Rgb::ZERO, Rgb::ZERO, 1.0),
+        }
+    }
+}
+
+/// The normalised modified-Phong lobe `(n+2)/(2π) cosⁿ α`, α between `wi` and the mirror of `wo`.
+fn phong_lobe(wo: Vec3, wi: Vec3, n: f32) -> f32 {
+    let cos_a = Vec3::new(-wo.x, -wo.y, wo.z).dot(wi);
+    if cos_a <= 0.0 { 0.0 } else { (n + 2.0) / (2.0 * std::f32::consts::PI) * cos_a.powf(n) }
+}
+
+fn sample_dielectric(wo: Vec3, eta: f32, u: f32, mode: Mode) -> BsdfSample {
+    let (r, cos_t, eta_it) = fresnel_dielectric(wo.z, eta);
+    if u < r {
+        BsdfSample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: Rgb::ONE, specular: true, transmitted: false }
+    } else {
+        let eta_ti = 1.0 / eta_it;
+        let wi = Vec3::new(-eta_ti * wo.x, -eta_ti * wo.y, cos_t).normalize();
+        let scale = if mode == Mode::Radiance { eta_ti * eta_ti } else { 1.0 };
+        BsdfSample { wi, weight: Rgb::splat(scale), specular: true, transmitted: true }
+    }
+}
+
+/// Both branches of a dielectric at once, for the eye pass's Whitted split:
+/// `[(reflected wi, R), (refracted wi, (1 − R) · scale)]`, the second absent under total internal reflection.
+pub fn dielectric_split(wo: Vec3, eta: f32) -> [(Vec3, f32); 2] {
+    let (r, cos_t, eta_it) = fresnel_dielectric(wo.z, eta);
+    let refl = (Vec3::new(-wo.x, -wo.y, wo.z), r);
+    let eta_ti = 1.0 / eta_it;
+    let t = Vec3::new(-eta_ti * wo.x, -eta_ti * wo.y, cos_t).normalize_or_zero();
+    [refl, (t, (1.0 - r) * eta_ti * eta_ti)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{Rng, sample_uniform_sphere, uniform_sphere_pdf};
+
+    fn all_bsdfs() -> Vec<Bsdf> {
+        let mut v = vec![
+            Bsdf::diffuse(Rgb::new(0.8, 0.5, 0.2)),
+            Bsdf { kind: BsdfKind::Phong { diffuse: Rgb::splat(0.3), specular: Rgb::splat(0.6), exponent: 20.0 }, twosided: false },
+            Bsdf { kind: BsdfKind::Phong { diffuse: Rgb::splat(0.0), specular: Rgb::splat(1.0), exponent: 3.0 }, twosided: false },
+        ];
+        let two: Vec<Bsdf> = v.iter().map(|b| Bsdf { twosided: true, ..b.clone() }).collect();
+        v.extend(two);
+        v
+    }
+
+    #[test]
+    fn reciprocity() {
+        let mut rng = Rng::stream(9, 9, 9);
+        for b in all_bsdfs() {
+            for _ in 0..2000 {
+                let wo = sample_uniform_sphere(rng.next_2d());
+                let wi = sample_uniform_sphere(rng.next_2d());
+                let (a, c) = (b.eval(wo, wi), b.eval(wi, wo));
+                assert!((a - c).abs().max_element() <= 1e-4 * a.max_element().max(1.0), "{b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn energy_conservation_and_sampling_agree() {
+        // ∫ f cos dω ≤ 1, estimated two ways: uniform directions and the BSDF's own sampling.
+        let mut rng = Rng::stream(4, 4, 4);
+        for b in all_bsdfs() {
+            for &cz in &[1.0f32, 0.7, 0.3, 0.05] {
+                let wo = Vec3::new((1.0 - cz * cz).sqrt(), 0.0, cz);
+                let n = 200_000;
+                let mut uni = Rgb::ZERO;
+                let mut imp = Rgb::ZERO;
+                for _ in 0..n {
+                    let w = sample_uniform_sphere(rng.next_2d());
+                    uni += b.eval(wo, w) * w.z.abs() / uniform_sphere_pdf();
+                    if let Some(s) = b.sample(wo, rng.next_2d(), Mode::Radiance) {
+                        imp += s.weight;
+                    }
+                }
+                uni /= n as f32;
+                imp /= n as f32;
+                assert!(uni.max_element() <= 1.01, "{b:?} {uni}");
+                assert!((uni - imp).abs().max_element() < 0.02, "{b:?} cos {cz}: {uni} vs {imp}");
+            }
+        }
+    }
+
+    #[test]
+    fn one_sided_back_is_black() {
+        let b = Bsdf::diffuse(Rgb::ONE);
+        assert_eq!(b.eval(Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.0, -1.0)), Rgb::ZERO);
+        let t = Bsdf { twosided: true, ..b };
+        assert!(t.eval(Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.6, -0.8)).x > 0.3);
+    }
+
+    #[test]
+    fn dielectric_is_energy_conserving_in_power_mode() {
+        let mut rng = Rng::stream(1, 1, 1);
+        for &eta in &[1.5f32, 1.33] {
+            for &cz in &[0.9f32, 0.2, -0.9, -0.5, -0.2] {
+                let wo = Vec3::new((1.0 - cz * cz).sqrt(), 0.0, cz);
+                let b = Bsdf { kind: BsdfKind::Dielectric { eta }, twosided: false };
+                for _ in 0..100 {
+                    let s = b.sample(wo, rng.next_2d(), Mode::Power).unwrap();
+                    assert_eq!(s.weight, Rgb::ONE);
+                    assert!((s.wi.length() - 1.0).abs() < 1e-5);
+                    // Refraction bends toward the other side; reflection stays.
+                    assert_eq!(s.transmitted, s.wi.z * wo.z < 0.0);
+                }
+            }
+        }
+    }
+}

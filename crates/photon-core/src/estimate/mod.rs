@@ -1,0 +1,101 @@
+//! Estimate: radiance from the photons near a point, `L ≈ Σ f_r Φ_p w_p / (N_w π r²)`.
+//!
+//! The k nearest photons (of the wanted path kind, and, with the corner fix, with a stored
+//! normal that agrees with the surface's) are gathered in a sphere; `r` is the distance to the
+//! k-th, or the maximum radius when fewer were found. `w_p` is the [`filter`] weight and `N_w`
+//! its normalisation, so every filter gives the same answer on a uniform photon density.
+
+pub mod filter;
+
+use crate::bsdf::Bsdf;
+use crate::kdtree::NearestPhotons;
+use crate::math::{Frame, Rgb};
+use crate::observe::{Observer, Rejection};
+use crate::photon::{PathKind, Photon, PhotonMap};
+use crate::scene::FilterKind;
+use glam::Vec3;
+use std::f32::consts::PI;
+
+/// One radiance estimate's question: where, seen from where, and which photons count.
+#[derive(Clone, Copy, Debug)]
+pub struct GatherQuery {
+    /// The shading point.
+    pub p: Vec3,
+    /// The shading normal turned toward the viewer.
+    pub n: Vec3,
+    /// Direction toward the viewer, world space.
+    pub wo: Vec3,
+    /// k: photons to gather.
+    pub k: usize,
+    /// Largest gather radius, squared.
+    pub max_d2: f32,
+    /// Only photons of this path kind count (`None`: all).
+    pub kind: Option<PathKind>,
+    /// The corner fix: least cosine between a photon's stored normal and `n`.
+    pub normal_cos: Option<f32>,
+    /// The density filter.
+    pub filter: FilterKind,
+}
+
+impl GatherQuery {
+    /// Whether photon `ph` may be used; the reason if not.
+    #[inline]
+    pub fn admit(&self, ph: &Photon) -> Result<(), Rejection> {
+        if let Some(k) = self.kind {
+            if ph.kind() != k {
+                return Err(Rejection::PathKind);
+            }
+        }
+        if let Some(c) = self.normal_cos {
+            if ph.normal().dot(self.n) < c {
+                return Err(Rejection::Normal);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The radiance estimate from `map` for the diffuse part of `bsdf` at `q`.
+///
+/// `scratch` is the reusable k-nearest heap; after the call it holds the photons used.
+pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons) -> Rgb {
+    map.tree.locate_nearest(q.p, q.k, q.max_d2, |ph| q.admit(ph), obs, scratch);
+    if scratch.is_empty() {
+        if O::ENABLED {
+            obs.estimate(q.p, q.max_d2, 0, Rgb::ZERO);
+        }
+        return Rgb::ZERO;
+    }
+    // With fewer than k photons inside the maximum radius, the density is the count over the
+    // whole disc: using the farthest photon's distance would overestimate it.
+    let r2 = if scratch.is_full() { scratch.max_d2() } else { q.max_d2 };
+    let frame = Frame::from_normal(q.n);
+    let wo = frame.to_local(q.wo);
+    let photons = map.tree.photons();
+    let mut sum = Rgb::ZERO;
+    for found in &scratch.heap_unsorted {
+        let ph = &photons[found.index as usize];
+        let f = bsdf.eval_diffuse(wo, frame.to_local(ph.incoming()));
+        sum += f * ph.power() * filter::weight(q.filter, found.d2, r2);
+    }
+    let value = sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2));
+    if O::ENABLED {
+        obs.estimate(q.p, r2, scratch.len(), value);
+    }
+    value
+}
+
+/// Irradiance-like density `Σ w_p Φ_p / (N_w π r²)` (no BSDF): what the uniformly-lit-plane test checks.
+pub fn estimate_flux_density<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons) -> Rgb {
+    map.tree.locate_nearest(q.p, q.k, q.max_d2, |ph| q.admit(ph), obs, scratch);
+    if scratch.is_empty() {
+        return Rgb::ZERO;
+    }
+    let r2 = if scratch.is_full() { scratch.max_d2() } else { q.max_d2 };
+    let photons = map.tree.photons();
+    let mut sum = Rgb::ZERO;
+    for found in &scratch.heap_unsorted {
+        sum += photons[found.index as usize].power() * filter::weight(q.filter, found.d2, r2);
+    }
+    sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2))
+}

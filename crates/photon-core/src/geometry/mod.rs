@@ -1,0 +1,236 @@
+//! Ray intersection: triangles and analytic spheres in one BVH (obvhs' compressed wide BVH).
+
+mod offset;
+mod shapes;
+
+pub use offset::offset_ray_origin;
+pub use shapes::{intersect_sphere, intersect_triangle};
+
+use crate::scene::{Scene, ShapeGeometry};
+use glam::{Vec2, Vec3, Vec3A};
+use obvhs::{BvhBuildParams, aabb::Aabb, cwbvh::CwBvh, cwbvh::builder::build_cwbvh, ray::RayHit};
+use std::time::Duration;
+
+/// A ray with a finite extent `(0, t_max)`; the origin is already offset off the surface it left.
+#[derive(Clone, Copy, Debug)]
+pub struct Ray {
+    /// Where the ray starts.
+    pub origin: Vec3,
+    /// Unit direction.
+    pub dir: Vec3,
+    /// Farthest distance considered.
+    pub t_max: f32,
+}
+
+impl Ray {
+    /// A ray to infinity.
+    pub fn new(origin: Vec3, dir: Vec3) -> Self {
+        Self { origin, dir, t_max: f32::INFINITY }
+    }
+}
+
+/// What a ray hit.
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    /// Distance along the ray.
+    pub t: f32,
+    /// The hit point.
+    pub p: Vec3,
+    /// Geometric normal, on the shape's front side (not turned toward the ray).
+    pub ng: Vec3,
+    /// Shading normal (interpolated for smooth meshes), on the same side as `ng`.
+    pub ns: Vec3,
+    /// Index into [`Scene::shapes`].
+    pub shape: u32,
+}
+
+/// One primitive of the BVH: a triangle with precomputed edges, or a sphere.
+#[derive(Clone, Copy, Debug)]
+pub enum Primitive {
+    /// A triangle `p0, p0 + e1, p0 + e2` of a mesh.
+    Triangle {
+        /// First vertex.
+        p0: Vec3,
+        /// Edge to the second vertex.
+        e1: Vec3,
+        /// Edge to the third vertex.
+        e2: Vec3,
+        /// Owning shape.
+        shape: u32,
+        /// Index of the triangle within its mesh (for smooth normals).
+        index: u32,
+    },
+    /// An analytic sphere.
+    Sphere {
+        /// Centre.
+        center: Vec3,
+        /// Radius.
+        radius: f32,
+        /// Owning shape.
+        shape: u32,
+    },
+}
+
+impl Primitive {
+    fn aabb(&self) -> Aabb {
+        match *self {
+            Primitive::Triangle { p0, e1, e2, .. } => {
+                let (a, b, c) = (Vec3A::from(p0), Vec3A::from(p0 + e1), Vec3A::from(p0 + e2));
+                Aabb::new(a.min(b).min(c), a.max(b).max(c))
+            }
+            Primitive::Sphere { center, radius, .. } => {
+                let c = Vec3A::from(center);
+                Aabb::new(c - radius, c + radius)
+            }
+        }
+    }
+
+    fn intersect(&self, ray: &Ray) -> f32 {
+        match *self {
+            Primitive::Triangle { p0, e1, e2, .. } => intersect_triangle(ray, p0, e1, e2).map_or(f32::INFINITY, |h| h.0),
+            Primitive::Sphere { center, radius, .. } => intersect_sphere(ray, center, radius),
+        }
+    }
+}
+
+/// The scene's geometry, ready for closest-hit and shadow queries.
+pub struct Geometry {
+    bvh: CwBvh,
+    /// Primitives in BVH order.
+    prims: Vec<Primitive>,
+    /// Smooth normals per shape (when its mesh has them) and sphere orientation, for shading.
+    shading: Vec<ShapeShading>,
+    /// Bounds of everything.
+    pub bounds: (Vec3, Vec3),
+}
+
+enum ShapeShading {
+    Flat,
+    Smooth { normals: Vec<Vec3>, indices: Vec<[u32; 3]> },
+    Sphere { flip: bool },
+}
+
+impl Geometry {
+    /// Builds the BVH over every shape of the scene.
+    pub fn build(scene: &Scene) -> Self {
+        let mut prims = Vec::new();
+        let mut shading = Vec::new();
+        for (si, shape) in scene.shapes.iter().enumerate() {
+            let shape_id = si as u32;
+            match &shape.geometry {
+                ShapeGeometry::Mesh(mesh) => {
+                    for (ti, t) in mesh.indices.iter().enumerate() {
+                        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+                        prims.push(Primitive::Triangle { p0: a, e1: b - a, e2: c - a, shape: shape_id, index: ti as u32 });
+                    }
+                    shading.push(match &mesh.normals {
+                        Some(n) => ShapeShading::Smooth { normals: n.clone(), indices: mesh.indices.clone() },
+                        None => ShapeShading::Flat,
+                    });
+                }
+                ShapeGeometry::Sphere { center, radius, flip_normals } => {
+                    prims.push(Primitive::Sphere { center: *center, radius: *radius, shape: shape_id });
+                    shading.push(ShapeShading::Sphere { flip: *flip_normals });
+                }
+            }
+        }
+        let aabbs: Vec<Aabb> = prims.iter().map(Primitive::aabb).collect();
+        let mut bounds = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+        for b in &aabbs {
+            bounds.0 = bounds.0.min(b.min.into());
+            bounds.1 = bounds.1.max(b.max.into());
+        }
+        if prims.is_empty() {
+            bounds = (Vec3::ZERO, Vec3::ZERO);
+        }
+        let bvh = if prims.is_empty() {
+            CwBvh::default()
+        } else {
+            build_cwbvh(&aabbs, BvhBuildParams::medium_build(), &mut Duration::default())
+        };
+        let prims = bvh.primitive_indices.iter().map(|&i| prims[i as usize]).collect();
+        Self { bvh, prims, shading, bounds }
+    }
+
+    /// Number of primitives (triangles plus spheres).
+    pub fn primitive_count(&self) -> usize {
+        self.prims.len()
+    }
+
+    /// The closest hit along `ray`, if any.
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        if self.prims.is_empty() {
+            return None;
+        }
+        let bray = obvhs::ray::Ray::new(ray.origin.into(), ray.dir.into(), 0.0, ray.t_max);
+        let mut hit = RayHit::none();
+        let found = self.bvh.ray_traverse(bray, &mut hit, |r, id| {
+            let rr = Ray { origin: r.origin.into(), dir: r.direction.into(), t_max: r.tmax };
+            self.prims[id].intersect(&rr)
+        });
+        if !found {
+            return None;
+        }
+        Some(self.surface_at(ray, hit.primitive_id as usize, hit.t))
+    }
+
+    /// True if nothing blocks `ray` before `t_max`.
+    pub fn unoccluded(&self, ray: &Ray) -> bool {
+        if self.prims.is_empty() {
+            return true;
+        }
+        let bray = obvhs::ray::Ray::new(ray.origin.into(), ray.dir.into(), 0.0, ray.t_max);
+        self.bvh.ray_traverse_miss(bray, |r, id| {
+            let rr = Ray { origin: r.origin.into(), dir: r.direction.into(), t_max: r.tmax };
+            self.prims[id].intersect(&rr)
+        })
+    }
+
+    fn surface_at(&self, ray: &Ray, prim: usize, t: f32) -> Hit {
+        match self.prims[prim] {
+            Primitive::Triangle { p0, e1, e2, shape, index } => {
+                let (_, b1, b2) = intersect_triangle(ray, p0, e1, e2).unwrap_or((t, 0.0, 0.0));
+                let ng = e1.cross(e2).normalize_or(Vec3::Z);
+                // The barycentric point is more accurate than origin + t·dir far from the origin.
+                let p = p0 + e1 * b1 + e2 * b2;
+                let ns = match &self.shading[shape as usize] {
+                    ShapeShading::Smooth { normals, indices } => {
+                        let [a, b, c] = indices[index as usize].map(|i| normals[i as usize]);
+                        let n = (a * (1.0 - b1 - b2) + b * b1 + c * b2).normalize_or(ng);
+                        if n.dot(ng) < 0.0 { -n } else { n }
+                    }
+                    _ => ng,
+                };
+                Hit { t, p, ng, ns, shape }
+            }
+            Primitive::Sphere { center, radius, shape } => {
+                let p_ray = ray.origin + ray.dir * t;
+                let mut n = (p_ray - center).normalize_or(Vec3::Z);
+                // Re-project onto the sphere: removes the error of the quadratic solve.
+                let p = center + n * radius;
+                if let ShapeShading::Sphere { flip: true } = self.shading[shape as usize] {
+                    n = -n;
+                }
+                Hit { t, p, ng: n, ns: n, shape }
+            }
+        }
+    }
+
+    /// Uniform parameter `u` to a point on a primitive (area light sampling); see [`crate::light`].
+    pub fn primitives(&self) -> &[Primitive] {
+        &self.prims
+    }
+
+    /// The shading normal at barycentric `(b1, b2)` of triangle `index` of `shape`.
+    pub fn shading_normal(&self, shape: u32, index: u32, b: Vec2, ng: Vec3) -> Vec3 {
+        match &self.shading[shape as usize] {
+            ShapeShading::Smooth { normals, indices } => {
+                let [a, bb, c] = indices[index as usize].map(|i| normals[i as usize]);
+                let n = (a * (1.0 - b.x - b.y) + bb * b.x + c * b.y).normalize_or(ng);
+                if n.dot(ng) < 0.0 { -n } else { n }
+            }
+            ShapeShading::Sphere { flip: true } => -ng,
+            _ => ng,
+        }
+    }
+}

@@ -1,0 +1,126 @@
+//! Images: the linear float image, tone mapping, atomic EXR/PNG writing, and error metrics.
+
+use crate::math::Rgb;
+use std::path::{Path, PathBuf};
+
+/// A linear-radiance RGB image, row 0 at the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Pixels, row-major.
+    pub data: Vec<Rgb>,
+}
+
+/// Errors reading or writing images.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageError {
+    /// The file name has no extension we write.
+    #[error("{0}: unsupported image format (allowed: .png, .exr)")]
+    Format(PathBuf),
+    /// The encoder or the file system failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        source: image::ImageError,
+    },
+    /// The two images differ in size.
+    #[error("image sizes differ: {0}x{1} vs {2}x{3}")]
+    Size(u32, u32, u32, u32),
+}
+
+fn srgb_encode(c: f32) -> f32 {
+    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+}
+
+impl Image {
+    /// A black image.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self { width, height, data: vec![Rgb::ZERO; (width * height) as usize] }
+    }
+
+    /// The pixel at column `x`, row `y`.
+    pub fn get(&self, x: u32, y: u32) -> Rgb {
+        self.data[(y * self.width + x) as usize]
+    }
+
+    /// Mean over pixels and channels.
+    pub fn mean(&self) -> f64 {
+        self.data.iter().map(|c| (c.x + c.y + c.z) as f64).sum::<f64>() / (3 * self.data.len()).max(1) as f64
+    }
+
+    /// Count of pixels with a NaN or infinite channel.
+    pub fn nonfinite_count(&self) -> usize {
+        self.data.iter().filter(|c| !c.is_finite()).count()
+    }
+
+    /// Writes `.exr` (linear float) or `.png` (clamped, sRGB-encoded) atomically: to a temporary
+    /// file beside the target, then renamed, so a reader never sees half an image.
+    pub fn write(&self, path: &Path) -> Result<(), ImageError> {
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let (fmt, dynimg) = match ext.as_deref() {
+            Some("exr") => {
+                let raw: Vec<f32> = self.data.iter().flat_map(|c| c.to_array()).collect();
+                let img = image::Rgb32FImage::from_raw(self.width, self.height, raw).expect("buffer size matches");
+                (image::ImageFormat::OpenExr, image::DynamicImage::ImageRgb32F(img))
+            }
+            Some("png") => {
+                let raw: Vec<u8> = self
+                    .data
+                    .iter()
+                    .flat_map(|c| c.to_array().map(|v| (srgb_encode(if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.0 }) * 255.0 + 0.5) as u8))
+                    .collect();
+                let img = image::RgbImage::from_raw(self.width, self.height, raw).expect("buffer size matches");
+                (image::ImageFormat::Png, image::DynamicImage::ImageRgb8(img))
+            }
+            _ => return Err(ImageError::Format(path.to_path_buf())),
+        };
+        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+        let io = |source| ImageError::Io { path: path.to_path_buf(), source };
+        dynimg.save_with_format(&tmp, fmt).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            io(e)
+        })?;
+        std::fs::rename(&tmp, path).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            io(image::ImageError::IoError(e))
+        })
+    }
+
+    /// Reads an image (EXR as linear; 8-bit formats are decoded from sRGB).
+    pub fn read(path: &Path) -> Result<Self, ImageError> {
+        let img = image::open(path).map_err(|source| ImageError::Io { path: path.to_path_buf(), source })?;
+        let linear = matches!(img, image::DynamicImage::ImageRgb32F(_) | image::DynamicImage::ImageRgba32F(_));
+        let f = img.to_rgb32f();
+        let (width, height) = f.dimensions();
+        let dec = |v: f32| if linear { v } else if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) };
+        let data = f.pixels().map(|p| Rgb::new(dec(p[0]), dec(p[1]), dec(p[2]))).collect();
+        Ok(Self { width, height, data })
+    }
+}
+
+/// relMSE: mean over pixels and channels of `(x − r)² / (r² + 0.01)`.
+pub fn rel_mse(x: &Image, r: &Image) -> Result<f64, ImageError> {
+    same_size(x, r)?;
+    let mut s = 0.0f64;
+    for (a, b) in x.data.iter().zip(&r.data) {
+        for c in 0..3 {
+            let (a, b) = (a[c] as f64, b[c] as f64);
+            s += (a - b) * (a - b) / (b * b + 0.01);
+        }
+    }
+    Ok(s / (3 * x.data.len()).max(1) as f64)
+}
+
+fn same_size(x: &Image, r: &Image) -> Result<(), ImageError> {
+    if x.width != r.width || x.height != r.height {
+        return Err(ImageError::Size(x.width, x.height, r.width, r.height));
+    }
+    Ok(())
+}

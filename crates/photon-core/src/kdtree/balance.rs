@@ -1,0 +1,123 @@
+//! Balance: build the left-balanced kd-tree in O(n log n).
+
+use super::KdTree;
+use crate::observe::Observer;
+use crate::photon::Photon;
+use crate::photon::LEAF_AXIS;
+use glam::Vec3;
+
+/// Subtrees smaller than this are balanced on the current thread.
+const PARALLEL_CUTOFF: usize = 1 << 15;
+
+/// Size of the left subtree of a left-balanced (complete) binary tree with `n` nodes.
+pub fn left_subtree_size(n: usize) -> usize {
+    if n <= 1 {
+        return 0;
+    }
+    let h = usize::BITS - 1 - n.leading_zeros(); // full levels below the root: floor(log2 n)
+    let full = (1usize << h) - 1;
+    let last = n - full;
+    let half_cap = 1usize << (h - 1);
+    (full - 1) / 2 + last.min(half_cap)
+}
+
+fn bounds_of(pts: &[Photon]) -> (Vec3, Vec3) {
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for p in pts {
+        let v = p.pos();
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    (lo, hi)
+}
+
+/// Puts the subtree's median at position `left_subtree_size`, recursively: the slice ends up in
+/// "in-order" layout (left subtree, median, right subtree).
+fn balance_in_order<O: Observer>(pts: &mut [Photon], node: usize, obs: &O) {
+    let n = pts.len();
+    if n == 0 {
+        return;
+    }
+    if n == 1 {
+        pts[0].set_axis(LEAF_AXIS);
+        return;
+    }
+    let (lo, hi) = bounds_of(pts);
+    let axis = (hi - lo).max_position();
+    let m = left_subtree_size(n);
+    pts.select_nth_unstable_by(m, |a, b| a.position[axis].total_cmp(&b.position[axis]));
+    pts[m].set_axis(axis);
+    if O::ENABLED {
+        obs.split(node, axis, pts[m].pos(), (lo, hi));
+    }
+    let (left, rest) = pts.split_at_mut(m);
+    let right = &mut rest[1..];
+    if n >= PARALLEL_CUTOFF {
+        rayon::join(|| balance_in_order(left, 2 * node + 1, obs), || balance_in_order(right, 2 * node + 2, obs));
+    } else {
+        balance_in_order(left, 2 * node + 1, obs);
+        balance_in_order(right, 2 * node + 2, obs);
+    }
+}
+
+/// Copies the in-order layout into heap order.
+fn to_heap(in_order: &[Photon], heap: &mut [Photon], node: usize) {
+    // Iterative over an explicit stack: no recursion depth to worry about.
+    let mut stack = vec![(node, 0usize, in_order.len())];
+    while let Some((h, lo, n)) = stack.pop() {
+        if n == 0 {
+            continue;
+        }
+        let m = left_subtree_size(n);
+        heap[h] = in_order[lo + m];
+        stack.push((2 * h + 1, lo, m));
+        stack.push((2 * h + 2, lo + m + 1, n - m - 1));
+    }
+}
+
+impl KdTree {
+    /// Balances `photons` into a kd-tree: median split on the axis of largest extent.
+    ///
+    /// Photons with a non-finite position or power are dropped and counted first. The result
+    /// depends only on the input order, not on the number of threads.
+    pub fn balance<O: Observer>(mut photons: Vec<Photon>, obs: &O) -> KdTree {
+        let before = photons.len();
+        photons.retain(|p| p.pos().is_finite() && p.power().is_finite());
+        let rejected_nonfinite = before - photons.len();
+        balance_in_order(&mut photons, 0, obs);
+        let bounds = if photons.is_empty() { (Vec3::ZERO, Vec3::ZERO) } else { bounds_of(&photons) };
+        let mut heap = photons.clone();
+        to_heap(&photons, &mut heap, 0);
+        KdTree { nodes: heap, bounds, rejected_nonfinite }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn left_sizes_form_complete_trees() {
+        assert_eq!(left_subtree_size(1), 0);
+        assert_eq!(left_subtree_size(2), 1);
+        assert_eq!(left_subtree_size(3), 1);
+        assert_eq!(left_subtree_size(4), 2);
+        assert_eq!(left_subtree_size(5), 3);
+        assert_eq!(left_subtree_size(6), 3);
+        assert_eq!(left_subtree_size(7), 3);
+        assert_eq!(left_subtree_size(8), 4);
+        // In a heap array of n nodes, node 1 (left child of the root) has exactly this many
+        // descendants-or-self.
+        for n in 1..300usize {
+            let mut count = 0;
+            let mut level = vec![1usize];
+            while !level.is_empty() {
+                level.retain(|&i| i < n);
+                count += level.len();
+                level = level.iter().flat_map(|&i| [2 * i + 1, 2 * i + 2]).collect();
+            }
+            assert_eq!(count, left_subtree_size(n), "n = {n}");
+        }
+    }
+}

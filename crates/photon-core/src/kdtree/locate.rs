@@ -1,0 +1,220 @@
+//! Locate: the k nearest photons within a maximum radius, and all photons within a radius.
+//!
+//! Depth-first with an explicit stack, near child first; the max-heap of the k best so far
+//! shrinks the search radius as it fills (Jensen's `locate_photons`, without recursion).
+
+use super::KdTree;
+use crate::observe::{Observer, Rejection};
+use crate::photon::{LEAF_AXIS, Photon};
+use glam::Vec3;
+
+/// One found photon: squared distance and heap index.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Nearest {
+    /// Squared distance to the query point.
+    pub d2: f32,
+    /// Index into [`KdTree::photons`].
+    pub index: u32,
+}
+
+/// The bounded max-heap of a k-nearest query; reuse one per thread to avoid allocation.
+#[derive(Clone, Debug, Default)]
+pub struct NearestPhotons {
+    /// The found photons, a binary max-heap on `d2` (unsorted for the caller).
+    pub heap_unsorted: Vec<Nearest>,
+    k: usize,
+}
+
+impl NearestPhotons {
+    /// An empty result for up to `k` photons.
+    pub fn new(k: usize) -> Self {
+        Self { heap_unsorted: Vec::with_capacity(k), k }
+    }
+
+    fn reset(&mut self, k: usize) {
+        self.heap_unsorted.clear();
+        self.k = k;
+    }
+
+    /// True once k photons are held.
+    pub fn is_full(&self) -> bool {
+        self.heap_unsorted.len() >= self.k
+    }
+
+    /// The largest squared distance held (the radius of the gather sphere when full).
+    pub fn max_d2(&self) -> f32 {
+        self.heap_unsorted.first().map_or(0.0, |n| n.d2)
+    }
+
+    /// Number of photons found.
+    pub fn len(&self) -> usize {
+        self.heap_unsorted.len()
+    }
+
+    /// True if nothing was found.
+    pub fn is_empty(&self) -> bool {
+        self.heap_unsorted.is_empty()
+    }
+
+    /// The found photons sorted by distance (allocates; for tests and the debugger).
+    pub fn sorted(&self) -> Vec<Nearest> {
+        let mut v = self.heap_unsorted.clone();
+        v.sort_by(|a, b| a.d2.total_cmp(&b.d2).then(a.index.cmp(&b.index)));
+        v
+    }
+
+    fn push(&mut self, n: Nearest) {
+        let h = &mut self.heap_unsorted;
+        if h.len() < self.k {
+            h.push(n);
+            let mut i = h.len() - 1;
+            while i > 0 {
+                let parent = (i - 1) / 2;
+                if h[parent].d2 >= h[i].d2 {
+                    break;
+                }
+                h.swap(parent, i);
+                i = parent;
+            }
+        } else {
+            // Replace the farthest and sift it down.
+            h[0] = n;
+            let len = h.len();
+            let mut i = 0;
+            loop {
+                let (l, r) = (2 * i + 1, 2 * i + 2);
+                let mut big = i;
+                if l < len && h[l].d2 > h[big].d2 {
+                    big = l;
+                }
+                if r < len && h[r].d2 > h[big].d2 {
+                    big = r;
+                }
+                if big == i {
+                    break;
+                }
+                h.swap(i, big);
+                i = big;
+            }
+        }
+    }
+}
+
+/// Maximum depth of a left-balanced tree of up to 2⁶⁴ nodes, so the stack never overflows.
+const STACK: usize = 64;
+
+impl KdTree {
+    /// Finds the `k` nearest photons to `p` closer than `sqrt(max_d2)` for which `filter`
+    /// returns `Ok`, into `out`. Rejected photons do not count toward k.
+    pub fn locate_nearest<O: Observer>(
+        &self,
+        p: Vec3,
+        k: usize,
+        max_d2: f32,
+        filter: impl Fn(&Photon) -> Result<(), Rejection>,
+        obs: &O,
+        out: &mut NearestPhotons,
+    ) {
+        out.reset(k);
+        if k == 0 || self.nodes.is_empty() || !(max_d2 > 0.0) || !p.is_finite() {
+            return;
+        }
+        let nodes = &self.nodes[..];
+        let n = nodes.len();
+        let mut r2 = max_d2;
+        let mut stack = [(0u32, 0f32); STACK];
+        let mut sp = 0usize;
+        let mut node = 0usize;
+        loop {
+            // Descend to a leaf, testing each node's photon and leaving far children on the stack.
+            while node < n {
+                let ph = &nodes[node];
+                let d2 = ph.pos().distance_squared(p);
+                if O::ENABLED {
+                    obs.visit(node, d2);
+                }
+                if d2 < r2 {
+                    match filter(ph) {
+                        Ok(()) => {
+                            out.push(Nearest { d2, index: node as u32 });
+                            if out.is_full() {
+                                r2 = out.max_d2();
+                            }
+                            if O::ENABLED {
+                                obs.accept(node, d2, r2);
+                            }
+                        }
+                        Err(reason) => {
+                            if O::ENABLED {
+                                obs.reject(node, reason);
+                            }
+                        }
+                    }
+                }
+                let axis = ph.axis();
+                if axis == LEAF_AXIS {
+                    break;
+                }
+                let delta = p[axis] - ph.position[axis];
+                let (near, far) = if delta < 0.0 { (2 * node + 1, 2 * node + 2) } else { (2 * node + 2, 2 * node + 1) };
+                if far < n {
+                    stack[sp] = (far as u32, delta * delta);
+                    sp += 1;
+                }
+                node = near;
+            }
+            // Pop the next far subtree that can still hold a closer photon.
+            loop {
+                if sp == 0 {
+                    return;
+                }
+                sp -= 1;
+                let (f, plane_d2) = stack[sp];
+                if plane_d2 < r2 {
+                    node = f as usize;
+                    break;
+                }
+                if O::ENABLED {
+                    obs.prune(f as usize, plane_d2, r2);
+                }
+            }
+        }
+    }
+
+    /// Calls `found(index, d2)` for every photon closer than `sqrt(r2)` to `p` (in tree order).
+    pub fn locate_in_radius(&self, p: Vec3, r2: f32, mut found: impl FnMut(u32, f32)) {
+        if self.nodes.is_empty() || !(r2 > 0.0) || !p.is_finite() {
+            return;
+        }
+        let nodes = &self.nodes[..];
+        let n = nodes.len();
+        let mut stack = [0u32; STACK];
+        let mut sp = 0usize;
+        let mut node = 0usize;
+        loop {
+            while node < n {
+                let ph = &nodes[node];
+                let d2 = ph.pos().distance_squared(p);
+                if d2 < r2 {
+                    found(node as u32, d2);
+                }
+                let axis = ph.axis();
+                if axis == LEAF_AXIS {
+                    break;
+                }
+                let delta = p[axis] - ph.position[axis];
+                let (near, far) = if delta < 0.0 { (2 * node + 1, 2 * node + 2) } else { (2 * node + 2, 2 * node + 1) };
+                if far < n && delta * delta < r2 {
+                    stack[sp] = far as u32;
+                    sp += 1;
+                }
+                node = near;
+            }
+            if sp == 0 {
+                return;
+            }
+            sp -= 1;
+            node = stack[sp] as usize;
+        }
+    }
+}

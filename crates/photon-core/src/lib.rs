@@ -1,0 +1,32 @@
+//! photon-core: Jensen's two-pass photon mapping, step by step.
+//!
+//! One home per step of the algorithm, named as the book names it:
+//!
+//! | step | where |
+//! |---|---|
+//! | emit photons from the lights | [`photon::emit`] |
+//! | trace them through the scene | [`photon::trace`] |
+//! | store them in maps | [`photon::map`] |
+//! | balance the kd-tree | [`kdtree::KdTree::balance`] |
+//! | locate the k nearest | [`kdtree::locate`] |
+//! | estimate radiance | [`estimate`] |
+//! | filter (cone, Gaussian) | [`estimate::filter`] |
+//! | gather at a pixel and shade | [`render::shade`] |
+//!
+//! No UI, GPU or XML dependency: the scene loader (`photon-scene`), the app and the `photon`
+//! binary depend on this crate, never the reverse. Every pass takes an [`observe::Observer`].
+
+pub mod bsdf;
+pub mod estimate;
+pub mod geometry;
+pub mod image;
+pub mod kdtree;
+pub mod light;
+pub mod math;
+pub mod observe;
+pub mod photon;
+pub mod render;
+pub mod scene;
+pub mod world;
+
+pub use world::World;

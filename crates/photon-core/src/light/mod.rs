@@ -1,0 +1,346 @@
+//! Lights: emission sampling (where photons start) and direct sampling (shadow rays).
+//!
+//! Area lights are the front sides of emissive shapes, point and spot lights come from the scene.
+//! Photons are shared among lights in proportion to their power ([`Lights::pick`]).
+
+use crate::math::{
+    Frame, Rgb, luminance, sample_cosine_hemisphere, sample_uniform_cone, sample_uniform_sphere,
+    sample_uniform_triangle, uniform_cone_pdf,
+};
+use crate::scene::{Light, Scene, ShapeGeometry};
+use glam::{Mat4, Vec2, Vec3};
+use std::f32::consts::PI;
+
+/// One light, ready for sampling.
+#[derive(Clone, Debug)]
+pub enum LightSource {
+    /// A mesh with an area emitter on its front side.
+    AreaMesh {
+        /// Emitted radiance.
+        radiance: Rgb,
+        /// Owning shape.
+        shape: u32,
+        /// Triangles with normals.
+        tris: Vec<EmitTriPub>,
+        /// Cumulative area, for picking a triangle by area.
+        cdf: Vec<f32>,
+        /// Total area.
+        area: f32,
+    },
+    /// A sphere with an area emitter on its outside (inside when flipped).
+    AreaSphere {
+        /// Emitted radiance.
+        radiance: Rgb,
+        /// Owning shape.
+        shape: u32,
+        /// Centre.
+        center: Vec3,
+        /// Radius.
+        radius: f32,
+        /// Emits inward.
+        flip: bool,
+    },
+    /// Isotropic point light.
+    Point {
+        /// Position.
+        position: Vec3,
+        /// Intensity, W/sr.
+        intensity: Rgb,
+    },
+    /// Spot light.
+    Spot {
+        /// Position.
+        position: Vec3,
+        /// Frame whose normal is the beam axis.
+        frame: Frame,
+        /// Intensity at the centre, W/sr.
+        intensity: Rgb,
+        /// Cut-off half-angle, radians.
+        cutoff: f32,
+        /// Full-intensity half-angle, radians.
+        beam_width: f32,
+    },
+}
+
+/// A public view of an area-light triangle (for the debugger's drawing).
+pub type EmitTriPub = [Vec3; 4];
+
+/// A photon leaving a light.
+#[derive(Clone, Copy, Debug)]
+pub struct Emission {
+    /// Start point.
+    pub origin: Vec3,
+    /// Direction of flight.
+    pub dir: Vec3,
+    /// Surface normal at the start (zero for point and spot lights): the ray origin is offset along it.
+    pub normal: Vec3,
+    /// `Le cos / (pdf_area · pdf_dir)` per channel: the power of one photon if it were the only one.
+    pub power: Rgb,
+}
+
+/// A sampled direction toward a light, for a shadow ray.
+#[derive(Clone, Copy, Debug)]
+pub struct DirectSample {
+    /// Unit direction from the shading point to the light.
+    pub wi: Vec3,
+    /// Distance to the light point.
+    pub dist: f32,
+    /// Incident radiance times the geometry term over the pdf (cosine at the receiver excluded).
+    pub value: Rgb,
+    /// Normal at the light point (zero for point lights), for offsetting the shadow ray's end.
+    pub light_normal: Vec3,
+}
+
+/// Linear-in-angle spot falloff, as in Mitsuba 3.
+pub fn spot_falloff(cos_theta: f32, cutoff: f32, beam_width: f32) -> f32 {
+    if cos_theta <= cutoff.cos() {
+        return 0.0;
+    }
+    if cos_theta >= beam_width.cos() {
+        return 1.0;
+    }
+    ((cutoff - cos_theta.clamp(-1.0, 1.0).acos()) / (cutoff - beam_width).max(1e-9)).clamp(0.0, 1.0)
+}
+
+impl LightSource {
+    /// Emitted power (W) per channel.
+    pub fn power(&self) -> Rgb {
+        match self {
+            Self::AreaMesh { radiance, area, .. } => *radiance * (*area * PI),
+            Self::AreaSphere { radiance, radius, .. } => *radiance * (4.0 * PI * radius * radius * PI),
+            Self::Point { intensity, .. } => *intensity * (4.0 * PI),
+            Self::Spot { intensity, cutoff, beam_width, .. } => {
+                // ∫ falloff dω over the cone, by the midpoint rule in θ (smooth integrand).
+                let n = 2048;
+                let mut s = 0.0;
+                for i in 0..n {
+                    let th = (i as f32 + 0.5) / n as f32 * cutoff;
+                    s += spot_falloff(th.cos(), *cutoff, *beam_width) * th.sin();
+                }
+                *intensity * (2.0 * PI * s * cutoff / n as f32)
+            }
+        }
+    }
+
+    /// A photon leaving this light from five uniform numbers.
+    pub fn emit(&self, u: [f32; 5]) -> Emission {
+        let u1 = Vec2::new(u[1], u[2]);
+        let u2 = Vec2::new(u[3], u[4]);
+        match self {
+            Self::AreaMesh { radiance, tris, cdf, area, .. } => {
+                let i = pick_cdf(cdf, u[0]);
+                let [p0, e1, e2, n] = tris[i];
+                let (b1, b2) = sample_uniform_triangle(u1);
+                let origin = p0 + e1 * b1 + e2 * b2;
+                let dir = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u2));
+                Emission { origin, dir, normal: n, power: *radiance * (*area * PI) }
+            }
+            Self::AreaSphere { radiance, center, radius, flip, .. } => {
+                let mut n = sample_uniform_sphere(u1);
+                let origin = *center + n * *radius;
+                if *flip {
+                    n = -n;
+                }
+                let dir = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u2));
+                Emission { origin, dir, normal: n, power: *radiance * (4.0 * PI * radius * radius * PI) }
+            }
+            Self::Point { position, intensity } => Emission {
+                origin: *position,
+                dir: sample_uniform_sphere(u1),
+                normal: Vec3::ZERO,
+                power: *intensity * (4.0 * PI),
+            },
+            Self::Spot { position, frame, intensity, cutoff, beam_width } => {
+                let cos_max = cutoff.cos();
+                let local = sample_uniform_cone(u1, cos_max);
+                let f = spot_falloff(local.z, *cutoff, *beam_width);
+                Emission {
+                    origin: *position,
+                    dir: frame.to_world(local),
+                    normal: Vec3::ZERO,
+                    power: *intensity * (f / uniform_cone_pdf(cos_max)),
+                }
+            }
+        }
+    }
+
+    /// A direction from `p` toward this light from three uniform numbers, for a shadow ray.
+    pub fn sample_direct(&self, p: Vec3, u: [f32; 3]) -> Option<DirectSample> {
+        let u1 = Vec2::new(u[1], u[2]);
+        let area_sample = |y: Vec3, n: Vec3, radiance: Rgb, area: f32| {
+            let d = y - p;
+            let dist2 = d.length_squared();
+            let dist = dist2.sqrt();
+            if dist <= 0.0 {
+                return None;
+            }
+            let wi = d / dist;
+            let cos_l = -wi.dot(n);
+            if cos_l <= 0.0 {
+                return None;
+            }
+            Some(DirectSample { wi, dist, value: radiance * (cos_l * area / dist2), light_normal: n })
+        };
+        match self {
+            Self::AreaMesh { radiance, tris, cdf, area, .. } => {
+                let [p0, e1, e2, n] = tris[pick_cdf(cdf, u[0])];
+                let (b1, b2) = sample_uniform_triangle(u1);
+                area_sample(p0 + e1 * b1 + e2 * b2, n, *radiance, *area)
+            }
+            Self::AreaSphere { radiance, center, radius, flip, .. } => {
+                let mut n = sample_uniform_sphere(u1);
+                let y = *center + n * *radius;
+                if *flip {
+                    n = -n;
+                }
+                area_sample(y, n, *radiance, 4.0 * PI * radius * radius)
+            }
+            Self::Point { position, intensity } => {
+                let d = *position - p;
+                let dist2 = d.length_squared();
+                let dist = dist2.sqrt();
+                (dist > 0.0).then(|| DirectSample { wi: d / dist, dist, value: *intensity / dist2, light_normal: Vec3::ZERO })
+            }
+            Self::Spot { position, frame, intensity, cutoff, beam_width } => {
+                let d = *position - p;
+                let dist2 = d.length_squared();
+                let dist = dist2.sqrt();
+                if dist <= 0.0 {
+                    return None;
+                }
+                let wi = d / dist;
+                let f = spot_falloff(-wi.dot(frame.n), *cutoff, *beam_width);
+                (f > 0.0).then(|| DirectSample { wi, dist, value: *intensity * (f / dist2), light_normal: Vec3::ZERO })
+            }
+        }
+    }
+
+    /// A short name for reports.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::AreaMesh { .. } | Self::AreaSphere { .. } => "area",
+            Self::Point { .. } => "point",
+            Self::Spot { .. } => "spot",
+        }
+    }
+
+    /// True for lights of zero size (point, spot): no path tracer can see them through glass.
+    pub fn is_delta(&self) -> bool {
+        matches!(self, Self::Point { .. } | Self::Spot { .. })
+    }
+}
+
+fn pick_cdf(cdf: &[f32], u: f32) -> usize {
+    let total = *cdf.last().unwrap_or(&0.0);
+    let x = u * total;
+    cdf.partition_point(|&c| c <= x).min(cdf.len().saturating_sub(1))
+}
+
+/// All lights of a scene, with the power-proportional choice among them.
+#[derive(Clone, Debug, Default)]
+pub struct Lights {
+    /// The lights.
+    pub sources: Vec<LightSource>,
+    /// Cumulative luminance power.
+    cdf: Vec<f32>,
+    /// Total power per channel.
+    pub total_power: Rgb,
+}
+
+impl Lights {
+    /// Collects the emissive shapes and the point and spot lights of `scene`.
+    pub fn build(scene: &Scene) -> Self {
+        let mut sources = Vec::new();
+        for (si, shape) in scene.shapes.iter().enumerate() {
+            let Some(radiance) = shape.emission else { continue };
+            match &shape.geometry {
+                ShapeGeometry::Mesh(m) => {
+                    let mut tris = Vec::new();
+                    let mut cdf = Vec::new();
+                    let mut acc = 0.0;
+                    for t in &m.indices {
+                        let [a, b, c] = t.map(|i| m.positions[i as usize]);
+                        let cr = (b - a).cross(c - a);
+                        let ar = 0.5 * cr.length();
+                        if ar <= 0.0 || !ar.is_finite() {
+                            continue;
+                        }
+                        acc += ar;
+                        tris.push([a, b - a, c - a, cr.normalize()]);
+                        cdf.push(acc);
+                    }
+                    if acc > 0.0 {
+                        sources.push(LightSource::AreaMesh { radiance, shape: si as u32, tris, cdf, area: acc });
+                    }
+                }
+                ShapeGeometry::Sphere { center, radius, flip_normals } => sources.push(LightSource::AreaSphere {
+                    radiance,
+                    shape: si as u32,
+                    center: *center,
+                    radius: *radius,
+                    flip: *flip_normals,
+                }),
+            }
+        }
+        for l in &scene.lights {
+            sources.push(match l {
+                Light::Point { position, intensity } => LightSource::Point { position: *position, intensity: *intensity },
+                Light::Spot { to_world, intensity, cutoff, beam_width } => spot_from(to_world, *intensity, *cutoff, *beam_width),
+            });
+        }
+        let mut cdf = Vec::new();
+        let mut acc = 0.0;
+        let mut total_power = Rgb::ZERO;
+        for s in &sources {
+            let p = s.power();
+            total_power += p;
+            acc += luminance(p).max(0.0);
+            cdf.push(acc);
+        }
+        Self { sources, cdf, total_power }
+    }
+
+    /// Total luminance power: zero means no photon can be emitted.
+    pub fn total_luminance(&self) -> f32 {
+        *self.cdf.last().unwrap_or(&0.0)
+    }
+
+    /// Picks a light in proportion to its power: `(index, probability)`.
+    pub fn pick(&self, u: f32) -> (usize, f32) {
+        let i = pick_cdf(&self.cdf, u);
+        let prev = if i == 0 { 0.0 } else { self.cdf[i - 1] };
+        (i, (self.cdf[i] - prev) / self.total_luminance())
+    }
+}
+
+fn spot_from(to_world: &Mat4, intensity: Rgb, cutoff: f32, beam_width: f32) -> LightSource {
+    let position = to_world.transform_point3(Vec3::ZERO);
+    let axis = to_world.transform_vector3(Vec3::Z).normalize_or(Vec3::Z);
+    LightSource::Spot { position, frame: Frame::from_normal(axis), intensity, cutoff, beam_width }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spot_power_matches_closed_form_without_transition() {
+        let s = LightSource::Spot {
+            position: Vec3::ZERO,
+            frame: Frame::from_normal(Vec3::Z),
+            intensity: Rgb::ONE,
+            cutoff: 0.5,
+            beam_width: 0.5,
+        };
+        let expect = 2.0 * PI * (1.0 - 0.5f32.cos());
+        assert!((s.power().x - expect).abs() < 1e-3 * expect);
+    }
+
+    #[test]
+    fn falloff_is_linear_in_angle() {
+        let (c, b) = (0.4f32, 0.2f32);
+        assert_eq!(spot_falloff(1.0, c, b), 1.0);
+        assert!((spot_falloff(0.3f32.cos(), c, b) - 0.5).abs() < 1e-4);
+        assert_eq!(spot_falloff(0.5f32.cos(), c, b), 0.0);
+    }
+}

@@ -1,0 +1,121 @@
+//! The observer: how the passes tell a debugger what they do, at no cost when nobody listens.
+//!
+//! Every pass is generic over an [`Observer`]. The default methods do nothing and
+//! [`NoObserver`] sets [`Observer::ENABLED`] to false, so after monomorphisation the calls and the
+//! work of preparing their arguments (guarded by `if O::ENABLED`) vanish from headless builds.
+//! The `observer` benchmark measures this. The app's recorder implements this trait and fills
+//! plain data structures; there is never a second copy of an algorithm for display.
+
+use crate::math::Rgb;
+use crate::photon::{MapKind, Photon};
+use glam::Vec3;
+
+/// What happened to a photon at a surface.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BounceEvent {
+    /// Diffusely (or glossily) reflected after surviving Russian roulette.
+    Diffuse,
+    /// Mirror reflection or Fresnel reflection (including total internal reflection).
+    Reflect,
+    /// Refracted through a dielectric interface.
+    Refract,
+    /// Absorbed by Russian roulette.
+    Absorb,
+    /// Hit the black back of a one-sided surface.
+    BackFace,
+    /// Left the scene.
+    Escape,
+    /// Reached the depth limit.
+    MaxDepth,
+}
+
+/// Why a photon inside the gather sphere was not used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rejection {
+    /// Its path kind is not the one estimated (e.g. a direct photon in an indirect estimate).
+    PathKind,
+    /// Its stored normal disagrees with the query normal (the corner fix).
+    Normal,
+}
+
+/// Hooks for every step of both passes; all default to nothing.
+pub trait Observer: Sync {
+    /// False lets passes skip even preparing the arguments of hook calls.
+    const ENABLED: bool = true;
+
+    /// A photon path `path` left light `light`.
+    fn emit(&self, _path: u64, _light: usize, _origin: Vec3, _dir: Vec3, _power: Rgb) {}
+    /// Photon path `path` reached `point` and `event` happened there.
+    fn bounce(&self, _path: u64, _point: Vec3, _event: BounceEvent) {}
+    /// Photon path `path` stored `photon` in map `map`.
+    fn store(&self, _path: u64, _map: MapKind, _photon: &Photon) {}
+    /// The kd-tree build split heap node `node` on `axis` at `median`, bounding `bounds`.
+    fn split(&self, _node: usize, _axis: usize, _median: Vec3, _bounds: (Vec3, Vec3)) {}
+    /// A query visited heap node `node`, at squared distance `d2` from the query point.
+    fn visit(&self, _node: usize, _d2: f32) {}
+    /// A query skipped the subtree under `node`: its splitting plane is `plane_d2` away, beyond
+    /// the current search radius `r2`.
+    fn prune(&self, _node: usize, _plane_d2: f32, _r2: f32) {}
+    /// A query put the photon at `node` into its max-heap; the search radius is now `r2`.
+    fn accept(&self, _node: usize, _d2: f32, _r2: f32) {}
+    /// A query found the photon at `node` inside its radius but did not use it.
+    fn reject(&self, _node: usize, _reason: Rejection) {}
+    /// A radiance estimate at `point` used `count` photons in radius² `r2` and gave `value`.
+    fn estimate(&self, _point: Vec3, _r2: f32, _count: usize, _value: Rgb) {}
+}
+
+/// The observer of headless runs: nothing, compiled away.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    const ENABLED: bool = false;
+}
+
+/// An observer that counts events (used in tests and the overhead benchmark).
+#[derive(Debug, Default)]
+pub struct CountingObserver {
+    /// Counters: emit, bounce, store, split, visit, prune, accept, reject, estimate.
+    pub counts: [std::sync::atomic::AtomicU64; 9],
+}
+
+impl CountingObserver {
+    fn bump(&self, i: usize) {
+        self.counts[i].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// The count of event `i` (order as in [`CountingObserver::counts`]).
+    pub fn get(&self, i: usize) -> u64 {
+        self.counts[i].load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl Observer for CountingObserver {
+    fn emit(&self, _: u64, _: usize, _: Vec3, _: Vec3, _: Rgb) {
+        self.bump(0)
+    }
+    fn bounce(&self, _: u64, _: Vec3, _: BounceEvent) {
+        self.bump(1)
+    }
+    fn store(&self, _: u64, _: MapKind, _: &Photon) {
+        self.bump(2)
+    }
+    fn split(&self, _: usize, _: usize, _: Vec3, _: (Vec3, Vec3)) {
+        self.bump(3)
+    }
+    fn visit(&self, _: usize, _: f32) {
+        self.bump(4)
+    }
+    fn prune(&self, _: usize, _: f32, _: f32) {
+        self.bump(5)
+    }
+    fn accept(&self, _: usize, _: f32, _: f32) {
+        self.bump(6)
+    }
+    fn reject(&self, _: usize, _: Rejection) {
+        self.bump(7)
+    }
+    fn estimate(&self, _: Vec3, _: f32, _: usize, _: Rgb) {
+        self.bump(8)
+    }
+}

@@ -1,0 +1,164 @@
+//! The photon maps: photons traced in deterministic batches, then balanced into kd-trees.
+
+use super::record::Photon;
+use super::trace::trace;
+use crate::kdtree::KdTree;
+use crate::math::Rng;
+use crate::observe::Observer;
+use crate::scene::PhotonSettings;
+use crate::world::World;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Which photon map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MapKind {
+    /// Every diffuse hit: direct, caustic and indirect photons, flagged.
+    Global,
+    /// L S+ D paths only, for sharp caustics.
+    Caustic,
+}
+
+impl MapKind {
+    /// The random-stream domain of this map's photon paths.
+    fn domain(self) -> u64 {
+        match self {
+            MapKind::Global => 1,
+            MapKind::Caustic => 2,
+        }
+    }
+
+    /// The name used in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            MapKind::Global => "global",
+            MapKind::Caustic => "caustic",
+        }
+    }
+}
+
+/// A balanced photon map and what it took to build it.
+pub struct PhotonMap {
+    /// Which map.
+    pub kind: MapKind,
+    /// The photons in Jensen's balanced kd-tree.
+    pub tree: KdTree,
+    /// Photon paths emitted to fill it: every photon's power is divided by this.
+    pub emitted: u64,
+    /// `1 / emitted`, the factor applied to stored power in estimates.
+    pub power_scale: f32,
+    /// Seconds spent tracing.
+    pub trace_s: f64,
+    /// Seconds spent balancing.
+    pub build_s: f64,
+    /// True if the emission cap stopped tracing before the target was stored.
+    pub hit_emission_cap: bool,
+}
+
+/// The maps a render built; `None` for a map the scene does not need.
+#[derive(Default)]
+pub struct PhotonMaps {
+    /// The global map (indirect illumination).
+    pub global: Option<PhotonMap>,
+    /// The caustic map.
+    pub caustic: Option<PhotonMap>,
+}
+
+/// Paths per batch: a batch is the unit of parallel work and of the deterministic order.
+const BATCH: u64 = 4096;
+/// Batches per round; a round is traced in parallel, then the stop rule is checked.
+const ROUND: u64 = 16;
+
+struct Batch {
+    photons: Vec<Photon>,
+    /// Photons stored by the end of each path of the batch (cumulative).
+    cumulative: Vec<u32>,
+}
+
+/// Traces photon paths for `kind` until `target` photons are stored, and balances them.
+///
+/// Paths are numbered; path `i` always uses random stream `(seed, map, i)` and batches are
+/// concatenated in path order, so the map is the same for any number of threads. Tracing stops at
+/// the path whose photons reach the target; the emitted count is that path's number + 1.
+pub fn build_map<O: Observer>(world: &World, kind: MapKind, target: usize, settings: &PhotonSettings, obs: &O, progress: &(dyn Fn(usize) + Sync)) -> PhotonMap {
+    let t0 = Instant::now();
+    // Scenes where few paths store anything (a caustic map behind a small glass object) need many
+    // paths per stored photon; the cap keeps a hopeless target from running forever.
+    let max_paths: u64 = (target as u64).saturating_mul(2000).max(1 << 20).min(1 << 36);
+    let mut batches: Vec<Batch> = Vec::new();
+    let mut stored = 0usize;
+    let mut next_batch = 0u64;
+    let mut capped = false;
+    while stored < target {
+        if next_batch * BATCH >= max_paths {
+            capped = true;
+            break;
+        }
+        let round: Vec<Batch> = (next_batch..next_batch + ROUND)
+            .into_par_iter()
+            .map(|b| {
+                let mut photons = Vec::new();
+                let mut cumulative = Vec::with_capacity(BATCH as usize);
+                for path in b * BATCH..(b + 1) * BATCH {
+                    let mut rng = Rng::stream(settings.seed, kind.domain(), path);
+                    trace(world, kind, settings, path, &mut rng, obs, &mut photons);
+                    cumulative.push(photons.len() as u32);
+                }
+                Batch { photons, cumulative }
+            })
+            .collect();
+        next_batch += ROUND;
+        for b in round {
+            if stored >= target {
+                break;
+            }
+            stored += b.photons.len();
+            batches.push(b);
+        }
+        progress(stored.min(target));
+    }
+    // Truncate after the path that reached the target, keeping whole paths.
+    let mut emitted = batches.len() as u64 * BATCH;
+    if stored > target {
+        if let Some(last) = batches.last_mut() {
+            let before = stored - last.photons.len();
+            let need = (target - before) as u32;
+            let j = last.cumulative.partition_point(|&c| c < need);
+            let keep = last.cumulative[j.min(last.cumulative.len() - 1)] as usize;
+            last.photons.truncate(keep);
+            emitted = emitted - BATCH + j as u64 + 1;
+        }
+    }
+    let mut photons = Vec::with_capacity(target.min(stored));
+    for b in batches {
+        photons.extend_from_slice(&b.photons);
+    }
+    let trace_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let tree = KdTree::balance(photons, obs);
+    PhotonMap {
+        kind,
+        tree,
+        emitted,
+        power_scale: if emitted > 0 { 1.0 / emitted as f32 } else { 0.0 },
+        trace_s,
+        build_s: t1.elapsed().as_secs_f64(),
+        hit_emission_cap: capped,
+    }
+}
+
+/// Builds the maps the scene needs: the global map if any surface is diffuse, the caustic map if
+/// also any surface is specular. A target of zero photons skips a map.
+pub fn build_photon_maps<O: Observer>(world: &World, settings: &PhotonSettings, obs: &O, progress: &(dyn Fn(MapKind, usize) + Sync)) -> PhotonMaps {
+    let mut maps = PhotonMaps::default();
+    if world.lights.total_luminance() <= 0.0 || !world.has_diffuse() {
+        return maps;
+    }
+    if settings.global_photons > 0 {
+        maps.global = Some(build_map(world, MapKind::Global, settings.global_photons, settings, obs, &|n| progress(MapKind::Global, n)));
+    }
+    if settings.caustic_photons > 0 && world.has_specular() {
+        maps.caustic = Some(build_map(world, MapKind::Caustic, settings.caustic_photons, settings, obs, &|n| progress(MapKind::Caustic, n)));
+    }
+    maps
+}

@@ -1,0 +1,10 @@
+//! Pass 1, photon tracing: [`emit`] photons from the lights, [`trace`] them through the scene,
+//! [`store`](map::PhotonStore) them at diffuse surfaces, and build the [`map::PhotonMap`]s.
+
+pub mod emit;
+pub mod map;
+mod record;
+pub mod trace;
+
+pub use map::{MapKind, PhotonMap, PhotonMaps, build_photon_maps};
+pub use record::{LEAF_AXIS, PathKind, Photon};

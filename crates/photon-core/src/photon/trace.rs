@@ -1,0 +1,137 @@
+//! Trace: follow one photon through the scene, storing it at diffuse surfaces.
+//!
+//! Mirrors and glass scatter it specularly (Fresnel decides reflection or refraction, total
+//! internal reflection included); diffuse and Phong surfaces store it, then Russian roulette on
+//! the surface's albedo decides whether it goes on, so the power of survivors stays unbiased.
+
+use super::emit::emit;
+use super::map::MapKind;
+use super::record::{PathKind, Photon};
+use crate::bsdf::{BsdfSample, Mode};
+use crate::geometry::{Ray, offset_ray_origin};
+use crate::math::{Frame, Rng, sample_cosine_hemisphere};
+use crate::observe::{BounceEvent, Observer};
+use crate::scene::PhotonSettings;
+use crate::world::World;
+
+/// Traces photon path number `path` for map `map`, appending what it stores to `out`.
+///
+/// For the global map every diffuse hit is stored, flagged by [`PathKind`]. For the caustic map
+/// only L S+ D hits are, and the path ends at its first diffuse surface.
+pub fn trace<O: Observer>(
+    world: &World,
+    map: MapKind,
+    settings: &PhotonSettings,
+    path: u64,
+    rng: &mut Rng,
+    obs: &O,
+    out: &mut Vec<Photon>,
+) {
+    let Some(start) = emit(world, rng) else { return };
+    if O::ENABLED {
+        obs.emit(path, start.light, start.origin, start.dir, start.power);
+    }
+    let mut power = start.power;
+    let mut ray = Ray::new(start.origin, start.dir);
+    let mut only_specular = true;
+    let depth_limit = settings.depth_limit();
+    for bounce in 0..=depth_limit {
+        let Some(hit) = world.geometry.intersect(&ray) else {
+            if O::ENABLED {
+                obs.bounce(path, ray.origin + ray.dir, BounceEvent::Escape);
+            }
+            return;
+        };
+        if bounce == depth_limit {
+            if O::ENABLED {
+                obs.bounce(path, hit.p, BounceEvent::MaxDepth);
+            }
+            return;
+        }
+        let bsdf = world.bsdf(hit.shape);
+        let front = ray.dir.dot(hit.ng) < 0.0;
+        let frame = Frame::from_normal(hit.ns);
+        let wo = frame.to_local(-ray.dir);
+        let diffuse = !bsdf.is_specular();
+        if diffuse && (front || bsdf.twosided) {
+            let kind = if bounce == 0 {
+                PathKind::Direct
+            } else if only_specular {
+                PathKind::Caustic
+            } else {
+                PathKind::Indirect
+            };
+            if map == MapKind::Global || kind == PathKind::Caustic {
+                store(path, map, hit.p, power, -ray.dir, if front { hit.ns } else { -hit.ns }, kind, bounce, obs, out);
+            }
+        }
+        if diffuse && map == MapKind::Caustic {
+            return;
+        }
+        let (sample, event) = if diffuse && bounce >= settings.rr_depth {
+            // Russian roulette on the albedo: survivors carry power · albedo / P(survive).
+            let (kd, ks, _) = bsdf.phong_parts();
+            let (pd, ps) = (kd.element_sum() / 3.0, ks.element_sum() / 3.0);
+            let u = rng.next_f32();
+            let uv = rng.next_2d();
+            if u < pd {
+                // Cosine-distributed on the side the photon arrived from.
+                let mut wi = sample_cosine_hemisphere(uv);
+                wi.z = wi.z.copysign(wo.z);
+                (Some(BsdfSample { wi, weight: kd / pd, specular: false, transmitted: false }), BounceEvent::Diffuse)
+            } else if u < pd + ps {
+                (bsdf.sample_glossy(wo, uv).map(|mut s| {
+                    s.weight /= ps;
+                    s
+                }), BounceEvent::Diffuse)
+            } else {
+                (None, BounceEvent::Absorb)
+            }
+        } else {
+            let s = bsdf.sample(wo, rng.next_2d(), Mode::Power);
+            let ev = match &s {
+                Some(s) if s.transmitted => BounceEvent::Refract,
+                Some(s) if s.specular => BounceEvent::Reflect,
+                Some(_) => BounceEvent::Diffuse,
+                None => BounceEvent::BackFace,
+            };
+            (s, ev)
+        };
+        if O::ENABLED {
+            obs.bounce(path, hit.p, if sample.is_none() && event != BounceEvent::Absorb && !front && !bsdf.twosided { BounceEvent::BackFace } else { event });
+        }
+        let Some(s) = sample else { return };
+        if !s.specular {
+            only_specular = false;
+        }
+        power *= s.weight;
+        if !power.is_finite() || power.max_element() <= 0.0 {
+            return;
+        }
+        let wi = frame.to_world(s.wi);
+        let side = if wi.dot(hit.ng) > 0.0 { hit.ng } else { -hit.ng };
+        ray = Ray::new(offset_ray_origin(hit.p, side), wi);
+    }
+}
+
+/// Store: append the photon record at a diffuse hit (non-finite ones are dropped, and counted,
+/// when the kd-tree is balanced).
+#[allow(clippy::too_many_arguments)]
+fn store<O: Observer>(
+    path: u64,
+    map: MapKind,
+    p: glam::Vec3,
+    power: crate::math::Rgb,
+    incoming: glam::Vec3,
+    normal: glam::Vec3,
+    kind: PathKind,
+    bounce: u32,
+    obs: &O,
+    out: &mut Vec<Photon>,
+) {
+    let photon = Photon::new(p, power, incoming, normal, kind, bounce);
+    if O::ENABLED {
+        obs.store(path, map, &photon);
+    }
+    out.push(photon);
+}

@@ -1,0 +1,182 @@
+//! Pass 2, the eye pass, and the whole render: photon maps, then camera rays shaded per pixel.
+
+mod camera;
+mod film;
+pub mod shade;
+
+pub use camera::CameraRays;
+
+use crate::image::Image;
+use crate::math::{Rgb, Rng};
+use crate::observe::Observer;
+use crate::photon::{MapKind, PhotonMaps, build_photon_maps};
+use crate::scene::Component;
+use crate::world::World;
+use crate::kdtree::NearestPhotons;
+use film::{TileFilm, resolve};
+use rayon::prelude::*;
+use shade::{ShadeScratch, Shader};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+/// Side of a square render tile in pixels.
+const TILE: u32 = 16;
+
+/// Receives progress of long work (the CLI draws bars with it).
+pub trait Progress: Sync {
+    /// A phase with `total` units of work begins.
+    fn begin(&self, _phase: &str, _total: u64) {}
+    /// `done` units of the current phase are finished (absolute).
+    fn set(&self, _done: u64) {}
+    /// The current phase ended.
+    fn end(&self) {}
+}
+
+/// No progress reporting.
+pub struct NoProgress;
+impl Progress for NoProgress {}
+
+/// How to render: image size, samples and which part of the light.
+#[derive(Clone, Debug)]
+pub struct RenderOptions {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// The light-transport component to render.
+    pub component: Component,
+}
+
+/// Figures of one render, for `--json` and the debugger.
+#[derive(Clone, Debug, Default)]
+pub struct RenderStats {
+    /// Seconds tracing photons (both maps).
+    pub emit_s: f64,
+    /// Seconds balancing kd-trees.
+    pub build_s: f64,
+    /// Seconds in the eye pass.
+    pub render_s: f64,
+    /// Photons stored in the global map (0 if not built).
+    pub global_stored: usize,
+    /// Photon paths emitted for the global map.
+    pub global_emitted: u64,
+    /// Photons stored in the caustic map (0 if not built).
+    pub caustic_stored: usize,
+    /// Photon paths emitted for the caustic map.
+    pub caustic_emitted: u64,
+    /// Whether each map was built.
+    pub built: Vec<MapKind>,
+    /// Samples that were NaN or infinite and were dropped.
+    pub nan_count: u64,
+    /// Photons dropped for non-finite positions or power.
+    pub photons_rejected: usize,
+    /// Maps whose tracing stopped at the emission cap.
+    pub capped: Vec<MapKind>,
+}
+
+/// Pass 1: builds the photon maps the scene needs, filling the timing fields of `stats`.
+pub fn photon_pass<O: Observer>(world: &World, obs: &O, progress: &dyn Progress, stats: &mut RenderStats) -> PhotonMaps {
+    let settings = &world.scene.settings;
+    let total = settings.global_photons as u64 + if world.has_specular() { settings.caustic_photons as u64 } else { 0 };
+    progress.begin("photons", total);
+    let global_done = AtomicU64::new(0);
+    let maps = build_photon_maps(world, settings, obs, &|kind, n| {
+        let base = if kind == MapKind::Caustic { global_done.load(Ordering::Relaxed) } else { 0 };
+        if kind == MapKind::Global {
+            global_done.store(n as u64, Ordering::Relaxed);
+        }
+        progress.set(base + n as u64);
+    });
+    progress.end();
+    for map in [&maps.global, &maps.caustic].into_iter().flatten() {
+        stats.emit_s += map.trace_s;
+        stats.build_s += map.build_s;
+        stats.built.push(map.kind);
+        stats.photons_rejected += map.tree.rejected_nonfinite;
+        if map.hit_emission_cap {
+            stats.capped.push(map.kind);
+        }
+        match map.kind {
+            MapKind::Global => {
+                stats.global_stored = map.tree.len();
+                stats.global_emitted = map.emitted;
+            }
+            MapKind::Caustic => {
+                stats.caustic_stored = map.tree.len();
+                stats.caustic_emitted = map.emitted;
+            }
+        }
+    }
+    maps
+}
+
+/// Pass 2: renders the image from the maps. Deterministic: pixel `i` always uses random stream
+/// `(seed, eye, i)` and tiles are merged in order.
+pub fn eye_pass<O: Observer>(world: &World, maps: &PhotonMaps, opts: &RenderOptions, obs: &O, progress: &dyn Progress, stats: &mut RenderStats) -> Image {
+    let t0 = Instant::now();
+    let (w, h) = (opts.width, opts.height);
+    let settings = &world.scene.settings;
+    let camera = CameraRays::new(&world.scene.camera, w, h);
+    let filter = world.scene.film.filter;
+    let shader = Shader { world, maps, settings, obs };
+    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE)).flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE))).collect();
+    let nan = AtomicU64::new(0);
+    let done = AtomicU64::new(0);
+    progress.begin("render", tiles.len() as u64);
+    let spp = opts.spp.max(1);
+    let strata = (spp as f64).sqrt() as u32;
+    let stratified = strata * strata == spp;
+    let films: Vec<TileFilm> = tiles
+        .par_iter()
+        .map(|&(x0, y0)| {
+            let (x1, y1) = ((x0 + TILE).min(w), (y0 + TILE).min(h));
+            let mut film = TileFilm::new(x0, y0, x1, y1, filter);
+            let mut scratch = ShadeScratch { nearest: NearestPhotons::new(settings.lookup_size) };
+            let mut bad = 0;
+            for py in y0..y1 {
+                for px in x0..x1 {
+                    let mut rng = Rng::stream(settings.seed, 3, py as u64 * w as u64 + px as u64);
+                    for s in 0..spp {
+                        let j = rng.next_2d();
+                        let (ox, oy) = if stratified {
+                            (((s % strata) as f32 + j.x) / strata as f32, ((s / strata) as f32 + j.y) / strata as f32)
+                        } else {
+                            (j.x, j.y)
+                        };
+                        let (x, y) = (px as f32 + ox, py as f32 + oy);
+                        let l = shader.li(&camera.ray(x, y), 0, opts.component, true, &mut rng, &mut scratch);
+                        // Guard: a NaN or infinity never reaches the image; it is counted instead.
+                        if l.is_finite() && l.min_element() >= 0.0 {
+                            film.splat(px, py, x, y, l);
+                        } else {
+                            bad += 1;
+                            film.splat(px, py, x, y, Rgb::ZERO);
+                        }
+                    }
+                }
+            }
+            nan.fetch_add(bad, Ordering::Relaxed);
+            progress.set(done.fetch_add(1, Ordering::Relaxed) + 1);
+            film
+        })
+        .collect();
+    progress.end();
+    let mut sum = vec![Rgb::ZERO; (w * h) as usize];
+    let mut weight = vec![0.0f32; (w * h) as usize];
+    for f in &films {
+        f.merge_into(&mut sum, &mut weight, w, h);
+    }
+    stats.nan_count += nan.load(Ordering::Relaxed);
+    stats.render_s = t0.elapsed().as_secs_f64();
+    resolve(&sum, &weight, w, h)
+}
+
+/// Both passes: the photon maps, then the image.
+pub fn render<O: Observer>(world: &World, opts: &RenderOptions, obs: &O, progress: &dyn Progress) -> (Image, RenderStats) {
+    let mut stats = RenderStats::default();
+    let maps = photon_pass(world, obs, progress, &mut stats);
+    let image = eye_pass(world, &maps, opts, obs, progress, &mut stats);
+    (image, stats)
+}

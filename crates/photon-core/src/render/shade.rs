@@ -1,0 +1,163 @@
+//! Shade: the eye pass at one surface point — Whitted recursion through mirrors and glass, and
+//! at diffuse and Phong surfaces the sum of direct light (shadow rays), the caustic-map estimate
+//! and the global-map estimate of indirect light (direct visualisation of the global map).
+
+use crate::bsdf::{BsdfKind, Mode, dielectric_split};
+use crate::estimate::{GatherQuery, estimate_radiance};
+use crate::geometry::{Hit, Ray, offset_ray_origin};
+use crate::kdtree::NearestPhotons;
+use crate::math::{Frame, Rgb, Rng};
+use crate::observe::Observer;
+use crate::photon::{PathKind, PhotonMaps};
+use crate::scene::{Component, PhotonSettings};
+use crate::world::World;
+use glam::Vec3;
+
+/// Depth below which a glass hit traces both the reflected and the refracted ray (less noise);
+/// deeper, one of them is chosen with the Fresnel probability.
+const SPLIT_DEPTH: u32 = 2;
+
+/// What the eye pass needs at every shading point.
+pub struct Shader<'a, O: Observer> {
+    /// The scene.
+    pub world: &'a World,
+    /// The photon maps.
+    pub maps: &'a PhotonMaps,
+    /// Settings (k, radii, filter, corner fix, depth).
+    pub settings: &'a PhotonSettings,
+    /// The observer.
+    pub obs: &'a O,
+}
+
+/// Per-thread scratch space.
+pub struct ShadeScratch {
+    /// The k-nearest heap, reused.
+    pub nearest: NearestPhotons,
+}
+
+impl<O: Observer> Shader<'_, O> {
+    /// Radiance arriving along `ray` (toward its origin), restricted to `want`.
+    ///
+    /// `count_emission` is false on rays sampled from a glossy lobe: light sources are already
+    /// counted by that surface's shadow rays.
+    pub fn li(&self, ray: &Ray, depth: u32, want: Component, count_emission: bool, rng: &mut Rng, scratch: &mut ShadeScratch) -> Rgb {
+        let Some(hit) = self.world.geometry.intersect(ray) else { return Rgb::ZERO };
+        let shape = &self.world.scene.shapes[hit.shape as usize];
+        let bsdf = self.world.bsdf(hit.shape);
+        let front = ray.dir.dot(hit.ng) < 0.0;
+        let emitted = match shape.emission {
+            Some(le) if front && count_emission && matches!(want, Component::All | Component::Direct) => le,
+            _ => Rgb::ZERO,
+        };
+        if bsdf.is_specular() {
+            let sub = match want {
+                Component::All | Component::Specular => Component::All,
+                _ => return emitted,
+            };
+            if depth + 1 >= self.settings.depth_limit() {
+                return emitted;
+            }
+            return emitted + self.specular(ray, &hit, depth, sub, rng, scratch);
+        }
+        if want == Component::Specular || (!front && !bsdf.twosided) {
+            return emitted;
+        }
+        emitted + self.diffuse(ray, &hit, depth, want, rng, scratch)
+    }
+
+    fn trace_next(&self, hit: &Hit, wi: Vec3, depth: u32, want: Component, count_emission: bool, rng: &mut Rng, scratch: &mut ShadeScratch) -> Rgb {
+        let side = if wi.dot(hit.ng) > 0.0 { hit.ng } else { -hit.ng };
+        let next = Ray::new(offset_ray_origin(hit.p, side), wi);
+        self.li(&next, depth + 1, want, count_emission, rng, scratch)
+    }
+
+    /// Mirror and glass: follow the reflected and refracted rays.
+    fn specular(&self, ray: &Ray, hit: &Hit, depth: u32, want: Component, rng: &mut Rng, scratch: &mut ShadeScratch) -> Rgb {
+        let bsdf = self.world.bsdf(hit.shape);
+        let frame = Frame::from_normal(hit.ns);
+        let wo = frame.to_local(-ray.dir);
+        if let BsdfKind::Dielectric { eta } = bsdf.kind {
+            if depth < SPLIT_DEPTH {
+                let mut l = Rgb::ZERO;
+                for (wi, w) in dielectric_split(wo, eta) {
+                    if w > 0.0 && wi != Vec3::ZERO {
+                        l += w * self.trace_next(hit, frame.to_world(wi), depth, want, true, rng, scratch);
+                    }
+                }
+                return l;
+            }
+        }
+        match bsdf.sample(wo, rng.next_2d(), Mode::Radiance) {
+            Some(s) => s.weight * self.trace_next(hit, frame.to_world(s.wi), depth, want, true, rng, scratch),
+            None => Rgb::ZERO,
+        }
+    }
+
+    /// Diffuse and Phong: direct + caustic + indirect (+ the glossy lobe, traced).
+    fn diffuse(&self, ray: &Ray, hit: &Hit, depth: u32, want: Component, rng: &mut Rng, scratch: &mut ShadeScratch) -> Rgb {
+        let bsdf = self.world.bsdf(hit.shape);
+        let wo_world = -ray.dir;
+        // Shading normal on the viewer's side (two-sided surfaces can be seen from behind).
+        let n = if wo_world.dot(hit.ng) >= 0.0 { hit.ns } else { -hit.ns };
+        let frame = Frame::from_normal(hit.ns);
+        let wo = frame.to_local(wo_world);
+        let wants = |c: Component| want == Component::All || want == c;
+        let mut l = Rgb::ZERO;
+        if wants(Component::Direct) {
+            l += self.direct(hit, n, &frame, wo, rng);
+        }
+        let s = self.settings;
+        let query = |kind, max_r: f32| GatherQuery {
+            p: hit.p,
+            n,
+            wo: wo_world,
+            k: s.lookup_size,
+            max_d2: max_r * max_r,
+            kind,
+            normal_cos: s.normal_exclusion,
+            filter: s.filter,
+        };
+        if wants(Component::Caustic) {
+            if let Some(map) = &self.maps.caustic {
+                l += estimate_radiance(map, bsdf, &query(None, s.caustic_lookup_radius), self.obs, &mut scratch.nearest);
+            }
+        }
+        if wants(Component::Indirect) {
+            if let Some(map) = &self.maps.global {
+                // Without a caustic map (no specular surface), caustic-kind photons cannot exist.
+                l += estimate_radiance(map, bsdf, &query(Some(PathKind::Indirect), s.global_lookup_radius), self.obs, &mut scratch.nearest);
+            }
+            if depth + 1 < s.depth_limit() {
+                if let Some(g) = bsdf.sample_glossy(wo, rng.next_2d()) {
+                    l += g.weight * self.trace_next(hit, frame.to_world(g.wi), depth, Component::All, false, rng, scratch);
+                }
+            }
+        }
+        l
+    }
+
+    /// Direct light: one shadow ray per light.
+    fn direct(&self, hit: &Hit, n: Vec3, frame: &Frame, wo: Vec3, rng: &mut Rng) -> Rgb {
+        let bsdf = self.world.bsdf(hit.shape);
+        let mut l = Rgb::ZERO;
+        for light in &self.world.lights.sources {
+            let u = [rng.next_f32(), rng.next_f32(), rng.next_f32()];
+            let Some(ds) = light.sample_direct(hit.p, u) else { continue };
+            let cos = ds.wi.dot(n);
+            if cos <= 0.0 {
+                continue;
+            }
+            let f = bsdf.eval(wo, frame.to_local(ds.wi));
+            if f == Rgb::ZERO {
+                continue;
+            }
+            let side = if ds.wi.dot(hit.ng) > 0.0 { hit.ng } else { -hit.ng };
+            let origin = offset_ray_origin(hit.p, side);
+            let shadow = Ray { origin, dir: ds.wi, t_max: ds.dist * (1.0 - 1e-4) };
+            if self.world.geometry.unoccluded(&shadow) {
+                l += f * ds.value * cos;
+            }
+        }
+        l
+    }
+}

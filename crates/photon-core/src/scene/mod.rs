@@ -1,0 +1,177 @@
+//! The scene model the loader fills: shapes, materials, lights, camera, film and photon settings.
+//!
+//! Plain data, no acceleration structures: [`crate::render::Renderer`] builds what a scene needs
+//! from it (the BVH, the light sampler, the photon maps), and only that.
+
+mod settings;
+
+pub use settings::{Component, FilterKind, PhotonSettings, PixelFilter};
+
+use crate::bsdf::Bsdf;
+use crate::math::Rgb;
+use glam::{Mat4, Vec3};
+
+/// Everything one render needs, as a scene file describes it.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// A name for messages (usually the file name).
+    pub name: String,
+    /// The perspective camera.
+    pub camera: Camera,
+    /// Image size and pixel filter.
+    pub film: Film,
+    /// Samples per pixel (`sample_count` of the sampler).
+    pub spp: u32,
+    /// Surfaces, each with its BSDF and optionally an area emitter.
+    pub shapes: Vec<Shape>,
+    /// The BSDFs that shapes refer to by index.
+    pub bsdfs: Vec<Bsdf>,
+    /// Point and spot lights (area lights live on their shapes).
+    pub lights: Vec<Light>,
+    /// The photon mapper's settings (`<integrator type="photon_mapper">`).
+    pub settings: PhotonSettings,
+}
+
+/// Which image axis `fov` measures (Mitsuba's `fov_axis`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FovAxis {
+    /// The horizontal field of view.
+    X,
+    /// The vertical field of view.
+    Y,
+    /// The diagonal field of view.
+    Diagonal,
+    /// The smaller of the two image axes.
+    Smaller,
+    /// The larger of the two image axes.
+    Larger,
+}
+
+/// A pinhole camera in Mitsuba 3's convention: it looks along its local +z.
+#[derive(Clone, Debug)]
+pub struct Camera {
+    /// Camera-to-world transform (columns: local x, y, z axes and the origin).
+    pub to_world: Mat4,
+    /// Full field of view in degrees along `fov_axis`.
+    pub fov_deg: f32,
+    /// Which axis `fov_deg` measures.
+    pub fov_axis: FovAxis,
+    /// Distance below which nothing is seen.
+    pub near_clip: f32,
+    /// Distance beyond which nothing is seen.
+    pub far_clip: f32,
+}
+
+impl Camera {
+    /// tan(fov_x / 2) for an image of the given aspect (width / height).
+    pub fn tan_half_fov_x(&self, aspect: f32) -> f32 {
+        let t = (self.fov_deg.to_radians() * 0.5).tan();
+        let (w, h) = (aspect, 1.0f32);
+        match self.fov_axis {
+            FovAxis::X => t,
+            FovAxis::Y => t * aspect,
+            FovAxis::Diagonal => t * w / (w * w + h * h).sqrt(),
+            FovAxis::Smaller => {
+                if aspect >= 1.0 {
+                    t * aspect
+                } else {
+                    t
+                }
+            }
+            FovAxis::Larger => {
+                if aspect >= 1.0 {
+                    t
+                } else {
+                    t * aspect
+                }
+            }
+        }
+    }
+}
+
+/// The image: size and reconstruction filter (`hdrfilm`).
+#[derive(Clone, Debug)]
+pub struct Film {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Pixel reconstruction filter.
+    pub filter: PixelFilter,
+}
+
+/// A surface of the scene.
+#[derive(Clone, Debug)]
+pub struct Shape {
+    /// The `id` from the file, or a generated name.
+    pub name: String,
+    /// Its geometry in world space.
+    pub geometry: ShapeGeometry,
+    /// Index into [`Scene::bsdfs`].
+    pub bsdf: usize,
+    /// Radiance of an `area` emitter on its front side, if it has one.
+    pub emission: Option<Rgb>,
+}
+
+/// Geometry of a shape, already transformed to world space.
+#[derive(Clone, Debug)]
+pub enum ShapeGeometry {
+    /// A triangle mesh (rectangles, cubes, disks and OBJ files all end up here).
+    Mesh(TriMesh),
+    /// An analytic sphere.
+    Sphere {
+        /// Centre in world space.
+        center: Vec3,
+        /// Radius in world space.
+        radius: f32,
+        /// Normals point inward instead of outward.
+        flip_normals: bool,
+    },
+}
+
+/// An indexed triangle mesh in world space.
+#[derive(Clone, Debug, Default)]
+pub struct TriMesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Per-vertex shading normals; `None` means flat (face) normals.
+    pub normals: Option<Vec<Vec3>>,
+    /// Triangles as vertex indices, counter-clockwise seen from the front.
+    pub indices: Vec<[u32; 3]>,
+}
+
+impl TriMesh {
+    /// Total surface area.
+    pub fn area(&self) -> f32 {
+        self.indices
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.positions[i as usize]);
+                0.5 * (b - a).cross(c - a).length()
+            })
+            .sum()
+    }
+}
+
+/// A light that is not a surface.
+#[derive(Clone, Debug)]
+pub enum Light {
+    /// An isotropic point light.
+    Point {
+        /// Position in world space.
+        position: Vec3,
+        /// Radiant intensity in W/sr.
+        intensity: Rgb,
+    },
+    /// A spot light looking along the local +z of `to_world`.
+    Spot {
+        /// Light-to-world transform.
+        to_world: Mat4,
+        /// Radiant intensity at the centre of the beam, W/sr.
+        intensity: Rgb,
+        /// Half-angle in radians where the falloff reaches zero.
+        cutoff: f32,
+        /// Half-angle in radians up to which the beam is at full intensity.
+        beam_width: f32,
+    },
+}

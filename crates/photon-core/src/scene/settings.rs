@@ -1,0 +1,188 @@
+/// The density-estimation filter of the radiance estimate (Jensen's "weight near photons more").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FilterKind {
+    /// Every photon in the gather disc counts the same.
+    None,
+    /// Cone filter, weight `1 − d / (k r)` (Jensen uses k = 1.1).
+    Cone {
+        /// The cone's slope constant `k ≥ 1`.
+        k: f32,
+    },
+    /// Gaussian filter after Pavicic, α = 0.918, β = 1.953.
+    Gaussian,
+}
+
+impl FilterKind {
+    /// The names accepted in scene files and on the command line.
+    pub const NAMES: &'static str = "none, cone, gaussian";
+
+    /// Parses `none`, `cone` or `gaussian`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "none" => Some(Self::None),
+            "cone" => Some(Self::Cone { k: 1.1 }),
+            "gaussian" => Some(Self::Gaussian),
+            _ => None,
+        }
+    }
+
+    /// The name used in files and reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Cone { .. } => "cone",
+            Self::Gaussian => "gaussian",
+        }
+    }
+}
+
+/// The pixel reconstruction filter of the film (`rfilter`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PixelFilter {
+    /// Each sample counts for the pixel it falls in only.
+    Box,
+    /// Mitsuba's truncated Gaussian (radius 4σ).
+    Gaussian {
+        /// Standard deviation in pixels (Mitsuba's default 0.5).
+        stddev: f32,
+    },
+}
+
+impl PixelFilter {
+    /// Filter radius in pixels.
+    pub fn radius(&self) -> f32 {
+        match self {
+            Self::Box => 0.5,
+            Self::Gaussian { stddev } => 4.0 * stddev,
+        }
+    }
+
+    /// The separable 1D weight at offset `x` pixels from the pixel centre.
+    pub fn eval_1d(&self, x: f32) -> f32 {
+        match *self {
+            Self::Box => {
+                if x.abs() <= 0.5 {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            Self::Gaussian { stddev } => {
+                let alpha = -1.0 / (2.0 * stddev * stddev);
+                let r = 4.0 * stddev;
+                ((alpha * x * x).exp() - (alpha * r * r).exp()).max(0.0)
+            }
+        }
+    }
+}
+
+/// Which part of the light transport the eye pass renders (`--component`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Component {
+    /// Everything: the sum of the four parts below.
+    All,
+    /// Light sources seen directly plus direct light (shadow rays) at the first diffuse hit.
+    Direct,
+    /// The caustic-map estimate at the first diffuse hit.
+    Caustic,
+    /// The global-map estimate (indirect diffuse) at the first diffuse hit.
+    Indirect,
+    /// Everything seen through at least one mirror or glass bounce.
+    Specular,
+}
+
+impl Component {
+    /// The names accepted by `--component`.
+    pub const NAMES: &'static str = "all, direct, caustic, indirect, specular";
+
+    /// Parses a component name.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "all" => Some(Self::All),
+            "direct" => Some(Self::Direct),
+            "caustic" => Some(Self::Caustic),
+            "indirect" => Some(Self::Indirect),
+            "specular" => Some(Self::Specular),
+            _ => None,
+        }
+    }
+
+    /// The name used in reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::All => "all",
+            Self::Direct => "direct",
+            Self::Caustic => "caustic",
+            Self::Indirect => "indirect",
+            Self::Specular => "specular",
+        }
+    }
+}
+
+/// The photon mapper's settings: the properties of `<integrator type="photon_mapper">`.
+///
+/// | property | type | default | meaning |
+/// |---|---|---|---|
+/// | `global_photons` | integer | 400000 | photons to store in the global map |
+/// | `caustic_photons` | integer | 100000 | photons to store in the caustic map |
+/// | `lookup_size` | integer | 120 | k, photons per radiance estimate |
+/// | `global_lookup_radius` | float | 0.25 | largest gather radius in the global map (scene units) |
+/// | `caustic_lookup_radius` | float | 0.05 | largest gather radius in the caustic map |
+/// | `filter` | string | `none` | `none`, `cone` or `gaussian` |
+/// | `normal_exclusion` | boolean | true | skip photons whose stored normal disagrees |
+/// | `normal_threshold` | float | 0.9 | least cosine between stored and query normal |
+/// | `max_depth` | integer | -1 | longest path (bounces), -1 for unbounded |
+/// | `rr_depth` | integer | 0 | bounces before Russian roulette starts |
+/// | `seed` | integer | 0 | seed of every random stream |
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhotonSettings {
+    /// Photons to store in the global map.
+    pub global_photons: usize,
+    /// Photons to store in the caustic map.
+    pub caustic_photons: usize,
+    /// k: photons gathered per radiance estimate.
+    pub lookup_size: usize,
+    /// Largest gather radius in the global map.
+    pub global_lookup_radius: f32,
+    /// Largest gather radius in the caustic map.
+    pub caustic_lookup_radius: f32,
+    /// The density-estimation filter.
+    pub filter: FilterKind,
+    /// `Some(cos)`: exclude photons whose stored normal has a cosine below `cos` with the query
+    /// normal (the seed paper's corner fix); `None`: keep them.
+    pub normal_exclusion: Option<f32>,
+    /// Longest path in bounces; `None` is unbounded (a hard safety cap still applies).
+    pub max_depth: Option<u32>,
+    /// Bounces before Russian roulette starts (0: Jensen's roulette from the first bounce).
+    pub rr_depth: u32,
+    /// Seed of every random stream.
+    pub seed: u64,
+}
+
+impl Default for PhotonSettings {
+    fn default() -> Self {
+        Self {
+            global_photons: 400_000,
+            caustic_photons: 100_000,
+            lookup_size: 120,
+            global_lookup_radius: 0.25,
+            caustic_lookup_radius: 0.05,
+            filter: FilterKind::None,
+            normal_exclusion: Some(0.9),
+            max_depth: None,
+            rr_depth: 0,
+            seed: 0,
+        }
+    }
+}
+
+impl PhotonSettings {
+    /// The hard cap on bounces when `max_depth` is unbounded: paths between two mirrors would
+    /// otherwise never end.
+    pub const SAFETY_DEPTH: u32 = 256;
+
+    /// The longest path actually traced.
+    pub fn depth_limit(&self) -> u32 {
+        self.max_depth.unwrap_or(Self::SAFETY_DEPTH).min(Self::SAFETY_DEPTH)
+    }
+}
