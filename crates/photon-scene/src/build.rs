@@ -1,0 +1,478 @@
+//! Stages 2 and 3: `$name` substitution, then building scene objects from nodes.
+
+use crate::LoadError;
+use crate::props::Props;
+use crate::shapes::build_shape;
+use crate::xml::{Node, Source};
+use glam::{Mat4, Vec3};
+use photon_core::bsdf::{Bsdf, BsdfKind};
+use photon_core::scene::{Camera, Film, FilterKind, FovAxis, Light, PhotonSettings, PixelFilter, Scene};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Largest image side accepted.
+pub const MAX_RESOLUTION: i64 = 16384;
+/// Largest samples per pixel accepted.
+pub const MAX_SPP: i64 = 1 << 16;
+/// Largest photon count accepted per map (10⁸ photons is 2.4 GB of records).
+pub const MAX_PHOTONS: i64 = 100_000_000;
+
+const SCENE_CHILDREN: &str = "default, integrator, sensor, bsdf, shape, emitter";
+pub const BSDF_TYPES: &str = "diffuse, conductor, dielectric, twosided, phong";
+const EMITTER_TYPES: &str = "area (inside a shape), point, spot";
+
+pub struct Ctx<'a> {
+    pub src: &'a Source<'a>,
+    pub base_dir: &'a Path,
+    pub bsdf_ids: HashMap<String, usize>,
+    pub bsdfs: Vec<Bsdf>,
+    pub default_bsdf: Option<usize>,
+}
+
+impl Ctx<'_> {
+    pub fn err(&self, pos: usize, msg: impl Into<String>) -> LoadError {
+        self.src.error(pos, msg)
+    }
+
+    /// The `type` attribute of an object element.
+    pub fn type_of<'n>(&self, n: &'n Node, allowed: &str) -> Result<&'n str, LoadError> {
+        n.attr("type").map(|a| a.value.as_str()).ok_or_else(|| self.err(n.pos, format!("<{}> needs a type attribute (allowed: {allowed})", n.tag)))
+    }
+
+    /// Rejects attributes other than `allowed` on an object element.
+    pub fn check_attrs(&self, n: &Node, allowed: &[&str]) -> Result<(), LoadError> {
+        for a in &n.attrs {
+            if !allowed.contains(&a.name.as_str()) {
+                return Err(self.err(a.pos, format!("unknown attribute '{}' of <{}>; accepted: {}", a.name, n.tag, allowed.join(", "))));
+            }
+        }
+        Ok(())
+    }
+
+    /// Rejects any child element that is not a property (for objects without nested objects).
+    pub fn only_properties(&self, n: &Node, what: &str) -> Result<(), LoadError> {
+        for c in &n.children {
+            if !crate::props::PROPERTY_TAGS.contains(&c.tag.as_str()) {
+                return Err(self.err(c.pos, format!("unexpected <{}> inside {what}; only properties belong here", c.tag)));
+            }
+        }
+        Ok(())
+    }
+
+    /// The index of Mitsuba's default BSDF (diffuse 0.5), created on first use.
+    pub fn default_bsdf(&mut self) -> usize {
+        if let Some(i) = self.default_bsdf {
+            return i;
+        }
+        self.bsdfs.push(Bsdf::diffuse(Vec3::splat(0.5)));
+        let i = self.bsdfs.len() - 1;
+        self.default_bsdf = Some(i);
+        i
+    }
+}
+
+/// Replaces `$name` in every attribute value (defaults first-wins, overrides win over defaults).
+fn substitute(src: &Source, node: &mut Node, vars: &HashMap<String, String>) -> Result<(), LoadError> {
+    for a in &mut node.attrs {
+        if !a.value.contains('$') {
+            continue;
+        }
+        let mut out = String::new();
+        let mut rest = a.value.as_str();
+        while let Some(i) = rest.find('$') {
+            out.push_str(&rest[..i]);
+            let tail = &rest[i + 1..];
+            let end = tail.find(|c: char| !(c.is_alphanumeric() || c == '_')).unwrap_or(tail.len());
+            let name = &tail[..end];
+            match vars.get(name) {
+                Some(v) => out.push_str(v),
+                None => {
+                    let mut known: Vec<&String> = vars.keys().collect();
+                    known.sort();
+                    let known = if known.is_empty() { "none".to_string() } else { known.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ") };
+                    return Err(src.error(a.pos, format!("'${name}' has no <default>; defined: {known}")));
+                }
+            }
+            rest = &tail[end..];
+        }
+        out.push_str(rest);
+        a.value = out;
+    }
+    for c in &mut node.children {
+        substitute(src, c, vars)?;
+    }
+    Ok(())
+}
+
+pub fn build_scene(src: &Source, mut root: Node, base_dir: &Path, overrides: &[(String, String)]) -> Result<Scene, LoadError> {
+    if root.tag != "scene" {
+        return Err(src.error(root.pos, format!("the root element must be <scene version=\"3.0.0\">, not <{}>", root.tag)));
+    }
+    match root.attr("version") {
+        None => return Err(src.error(root.pos, "<scene> needs a version attribute (e.g. version=\"3.0.0\")")),
+        Some(v) if !v.value.starts_with("3.") && !v.value.starts_with("2.") => {
+            return Err(src.error(v.pos, format!("scene version '{}' is not supported (allowed: 3.x)", v.value)));
+        }
+        _ => {}
+    }
+    // Stage 2: defaults.
+    let mut vars: HashMap<String, String> = HashMap::new();
+    for c in &root.children {
+        if c.tag == "default" {
+            let (Some(n), Some(v)) = (c.attr("name"), c.attr("value")) else {
+                return Err(src.error(c.pos, "<default> needs name and value attributes"));
+            };
+            vars.entry(n.value.clone()).or_insert_with(|| v.value.clone());
+        }
+    }
+    for (k, v) in overrides {
+        vars.insert(k.clone(), v.clone());
+    }
+    substitute(src, &mut root, &vars)?;
+
+    // Stage 3: objects. BSDFs with ids first, so shapes may refer to ones defined later.
+    let mut ctx = Ctx { src, base_dir, bsdf_ids: HashMap::new(), bsdfs: Vec::new(), default_bsdf: None };
+    for c in &root.children {
+        if c.tag == "bsdf" {
+            let id = c.attr("id").ok_or_else(|| src.error(c.pos, "a <bsdf> at scene level needs an id so shapes can refer to it"))?;
+            if ctx.bsdf_ids.contains_key(&id.value) {
+                return Err(src.error(id.pos, format!("id '{}' is defined twice", id.value)));
+            }
+            let b = build_bsdf(&ctx, c)?;
+            ctx.bsdfs.push(b);
+            ctx.bsdf_ids.insert(id.value.clone(), ctx.bsdfs.len() - 1);
+        }
+    }
+    let mut settings = PhotonSettings::default();
+    let mut integrator_seen = false;
+    let mut sensor = None;
+    let mut shapes = Vec::new();
+    let mut lights = Vec::new();
+    for c in &root.children {
+        match c.tag.as_str() {
+            "default" | "bsdf" => {}
+            "integrator" => {
+                if integrator_seen {
+                    return Err(src.error(c.pos, "only one <integrator> is allowed"));
+                }
+                integrator_seen = true;
+                settings = build_integrator(&ctx, c)?;
+            }
+            "sensor" => {
+                if sensor.is_some() {
+                    return Err(src.error(c.pos, "only one <sensor> is supported"));
+                }
+                sensor = Some(build_sensor(&ctx, c)?);
+            }
+            "shape" => shapes.push(build_shape(&mut ctx, c, shapes.len())?),
+            "emitter" => lights.push(build_emitter(&ctx, c)?),
+            other => return Err(src.error(c.pos, format!("unknown element <{other}> in <scene>; accepted: {SCENE_CHILDREN}"))),
+        }
+    }
+    let Some((camera, film, spp)) = sensor else {
+        return Err(src.error(root.pos, "the scene has no <sensor type=\"perspective\">"));
+    };
+    Ok(Scene { name: String::new(), camera, film, spp, shapes, bsdfs: ctx.bsdfs, lights, settings })
+}
+
+pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
+    ctx.check_attrs(n, &["type", "id", "name"])?;
+    let ty = ctx.type_of(n, BSDF_TYPES)?;
+    let what = format!("<bsdf type=\"{ty}\">");
+    if ty == "twosided" {
+        let inner: Vec<&Node> = n.children.iter().filter(|c| c.tag == "bsdf").collect();
+        for c in &n.children {
+            if c.tag != "bsdf" {
+                return Err(ctx.err(c.pos, format!("unexpected <{}> in {what}; it wraps exactly one <bsdf>", c.tag)));
+            }
+        }
+        let [inner] = inner.as_slice() else {
+            return Err(ctx.err(n.pos, format!("{what} wraps exactly one <bsdf>, found {}", inner.len())));
+        };
+        let mut b = build_bsdf(ctx, inner)?;
+        if b.is_specular() {
+            return Err(ctx.err(inner.pos, "twosided wraps diffuse or phong BSDFs (mirrors and glass are handled as they are)"));
+        }
+        b.twosided = true;
+        return Ok(b);
+    }
+    ctx.only_properties(n, &what)?;
+    let (accepted, kind): (&[&str], _) = match ty {
+        "diffuse" => (&["reflectance"], None),
+        "conductor" => (&["material"], None),
+        "dielectric" => (&["int_ior", "ext_ior"], None),
+        "phong" => (&["diffuse_reflectance", "specular_reflectance", "exponent"], None),
+        other => return Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown BSDF type '{other}'; accepted: {BSDF_TYPES}"))),
+    };
+    let _: Option<()> = kind;
+    let p = Props::new(ctx.src, n, what.clone(), accepted);
+    let kind = match ty {
+        "diffuse" => {
+            let r = p.rgb_nonneg("reflectance", Vec3::splat(0.5))?;
+            if r.max_element() > 1.0 {
+                return Err(ctx.err(n.pos, format!("reflectance of {what} exceeds 1: the surface would create energy")));
+            }
+            BsdfKind::Diffuse { reflectance: r }
+        }
+        "conductor" => {
+            match p.string("material")? {
+                Some((m, _)) if m == "none" => {}
+                Some((m, pos)) => return Err(ctx.err(pos, format!("conductor material '{m}' is not supported; accepted: none (a perfect mirror)"))),
+                None => return Err(ctx.err(n.pos, "a conductor needs <string name=\"material\" value=\"none\"/> (a perfect mirror; measured metals are not supported)")),
+            }
+            BsdfKind::Mirror
+        }
+        "dielectric" => {
+            let int = ior(&p, "int_ior", 1.5046)?;
+            let ext = ior(&p, "ext_ior", 1.000277)?;
+            BsdfKind::Dielectric { eta: int / ext }
+        }
+        _ => {
+            let kd = p.rgb_nonneg("diffuse_reflectance", Vec3::splat(0.5))?;
+            let ks = p.rgb_nonneg("specular_reflectance", Vec3::splat(0.2))?;
+            let e = p.float("exponent", 30.0)?;
+            if e < 0.0 {
+                return Err(ctx.err(n.pos, "phong exponent must be ≥ 0"));
+            }
+            if (kd + ks).max_element() > 1.0 + 1e-6 {
+                return Err(ctx.err(n.pos, format!("{what}: diffuse_reflectance + specular_reflectance exceeds 1 in some channel; energy-conserving Phong needs their sum ≤ 1")));
+            }
+            BsdfKind::Phong { diffuse: kd, specular: ks, exponent: e }
+        }
+    };
+    p.finish()?;
+    Ok(Bsdf { kind, twosided: false })
+}
+
+fn ior(p: &Props, name: &str, default: f32) -> Result<f32, LoadError> {
+    let named = if p.tag_of(name) == Some("string") { p.string(name)? } else { None };
+    let v = if let Some((s, pos)) = named {
+        match s.as_str() {
+            "vacuum" => 1.0,
+            "air" => 1.000277,
+            "water" => 1.3330,
+            "bk7" => 1.5046,
+            "acrylic glass" => 1.49,
+            "diamond" => 2.419,
+            _ => return Err(p.src.error(pos, format!("unknown IOR name '{s}'; accepted: a number, vacuum, air, water, bk7, acrylic glass, diamond"))),
+        }
+    } else {
+        p.float(name, default)?
+    };
+    if v < 1.0 || v > 10.0 {
+        return Err(p.src.error(p.node.pos, format!("{name} = {v} is out of range (allowed: 1 to 10)")));
+    }
+    Ok(v)
+}
+
+fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
+    ctx.check_attrs(n, &["type", "id", "name"])?;
+    let ty = ctx.type_of(n, "photon_mapper, path")?;
+    let what = format!("<integrator type=\"{ty}\">");
+    ctx.only_properties(n, &what)?;
+    let d = PhotonSettings::default();
+    let depth = |v: i64| if v < 0 { None } else { Some(v as u32) };
+    match ty {
+        "photon_mapper" => {
+            let p = Props::new(ctx.src, n, what, &[
+                "global_photons", "caustic_photons", "lookup_size", "global_lookup_radius", "caustic_lookup_radius",
+                "filter", "normal_exclusion", "normal_threshold", "max_depth", "rr_depth", "seed",
+            ]);
+            let filter = match p.string("filter")? {
+                None => d.filter,
+                Some((s, pos)) => FilterKind::parse(&s).ok_or_else(|| ctx.err(pos, format!("unknown filter '{s}'; accepted: {}", FilterKind::NAMES)))?,
+            };
+            let radius = |name: &str, default: f32| -> Result<f32, LoadError> {
+                let r = p.float(name, default)?;
+                if r <= 0.0 {
+                    return Err(ctx.err(n.pos, format!("{name} must be > 0")));
+                }
+                Ok(r)
+            };
+            let threshold = p.float("normal_threshold", d.normal_exclusion.unwrap_or(0.9))?;
+            if !(-1.0..=1.0).contains(&threshold) {
+                return Err(ctx.err(n.pos, "normal_threshold is a cosine: allowed -1 to 1"));
+            }
+            let s = PhotonSettings {
+                global_photons: p.int_in("global_photons", d.global_photons as i64, 0, MAX_PHOTONS)? as usize,
+                caustic_photons: p.int_in("caustic_photons", d.caustic_photons as i64, 0, MAX_PHOTONS)? as usize,
+                lookup_size: p.int_in("lookup_size", d.lookup_size as i64, 1, 10_000)? as usize,
+                global_lookup_radius: radius("global_lookup_radius", d.global_lookup_radius)?,
+                caustic_lookup_radius: radius("caustic_lookup_radius", d.caustic_lookup_radius)?,
+                filter,
+                normal_exclusion: if p.boolean("normal_exclusion", true)? { Some(threshold) } else { None },
+                max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?),
+                rr_depth: p.int_in("rr_depth", d.rr_depth as i64, 0, 100_000)? as u32,
+                seed: p.int_in("seed", 0, 0, i64::MAX)? as u64,
+            };
+            p.finish()?;
+            Ok(s)
+        }
+        "path" => {
+            // Mitsuba's own path tracer element: accepted so its scenes load unchanged; the
+            // photon settings take their defaults and the depth limit carries over.
+            let p = Props::new(ctx.src, n, what, &["max_depth", "rr_depth"]);
+            let s = PhotonSettings { max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?), ..d };
+            let _ = p.int_in("rr_depth", 5, 0, 100_000)?;
+            p.finish()?;
+            Ok(s)
+        }
+        other => Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown integrator type '{other}'; accepted: photon_mapper, path"))),
+    }
+}
+
+fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
+    ctx.check_attrs(n, &["type", "id", "name"])?;
+    let ty = ctx.type_of(n, "perspective")?;
+    if ty != "perspective" {
+        return Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown sensor type '{ty}'; accepted: perspective")));
+    }
+    let mut film = Film { width: 768, height: 576, filter: PixelFilter::Gaussian { stddev: 0.5 } };
+    let mut spp = 4u32;
+    let mut seen_film = false;
+    let mut seen_sampler = false;
+    for c in &n.children {
+        match c.tag.as_str() {
+            "film" => {
+                if seen_film {
+                    return Err(ctx.err(c.pos, "only one <film> per sensor"));
+                }
+                seen_film = true;
+                film = build_film(ctx, c)?;
+            }
+            "sampler" => {
+                if seen_sampler {
+                    return Err(ctx.err(c.pos, "only one <sampler> per sensor"));
+                }
+                seen_sampler = true;
+                ctx.check_attrs(c, &["type", "id", "name"])?;
+                let ty = ctx.type_of(c, "independent")?;
+                if ty != "independent" && ty != "stratified" {
+                    return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), format!("unknown sampler type '{ty}'; accepted: independent, stratified")));
+                }
+                ctx.only_properties(c, "<sampler>")?;
+                let p = Props::new(ctx.src, c, format!("<sampler type=\"{ty}\">"), &["sample_count", "seed"]);
+                spp = p.int_in("sample_count", 4, 1, MAX_SPP)? as u32;
+                let _ = p.int("seed", 0)?;
+                p.finish()?;
+            }
+            t if crate::props::PROPERTY_TAGS.contains(&t) => {}
+            other => return Err(ctx.err(c.pos, format!("unexpected <{other}> inside <sensor>; accepted: film, sampler and properties"))),
+        }
+    }
+    let p = Props::new(ctx.src, n, "<sensor type=\"perspective\">".into(), &["fov", "fov_axis", "to_world", "near_clip", "far_clip"]);
+    // Without fov, Mitsuba derives it from a 50 mm lens on a 36×24 mm film: diagonal 2·atan(43.27/100).
+    let fov_given = p.float_opt("fov")?;
+    let fov = fov_given.unwrap_or(46.793);
+    if !(fov > 0.0 && fov < 180.0) {
+        return Err(ctx.err(n.pos, format!("fov {fov} is out of range (allowed: between 0 and 180 degrees)")));
+    }
+    let fov_axis = match p.string("fov_axis")? {
+        None if fov_given.is_none() => FovAxis::Diagonal,
+        None => FovAxis::X,
+        Some((s, pos)) => match s.as_str() {
+            "x" => FovAxis::X,
+            "y" => FovAxis::Y,
+            "diagonal" => FovAxis::Diagonal,
+            "smaller" => FovAxis::Smaller,
+            "larger" => FovAxis::Larger,
+            _ => return Err(ctx.err(pos, format!("unknown fov_axis '{s}'; accepted: x, y, diagonal, smaller, larger"))),
+        },
+    };
+    let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+    let near_clip = p.float("near_clip", 0.01)?;
+    let far_clip = p.float("far_clip", 10_000.0)?;
+    if !(near_clip >= 0.0 && far_clip > near_clip) {
+        return Err(ctx.err(n.pos, "near_clip must be ≥ 0 and below far_clip"));
+    }
+    p.finish()?;
+    Ok((Camera { to_world, fov_deg: fov, fov_axis, near_clip, far_clip }, film, spp))
+}
+
+fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
+    ctx.check_attrs(n, &["type", "id", "name"])?;
+    let ty = ctx.type_of(n, "hdrfilm")?;
+    if ty != "hdrfilm" {
+        return Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown film type '{ty}'; accepted: hdrfilm")));
+    }
+    let mut filter = PixelFilter::Gaussian { stddev: 0.5 };
+    for c in &n.children {
+        match c.tag.as_str() {
+            "rfilter" => {
+                ctx.check_attrs(c, &["type", "id", "name"])?;
+                ctx.only_properties(c, "<rfilter>")?;
+                let ty = ctx.type_of(c, "box, gaussian")?;
+                let p = Props::new(ctx.src, c, format!("<rfilter type=\"{ty}\">"), if ty == "gaussian" { &["stddev"] } else { &[] });
+                filter = match ty {
+                    "box" => PixelFilter::Box,
+                    "gaussian" => {
+                        let s = p.float("stddev", 0.5)?;
+                        if !(s > 0.0 && s <= 4.0) {
+                            return Err(ctx.err(c.pos, "gaussian stddev must be in (0, 4] pixels"));
+                        }
+                        PixelFilter::Gaussian { stddev: s }
+                    }
+                    other => return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), format!("unknown rfilter type '{other}'; accepted: box, gaussian"))),
+                };
+                p.finish()?;
+            }
+            t if crate::props::PROPERTY_TAGS.contains(&t) => {}
+            other => return Err(ctx.err(c.pos, format!("unexpected <{other}> inside <film>; accepted: rfilter and properties"))),
+        }
+    }
+    let p = Props::new(ctx.src, n, "<film type=\"hdrfilm\">".into(), &["width", "height", "pixel_format", "component_format"]);
+    let width = p.int_in("width", 768, 1, MAX_RESOLUTION)? as u32;
+    let height = p.int_in("height", 576, 1, MAX_RESOLUTION)? as u32;
+    if let Some((f, pos)) = p.string("pixel_format")? {
+        if f != "rgb" && f != "rgba" {
+            return Err(ctx.err(pos, format!("pixel_format '{f}' is not supported; accepted: rgb, rgba (written as rgb)")));
+        }
+    }
+    if let Some((f, pos)) = p.string("component_format")? {
+        if f != "float32" && f != "float16" {
+            return Err(ctx.err(pos, format!("component_format '{f}' is not supported; accepted: float16, float32")));
+        }
+    }
+    p.finish()?;
+    Ok(Film { width, height, filter })
+}
+
+fn build_emitter(ctx: &Ctx, n: &Node) -> Result<Light, LoadError> {
+    ctx.check_attrs(n, &["type", "id", "name"])?;
+    let ty = ctx.type_of(n, EMITTER_TYPES)?;
+    let what = format!("<emitter type=\"{ty}\">");
+    ctx.only_properties(n, &what)?;
+    match ty {
+        "point" => {
+            let p = Props::new(ctx.src, n, what, &["intensity", "position", "to_world"]);
+            let intensity = p.rgb_nonneg("intensity", Vec3::ONE)?;
+            let pos = p.point("position")?;
+            let tw = p.transform("to_world")?;
+            let position = match (pos, tw) {
+                (Some(_), Some(_)) => return Err(ctx.err(n.pos, "a point emitter takes position or to_world, not both")),
+                (Some(x), None) => x,
+                (None, Some(m)) => m.transform_point3(Vec3::ZERO),
+                (None, None) => Vec3::ZERO,
+            };
+            p.finish()?;
+            Ok(Light::Point { position, intensity })
+        }
+        "spot" => {
+            let p = Props::new(ctx.src, n, what, &["intensity", "cutoff_angle", "beam_width", "to_world"]);
+            let intensity = p.rgb_nonneg("intensity", Vec3::ONE)?;
+            let cutoff = p.float("cutoff_angle", 20.0)?;
+            let beam = p.float("beam_width", cutoff * 0.75)?;
+            if !(cutoff > 0.0 && cutoff <= 90.0) {
+                return Err(ctx.err(n.pos, format!("cutoff_angle {cutoff} is out of range (allowed: (0, 90] degrees)")));
+            }
+            if !(beam >= 0.0 && beam <= cutoff) {
+                return Err(ctx.err(n.pos, format!("beam_width {beam} must be between 0 and cutoff_angle ({cutoff})")));
+            }
+            let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+            p.finish()?;
+            Ok(Light::Spot { to_world, intensity, cutoff: cutoff.to_radians(), beam_width: beam.to_radians() })
+        }
+        "area" => Err(ctx.err(n.pos, "an area emitter must be placed inside a <shape>")),
+        other => Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown emitter type '{other}'; accepted: {EMITTER_TYPES}"))),
+    }
+}

@@ -1,0 +1,214 @@
+//! Shapes: rectangle, cube, disk, sphere and OBJ meshes, with their BSDF and area emitter.
+
+use crate::LoadError;
+use crate::build::{BSDF_TYPES, Ctx, build_bsdf};
+use crate::props::Props;
+use crate::xml::Node;
+use glam::{Mat3, Mat4, Vec3};
+use photon_core::scene::{Shape, ShapeGeometry, TriMesh};
+
+const SHAPE_TYPES: &str = "rectangle, cube, disk, sphere, obj";
+/// Segments of the triangulated disk: its area is within 0.04% of the true disk's.
+const DISK_SEGMENTS: u32 = 128;
+
+fn transform_mesh(mut m: TriMesh, to_world: Mat4, flip: bool) -> TriMesh {
+    let normal_m = Mat3::from_mat4(to_world).inverse().transpose();
+    for p in &mut m.positions {
+        *p = to_world.transform_point3(*p);
+    }
+    if let Some(ns) = &mut m.normals {
+        for n in ns.iter_mut() {
+            *n = (normal_m * *n).normalize_or(Vec3::Z);
+            if flip {
+                *n = -*n;
+            }
+        }
+    }
+    // A mirroring transform reverses the winding: restore it so the front stays where the
+    // inverse-transpose puts the normal.
+    if (to_world.determinant() < 0.0) != flip {
+        for t in &mut m.indices {
+            t.swap(1, 2);
+        }
+    }
+    m
+}
+
+fn rectangle() -> TriMesh {
+    TriMesh {
+        positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)],
+        normals: None,
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+    }
+}
+
+fn cube() -> TriMesh {
+    let mut m = TriMesh::default();
+    // Each face: normal axis and sign; corners counter-clockwise seen from outside.
+    for axis in 0..3 {
+        for sign in [-1.0f32, 1.0] {
+            let n = Vec3::from_array(std::array::from_fn(|i| if i == axis { sign } else { 0.0 }));
+            let u = Vec3::from_array(std::array::from_fn(|i| if i == (axis + 1) % 3 { 1.0 } else { 0.0 }));
+            let v = n.cross(u);
+            let base = m.positions.len() as u32;
+            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                m.positions.push(n + u * a + v * b);
+            }
+            m.indices.push([base, base + 1, base + 2]);
+            m.indices.push([base, base + 2, base + 3]);
+        }
+    }
+    m
+}
+
+fn disk() -> TriMesh {
+    let mut m = TriMesh { positions: vec![Vec3::ZERO], normals: None, indices: Vec::new() };
+    for i in 0..DISK_SEGMENTS {
+        let a = i as f32 / DISK_SEGMENTS as f32 * std::f32::consts::TAU;
+        m.positions.push(Vec3::new(a.cos(), a.sin(), 0.0));
+        m.indices.push([0, 1 + i, 1 + (i + 1) % DISK_SEGMENTS]);
+    }
+    m
+}
+
+fn load_obj(ctx: &Ctx, file: &str, pos: usize, face_normals: bool) -> Result<TriMesh, LoadError> {
+    let path = ctx.base_dir.join(file);
+    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+    let (models, _) = tobj::load_obj(&path, &opts).map_err(|e| ctx.err(pos, format!("cannot load OBJ '{}': {e}", path.display())))?;
+    let mut m = TriMesh::default();
+    let mut normals = Vec::new();
+    let mut all_have_normals = true;
+    for model in &models {
+        let mesh = &model.mesh;
+        let base = m.positions.len() as u32;
+        let nv = mesh.positions.len() / 3;
+        for i in 0..nv {
+            let p = Vec3::new(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]);
+            if !p.is_finite() {
+                return Err(ctx.err(pos, format!("OBJ '{file}' has a non-finite vertex (number {})", m.positions.len() + 1)));
+            }
+            m.positions.push(p);
+        }
+        if mesh.normals.len() == mesh.positions.len() {
+            for i in 0..nv {
+                normals.push(Vec3::new(mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]));
+            }
+        } else {
+            all_have_normals = false;
+            normals.extend(std::iter::repeat_n(Vec3::ZERO, nv));
+        }
+        for t in mesh.indices.chunks_exact(3) {
+            m.indices.push([base + t[0], base + t[1], base + t[2]]);
+        }
+    }
+    if m.indices.is_empty() {
+        return Err(ctx.err(pos, format!("OBJ '{file}' contains no faces")));
+    }
+    if !face_normals {
+        if !all_have_normals {
+            // As Mitsuba does for meshes without normals: area-weighted smooth vertex normals.
+            normals = vec![Vec3::ZERO; m.positions.len()];
+            for t in &m.indices {
+                let [a, b, c] = t.map(|i| m.positions[i as usize]);
+                let n = (b - a).cross(c - a);
+                for &i in t {
+                    normals[i as usize] += n;
+                }
+            }
+        }
+        for n in &mut normals {
+            *n = n.normalize_or(Vec3::Z);
+        }
+        m.normals = Some(normals);
+    }
+    Ok(m)
+}
+
+pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadError> {
+    ctx.check_attrs(n, &["type", "id", "name"])?;
+    let ty = ctx.type_of(n, SHAPE_TYPES)?.to_string();
+    let what = format!("<shape type=\"{ty}\">");
+    let name = n.attr("id").map_or_else(|| format!("{ty}_{index}"), |a| a.value.clone());
+    // Nested objects: at most one BSDF (inline or <ref>) and one area emitter.
+    let mut bsdf = None;
+    let mut emission = None;
+    for c in &n.children {
+        match c.tag.as_str() {
+            "bsdf" | "ref" => {
+                if bsdf.is_some() {
+                    return Err(ctx.err(c.pos, format!("{what} has more than one BSDF")));
+                }
+                bsdf = Some(if c.tag == "ref" {
+                    ctx.check_attrs(c, &["id", "name"])?;
+                    let id = c.attr("id").ok_or_else(|| ctx.err(c.pos, "<ref> needs an id"))?;
+                    *ctx.bsdf_ids.get(&id.value).ok_or_else(|| {
+                        let mut known: Vec<&String> = ctx.bsdf_ids.keys().collect();
+                        known.sort();
+                        ctx.err(id.pos, format!("no BSDF with id '{}'; defined: {}", id.value, if known.is_empty() { "none".into() } else { known.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ") }))
+                    })?
+                } else {
+                    let b = build_bsdf(ctx, c)?;
+                    ctx.bsdfs.push(b);
+                    ctx.bsdfs.len() - 1
+                });
+            }
+            "emitter" => {
+                if emission.is_some() {
+                    return Err(ctx.err(c.pos, format!("{what} has more than one emitter")));
+                }
+                ctx.check_attrs(c, &["type", "id", "name"])?;
+                let et = ctx.type_of(c, "area")?;
+                if et != "area" {
+                    return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), format!("a shape can only carry an area emitter, not '{et}'; put point and spot emitters at scene level")));
+                }
+                ctx.only_properties(c, "<emitter type=\"area\">")?;
+                let p = Props::new(ctx.src, c, "<emitter type=\"area\">".into(), &["radiance"]);
+                let r = p.rgb_nonneg("radiance", Vec3::ONE)?;
+                p.finish()?;
+                emission = Some(r);
+            }
+            t if crate::props::PROPERTY_TAGS.contains(&t) => {}
+            other => return Err(ctx.err(c.pos, format!("unexpected <{other}> inside {what}; accepted: bsdf, ref, emitter and properties (BSDF types: {BSDF_TYPES})"))),
+        }
+    }
+    let accepted: &[&str] = match ty.as_str() {
+        "rectangle" | "cube" | "disk" => &["to_world", "flip_normals"],
+        "sphere" => &["center", "radius", "to_world", "flip_normals"],
+        "obj" => &["filename", "to_world", "flip_normals", "face_normals"],
+        other => return Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown shape type '{other}'; accepted: {SHAPE_TYPES}"))),
+    };
+    let p = Props::new(ctx.src, n, what.clone(), accepted);
+    let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+    let flip = p.boolean("flip_normals", false)?;
+    let geometry = match ty.as_str() {
+        "rectangle" => ShapeGeometry::Mesh(transform_mesh(rectangle(), to_world, flip)),
+        "cube" => ShapeGeometry::Mesh(transform_mesh(cube(), to_world, flip)),
+        "disk" => ShapeGeometry::Mesh(transform_mesh(disk(), to_world, flip)),
+        "sphere" => {
+            let center = p.point("center")?.unwrap_or(Vec3::ZERO);
+            let radius = p.float("radius", 1.0)?;
+            if radius <= 0.0 {
+                return Err(ctx.err(n.pos, format!("sphere radius must be > 0, got {radius}")));
+            }
+            // Mitsuba: to_world · translate(center) · scale(radius); only similarities keep it a sphere.
+            let m3 = Mat3::from_mat4(to_world);
+            let (a, b, c) = (m3.x_axis.length(), m3.y_axis.length(), m3.z_axis.length());
+            let ortho = m3.x_axis.dot(m3.y_axis).abs() + m3.y_axis.dot(m3.z_axis).abs() + m3.x_axis.dot(m3.z_axis).abs();
+            if (a - b).abs() > 1e-4 * a || (a - c).abs() > 1e-4 * a || ortho > 1e-4 * a * a {
+                return Err(ctx.err(n.pos, "a sphere's to_world may only rotate, translate and scale uniformly (non-uniform scale or shear is not allowed, as in Mitsuba)"));
+            }
+            ShapeGeometry::Sphere { center: to_world.transform_point3(center), radius: radius * a, flip_normals: flip }
+        }
+        _ => {
+            let (file, pos) = p.string("filename")?.ok_or_else(|| ctx.err(n.pos, "an obj shape needs <string name=\"filename\" value=\"...\"/>"))?;
+            let face_normals = p.boolean("face_normals", false)?;
+            ShapeGeometry::Mesh(transform_mesh(load_obj(ctx, &file, pos, face_normals)?, to_world, flip))
+        }
+    };
+    p.finish()?;
+    let bsdf = match bsdf {
+        Some(b) => b,
+        None => ctx.default_bsdf(),
+    };
+    Ok(Shape { name, geometry, bsdf, emission })
+}

@@ -1,0 +1,106 @@
+//! `<transform>`: translate, scale, rotate, lookat and matrix, composed in Mitsuba's order (each
+//! child is applied after the ones before it).
+
+use crate::LoadError;
+use crate::props::{parse_floats, point_of, xyz_of};
+use crate::xml::{Node, Source};
+use glam::{Mat4, Vec3, Vec4};
+
+const CHILDREN: &str = "translate, scale, rotate, lookat, matrix";
+
+fn check_attrs(src: &Source, n: &Node, allowed: &[&str]) -> Result<(), LoadError> {
+    for a in &n.attrs {
+        if !allowed.contains(&a.name.as_str()) {
+            return Err(src.error(a.pos, format!("unknown attribute '{}' of <{}>; accepted: {}", a.name, n.tag, allowed.join(", "))));
+        }
+    }
+    Ok(())
+}
+
+/// Mitsuba's look-at: columns are left = up × dir, up' = dir × left, dir, origin.
+pub fn look_at(origin: Vec3, target: Vec3, up: Vec3) -> Option<Mat4> {
+    let dir = (target - origin).normalize_or_zero();
+    let left = up.normalize_or_zero().cross(dir).normalize_or_zero();
+    if dir == Vec3::ZERO || left == Vec3::ZERO {
+        return None;
+    }
+    let new_up = dir.cross(left);
+    Some(Mat4::from_cols(left.extend(0.0), new_up.extend(0.0), dir.extend(0.0), origin.extend(1.0)))
+}
+
+/// Parses a `<transform>` element into a matrix.
+pub fn parse_transform(src: &Source, node: &Node) -> Result<Mat4, LoadError> {
+    check_attrs(src, node, &["name"])?;
+    let mut m = Mat4::IDENTITY;
+    for c in &node.children {
+        let step = match c.tag.as_str() {
+            "translate" => {
+                check_attrs(src, c, &["x", "y", "z", "value"])?;
+                Mat4::from_translation(point_of(src, c)?)
+            }
+            "scale" => {
+                check_attrs(src, c, &["x", "y", "z", "value"])?;
+                let s = match c.attr("value") {
+                    Some(_) => point_of(src, c)?,
+                    None => xyz_of(src, c, 1.0)?,
+                };
+                Mat4::from_scale(s)
+            }
+            "rotate" => {
+                check_attrs(src, c, &["x", "y", "z", "axis", "angle"])?;
+                let axis = match c.attr("axis") {
+                    Some(a) => match parse_floats(&a.value).as_deref() {
+                        Some([x, y, z]) => Vec3::new(*x, *y, *z),
+                        _ => return Err(src.error(a.pos, format!("rotate axis '{}' is not three numbers", a.value))),
+                    },
+                    None => xyz_of(src, c, 0.0)?,
+                };
+                let angle = c.attr("angle").ok_or_else(|| src.error(c.pos, "<rotate> needs an angle (degrees)"))?;
+                let deg: f32 = angle.value.trim().parse().ok().filter(|v: &f32| v.is_finite()).ok_or_else(|| src.error(angle.pos, format!("rotate angle '{}' is not a number", angle.value)))?;
+                let axis = axis.normalize_or_zero();
+                if axis == Vec3::ZERO {
+                    return Err(src.error(c.pos, "<rotate> needs a non-zero axis (x, y, z or axis=\"x, y, z\")"));
+                }
+                Mat4::from_axis_angle(axis, deg.to_radians())
+            }
+            "lookat" => {
+                check_attrs(src, c, &["origin", "target", "up"])?;
+                let get = |k: &str, default: Option<Vec3>| -> Result<Vec3, LoadError> {
+                    match c.attr(k) {
+                        Some(a) => match parse_floats(&a.value).as_deref() {
+                            Some([x, y, z]) => Ok(Vec3::new(*x, *y, *z)),
+                            _ => Err(src.error(a.pos, format!("lookat {k} '{}' is not three numbers", a.value))),
+                        },
+                        None => default.ok_or_else(|| src.error(c.pos, format!("<lookat> needs '{k}'"))),
+                    }
+                };
+                let (o, t, u) = (get("origin", None)?, get("target", None)?, get("up", Some(Vec3::Y))?);
+                look_at(o, t, u).ok_or_else(|| src.error(c.pos, "<lookat>: origin equals target, or up is parallel to the view direction"))?
+            }
+            "matrix" => {
+                check_attrs(src, c, &["value"])?;
+                let v = c.attr("value").ok_or_else(|| src.error(c.pos, "<matrix> needs value=\"16 numbers, row by row\""))?;
+                match parse_floats(&v.value) {
+                    Some(f) if f.len() == 16 => {
+                        let row = |i: usize| Vec4::new(f[4 * i], f[4 * i + 1], f[4 * i + 2], f[4 * i + 3]);
+                        Mat4::from_cols(row(0), row(1), row(2), row(3)).transpose()
+                    }
+                    Some(f) if f.len() == 9 => {
+                        let m3 = glam::Mat3::from_cols_array(&[f[0], f[3], f[6], f[1], f[4], f[7], f[2], f[5], f[8]]);
+                        Mat4::from_mat3(m3)
+                    }
+                    _ => return Err(src.error(v.pos, "<matrix> value must be 16 (or 9) numbers, row by row")),
+                }
+            }
+            other => return Err(src.error(c.pos, format!("unknown transform step <{other}>; accepted: {CHILDREN}"))),
+        };
+        if !c.children.is_empty() {
+            return Err(src.error(c.children[0].pos, format!("<{}> takes no child elements", c.tag)));
+        }
+        m = step * m;
+    }
+    if !m.is_finite() || m.determinant().abs() < 1e-30 {
+        return Err(src.error(node.pos, "transform is singular or not finite"));
+    }
+    Ok(m)
+}

@@ -1,0 +1,111 @@
+//! Stage 1: XML to a tree of nodes that remember where they came from.
+
+use crate::LoadError;
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::reader::Reader;
+
+/// An attribute with its byte offset in the source.
+#[derive(Clone, Debug)]
+pub struct Attr {
+    pub name: String,
+    pub value: String,
+    pub pos: usize,
+}
+
+/// An element with its attributes, children and byte offset of its `<`.
+#[derive(Clone, Debug)]
+pub struct Node {
+    pub tag: String,
+    pub attrs: Vec<Attr>,
+    pub children: Vec<Node>,
+    pub pos: usize,
+}
+
+impl Node {
+    pub fn attr(&self, name: &str) -> Option<&Attr> {
+        self.attrs.iter().find(|a| a.name == name)
+    }
+}
+
+/// Source text and its name, for turning offsets into `file:line:col`.
+pub struct Source<'a> {
+    pub name: &'a str,
+    pub text: &'a str,
+}
+
+impl Source<'_> {
+    pub fn error(&self, pos: usize, msg: impl Into<String>) -> LoadError {
+        let pos = pos.min(self.text.len());
+        let before = &self.text[..pos];
+        let line = before.matches('\n').count() + 1;
+        let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        LoadError { file: self.name.to_string(), line, col, message: msg.into() }
+    }
+}
+
+fn node_from(src: &Source, e: &BytesStart, start: usize, end: usize) -> Result<Node, LoadError> {
+    let tag = e.name().as_ref().to_string();
+    let raw = &src.text[start..end.min(src.text.len())];
+    let mut attrs = Vec::new();
+    for a in e.attributes() {
+        let a = a.map_err(|err| src.error(start, format!("malformed attribute in <{tag}>: {err}")))?;
+        let name = a.key.as_ref().to_string();
+        let value = a
+            .normalized_value(quick_xml::XmlVersion::Implicit1_0)
+            .map_err(|err| src.error(start, format!("bad value of attribute '{name}' in <{tag}>: {err}")))?
+            .into_owned();
+        let pos = start + raw.find(&format!("{name}=")).unwrap_or(0);
+        if attrs.iter().any(|x: &Attr| x.name == name) {
+            return Err(src.error(pos, format!("attribute '{name}' given twice in <{tag}>")));
+        }
+        attrs.push(Attr { name, value, pos });
+    }
+    Ok(Node { tag, attrs, children: Vec::new(), pos: start })
+}
+
+/// Parses the whole document; returns the root element.
+pub fn parse(src: &Source) -> Result<Node, LoadError> {
+    let mut reader = Reader::from_str(src.text);
+    reader.config_mut().trim_text(true);
+    let mut stack: Vec<Node> = Vec::new();
+    let mut root: Option<Node> = None;
+    loop {
+        let before = reader.buffer_position() as usize;
+        let ev = reader.read_event().map_err(|e| src.error(reader.error_position() as usize, format!("XML syntax error: {e}")))?;
+        let after = reader.buffer_position() as usize;
+        let start = before + src.text[before..].find('<').unwrap_or(0);
+        match ev {
+            Event::Start(e) => stack.push(node_from(src, &e, start, after)?),
+            Event::Empty(e) => {
+                let node = node_from(src, &e, start, after)?;
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(node),
+                    None if root.is_none() => root = Some(node),
+                    None => return Err(src.error(start, "more than one root element")),
+                }
+            }
+            Event::End(_) => {
+                let node = stack.pop().ok_or_else(|| src.error(start, "closing tag without an opening tag"))?;
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(node),
+                    None if root.is_none() => root = Some(node),
+                    None => return Err(src.error(start, "more than one root element")),
+                }
+            }
+            Event::Text(t) => {
+                let s = AsRef::<str>::as_ref(&*t).trim().to_string();
+                if !s.is_empty() {
+                    return Err(src.error(before + src.text[before..].find(|c: char| !c.is_whitespace()).unwrap_or(0), format!("unexpected text '{}': scene files hold only elements", s.chars().take(20).collect::<String>())));
+                }
+            }
+            Event::CData(_) => return Err(src.error(start, "unexpected CDATA section")),
+            Event::Eof => break,
+            Event::Comment(_) | Event::Decl(_) | Event::PI(_) | Event::DocType(_) => {}
+            Event::GeneralRef(_) => return Err(src.error(start, "unexpected entity reference outside an attribute")),
+        }
+    }
+    if let Some(open) = stack.last() {
+        return Err(src.error(open.pos, format!("<{}> is never closed", open.tag)));
+    }
+    root.ok_or_else(|| src.error(0, "empty document: expected <scene version=\"3.0.0\">"))
+}

@@ -1,0 +1,103 @@
+//! `photon info`.
+
+use super::{load_scene, parse_define};
+use anyhow::Result;
+use clap::Args;
+use photon_core::World;
+use photon_core::bsdf::BsdfKind;
+use photon_core::scene::ShapeGeometry;
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+/// Arguments of `photon info`.
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    /// Scene file; the built-in default scene if absent.
+    pub scene: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Override a scene `<default>`: -D name=value.
+    #[arg(short = 'D', value_parser = parse_define, value_name = "NAME=VALUE")]
+    pub define: Vec<(String, String)>,
+}
+
+/// Runs `photon info`.
+pub fn run(a: InfoArgs) -> Result<()> {
+    let scene = load_scene(a.scene.as_deref(), &a.define)?;
+    let world = World::new(scene);
+    let sc = &world.scene;
+    let (mut triangles, mut spheres) = (0usize, 0usize);
+    for s in &sc.shapes {
+        match &s.geometry {
+            ShapeGeometry::Mesh(m) => triangles += m.indices.len(),
+            ShapeGeometry::Sphere { .. } => spheres += 1,
+        }
+    }
+    let mut bsdfs: BTreeMap<&str, usize> = BTreeMap::new();
+    for s in &sc.shapes {
+        let b = &sc.bsdfs[s.bsdf];
+        let name = match b.kind {
+            BsdfKind::Diffuse { .. } => "diffuse",
+            BsdfKind::Mirror => "mirror",
+            BsdfKind::Dielectric { .. } => "dielectric",
+            BsdfKind::Phong { .. } => "phong",
+        };
+        *bsdfs.entry(name).or_default() += 1;
+    }
+    let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
+    for l in &world.lights.sources {
+        *lights.entry(l.kind_name()).or_default() += 1;
+    }
+    let lit = world.lights.total_luminance() > 0.0;
+    let global = lit && world.has_diffuse() && sc.settings.global_photons > 0;
+    let specular = world.has_specular();
+    let caustic = global && specular && sc.settings.caustic_photons > 0;
+    let caustic_why = if !specular {
+        "no mirror or glass surface: no L S+ D paths".to_string()
+    } else if !caustic {
+        "specular surfaces present, but no photons requested or nothing to store them".to_string()
+    } else {
+        "mirror or glass surfaces present: L S+ D paths".to_string()
+    };
+    let delta_through_glass = specular && world.lights.sources.iter().any(|l| l.is_delta());
+    let photons = if global { sc.settings.global_photons } else { 0 } + if caustic { sc.settings.caustic_photons } else { 0 };
+    let bytes = photons * std::mem::size_of::<photon_core::photon::Photon>();
+    let s = &sc.settings;
+    let v = json!({
+        "scene": sc.name,
+        "film": { "width": sc.film.width, "height": sc.film.height, "spp": sc.spp },
+        "shapes": sc.shapes.len(),
+        "triangles": triangles,
+        "spheres": spheres,
+        "bsdfs": bsdfs,
+        "lights": lights,
+        "total_light_power_w": world.lights.total_power.to_array(),
+        "specular_paths": specular,
+        "maps": {
+            "global": { "build": global, "photons": if global { s.global_photons } else { 0 } },
+            "caustic": { "build": caustic, "photons": if caustic { s.caustic_photons } else { 0 }, "why": caustic_why },
+        },
+        "photon_memory_bytes": bytes,
+        "bytes_per_photon": std::mem::size_of::<photon_core::photon::Photon>(),
+        "notes": if delta_through_glass { vec!["point/spot light with specular surfaces: a path-traced reference cannot show its caustics"] } else { vec![] },
+    });
+    if a.json {
+        println!("{v}");
+        return Ok(());
+    }
+    println!("scene        {}", sc.name);
+    println!("film         {}x{}, {} spp", sc.film.width, sc.film.height, sc.spp);
+    println!("geometry     {} shapes: {triangles} triangles, {spheres} spheres", sc.shapes.len());
+    println!("bsdfs        {}", bsdfs.iter().map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", "));
+    println!("lights       {}", if lights.is_empty() { "none (the image will be black)".into() } else { lights.iter().map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", ") });
+    println!("specular     {}", if specular { "yes: mirror/glass paths present" } else { "no" });
+    println!("global map   {}", if global { format!("built, {} photons", s.global_photons) } else { "not built (nothing diffuse is lit)".into() });
+    println!("caustic map  {} ({caustic_why})", if caustic { format!("built, {} photons", s.caustic_photons) } else { "not built".into() });
+    println!("memory       {:.1} MiB of photons ({} bytes each, kd-tree included)", bytes as f64 / (1 << 20) as f64, std::mem::size_of::<photon_core::photon::Photon>());
+    if delta_through_glass {
+        println!("note         point/spot light with specular surfaces: a path-traced reference cannot show its caustics");
+    }
+    Ok(())
+}

@@ -1,0 +1,111 @@
+//! Command-line parsing and the subcommands.
+
+mod compare;
+mod info;
+mod progress;
+mod render;
+
+use anyhow::{Result, bail};
+use clap::{Parser, Subcommand};
+use photon_core::scene::Scene;
+use std::path::{Path, PathBuf};
+
+/// The built-in default scene: the Cornell box with a glass and a mirror sphere.
+pub const DEFAULT_SCENE: &str = include_str!("../../scenes/cornell-glass.xml");
+
+/// photon: an educational, step-by-step photon-mapping renderer.
+#[derive(Parser, Debug)]
+#[command(name = "photon", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render a scene with photon mapping to a PNG (tone-mapped sRGB) or EXR (linear float).
+    Render(render::RenderArgs),
+    /// Describe a scene: what it contains, what it needs, and the photon memory it will use.
+    Info(info::InfoArgs),
+    /// Compare an image with a reference: relMSE, RMSE, max error, mean ratio.
+    Compare(compare::CompareArgs),
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Some(Command::Render(a)) => render::run(a),
+        Some(Command::Info(a)) => info::run(a),
+        Some(Command::Compare(a)) => compare::run(a),
+        None => {
+            use clap::CommandFactory;
+            Cli::command().print_help()?;
+            println!("\n\nTry: photon render -o photon.png   (renders the built-in Cornell box with glass)");
+            Ok(())
+        }
+    }
+}
+
+/// Parses `-D name=value` definitions.
+fn parse_define(s: &str) -> Result<(String, String), String> {
+    s.split_once('=').map(|(a, b)| (a.to_string(), b.to_string())).ok_or_else(|| format!("'{s}' is not name=value"))
+}
+
+/// Loads `path`, or the built-in default scene when none is given.
+fn load_scene(path: Option<&Path>, defines: &[(String, String)]) -> Result<Scene> {
+    match path {
+        Some(p) => Ok(photon_scene::load_file(p, defines)?),
+        None => {
+            let mut s = photon_scene::load_str(DEFAULT_SCENE, "<default scene: cornell-glass>", Path::new("."), defines)?;
+            s.name = "default (cornell-glass)".into();
+            Ok(s)
+        }
+    }
+}
+
+/// Parses `WxH`.
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("'{s}' is not WxH (e.g. 512x512)"))?;
+    let w: u32 = w.parse().map_err(|_| format!("width '{w}' is not a number"))?;
+    let h: u32 = h.parse().map_err(|_| format!("height '{h}' is not a number"))?;
+    Ok((w, h))
+}
+
+/// Bytes of memory available, from /proc/meminfo (None where unknown).
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Refuses work that would exceed the machine before starting it.
+fn check_limits(width: u32, height: u32, spp: u32, photons: usize) -> Result<()> {
+    const MAX_SIDE: u32 = 16384;
+    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
+        bail!("image size {width}x{height} is out of range: each side must be 1 to {MAX_SIDE}");
+    }
+    if spp == 0 || spp > 1 << 16 {
+        bail!("spp {spp} is out of range: 1 to 65536");
+    }
+    if photons > 100_000_000 {
+        bail!("{photons} photons requested: at most 100000000 (100 million) in all");
+    }
+    // Photon records, the balancing copy and the batch buffers, plus film accumulators.
+    let need = photons as u64 * 24 * 3 + width as u64 * height as u64 * 32;
+    if let Some(avail) = available_memory() {
+        if need > avail {
+            bail!("this render needs about {} MiB but only {} MiB are available; use fewer photons or a smaller image", need >> 20, avail >> 20);
+        }
+    }
+    Ok(())
+}
+
+/// A helper for error context on output paths.
+fn ensure_parent(path: &Path) -> Result<PathBuf> {
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        bail!("output directory {} does not exist", parent.display());
+    }
+    Ok(path.to_path_buf())
+}

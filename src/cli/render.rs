@@ -1,0 +1,200 @@
+//! `photon render`.
+
+use super::progress::Bars;
+use super::{check_limits, ensure_parent, load_scene, parse_define, parse_size};
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use photon_core::World;
+use photon_core::observe::NoObserver;
+use photon_core::photon::MapKind;
+use photon_core::render::{RenderOptions, RenderStats, render};
+use photon_core::scene::{Component, FilterKind, Scene};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `photon render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Scene file (Mitsuba 3 XML subset); the built-in Cornell box with glass if absent.
+    pub scene: Option<PathBuf>,
+    /// Output image: .png (tone-mapped sRGB) or .exr (linear float).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Image size, overriding the film's.
+    #[arg(long, value_parser = parse_size, value_name = "WxH")]
+    pub size: Option<(u32, u32)>,
+    /// Samples per pixel, overriding the sampler's.
+    #[arg(long)]
+    pub spp: Option<u32>,
+    /// Photons to store in the global map.
+    #[arg(long)]
+    pub photons: Option<usize>,
+    /// Photons to store in the caustic map.
+    #[arg(long)]
+    pub caustic_photons: Option<usize>,
+    /// k: photons per radiance estimate.
+    #[arg(long)]
+    pub k: Option<usize>,
+    /// Largest gather radius of the global map (scene units).
+    #[arg(long)]
+    pub radius: Option<f32>,
+    /// Density filter: none, cone or gaussian.
+    #[arg(long)]
+    pub filter: Option<String>,
+    /// The corner fix: on, off, or a cosine threshold (on = 0.9).
+    #[arg(long, value_name = "on|off|COS")]
+    pub normal_exclusion: Option<String>,
+    /// Render one component: all, direct, caustic, indirect or specular.
+    #[arg(long, default_value = "all")]
+    pub component: String,
+    /// Seed of every random stream.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores). The image does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print one JSON object with timings and counts instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Override a scene `<default>`: -D name=value.
+    #[arg(short = 'D', value_parser = parse_define, value_name = "NAME=VALUE")]
+    pub define: Vec<(String, String)>,
+}
+
+/// Applies the command-line overrides to the scene's settings.
+pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
+    let s = &mut scene.settings;
+    if let Some(n) = a.photons {
+        s.global_photons = n;
+    }
+    if let Some(n) = a.caustic_photons {
+        s.caustic_photons = n;
+    }
+    if let Some(k) = a.k {
+        if k == 0 || k > 10_000 {
+            bail!("--k {k} is out of range: 1 to 10000");
+        }
+        s.lookup_size = k;
+    }
+    if let Some(r) = a.radius {
+        if !(r > 0.0 && r.is_finite()) {
+            bail!("--radius {r} must be a positive number");
+        }
+        s.global_lookup_radius = r;
+    }
+    if let Some(f) = &a.filter {
+        s.filter = FilterKind::parse(f).with_context(|| format!("--filter '{f}' is unknown; allowed: {}", FilterKind::NAMES))?;
+    }
+    if let Some(ne) = &a.normal_exclusion {
+        s.normal_exclusion = match ne.as_str() {
+            "on" => Some(0.9),
+            "off" => None,
+            c => match c.parse::<f32>() {
+                Ok(v) if (-1.0..=1.0).contains(&v) => Some(v),
+                _ => bail!("--normal-exclusion '{c}': allowed on, off, or a cosine between -1 and 1"),
+            },
+        };
+    }
+    if let Some(seed) = a.seed {
+        s.seed = seed;
+    }
+    if let Some((w, h)) = a.size {
+        scene.film.width = w;
+        scene.film.height = h;
+    }
+    if let Some(spp) = a.spp {
+        scene.spp = spp;
+    }
+    Ok(())
+}
+
+/// Runs `photon render`.
+pub fn run(a: RenderArgs) -> Result<()> {
+    let t0 = Instant::now();
+    let component = Component::parse(&a.component).with_context(|| format!("--component '{}' is unknown; allowed: {}", a.component, Component::NAMES))?;
+    let mut scene = load_scene(a.scene.as_deref(), &a.define)?;
+    apply_overrides(&mut scene, &a)?;
+    let ext = a.output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if !matches!(ext.as_deref(), Some("png" | "exr")) {
+        bail!("output {}: unsupported format (allowed: .png, .exr)", a.output.display());
+    }
+    ensure_parent(&a.output)?;
+    let (w, h, spp) = (scene.film.width, scene.film.height, scene.spp);
+    check_limits(w, h, spp, scene.settings.global_photons + scene.settings.caustic_photons)?;
+    if let Some(t) = a.threads {
+        if t == 0 || t > 1024 {
+            bail!("--threads {t} is out of range: 1 to 1024");
+        }
+    }
+    let threads = a.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("starting worker threads")?;
+    let settings = scene.settings.clone();
+    let name = scene.name.clone();
+    let opts = RenderOptions { width: w, height: h, spp, component };
+    let bars = Bars::new(a.json);
+    let (image, stats) = pool.install(|| {
+        let world = World::new(scene);
+        render(&world, &opts, &NoObserver, &bars)
+    });
+    image.write(&a.output)?;
+    let total_s = t0.elapsed().as_secs_f64();
+    if a.json {
+        println!("{}", report(&name, &a, &opts, &settings, &stats, threads, total_s));
+    } else {
+        eprintln!(
+            "{name}: {w}x{h}, {spp} spp, component {}: photons {:.2}s (global {} stored, caustic {}), kd-tree {:.2}s, render {:.2}s, total {:.2}s{} -> {}",
+            component.name(),
+            stats.emit_s,
+            stats.global_stored,
+            if stats.built.contains(&MapKind::Caustic) { stats.caustic_stored.to_string() } else { "not needed".into() },
+            stats.build_s,
+            stats.render_s,
+            total_s,
+            if stats.nan_count > 0 { format!(", {} NaN/Inf samples dropped", stats.nan_count) } else { String::new() },
+            a.output.display()
+        );
+        for kind in &stats.capped {
+            eprintln!("warning: the {} map reached the emission cap before storing its target; few photon paths reach its surfaces", kind.name());
+        }
+    }
+    Ok(())
+}
+
+fn report(name: &str, a: &RenderArgs, opts: &RenderOptions, s: &photon_core::scene::PhotonSettings, st: &RenderStats, threads: usize, total_s: f64) -> serde_json::Value {
+    let map = |k: MapKind, stored: usize, emitted: u64| {
+        if st.built.contains(&k) { json!({ "built": true, "stored": stored, "emitted": emitted }) } else { json!({ "built": false, "stored": 0, "emitted": 0 }) }
+    };
+    json!({
+        "scene": name,
+        "output": a.output.display().to_string(),
+        "width": opts.width,
+        "height": opts.height,
+        "spp": opts.spp,
+        "component": opts.component.name(),
+        "threads": threads,
+        "emit_s": st.emit_s,
+        "build_s": st.build_s,
+        "render_s": st.render_s,
+        "total_s": total_s,
+        "photons": {
+            "global": map(MapKind::Global, st.global_stored, st.global_emitted),
+            "caustic": map(MapKind::Caustic, st.caustic_stored, st.caustic_emitted),
+        },
+        "bytes_per_photon": std::mem::size_of::<photon_core::photon::Photon>(),
+        "nan_count": st.nan_count,
+        "photons_rejected_nonfinite": st.photons_rejected,
+        "settings": {
+            "global_photons": s.global_photons,
+            "caustic_photons": s.caustic_photons,
+            "lookup_size": s.lookup_size,
+            "global_lookup_radius": s.global_lookup_radius,
+            "caustic_lookup_radius": s.caustic_lookup_radius,
+            "filter": s.filter.name(),
+            "normal_exclusion": s.normal_exclusion,
+            "max_depth": s.max_depth,
+            "rr_depth": s.rr_depth,
+            "seed": s.seed,
+        },
+    })
+}
