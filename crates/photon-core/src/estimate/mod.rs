@@ -29,7 +29,7 @@ pub struct GatherQuery {
     pub k: usize,
     /// Largest gather radius, squared.
     pub max_d2: f32,
-    /// Only photons of this path kind count (`None`: all).
+    /// Only photons of this path kind count (`None`: all); each kind is its own kd-tree.
     pub kind: Option<PathKind>,
     /// The corner fix: least cosine between a photon's stored normal and `n`.
     pub normal_cos: Option<f32>,
@@ -41,13 +41,8 @@ impl GatherQuery {
     /// Whether photon `ph` may be used; the reason if not.
     #[inline]
     pub fn admit(&self, ph: &Photon) -> Result<(), Rejection> {
-        if let Some(k) = self.kind {
-            if ph.kind() != k {
-                return Err(Rejection::PathKind);
-            }
-        }
         if let Some(c) = self.normal_cos {
-            if ph.normal().dot(self.n) < c {
+            if !ph.normal_agrees(self.n, c) {
                 return Err(Rejection::Normal);
             }
         }
@@ -55,11 +50,21 @@ impl GatherQuery {
     }
 }
 
+/// Gather: the k nearest admitted photons of the wanted kind(s) from the map's trees.
+pub fn gather<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons) {
+    scratch.reset(q.k);
+    for part in &map.parts {
+        if q.kind.is_none_or(|k| k == part.kind) {
+            part.tree.locate_nearest_more(q.p, q.max_d2, |ph| q.admit(ph), obs, scratch, part.offset);
+        }
+    }
+}
+
 /// The radiance estimate from `map` for the diffuse part of `bsdf` at `q`.
 ///
 /// `scratch` is the reusable k-nearest heap; after the call it holds the photons used.
 pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons) -> Rgb {
-    map.tree.locate_nearest(q.p, q.k, q.max_d2, |ph| q.admit(ph), obs, scratch);
+    gather(map, q, obs, scratch);
     if scratch.is_empty() {
         if O::ENABLED {
             obs.estimate(q.p, q.max_d2, 0, Rgb::ZERO);
@@ -69,15 +74,18 @@ pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQu
     // With fewer than k photons inside the maximum radius, the density is the count over the
     // whole disc: using the farthest photon's distance would overestimate it.
     let r2 = if scratch.is_full() { scratch.max_d2() } else { q.max_d2 };
+    // The diffuse part of every BSDF here is constant over the front hemisphere, so photons
+    // only need a side test and the BRDF is applied once to the filtered sum of power.
     let frame = Frame::from_normal(q.n);
-    let wo = frame.to_local(q.wo);
-    let photons = map.tree.photons();
+    let f = bsdf.eval_diffuse(frame.to_local(q.wo), glam::Vec3::Z);
     let mut sum = Rgb::ZERO;
     for found in &scratch.heap_unsorted {
-        let ph = &photons[found.index as usize];
-        let f = bsdf.eval_diffuse(wo, frame.to_local(ph.incoming()));
-        sum += f * ph.power() * filter::weight(q.filter, found.d2, r2);
+        let ph = map.photon(found.index);
+        if ph.arrives_from_front(q.n) {
+            sum += ph.power() * filter::weight(q.filter, found.d2, r2);
+        }
     }
+    let sum = sum * f;
     let value = sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2));
     if O::ENABLED {
         obs.estimate(q.p, r2, scratch.len(), value);
@@ -87,15 +95,14 @@ pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQu
 
 /// Irradiance-like density `Σ w_p Φ_p / (N_w π r²)` (no BSDF): what the uniformly-lit-plane test checks.
 pub fn estimate_flux_density<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons) -> Rgb {
-    map.tree.locate_nearest(q.p, q.k, q.max_d2, |ph| q.admit(ph), obs, scratch);
+    gather(map, q, obs, scratch);
     if scratch.is_empty() {
         return Rgb::ZERO;
     }
     let r2 = if scratch.is_full() { scratch.max_d2() } else { q.max_d2 };
-    let photons = map.tree.photons();
     let mut sum = Rgb::ZERO;
     for found in &scratch.heap_unsorted {
-        sum += photons[found.index as usize].power() * filter::weight(q.filter, found.d2, r2);
+        sum += map.photon(found.index).power() * filter::weight(q.filter, found.d2, r2);
     }
     sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2))
 }

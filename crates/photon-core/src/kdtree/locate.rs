@@ -20,7 +20,7 @@ pub struct Nearest {
 /// The bounded max-heap of a k-nearest query; reuse one per thread to avoid allocation.
 #[derive(Clone, Debug, Default)]
 pub struct NearestPhotons {
-    /// The found photons, a binary max-heap on `d2` (unsorted for the caller).
+    /// The found photons: a binary max-heap on `d2` once k are held, else in insertion order.
     pub heap_unsorted: Vec<Nearest>,
     k: usize,
 }
@@ -31,7 +31,8 @@ impl NearestPhotons {
         Self { heap_unsorted: Vec::with_capacity(k), k }
     }
 
-    fn reset(&mut self, k: usize) {
+    /// Empties the result and sets its capacity to `k` photons.
+    pub fn reset(&mut self, k: usize) {
         self.heap_unsorted.clear();
         self.k = k;
     }
@@ -41,9 +42,14 @@ impl NearestPhotons {
         self.heap_unsorted.len() >= self.k
     }
 
-    /// The largest squared distance held (the radius of the gather sphere when full).
+    /// The largest squared distance held (the radius of the gather sphere).
     pub fn max_d2(&self) -> f32 {
-        self.heap_unsorted.first().map_or(0.0, |n| n.d2)
+        if self.is_full() {
+            // A heap once full: the root is the farthest.
+            self.heap_unsorted.first().map_or(0.0, |n| n.d2)
+        } else {
+            self.heap_unsorted.iter().fold(0.0, |m, n| m.max(n.d2))
+        }
     }
 
     /// Number of photons found.
@@ -63,40 +69,44 @@ impl NearestPhotons {
         v
     }
 
+    /// Adds a photon. Until k are held they are only appended (the radius cannot shrink yet);
+    /// the k-th append turns the array into a max-heap in O(k), and from then on each closer
+    /// photon replaces the farthest with one sift-down.
+    #[inline]
     fn push(&mut self, n: Nearest) {
+        let k = self.k;
         let h = &mut self.heap_unsorted;
-        if h.len() < self.k {
+        if h.len() < k {
             h.push(n);
-            let mut i = h.len() - 1;
-            while i > 0 {
-                let parent = (i - 1) / 2;
-                if h[parent].d2 >= h[i].d2 {
-                    break;
+            if h.len() == k {
+                for i in (0..k / 2).rev() {
+                    sift_down(h, i);
                 }
-                h.swap(parent, i);
-                i = parent;
             }
         } else {
-            // Replace the farthest and sift it down.
             h[0] = n;
-            let len = h.len();
-            let mut i = 0;
-            loop {
-                let (l, r) = (2 * i + 1, 2 * i + 2);
-                let mut big = i;
-                if l < len && h[l].d2 > h[big].d2 {
-                    big = l;
-                }
-                if r < len && h[r].d2 > h[big].d2 {
-                    big = r;
-                }
-                if big == i {
-                    break;
-                }
-                h.swap(i, big);
-                i = big;
-            }
+            sift_down(h, 0);
         }
+    }
+}
+
+#[inline]
+fn sift_down(h: &mut [Nearest], mut i: usize) {
+    let len = h.len();
+    loop {
+        let (l, r) = (2 * i + 1, 2 * i + 2);
+        let mut big = i;
+        if l < len && h[l].d2 > h[big].d2 {
+            big = l;
+        }
+        if r < len && h[r].d2 > h[big].d2 {
+            big = r;
+        }
+        if big == i {
+            return;
+        }
+        h.swap(i, big);
+        i = big;
     }
 }
 
@@ -116,12 +126,26 @@ impl KdTree {
         out: &mut NearestPhotons,
     ) {
         out.reset(k);
-        if k == 0 || self.nodes.is_empty() || !(max_d2 > 0.0) || !p.is_finite() {
+        self.locate_nearest_more(p, max_d2, filter, obs, out, 0);
+    }
+
+    /// Like [`KdTree::locate_nearest`] but keeps what `out` already holds (from another tree of
+    /// the same map) and adds `index_offset` to the indices it stores and reports.
+    pub fn locate_nearest_more<O: Observer>(
+        &self,
+        p: Vec3,
+        max_d2: f32,
+        filter: impl Fn(&Photon) -> Result<(), Rejection>,
+        obs: &O,
+        out: &mut NearestPhotons,
+        index_offset: u32,
+    ) {
+        if out.k == 0 || self.nodes.is_empty() || !(max_d2 > 0.0) || !p.is_finite() {
             return;
         }
         let nodes = &self.nodes[..];
         let n = nodes.len();
-        let mut r2 = max_d2;
+        let mut r2 = if out.is_full() { out.max_d2().min(max_d2) } else { max_d2 };
         let mut stack = [(0u32, 0f32); STACK];
         let mut sp = 0usize;
         let mut node = 0usize;
@@ -130,23 +154,24 @@ impl KdTree {
             while node < n {
                 let ph = &nodes[node];
                 let d2 = ph.pos().distance_squared(p);
+                let id = node as u32 + index_offset;
                 if O::ENABLED {
-                    obs.visit(node, d2);
+                    obs.visit(id as usize, d2);
                 }
                 if d2 < r2 {
                     match filter(ph) {
                         Ok(()) => {
-                            out.push(Nearest { d2, index: node as u32 });
+                            out.push(Nearest { d2, index: id });
                             if out.is_full() {
                                 r2 = out.max_d2();
                             }
                             if O::ENABLED {
-                                obs.accept(node, d2, r2);
+                                obs.accept(id as usize, d2, r2);
                             }
                         }
                         Err(reason) => {
                             if O::ENABLED {
-                                obs.reject(node, reason);
+                                obs.reject(id as usize, reason);
                             }
                         }
                     }
@@ -175,7 +200,7 @@ impl KdTree {
                     break;
                 }
                 if O::ENABLED {
-                    obs.prune(f as usize, plane_d2, r2);
+                    obs.prune((f + index_offset) as usize, plane_d2, r2);
                 }
             }
         }

@@ -32,8 +32,6 @@ pub enum BounceEvent {
 /// Why a photon inside the gather sphere was not used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Rejection {
-    /// Its path kind is not the one estimated (e.g. a direct photon in an indirect estimate).
-    PathKind,
     /// Its stored normal disagrees with the query normal (the corner fix).
     Normal,
 }

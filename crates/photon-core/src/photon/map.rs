@@ -1,6 +1,6 @@
 //! The photon maps: photons traced in deterministic batches, then balanced into kd-trees.
 
-use super::record::Photon;
+use super::record::{PathKind, Photon};
 use super::trace::trace;
 use crate::kdtree::KdTree;
 use crate::math::Rng;
@@ -37,12 +37,26 @@ impl MapKind {
     }
 }
 
-/// A balanced photon map and what it took to build it.
+/// The photons of one path kind within a map, in their own balanced kd-tree.
+pub struct MapPart {
+    /// The path kind of every photon in this part.
+    pub kind: PathKind,
+    /// Jensen's balanced kd-tree over them.
+    pub tree: KdTree,
+    /// Index of this part's first photon in the map's photon numbering.
+    pub offset: u32,
+}
+
+/// A photon map and what it took to build it.
+///
+/// Its photons are kept as one balanced kd-tree per [`PathKind`] (a caustic map has only
+/// caustic photons; the global map has all three): an estimate that wants only indirect photons
+/// then never walks past the direct ones, which are most of the map. Nothing is stored twice.
 pub struct PhotonMap {
     /// Which map.
     pub kind: MapKind,
-    /// The photons in Jensen's balanced kd-tree.
-    pub tree: KdTree,
+    /// The photons by path kind, each part a kd-tree.
+    pub parts: Vec<MapPart>,
     /// Photon paths emitted to fill it: every photon's power is divided by this.
     pub emitted: u64,
     /// `1 / emitted`, the factor applied to stored power in estimates.
@@ -53,6 +67,44 @@ pub struct PhotonMap {
     pub build_s: f64,
     /// True if the emission cap stopped tracing before the target was stored.
     pub hit_emission_cap: bool,
+}
+
+impl PhotonMap {
+    /// Photons stored, all parts.
+    pub fn len(&self) -> usize {
+        self.parts.iter().map(|p| p.tree.len()).sum()
+    }
+
+    /// True if no photon was stored.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The photon with map-wide index `index` (part offset + heap index).
+    #[inline]
+    pub fn photon(&self, index: u32) -> &Photon {
+        for p in self.parts.iter().rev() {
+            if index >= p.offset {
+                return &p.tree.photons()[(index - p.offset) as usize];
+            }
+        }
+        unreachable!("photon index {index} outside the map")
+    }
+
+    /// The part holding photons of path kind `kind`, if any.
+    pub fn part(&self, kind: PathKind) -> Option<&MapPart> {
+        self.parts.iter().find(|p| p.kind == kind)
+    }
+
+    /// Photons dropped at insertion for non-finite position or power.
+    pub fn rejected_nonfinite(&self) -> usize {
+        self.parts.iter().map(|p| p.tree.rejected_nonfinite).sum()
+    }
+
+    /// Memory of the photon records (the kd-trees add nothing).
+    pub fn bytes(&self) -> usize {
+        self.parts.iter().map(|p| p.tree.bytes()).sum()
+    }
 }
 
 /// The maps a render built; `None` for a map the scene does not need.
@@ -135,10 +187,22 @@ pub fn build_map<O: Observer>(world: &World, kind: MapKind, target: usize, setti
     }
     let trace_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let tree = KdTree::balance(photons, obs);
+    let mut parts = Vec::new();
+    let mut offset = 0u32;
+    for pk in [PathKind::Direct, PathKind::Caustic, PathKind::Indirect] {
+        let of_kind: Vec<Photon> = photons.iter().filter(|p| p.kind() == pk).copied().collect();
+        if of_kind.is_empty() {
+            continue;
+        }
+        let tree = KdTree::balance(of_kind, obs);
+        let len = tree.len() as u32;
+        parts.push(MapPart { kind: pk, tree, offset });
+        offset += len;
+    }
+    drop(photons);
     PhotonMap {
         kind,
-        tree,
+        parts,
         emitted,
         power_scale: if emitted > 0 { 1.0 / emitted as f32 } else { 0.0 },
         trace_s,

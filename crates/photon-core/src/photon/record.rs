@@ -87,6 +87,31 @@ impl Photon {
         decode_oct(Vec2::new(self.normal[0] as f32, self.normal[1] as f32) / 255.0)
     }
 
+    /// The sign of `incoming · n` without normalising the decoded direction: which side of a
+    /// surface with normal `n` the photon came from (all a diffuse BRDF needs to know).
+    #[inline]
+    pub fn arrives_from_front(&self, n: Vec3) -> bool {
+        let p = Vec2::new(self.dir[0] as f32, self.dir[1] as f32) * (2.0 / 65535.0) - Vec2::ONE;
+        let z = 1.0 - p.x.abs() - p.y.abs();
+        let (x, y) = if z < 0.0 { ((1.0 - p.y.abs()) * sign(p.x), (1.0 - p.x.abs()) * sign(p.y)) } else { (p.x, p.y) };
+        Vec3::new(x, y, z).dot(n) > 0.0
+    }
+
+    /// True if the stored normal has a cosine of at least `min_cos` with the unit vector `n`.
+    ///
+    /// The corner fix's test, run for every photon inside a gather sphere: it skips the
+    /// normalisation of the decoded octahedral vector by comparing squares.
+    #[inline]
+    pub fn normal_agrees(&self, n: Vec3, min_cos: f32) -> bool {
+        let p = Vec2::new(self.normal[0] as f32, self.normal[1] as f32) * (2.0 / 255.0) - Vec2::ONE;
+        let z = 1.0 - p.x.abs() - p.y.abs();
+        let (x, y) = if z < 0.0 { ((1.0 - p.y.abs()) * sign(p.x), (1.0 - p.x.abs()) * sign(p.y)) } else { (p.x, p.y) };
+        let v = Vec3::new(x, y, z);
+        let d = v.dot(n);
+        let c2 = min_cos * min_cos * v.length_squared();
+        if min_cos >= 0.0 { d >= 0.0 && d * d >= c2 } else { d >= 0.0 || d * d <= c2 }
+    }
+
     /// How the light got here.
     pub fn kind(&self) -> PathKind {
         match (self.flags >> 2) & 3 {
@@ -188,6 +213,13 @@ mod tests {
             let m = c.max_element();
             assert!((back - c).abs().max_element() <= m / 255.0, "{c} {back}");
             assert_eq!(p.kind(), PathKind::Caustic);
+            for c in [-0.5f32, 0.0, 0.5, 0.9] {
+                let m = sample_uniform_sphere(rng.next_2d());
+                let exact = p.normal().dot(m) >= c;
+                if (p.normal().dot(m) - c).abs() > 1e-4 {
+                    assert_eq!(p.normal_agrees(m, c), exact);
+                }
+            }
             assert_eq!(p.axis(), LEAF_AXIS);
         }
     }

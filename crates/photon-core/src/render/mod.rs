@@ -94,17 +94,17 @@ pub fn photon_pass<O: Observer>(world: &World, obs: &O, progress: &dyn Progress,
         stats.emit_s += map.trace_s;
         stats.build_s += map.build_s;
         stats.built.push(map.kind);
-        stats.photons_rejected += map.tree.rejected_nonfinite;
+        stats.photons_rejected += map.rejected_nonfinite();
         if map.hit_emission_cap {
             stats.capped.push(map.kind);
         }
         match map.kind {
             MapKind::Global => {
-                stats.global_stored = map.tree.len();
+                stats.global_stored = map.len();
                 stats.global_emitted = map.emitted;
             }
             MapKind::Caustic => {
-                stats.caustic_stored = map.tree.len();
+                stats.caustic_stored = map.len();
                 stats.caustic_emitted = map.emitted;
             }
         }
