@@ -60,11 +60,31 @@ pub fn gather<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, scratch: &
     }
 }
 
+/// Gathers with a first guess of the radius: `hint` is the squared radius the previous nearby
+/// query needed (0 for none). If k photons lie within the guess they are exactly the k nearest
+/// (everything outside is farther); otherwise the search is repeated with the full radius. The
+/// guess saves most of the work of a search that starts with a far too large sphere. `hint` is
+/// updated for the next query; the eye pass resets it at every tile, so results do not depend on
+/// how tiles are spread over threads.
+pub fn gather_with_hint<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons, hint: &mut f32) {
+    let mut done = false;
+    if *hint > 0.0 && *hint < q.max_d2 {
+        gather(map, &GatherQuery { max_d2: *hint, ..*q }, obs, scratch);
+        done = scratch.is_full();
+    }
+    if !done {
+        gather(map, q, obs, scratch);
+    }
+    // Next guess: 1.5 × this radius, enough for the slow change of density between neighbours.
+    *hint = if scratch.is_full() { (scratch.max_d2() * 2.25).min(q.max_d2) } else { q.max_d2 };
+}
+
 /// The radiance estimate from `map` for the diffuse part of `bsdf` at `q`.
 ///
-/// `scratch` is the reusable k-nearest heap; after the call it holds the photons used.
-pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons) -> Rgb {
-    gather(map, q, obs, scratch);
+/// `scratch` is the reusable k-nearest heap; after the call it holds the photons used. `hint`
+/// is the radius guess of [`gather_with_hint`] (pass `&mut 0.0` for none).
+pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons, hint: &mut f32) -> Rgb {
+    gather_with_hint(map, q, obs, scratch, hint);
     if scratch.is_empty() {
         if O::ENABLED {
             obs.estimate(q.p, q.max_d2, 0, Rgb::ZERO);

@@ -12,7 +12,6 @@ use crate::observe::Observer;
 use crate::photon::{MapKind, PhotonMaps, build_photon_maps};
 use crate::scene::Component;
 use crate::world::World;
-use crate::kdtree::NearestPhotons;
 use film::{TileFilm, resolve};
 use rayon::prelude::*;
 use shade::{ShadeScratch, Shader};
@@ -133,7 +132,7 @@ pub fn eye_pass<O: Observer>(world: &World, maps: &PhotonMaps, opts: &RenderOpti
         .map(|&(x0, y0)| {
             let (x1, y1) = ((x0 + TILE).min(w), (y0 + TILE).min(h));
             let mut film = TileFilm::new(x0, y0, x1, y1, filter);
-            let mut scratch = ShadeScratch { nearest: NearestPhotons::new(settings.lookup_size) };
+            let mut scratch = ShadeScratch::new(settings.lookup_size);
             let mut bad = 0;
             for py in y0..y1 {
                 for px in x0..x1 {

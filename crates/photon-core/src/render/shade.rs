@@ -33,6 +33,16 @@ pub struct Shader<'a, O: Observer> {
 pub struct ShadeScratch {
     /// The k-nearest heap, reused.
     pub nearest: NearestPhotons,
+    /// Squared gather radii of the last caustic and global estimates: the next search's first
+    /// guess (see [`crate::estimate::gather_with_hint`]). Reset at every tile.
+    pub hints: [f32; 2],
+}
+
+impl ShadeScratch {
+    /// Fresh scratch space for gathers of `k` photons.
+    pub fn new(k: usize) -> Self {
+        Self { nearest: NearestPhotons::new(k), hints: [0.0; 2] }
+    }
 }
 
 impl<O: Observer> Shader<'_, O> {
@@ -119,13 +129,13 @@ impl<O: Observer> Shader<'_, O> {
         };
         if wants(Component::Caustic) {
             if let Some(map) = &self.maps.caustic {
-                l += estimate_radiance(map, bsdf, &query(None, s.caustic_lookup_radius), self.obs, &mut scratch.nearest);
+                l += estimate_radiance(map, bsdf, &query(None, s.caustic_lookup_radius), self.obs, &mut scratch.nearest, &mut scratch.hints[0]);
             }
         }
         if wants(Component::Indirect) {
             if let Some(map) = &self.maps.global {
                 // Without a caustic map (no specular surface), caustic-kind photons cannot exist.
-                l += estimate_radiance(map, bsdf, &query(Some(PathKind::Indirect), s.global_lookup_radius), self.obs, &mut scratch.nearest);
+                l += estimate_radiance(map, bsdf, &query(Some(PathKind::Indirect), s.global_lookup_radius), self.obs, &mut scratch.nearest, &mut scratch.hints[1]);
             }
             if depth + 1 < s.depth_limit() {
                 if let Some(g) = bsdf.sample_glossy(wo, rng.next_2d()) {
