@@ -1,0 +1,20 @@
+//! Same seed, same image: bit for bit, whatever the number of threads.
+
+mod common;
+use common::*;
+
+fn render(out: &std::path::Path, threads: &str, seed: &str) -> Vec<u8> {
+    photon_ok(&["render", "-o", s(out), "--size", "40x32", "--spp", "3", "--photons", "30000", "--caustic-photons", "10000", "--threads", threads, "--seed", seed]);
+    std::fs::read(out).unwrap()
+}
+
+#[test]
+fn same_seed_same_exr_for_one_and_two_threads() {
+    let d = tmp("det");
+    let a = render(&d.join("a.exr"), "1", "7");
+    let b = render(&d.join("b.exr"), "2", "7");
+    let c = render(&d.join("c.exr"), "3", "7");
+    assert!(a == b && b == c, "images differ between thread counts");
+    let other = render(&d.join("d.exr"), "2", "8");
+    assert_ne!(a, other, "a different seed must give a different image");
+}
