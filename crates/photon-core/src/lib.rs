@@ -16,6 +16,18 @@
 //! No UI, GPU or XML dependency: the scene loader (`photon-scene`), the app and the `photon`
 //! binary depend on this crate, never the reverse. Every pass takes an [`observe::Observer`].
 
+/// Calls an observer hook, `observe!(obs.visit(node, d2))`, only when the observer type is
+/// enabled; with the `strip-observer` feature the call is not even compiled (for the benchmark
+/// that shows the no-op observer already costs nothing).
+macro_rules! observe {
+    ($call:expr) => {
+        // Stripped, the call is still type-checked (so variables count as used) but never run.
+        if !cfg!(feature = "strip-observer") && O::ENABLED {
+            $call;
+        }
+    };
+}
+
 pub mod bsdf;
 pub mod estimate;
 pub mod geometry;

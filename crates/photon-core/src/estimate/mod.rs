@@ -86,9 +86,7 @@ pub fn gather_with_hint<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, 
 pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons, hint: &mut f32) -> Rgb {
     gather_with_hint(map, q, obs, scratch, hint);
     if scratch.is_empty() {
-        if O::ENABLED {
-            obs.estimate(q.p, q.max_d2, 0, Rgb::ZERO);
-        }
+        observe!(obs.estimate(q.p, q.max_d2, 0, Rgb::ZERO));
         return Rgb::ZERO;
     }
     // With fewer than k photons inside the maximum radius, the density is the count over the
@@ -107,9 +105,7 @@ pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQu
     }
     let sum = sum * f;
     let value = sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2));
-    if O::ENABLED {
-        obs.estimate(q.p, r2, scratch.len(), value);
-    }
+    observe!(obs.estimate(q.p, r2, scratch.len(), value));
     value
 }
 

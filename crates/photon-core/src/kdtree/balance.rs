@@ -48,9 +48,7 @@ fn balance_in_order<O: Observer>(pts: &mut [Photon], node: usize, obs: &O) {
     let m = left_subtree_size(n);
     pts.select_nth_unstable_by(m, |a, b| a.position[axis].total_cmp(&b.position[axis]));
     pts[m].set_axis(axis);
-    if O::ENABLED {
-        obs.split(node, axis, pts[m].pos(), (lo, hi));
-    }
+    observe!(obs.split(node, axis, pts[m].pos(), (lo, hi)));
     let (left, rest) = pts.split_at_mut(m);
     let right = &mut rest[1..];
     if n >= PARALLEL_CUTOFF {

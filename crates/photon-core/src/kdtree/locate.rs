@@ -155,9 +155,7 @@ impl KdTree {
                 let ph = &nodes[node];
                 let d2 = ph.pos().distance_squared(p);
                 let id = node as u32 + index_offset;
-                if O::ENABLED {
-                    obs.visit(id as usize, d2);
-                }
+                observe!(obs.visit(id as usize, d2));
                 if d2 < r2 {
                     match filter(ph) {
                         Ok(()) => {
@@ -165,14 +163,10 @@ impl KdTree {
                             if out.is_full() {
                                 r2 = out.max_d2();
                             }
-                            if O::ENABLED {
-                                obs.accept(id as usize, d2, r2);
-                            }
+                            observe!(obs.accept(id as usize, d2, r2));
                         }
                         Err(reason) => {
-                            if O::ENABLED {
-                                obs.reject(id as usize, reason);
-                            }
+                            observe!(obs.reject(id as usize, reason));
                         }
                     }
                 }
@@ -199,9 +193,7 @@ impl KdTree {
                     node = f as usize;
                     break;
                 }
-                if O::ENABLED {
-                    obs.prune((f + index_offset) as usize, plane_d2, r2);
-                }
+                observe!(obs.prune((f + index_offset) as usize, plane_d2, r2));
             }
         }
     }

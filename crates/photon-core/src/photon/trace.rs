@@ -28,24 +28,18 @@ pub fn trace<O: Observer>(
     out: &mut Vec<Photon>,
 ) {
     let Some(start) = emit(world, rng) else { return };
-    if O::ENABLED {
-        obs.emit(path, start.light, start.origin, start.dir, start.power);
-    }
+    observe!(obs.emit(path, start.light, start.origin, start.dir, start.power));
     let mut power = start.power;
     let mut ray = Ray::new(start.origin, start.dir);
     let mut only_specular = true;
     let depth_limit = settings.depth_limit();
     for bounce in 0..=depth_limit {
         let Some(hit) = world.geometry.intersect(&ray) else {
-            if O::ENABLED {
-                obs.bounce(path, ray.origin + ray.dir, BounceEvent::Escape);
-            }
+            observe!(obs.bounce(path, ray.origin + ray.dir, BounceEvent::Escape));
             return;
         };
         if bounce == depth_limit {
-            if O::ENABLED {
-                obs.bounce(path, hit.p, BounceEvent::MaxDepth);
-            }
+            observe!(obs.bounce(path, hit.p, BounceEvent::MaxDepth));
             return;
         }
         let bsdf = world.bsdf(hit.shape);
@@ -97,9 +91,7 @@ pub fn trace<O: Observer>(
             };
             (s, ev)
         };
-        if O::ENABLED {
-            obs.bounce(path, hit.p, if sample.is_none() && event != BounceEvent::Absorb && !front && !bsdf.twosided { BounceEvent::BackFace } else { event });
-        }
+        observe!(obs.bounce(path, hit.p, if sample.is_none() && event != BounceEvent::Absorb && !front && !bsdf.twosided { BounceEvent::BackFace } else { event }));
         let Some(s) = sample else { return };
         if !s.specular {
             only_specular = false;
@@ -130,8 +122,6 @@ fn store<O: Observer>(
     out: &mut Vec<Photon>,
 ) {
     let photon = Photon::new(p, power, incoming, normal, kind, bounce);
-    if O::ENABLED {
-        obs.store(path, map, &photon);
-    }
+    observe!(obs.store(path, map, &photon));
     out.push(photon);
 }
