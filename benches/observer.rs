@@ -24,7 +24,12 @@ fn world() -> World {
 fn run<O: Observer>(world: &World, obs: &O) {
     let mut stats = RenderStats::default();
     let maps = photon_pass(world, obs, &NoProgress, &mut stats);
-    let opts = RenderOptions { width: 96, height: 96, spp: 1, component: Component::All };
+    let opts = RenderOptions {
+        width: 96,
+        height: 96,
+        spp: 1,
+        component: Component::All,
+    };
     eye_pass(world, &maps, &opts, obs, &NoProgress, &mut stats);
 }
 
@@ -33,7 +38,9 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("observer");
     g.sample_size(20);
     g.bench_function("noop", |b| b.iter(|| run(&world, &NoObserver)));
-    g.bench_function("counting", |b| b.iter(|| run(&world, &CountingObserver::default())));
+    g.bench_function("counting", |b| {
+        b.iter(|| run(&world, &CountingObserver::default()))
+    });
     g.finish();
 }
 

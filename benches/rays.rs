@@ -20,7 +20,8 @@ fn bumpy_sphere(n: u32) -> TriMesh {
             let th = std::f32::consts::PI * i as f32 / n as f32;
             let ph = std::f32::consts::TAU * j as f32 / n as f32;
             let r = 0.5 + 0.03 * (7.0 * th).sin() * (5.0 * ph).cos();
-            m.positions.push(Vec3::new(th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin()) * r);
+            m.positions
+                .push(Vec3::new(th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin()) * r);
         }
     }
     for i in 0..n {
@@ -39,7 +40,11 @@ fn rays(seed: u64) -> Vec<Ray> {
     let mut rng = Rng::stream(seed, 0, 0);
     (0..RAYS)
         .map(|_| {
-            let o = Vec3::new(rng.next_f32() * 1.6 - 0.8, rng.next_f32() * 1.6 - 0.8, rng.next_f32() * 1.6 - 0.8);
+            let o = Vec3::new(
+                rng.next_f32() * 1.6 - 0.8,
+                rng.next_f32() * 1.6 - 0.8,
+                rng.next_f32() * 1.6 - 0.8,
+            );
             Ray::new(o, sample_uniform_sphere(rng.next_2d()))
         })
         .collect()
@@ -50,8 +55,16 @@ fn bench(c: &mut Criterion) {
     let cornell = photon_scene::load_file(&root.join("scenes/cornell-box.xml"), &[]).unwrap();
     let mut big = cornell.clone();
     let mesh = bumpy_sphere(224);
-    big.shapes.push(photon_core::scene::Shape { name: "mesh".into(), geometry: ShapeGeometry::Mesh(mesh), bsdf: 0, emission: None });
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    big.shapes.push(photon_core::scene::Shape {
+        name: "mesh".into(),
+        geometry: ShapeGeometry::Mesh(mesh),
+        bsdf: 0,
+        emission: None,
+    });
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
     let rs = rays(1);
     let mut g = c.benchmark_group("rays");
     g.throughput(Throughput::Elements(RAYS as u64));
@@ -60,7 +73,13 @@ fn bench(c: &mut Criterion) {
         let world = World::new(scene);
         println!("{name}: {} primitives", world.geometry.primitive_count());
         g.bench_function(name, |b| {
-            b.iter(|| pool.install(|| rs.par_iter().filter(|r| world.geometry.intersect(r).is_some()).count()))
+            b.iter(|| {
+                pool.install(|| {
+                    rs.par_iter()
+                        .filter(|r| world.geometry.intersect(r).is_some())
+                        .count()
+                })
+            })
         });
     }
     g.finish();

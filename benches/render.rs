@@ -19,16 +19,44 @@ fn world() -> World {
 
 fn bench(c: &mut Criterion) {
     let world = world();
-    let opts = RenderOptions { width: 512, height: 512, spp: 4, component: Component::All };
+    let opts = RenderOptions {
+        width: 512,
+        height: 512,
+        spp: 4,
+        component: Component::All,
+    };
     let mut g = c.benchmark_group("render");
     g.sample_size(10);
-    g.bench_function("cornell-glass-512-4spp/total", |b| b.iter(|| render(&world, &opts, &NoObserver, &NoProgress)));
-    g.bench_function("cornell-glass-512-4spp/photon_pass", |b| {
-        b.iter(|| photon_pass(&world, &NoObserver, &NoProgress, &mut RenderStats::default()))
+    g.bench_function("cornell-glass-512-4spp/total", |b| {
+        b.iter(|| render(&world, &opts, &NoObserver, &NoProgress))
     });
-    let maps = photon_pass(&world, &NoObserver, &NoProgress, &mut RenderStats::default());
+    g.bench_function("cornell-glass-512-4spp/photon_pass", |b| {
+        b.iter(|| {
+            photon_pass(
+                &world,
+                &NoObserver,
+                &NoProgress,
+                &mut RenderStats::default(),
+            )
+        })
+    });
+    let maps = photon_pass(
+        &world,
+        &NoObserver,
+        &NoProgress,
+        &mut RenderStats::default(),
+    );
     g.bench_function("cornell-glass-512-4spp/eye_pass", |b| {
-        b.iter(|| eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, &mut RenderStats::default()))
+        b.iter(|| {
+            eye_pass(
+                &world,
+                &maps,
+                &opts,
+                &NoObserver,
+                &NoProgress,
+                &mut RenderStats::default(),
+            )
+        })
     });
     g.finish();
 }

@@ -7,8 +7,30 @@ use common::*;
 fn render_default_scene_png_and_json() {
     let d = tmp("default");
     let out = d.join("out.png");
-    let v = photon_json(&["render", "-o", s(&out), "--size", "48x40", "--spp", "2", "--photons", "20000", "--caustic-photons", "5000"]);
-    for key in ["emit_s", "build_s", "render_s", "total_s", "bytes_per_photon", "nan_count", "width", "height", "settings"] {
+    let v = photon_json(&[
+        "render",
+        "-o",
+        s(&out),
+        "--size",
+        "48x40",
+        "--spp",
+        "2",
+        "--photons",
+        "20000",
+        "--caustic-photons",
+        "5000",
+    ]);
+    for key in [
+        "emit_s",
+        "build_s",
+        "render_s",
+        "total_s",
+        "bytes_per_photon",
+        "nan_count",
+        "width",
+        "height",
+        "settings",
+    ] {
         assert!(v.get(key).is_some(), "missing {key} in {v}");
     }
     assert_eq!(v["width"], 48);
@@ -19,10 +41,17 @@ fn render_default_scene_png_and_json() {
     assert_eq!(v["photons"]["caustic"]["built"], true);
     let img = image::open(&out).unwrap().to_rgb8();
     assert_eq!(img.dimensions(), (48, 40));
-    let mean: f64 = img.pixels().map(|p| p[0] as f64 + p[1] as f64 + p[2] as f64).sum::<f64>() / (3.0 * 48.0 * 40.0);
+    let mean: f64 = img
+        .pixels()
+        .map(|p| p[0] as f64 + p[1] as f64 + p[2] as f64)
+        .sum::<f64>()
+        / (3.0 * 48.0 * 40.0);
     assert!(mean > 30.0 && mean < 200.0, "mean byte value {mean}");
     // Written atomically: nothing but the image is left in the directory.
-    let names: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let names: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(names.len(), 1, "{names:?}");
 }
 
@@ -47,7 +76,18 @@ fn info_says_what_a_scene_needs() {
 #[test]
 fn diffuse_scene_builds_no_caustic_map() {
     let d = tmp("nocaustic");
-    let v = photon_json(&["render", "scenes/cornell-box.xml", "-o", s(&d.join("a.exr")), "--size", "16x16", "--spp", "1", "--photons", "5000"]);
+    let v = photon_json(&[
+        "render",
+        "scenes/cornell-box.xml",
+        "-o",
+        s(&d.join("a.exr")),
+        "--size",
+        "16x16",
+        "--spp",
+        "1",
+        "--photons",
+        "5000",
+    ]);
     assert_eq!(v["photons"]["caustic"]["built"], false);
     assert_eq!(v["photons"]["global"]["built"], true);
 }
@@ -56,11 +96,18 @@ fn diffuse_scene_builds_no_caustic_map() {
 fn bad_input_is_a_located_error_not_a_panic() {
     let d = tmp("bad");
     let scene = d.join("bad.xml");
-    std::fs::write(&scene, "<scene version=\"3.0.0\">\n  <shape type=\"teapot\"/>\n</scene>\n").unwrap();
+    std::fs::write(
+        &scene,
+        "<scene version=\"3.0.0\">\n  <shape type=\"teapot\"/>\n</scene>\n",
+    )
+    .unwrap();
     let out = photon(&["render", s(&scene), "-o", s(&d.join("x.png"))]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("bad.xml:2:10: unknown shape type 'teapot'"), "{err}");
+    assert!(
+        err.contains("bad.xml:2:10: unknown shape type 'teapot'"),
+        "{err}"
+    );
     assert!(!err.contains("panicked"));
     assert!(!d.join("x.png").exists());
     for args in [
@@ -76,14 +123,26 @@ fn bad_input_is_a_located_error_not_a_panic() {
         let out = photon(&args);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
-        assert!(err.starts_with("error: ") && !err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
     }
 }
 
 #[test]
 fn components_add_up_to_the_whole() {
     let d = tmp("components");
-    let common = ["--size", "24x24", "--spp", "16", "--photons", "30000", "--caustic-photons", "10000"];
+    let common = [
+        "--size",
+        "24x24",
+        "--spp",
+        "16",
+        "--photons",
+        "30000",
+        "--caustic-photons",
+        "10000",
+    ];
     let mut means = std::collections::HashMap::new();
     for c in ["all", "direct", "caustic", "indirect", "specular"] {
         let out = d.join(format!("{c}.exr"));

@@ -4,7 +4,23 @@ mod common;
 use common::*;
 
 fn render(out: &std::path::Path, threads: &str, seed: &str) -> Vec<u8> {
-    photon_ok(&["render", "-o", s(out), "--size", "40x32", "--spp", "3", "--photons", "30000", "--caustic-photons", "10000", "--threads", threads, "--seed", seed]);
+    photon_ok(&[
+        "render",
+        "-o",
+        s(out),
+        "--size",
+        "40x32",
+        "--spp",
+        "3",
+        "--photons",
+        "30000",
+        "--caustic-photons",
+        "10000",
+        "--threads",
+        threads,
+        "--seed",
+        seed,
+    ]);
     std::fs::read(out).unwrap()
 }
 

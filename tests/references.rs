@@ -11,7 +11,14 @@ use photon_core::image::{Image, rel_mse};
 fn check(scene: &str) {
     let d = tmp(scene);
     let out = d.join(format!("{scene}.exr"));
-    let v = photon_json(&["render", &format!("scenes/{scene}.xml"), "-o", s(&out), "--spp", "16"]);
+    let v = photon_json(&[
+        "render",
+        &format!("scenes/{scene}.xml"),
+        "-o",
+        s(&out),
+        "--spp",
+        "16",
+    ]);
     assert_eq!(v["nan_count"], 0);
     let img = Image::read(&out).unwrap();
     let reference = Image::read(&root().join(format!("tests/data/refs/{scene}.exr"))).unwrap();

@@ -12,8 +12,24 @@ fn every_scene_renders_finite() {
         if path.extension().and_then(|e| e.to_str()) != Some("xml") {
             continue;
         }
-        let out = d.join(format!("{}.exr", path.file_stem().unwrap().to_str().unwrap()));
-        let v = photon_json(&["render", s(&path), "-o", s(&out), "--size", "48x48", "--spp", "2", "--photons", "50000", "--caustic-photons", "20000"]);
+        let out = d.join(format!(
+            "{}.exr",
+            path.file_stem().unwrap().to_str().unwrap()
+        ));
+        let v = photon_json(&[
+            "render",
+            s(&path),
+            "-o",
+            s(&out),
+            "--size",
+            "48x48",
+            "--spp",
+            "2",
+            "--photons",
+            "50000",
+            "--caustic-photons",
+            "20000",
+        ]);
         assert_eq!(v["nan_count"], 0, "{}", path.display());
         let img = photon_core::image::Image::read(&out).unwrap();
         assert_eq!(img.nonfinite_count(), 0);

@@ -36,9 +36,16 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let rmse = (se / n).sqrt();
     let ratio = x.mean() / r.mean().max(1e-30);
     if a.json {
-        println!("{}", json!({ "relmse": rel, "rmse": rmse, "max_error": max_err, "mean": x.mean(), "reference_mean": r.mean(), "mean_ratio": ratio }));
+        println!(
+            "{}",
+            json!({ "relmse": rel, "rmse": rmse, "max_error": max_err, "mean": x.mean(), "reference_mean": r.mean(), "mean_ratio": ratio })
+        );
     } else {
-        println!("relMSE {rel:.5}  RMSE {rmse:.5}  max error {max_err:.4}  mean {:.5} vs {:.5} (ratio {ratio:.4})", x.mean(), r.mean());
+        println!(
+            "relMSE {rel:.5}  RMSE {rmse:.5}  max error {max_err:.4}  mean {:.5} vs {:.5} (ratio {ratio:.4})",
+            x.mean(),
+            r.mean()
+        );
     }
     Ok(())
 }

@@ -62,7 +62,15 @@ pub fn run(a: InfoArgs) -> Result<()> {
         "mirror or glass surfaces present: L S+ D paths".to_string()
     };
     let delta_through_glass = specular && world.lights.sources.iter().any(|l| l.is_delta());
-    let photons = if global { sc.settings.global_photons } else { 0 } + if caustic { sc.settings.caustic_photons } else { 0 };
+    let photons = if global {
+        sc.settings.global_photons
+    } else {
+        0
+    } + if caustic {
+        sc.settings.caustic_photons
+    } else {
+        0
+    };
     let bytes = photons * std::mem::size_of::<photon_core::photon::Photon>();
     let s = &sc.settings;
     let v = json!({
@@ -88,16 +96,67 @@ pub fn run(a: InfoArgs) -> Result<()> {
         return Ok(());
     }
     println!("scene        {}", sc.name);
-    println!("film         {}x{}, {} spp", sc.film.width, sc.film.height, sc.spp);
-    println!("geometry     {} shapes: {triangles} triangles, {spheres} spheres", sc.shapes.len());
-    println!("bsdfs        {}", bsdfs.iter().map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", "));
-    println!("lights       {}", if lights.is_empty() { "none (the image will be black)".into() } else { lights.iter().map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", ") });
-    println!("specular     {}", if specular { "yes: mirror/glass paths present" } else { "no" });
-    println!("global map   {}", if global { format!("built, {} photons", s.global_photons) } else { "not built (nothing diffuse is lit)".into() });
-    println!("caustic map  {} ({caustic_why})", if caustic { format!("built, {} photons", s.caustic_photons) } else { "not built".into() });
-    println!("memory       {:.1} MiB of photons ({} bytes each, kd-tree included)", bytes as f64 / (1 << 20) as f64, std::mem::size_of::<photon_core::photon::Photon>());
+    println!(
+        "film         {}x{}, {} spp",
+        sc.film.width, sc.film.height, sc.spp
+    );
+    println!(
+        "geometry     {} shapes: {triangles} triangles, {spheres} spheres",
+        sc.shapes.len()
+    );
+    println!(
+        "bsdfs        {}",
+        bsdfs
+            .iter()
+            .map(|(k, n)| format!("{n} {k}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    println!(
+        "lights       {}",
+        if lights.is_empty() {
+            "none (the image will be black)".into()
+        } else {
+            lights
+                .iter()
+                .map(|(k, n)| format!("{n} {k}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    );
+    println!(
+        "specular     {}",
+        if specular {
+            "yes: mirror/glass paths present"
+        } else {
+            "no"
+        }
+    );
+    println!(
+        "global map   {}",
+        if global {
+            format!("built, {} photons", s.global_photons)
+        } else {
+            "not built (nothing diffuse is lit)".into()
+        }
+    );
+    println!(
+        "caustic map  {} ({caustic_why})",
+        if caustic {
+            format!("built, {} photons", s.caustic_photons)
+        } else {
+            "not built".into()
+        }
+    );
+    println!(
+        "memory       {:.1} MiB of photons ({} bytes each, kd-tree included)",
+        bytes as f64 / (1 << 20) as f64,
+        std::mem::size_of::<photon_core::photon::Photon>()
+    );
     if delta_through_glass {
-        println!("note         point/spot light with specular surfaces: a path-traced reference cannot show its caustics");
+        println!(
+            "note         point/spot light with specular surfaces: a path-traced reference cannot show its caustics"
+        );
     }
     Ok(())
 }

@@ -40,7 +40,9 @@ pub fn run(cli: Cli) -> Result<()> {
         None => {
             use clap::CommandFactory;
             Cli::command().print_help()?;
-            println!("\n\nTry: photon render -o photon.png   (renders the built-in Cornell box with glass)");
+            println!(
+                "\n\nTry: photon render -o photon.png   (renders the built-in Cornell box with glass)"
+            );
             Ok(())
         }
     }
@@ -48,7 +50,9 @@ pub fn run(cli: Cli) -> Result<()> {
 
 /// Parses `-D name=value` definitions.
 fn parse_define(s: &str) -> Result<(String, String), String> {
-    s.split_once('=').map(|(a, b)| (a.to_string(), b.to_string())).ok_or_else(|| format!("'{s}' is not name=value"))
+    s.split_once('=')
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .ok_or_else(|| format!("'{s}' is not name=value"))
 }
 
 /// Loads `path`, or the built-in default scene when none is given.
@@ -56,7 +60,12 @@ fn load_scene(path: Option<&Path>, defines: &[(String, String)]) -> Result<Scene
     match path {
         Some(p) => Ok(photon_scene::load_file(p, defines)?),
         None => {
-            let mut s = photon_scene::load_str(DEFAULT_SCENE, "<default scene: cornell-glass>", Path::new("."), defines)?;
+            let mut s = photon_scene::load_str(
+                DEFAULT_SCENE,
+                "<default scene: cornell-glass>",
+                Path::new("."),
+                defines,
+            )?;
             s.name = "default (cornell-glass)".into();
             Ok(s)
         }
@@ -65,9 +74,15 @@ fn load_scene(path: Option<&Path>, defines: &[(String, String)]) -> Result<Scene
 
 /// Parses `WxH`.
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("'{s}' is not WxH (e.g. 512x512)"))?;
-    let w: u32 = w.parse().map_err(|_| format!("width '{w}' is not a number"))?;
-    let h: u32 = h.parse().map_err(|_| format!("height '{h}' is not a number"))?;
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("'{s}' is not WxH (e.g. 512x512)"))?;
+    let w: u32 = w
+        .parse()
+        .map_err(|_| format!("width '{w}' is not a number"))?;
+    let h: u32 = h
+        .parse()
+        .map_err(|_| format!("height '{h}' is not a number"))?;
     Ok((w, h))
 }
 
@@ -93,17 +108,24 @@ fn check_limits(width: u32, height: u32, spp: u32, photons: usize) -> Result<()>
     }
     // Photon records, the balancing copy and the batch buffers, plus film accumulators.
     let need = photons as u64 * 24 * 3 + width as u64 * height as u64 * 32;
-    if let Some(avail) = available_memory() {
-        if need > avail {
-            bail!("this render needs about {} MiB but only {} MiB are available; use fewer photons or a smaller image", need >> 20, avail >> 20);
-        }
+    if let Some(avail) = available_memory()
+        && need > avail
+    {
+        bail!(
+            "this render needs about {} MiB but only {} MiB are available; use fewer photons or a smaller image",
+            need >> 20,
+            avail >> 20
+        );
     }
     Ok(())
 }
 
 /// A helper for error context on output paths.
 fn ensure_parent(path: &Path) -> Result<PathBuf> {
-    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     if !parent.is_dir() {
         bail!("output directory {} does not exist", parent.display());
     }

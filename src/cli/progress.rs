@@ -14,7 +14,10 @@ pub struct Bars {
 impl Bars {
     /// Bars if stderr is a terminal and `quiet` is false; otherwise nothing is drawn.
     pub fn new(quiet: bool) -> Self {
-        Self { enabled: !quiet && std::io::stderr().is_terminal(), bar: Mutex::new(None) }
+        Self {
+            enabled: !quiet && std::io::stderr().is_terminal(),
+            bar: Mutex::new(None),
+        }
     }
 }
 
@@ -24,7 +27,13 @@ impl Progress for Bars {
             return;
         }
         let bar = ProgressBar::new(total);
-        bar.set_style(ProgressStyle::with_template("{prefix:>8} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta}").unwrap().progress_chars("=> "));
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{prefix:>8} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta}",
+            )
+            .unwrap()
+            .progress_chars("=> "),
+        );
         bar.set_prefix(phase.to_string());
         *self.bar.lock().unwrap() = Some(bar);
     }

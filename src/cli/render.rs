@@ -84,7 +84,9 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
         s.global_lookup_radius = r;
     }
     if let Some(f) = &a.filter {
-        s.filter = FilterKind::parse(f).with_context(|| format!("--filter '{f}' is unknown; allowed: {}", FilterKind::NAMES))?;
+        s.filter = FilterKind::parse(f).with_context(|| {
+            format!("--filter '{f}' is unknown; allowed: {}", FilterKind::NAMES)
+        })?;
     }
     if let Some(ne) = &a.normal_exclusion {
         s.normal_exclusion = match ne.as_str() {
@@ -92,7 +94,9 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
             "off" => None,
             c => match c.parse::<f32>() {
                 Ok(v) if (-1.0..=1.0).contains(&v) => Some(v),
-                _ => bail!("--normal-exclusion '{c}': allowed on, off, or a cosine between -1 and 1"),
+                _ => {
+                    bail!("--normal-exclusion '{c}': allowed on, off, or a cosine between -1 and 1")
+                }
             },
         };
     }
@@ -112,26 +116,54 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
 /// Runs `photon render`.
 pub fn run(a: RenderArgs) -> Result<()> {
     let t0 = Instant::now();
-    let component = Component::parse(&a.component).with_context(|| format!("--component '{}' is unknown; allowed: {}", a.component, Component::NAMES))?;
+    let component = Component::parse(&a.component).with_context(|| {
+        format!(
+            "--component '{}' is unknown; allowed: {}",
+            a.component,
+            Component::NAMES
+        )
+    })?;
     let mut scene = load_scene(a.scene.as_deref(), &a.define)?;
     apply_overrides(&mut scene, &a)?;
-    let ext = a.output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = a
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     if !matches!(ext.as_deref(), Some("png" | "exr")) {
-        bail!("output {}: unsupported format (allowed: .png, .exr)", a.output.display());
+        bail!(
+            "output {}: unsupported format (allowed: .png, .exr)",
+            a.output.display()
+        );
     }
     ensure_parent(&a.output)?;
     let (w, h, spp) = (scene.film.width, scene.film.height, scene.spp);
-    check_limits(w, h, spp, scene.settings.global_photons + scene.settings.caustic_photons)?;
-    if let Some(t) = a.threads {
-        if t == 0 || t > 1024 {
-            bail!("--threads {t} is out of range: 1 to 1024");
-        }
+    check_limits(
+        w,
+        h,
+        spp,
+        scene.settings.global_photons + scene.settings.caustic_photons,
+    )?;
+    if let Some(t) = a.threads
+        && !(1..=1024).contains(&t)
+    {
+        bail!("--threads {t} is out of range: 1 to 1024");
     }
-    let threads = a.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("starting worker threads")?;
+    let threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting worker threads")?;
     let settings = scene.settings.clone();
     let name = scene.name.clone();
-    let opts = RenderOptions { width: w, height: h, spp, component };
+    let opts = RenderOptions {
+        width: w,
+        height: h,
+        spp,
+        component,
+    };
     let bars = Bars::new(a.json);
     let (image, stats) = pool.install(|| {
         let world = World::new(scene);
@@ -140,30 +172,56 @@ pub fn run(a: RenderArgs) -> Result<()> {
     image.write(&a.output)?;
     let total_s = t0.elapsed().as_secs_f64();
     if a.json {
-        println!("{}", report(&name, &a, &opts, &settings, &stats, threads, total_s));
+        println!(
+            "{}",
+            report(&name, &a, &opts, &settings, &stats, threads, total_s)
+        );
     } else {
         eprintln!(
             "{name}: {w}x{h}, {spp} spp, component {}: photons {:.2}s (global {} stored, caustic {}), kd-tree {:.2}s, render {:.2}s, total {:.2}s{} -> {}",
             component.name(),
             stats.emit_s,
             stats.global_stored,
-            if stats.built.contains(&MapKind::Caustic) { stats.caustic_stored.to_string() } else { "not needed".into() },
+            if stats.built.contains(&MapKind::Caustic) {
+                stats.caustic_stored.to_string()
+            } else {
+                "not needed".into()
+            },
             stats.build_s,
             stats.render_s,
             total_s,
-            if stats.nan_count > 0 { format!(", {} NaN/Inf samples dropped", stats.nan_count) } else { String::new() },
+            if stats.nan_count > 0 {
+                format!(", {} NaN/Inf samples dropped", stats.nan_count)
+            } else {
+                String::new()
+            },
             a.output.display()
         );
         for kind in &stats.capped {
-            eprintln!("warning: the {} map reached the emission cap before storing its target; few photon paths reach its surfaces", kind.name());
+            eprintln!(
+                "warning: the {} map reached the emission cap before storing its target; few photon paths reach its surfaces",
+                kind.name()
+            );
         }
     }
     Ok(())
 }
 
-fn report(name: &str, a: &RenderArgs, opts: &RenderOptions, s: &photon_core::scene::PhotonSettings, st: &RenderStats, threads: usize, total_s: f64) -> serde_json::Value {
+fn report(
+    name: &str,
+    a: &RenderArgs,
+    opts: &RenderOptions,
+    s: &photon_core::scene::PhotonSettings,
+    st: &RenderStats,
+    threads: usize,
+    total_s: f64,
+) -> serde_json::Value {
     let map = |k: MapKind, stored: usize, emitted: u64| {
-        if st.built.contains(&k) { json!({ "built": true, "stored": stored, "emitted": emitted }) } else { json!({ "built": false, "stored": 0, "emitted": 0 }) }
+        if st.built.contains(&k) {
+            json!({ "built": true, "stored": stored, "emitted": emitted })
+        } else {
+            json!({ "built": false, "stored": 0, "emitted": 0 })
+        }
     };
     json!({
         "scene": name,

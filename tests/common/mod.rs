@@ -7,13 +7,21 @@ use std::process::{Command, Output};
 
 /// Runs `photon` with `args`.
 pub fn photon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_photon")).args(args).current_dir(root()).output().expect("photon runs")
+    Command::new(env!("CARGO_BIN_EXE_photon"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("photon runs")
 }
 
 /// Runs `photon`, asserts success, returns stdout.
 pub fn photon_ok(args: &[&str]) -> String {
     let out = photon(args);
-    assert!(out.status.success(), "photon {args:?} failed:\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "photon {args:?} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8(out.stdout).unwrap()
 }
 

@@ -20,7 +20,11 @@ impl World {
     pub fn new(scene: Scene) -> Self {
         let geometry = Geometry::build(&scene);
         let lights = Lights::build(&scene);
-        Self { scene, geometry, lights }
+        Self {
+            scene,
+            geometry,
+            lights,
+        }
     }
 
     /// The BSDF of shape `shape`.
@@ -32,11 +36,17 @@ impl World {
     /// True if any surface is a mirror or glass that lights could reach: the caustic map is only
     /// built then.
     pub fn has_specular(&self) -> bool {
-        self.scene.shapes.iter().any(|s| self.scene.bsdfs[s.bsdf].is_specular())
+        self.scene
+            .shapes
+            .iter()
+            .any(|s| self.scene.bsdfs[s.bsdf].is_specular())
     }
 
     /// True if any surface stores photons (has a diffuse part).
     pub fn has_diffuse(&self) -> bool {
-        self.scene.shapes.iter().any(|s| self.scene.bsdfs[s.bsdf].diffuse_reflectance().max_element() > 0.0)
+        self.scene
+            .shapes
+            .iter()
+            .any(|s| self.scene.bsdfs[s.bsdf].diffuse_reflectance().max_element() > 0.0)
     }
 }

@@ -9,24 +9,51 @@ use photon_core::math::{Rgb, Rng};
 use photon_core::observe::NoObserver;
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMap, map::MapPart};
 use photon_core::render::{NoProgress, RenderOptions, render};
-use photon_core::scene::{Camera, Component, Film, FilterKind, FovAxis, Light, PhotonSettings, PixelFilter, Scene, Shape, ShapeGeometry};
+use photon_core::scene::{
+    Camera, Component, Film, FilterKind, FovAxis, Light, PhotonSettings, PixelFilter, Scene, Shape,
+    ShapeGeometry,
+};
 
 fn furnace_scene(rho: f32, intensity: f32) -> Scene {
     Scene {
         name: "furnace".into(),
         // Camera at the centre of the unit sphere, looking along +z.
-        camera: Camera { to_world: Mat4::IDENTITY, fov_deg: 60.0, fov_axis: FovAxis::X, near_clip: 0.0, far_clip: 1e4 },
-        film: Film { width: 32, height: 32, filter: PixelFilter::Box },
+        camera: Camera {
+            to_world: Mat4::IDENTITY,
+            fov_deg: 60.0,
+            fov_axis: FovAxis::X,
+            near_clip: 0.0,
+            far_clip: 1e4,
+        },
+        film: Film {
+            width: 32,
+            height: 32,
+            filter: PixelFilter::Box,
+        },
         spp: 4,
         shapes: vec![Shape {
             name: "sphere".into(),
-            geometry: ShapeGeometry::Sphere { center: Vec3::ZERO, radius: 1.0, flip_normals: true },
+            geometry: ShapeGeometry::Sphere {
+                center: Vec3::ZERO,
+                radius: 1.0,
+                flip_normals: true,
+            },
             bsdf: 0,
             emission: None,
         }],
         bsdfs: vec![Bsdf::diffuse(Rgb::splat(rho))],
-        lights: vec![Light::Point { position: Vec3::new(0.0, 0.0, 0.0), intensity: Rgb::splat(intensity) }],
-        settings: PhotonSettings { global_photons: 200_000, caustic_photons: 0, lookup_size: 200, global_lookup_radius: 0.5, filter: FilterKind::None, ..PhotonSettings::default() },
+        lights: vec![Light::Point {
+            position: Vec3::new(0.0, 0.0, 0.0),
+            intensity: Rgb::splat(intensity),
+        }],
+        settings: PhotonSettings {
+            global_photons: 200_000,
+            caustic_photons: 0,
+            lookup_size: 200,
+            global_lookup_radius: 0.5,
+            filter: FilterKind::None,
+            ..PhotonSettings::default()
+        },
     }
 }
 
@@ -36,25 +63,66 @@ fn furnace_scene(rho: f32, intensity: f32) -> Scene {
 #[test]
 fn closed_sphere_furnace_radiance_is_one() {
     let world = World::new(furnace_scene(0.5, std::f32::consts::PI));
-    let opts = RenderOptions { width: 32, height: 32, spp: 4, component: Component::All };
+    let opts = RenderOptions {
+        width: 32,
+        height: 32,
+        spp: 4,
+        component: Component::All,
+    };
     let (img, stats) = render(&world, &opts, &NoObserver, &NoProgress);
     assert_eq!(stats.nan_count, 0);
     let mean = img.mean();
-    assert!((mean - 1.0).abs() < 0.03, "mean radiance {mean}, expected 1 within 3%");
-    let worst = img.data.iter().map(|c| (c.x - 1.0).abs()).fold(0.0f32, f32::max);
+    assert!(
+        (mean - 1.0).abs() < 0.03,
+        "mean radiance {mean}, expected 1 within 3%"
+    );
+    let worst = img
+        .data
+        .iter()
+        .map(|c| (c.x - 1.0).abs())
+        .fold(0.0f32, f32::max);
     assert!(worst < 0.1, "worst pixel off by {worst}");
     // The two halves of the answer separately: direct ρ/π · I/R² = 0.5, indirect the rest.
-    let (direct, _) = render(&world, &RenderOptions { component: Component::Direct, ..opts.clone() }, &NoObserver, &NoProgress);
-    assert!((direct.mean() - 0.5).abs() < 0.005, "direct {}", direct.mean());
-    let (indirect, _) = render(&world, &RenderOptions { component: Component::Indirect, ..opts }, &NoObserver, &NoProgress);
-    assert!((indirect.mean() - 0.5).abs() < 0.02, "indirect {}", indirect.mean());
+    let (direct, _) = render(
+        &world,
+        &RenderOptions {
+            component: Component::Direct,
+            ..opts.clone()
+        },
+        &NoObserver,
+        &NoProgress,
+    );
+    assert!(
+        (direct.mean() - 0.5).abs() < 0.005,
+        "direct {}",
+        direct.mean()
+    );
+    let (indirect, _) = render(
+        &world,
+        &RenderOptions {
+            component: Component::Indirect,
+            ..opts
+        },
+        &NoObserver,
+        &NoProgress,
+    );
+    assert!(
+        (indirect.mean() - 0.5).abs() < 0.02,
+        "indirect {}",
+        indirect.mean()
+    );
 }
 
 #[test]
 fn furnace_scales_with_albedo() {
     // ρ = 0.8: L = ρ I / (π R² (1 − ρ)) = 0.8 · π / (π · 0.2) = 4.
     let world = World::new(furnace_scene(0.8, std::f32::consts::PI));
-    let opts = RenderOptions { width: 16, height: 16, spp: 2, component: Component::All };
+    let opts = RenderOptions {
+        width: 16,
+        height: 16,
+        spp: 2,
+        component: Component::All,
+    };
     let (img, _) = render(&world, &opts, &NoObserver, &NoProgress);
     assert!((img.mean() / 4.0 - 1.0).abs() < 0.03, "mean {}", img.mean());
 }
@@ -69,12 +137,23 @@ fn uniformly_lit_plane() {
     let photons: Vec<Photon> = (0..n)
         .map(|_| {
             let p = Vec3::new(rng.next_f32() * 10.0, rng.next_f32() * 10.0, 0.0);
-            Photon::new(p, Rgb::splat(total_power), Vec3::Z, Vec3::Z, PathKind::Indirect, 1)
+            Photon::new(
+                p,
+                Rgb::splat(total_power),
+                Vec3::Z,
+                Vec3::Z,
+                PathKind::Indirect,
+                1,
+            )
         })
         .collect();
     let map = PhotonMap {
         kind: MapKind::Global,
-        parts: vec![MapPart { kind: PathKind::Indirect, tree: KdTree::balance(photons, &NoObserver), offset: 0 }],
+        parts: vec![MapPart {
+            kind: PathKind::Indirect,
+            tree: KdTree::balance(photons, &NoObserver),
+            offset: 0,
+        }],
         emitted: n,
         power_scale: 1.0 / n as f32,
         trace_s: 0.0,
@@ -82,21 +161,40 @@ fn uniformly_lit_plane() {
         hit_emission_cap: false,
     };
     let exact = total_power / 100.0;
-    for filter in [FilterKind::None, FilterKind::Cone { k: 1.1 }, FilterKind::Gaussian] {
+    for filter in [
+        FilterKind::None,
+        FilterKind::Cone { k: 1.1 },
+        FilterKind::Gaussian,
+    ] {
         let mut scratch = NearestPhotons::new(200);
         let mut sum = 0.0f64;
         let mut count = 0;
         for i in 0..10 {
             for j in 0..10 {
                 let p = Vec3::new(2.0 + 0.6 * i as f32, 2.0 + 0.6 * j as f32, 0.0);
-                let q = GatherQuery { p, n: Vec3::Z, wo: Vec3::Z, k: 200, max_d2: 1.0, kind: None, normal_cos: Some(0.9), filter };
+                let q = GatherQuery {
+                    p,
+                    n: Vec3::Z,
+                    wo: Vec3::Z,
+                    k: 200,
+                    max_d2: 1.0,
+                    kind: None,
+                    normal_cos: Some(0.9),
+                    filter,
+                };
                 let e = estimate_flux_density(&map, &q, &NoObserver, &mut scratch).x;
-                assert!((e / exact - 1.0).abs() < 0.35, "{filter:?} at {p}: {e} vs {exact}");
+                assert!(
+                    (e / exact - 1.0).abs() < 0.35,
+                    "{filter:?} at {p}: {e} vs {exact}"
+                );
                 sum += e as f64;
                 count += 1;
             }
         }
         let mean = sum / count as f64;
-        assert!((mean / exact as f64 - 1.0).abs() < 0.02, "{filter:?}: mean {mean} vs exact {exact}");
+        assert!(
+            (mean / exact as f64 - 1.0).abs() < 0.02,
+            "{filter:?}: mean {mean} vs exact {exact}"
+        );
     }
 }

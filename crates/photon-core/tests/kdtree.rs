@@ -10,35 +10,71 @@ use proptest::prelude::*;
 
 fn photon(p: Vec3, i: usize) -> Photon {
     // The normal alternates so the filter test has something to reject.
-    let n = if i % 3 == 0 { Vec3::X } else { Vec3::Z };
+    let n = if i.is_multiple_of(3) {
+        Vec3::X
+    } else {
+        Vec3::Z
+    };
     Photon::new(p, Rgb::ONE, Vec3::Z, n, PathKind::Indirect, 1)
 }
 
-fn brute(points: &[Photon], q: Vec3, k: usize, max_d2: f32, keep: impl Fn(&Photon) -> bool) -> Vec<f32> {
-    let mut d: Vec<f32> = points.iter().filter(|p| keep(p)).map(|p| p.pos().distance_squared(q)).filter(|&d| d < max_d2).collect();
+fn brute(
+    points: &[Photon],
+    q: Vec3,
+    k: usize,
+    max_d2: f32,
+    keep: impl Fn(&Photon) -> bool,
+) -> Vec<f32> {
+    let mut d: Vec<f32> = points
+        .iter()
+        .filter(|p| keep(p))
+        .map(|p| p.pos().distance_squared(q))
+        .filter(|&d| d < max_d2)
+        .collect();
     d.sort_by(f32::total_cmp);
     d.truncate(k);
     d
 }
 
 fn check(points: Vec<Vec3>, queries: &[Vec3], k: usize, max_d2: f32) {
-    let photons: Vec<Photon> = points.iter().enumerate().map(|(i, &p)| photon(p, i)).collect();
+    let photons: Vec<Photon> = points
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| photon(p, i))
+        .collect();
     let tree = KdTree::balance(photons.clone(), &NoObserver);
     assert_eq!(tree.len(), photons.len());
     let mut out = NearestPhotons::new(k);
     for &q in queries {
         tree.locate_nearest(q, k, max_d2, |_| Ok(()), &NoObserver, &mut out);
         let got: Vec<f32> = out.sorted().iter().map(|n| n.d2).collect();
-        assert_eq!(got, brute(&photons, q, k, max_d2, |_| true), "query {q}, k {k}, n {}", photons.len());
+        assert_eq!(
+            got,
+            brute(&photons, q, k, max_d2, |_| true),
+            "query {q}, k {k}, n {}",
+            photons.len()
+        );
         // Indices point at photons at those distances.
         for n in out.sorted() {
-            assert_eq!(tree.photons()[n.index as usize].pos().distance_squared(q), n.d2);
+            assert_eq!(
+                tree.photons()[n.index as usize].pos().distance_squared(q),
+                n.d2
+            );
         }
         // With the normal filter (the corner fix), rejected photons do not count toward k.
-        let filter = |p: &Photon| if p.normal().dot(Vec3::Z) > 0.5 { Ok(()) } else { Err(Rejection::Normal) };
+        let filter = |p: &Photon| {
+            if p.normal().dot(Vec3::Z) > 0.5 {
+                Ok(())
+            } else {
+                Err(Rejection::Normal)
+            }
+        };
         tree.locate_nearest(q, k, max_d2, filter, &NoObserver, &mut out);
         let got: Vec<f32> = out.sorted().iter().map(|n| n.d2).collect();
-        assert_eq!(got, brute(&photons, q, k, max_d2, |p| p.normal().dot(Vec3::Z) > 0.5));
+        assert_eq!(
+            got,
+            brute(&photons, q, k, max_d2, |p| p.normal().dot(Vec3::Z) > 0.5)
+        );
         // Fixed-radius query.
         let mut found: Vec<f32> = Vec::new();
         tree.locate_in_radius(q, max_d2, |_, d2| found.push(d2));
@@ -89,7 +125,12 @@ fn degenerate_sets() {
     // All identical: every distance ties.
     check(vec![Vec3::splat(0.5); 1000], &qs, 50, 100.0);
     // k larger than the map.
-    check((0..20).map(|i| Vec3::splat(i as f32 * 0.1)).collect(), &qs, 1000, 1e6);
+    check(
+        (0..20).map(|i| Vec3::splat(i as f32 * 0.1)).collect(),
+        &qs,
+        1000,
+        1e6,
+    );
     // Radius zero finds nothing; k zero finds nothing.
     let tree = KdTree::balance(vec![photon(Vec3::ZERO, 0)], &NoObserver);
     let mut out = NearestPhotons::new(4);
@@ -112,7 +153,11 @@ fn nonfinite_photons_are_rejected_and_counted() {
 #[test]
 fn large_tree_matches_brute_force() {
     let mut rng = photon_core::math::Rng::stream(1, 2, 3);
-    let pts: Vec<Vec3> = (0..100_000).map(|_| Vec3::new(rng.next_f32(), rng.next_f32() * 0.5, rng.next_f32() * 0.01)).collect();
-    let qs: Vec<Vec3> = (0..50).map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), 0.0)).collect();
+    let pts: Vec<Vec3> = (0..100_000)
+        .map(|_| Vec3::new(rng.next_f32(), rng.next_f32() * 0.5, rng.next_f32() * 0.01))
+        .collect();
+    let qs: Vec<Vec3> = (0..50)
+        .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), 0.0))
+        .collect();
     check(pts, &qs, 100, 0.04);
 }

@@ -6,7 +6,9 @@ use crate::shapes::build_shape;
 use crate::xml::{Node, Source};
 use glam::{Mat4, Vec3};
 use photon_core::bsdf::{Bsdf, BsdfKind};
-use photon_core::scene::{Camera, Film, FilterKind, FovAxis, Light, PhotonSettings, PixelFilter, Scene};
+use photon_core::scene::{
+    Camera, Film, FilterKind, FovAxis, Light, PhotonSettings, PixelFilter, Scene,
+};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -36,14 +38,27 @@ impl Ctx<'_> {
 
     /// The `type` attribute of an object element.
     pub fn type_of<'n>(&self, n: &'n Node, allowed: &str) -> Result<&'n str, LoadError> {
-        n.attr("type").map(|a| a.value.as_str()).ok_or_else(|| self.err(n.pos, format!("<{}> needs a type attribute (allowed: {allowed})", n.tag)))
+        n.attr("type").map(|a| a.value.as_str()).ok_or_else(|| {
+            self.err(
+                n.pos,
+                format!("<{}> needs a type attribute (allowed: {allowed})", n.tag),
+            )
+        })
     }
 
     /// Rejects attributes other than `allowed` on an object element.
     pub fn check_attrs(&self, n: &Node, allowed: &[&str]) -> Result<(), LoadError> {
         for a in &n.attrs {
             if !allowed.contains(&a.name.as_str()) {
-                return Err(self.err(a.pos, format!("unknown attribute '{}' of <{}>; accepted: {}", a.name, n.tag, allowed.join(", "))));
+                return Err(self.err(
+                    a.pos,
+                    format!(
+                        "unknown attribute '{}' of <{}>; accepted: {}",
+                        a.name,
+                        n.tag,
+                        allowed.join(", ")
+                    ),
+                ));
             }
         }
         Ok(())
@@ -53,7 +68,13 @@ impl Ctx<'_> {
     pub fn only_properties(&self, n: &Node, what: &str) -> Result<(), LoadError> {
         for c in &n.children {
             if !crate::props::PROPERTY_TAGS.contains(&c.tag.as_str()) {
-                return Err(self.err(c.pos, format!("unexpected <{}> inside {what}; only properties belong here", c.tag)));
+                return Err(self.err(
+                    c.pos,
+                    format!(
+                        "unexpected <{}> inside {what}; only properties belong here",
+                        c.tag
+                    ),
+                ));
             }
         }
         Ok(())
@@ -72,7 +93,11 @@ impl Ctx<'_> {
 }
 
 /// Replaces `$name` in every attribute value (defaults first-wins, overrides win over defaults).
-fn substitute(src: &Source, node: &mut Node, vars: &HashMap<String, String>) -> Result<(), LoadError> {
+fn substitute(
+    src: &Source,
+    node: &mut Node,
+    vars: &HashMap<String, String>,
+) -> Result<(), LoadError> {
     for a in &mut node.attrs {
         if !a.value.contains('$') {
             continue;
@@ -82,15 +107,28 @@ fn substitute(src: &Source, node: &mut Node, vars: &HashMap<String, String>) -> 
         while let Some(i) = rest.find('$') {
             out.push_str(&rest[..i]);
             let tail = &rest[i + 1..];
-            let end = tail.find(|c: char| !(c.is_alphanumeric() || c == '_')).unwrap_or(tail.len());
+            let end = tail
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .unwrap_or(tail.len());
             let name = &tail[..end];
             match vars.get(name) {
                 Some(v) => out.push_str(v),
                 None => {
                     let mut known: Vec<&String> = vars.keys().collect();
                     known.sort();
-                    let known = if known.is_empty() { "none".to_string() } else { known.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ") };
-                    return Err(src.error(a.pos, format!("'${name}' has no <default>; defined: {known}")));
+                    let known = if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known
+                            .iter()
+                            .map(|s| s.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    };
+                    return Err(src.error(
+                        a.pos,
+                        format!("'${name}' has no <default>; defined: {known}"),
+                    ));
                 }
             }
             rest = &tail[end..];
@@ -104,14 +142,36 @@ fn substitute(src: &Source, node: &mut Node, vars: &HashMap<String, String>) -> 
     Ok(())
 }
 
-pub fn build_scene(src: &Source, mut root: Node, base_dir: &Path, overrides: &[(String, String)]) -> Result<Scene, LoadError> {
+pub fn build_scene(
+    src: &Source,
+    mut root: Node,
+    base_dir: &Path,
+    overrides: &[(String, String)],
+) -> Result<Scene, LoadError> {
     if root.tag != "scene" {
-        return Err(src.error(root.pos, format!("the root element must be <scene version=\"3.0.0\">, not <{}>", root.tag)));
+        return Err(src.error(
+            root.pos,
+            format!(
+                "the root element must be <scene version=\"3.0.0\">, not <{}>",
+                root.tag
+            ),
+        ));
     }
     match root.attr("version") {
-        None => return Err(src.error(root.pos, "<scene> needs a version attribute (e.g. version=\"3.0.0\")")),
+        None => {
+            return Err(src.error(
+                root.pos,
+                "<scene> needs a version attribute (e.g. version=\"3.0.0\")",
+            ));
+        }
         Some(v) if !v.value.starts_with("3.") && !v.value.starts_with("2.") => {
-            return Err(src.error(v.pos, format!("scene version '{}' is not supported (allowed: 3.x)", v.value)));
+            return Err(src.error(
+                v.pos,
+                format!(
+                    "scene version '{}' is not supported (allowed: 3.x)",
+                    v.value
+                ),
+            ));
         }
         _ => {}
     }
@@ -122,7 +182,8 @@ pub fn build_scene(src: &Source, mut root: Node, base_dir: &Path, overrides: &[(
             let (Some(n), Some(v)) = (c.attr("name"), c.attr("value")) else {
                 return Err(src.error(c.pos, "<default> needs name and value attributes"));
             };
-            vars.entry(n.value.clone()).or_insert_with(|| v.value.clone());
+            vars.entry(n.value.clone())
+                .or_insert_with(|| v.value.clone());
         }
     }
     for (k, v) in overrides {
@@ -131,10 +192,21 @@ pub fn build_scene(src: &Source, mut root: Node, base_dir: &Path, overrides: &[(
     substitute(src, &mut root, &vars)?;
 
     // Stage 3: objects. BSDFs with ids first, so shapes may refer to ones defined later.
-    let mut ctx = Ctx { src, base_dir, bsdf_ids: HashMap::new(), bsdfs: Vec::new(), default_bsdf: None };
+    let mut ctx = Ctx {
+        src,
+        base_dir,
+        bsdf_ids: HashMap::new(),
+        bsdfs: Vec::new(),
+        default_bsdf: None,
+    };
     for c in &root.children {
         if c.tag == "bsdf" {
-            let id = c.attr("id").ok_or_else(|| src.error(c.pos, "a <bsdf> at scene level needs an id so shapes can refer to it"))?;
+            let id = c.attr("id").ok_or_else(|| {
+                src.error(
+                    c.pos,
+                    "a <bsdf> at scene level needs an id so shapes can refer to it",
+                )
+            })?;
             if ctx.bsdf_ids.contains_key(&id.value) {
                 return Err(src.error(id.pos, format!("id '{}' is defined twice", id.value)));
             }
@@ -166,13 +238,27 @@ pub fn build_scene(src: &Source, mut root: Node, base_dir: &Path, overrides: &[(
             }
             "shape" => shapes.push(build_shape(&mut ctx, c, shapes.len())?),
             "emitter" => lights.push(build_emitter(&ctx, c)?),
-            other => return Err(src.error(c.pos, format!("unknown element <{other}> in <scene>; accepted: {SCENE_CHILDREN}"))),
+            other => {
+                return Err(src.error(
+                    c.pos,
+                    format!("unknown element <{other}> in <scene>; accepted: {SCENE_CHILDREN}"),
+                ));
+            }
         }
     }
     let Some((camera, film, spp)) = sensor else {
         return Err(src.error(root.pos, "the scene has no <sensor type=\"perspective\">"));
     };
-    Ok(Scene { name: String::new(), camera, film, spp, shapes, bsdfs: ctx.bsdfs, lights, settings })
+    Ok(Scene {
+        name: String::new(),
+        camera,
+        film,
+        spp,
+        shapes,
+        bsdfs: ctx.bsdfs,
+        lights,
+        settings,
+    })
 }
 
 pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
@@ -183,15 +269,27 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         let inner: Vec<&Node> = n.children.iter().filter(|c| c.tag == "bsdf").collect();
         for c in &n.children {
             if c.tag != "bsdf" {
-                return Err(ctx.err(c.pos, format!("unexpected <{}> in {what}; it wraps exactly one <bsdf>", c.tag)));
+                return Err(ctx.err(
+                    c.pos,
+                    format!(
+                        "unexpected <{}> in {what}; it wraps exactly one <bsdf>",
+                        c.tag
+                    ),
+                ));
             }
         }
         let [inner] = inner.as_slice() else {
-            return Err(ctx.err(n.pos, format!("{what} wraps exactly one <bsdf>, found {}", inner.len())));
+            return Err(ctx.err(
+                n.pos,
+                format!("{what} wraps exactly one <bsdf>, found {}", inner.len()),
+            ));
         };
         let mut b = build_bsdf(ctx, inner)?;
         if b.is_specular() {
-            return Err(ctx.err(inner.pos, "twosided wraps diffuse or phong BSDFs (mirrors and glass are handled as they are)"));
+            return Err(ctx.err(
+                inner.pos,
+                "twosided wraps diffuse or phong BSDFs (mirrors and glass are handled as they are)",
+            ));
         }
         b.twosided = true;
         return Ok(b);
@@ -201,8 +299,16 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         "diffuse" => (&["reflectance"], None),
         "conductor" => (&["material"], None),
         "dielectric" => (&["int_ior", "ext_ior"], None),
-        "phong" => (&["diffuse_reflectance", "specular_reflectance", "exponent"], None),
-        other => return Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown BSDF type '{other}'; accepted: {BSDF_TYPES}"))),
+        "phong" => (
+            &["diffuse_reflectance", "specular_reflectance", "exponent"],
+            None,
+        ),
+        other => {
+            return Err(ctx.err(
+                n.attr("type").map_or(n.pos, |a| a.pos),
+                format!("unknown BSDF type '{other}'; accepted: {BSDF_TYPES}"),
+            ));
+        }
     };
     let _: Option<()> = kind;
     let p = Props::new(ctx.src, n, what.clone(), accepted);
@@ -210,7 +316,10 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         "diffuse" => {
             let r = p.rgb_nonneg("reflectance", Vec3::splat(0.5))?;
             if r.max_element() > 1.0 {
-                return Err(ctx.err(n.pos, format!("reflectance of {what} exceeds 1: the surface would create energy")));
+                return Err(ctx.err(
+                    n.pos,
+                    format!("reflectance of {what} exceeds 1: the surface would create energy"),
+                ));
             }
             BsdfKind::Diffuse { reflectance: r }
         }
@@ -237,15 +346,26 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             if (kd + ks).max_element() > 1.0 + 1e-6 {
                 return Err(ctx.err(n.pos, format!("{what}: diffuse_reflectance + specular_reflectance exceeds 1 in some channel; energy-conserving Phong needs their sum ≤ 1")));
             }
-            BsdfKind::Phong { diffuse: kd, specular: ks, exponent: e }
+            BsdfKind::Phong {
+                diffuse: kd,
+                specular: ks,
+                exponent: e,
+            }
         }
     };
     p.finish()?;
-    Ok(Bsdf { kind, twosided: false })
+    Ok(Bsdf {
+        kind,
+        twosided: false,
+    })
 }
 
 fn ior(p: &Props, name: &str, default: f32) -> Result<f32, LoadError> {
-    let named = if p.tag_of(name) == Some("string") { p.string(name)? } else { None };
+    let named = if p.tag_of(name) == Some("string") {
+        p.string(name)?
+    } else {
+        None
+    };
     let v = if let Some((s, pos)) = named {
         match s.as_str() {
             "vacuum" => 1.0,
@@ -259,8 +379,11 @@ fn ior(p: &Props, name: &str, default: f32) -> Result<f32, LoadError> {
     } else {
         p.float(name, default)?
     };
-    if v < 1.0 || v > 10.0 {
-        return Err(p.src.error(p.node.pos, format!("{name} = {v} is out of range (allowed: 1 to 10)")));
+    if !(1.0..=10.0).contains(&v) {
+        return Err(p.src.error(
+            p.node.pos,
+            format!("{name} = {v} is out of range (allowed: 1 to 10)"),
+        ));
     }
     Ok(v)
 }
@@ -274,13 +397,32 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
     let depth = |v: i64| if v < 0 { None } else { Some(v as u32) };
     match ty {
         "photon_mapper" => {
-            let p = Props::new(ctx.src, n, what, &[
-                "global_photons", "caustic_photons", "lookup_size", "global_lookup_radius", "caustic_lookup_radius",
-                "filter", "normal_exclusion", "normal_threshold", "max_depth", "rr_depth", "seed",
-            ]);
+            let p = Props::new(
+                ctx.src,
+                n,
+                what,
+                &[
+                    "global_photons",
+                    "caustic_photons",
+                    "lookup_size",
+                    "global_lookup_radius",
+                    "caustic_lookup_radius",
+                    "filter",
+                    "normal_exclusion",
+                    "normal_threshold",
+                    "max_depth",
+                    "rr_depth",
+                    "seed",
+                ],
+            );
             let filter = match p.string("filter")? {
                 None => d.filter,
-                Some((s, pos)) => FilterKind::parse(&s).ok_or_else(|| ctx.err(pos, format!("unknown filter '{s}'; accepted: {}", FilterKind::NAMES)))?,
+                Some((s, pos)) => FilterKind::parse(&s).ok_or_else(|| {
+                    ctx.err(
+                        pos,
+                        format!("unknown filter '{s}'; accepted: {}", FilterKind::NAMES),
+                    )
+                })?,
             };
             let radius = |name: &str, default: f32| -> Result<f32, LoadError> {
                 let r = p.float(name, default)?;
@@ -294,13 +436,27 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                 return Err(ctx.err(n.pos, "normal_threshold is a cosine: allowed -1 to 1"));
             }
             let s = PhotonSettings {
-                global_photons: p.int_in("global_photons", d.global_photons as i64, 0, MAX_PHOTONS)? as usize,
-                caustic_photons: p.int_in("caustic_photons", d.caustic_photons as i64, 0, MAX_PHOTONS)? as usize,
+                global_photons: p.int_in(
+                    "global_photons",
+                    d.global_photons as i64,
+                    0,
+                    MAX_PHOTONS,
+                )? as usize,
+                caustic_photons: p.int_in(
+                    "caustic_photons",
+                    d.caustic_photons as i64,
+                    0,
+                    MAX_PHOTONS,
+                )? as usize,
                 lookup_size: p.int_in("lookup_size", d.lookup_size as i64, 1, 10_000)? as usize,
                 global_lookup_radius: radius("global_lookup_radius", d.global_lookup_radius)?,
                 caustic_lookup_radius: radius("caustic_lookup_radius", d.caustic_lookup_radius)?,
                 filter,
-                normal_exclusion: if p.boolean("normal_exclusion", true)? { Some(threshold) } else { None },
+                normal_exclusion: if p.boolean("normal_exclusion", true)? {
+                    Some(threshold)
+                } else {
+                    None
+                },
                 max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?),
                 rr_depth: p.int_in("rr_depth", d.rr_depth as i64, 0, 100_000)? as u32,
                 seed: p.int_in("seed", 0, 0, i64::MAX)? as u64,
@@ -312,12 +468,18 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
             // Mitsuba's own path tracer element: accepted so its scenes load unchanged; the
             // photon settings take their defaults and the depth limit carries over.
             let p = Props::new(ctx.src, n, what, &["max_depth", "rr_depth"]);
-            let s = PhotonSettings { max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?), ..d };
+            let s = PhotonSettings {
+                max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?),
+                ..d
+            };
             let _ = p.int_in("rr_depth", 5, 0, 100_000)?;
             p.finish()?;
             Ok(s)
         }
-        other => Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown integrator type '{other}'; accepted: photon_mapper, path"))),
+        other => Err(ctx.err(
+            n.attr("type").map_or(n.pos, |a| a.pos),
+            format!("unknown integrator type '{other}'; accepted: photon_mapper, path"),
+        )),
     }
 }
 
@@ -325,9 +487,16 @@ fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
     ctx.check_attrs(n, &["type", "id", "name"])?;
     let ty = ctx.type_of(n, "perspective")?;
     if ty != "perspective" {
-        return Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown sensor type '{ty}'; accepted: perspective")));
+        return Err(ctx.err(
+            n.attr("type").map_or(n.pos, |a| a.pos),
+            format!("unknown sensor type '{ty}'; accepted: perspective"),
+        ));
     }
-    let mut film = Film { width: 768, height: 576, filter: PixelFilter::Gaussian { stddev: 0.5 } };
+    let mut film = Film {
+        width: 768,
+        height: 576,
+        filter: PixelFilter::Gaussian { stddev: 0.5 },
+    };
     let mut spp = 4u32;
     let mut seen_film = false;
     let mut seen_sampler = false;
@@ -348,24 +517,45 @@ fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
                 ctx.check_attrs(c, &["type", "id", "name"])?;
                 let ty = ctx.type_of(c, "independent")?;
                 if ty != "independent" && ty != "stratified" {
-                    return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), format!("unknown sampler type '{ty}'; accepted: independent, stratified")));
+                    return Err(ctx.err(
+                        c.attr("type").map_or(c.pos, |a| a.pos),
+                        format!("unknown sampler type '{ty}'; accepted: independent, stratified"),
+                    ));
                 }
                 ctx.only_properties(c, "<sampler>")?;
-                let p = Props::new(ctx.src, c, format!("<sampler type=\"{ty}\">"), &["sample_count", "seed"]);
+                let p = Props::new(
+                    ctx.src,
+                    c,
+                    format!("<sampler type=\"{ty}\">"),
+                    &["sample_count", "seed"],
+                );
                 spp = p.int_in("sample_count", 4, 1, MAX_SPP)? as u32;
                 let _ = p.int("seed", 0)?;
                 p.finish()?;
             }
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
-            other => return Err(ctx.err(c.pos, format!("unexpected <{other}> inside <sensor>; accepted: film, sampler and properties"))),
+            other => return Err(ctx.err(
+                c.pos,
+                format!(
+                    "unexpected <{other}> inside <sensor>; accepted: film, sampler and properties"
+                ),
+            )),
         }
     }
-    let p = Props::new(ctx.src, n, "<sensor type=\"perspective\">".into(), &["fov", "fov_axis", "to_world", "near_clip", "far_clip"]);
+    let p = Props::new(
+        ctx.src,
+        n,
+        "<sensor type=\"perspective\">".into(),
+        &["fov", "fov_axis", "to_world", "near_clip", "far_clip"],
+    );
     // Without fov, Mitsuba derives it from a 50 mm lens on a 36×24 mm film: diagonal 2·atan(43.27/100).
     let fov_given = p.float_opt("fov")?;
     let fov = fov_given.unwrap_or(46.793);
     if !(fov > 0.0 && fov < 180.0) {
-        return Err(ctx.err(n.pos, format!("fov {fov} is out of range (allowed: between 0 and 180 degrees)")));
+        return Err(ctx.err(
+            n.pos,
+            format!("fov {fov} is out of range (allowed: between 0 and 180 degrees)"),
+        ));
     }
     let fov_axis = match p.string("fov_axis")? {
         None if fov_given.is_none() => FovAxis::Diagonal,
@@ -376,7 +566,12 @@ fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
             "diagonal" => FovAxis::Diagonal,
             "smaller" => FovAxis::Smaller,
             "larger" => FovAxis::Larger,
-            _ => return Err(ctx.err(pos, format!("unknown fov_axis '{s}'; accepted: x, y, diagonal, smaller, larger"))),
+            _ => {
+                return Err(ctx.err(
+                    pos,
+                    format!("unknown fov_axis '{s}'; accepted: x, y, diagonal, smaller, larger"),
+                ));
+            }
         },
     };
     let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
@@ -386,14 +581,27 @@ fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
         return Err(ctx.err(n.pos, "near_clip must be ≥ 0 and below far_clip"));
     }
     p.finish()?;
-    Ok((Camera { to_world, fov_deg: fov, fov_axis, near_clip, far_clip }, film, spp))
+    Ok((
+        Camera {
+            to_world,
+            fov_deg: fov,
+            fov_axis,
+            near_clip,
+            far_clip,
+        },
+        film,
+        spp,
+    ))
 }
 
 fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
     ctx.check_attrs(n, &["type", "id", "name"])?;
     let ty = ctx.type_of(n, "hdrfilm")?;
     if ty != "hdrfilm" {
-        return Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown film type '{ty}'; accepted: hdrfilm")));
+        return Err(ctx.err(
+            n.attr("type").map_or(n.pos, |a| a.pos),
+            format!("unknown film type '{ty}'; accepted: hdrfilm"),
+        ));
     }
     let mut filter = PixelFilter::Gaussian { stddev: 0.5 };
     for c in &n.children {
@@ -402,7 +610,12 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
                 ctx.check_attrs(c, &["type", "id", "name"])?;
                 ctx.only_properties(c, "<rfilter>")?;
                 let ty = ctx.type_of(c, "box, gaussian")?;
-                let p = Props::new(ctx.src, c, format!("<rfilter type=\"{ty}\">"), if ty == "gaussian" { &["stddev"] } else { &[] });
+                let p = Props::new(
+                    ctx.src,
+                    c,
+                    format!("<rfilter type=\"{ty}\">"),
+                    if ty == "gaussian" { &["stddev"] } else { &[] },
+                );
                 filter = match ty {
                     "box" => PixelFilter::Box,
                     "gaussian" => {
@@ -412,29 +625,56 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
                         }
                         PixelFilter::Gaussian { stddev: s }
                     }
-                    other => return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), format!("unknown rfilter type '{other}'; accepted: box, gaussian"))),
+                    other => {
+                        return Err(ctx.err(
+                            c.attr("type").map_or(c.pos, |a| a.pos),
+                            format!("unknown rfilter type '{other}'; accepted: box, gaussian"),
+                        ));
+                    }
                 };
                 p.finish()?;
             }
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
-            other => return Err(ctx.err(c.pos, format!("unexpected <{other}> inside <film>; accepted: rfilter and properties"))),
+            other => {
+                return Err(ctx.err(
+                    c.pos,
+                    format!("unexpected <{other}> inside <film>; accepted: rfilter and properties"),
+                ));
+            }
         }
     }
-    let p = Props::new(ctx.src, n, "<film type=\"hdrfilm\">".into(), &["width", "height", "pixel_format", "component_format"]);
+    let p = Props::new(
+        ctx.src,
+        n,
+        "<film type=\"hdrfilm\">".into(),
+        &["width", "height", "pixel_format", "component_format"],
+    );
     let width = p.int_in("width", 768, 1, MAX_RESOLUTION)? as u32;
     let height = p.int_in("height", 576, 1, MAX_RESOLUTION)? as u32;
-    if let Some((f, pos)) = p.string("pixel_format")? {
-        if f != "rgb" && f != "rgba" {
-            return Err(ctx.err(pos, format!("pixel_format '{f}' is not supported; accepted: rgb, rgba (written as rgb)")));
-        }
+    if let Some((f, pos)) = p.string("pixel_format")?
+        && f != "rgb"
+        && f != "rgba"
+    {
+        return Err(ctx.err(
+            pos,
+            format!("pixel_format '{f}' is not supported; accepted: rgb, rgba (written as rgb)"),
+        ));
     }
-    if let Some((f, pos)) = p.string("component_format")? {
-        if f != "float32" && f != "float16" {
-            return Err(ctx.err(pos, format!("component_format '{f}' is not supported; accepted: float16, float32")));
-        }
+    if let Some((f, pos)) = p.string("component_format")?
+        && f != "float32"
+        && f != "float16"
+    {
+        return Err(ctx.err(
+            pos,
+            format!("component_format '{f}' is not supported; accepted: float16, float32"),
+        ));
     }
     p.finish()?;
-    Ok(Film { width, height, filter })
+    Ok(Film {
+        width,
+        height,
+        filter,
+    })
 }
 
 fn build_emitter(ctx: &Ctx, n: &Node) -> Result<Light, LoadError> {
@@ -449,30 +689,57 @@ fn build_emitter(ctx: &Ctx, n: &Node) -> Result<Light, LoadError> {
             let pos = p.point("position")?;
             let tw = p.transform("to_world")?;
             let position = match (pos, tw) {
-                (Some(_), Some(_)) => return Err(ctx.err(n.pos, "a point emitter takes position or to_world, not both")),
+                (Some(_), Some(_)) => {
+                    return Err(ctx.err(
+                        n.pos,
+                        "a point emitter takes position or to_world, not both",
+                    ));
+                }
                 (Some(x), None) => x,
                 (None, Some(m)) => m.transform_point3(Vec3::ZERO),
                 (None, None) => Vec3::ZERO,
             };
             p.finish()?;
-            Ok(Light::Point { position, intensity })
+            Ok(Light::Point {
+                position,
+                intensity,
+            })
         }
         "spot" => {
-            let p = Props::new(ctx.src, n, what, &["intensity", "cutoff_angle", "beam_width", "to_world"]);
+            let p = Props::new(
+                ctx.src,
+                n,
+                what,
+                &["intensity", "cutoff_angle", "beam_width", "to_world"],
+            );
             let intensity = p.rgb_nonneg("intensity", Vec3::ONE)?;
             let cutoff = p.float("cutoff_angle", 20.0)?;
             let beam = p.float("beam_width", cutoff * 0.75)?;
             if !(cutoff > 0.0 && cutoff <= 90.0) {
-                return Err(ctx.err(n.pos, format!("cutoff_angle {cutoff} is out of range (allowed: (0, 90] degrees)")));
+                return Err(ctx.err(
+                    n.pos,
+                    format!("cutoff_angle {cutoff} is out of range (allowed: (0, 90] degrees)"),
+                ));
             }
             if !(beam >= 0.0 && beam <= cutoff) {
-                return Err(ctx.err(n.pos, format!("beam_width {beam} must be between 0 and cutoff_angle ({cutoff})")));
+                return Err(ctx.err(
+                    n.pos,
+                    format!("beam_width {beam} must be between 0 and cutoff_angle ({cutoff})"),
+                ));
             }
             let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
             p.finish()?;
-            Ok(Light::Spot { to_world, intensity, cutoff: cutoff.to_radians(), beam_width: beam.to_radians() })
+            Ok(Light::Spot {
+                to_world,
+                intensity,
+                cutoff: cutoff.to_radians(),
+                beam_width: beam.to_radians(),
+            })
         }
         "area" => Err(ctx.err(n.pos, "an area emitter must be placed inside a <shape>")),
-        other => Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown emitter type '{other}'; accepted: {EMITTER_TYPES}"))),
+        other => Err(ctx.err(
+            n.attr("type").map_or(n.pos, |a| a.pos),
+            format!("unknown emitter type '{other}'; accepted: {EMITTER_TYPES}"),
+        )),
     }
 }

@@ -33,16 +33,29 @@ pub struct LoadError {
 /// Loads a scene file; `overrides` replace `<default>` values (like Mitsuba's `-D name=value`).
 pub fn load_file(path: &Path, overrides: &[(String, String)]) -> Result<Scene, LoadError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| LoadError { file: name.clone(), line: 0, col: 0, message: format!("cannot read scene file: {e}") })?;
+    let text = std::fs::read_to_string(path).map_err(|e| LoadError {
+        file: name.clone(),
+        line: 0,
+        col: 0,
+        message: format!("cannot read scene file: {e}"),
+    })?;
     let base = path.parent().unwrap_or(Path::new("."));
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let mut scene = load_str(&text, &name, base, overrides)?;
     scene.name = stem;
     Ok(scene)
 }
 
 /// Loads a scene from text; `name` is used in messages and `base_dir` resolves mesh file names.
-pub fn load_str(text: &str, name: &str, base_dir: &Path, overrides: &[(String, String)]) -> Result<Scene, LoadError> {
+pub fn load_str(
+    text: &str,
+    name: &str,
+    base_dir: &Path,
+    overrides: &[(String, String)],
+) -> Result<Scene, LoadError> {
     let src = xml::Source { name, text };
     let root = xml::parse(&src)?;
     build::build_scene(&src, root, base_dir, overrides)

@@ -7,7 +7,16 @@ use glam::{Mat4, Vec3};
 use std::cell::Cell;
 
 /// The property tags (Mitsuba's names).
-pub const PROPERTY_TAGS: &[&str] = &["integer", "float", "boolean", "string", "rgb", "point", "vector", "transform"];
+pub const PROPERTY_TAGS: &[&str] = &[
+    "integer",
+    "float",
+    "boolean",
+    "string",
+    "rgb",
+    "point",
+    "vector",
+    "transform",
+];
 
 /// The properties of one object element, read by name and type.
 pub struct Props<'a> {
@@ -28,9 +37,24 @@ pub fn parse_floats(s: &str) -> Option<Vec<f32>> {
 }
 
 impl<'a> Props<'a> {
-    pub fn new(src: &'a Source<'a>, node: &'a Node, what: String, accepted: &[&'static str]) -> Self {
-        let used = node.children.iter().map(|c| Cell::new(!PROPERTY_TAGS.contains(&c.tag.as_str()))).collect();
-        Self { src, node, what, accepted: accepted.to_vec(), used }
+    pub fn new(
+        src: &'a Source<'a>,
+        node: &'a Node,
+        what: String,
+        accepted: &[&'static str],
+    ) -> Self {
+        let used = node
+            .children
+            .iter()
+            .map(|c| Cell::new(!PROPERTY_TAGS.contains(&c.tag.as_str())))
+            .collect();
+        Self {
+            src,
+            node,
+            what,
+            accepted: accepted.to_vec(),
+            used,
+        }
     }
 
     fn err(&self, pos: usize, msg: String) -> LoadError {
@@ -41,14 +65,30 @@ impl<'a> Props<'a> {
     fn find(&self, name: &str, tags: &[&str]) -> Result<Option<&'a Node>, LoadError> {
         let mut found = None;
         for (i, c) in self.node.children.iter().enumerate() {
-            if !PROPERTY_TAGS.contains(&c.tag.as_str()) || c.attr("name").map(|a| a.value.as_str()) != Some(name) {
+            if !PROPERTY_TAGS.contains(&c.tag.as_str())
+                || c.attr("name").map(|a| a.value.as_str()) != Some(name)
+            {
                 continue;
             }
             if found.is_some() {
-                return Err(self.err(c.pos, format!("property '{name}' of {} is given twice", self.what)));
+                return Err(self.err(
+                    c.pos,
+                    format!("property '{name}' of {} is given twice", self.what),
+                ));
             }
             if !tags.contains(&c.tag.as_str()) {
-                return Err(self.err(c.pos, format!("property '{name}' of {} must be {}, not <{}>", self.what, tags.iter().map(|t| format!("<{t}>")).collect::<Vec<_>>().join(" or "), c.tag)));
+                return Err(self.err(
+                    c.pos,
+                    format!(
+                        "property '{name}' of {} must be {}, not <{}>",
+                        self.what,
+                        tags.iter()
+                            .map(|t| format!("<{t}>"))
+                            .collect::<Vec<_>>()
+                            .join(" or "),
+                        c.tag
+                    ),
+                ));
             }
             self.used[i].set(true);
             found = Some(c);
@@ -57,12 +97,28 @@ impl<'a> Props<'a> {
     }
 
     fn value_of(&self, n: &'a Node) -> Result<&'a crate::xml::Attr, LoadError> {
-        n.attr("value").ok_or_else(|| self.err(n.pos, format!("<{}> property '{}' needs a value attribute", n.tag, n.attr("name").map_or("", |a| &a.value))))
+        n.attr("value").ok_or_else(|| {
+            self.err(
+                n.pos,
+                format!(
+                    "<{}> property '{}' needs a value attribute",
+                    n.tag,
+                    n.attr("name").map_or("", |a| &a.value)
+                ),
+            )
+        })
     }
 
     /// The tag of property `name`, if present (without marking it used).
     pub fn tag_of(&self, name: &str) -> Option<&'a str> {
-        self.node.children.iter().find(|c| PROPERTY_TAGS.contains(&c.tag.as_str()) && c.attr("name").map(|a| a.value.as_str()) == Some(name)).map(|c| c.tag.as_str())
+        self.node
+            .children
+            .iter()
+            .find(|c| {
+                PROPERTY_TAGS.contains(&c.tag.as_str())
+                    && c.attr("name").map(|a| a.value.as_str()) == Some(name)
+            })
+            .map(|c| c.tag.as_str())
     }
 
     pub fn float(&self, name: &str, default: f32) -> Result<f32, LoadError> {
@@ -70,46 +126,86 @@ impl<'a> Props<'a> {
     }
 
     pub fn float_opt(&self, name: &str) -> Result<Option<f32>, LoadError> {
-        let Some(n) = self.find(name, &["float", "integer"])? else { return Ok(None) };
+        let Some(n) = self.find(name, &["float", "integer"])? else {
+            return Ok(None);
+        };
         let v = self.value_of(n)?;
-        v.value.trim().parse::<f32>().ok().filter(|x| x.is_finite()).map(Some).ok_or_else(|| self.err(v.pos, format!("'{name}' of {}: '{}' is not a finite number", self.what, v.value)))
+        v.value
+            .trim()
+            .parse::<f32>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .map(Some)
+            .ok_or_else(|| {
+                self.err(
+                    v.pos,
+                    format!(
+                        "'{name}' of {}: '{}' is not a finite number",
+                        self.what, v.value
+                    ),
+                )
+            })
     }
 
     pub fn int(&self, name: &str, default: i64) -> Result<i64, LoadError> {
-        let Some(n) = self.find(name, &["integer"])? else { return Ok(default) };
+        let Some(n) = self.find(name, &["integer"])? else {
+            return Ok(default);
+        };
         let v = self.value_of(n)?;
-        v.value.trim().parse::<i64>().map_err(|_| self.err(v.pos, format!("'{name}' of {}: '{}' is not an integer", self.what, v.value)))
+        v.value.trim().parse::<i64>().map_err(|_| {
+            self.err(
+                v.pos,
+                format!("'{name}' of {}: '{}' is not an integer", self.what, v.value),
+            )
+        })
     }
 
     /// An integer within `lo..=hi`.
     pub fn int_in(&self, name: &str, default: i64, lo: i64, hi: i64) -> Result<i64, LoadError> {
         let v = self.int(name, default)?;
         if v < lo || v > hi {
-            let pos = self.find(name, &["integer"])?.map_or(self.node.pos, |n| n.pos);
-            return Err(self.err(pos, format!("'{name}' of {} is {v}; allowed: {lo} to {hi}", self.what)));
+            let pos = self
+                .find(name, &["integer"])?
+                .map_or(self.node.pos, |n| n.pos);
+            return Err(self.err(
+                pos,
+                format!("'{name}' of {} is {v}; allowed: {lo} to {hi}", self.what),
+            ));
         }
         Ok(v)
     }
 
     pub fn boolean(&self, name: &str, default: bool) -> Result<bool, LoadError> {
-        let Some(n) = self.find(name, &["boolean"])? else { return Ok(default) };
+        let Some(n) = self.find(name, &["boolean"])? else {
+            return Ok(default);
+        };
         let v = self.value_of(n)?;
         match v.value.trim() {
             "true" => Ok(true),
             "false" => Ok(false),
-            other => Err(self.err(v.pos, format!("'{name}' of {}: '{other}' is not a boolean (allowed: true, false)", self.what))),
+            other => Err(self.err(
+                v.pos,
+                format!(
+                    "'{name}' of {}: '{other}' is not a boolean (allowed: true, false)",
+                    self.what
+                ),
+            )),
         }
     }
 
     pub fn string(&self, name: &str) -> Result<Option<(String, usize)>, LoadError> {
-        let Some(n) = self.find(name, &["string"])? else { return Ok(None) };
+        let Some(n) = self.find(name, &["string"])? else {
+            return Ok(None);
+        };
         let v = self.value_of(n)?;
         Ok(Some((v.value.clone(), v.pos)))
     }
 
     /// A colour: `<rgb value="r, g, b">` (or one number for grey), or a `<float>` grey.
     pub fn rgb(&self, name: &str, default: Vec3) -> Result<Vec3, LoadError> {
-        let Some(n) = self.find(name, &["rgb", "float"])? else { return Ok(default) };
+        let Some(n) = self.find(name, &["rgb", "float"])? else {
+            return Ok(default);
+        };
         let v = self.value_of(n)?;
         match parse_floats(&v.value).as_deref() {
             Some([g]) => Ok(Vec3::splat(*g)),
@@ -122,21 +218,30 @@ impl<'a> Props<'a> {
     pub fn rgb_nonneg(&self, name: &str, default: Vec3) -> Result<Vec3, LoadError> {
         let c = self.rgb(name, default)?;
         if c.min_element() < 0.0 {
-            let pos = self.find(name, &["rgb", "float"])?.map_or(self.node.pos, |n| n.pos);
-            return Err(self.err(pos, format!("'{name}' of {} must not be negative", self.what)));
+            let pos = self
+                .find(name, &["rgb", "float"])?
+                .map_or(self.node.pos, |n| n.pos);
+            return Err(self.err(
+                pos,
+                format!("'{name}' of {} must not be negative", self.what),
+            ));
         }
         Ok(c)
     }
 
     /// A `<point>` or `<vector>`: `x`, `y`, `z` attributes or `value="x, y, z"`.
     pub fn point(&self, name: &str) -> Result<Option<Vec3>, LoadError> {
-        let Some(n) = self.find(name, &["point", "vector"])? else { return Ok(None) };
+        let Some(n) = self.find(name, &["point", "vector"])? else {
+            return Ok(None);
+        };
         point_of(self.src, n).map(Some)
     }
 
     /// A `<transform name=...>`.
     pub fn transform(&self, name: &str) -> Result<Option<Mat4>, LoadError> {
-        let Some(n) = self.find(name, &["transform"])? else { return Ok(None) };
+        let Some(n) = self.find(name, &["transform"])? else {
+            return Ok(None);
+        };
         parse_transform(self.src, n).map(Some)
     }
 
@@ -145,8 +250,18 @@ impl<'a> Props<'a> {
         for (i, c) in self.node.children.iter().enumerate() {
             if !self.used[i].get() {
                 let name = c.attr("name").map_or("", |a| a.value.as_str());
-                let accepted = if self.accepted.is_empty() { "none".to_string() } else { self.accepted.join(", ") };
-                return Err(self.err(c.pos, format!("unused property '{name}' (<{}>) in {}; accepted: {accepted}", c.tag, self.what)));
+                let accepted = if self.accepted.is_empty() {
+                    "none".to_string()
+                } else {
+                    self.accepted.join(", ")
+                };
+                return Err(self.err(
+                    c.pos,
+                    format!(
+                        "unused property '{name}' (<{}>) in {}; accepted: {accepted}",
+                        c.tag, self.what
+                    ),
+                ));
             }
         }
         Ok(())
@@ -159,7 +274,10 @@ pub fn point_of(src: &Source, n: &Node) -> Result<Vec3, LoadError> {
         return match parse_floats(&v.value).as_deref() {
             Some([x, y, z]) => Ok(Vec3::new(*x, *y, *z)),
             Some([s]) => Ok(Vec3::splat(*s)),
-            _ => Err(src.error(v.pos, format!("'{}' is not three numbers \"x, y, z\"", v.value))),
+            _ => Err(src.error(
+                v.pos,
+                format!("'{}' is not three numbers \"x, y, z\"", v.value),
+            )),
         };
     }
     xyz_of(src, n, 0.0)
@@ -170,7 +288,21 @@ pub fn xyz_of(src: &Source, n: &Node, default: f32) -> Result<Vec3, LoadError> {
     let mut out = [default; 3];
     for (i, k) in ["x", "y", "z"].iter().enumerate() {
         if let Some(a) = n.attr(k) {
-            out[i] = a.value.trim().parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| src.error(a.pos, format!("attribute {k}='{}' of <{}> is not a finite number", a.value, n.tag)))?;
+            out[i] = a
+                .value
+                .trim()
+                .parse::<f32>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    src.error(
+                        a.pos,
+                        format!(
+                            "attribute {k}='{}' of <{}> is not a finite number",
+                            a.value, n.tag
+                        ),
+                    )
+                })?;
         }
     }
     Ok(Vec3::from_array(out))

@@ -36,7 +36,12 @@ fn transform_mesh(mut m: TriMesh, to_world: Mat4, flip: bool) -> TriMesh {
 
 fn rectangle() -> TriMesh {
     TriMesh {
-        positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)],
+        positions: vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ],
         normals: None,
         indices: vec![[0, 1, 2], [0, 2, 3]],
     }
@@ -48,7 +53,9 @@ fn cube() -> TriMesh {
     for axis in 0..3 {
         for sign in [-1.0f32, 1.0] {
             let n = Vec3::from_array(std::array::from_fn(|i| if i == axis { sign } else { 0.0 }));
-            let u = Vec3::from_array(std::array::from_fn(|i| if i == (axis + 1) % 3 { 1.0 } else { 0.0 }));
+            let u = Vec3::from_array(std::array::from_fn(|i| {
+                if i == (axis + 1) % 3 { 1.0 } else { 0.0 }
+            }));
             let v = n.cross(u);
             let base = m.positions.len() as u32;
             for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
@@ -62,7 +69,11 @@ fn cube() -> TriMesh {
 }
 
 fn disk() -> TriMesh {
-    let mut m = TriMesh { positions: vec![Vec3::ZERO], normals: None, indices: Vec::new() };
+    let mut m = TriMesh {
+        positions: vec![Vec3::ZERO],
+        normals: None,
+        indices: Vec::new(),
+    };
     for i in 0..DISK_SEGMENTS {
         let a = i as f32 / DISK_SEGMENTS as f32 * std::f32::consts::TAU;
         m.positions.push(Vec3::new(a.cos(), a.sin(), 0.0));
@@ -73,8 +84,13 @@ fn disk() -> TriMesh {
 
 fn load_obj(ctx: &Ctx, file: &str, pos: usize, face_normals: bool) -> Result<TriMesh, LoadError> {
     let path = ctx.base_dir.join(file);
-    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-    let (models, _) = tobj::load_obj(&path, &opts).map_err(|e| ctx.err(pos, format!("cannot load OBJ '{}': {e}", path.display())))?;
+    let opts = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let (models, _) = tobj::load_obj(&path, &opts)
+        .map_err(|e| ctx.err(pos, format!("cannot load OBJ '{}': {e}", path.display())))?;
     let mut m = TriMesh::default();
     let mut normals = Vec::new();
     let mut all_have_normals = true;
@@ -83,15 +99,29 @@ fn load_obj(ctx: &Ctx, file: &str, pos: usize, face_normals: bool) -> Result<Tri
         let base = m.positions.len() as u32;
         let nv = mesh.positions.len() / 3;
         for i in 0..nv {
-            let p = Vec3::new(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]);
+            let p = Vec3::new(
+                mesh.positions[3 * i],
+                mesh.positions[3 * i + 1],
+                mesh.positions[3 * i + 2],
+            );
             if !p.is_finite() {
-                return Err(ctx.err(pos, format!("OBJ '{file}' has a non-finite vertex (number {})", m.positions.len() + 1)));
+                return Err(ctx.err(
+                    pos,
+                    format!(
+                        "OBJ '{file}' has a non-finite vertex (number {})",
+                        m.positions.len() + 1
+                    ),
+                ));
             }
             m.positions.push(p);
         }
         if mesh.normals.len() == mesh.positions.len() {
             for i in 0..nv {
-                normals.push(Vec3::new(mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]));
+                normals.push(Vec3::new(
+                    mesh.normals[3 * i],
+                    mesh.normals[3 * i + 1],
+                    mesh.normals[3 * i + 2],
+                ));
             }
         } else {
             all_have_normals = false;
@@ -128,7 +158,9 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
     ctx.check_attrs(n, &["type", "id", "name"])?;
     let ty = ctx.type_of(n, SHAPE_TYPES)?.to_string();
     let what = format!("<shape type=\"{ty}\">");
-    let name = n.attr("id").map_or_else(|| format!("{ty}_{index}"), |a| a.value.clone());
+    let name = n
+        .attr("id")
+        .map_or_else(|| format!("{ty}_{index}"), |a| a.value.clone());
     // Nested objects: at most one BSDF (inline or <ref>) and one area emitter.
     let mut bsdf = None;
     let mut emission = None;
@@ -175,7 +207,12 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
         "rectangle" | "cube" | "disk" => &["to_world", "flip_normals"],
         "sphere" => &["center", "radius", "to_world", "flip_normals"],
         "obj" => &["filename", "to_world", "flip_normals", "face_normals"],
-        other => return Err(ctx.err(n.attr("type").map_or(n.pos, |a| a.pos), format!("unknown shape type '{other}'; accepted: {SHAPE_TYPES}"))),
+        other => {
+            return Err(ctx.err(
+                n.attr("type").map_or(n.pos, |a| a.pos),
+                format!("unknown shape type '{other}'; accepted: {SHAPE_TYPES}"),
+            ));
+        }
     };
     let p = Props::new(ctx.src, n, what.clone(), accepted);
     let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
@@ -193,16 +230,31 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
             // Mitsuba: to_world · translate(center) · scale(radius); only similarities keep it a sphere.
             let m3 = Mat3::from_mat4(to_world);
             let (a, b, c) = (m3.x_axis.length(), m3.y_axis.length(), m3.z_axis.length());
-            let ortho = m3.x_axis.dot(m3.y_axis).abs() + m3.y_axis.dot(m3.z_axis).abs() + m3.x_axis.dot(m3.z_axis).abs();
+            let ortho = m3.x_axis.dot(m3.y_axis).abs()
+                + m3.y_axis.dot(m3.z_axis).abs()
+                + m3.x_axis.dot(m3.z_axis).abs();
             if (a - b).abs() > 1e-4 * a || (a - c).abs() > 1e-4 * a || ortho > 1e-4 * a * a {
                 return Err(ctx.err(n.pos, "a sphere's to_world may only rotate, translate and scale uniformly (non-uniform scale or shear is not allowed, as in Mitsuba)"));
             }
-            ShapeGeometry::Sphere { center: to_world.transform_point3(center), radius: radius * a, flip_normals: flip }
+            ShapeGeometry::Sphere {
+                center: to_world.transform_point3(center),
+                radius: radius * a,
+                flip_normals: flip,
+            }
         }
         _ => {
-            let (file, pos) = p.string("filename")?.ok_or_else(|| ctx.err(n.pos, "an obj shape needs <string name=\"filename\" value=\"...\"/>"))?;
+            let (file, pos) = p.string("filename")?.ok_or_else(|| {
+                ctx.err(
+                    n.pos,
+                    "an obj shape needs <string name=\"filename\" value=\"...\"/>",
+                )
+            })?;
             let face_normals = p.boolean("face_normals", false)?;
-            ShapeGeometry::Mesh(transform_mesh(load_obj(ctx, &file, pos, face_normals)?, to_world, flip))
+            ShapeGeometry::Mesh(transform_mesh(
+                load_obj(ctx, &file, pos, face_normals)?,
+                to_world,
+                flip,
+            ))
         }
     };
     p.finish()?;
@@ -210,5 +262,10 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
         Some(b) => b,
         None => ctx.default_bsdf(),
     };
-    Ok(Shape { name, geometry, bsdf, emission })
+    Ok(Shape {
+        name,
+        geometry,
+        bsdf,
+        emission,
+    })
 }

@@ -11,7 +11,15 @@ const CHILDREN: &str = "translate, scale, rotate, lookat, matrix";
 fn check_attrs(src: &Source, n: &Node, allowed: &[&str]) -> Result<(), LoadError> {
     for a in &n.attrs {
         if !allowed.contains(&a.name.as_str()) {
-            return Err(src.error(a.pos, format!("unknown attribute '{}' of <{}>; accepted: {}", a.name, n.tag, allowed.join(", "))));
+            return Err(src.error(
+                a.pos,
+                format!(
+                    "unknown attribute '{}' of <{}>; accepted: {}",
+                    a.name,
+                    n.tag,
+                    allowed.join(", ")
+                ),
+            ));
         }
     }
     Ok(())
@@ -25,7 +33,12 @@ pub fn look_at(origin: Vec3, target: Vec3, up: Vec3) -> Option<Mat4> {
         return None;
     }
     let new_up = dir.cross(left);
-    Some(Mat4::from_cols(left.extend(0.0), new_up.extend(0.0), dir.extend(0.0), origin.extend(1.0)))
+    Some(Mat4::from_cols(
+        left.extend(0.0),
+        new_up.extend(0.0),
+        dir.extend(0.0),
+        origin.extend(1.0),
+    ))
 }
 
 /// Parses a `<transform>` element into a matrix.
@@ -51,15 +64,36 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<Mat4, LoadError> {
                 let axis = match c.attr("axis") {
                     Some(a) => match parse_floats(&a.value).as_deref() {
                         Some([x, y, z]) => Vec3::new(*x, *y, *z),
-                        _ => return Err(src.error(a.pos, format!("rotate axis '{}' is not three numbers", a.value))),
+                        _ => {
+                            return Err(src.error(
+                                a.pos,
+                                format!("rotate axis '{}' is not three numbers", a.value),
+                            ));
+                        }
                     },
                     None => xyz_of(src, c, 0.0)?,
                 };
-                let angle = c.attr("angle").ok_or_else(|| src.error(c.pos, "<rotate> needs an angle (degrees)"))?;
-                let deg: f32 = angle.value.trim().parse().ok().filter(|v: &f32| v.is_finite()).ok_or_else(|| src.error(angle.pos, format!("rotate angle '{}' is not a number", angle.value)))?;
+                let angle = c
+                    .attr("angle")
+                    .ok_or_else(|| src.error(c.pos, "<rotate> needs an angle (degrees)"))?;
+                let deg: f32 = angle
+                    .value
+                    .trim()
+                    .parse()
+                    .ok()
+                    .filter(|v: &f32| v.is_finite())
+                    .ok_or_else(|| {
+                        src.error(
+                            angle.pos,
+                            format!("rotate angle '{}' is not a number", angle.value),
+                        )
+                    })?;
                 let axis = axis.normalize_or_zero();
                 if axis == Vec3::ZERO {
-                    return Err(src.error(c.pos, "<rotate> needs a non-zero axis (x, y, z or axis=\"x, y, z\")"));
+                    return Err(src.error(
+                        c.pos,
+                        "<rotate> needs a non-zero axis (x, y, z or axis=\"x, y, z\")",
+                    ));
                 }
                 Mat4::from_axis_angle(axis, deg.to_radians())
             }
@@ -69,33 +103,66 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<Mat4, LoadError> {
                     match c.attr(k) {
                         Some(a) => match parse_floats(&a.value).as_deref() {
                             Some([x, y, z]) => Ok(Vec3::new(*x, *y, *z)),
-                            _ => Err(src.error(a.pos, format!("lookat {k} '{}' is not three numbers", a.value))),
+                            _ => Err(src.error(
+                                a.pos,
+                                format!("lookat {k} '{}' is not three numbers", a.value),
+                            )),
                         },
-                        None => default.ok_or_else(|| src.error(c.pos, format!("<lookat> needs '{k}'"))),
+                        None => {
+                            default.ok_or_else(|| src.error(c.pos, format!("<lookat> needs '{k}'")))
+                        }
                     }
                 };
-                let (o, t, u) = (get("origin", None)?, get("target", None)?, get("up", Some(Vec3::Y))?);
-                look_at(o, t, u).ok_or_else(|| src.error(c.pos, "<lookat>: origin equals target, or up is parallel to the view direction"))?
+                let (o, t, u) = (
+                    get("origin", None)?,
+                    get("target", None)?,
+                    get("up", Some(Vec3::Y))?,
+                );
+                look_at(o, t, u).ok_or_else(|| {
+                    src.error(
+                        c.pos,
+                        "<lookat>: origin equals target, or up is parallel to the view direction",
+                    )
+                })?
             }
             "matrix" => {
                 check_attrs(src, c, &["value"])?;
-                let v = c.attr("value").ok_or_else(|| src.error(c.pos, "<matrix> needs value=\"16 numbers, row by row\""))?;
+                let v = c.attr("value").ok_or_else(|| {
+                    src.error(c.pos, "<matrix> needs value=\"16 numbers, row by row\"")
+                })?;
                 match parse_floats(&v.value) {
                     Some(f) if f.len() == 16 => {
-                        let row = |i: usize| Vec4::new(f[4 * i], f[4 * i + 1], f[4 * i + 2], f[4 * i + 3]);
+                        let row = |i: usize| {
+                            Vec4::new(f[4 * i], f[4 * i + 1], f[4 * i + 2], f[4 * i + 3])
+                        };
                         Mat4::from_cols(row(0), row(1), row(2), row(3)).transpose()
                     }
                     Some(f) if f.len() == 9 => {
-                        let m3 = glam::Mat3::from_cols_array(&[f[0], f[3], f[6], f[1], f[4], f[7], f[2], f[5], f[8]]);
+                        let m3 = glam::Mat3::from_cols_array(&[
+                            f[0], f[3], f[6], f[1], f[4], f[7], f[2], f[5], f[8],
+                        ]);
                         Mat4::from_mat3(m3)
                     }
-                    _ => return Err(src.error(v.pos, "<matrix> value must be 16 (or 9) numbers, row by row")),
+                    _ => {
+                        return Err(src.error(
+                            v.pos,
+                            "<matrix> value must be 16 (or 9) numbers, row by row",
+                        ));
+                    }
                 }
             }
-            other => return Err(src.error(c.pos, format!("unknown transform step <{other}>; accepted: {CHILDREN}"))),
+            other => {
+                return Err(src.error(
+                    c.pos,
+                    format!("unknown transform step <{other}>; accepted: {CHILDREN}"),
+                ));
+            }
         };
         if !c.children.is_empty() {
-            return Err(src.error(c.children[0].pos, format!("<{}> takes no child elements", c.tag)));
+            return Err(src.error(
+                c.children[0].pos,
+                format!("<{}> takes no child elements", c.tag),
+            ));
         }
         m = step * m;
     }

@@ -39,7 +39,12 @@ impl Source<'_> {
         let before = &self.text[..pos];
         let line = before.matches('\n').count() + 1;
         let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        LoadError { file: self.name.to_string(), line, col, message: msg.into() }
+        LoadError {
+            file: self.name.to_string(),
+            line,
+            col,
+            message: msg.into(),
+        }
     }
 }
 
@@ -48,11 +53,17 @@ fn node_from(src: &Source, e: &BytesStart, start: usize, end: usize) -> Result<N
     let raw = &src.text[start..end.min(src.text.len())];
     let mut attrs = Vec::new();
     for a in e.attributes() {
-        let a = a.map_err(|err| src.error(start, format!("malformed attribute in <{tag}>: {err}")))?;
+        let a =
+            a.map_err(|err| src.error(start, format!("malformed attribute in <{tag}>: {err}")))?;
         let name = a.key.as_ref().to_string();
         let value = a
             .normalized_value(quick_xml::XmlVersion::Implicit1_0)
-            .map_err(|err| src.error(start, format!("bad value of attribute '{name}' in <{tag}>: {err}")))?
+            .map_err(|err| {
+                src.error(
+                    start,
+                    format!("bad value of attribute '{name}' in <{tag}>: {err}"),
+                )
+            })?
             .into_owned();
         let pos = start + raw.find(&format!("{name}=")).unwrap_or(0);
         if attrs.iter().any(|x: &Attr| x.name == name) {
@@ -60,7 +71,12 @@ fn node_from(src: &Source, e: &BytesStart, start: usize, end: usize) -> Result<N
         }
         attrs.push(Attr { name, value, pos });
     }
-    Ok(Node { tag, attrs, children: Vec::new(), pos: start })
+    Ok(Node {
+        tag,
+        attrs,
+        children: Vec::new(),
+        pos: start,
+    })
 }
 
 /// Parses the whole document; returns the root element.
@@ -71,7 +87,12 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
     let mut root: Option<Node> = None;
     loop {
         let before = reader.buffer_position() as usize;
-        let ev = reader.read_event().map_err(|e| src.error(reader.error_position() as usize, format!("XML syntax error: {e}")))?;
+        let ev = reader.read_event().map_err(|e| {
+            src.error(
+                reader.error_position() as usize,
+                format!("XML syntax error: {e}"),
+            )
+        })?;
         let after = reader.buffer_position() as usize;
         let start = before + src.text[before..].find('<').unwrap_or(0);
         match ev {
@@ -85,7 +106,9 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
                 }
             }
             Event::End(_) => {
-                let node = stack.pop().ok_or_else(|| src.error(start, "closing tag without an opening tag"))?;
+                let node = stack
+                    .pop()
+                    .ok_or_else(|| src.error(start, "closing tag without an opening tag"))?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(node),
                     None if root.is_none() => root = Some(node),
@@ -95,13 +118,24 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
             Event::Text(t) => {
                 let s = AsRef::<str>::as_ref(&*t).trim().to_string();
                 if !s.is_empty() {
-                    return Err(src.error(before + src.text[before..].find(|c: char| !c.is_whitespace()).unwrap_or(0), format!("unexpected text '{}': scene files hold only elements", s.chars().take(20).collect::<String>())));
+                    return Err(src.error(
+                        before
+                            + src.text[before..]
+                                .find(|c: char| !c.is_whitespace())
+                                .unwrap_or(0),
+                        format!(
+                            "unexpected text '{}': scene files hold only elements",
+                            s.chars().take(20).collect::<String>()
+                        ),
+                    ));
                 }
             }
             Event::CData(_) => return Err(src.error(start, "unexpected CDATA section")),
             Event::Eof => break,
             Event::Comment(_) | Event::Decl(_) | Event::PI(_) | Event::DocType(_) => {}
-            Event::GeneralRef(_) => return Err(src.error(start, "unexpected entity reference outside an attribute")),
+            Event::GeneralRef(_) => {
+                return Err(src.error(start, "unexpected entity reference outside an attribute"));
+            }
         }
     }
     if let Some(open) = stack.last() {

@@ -10,78 +10,300 @@ const HEAD: &str = r#"<scene version="3.0.0">
 /// Loads `body` after a valid header (lines 1–2) and checks the error's line, column and text.
 fn expect(body: &str, line: usize, col: usize, needle: &str) {
     let text = format!("{HEAD}{body}\n</scene>\n");
-    let err = load_str(&text, "bad.xml", Path::new("."), &[]).expect_err(&format!("should fail: {body}"));
+    let err =
+        load_str(&text, "bad.xml", Path::new("."), &[]).expect_err(&format!("should fail: {body}"));
     let msg = err.to_string();
-    assert!(msg.starts_with(&format!("bad.xml:{line}:{col}: ")), "location of '{msg}', wanted {line}:{col}");
+    assert!(
+        msg.starts_with(&format!("bad.xml:{line}:{col}: ")),
+        "location of '{msg}', wanted {line}:{col}"
+    );
     assert!(msg.contains(needle), "'{msg}' should mention '{needle}'");
 }
 
 fn expect_whole(text: &str, line: usize, col: usize, needle: &str) {
     let err = load_str(text, "bad.xml", Path::new("."), &[]).expect_err("should fail");
     let msg = err.to_string();
-    assert!(msg.starts_with(&format!("bad.xml:{line}:{col}: ")), "location of '{msg}', wanted {line}:{col}");
+    assert!(
+        msg.starts_with(&format!("bad.xml:{line}:{col}: ")),
+        "location of '{msg}', wanted {line}:{col}"
+    );
     assert!(msg.contains(needle), "'{msg}' should mention '{needle}'");
 }
 
 #[test]
 fn unknown_things() {
-    expect(r#"<shape type="teapot"/>"#, 3, 8, "unknown shape type 'teapot'; accepted: rectangle, cube, disk, sphere, obj");
-    expect(r#"<bsdf type="plastic" id="a"/>"#, 3, 7, "unknown BSDF type 'plastic'; accepted: diffuse");
-    expect(r#"<emitter type="envmap"/>"#, 3, 10, "unknown emitter type 'envmap'");
-    expect(r#"<integrator type="bdpt"/>"#, 3, 13, "unknown integrator type 'bdpt'; accepted: photon_mapper, path");
-    expect(r#"<texture type="bitmap"/>"#, 3, 1, "unknown element <texture> in <scene>; accepted:");
-    expect("<shape type=\"sphere\">\n  <float name=\"radius\" value=\"1\"/>\n  <float name=\"radiuss\" value=\"2\"/>\n</shape>", 5, 3, "unused property 'radiuss' (<float>) in <shape type=\"sphere\">; accepted: center, radius, to_world, flip_normals");
-    expect(r#"<shape type="cube"><transform name="to_world"><shear x="1"/></transform></shape>"#, 3, 47, "unknown transform step <shear>; accepted: translate, scale, rotate, lookat, matrix");
-    expect(r#"<shape type="cube" colour="red"/>"#, 3, 20, "unknown attribute 'colour' of <shape>");
-    expect("<integrator type=\"photon_mapper\">\n<string name=\"filter\" value=\"box\"/>\n</integrator>", 4, 23, "unknown filter 'box'; accepted: none, cone, gaussian");
+    expect(
+        r#"<shape type="teapot"/>"#,
+        3,
+        8,
+        "unknown shape type 'teapot'; accepted: rectangle, cube, disk, sphere, obj",
+    );
+    expect(
+        r#"<bsdf type="plastic" id="a"/>"#,
+        3,
+        7,
+        "unknown BSDF type 'plastic'; accepted: diffuse",
+    );
+    expect(
+        r#"<emitter type="envmap"/>"#,
+        3,
+        10,
+        "unknown emitter type 'envmap'",
+    );
+    expect(
+        r#"<integrator type="bdpt"/>"#,
+        3,
+        13,
+        "unknown integrator type 'bdpt'; accepted: photon_mapper, path",
+    );
+    expect(
+        r#"<texture type="bitmap"/>"#,
+        3,
+        1,
+        "unknown element <texture> in <scene>; accepted:",
+    );
+    expect(
+        "<shape type=\"sphere\">\n  <float name=\"radius\" value=\"1\"/>\n  <float name=\"radiuss\" value=\"2\"/>\n</shape>",
+        5,
+        3,
+        "unused property 'radiuss' (<float>) in <shape type=\"sphere\">; accepted: center, radius, to_world, flip_normals",
+    );
+    expect(
+        r#"<shape type="cube"><transform name="to_world"><shear x="1"/></transform></shape>"#,
+        3,
+        47,
+        "unknown transform step <shear>; accepted: translate, scale, rotate, lookat, matrix",
+    );
+    expect(
+        r#"<shape type="cube" colour="red"/>"#,
+        3,
+        20,
+        "unknown attribute 'colour' of <shape>",
+    );
+    expect(
+        "<integrator type=\"photon_mapper\">\n<string name=\"filter\" value=\"box\"/>\n</integrator>",
+        4,
+        23,
+        "unknown filter 'box'; accepted: none, cone, gaussian",
+    );
 }
 
 #[test]
 fn bad_values() {
-    expect(r#"<shape type="sphere"><float name="radius" value="big"/></shape>"#, 3, 43, "'radius' of <shape type=\"sphere\">: 'big' is not a finite number");
-    expect(r#"<shape type="sphere"><float name="radius" value="-1"/></shape>"#, 3, 1, "sphere radius must be > 0");
-    expect(r#"<bsdf type="diffuse" id="a"><rgb name="reflectance" value="0.5, 0.5"/></bsdf>"#, 3, 53, "is not a colour");
-    expect(r#"<bsdf type="diffuse" id="a"><rgb name="reflectance" value="1.5, 0.5, 0.5"/></bsdf>"#, 3, 1, "reflectance of <bsdf type=\"diffuse\"> exceeds 1");
-    expect(r#"<bsdf type="phong" id="a"><rgb name="diffuse_reflectance" value="0.8"/><rgb name="specular_reflectance" value="0.5"/></bsdf>"#, 3, 1, "energy-conserving Phong needs their sum ≤ 1");
-    expect(r#"<shape type="rectangle"><boolean name="flip_normals" value="yes"/></shape>"#, 3, 54, "'yes' is not a boolean (allowed: true, false)");
-    expect(r#"<shape type="sphere"><integer name="radius" value="2"/><float name="radius" value="3"/></shape>"#, 3, 56, "property 'radius' of <shape type=\"sphere\"> is given twice");
-    expect(r#"<shape type="sphere"><rgb name="radius" value="2"/></shape>"#, 3, 22, "must be <float> or <integer>, not <rgb>");
-    expect(r#"<bsdf type="conductor" id="m"><string name="material" value="Au"/></bsdf>"#, 3, 55, "conductor material 'Au' is not supported; accepted: none");
-    expect(r#"<shape type="sphere"><transform name="to_world"><scale x="1" y="2" z="1"/></transform></shape>"#, 3, 1, "non-uniform scale or shear is not allowed");
-    expect(r#"<emitter type="spot"><float name="cutoff_angle" value="120"/></emitter>"#, 3, 1, "cutoff_angle 120 is out of range");
-    expect(r#"<shape type="cube"><transform name="to_world"><rotate angle="30"/></transform></shape>"#, 3, 47, "needs a non-zero axis");
-    expect(r#"<shape type="cube"><transform name="to_world"><matrix value="1 0 0"/></transform></shape>"#, 3, 55, "<matrix> value must be 16 (or 9) numbers");
-    expect(r#"<shape type="cube"><transform name="to_world"><scale value="0"/></transform></shape>"#, 3, 20, "transform is singular");
+    expect(
+        r#"<shape type="sphere"><float name="radius" value="big"/></shape>"#,
+        3,
+        43,
+        "'radius' of <shape type=\"sphere\">: 'big' is not a finite number",
+    );
+    expect(
+        r#"<shape type="sphere"><float name="radius" value="-1"/></shape>"#,
+        3,
+        1,
+        "sphere radius must be > 0",
+    );
+    expect(
+        r#"<bsdf type="diffuse" id="a"><rgb name="reflectance" value="0.5, 0.5"/></bsdf>"#,
+        3,
+        53,
+        "is not a colour",
+    );
+    expect(
+        r#"<bsdf type="diffuse" id="a"><rgb name="reflectance" value="1.5, 0.5, 0.5"/></bsdf>"#,
+        3,
+        1,
+        "reflectance of <bsdf type=\"diffuse\"> exceeds 1",
+    );
+    expect(
+        r#"<bsdf type="phong" id="a"><rgb name="diffuse_reflectance" value="0.8"/><rgb name="specular_reflectance" value="0.5"/></bsdf>"#,
+        3,
+        1,
+        "energy-conserving Phong needs their sum ≤ 1",
+    );
+    expect(
+        r#"<shape type="rectangle"><boolean name="flip_normals" value="yes"/></shape>"#,
+        3,
+        54,
+        "'yes' is not a boolean (allowed: true, false)",
+    );
+    expect(
+        r#"<shape type="sphere"><integer name="radius" value="2"/><float name="radius" value="3"/></shape>"#,
+        3,
+        56,
+        "property 'radius' of <shape type=\"sphere\"> is given twice",
+    );
+    expect(
+        r#"<shape type="sphere"><rgb name="radius" value="2"/></shape>"#,
+        3,
+        22,
+        "must be <float> or <integer>, not <rgb>",
+    );
+    expect(
+        r#"<bsdf type="conductor" id="m"><string name="material" value="Au"/></bsdf>"#,
+        3,
+        55,
+        "conductor material 'Au' is not supported; accepted: none",
+    );
+    expect(
+        r#"<shape type="sphere"><transform name="to_world"><scale x="1" y="2" z="1"/></transform></shape>"#,
+        3,
+        1,
+        "non-uniform scale or shear is not allowed",
+    );
+    expect(
+        r#"<emitter type="spot"><float name="cutoff_angle" value="120"/></emitter>"#,
+        3,
+        1,
+        "cutoff_angle 120 is out of range",
+    );
+    expect(
+        r#"<shape type="cube"><transform name="to_world"><rotate angle="30"/></transform></shape>"#,
+        3,
+        47,
+        "needs a non-zero axis",
+    );
+    expect(
+        r#"<shape type="cube"><transform name="to_world"><matrix value="1 0 0"/></transform></shape>"#,
+        3,
+        55,
+        "<matrix> value must be 16 (or 9) numbers",
+    );
+    expect(
+        r#"<shape type="cube"><transform name="to_world"><scale value="0"/></transform></shape>"#,
+        3,
+        20,
+        "transform is singular",
+    );
 }
 
 #[test]
 fn references_and_structure() {
-    expect(r#"<shape type="cube"><ref id="nope"/></shape>"#, 3, 25, "no BSDF with id 'nope'; defined: none");
-    expect(r#"<bsdf type="diffuse"/>"#, 3, 1, "needs an id so shapes can refer to it");
-    expect("<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"a\"/>", 4, 22, "id 'a' is defined twice");
-    expect(r#"<emitter type="area"/>"#, 3, 1, "an area emitter must be placed inside a <shape>");
-    expect(r#"<shape type="cube"><emitter type="point"/></shape>"#, 3, 29, "a shape can only carry an area emitter");
-    expect(r#"<shape type="cube"><bsdf type="diffuse"/><bsdf type="diffuse"/></shape>"#, 3, 42, "has more than one BSDF");
-    expect(r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#, 3, 43, "cannot load OBJ");
-    expect(r#"<shape type="obj"/>"#, 3, 1, "an obj shape needs <string name=\"filename\"");
-    expect(r#"<shape type="sphere"><float name="radius" value="$r"/></shape>"#, 3, 43, "'$r' has no <default>; defined: none");
-    expect(r#"<bsdf type="twosided" id="t"><bsdf type="dielectric"/></bsdf>"#, 3, 30, "twosided wraps diffuse or phong BSDFs");
-    expect(r#"<shape type="cube">hello</shape>"#, 3, 20, "unexpected text 'hello'");
-    expect(r#"<sensor type="perspective"/>"#, 3, 1, "only one <sensor> is supported");
-    expect(r#"<shape type="cube"><transform name="to_world"><lookat origin="0,0,0" target="0,0,0"/></transform></shape>"#, 3, 47, "origin equals target");
+    expect(
+        r#"<shape type="cube"><ref id="nope"/></shape>"#,
+        3,
+        25,
+        "no BSDF with id 'nope'; defined: none",
+    );
+    expect(
+        r#"<bsdf type="diffuse"/>"#,
+        3,
+        1,
+        "needs an id so shapes can refer to it",
+    );
+    expect(
+        "<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"a\"/>",
+        4,
+        22,
+        "id 'a' is defined twice",
+    );
+    expect(
+        r#"<emitter type="area"/>"#,
+        3,
+        1,
+        "an area emitter must be placed inside a <shape>",
+    );
+    expect(
+        r#"<shape type="cube"><emitter type="point"/></shape>"#,
+        3,
+        29,
+        "a shape can only carry an area emitter",
+    );
+    expect(
+        r#"<shape type="cube"><bsdf type="diffuse"/><bsdf type="diffuse"/></shape>"#,
+        3,
+        42,
+        "has more than one BSDF",
+    );
+    expect(
+        r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#,
+        3,
+        43,
+        "cannot load OBJ",
+    );
+    expect(
+        r#"<shape type="obj"/>"#,
+        3,
+        1,
+        "an obj shape needs <string name=\"filename\"",
+    );
+    expect(
+        r#"<shape type="sphere"><float name="radius" value="$r"/></shape>"#,
+        3,
+        43,
+        "'$r' has no <default>; defined: none",
+    );
+    expect(
+        r#"<bsdf type="twosided" id="t"><bsdf type="dielectric"/></bsdf>"#,
+        3,
+        30,
+        "twosided wraps diffuse or phong BSDFs",
+    );
+    expect(
+        r#"<shape type="cube">hello</shape>"#,
+        3,
+        20,
+        "unexpected text 'hello'",
+    );
+    expect(
+        r#"<sensor type="perspective"/>"#,
+        3,
+        1,
+        "only one <sensor> is supported",
+    );
+    expect(
+        r#"<shape type="cube"><transform name="to_world"><lookat origin="0,0,0" target="0,0,0"/></transform></shape>"#,
+        3,
+        47,
+        "origin equals target",
+    );
 }
 
 #[test]
 fn whole_file_problems() {
     expect_whole("", 1, 1, "empty document");
     expect_whole("<scene>\n</scene>", 1, 1, "needs a version attribute");
-    expect_whole("<scene version=\"0.5.0\"/>", 1, 8, "scene version '0.5.0' is not supported");
-    expect_whole("<world version=\"3.0.0\"/>", 1, 1, "the root element must be <scene");
-    expect_whole("<scene version=\"3.0.0\">\n<shape type=\"cube\"/>\n", 1, 1, "<scene> is never closed");
-    expect_whole("<scene version=\"3.0.0\">\n</shape>\n</scene>", 2, 1, "XML syntax error");
-    expect_whole("<scene version=\"3.0.0\"><shape type=\"cube\"/></scene>", 1, 1, "the scene has no <sensor");
-    expect_whole("<scene version=\"3.0.0\">\n<sensor type=\"orthographic\"/></scene>", 2, 9, "unknown sensor type 'orthographic'; accepted: perspective");
-    expect_whole("<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"width\" value=\"100000\"/></film></sensor></scene>", 1, 72, "'width' of <film type=\"hdrfilm\"> is 100000; allowed: 1 to 16384");
+    expect_whole(
+        "<scene version=\"0.5.0\"/>",
+        1,
+        8,
+        "scene version '0.5.0' is not supported",
+    );
+    expect_whole(
+        "<world version=\"3.0.0\"/>",
+        1,
+        1,
+        "the root element must be <scene",
+    );
+    expect_whole(
+        "<scene version=\"3.0.0\">\n<shape type=\"cube\"/>\n",
+        1,
+        1,
+        "<scene> is never closed",
+    );
+    expect_whole(
+        "<scene version=\"3.0.0\">\n</shape>\n</scene>",
+        2,
+        1,
+        "XML syntax error",
+    );
+    expect_whole(
+        "<scene version=\"3.0.0\"><shape type=\"cube\"/></scene>",
+        1,
+        1,
+        "the scene has no <sensor",
+    );
+    expect_whole(
+        "<scene version=\"3.0.0\">\n<sensor type=\"orthographic\"/></scene>",
+        2,
+        9,
+        "unknown sensor type 'orthographic'; accepted: perspective",
+    );
+    expect_whole(
+        "<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"width\" value=\"100000\"/></film></sensor></scene>",
+        1,
+        72,
+        "'width' of <film type=\"hdrfilm\"> is 100000; allowed: 1 to 16384",
+    );
 }
 
 #[test]
@@ -93,9 +315,13 @@ fn defaults_substitute_and_first_wins() {
 <shape type="sphere"><float name="radius" value="$r"/></shape>
 </scene>"#;
     let s = load_str(text, "ok.xml", Path::new("."), &[]).unwrap();
-    let photon_core::scene::ShapeGeometry::Sphere { radius, .. } = s.shapes[0].geometry else { panic!() };
+    let photon_core::scene::ShapeGeometry::Sphere { radius, .. } = s.shapes[0].geometry else {
+        panic!()
+    };
     assert_eq!(radius, 0.25);
     let s = load_str(text, "ok.xml", Path::new("."), &[("r".into(), "2".into())]).unwrap();
-    let photon_core::scene::ShapeGeometry::Sphere { radius, .. } = s.shapes[0].geometry else { panic!() };
+    let photon_core::scene::ShapeGeometry::Sphere { radius, .. } = s.shapes[0].geometry else {
+        panic!()
+    };
     assert_eq!(radius, 2.0);
 }

@@ -8,7 +8,7 @@ mod fresnel;
 
 pub use fresnel::{fresnel_dielectric, fresnel_transmittance};
 
-use crate::math::{Rgb, phong_lobe_pdf, sample_cosine_hemisphere, sample_phong_lobe, Frame};
+use crate::math::{Frame, Rgb, phong_lobe_pdf, sample_cosine_hemisphere, sample_phong_lobe};
 use glam::{Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
@@ -73,7 +73,10 @@ pub struct BsdfSample {
 impl Bsdf {
     /// A one-sided diffuse BSDF.
     pub fn diffuse(reflectance: Rgb) -> Self {
-        Self { kind: BsdfKind::Diffuse { reflectance }, twosided: false }
+        Self {
+            kind: BsdfKind::Diffuse { reflectance },
+            twosided: false,
+        }
     }
 
     /// True for mirrors and glass: only delta lobes, no photons stored.
@@ -105,33 +108,52 @@ impl Bsdf {
 
     /// The non-delta part of `f(wo, wi)` (no cosine). Zero for delta BSDFs.
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
-        let Some((wo, wi)) = self.orient(wo, wi) else { return Rgb::ZERO };
+        let Some((wo, wi)) = self.orient(wo, wi) else {
+            return Rgb::ZERO;
+        };
         if wi.z <= 0.0 {
             return Rgb::ZERO;
         }
         match self.kind {
             BsdfKind::Diffuse { reflectance } => reflectance * FRAC_1_PI,
-            BsdfKind::Phong { diffuse, specular, exponent } => {
-                diffuse * FRAC_1_PI + specular * phong_lobe(wo, wi, exponent)
-            }
+            BsdfKind::Phong {
+                diffuse,
+                specular,
+                exponent,
+            } => diffuse * FRAC_1_PI + specular * phong_lobe(wo, wi, exponent),
             BsdfKind::Mirror | BsdfKind::Dielectric { .. } => Rgb::ZERO,
         }
     }
 
     /// The diffuse part of `f(wo, wi)`: what a photon-map estimate multiplies photon power with.
     pub fn eval_diffuse(&self, wo: Vec3, wi: Vec3) -> Rgb {
-        let Some((_, wi)) = self.orient(wo, wi) else { return Rgb::ZERO };
-        if wi.z <= 0.0 { Rgb::ZERO } else { self.diffuse_reflectance() * FRAC_1_PI }
+        let Some((_, wi)) = self.orient(wo, wi) else {
+            return Rgb::ZERO;
+        };
+        if wi.z <= 0.0 {
+            Rgb::ZERO
+        } else {
+            self.diffuse_reflectance() * FRAC_1_PI
+        }
     }
 
     /// Samples a direction for `wo` with two uniform numbers (`u.x` also picks the lobe).
     pub fn sample(&self, wo: Vec3, u: Vec2, mode: Mode) -> Option<BsdfSample> {
-        let flip = if wo.z < 0.0 && self.twosided { -1.0 } else { 1.0 };
+        let flip = if wo.z < 0.0 && self.twosided {
+            -1.0
+        } else {
+            1.0
+        };
         match self.kind {
             BsdfKind::Mirror => {
                 let (wo, _) = self.orient(wo, Vec3::Z)?;
                 let wi = Vec3::new(-wo.x, -wo.y, wo.z * flip);
-                Some(BsdfSample { wi, weight: Rgb::ONE, specular: true, transmitted: false })
+                Some(BsdfSample {
+                    wi,
+                    weight: Rgb::ONE,
+                    specular: true,
+                    transmitted: false,
+                })
             }
             BsdfKind::Dielectric { eta } => Some(sample_dielectric(wo, eta, u.x, mode)),
             BsdfKind::Diffuse { .. } | BsdfKind::Phong { .. } => {
@@ -149,10 +171,19 @@ impl Bsdf {
                     return None;
                 }
                 let pdf = pd * wi.z * FRAC_1_PI
-                    + (1.0 - pd) * phong_lobe_pdf(Frame::from_normal(Vec3::new(-wo_f.x, -wo_f.y, wo_f.z)).to_local(wi), n);
+                    + (1.0 - pd)
+                        * phong_lobe_pdf(
+                            Frame::from_normal(Vec3::new(-wo_f.x, -wo_f.y, wo_f.z)).to_local(wi),
+                            n,
+                        );
                 let f = kd * FRAC_1_PI + ks * phong_lobe(wo_f, wi, n);
                 let weight = f * wi.z / pdf;
-                Some(BsdfSample { wi: wi * Vec3::new(1.0, 1.0, flip), weight, specular: false, transmitted: false })
+                Some(BsdfSample {
+                    wi: wi * Vec3::new(1.0, 1.0, flip),
+                    weight,
+                    specular: false,
+                    transmitted: false,
+                })
             }
         }
     }
@@ -160,8 +191,17 @@ impl Bsdf {
     /// Samples the glossy lobe of a Phong BSDF alone (the eye pass traces it while the diffuse
     /// part comes from the photon maps). Weight is `f_glossy cos θ / pdf`.
     pub fn sample_glossy(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
-        let BsdfKind::Phong { specular, exponent, .. } = self.kind else { return None };
-        let flip = if wo.z < 0.0 && self.twosided { -1.0 } else { 1.0 };
+        let BsdfKind::Phong {
+            specular, exponent, ..
+        } = self.kind
+        else {
+            return None;
+        };
+        let flip = if wo.z < 0.0 && self.twosided {
+            -1.0
+        } else {
+            1.0
+        };
         let (wo, _) = self.orient(wo, Vec3::Z)?;
         let r = Vec3::new(-wo.x, -wo.y, wo.z);
         let wi = Frame::from_normal(r).to_world(sample_phong_lobe(u, exponent));
@@ -169,14 +209,23 @@ impl Bsdf {
             return None;
         }
         let weight = specular * ((exponent + 2.0) / (exponent + 1.0) * wi.z);
-        Some(BsdfSample { wi: wi * Vec3::new(1.0, 1.0, flip), weight, specular: false, transmitted: false })
+        Some(BsdfSample {
+            wi: wi * Vec3::new(1.0, 1.0, flip),
+            weight,
+            specular: false,
+            transmitted: false,
+        })
     }
 
     /// `(kd, ks, n)`: diffuse and glossy albedo and exponent (diffuse BSDFs have `ks = 0`).
     pub fn phong_parts(&self) -> (Rgb, Rgb, f32) {
         match self.kind {
             BsdfKind::Diffuse { reflectance } => (reflectance, Rgb::ZERO, 1.0),
-            BsdfKind::Phong { diffuse, specular, exponent } => (diffuse, specular, exponent),
+            BsdfKind::Phong {
+                diffuse,
+                specular,
+                exponent,
+            } => (diffuse, specular, exponent),
             _ => (Rgb::ZERO, Rgb::ZERO, 1.0),
         }
     }
@@ -185,18 +234,36 @@ impl Bsdf {
 /// The normalised modified-Phong lobe `(n+2)/(2π) cosⁿ α`, α between `wi` and the mirror of `wo`.
 fn phong_lobe(wo: Vec3, wi: Vec3, n: f32) -> f32 {
     let cos_a = Vec3::new(-wo.x, -wo.y, wo.z).dot(wi);
-    if cos_a <= 0.0 { 0.0 } else { (n + 2.0) / (2.0 * std::f32::consts::PI) * cos_a.powf(n) }
+    if cos_a <= 0.0 {
+        0.0
+    } else {
+        (n + 2.0) / (2.0 * std::f32::consts::PI) * cos_a.powf(n)
+    }
 }
 
 fn sample_dielectric(wo: Vec3, eta: f32, u: f32, mode: Mode) -> BsdfSample {
     let (r, cos_t, eta_it) = fresnel_dielectric(wo.z, eta);
     if u < r {
-        BsdfSample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: Rgb::ONE, specular: true, transmitted: false }
+        BsdfSample {
+            wi: Vec3::new(-wo.x, -wo.y, wo.z),
+            weight: Rgb::ONE,
+            specular: true,
+            transmitted: false,
+        }
     } else {
         let eta_ti = 1.0 / eta_it;
         let wi = Vec3::new(-eta_ti * wo.x, -eta_ti * wo.y, cos_t).normalize();
-        let scale = if mode == Mode::Radiance { eta_ti * eta_ti } else { 1.0 };
-        BsdfSample { wi, weight: Rgb::splat(scale), specular: true, transmitted: true }
+        let scale = if mode == Mode::Radiance {
+            eta_ti * eta_ti
+        } else {
+            1.0
+        };
+        BsdfSample {
+            wi,
+            weight: Rgb::splat(scale),
+            specular: true,
+            transmitted: true,
+        }
     }
 }
 
@@ -218,10 +285,30 @@ mod tests {
     fn all_bsdfs() -> Vec<Bsdf> {
         let mut v = vec![
             Bsdf::diffuse(Rgb::new(0.8, 0.5, 0.2)),
-            Bsdf { kind: BsdfKind::Phong { diffuse: Rgb::splat(0.3), specular: Rgb::splat(0.6), exponent: 20.0 }, twosided: false },
-            Bsdf { kind: BsdfKind::Phong { diffuse: Rgb::splat(0.0), specular: Rgb::splat(1.0), exponent: 3.0 }, twosided: false },
+            Bsdf {
+                kind: BsdfKind::Phong {
+                    diffuse: Rgb::splat(0.3),
+                    specular: Rgb::splat(0.6),
+                    exponent: 20.0,
+                },
+                twosided: false,
+            },
+            Bsdf {
+                kind: BsdfKind::Phong {
+                    diffuse: Rgb::splat(0.0),
+                    specular: Rgb::splat(1.0),
+                    exponent: 3.0,
+                },
+                twosided: false,
+            },
         ];
-        let two: Vec<Bsdf> = v.iter().map(|b| Bsdf { twosided: true, ..b.clone() }).collect();
+        let two: Vec<Bsdf> = v
+            .iter()
+            .map(|b| Bsdf {
+                twosided: true,
+                ..b.clone()
+            })
+            .collect();
         v.extend(two);
         v
     }
@@ -234,7 +321,10 @@ mod tests {
                 let wo = sample_uniform_sphere(rng.next_2d());
                 let wi = sample_uniform_sphere(rng.next_2d());
                 let (a, c) = (b.eval(wo, wi), b.eval(wi, wo));
-                assert!((a - c).abs().max_element() <= 1e-4 * a.max_element().max(1.0), "{b:?}");
+                assert!(
+                    (a - c).abs().max_element() <= 1e-4 * a.max_element().max(1.0),
+                    "{b:?}"
+                );
             }
         }
     }
@@ -259,7 +349,10 @@ mod tests {
                 uni /= n as f32;
                 imp /= n as f32;
                 assert!(uni.max_element() <= 1.01, "{b:?} {uni}");
-                assert!((uni - imp).abs().max_element() < 0.02, "{b:?} cos {cz}: {uni} vs {imp}");
+                assert!(
+                    (uni - imp).abs().max_element() < 0.02,
+                    "{b:?} cos {cz}: {uni} vs {imp}"
+                );
             }
         }
     }
@@ -267,9 +360,19 @@ mod tests {
     #[test]
     fn one_sided_back_is_black() {
         let b = Bsdf::diffuse(Rgb::ONE);
-        assert_eq!(b.eval(Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.0, -1.0)), Rgb::ZERO);
-        let t = Bsdf { twosided: true, ..b };
-        assert!(t.eval(Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.6, -0.8)).x > 0.3);
+        assert_eq!(
+            b.eval(Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.0, -1.0)),
+            Rgb::ZERO
+        );
+        let t = Bsdf {
+            twosided: true,
+            ..b
+        };
+        assert!(
+            t.eval(Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.6, -0.8))
+                .x
+                > 0.3
+        );
     }
 
     #[test]
@@ -278,7 +381,10 @@ mod tests {
         for &eta in &[1.5f32, 1.33] {
             for &cz in &[0.9f32, 0.2, -0.9, -0.5, -0.2] {
                 let wo = Vec3::new((1.0 - cz * cz).sqrt(), 0.0, cz);
-                let b = Bsdf { kind: BsdfKind::Dielectric { eta }, twosided: false };
+                let b = Bsdf {
+                    kind: BsdfKind::Dielectric { eta },
+                    twosided: false,
+                };
                 for _ in 0..100 {
                     let s = b.sample(wo, rng.next_2d(), Mode::Power).unwrap();
                     assert_eq!(s.weight, Rgb::ONE);

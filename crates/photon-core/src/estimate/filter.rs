@@ -43,7 +43,12 @@ mod tests {
 
     #[test]
     fn filters_integrate_to_one() {
-        for f in [FilterKind::None, FilterKind::Cone { k: 1.1 }, FilterKind::Cone { k: 2.0 }, FilterKind::Gaussian] {
+        for f in [
+            FilterKind::None,
+            FilterKind::Cone { k: 1.1 },
+            FilterKind::Cone { k: 2.0 },
+            FilterKind::Gaussian,
+        ] {
             // ∫ w dA / (π r² N_w) over the disc of radius 1 by the midpoint rule in d.
             let n = 100_000;
             let mut s = 0.0f64;

@@ -41,21 +41,33 @@ impl GatherQuery {
     /// Whether photon `ph` may be used; the reason if not.
     #[inline]
     pub fn admit(&self, ph: &Photon) -> Result<(), Rejection> {
-        if let Some(c) = self.normal_cos {
-            if !ph.normal_agrees(self.n, c) {
-                return Err(Rejection::Normal);
-            }
+        if let Some(c) = self.normal_cos
+            && !ph.normal_agrees(self.n, c)
+        {
+            return Err(Rejection::Normal);
         }
         Ok(())
     }
 }
 
 /// Gather: the k nearest admitted photons of the wanted kind(s) from the map's trees.
-pub fn gather<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons) {
+pub fn gather<O: Observer>(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    obs: &O,
+    scratch: &mut NearestPhotons,
+) {
     scratch.reset(q.k);
     for part in &map.parts {
         if q.kind.is_none_or(|k| k == part.kind) {
-            part.tree.locate_nearest_more(q.p, q.max_d2, |ph| q.admit(ph), obs, scratch, part.offset);
+            part.tree.locate_nearest_more(
+                q.p,
+                q.max_d2,
+                |ph| q.admit(ph),
+                obs,
+                scratch,
+                part.offset,
+            );
         }
     }
 }
@@ -66,24 +78,49 @@ pub fn gather<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, scratch: &
 /// guess saves most of the work of a search that starts with a far too large sphere. `hint` is
 /// updated for the next query; the eye pass resets it at every tile, so results do not depend on
 /// how tiles are spread over threads.
-pub fn gather_with_hint<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons, hint: &mut f32) {
+pub fn gather_with_hint<O: Observer>(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    obs: &O,
+    scratch: &mut NearestPhotons,
+    hint: &mut f32,
+) {
     let mut done = false;
     if *hint > 0.0 && *hint < q.max_d2 {
-        gather(map, &GatherQuery { max_d2: *hint, ..*q }, obs, scratch);
+        gather(
+            map,
+            &GatherQuery {
+                max_d2: *hint,
+                ..*q
+            },
+            obs,
+            scratch,
+        );
         done = scratch.is_full();
     }
     if !done {
         gather(map, q, obs, scratch);
     }
     // Next guess: 1.5 × this radius, enough for the slow change of density between neighbours.
-    *hint = if scratch.is_full() { (scratch.max_d2() * 2.25).min(q.max_d2) } else { q.max_d2 };
+    *hint = if scratch.is_full() {
+        (scratch.max_d2() * 2.25).min(q.max_d2)
+    } else {
+        q.max_d2
+    };
 }
 
 /// The radiance estimate from `map` for the diffuse part of `bsdf` at `q`.
 ///
 /// `scratch` is the reusable k-nearest heap; after the call it holds the photons used. `hint`
 /// is the radius guess of [`gather_with_hint`] (pass `&mut 0.0` for none).
-pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons, hint: &mut f32) -> Rgb {
+pub fn estimate_radiance<O: Observer>(
+    map: &PhotonMap,
+    bsdf: &Bsdf,
+    q: &GatherQuery,
+    obs: &O,
+    scratch: &mut NearestPhotons,
+    hint: &mut f32,
+) -> Rgb {
     gather_with_hint(map, q, obs, scratch, hint);
     if scratch.is_empty() {
         observe!(obs.estimate(q.p, q.max_d2, 0, Rgb::ZERO));
@@ -91,7 +128,11 @@ pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQu
     }
     // With fewer than k photons inside the maximum radius, the density is the count over the
     // whole disc: using the farthest photon's distance would overestimate it.
-    let r2 = if scratch.is_full() { scratch.max_d2() } else { q.max_d2 };
+    let r2 = if scratch.is_full() {
+        scratch.max_d2()
+    } else {
+        q.max_d2
+    };
     // The diffuse part of every BSDF here is constant over the front hemisphere, so photons
     // only need a side test and the BRDF is applied once to the filtered sum of power.
     let frame = Frame::from_normal(q.n);
@@ -110,12 +151,21 @@ pub fn estimate_radiance<O: Observer>(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQu
 }
 
 /// Irradiance-like density `Σ w_p Φ_p / (N_w π r²)` (no BSDF): what the uniformly-lit-plane test checks.
-pub fn estimate_flux_density<O: Observer>(map: &PhotonMap, q: &GatherQuery, obs: &O, scratch: &mut NearestPhotons) -> Rgb {
+pub fn estimate_flux_density<O: Observer>(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    obs: &O,
+    scratch: &mut NearestPhotons,
+) -> Rgb {
     gather(map, q, obs, scratch);
     if scratch.is_empty() {
         return Rgb::ZERO;
     }
-    let r2 = if scratch.is_full() { scratch.max_d2() } else { q.max_d2 };
+    let r2 = if scratch.is_full() {
+        scratch.max_d2()
+    } else {
+        q.max_d2
+    };
     let mut sum = Rgb::ZERO;
     for found in &scratch.heap_unsorted {
         sum += map.photon(found.index).power() * filter::weight(q.filter, found.d2, r2);

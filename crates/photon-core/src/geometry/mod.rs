@@ -25,7 +25,11 @@ pub struct Ray {
 impl Ray {
     /// A ray to infinity.
     pub fn new(origin: Vec3, dir: Vec3) -> Self {
-        Self { origin, dir, t_max: f32::INFINITY }
+        Self {
+            origin,
+            dir,
+            t_max: f32::INFINITY,
+        }
     }
 }
 
@@ -87,7 +91,9 @@ impl Primitive {
 
     fn intersect(&self, ray: &Ray) -> f32 {
         match *self {
-            Primitive::Triangle { p0, e1, e2, .. } => intersect_triangle(ray, p0, e1, e2).map_or(f32::INFINITY, |h| h.0),
+            Primitive::Triangle { p0, e1, e2, .. } => {
+                intersect_triangle(ray, p0, e1, e2).map_or(f32::INFINITY, |h| h.0)
+            }
             Primitive::Sphere { center, radius, .. } => intersect_sphere(ray, center, radius),
         }
     }
@@ -106,8 +112,13 @@ pub struct Geometry {
 
 enum ShapeShading {
     Flat,
-    Smooth { normals: Vec<Vec3>, indices: Vec<[u32; 3]> },
-    Sphere { flip: bool },
+    Smooth {
+        normals: Vec<Vec3>,
+        indices: Vec<[u32; 3]>,
+    },
+    Sphere {
+        flip: bool,
+    },
 }
 
 impl Geometry {
@@ -121,16 +132,35 @@ impl Geometry {
                 ShapeGeometry::Mesh(mesh) => {
                     for (ti, t) in mesh.indices.iter().enumerate() {
                         let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
-                        prims.push(Primitive::Triangle { p0: a, e1: b - a, e2: c - a, shape: shape_id, index: ti as u32 });
+                        prims.push(Primitive::Triangle {
+                            p0: a,
+                            e1: b - a,
+                            e2: c - a,
+                            shape: shape_id,
+                            index: ti as u32,
+                        });
                     }
                     shading.push(match &mesh.normals {
-                        Some(n) => ShapeShading::Smooth { normals: n.clone(), indices: mesh.indices.clone() },
+                        Some(n) => ShapeShading::Smooth {
+                            normals: n.clone(),
+                            indices: mesh.indices.clone(),
+                        },
                         None => ShapeShading::Flat,
                     });
                 }
-                ShapeGeometry::Sphere { center, radius, flip_normals } => {
-                    prims.push(Primitive::Sphere { center: *center, radius: *radius, shape: shape_id });
-                    shading.push(ShapeShading::Sphere { flip: *flip_normals });
+                ShapeGeometry::Sphere {
+                    center,
+                    radius,
+                    flip_normals,
+                } => {
+                    prims.push(Primitive::Sphere {
+                        center: *center,
+                        radius: *radius,
+                        shape: shape_id,
+                    });
+                    shading.push(ShapeShading::Sphere {
+                        flip: *flip_normals,
+                    });
                 }
             }
         }
@@ -146,10 +176,23 @@ impl Geometry {
         let bvh = if prims.is_empty() {
             CwBvh::default()
         } else {
-            build_cwbvh(&aabbs, BvhBuildParams::medium_build(), &mut Duration::default())
+            build_cwbvh(
+                &aabbs,
+                BvhBuildParams::medium_build(),
+                &mut Duration::default(),
+            )
         };
-        let prims = bvh.primitive_indices.iter().map(|&i| prims[i as usize]).collect();
-        Self { bvh, prims, shading, bounds }
+        let prims = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| prims[i as usize])
+            .collect();
+        Self {
+            bvh,
+            prims,
+            shading,
+            bounds,
+        }
     }
 
     /// Number of primitives (triangles plus spheres).
@@ -165,7 +208,11 @@ impl Geometry {
         let bray = obvhs::ray::Ray::new(ray.origin.into(), ray.dir.into(), 0.0, ray.t_max);
         let mut hit = RayHit::none();
         let found = self.bvh.ray_traverse(bray, &mut hit, |r, id| {
-            let rr = Ray { origin: r.origin.into(), dir: r.direction.into(), t_max: r.tmax };
+            let rr = Ray {
+                origin: r.origin.into(),
+                dir: r.direction.into(),
+                t_max: r.tmax,
+            };
             self.prims[id].intersect(&rr)
         });
         if !found {
@@ -181,14 +228,24 @@ impl Geometry {
         }
         let bray = obvhs::ray::Ray::new(ray.origin.into(), ray.dir.into(), 0.0, ray.t_max);
         self.bvh.ray_traverse_miss(bray, |r, id| {
-            let rr = Ray { origin: r.origin.into(), dir: r.direction.into(), t_max: r.tmax };
+            let rr = Ray {
+                origin: r.origin.into(),
+                dir: r.direction.into(),
+                t_max: r.tmax,
+            };
             self.prims[id].intersect(&rr)
         })
     }
 
     fn surface_at(&self, ray: &Ray, prim: usize, t: f32) -> Hit {
         match self.prims[prim] {
-            Primitive::Triangle { p0, e1, e2, shape, index } => {
+            Primitive::Triangle {
+                p0,
+                e1,
+                e2,
+                shape,
+                index,
+            } => {
                 let (_, b1, b2) = intersect_triangle(ray, p0, e1, e2).unwrap_or((t, 0.0, 0.0));
                 let ng = e1.cross(e2).normalize_or(Vec3::Z);
                 // The barycentric point is more accurate than origin + t·dir far from the origin.
@@ -201,9 +258,19 @@ impl Geometry {
                     }
                     _ => ng,
                 };
-                Hit { t, p, ng, ns, shape }
+                Hit {
+                    t,
+                    p,
+                    ng,
+                    ns,
+                    shape,
+                }
             }
-            Primitive::Sphere { center, radius, shape } => {
+            Primitive::Sphere {
+                center,
+                radius,
+                shape,
+            } => {
                 let p_ray = ray.origin + ray.dir * t;
                 let mut n = (p_ray - center).normalize_or(Vec3::Z);
                 // Re-project onto the sphere: removes the error of the quadratic solve.
@@ -211,7 +278,13 @@ impl Geometry {
                 if let ShapeShading::Sphere { flip: true } = self.shading[shape as usize] {
                     n = -n;
                 }
-                Hit { t, p, ng: n, ns: n, shape }
+                Hit {
+                    t,
+                    p,
+                    ng: n,
+                    ns: n,
+                    shape,
+                }
             }
         }
     }

@@ -13,7 +13,11 @@ pub fn offset_ray_origin(p: Vec3, n: Vec3) -> Vec3 {
         let oi = (INT_SCALE * nc) as i32;
         let bits = pc.to_bits() as i32;
         let moved = f32::from_bits(if pc < 0.0 { bits - oi } else { bits + oi } as u32);
-        if pc.abs() < ORIGIN { pc + FLOAT_SCALE * nc } else { moved }
+        if pc.abs() < ORIGIN {
+            pc + FLOAT_SCALE * nc
+        } else {
+            moved
+        }
     };
     Vec3::new(of(p.x, n.x), of(p.y, n.y), of(p.z, n.z))
 }

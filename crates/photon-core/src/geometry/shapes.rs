@@ -21,7 +21,11 @@ pub fn intersect_triangle(ray: &Ray, p0: Vec3, e1: Vec3, e2: Vec3) -> Option<(f3
         return None;
     }
     let t = e2.dot(qvec) * inv;
-    if t > 0.0 && t < ray.t_max { Some((t, b1, b2)) } else { None }
+    if t > 0.0 && t < ray.t_max {
+        Some((t, b1, b2))
+    } else {
+        None
+    }
 }
 
 /// Distance to the nearest hit with a sphere in `(0, t_max)`, or infinity.

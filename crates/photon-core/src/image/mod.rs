@@ -34,13 +34,21 @@ pub enum ImageError {
 }
 
 fn srgb_encode(c: f32) -> f32 {
-    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 impl Image {
     /// A black image.
     pub fn new(width: u32, height: u32) -> Self {
-        Self { width, height, data: vec![Rgb::ZERO; (width * height) as usize] }
+        Self {
+            width,
+            height,
+            data: vec![Rgb::ZERO; (width * height) as usize],
+        }
     }
 
     /// The pixel at column `x`, row `y`.
@@ -50,7 +58,11 @@ impl Image {
 
     /// Mean over pixels and channels.
     pub fn mean(&self) -> f64 {
-        self.data.iter().map(|c| (c.x + c.y + c.z) as f64).sum::<f64>() / (3 * self.data.len()).max(1) as f64
+        self.data
+            .iter()
+            .map(|c| (c.x + c.y + c.z) as f64)
+            .sum::<f64>()
+            / (3 * self.data.len()).max(1) as f64
     }
 
     /// Count of pixels with a NaN or infinite channel.
@@ -61,28 +73,54 @@ impl Image {
     /// Writes `.exr` (linear float) or `.png` (clamped, sRGB-encoded) atomically: to a temporary
     /// file beside the target, then renamed, so a reader never sees half an image.
     pub fn write(&self, path: &Path) -> Result<(), ImageError> {
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
         let (fmt, dynimg) = match ext.as_deref() {
             Some("exr") => {
                 let raw: Vec<f32> = self.data.iter().flat_map(|c| c.to_array()).collect();
-                let img = image::Rgb32FImage::from_raw(self.width, self.height, raw).expect("buffer size matches");
-                (image::ImageFormat::OpenExr, image::DynamicImage::ImageRgb32F(img))
+                let img = image::Rgb32FImage::from_raw(self.width, self.height, raw)
+                    .expect("buffer size matches");
+                (
+                    image::ImageFormat::OpenExr,
+                    image::DynamicImage::ImageRgb32F(img),
+                )
             }
             Some("png") => {
                 let raw: Vec<u8> = self
                     .data
                     .iter()
-                    .flat_map(|c| c.to_array().map(|v| (srgb_encode(if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.0 }) * 255.0 + 0.5) as u8))
+                    .flat_map(|c| {
+                        c.to_array().map(|v| {
+                            (srgb_encode(if v.is_finite() {
+                                v.clamp(0.0, 1.0)
+                            } else {
+                                0.0
+                            }) * 255.0
+                                + 0.5) as u8
+                        })
+                    })
                     .collect();
-                let img = image::RgbImage::from_raw(self.width, self.height, raw).expect("buffer size matches");
+                let img = image::RgbImage::from_raw(self.width, self.height, raw)
+                    .expect("buffer size matches");
                 (image::ImageFormat::Png, image::DynamicImage::ImageRgb8(img))
             }
             _ => return Err(ImageError::Format(path.to_path_buf())),
         };
-        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-        let io = |source| ImageError::Io { path: path.to_path_buf(), source };
+        let io = |source| ImageError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
         dynimg.save_with_format(&tmp, fmt).map_err(|e| {
             let _ = std::fs::remove_file(&tmp);
             io(e)
@@ -95,13 +133,34 @@ impl Image {
 
     /// Reads an image (EXR as linear; 8-bit formats are decoded from sRGB).
     pub fn read(path: &Path) -> Result<Self, ImageError> {
-        let img = image::open(path).map_err(|source| ImageError::Io { path: path.to_path_buf(), source })?;
-        let linear = matches!(img, image::DynamicImage::ImageRgb32F(_) | image::DynamicImage::ImageRgba32F(_));
+        let img = image::open(path).map_err(|source| ImageError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let linear = matches!(
+            img,
+            image::DynamicImage::ImageRgb32F(_) | image::DynamicImage::ImageRgba32F(_)
+        );
         let f = img.to_rgb32f();
         let (width, height) = f.dimensions();
-        let dec = |v: f32| if linear { v } else if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) };
-        let data = f.pixels().map(|p| Rgb::new(dec(p[0]), dec(p[1]), dec(p[2]))).collect();
-        Ok(Self { width, height, data })
+        let dec = |v: f32| {
+            if linear {
+                v
+            } else if v <= 0.04045 {
+                v / 12.92
+            } else {
+                ((v + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        let data = f
+            .pixels()
+            .map(|p| Rgb::new(dec(p[0]), dec(p[1]), dec(p[2])))
+            .collect();
+        Ok(Self {
+            width,
+            height,
+            data,
+        })
     }
 }
 

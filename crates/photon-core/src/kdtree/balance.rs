@@ -2,8 +2,8 @@
 
 use super::KdTree;
 use crate::observe::Observer;
-use crate::photon::Photon;
 use crate::photon::LEAF_AXIS;
+use crate::photon::Photon;
 use glam::Vec3;
 
 /// Subtrees smaller than this are balanced on the current thread.
@@ -52,7 +52,10 @@ fn balance_in_order<O: Observer>(pts: &mut [Photon], node: usize, obs: &O) {
     let (left, rest) = pts.split_at_mut(m);
     let right = &mut rest[1..];
     if n >= PARALLEL_CUTOFF {
-        rayon::join(|| balance_in_order(left, 2 * node + 1, obs), || balance_in_order(right, 2 * node + 2, obs));
+        rayon::join(
+            || balance_in_order(left, 2 * node + 1, obs),
+            || balance_in_order(right, 2 * node + 2, obs),
+        );
     } else {
         balance_in_order(left, 2 * node + 1, obs);
         balance_in_order(right, 2 * node + 2, obs);
@@ -84,10 +87,18 @@ impl KdTree {
         photons.retain(|p| p.pos().is_finite() && p.power().is_finite());
         let rejected_nonfinite = before - photons.len();
         balance_in_order(&mut photons, 0, obs);
-        let bounds = if photons.is_empty() { (Vec3::ZERO, Vec3::ZERO) } else { bounds_of(&photons) };
+        let bounds = if photons.is_empty() {
+            (Vec3::ZERO, Vec3::ZERO)
+        } else {
+            bounds_of(&photons)
+        };
         let mut heap = photons.clone();
         to_heap(&photons, &mut heap, 0);
-        KdTree { nodes: heap, bounds, rejected_nonfinite }
+        KdTree {
+            nodes: heap,
+            bounds,
+            rejected_nonfinite,
+        }
     }
 }
 

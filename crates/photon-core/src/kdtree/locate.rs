@@ -28,7 +28,10 @@ pub struct NearestPhotons {
 impl NearestPhotons {
     /// An empty result for up to `k` photons.
     pub fn new(k: usize) -> Self {
-        Self { heap_unsorted: Vec::with_capacity(k), k }
+        Self {
+            heap_unsorted: Vec::with_capacity(k),
+            k,
+        }
     }
 
     /// Empties the result and sets its capacity to `k` photons.
@@ -140,12 +143,17 @@ impl KdTree {
         out: &mut NearestPhotons,
         index_offset: u32,
     ) {
-        if out.k == 0 || self.nodes.is_empty() || !(max_d2 > 0.0) || !p.is_finite() {
+        if out.k == 0 || self.nodes.is_empty() || max_d2.is_nan() || max_d2 <= 0.0 || !p.is_finite()
+        {
             return;
         }
         let nodes = &self.nodes[..];
         let n = nodes.len();
-        let mut r2 = if out.is_full() { out.max_d2().min(max_d2) } else { max_d2 };
+        let mut r2 = if out.is_full() {
+            out.max_d2().min(max_d2)
+        } else {
+            max_d2
+        };
         let mut stack = [(0u32, 0f32); STACK];
         let mut sp = 0usize;
         let mut node = 0usize;
@@ -175,7 +183,11 @@ impl KdTree {
                     break;
                 }
                 let delta = p[axis] - ph.position[axis];
-                let (near, far) = if delta < 0.0 { (2 * node + 1, 2 * node + 2) } else { (2 * node + 2, 2 * node + 1) };
+                let (near, far) = if delta < 0.0 {
+                    (2 * node + 1, 2 * node + 2)
+                } else {
+                    (2 * node + 2, 2 * node + 1)
+                };
                 if far < n {
                     stack[sp] = (far as u32, delta * delta);
                     sp += 1;
@@ -200,7 +212,7 @@ impl KdTree {
 
     /// Calls `found(index, d2)` for every photon closer than `sqrt(r2)` to `p` (in tree order).
     pub fn locate_in_radius(&self, p: Vec3, r2: f32, mut found: impl FnMut(u32, f32)) {
-        if self.nodes.is_empty() || !(r2 > 0.0) || !p.is_finite() {
+        if self.nodes.is_empty() || r2.is_nan() || r2 <= 0.0 || !p.is_finite() {
             return;
         }
         let nodes = &self.nodes[..];
@@ -220,7 +232,11 @@ impl KdTree {
                     break;
                 }
                 let delta = p[axis] - ph.position[axis];
-                let (near, far) = if delta < 0.0 { (2 * node + 1, 2 * node + 2) } else { (2 * node + 2, 2 * node + 1) };
+                let (near, far) = if delta < 0.0 {
+                    (2 * node + 1, 2 * node + 2)
+                } else {
+                    (2 * node + 2, 2 * node + 1)
+                };
                 if far < n && delta * delta < r2 {
                     stack[sp] = far as u32;
                     sp += 1;

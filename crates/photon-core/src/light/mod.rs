@@ -107,9 +107,16 @@ impl LightSource {
     pub fn power(&self) -> Rgb {
         match self {
             Self::AreaMesh { radiance, area, .. } => *radiance * (*area * PI),
-            Self::AreaSphere { radiance, radius, .. } => *radiance * (4.0 * PI * radius * radius * PI),
+            Self::AreaSphere {
+                radiance, radius, ..
+            } => *radiance * (4.0 * PI * radius * radius * PI),
             Self::Point { intensity, .. } => *intensity * (4.0 * PI),
-            Self::Spot { intensity, cutoff, beam_width, .. } => {
+            Self::Spot {
+                intensity,
+                cutoff,
+                beam_width,
+                ..
+            } => {
                 // ∫ falloff dω over the cone, by the midpoint rule in θ (smooth integrand).
                 let n = 2048;
                 let mut s = 0.0;
@@ -127,30 +134,61 @@ impl LightSource {
         let u1 = Vec2::new(u[1], u[2]);
         let u2 = Vec2::new(u[3], u[4]);
         match self {
-            Self::AreaMesh { radiance, tris, cdf, area, .. } => {
+            Self::AreaMesh {
+                radiance,
+                tris,
+                cdf,
+                area,
+                ..
+            } => {
                 let i = pick_cdf(cdf, u[0]);
                 let [p0, e1, e2, n] = tris[i];
                 let (b1, b2) = sample_uniform_triangle(u1);
                 let origin = p0 + e1 * b1 + e2 * b2;
                 let dir = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u2));
-                Emission { origin, dir, normal: n, power: *radiance * (*area * PI) }
+                Emission {
+                    origin,
+                    dir,
+                    normal: n,
+                    power: *radiance * (*area * PI),
+                }
             }
-            Self::AreaSphere { radiance, center, radius, flip, .. } => {
+            Self::AreaSphere {
+                radiance,
+                center,
+                radius,
+                flip,
+                ..
+            } => {
                 let mut n = sample_uniform_sphere(u1);
                 let origin = *center + n * *radius;
                 if *flip {
                     n = -n;
                 }
                 let dir = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u2));
-                Emission { origin, dir, normal: n, power: *radiance * (4.0 * PI * radius * radius * PI) }
+                Emission {
+                    origin,
+                    dir,
+                    normal: n,
+                    power: *radiance * (4.0 * PI * radius * radius * PI),
+                }
             }
-            Self::Point { position, intensity } => Emission {
+            Self::Point {
+                position,
+                intensity,
+            } => Emission {
                 origin: *position,
                 dir: sample_uniform_sphere(u1),
                 normal: Vec3::ZERO,
                 power: *intensity * (4.0 * PI),
             },
-            Self::Spot { position, frame, intensity, cutoff, beam_width } => {
+            Self::Spot {
+                position,
+                frame,
+                intensity,
+                cutoff,
+                beam_width,
+            } => {
                 let cos_max = cutoff.cos();
                 let local = sample_uniform_cone(u1, cos_max);
                 let f = spot_falloff(local.z, *cutoff, *beam_width);
@@ -179,15 +217,32 @@ impl LightSource {
             if cos_l <= 0.0 {
                 return None;
             }
-            Some(DirectSample { wi, dist, value: radiance * (cos_l * area / dist2), light_normal: n })
+            Some(DirectSample {
+                wi,
+                dist,
+                value: radiance * (cos_l * area / dist2),
+                light_normal: n,
+            })
         };
         match self {
-            Self::AreaMesh { radiance, tris, cdf, area, .. } => {
+            Self::AreaMesh {
+                radiance,
+                tris,
+                cdf,
+                area,
+                ..
+            } => {
                 let [p0, e1, e2, n] = tris[pick_cdf(cdf, u[0])];
                 let (b1, b2) = sample_uniform_triangle(u1);
                 area_sample(p0 + e1 * b1 + e2 * b2, n, *radiance, *area)
             }
-            Self::AreaSphere { radiance, center, radius, flip, .. } => {
+            Self::AreaSphere {
+                radiance,
+                center,
+                radius,
+                flip,
+                ..
+            } => {
                 let mut n = sample_uniform_sphere(u1);
                 let y = *center + n * *radius;
                 if *flip {
@@ -195,13 +250,27 @@ impl LightSource {
                 }
                 area_sample(y, n, *radiance, 4.0 * PI * radius * radius)
             }
-            Self::Point { position, intensity } => {
+            Self::Point {
+                position,
+                intensity,
+            } => {
                 let d = *position - p;
                 let dist2 = d.length_squared();
                 let dist = dist2.sqrt();
-                (dist > 0.0).then(|| DirectSample { wi: d / dist, dist, value: *intensity / dist2, light_normal: Vec3::ZERO })
+                (dist > 0.0).then(|| DirectSample {
+                    wi: d / dist,
+                    dist,
+                    value: *intensity / dist2,
+                    light_normal: Vec3::ZERO,
+                })
             }
-            Self::Spot { position, frame, intensity, cutoff, beam_width } => {
+            Self::Spot {
+                position,
+                frame,
+                intensity,
+                cutoff,
+                beam_width,
+            } => {
                 let d = *position - p;
                 let dist2 = d.length_squared();
                 let dist = dist2.sqrt();
@@ -210,7 +279,12 @@ impl LightSource {
                 }
                 let wi = d / dist;
                 let f = spot_falloff(-wi.dot(frame.n), *cutoff, *beam_width);
-                (f > 0.0).then(|| DirectSample { wi, dist, value: *intensity * (f / dist2), light_normal: Vec3::ZERO })
+                (f > 0.0).then(|| DirectSample {
+                    wi,
+                    dist,
+                    value: *intensity * (f / dist2),
+                    light_normal: Vec3::ZERO,
+                })
             }
         }
     }
@@ -233,7 +307,8 @@ impl LightSource {
 fn pick_cdf(cdf: &[f32], u: f32) -> usize {
     let total = *cdf.last().unwrap_or(&0.0);
     let x = u * total;
-    cdf.partition_point(|&c| c <= x).min(cdf.len().saturating_sub(1))
+    cdf.partition_point(|&c| c <= x)
+        .min(cdf.len().saturating_sub(1))
 }
 
 /// All lights of a scene, with the power-proportional choice among them.
@@ -252,7 +327,9 @@ impl Lights {
     pub fn build(scene: &Scene) -> Self {
         let mut sources = Vec::new();
         for (si, shape) in scene.shapes.iter().enumerate() {
-            let Some(radiance) = shape.emission else { continue };
+            let Some(radiance) = shape.emission else {
+                continue;
+            };
             match &shape.geometry {
                 ShapeGeometry::Mesh(m) => {
                     let mut tris = Vec::new();
@@ -270,10 +347,20 @@ impl Lights {
                         cdf.push(acc);
                     }
                     if acc > 0.0 {
-                        sources.push(LightSource::AreaMesh { radiance, shape: si as u32, tris, cdf, area: acc });
+                        sources.push(LightSource::AreaMesh {
+                            radiance,
+                            shape: si as u32,
+                            tris,
+                            cdf,
+                            area: acc,
+                        });
                     }
                 }
-                ShapeGeometry::Sphere { center, radius, flip_normals } => sources.push(LightSource::AreaSphere {
+                ShapeGeometry::Sphere {
+                    center,
+                    radius,
+                    flip_normals,
+                } => sources.push(LightSource::AreaSphere {
                     radiance,
                     shape: si as u32,
                     center: *center,
@@ -284,8 +371,19 @@ impl Lights {
         }
         for l in &scene.lights {
             sources.push(match l {
-                Light::Point { position, intensity } => LightSource::Point { position: *position, intensity: *intensity },
-                Light::Spot { to_world, intensity, cutoff, beam_width } => spot_from(to_world, *intensity, *cutoff, *beam_width),
+                Light::Point {
+                    position,
+                    intensity,
+                } => LightSource::Point {
+                    position: *position,
+                    intensity: *intensity,
+                },
+                Light::Spot {
+                    to_world,
+                    intensity,
+                    cutoff,
+                    beam_width,
+                } => spot_from(to_world, *intensity, *cutoff, *beam_width),
             });
         }
         let mut cdf = Vec::new();
@@ -297,7 +395,11 @@ impl Lights {
             acc += luminance(p).max(0.0);
             cdf.push(acc);
         }
-        Self { sources, cdf, total_power }
+        Self {
+            sources,
+            cdf,
+            total_power,
+        }
     }
 
     /// Total luminance power: zero means no photon can be emitted.
@@ -316,7 +418,13 @@ impl Lights {
 fn spot_from(to_world: &Mat4, intensity: Rgb, cutoff: f32, beam_width: f32) -> LightSource {
     let position = to_world.transform_point3(Vec3::ZERO);
     let axis = to_world.transform_vector3(Vec3::Z).normalize_or(Vec3::Z);
-    LightSource::Spot { position, frame: Frame::from_normal(axis), intensity, cutoff, beam_width }
+    LightSource::Spot {
+        position,
+        frame: Frame::from_normal(axis),
+        intensity,
+        cutoff,
+        beam_width,
+    }
 }
 
 #[cfg(test)]

@@ -107,9 +107,15 @@ mod tests {
         // Mean of cos θ under the cosine lobe is 2/3; under cosⁿ it is (n+1)/(n+2).
         let mut rng = Rng::stream(1, 2, 3);
         let n = 200_000;
-        let m: f32 = (0..n).map(|_| sample_cosine_hemisphere(rng.next_2d()).z).sum::<f32>() / n as f32;
+        let m: f32 = (0..n)
+            .map(|_| sample_cosine_hemisphere(rng.next_2d()).z)
+            .sum::<f32>()
+            / n as f32;
         assert!((m - 2.0 / 3.0).abs() < 0.005);
-        let m: f32 = (0..n).map(|_| sample_phong_lobe(rng.next_2d(), 5.0).z).sum::<f32>() / n as f32;
+        let m: f32 = (0..n)
+            .map(|_| sample_phong_lobe(rng.next_2d(), 5.0).z)
+            .sum::<f32>()
+            / n as f32;
         assert!((m - 6.0 / 7.0).abs() < 0.005);
         for _ in 0..1000 {
             let d = sample_concentric_disk(rng.next_2d());

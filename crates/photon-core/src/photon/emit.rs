@@ -24,12 +24,27 @@ pub fn emit(world: &World, rng: &mut Rng) -> Option<EmittedPhoton> {
         return None;
     }
     let (light, p_light) = world.lights.pick(rng.next_f32());
-    let u = [rng.next_f32(), rng.next_f32(), rng.next_f32(), rng.next_f32(), rng.next_f32()];
+    let u = [
+        rng.next_f32(),
+        rng.next_f32(),
+        rng.next_f32(),
+        rng.next_f32(),
+        rng.next_f32(),
+    ];
     let e = world.lights.sources[light].emit(u);
     let power = e.power / p_light;
     if !power.is_finite() || power.max_element() <= 0.0 {
         return None;
     }
-    let origin = if e.normal == Vec3::ZERO { e.origin } else { offset_ray_origin(e.origin, e.normal) };
-    Some(EmittedPhoton { light, origin, dir: e.dir, power })
+    let origin = if e.normal == Vec3::ZERO {
+        e.origin
+    } else {
+        offset_ray_origin(e.origin, e.normal)
+    };
+    Some(EmittedPhoton {
+        light,
+        origin,
+        dir: e.dir,
+        power,
+    })
 }

@@ -132,11 +132,18 @@ struct Batch {
 /// Paths are numbered; path `i` always uses random stream `(seed, map, i)` and batches are
 /// concatenated in path order, so the map is the same for any number of threads. Tracing stops at
 /// the path whose photons reach the target; the emitted count is that path's number + 1.
-pub fn build_map<O: Observer>(world: &World, kind: MapKind, target: usize, settings: &PhotonSettings, obs: &O, progress: &(dyn Fn(usize) + Sync)) -> PhotonMap {
+pub fn build_map<O: Observer>(
+    world: &World,
+    kind: MapKind,
+    target: usize,
+    settings: &PhotonSettings,
+    obs: &O,
+    progress: &(dyn Fn(usize) + Sync),
+) -> PhotonMap {
     let t0 = Instant::now();
     // Scenes where few paths store anything (a caustic map behind a small glass object) need many
     // paths per stored photon; the cap keeps a hopeless target from running forever.
-    let max_paths: u64 = (target as u64).saturating_mul(2000).max(1 << 20).min(1 << 36);
+    let max_paths: u64 = (target as u64).saturating_mul(2000).clamp(1 << 20, 1 << 36);
     let mut batches: Vec<Batch> = Vec::new();
     let mut stored = 0usize;
     let mut next_batch = 0u64;
@@ -156,7 +163,10 @@ pub fn build_map<O: Observer>(world: &World, kind: MapKind, target: usize, setti
                     trace(world, kind, settings, path, &mut rng, obs, &mut photons);
                     cumulative.push(photons.len() as u32);
                 }
-                Batch { photons, cumulative }
+                Batch {
+                    photons,
+                    cumulative,
+                }
             })
             .collect();
         next_batch += ROUND;
@@ -171,15 +181,15 @@ pub fn build_map<O: Observer>(world: &World, kind: MapKind, target: usize, setti
     }
     // Truncate after the path that reached the target, keeping whole paths.
     let mut emitted = batches.len() as u64 * BATCH;
-    if stored > target {
-        if let Some(last) = batches.last_mut() {
-            let before = stored - last.photons.len();
-            let need = (target - before) as u32;
-            let j = last.cumulative.partition_point(|&c| c < need);
-            let keep = last.cumulative[j.min(last.cumulative.len() - 1)] as usize;
-            last.photons.truncate(keep);
-            emitted = emitted - BATCH + j as u64 + 1;
-        }
+    if stored > target
+        && let Some(last) = batches.last_mut()
+    {
+        let before = stored - last.photons.len();
+        let need = (target - before) as u32;
+        let j = last.cumulative.partition_point(|&c| c < need);
+        let keep = last.cumulative[j.min(last.cumulative.len() - 1)] as usize;
+        last.photons.truncate(keep);
+        emitted = emitted - BATCH + j as u64 + 1;
     }
     let mut photons = Vec::with_capacity(target.min(stored));
     for b in batches {
@@ -196,7 +206,11 @@ pub fn build_map<O: Observer>(world: &World, kind: MapKind, target: usize, setti
         }
         let tree = KdTree::balance(of_kind, obs);
         let len = tree.len() as u32;
-        parts.push(MapPart { kind: pk, tree, offset });
+        parts.push(MapPart {
+            kind: pk,
+            tree,
+            offset,
+        });
         offset += len;
     }
     drop(photons);
@@ -204,7 +218,11 @@ pub fn build_map<O: Observer>(world: &World, kind: MapKind, target: usize, setti
         kind,
         parts,
         emitted,
-        power_scale: if emitted > 0 { 1.0 / emitted as f32 } else { 0.0 },
+        power_scale: if emitted > 0 {
+            1.0 / emitted as f32
+        } else {
+            0.0
+        },
         trace_s,
         build_s: t1.elapsed().as_secs_f64(),
         hit_emission_cap: capped,
@@ -213,16 +231,35 @@ pub fn build_map<O: Observer>(world: &World, kind: MapKind, target: usize, setti
 
 /// Builds the maps the scene needs: the global map if any surface is diffuse, the caustic map if
 /// also any surface is specular. A target of zero photons skips a map.
-pub fn build_photon_maps<O: Observer>(world: &World, settings: &PhotonSettings, obs: &O, progress: &(dyn Fn(MapKind, usize) + Sync)) -> PhotonMaps {
+pub fn build_photon_maps<O: Observer>(
+    world: &World,
+    settings: &PhotonSettings,
+    obs: &O,
+    progress: &(dyn Fn(MapKind, usize) + Sync),
+) -> PhotonMaps {
     let mut maps = PhotonMaps::default();
     if world.lights.total_luminance() <= 0.0 || !world.has_diffuse() {
         return maps;
     }
     if settings.global_photons > 0 {
-        maps.global = Some(build_map(world, MapKind::Global, settings.global_photons, settings, obs, &|n| progress(MapKind::Global, n)));
+        maps.global = Some(build_map(
+            world,
+            MapKind::Global,
+            settings.global_photons,
+            settings,
+            obs,
+            &|n| progress(MapKind::Global, n),
+        ));
     }
     if settings.caustic_photons > 0 && world.has_specular() {
-        maps.caustic = Some(build_map(world, MapKind::Caustic, settings.caustic_photons, settings, obs, &|n| progress(MapKind::Caustic, n)));
+        maps.caustic = Some(build_map(
+            world,
+            MapKind::Caustic,
+            settings.caustic_photons,
+            settings,
+            obs,
+            &|n| progress(MapKind::Caustic, n),
+        ));
     }
     maps
 }

@@ -50,7 +50,14 @@ impl Photon {
     /// A record for a photon at `position` with `power`, arriving from direction `incoming`
     /// (unit, pointing away from the surface toward where it came from), on a surface with
     /// normal `normal` (turned to the side it arrived on).
-    pub fn new(position: Vec3, power: Rgb, incoming: Vec3, normal: Vec3, kind: PathKind, bounce: u32) -> Self {
+    pub fn new(
+        position: Vec3,
+        power: Rgb,
+        incoming: Vec3,
+        normal: Vec3,
+        kind: PathKind,
+        bounce: u32,
+    ) -> Self {
         let k = match kind {
             PathKind::Direct => 0,
             PathKind::Caustic => 1,
@@ -93,7 +100,11 @@ impl Photon {
     pub fn arrives_from_front(&self, n: Vec3) -> bool {
         let p = Vec2::new(self.dir[0] as f32, self.dir[1] as f32) * (2.0 / 65535.0) - Vec2::ONE;
         let z = 1.0 - p.x.abs() - p.y.abs();
-        let (x, y) = if z < 0.0 { ((1.0 - p.y.abs()) * sign(p.x), (1.0 - p.x.abs()) * sign(p.y)) } else { (p.x, p.y) };
+        let (x, y) = if z < 0.0 {
+            ((1.0 - p.y.abs()) * sign(p.x), (1.0 - p.x.abs()) * sign(p.y))
+        } else {
+            (p.x, p.y)
+        };
         Vec3::new(x, y, z).dot(n) > 0.0
     }
 
@@ -105,11 +116,19 @@ impl Photon {
     pub fn normal_agrees(&self, n: Vec3, min_cos: f32) -> bool {
         let p = Vec2::new(self.normal[0] as f32, self.normal[1] as f32) * (2.0 / 255.0) - Vec2::ONE;
         let z = 1.0 - p.x.abs() - p.y.abs();
-        let (x, y) = if z < 0.0 { ((1.0 - p.y.abs()) * sign(p.x), (1.0 - p.x.abs()) * sign(p.y)) } else { (p.x, p.y) };
+        let (x, y) = if z < 0.0 {
+            ((1.0 - p.y.abs()) * sign(p.x), (1.0 - p.x.abs()) * sign(p.y))
+        } else {
+            (p.x, p.y)
+        };
         let v = Vec3::new(x, y, z);
         let d = v.dot(n);
         let c2 = min_cos * min_cos * v.length_squared();
-        if min_cos >= 0.0 { d >= 0.0 && d * d >= c2 } else { d >= 0.0 || d * d <= c2 }
+        if min_cos >= 0.0 {
+            d >= 0.0 && d * d >= c2
+        } else {
+            d >= 0.0 || d * d <= c2
+        }
     }
 
     /// How the light got here.
@@ -136,7 +155,7 @@ impl Photon {
 fn encode_rgbe(c: Rgb) -> [u8; 4] {
     let c = c.max(Rgb::ZERO);
     let m = c.max_element();
-    if !(m > 1e-32) || !m.is_finite() {
+    if m.is_nan() || m <= 1e-32 || !m.is_finite() {
         return [0; 4];
     }
     // m = f · 2^e with f in [0.5, 1); each channel becomes round(c · 256 / 2^e).
@@ -147,7 +166,12 @@ fn encode_rgbe(c: Rgb) -> [u8; 4] {
         e += 1;
         q = enc(e);
     }
-    [q.x as u8, q.y as u8, q.z as u8, (e + 128).clamp(0, 255) as u8]
+    [
+        q.x as u8,
+        q.y as u8,
+        q.z as u8,
+        (e + 128).clamp(0, 255) as u8,
+    ]
 }
 
 fn decode_rgbe(v: [u8; 4]) -> Rgb {
@@ -205,7 +229,8 @@ mod tests {
         for _ in 0..10_000 {
             let d = sample_uniform_sphere(rng.next_2d());
             let n = sample_uniform_sphere(rng.next_2d());
-            let c = Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 10f32.powi((rng.next_f32() * 8.0) as i32 - 4);
+            let c = Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32())
+                * 10f32.powi((rng.next_f32() * 8.0) as i32 - 4);
             let p = Photon::new(Vec3::ONE, c, d, n, PathKind::Caustic, 3);
             assert!(p.incoming().dot(d) > 0.999_999, "{d} {}", p.incoming());
             assert!(p.normal().dot(n) > 0.999, "{n} {}", p.normal());

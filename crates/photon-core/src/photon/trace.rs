@@ -27,7 +27,9 @@ pub fn trace<O: Observer>(
     obs: &O,
     out: &mut Vec<Photon>,
 ) {
-    let Some(start) = emit(world, rng) else { return };
+    let Some(start) = emit(world, rng) else {
+        return;
+    };
     observe!(obs.emit(path, start.light, start.origin, start.dir, start.power));
     let mut power = start.power;
     let mut ray = Ray::new(start.origin, start.dir);
@@ -56,7 +58,18 @@ pub fn trace<O: Observer>(
                 PathKind::Indirect
             };
             if map == MapKind::Global || kind == PathKind::Caustic {
-                store(path, map, hit.p, power, -ray.dir, if front { hit.ns } else { -hit.ns }, kind, bounce, obs, out);
+                store(
+                    path,
+                    map,
+                    hit.p,
+                    power,
+                    -ray.dir,
+                    if front { hit.ns } else { -hit.ns },
+                    kind,
+                    bounce,
+                    obs,
+                    out,
+                );
             }
         }
         if diffuse && map == MapKind::Caustic {
@@ -72,12 +85,23 @@ pub fn trace<O: Observer>(
                 // Cosine-distributed on the side the photon arrived from.
                 let mut wi = sample_cosine_hemisphere(uv);
                 wi.z = wi.z.copysign(wo.z);
-                (Some(BsdfSample { wi, weight: kd / pd, specular: false, transmitted: false }), BounceEvent::Diffuse)
+                (
+                    Some(BsdfSample {
+                        wi,
+                        weight: kd / pd,
+                        specular: false,
+                        transmitted: false,
+                    }),
+                    BounceEvent::Diffuse,
+                )
             } else if u < pd + ps {
-                (bsdf.sample_glossy(wo, uv).map(|mut s| {
-                    s.weight /= ps;
-                    s
-                }), BounceEvent::Diffuse)
+                (
+                    bsdf.sample_glossy(wo, uv).map(|mut s| {
+                        s.weight /= ps;
+                        s
+                    }),
+                    BounceEvent::Diffuse,
+                )
             } else {
                 (None, BounceEvent::Absorb)
             }
@@ -91,7 +115,15 @@ pub fn trace<O: Observer>(
             };
             (s, ev)
         };
-        observe!(obs.bounce(path, hit.p, if sample.is_none() && event != BounceEvent::Absorb && !front && !bsdf.twosided { BounceEvent::BackFace } else { event }));
+        observe!(obs.bounce(
+            path,
+            hit.p,
+            if sample.is_none() && event != BounceEvent::Absorb && !front && !bsdf.twosided {
+                BounceEvent::BackFace
+            } else {
+                event
+            }
+        ));
         let Some(s) = sample else { return };
         if !s.specular {
             only_specular = false;
@@ -101,7 +133,11 @@ pub fn trace<O: Observer>(
             return;
         }
         let wi = frame.to_world(s.wi);
-        let side = if wi.dot(hit.ng) > 0.0 { hit.ng } else { -hit.ng };
+        let side = if wi.dot(hit.ng) > 0.0 {
+            hit.ng
+        } else {
+            -hit.ng
+        };
         ray = Ray::new(offset_ray_origin(hit.p, side), wi);
     }
 }

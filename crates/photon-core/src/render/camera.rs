@@ -37,7 +37,11 @@ impl CameraRays {
     pub fn ray(&self, x: f32, y: f32) -> Ray {
         let u = x / self.width;
         let v = y / self.height;
-        let local = Vec3::new(-(2.0 * u - 1.0) * self.tan_x, (1.0 - 2.0 * v) * self.tan_y, 1.0);
+        let local = Vec3::new(
+            -(2.0 * u - 1.0) * self.tan_x,
+            (1.0 - 2.0 * v) * self.tan_y,
+            1.0,
+        );
         let dir_local = local.normalize();
         let dir = self.to_world.transform_vector3(dir_local).normalize();
         // Start on the near plane, as Mitsuba does.

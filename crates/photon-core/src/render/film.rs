@@ -27,7 +27,16 @@ impl TileFilm {
         let reach = (filter.radius() - 0.5).ceil().max(0.0) as i32;
         let w = (x1 - x0) as usize + 2 * reach as usize;
         let h = (y1 - y0) as usize + 2 * reach as usize;
-        Self { x0: x0 as i32 - reach, y0: y0 as i32 - reach, w, h, sum: vec![Rgb::ZERO; w * h], weight: vec![0.0; w * h], filter, reach }
+        Self {
+            x0: x0 as i32 - reach,
+            y0: y0 as i32 - reach,
+            w,
+            h,
+            sum: vec![Rgb::ZERO; w * h],
+            weight: vec![0.0; w * h],
+            filter,
+            reach,
+        }
     }
 
     /// Adds sample `l` taken at film position `(x, y)` (pixel `(px, py)`).
@@ -75,6 +84,14 @@ impl TileFilm {
 
 /// Divides the accumulated sums by their weights.
 pub fn resolve(sum: &[Rgb], weight: &[f32], width: u32, height: u32) -> Image {
-    let data = sum.iter().zip(weight).map(|(s, &w)| if w > 0.0 { *s / w } else { Rgb::ZERO }).collect();
-    Image { width, height, data }
+    let data = sum
+        .iter()
+        .zip(weight)
+        .map(|(s, &w)| if w > 0.0 { *s / w } else { Rgb::ZERO })
+        .collect();
+    Image {
+        width,
+        height,
+        data,
+    }
 }

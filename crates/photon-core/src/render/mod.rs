@@ -76,13 +76,27 @@ pub struct RenderStats {
 }
 
 /// Pass 1: builds the photon maps the scene needs, filling the timing fields of `stats`.
-pub fn photon_pass<O: Observer>(world: &World, obs: &O, progress: &dyn Progress, stats: &mut RenderStats) -> PhotonMaps {
+pub fn photon_pass<O: Observer>(
+    world: &World,
+    obs: &O,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+) -> PhotonMaps {
     let settings = &world.scene.settings;
-    let total = settings.global_photons as u64 + if world.has_specular() { settings.caustic_photons as u64 } else { 0 };
+    let total = settings.global_photons as u64
+        + if world.has_specular() {
+            settings.caustic_photons as u64
+        } else {
+            0
+        };
     progress.begin("photons", total);
     let global_done = AtomicU64::new(0);
     let maps = build_photon_maps(world, settings, obs, &|kind, n| {
-        let base = if kind == MapKind::Caustic { global_done.load(Ordering::Relaxed) } else { 0 };
+        let base = if kind == MapKind::Caustic {
+            global_done.load(Ordering::Relaxed)
+        } else {
+            0
+        };
         if kind == MapKind::Global {
             global_done.store(n as u64, Ordering::Relaxed);
         }
@@ -113,14 +127,28 @@ pub fn photon_pass<O: Observer>(world: &World, obs: &O, progress: &dyn Progress,
 
 /// Pass 2: renders the image from the maps. Deterministic: pixel `i` always uses random stream
 /// `(seed, eye, i)` and tiles are merged in order.
-pub fn eye_pass<O: Observer>(world: &World, maps: &PhotonMaps, opts: &RenderOptions, obs: &O, progress: &dyn Progress, stats: &mut RenderStats) -> Image {
+pub fn eye_pass<O: Observer>(
+    world: &World,
+    maps: &PhotonMaps,
+    opts: &RenderOptions,
+    obs: &O,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+) -> Image {
     let t0 = Instant::now();
     let (w, h) = (opts.width, opts.height);
     let settings = &world.scene.settings;
     let camera = CameraRays::new(&world.scene.camera, w, h);
     let filter = world.scene.film.filter;
-    let shader = Shader { world, maps, settings, obs };
-    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE)).flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE))).collect();
+    let shader = Shader {
+        world,
+        maps,
+        settings,
+        obs,
+    };
+    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE))
+        .flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
+        .collect();
     let nan = AtomicU64::new(0);
     let done = AtomicU64::new(0);
     progress.begin("render", tiles.len() as u64);
@@ -140,12 +168,22 @@ pub fn eye_pass<O: Observer>(world: &World, maps: &PhotonMaps, opts: &RenderOpti
                     for s in 0..spp {
                         let j = rng.next_2d();
                         let (ox, oy) = if stratified {
-                            (((s % strata) as f32 + j.x) / strata as f32, ((s / strata) as f32 + j.y) / strata as f32)
+                            (
+                                ((s % strata) as f32 + j.x) / strata as f32,
+                                ((s / strata) as f32 + j.y) / strata as f32,
+                            )
                         } else {
                             (j.x, j.y)
                         };
                         let (x, y) = (px as f32 + ox, py as f32 + oy);
-                        let l = shader.li(&camera.ray(x, y), 0, opts.component, true, &mut rng, &mut scratch);
+                        let l = shader.li(
+                            &camera.ray(x, y),
+                            0,
+                            opts.component,
+                            true,
+                            &mut rng,
+                            &mut scratch,
+                        );
                         // Guard: a NaN or infinity never reaches the image; it is counted instead.
                         if l.is_finite() && l.min_element() >= 0.0 {
                             film.splat(px, py, x, y, l);
@@ -173,7 +211,12 @@ pub fn eye_pass<O: Observer>(world: &World, maps: &PhotonMaps, opts: &RenderOpti
 }
 
 /// Both passes: the photon maps, then the image.
-pub fn render<O: Observer>(world: &World, opts: &RenderOptions, obs: &O, progress: &dyn Progress) -> (Image, RenderStats) {
+pub fn render<O: Observer>(
+    world: &World,
+    opts: &RenderOptions,
+    obs: &O,
+    progress: &dyn Progress,
+) -> (Image, RenderStats) {
     let mut stats = RenderStats::default();
     let maps = photon_pass(world, obs, progress, &mut stats);
     let image = eye_pass(world, &maps, opts, obs, progress, &mut stats);

@@ -41,7 +41,10 @@ pub struct ShadeScratch {
 impl ShadeScratch {
     /// Fresh scratch space for gathers of `k` photons.
     pub fn new(k: usize) -> Self {
-        Self { nearest: NearestPhotons::new(k), hints: [0.0; 2] }
+        Self {
+            nearest: NearestPhotons::new(k),
+            hints: [0.0; 2],
+        }
     }
 }
 
@@ -50,13 +53,29 @@ impl<O: Observer> Shader<'_, O> {
     ///
     /// `count_emission` is false on rays sampled from a glossy lobe: light sources are already
     /// counted by that surface's shadow rays.
-    pub fn li(&self, ray: &Ray, depth: u32, want: Component, count_emission: bool, rng: &mut Rng, scratch: &mut ShadeScratch) -> Rgb {
-        let Some(hit) = self.world.geometry.intersect(ray) else { return Rgb::ZERO };
+    pub fn li(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        want: Component,
+        count_emission: bool,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Rgb {
+        let Some(hit) = self.world.geometry.intersect(ray) else {
+            return Rgb::ZERO;
+        };
         let shape = &self.world.scene.shapes[hit.shape as usize];
         let bsdf = self.world.bsdf(hit.shape);
         let front = ray.dir.dot(hit.ng) < 0.0;
         let emitted = match shape.emission {
-            Some(le) if front && count_emission && matches!(want, Component::All | Component::Direct) => le,
+            Some(le)
+                if front
+                    && count_emission
+                    && matches!(want, Component::All | Component::Direct) =>
+            {
+                le
+            }
             _ => Rgb::ZERO,
         };
         if bsdf.is_specular() {
@@ -75,40 +94,87 @@ impl<O: Observer> Shader<'_, O> {
         emitted + self.diffuse(ray, &hit, depth, want, rng, scratch)
     }
 
-    fn trace_next(&self, hit: &Hit, wi: Vec3, depth: u32, want: Component, count_emission: bool, rng: &mut Rng, scratch: &mut ShadeScratch) -> Rgb {
-        let side = if wi.dot(hit.ng) > 0.0 { hit.ng } else { -hit.ng };
+    // The recursion state (depth, component, emission flag) travels with the ray; bundling it
+    // into a struct would only rename these arguments.
+    #[allow(clippy::too_many_arguments)]
+    fn trace_next(
+        &self,
+        hit: &Hit,
+        wi: Vec3,
+        depth: u32,
+        want: Component,
+        count_emission: bool,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Rgb {
+        let side = if wi.dot(hit.ng) > 0.0 {
+            hit.ng
+        } else {
+            -hit.ng
+        };
         let next = Ray::new(offset_ray_origin(hit.p, side), wi);
         self.li(&next, depth + 1, want, count_emission, rng, scratch)
     }
 
     /// Mirror and glass: follow the reflected and refracted rays.
-    fn specular(&self, ray: &Ray, hit: &Hit, depth: u32, want: Component, rng: &mut Rng, scratch: &mut ShadeScratch) -> Rgb {
+    fn specular(
+        &self,
+        ray: &Ray,
+        hit: &Hit,
+        depth: u32,
+        want: Component,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Rgb {
         let bsdf = self.world.bsdf(hit.shape);
         let frame = Frame::from_normal(hit.ns);
         let wo = frame.to_local(-ray.dir);
-        if let BsdfKind::Dielectric { eta } = bsdf.kind {
-            if depth < SPLIT_DEPTH {
-                let mut l = Rgb::ZERO;
-                for (wi, w) in dielectric_split(wo, eta) {
-                    if w > 0.0 && wi != Vec3::ZERO {
-                        l += w * self.trace_next(hit, frame.to_world(wi), depth, want, true, rng, scratch);
-                    }
+        if let BsdfKind::Dielectric { eta } = bsdf.kind
+            && depth < SPLIT_DEPTH
+        {
+            let mut l = Rgb::ZERO;
+            for (wi, w) in dielectric_split(wo, eta) {
+                if w > 0.0 && wi != Vec3::ZERO {
+                    l += w * self.trace_next(
+                        hit,
+                        frame.to_world(wi),
+                        depth,
+                        want,
+                        true,
+                        rng,
+                        scratch,
+                    );
                 }
-                return l;
             }
+            return l;
         }
         match bsdf.sample(wo, rng.next_2d(), Mode::Radiance) {
-            Some(s) => s.weight * self.trace_next(hit, frame.to_world(s.wi), depth, want, true, rng, scratch),
+            Some(s) => {
+                s.weight
+                    * self.trace_next(hit, frame.to_world(s.wi), depth, want, true, rng, scratch)
+            }
             None => Rgb::ZERO,
         }
     }
 
     /// Diffuse and Phong: direct + caustic + indirect (+ the glossy lobe, traced).
-    fn diffuse(&self, ray: &Ray, hit: &Hit, depth: u32, want: Component, rng: &mut Rng, scratch: &mut ShadeScratch) -> Rgb {
+    fn diffuse(
+        &self,
+        ray: &Ray,
+        hit: &Hit,
+        depth: u32,
+        want: Component,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Rgb {
         let bsdf = self.world.bsdf(hit.shape);
         let wo_world = -ray.dir;
         // Shading normal on the viewer's side (two-sided surfaces can be seen from behind).
-        let n = if wo_world.dot(hit.ng) >= 0.0 { hit.ns } else { -hit.ns };
+        let n = if wo_world.dot(hit.ng) >= 0.0 {
+            hit.ns
+        } else {
+            -hit.ns
+        };
         let frame = Frame::from_normal(hit.ns);
         let wo = frame.to_local(wo_world);
         let wants = |c: Component| want == Component::All || want == c;
@@ -127,20 +193,43 @@ impl<O: Observer> Shader<'_, O> {
             normal_cos: s.normal_exclusion,
             filter: s.filter,
         };
-        if wants(Component::Caustic) {
-            if let Some(map) = &self.maps.caustic {
-                l += estimate_radiance(map, bsdf, &query(None, s.caustic_lookup_radius), self.obs, &mut scratch.nearest, &mut scratch.hints[0]);
-            }
+        if wants(Component::Caustic)
+            && let Some(map) = &self.maps.caustic
+        {
+            l += estimate_radiance(
+                map,
+                bsdf,
+                &query(None, s.caustic_lookup_radius),
+                self.obs,
+                &mut scratch.nearest,
+                &mut scratch.hints[0],
+            );
         }
         if wants(Component::Indirect) {
             if let Some(map) = &self.maps.global {
                 // Without a caustic map (no specular surface), caustic-kind photons cannot exist.
-                l += estimate_radiance(map, bsdf, &query(Some(PathKind::Indirect), s.global_lookup_radius), self.obs, &mut scratch.nearest, &mut scratch.hints[1]);
+                l += estimate_radiance(
+                    map,
+                    bsdf,
+                    &query(Some(PathKind::Indirect), s.global_lookup_radius),
+                    self.obs,
+                    &mut scratch.nearest,
+                    &mut scratch.hints[1],
+                );
             }
-            if depth + 1 < s.depth_limit() {
-                if let Some(g) = bsdf.sample_glossy(wo, rng.next_2d()) {
-                    l += g.weight * self.trace_next(hit, frame.to_world(g.wi), depth, Component::All, false, rng, scratch);
-                }
+            if depth + 1 < s.depth_limit()
+                && let Some(g) = bsdf.sample_glossy(wo, rng.next_2d())
+            {
+                l += g.weight
+                    * self.trace_next(
+                        hit,
+                        frame.to_world(g.wi),
+                        depth,
+                        Component::All,
+                        false,
+                        rng,
+                        scratch,
+                    );
             }
         }
         l
@@ -152,7 +241,9 @@ impl<O: Observer> Shader<'_, O> {
         let mut l = Rgb::ZERO;
         for light in &self.world.lights.sources {
             let u = [rng.next_f32(), rng.next_f32(), rng.next_f32()];
-            let Some(ds) = light.sample_direct(hit.p, u) else { continue };
+            let Some(ds) = light.sample_direct(hit.p, u) else {
+                continue;
+            };
             let cos = ds.wi.dot(n);
             if cos <= 0.0 {
                 continue;
@@ -161,9 +252,17 @@ impl<O: Observer> Shader<'_, O> {
             if f == Rgb::ZERO {
                 continue;
             }
-            let side = if ds.wi.dot(hit.ng) > 0.0 { hit.ng } else { -hit.ng };
+            let side = if ds.wi.dot(hit.ng) > 0.0 {
+                hit.ng
+            } else {
+                -hit.ng
+            };
             let origin = offset_ray_origin(hit.p, side);
-            let shadow = Ray { origin, dir: ds.wi, t_max: ds.dist * (1.0 - 1e-4) };
+            let shadow = Ray {
+                origin,
+                dir: ds.wi,
+                t_max: ds.dist * (1.0 - 1e-4),
+            };
             if self.world.geometry.unoccluded(&shadow) {
                 l += f * ds.value * cos;
             }

@@ -183,6 +183,8 @@ impl PhotonSettings {
 
     /// The longest path actually traced.
     pub fn depth_limit(&self) -> u32 {
-        self.max_depth.unwrap_or(Self::SAFETY_DEPTH).min(Self::SAFETY_DEPTH)
+        self.max_depth
+            .unwrap_or(Self::SAFETY_DEPTH)
+            .min(Self::SAFETY_DEPTH)
     }
 }
