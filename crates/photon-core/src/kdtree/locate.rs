@@ -188,9 +188,13 @@ impl KdTree {
                 } else {
                     (2 * node + 2, 2 * node + 1)
                 };
-                if far < n {
+                // Far subtrees already beyond the radius are never pushed; the radius can only
+                // shrink, so the test is repeated when popping.
+                if far < n && delta * delta < r2 {
                     stack[sp] = (far as u32, delta * delta);
                     sp += 1;
+                } else if far < n {
+                    observe!(obs.prune((far as u32 + index_offset) as usize, delta * delta, r2));
                 }
                 node = near;
             }
