@@ -178,7 +178,7 @@ impl Geometry {
         } else {
             build_cwbvh(
                 &aabbs,
-                BvhBuildParams::medium_build(),
+                BvhBuildParams::slow_build(),
                 &mut Duration::default(),
             )
         };

@@ -180,7 +180,11 @@ fn decode_rgbe(v: [u8; 4]) -> Rgb {
     }
     // 2^(e − 128 − 8) built from its bits: decoding runs for every photon of every estimate.
     let exp = v[3] as i32 - 136 + 127;
-    let s = if (1..255).contains(&exp) { f32::from_bits((exp as u32) << 23) } else { 2f32.powi(v[3] as i32 - 136) };
+    let s = if (1..255).contains(&exp) {
+        f32::from_bits((exp as u32) << 23)
+    } else {
+        2f32.powi(v[3] as i32 - 136)
+    };
     Rgb::new(v[0] as f32, v[1] as f32, v[2] as f32) * s
 }
 
