@@ -207,6 +207,11 @@ pub fn run(a: RenderArgs) -> Result<()> {
     Ok(())
 }
 
+/// An `f32` as the shortest decimal that reads back to it (0.9, not 0.8999999761581421).
+fn short(x: f32) -> f64 {
+    x.to_string().parse().unwrap_or(x as f64)
+}
+
 fn report(
     name: &str,
     a: &RenderArgs,
@@ -246,10 +251,10 @@ fn report(
             "global_photons": s.global_photons,
             "caustic_photons": s.caustic_photons,
             "lookup_size": s.lookup_size,
-            "global_lookup_radius": s.global_lookup_radius,
-            "caustic_lookup_radius": s.caustic_lookup_radius,
+            "global_lookup_radius": short(s.global_lookup_radius),
+            "caustic_lookup_radius": short(s.caustic_lookup_radius),
             "filter": s.filter.name(),
-            "normal_exclusion": s.normal_exclusion,
+            "normal_exclusion": s.normal_exclusion.map(short),
             "max_depth": s.max_depth,
             "rr_depth": s.rr_depth,
             "seed": s.seed,

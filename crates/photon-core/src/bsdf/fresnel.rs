@@ -56,6 +56,24 @@ mod tests {
         }
     }
 
+    /// Reciprocity of the delta lobes: light refracted one way sees the same reflectance as
+    /// light coming back along the refracted direction.
+    #[test]
+    fn fresnel_is_symmetric_along_a_refracted_pair() {
+        for &eta in &[1.33f32, 1.5, 2.4] {
+            for i in 1..100 {
+                let c = i as f32 / 100.0;
+                let (r, ct, _) = fresnel_dielectric(c, eta);
+                let (r_back, c_back, _) = fresnel_dielectric(ct, eta);
+                assert!(
+                    (r - r_back).abs() < 1e-4,
+                    "eta {eta} cos {c}: {r} vs {r_back}"
+                );
+                assert!((c_back - c).abs() < 1e-4);
+            }
+        }
+    }
+
     #[test]
     fn normal_incidence_and_tir() {
         let (r, ct, _) = fresnel_dielectric(1.0, 1.5);

@@ -75,6 +75,11 @@ pub fn trace<O: Observer>(
         if diffuse && map == MapKind::Caustic {
             return;
         }
+        if diffuse && !front && !bsdf.twosided {
+            // The back of a one-sided surface is black, as in Mitsuba: the photon is absorbed.
+            observe!(obs.bounce(path, hit.p, BounceEvent::BackFace));
+            return;
+        }
         let (sample, event) = if diffuse && bounce >= settings.rr_depth {
             // Russian roulette on the albedo: survivors carry power · albedo / P(survive).
             let (kd, ks, _) = bsdf.phong_parts();
@@ -115,15 +120,7 @@ pub fn trace<O: Observer>(
             };
             (s, ev)
         };
-        observe!(obs.bounce(
-            path,
-            hit.p,
-            if sample.is_none() && event != BounceEvent::Absorb && !front && !bsdf.twosided {
-                BounceEvent::BackFace
-            } else {
-                event
-            }
-        ));
+        observe!(obs.bounce(path, hit.p, event));
         let Some(s) = sample else { return };
         if !s.specular {
             only_specular = false;
