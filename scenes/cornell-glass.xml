@@ -2,7 +2,7 @@
 <!-- Cornell box with a glass sphere (dielectric, ior 1.5) and a mirror sphere (perfect conductor): caustics. Box spans [-1,1]^3, open at +z (camera side).
      rectangle / cube / sphere primitives; diffuse, dielectric and conductor BSDFs; one rgb area light. -->
 <scene version="3.0.0">
-    <default name="spp" value="64"/>
+    <default name="spp" value="16"/>
     <default name="res" value="256"/>
     <default name="max_depth" value="-1"/>
     <default name="photons" value="400000"/>
