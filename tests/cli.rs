@@ -157,3 +157,17 @@ fn components_add_up_to_the_whole() {
         assert!(means[c] > 0.0, "{c} is black: {means:?}");
     }
 }
+
+#[test]
+fn a_scene_without_lights_or_shapes_renders_black() {
+    let d = tmp("empty");
+    let scene = d.join("empty.xml");
+    std::fs::write(&scene, "<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"width\" value=\"8\"/><integer name=\"height\" value=\"8\"/></film></sensor></scene>").unwrap();
+    let v = photon_json(&["render", s(&scene), "-o", s(&d.join("e.exr"))]);
+    assert_eq!(v["photons"]["global"]["built"], false);
+    assert_eq!(v["nan_count"], 0);
+    let img = photon_core::image::Image::read(&d.join("e.exr")).unwrap();
+    assert_eq!(img.mean(), 0.0);
+    let info = photon_ok(&["info", s(&scene)]);
+    assert!(info.contains("lights       none"), "{info}");
+}

@@ -34,3 +34,31 @@ fn same_seed_same_exr_for_one_and_two_threads() {
     let other = render(&d.join("d.exr"), "2", "8");
     assert_ne!(a, other, "a different seed must give a different image");
 }
+
+#[test]
+fn gaussian_filter_and_phong_are_deterministic_too() {
+    // The Gaussian pixel filter splats across tile borders; tiles are merged in a fixed order.
+    let d = tmp("det-phong");
+    let run = |name: &str, threads: &str| {
+        let out = d.join(name);
+        photon_ok(&[
+            "render",
+            "scenes/phong.xml",
+            "-o",
+            s(&out),
+            "--size",
+            "40x40",
+            "--spp",
+            "2",
+            "--photons",
+            "20000",
+            "--threads",
+            threads,
+        ]);
+        std::fs::read(out).unwrap()
+    };
+    assert!(
+        run("a.exr", "1") == run("b.exr", "2"),
+        "phong scene differs between thread counts"
+    );
+}

@@ -10,21 +10,64 @@ use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass, phot
 use photon_core::scene::*;
 
 fn scene() -> Scene {
-    let room = ShapeGeometry::Sphere { center: Vec3::ZERO, radius: 2.0, flip_normals: true };
-    let glass = ShapeGeometry::Sphere { center: Vec3::new(0.0, -1.0, 1.0), radius: 0.4, flip_normals: false };
+    let room = ShapeGeometry::Sphere {
+        center: Vec3::ZERO,
+        radius: 2.0,
+        flip_normals: true,
+    };
+    let glass = ShapeGeometry::Sphere {
+        center: Vec3::new(0.0, -1.0, 1.0),
+        radius: 0.4,
+        flip_normals: false,
+    };
     Scene {
         name: "observed".into(),
-        camera: Camera { to_world: Mat4::IDENTITY, fov_deg: 70.0, fov_axis: FovAxis::X, near_clip: 0.0, far_clip: 1e4 },
-        film: Film { width: 16, height: 16, filter: PixelFilter::Box },
+        camera: Camera {
+            to_world: Mat4::IDENTITY,
+            fov_deg: 70.0,
+            fov_axis: FovAxis::X,
+            near_clip: 0.0,
+            far_clip: 1e4,
+        },
+        film: Film {
+            width: 16,
+            height: 16,
+            filter: PixelFilter::Box,
+        },
         spp: 1,
         shapes: vec![
-            Shape { name: "room".into(), geometry: room, bsdf: 0, emission: None },
-            Shape { name: "glass".into(), geometry: glass, bsdf: 1, emission: None },
+            Shape {
+                name: "room".into(),
+                geometry: room,
+                bsdf: 0,
+                emission: None,
+            },
+            Shape {
+                name: "glass".into(),
+                geometry: glass,
+                bsdf: 1,
+                emission: None,
+            },
         ],
-        bsdfs: vec![Bsdf::diffuse(Rgb::splat(0.6)), Bsdf { kind: BsdfKind::Dielectric { eta: 1.5 }, twosided: false }],
-        lights: vec![Light::Point { position: Vec3::new(0.0, 1.0, 0.5), intensity: Rgb::splat(3.0) }],
+        bsdfs: vec![
+            Bsdf::diffuse(Rgb::splat(0.6)),
+            Bsdf {
+                kind: BsdfKind::Dielectric { eta: 1.5 },
+                twosided: false,
+            },
+        ],
+        lights: vec![Light::Point {
+            position: Vec3::new(0.0, 1.0, 0.5),
+            intensity: Rgb::splat(3.0),
+        }],
         // A strict corner-fix threshold, so the curved wall makes the query reject some photons.
-        settings: PhotonSettings { global_photons: 20_000, caustic_photons: 5_000, lookup_size: 30, normal_exclusion: Some(0.9999), ..PhotonSettings::default() },
+        settings: PhotonSettings {
+            global_photons: 20_000,
+            caustic_photons: 5_000,
+            lookup_size: 30,
+            normal_exclusion: Some(0.9999),
+            ..PhotonSettings::default()
+        },
     }
 }
 
@@ -42,15 +85,38 @@ fn counts_match_the_structures_built() {
     assert!(store >= (global.len() + caustic.len()) as u64);
     assert!(bounce >= store);
     // One split per inner node of every kd-tree.
-    let inner: usize = [global, caustic].iter().flat_map(|m| &m.parts).map(|p| p.tree.photons().iter().filter(|ph| ph.axis() != LEAF_AXIS).count()).sum();
+    let inner: usize = [global, caustic]
+        .iter()
+        .flat_map(|m| &m.parts)
+        .map(|p| {
+            p.tree
+                .photons()
+                .iter()
+                .filter(|ph| ph.axis() != LEAF_AXIS)
+                .count()
+        })
+        .sum();
     assert_eq!(split, inner as u64);
     // The eye pass: one estimate event per gather, with visits and accepts behind them.
-    let opts = RenderOptions { width: 16, height: 16, spp: 1, component: Component::All };
+    let opts = RenderOptions {
+        width: 16,
+        height: 16,
+        spp: 1,
+        component: Component::All,
+    };
     let before = obs.get(8);
     let img = eye_pass(&world, &maps, &opts, &obs, &NoProgress, &mut stats);
     assert!(obs.get(8) > before);
-    assert!(obs.get(4) >= obs.get(6), "visits {} accepts {}", obs.get(4), obs.get(6));
-    assert!(obs.get(6) > 0 && obs.get(7) > 0, "accepts and normal rejections happen");
+    assert!(
+        obs.get(4) >= obs.get(6),
+        "visits {} accepts {}",
+        obs.get(4),
+        obs.get(6)
+    );
+    assert!(
+        obs.get(6) > 0 && obs.get(7) > 0,
+        "accepts and normal rejections happen"
+    );
     // Observing does not change the image.
     let mut stats2 = RenderStats::default();
     let maps2 = photon_pass(&world, &NoObserver, &NoProgress, &mut stats2);
