@@ -48,20 +48,7 @@ impl Ctx<'_> {
 
     /// Rejects attributes other than `allowed` on an object element.
     pub fn check_attrs(&self, n: &Node, allowed: &[&str]) -> Result<(), LoadError> {
-        for a in &n.attrs {
-            if !allowed.contains(&a.name.as_str()) {
-                return Err(self.err(
-                    a.pos,
-                    format!(
-                        "unknown attribute '{}' of <{}>; accepted: {}",
-                        a.name,
-                        n.tag,
-                        allowed.join(", ")
-                    ),
-                ));
-            }
-        }
-        Ok(())
+        crate::props::check_attrs(self.src, n, allowed)
     }
 
     /// Rejects any child element that is not a property (for objects without nested objects).

@@ -307,3 +307,21 @@ pub fn xyz_of(src: &Source, n: &Node, default: f32) -> Result<Vec3, LoadError> {
     }
     Ok(Vec3::from_array(out))
 }
+
+/// Rejects attributes of `n` other than `allowed`.
+pub fn check_attrs(src: &Source, n: &Node, allowed: &[&str]) -> Result<(), LoadError> {
+    for a in &n.attrs {
+        if !allowed.contains(&a.name.as_str()) {
+            return Err(src.error(
+                a.pos,
+                format!(
+                    "unknown attribute '{}' of <{}>; accepted: {}",
+                    a.name,
+                    n.tag,
+                    allowed.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}

@@ -2,28 +2,11 @@
 //! child is applied after the ones before it).
 
 use crate::LoadError;
-use crate::props::{parse_floats, point_of, xyz_of};
+use crate::props::{check_attrs, parse_floats, point_of, xyz_of};
 use crate::xml::{Node, Source};
 use glam::{Mat4, Vec3, Vec4};
 
 const CHILDREN: &str = "translate, scale, rotate, lookat, matrix";
-
-fn check_attrs(src: &Source, n: &Node, allowed: &[&str]) -> Result<(), LoadError> {
-    for a in &n.attrs {
-        if !allowed.contains(&a.name.as_str()) {
-            return Err(src.error(
-                a.pos,
-                format!(
-                    "unknown attribute '{}' of <{}>; accepted: {}",
-                    a.name,
-                    n.tag,
-                    allowed.join(", ")
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
 
 /// Mitsuba's look-at: columns are left = up × dir, up' = dir × left, dir, origin.
 pub fn look_at(origin: Vec3, target: Vec3, up: Vec3) -> Option<Mat4> {

@@ -147,13 +147,40 @@ impl KdTree {
         {
             return;
         }
-        let nodes = &self.nodes[..];
-        let n = nodes.len();
-        let mut r2 = if out.is_full() {
+        let r2 = if out.is_full() {
             out.max_d2().min(max_d2)
         } else {
             max_d2
         };
+        self.search(p, r2, index_offset, obs, |id, ph, d2, r2| {
+            match filter(ph) {
+                Ok(()) => {
+                    out.push(Nearest { d2, index: id });
+                    let r2 = if out.is_full() { out.max_d2() } else { r2 };
+                    observe!(obs.accept(id as usize, d2, r2));
+                    r2
+                }
+                Err(reason) => {
+                    observe!(obs.reject(id as usize, reason));
+                    r2
+                }
+            }
+        });
+    }
+
+    /// The traversal both queries share: depth-first, near child first, far children on an
+    /// explicit stack. `inside(id, photon, d2, r2)` is called for every photon closer than the
+    /// current radius and returns the new (never larger) squared radius.
+    fn search<O: Observer>(
+        &self,
+        p: Vec3,
+        mut r2: f32,
+        index_offset: u32,
+        obs: &O,
+        mut inside: impl FnMut(u32, &Photon, f32, f32) -> f32,
+    ) {
+        let nodes = &self.nodes[..];
+        let n = nodes.len();
         let mut stack = [(0u32, 0f32); STACK];
         let mut sp = 0usize;
         let mut node = 0usize;
@@ -165,18 +192,7 @@ impl KdTree {
                 let id = node as u32 + index_offset;
                 observe!(obs.visit(id as usize, d2));
                 if d2 < r2 {
-                    match filter(ph) {
-                        Ok(()) => {
-                            out.push(Nearest { d2, index: id });
-                            if out.is_full() {
-                                r2 = out.max_d2();
-                            }
-                            observe!(obs.accept(id as usize, d2, r2));
-                        }
-                        Err(reason) => {
-                            observe!(obs.reject(id as usize, reason));
-                        }
-                    }
+                    r2 = inside(id, ph, d2, r2);
                 }
                 let axis = ph.axis();
                 if axis == LEAF_AXIS {
@@ -219,39 +235,9 @@ impl KdTree {
         if self.nodes.is_empty() || r2.is_nan() || r2 <= 0.0 || !p.is_finite() {
             return;
         }
-        let nodes = &self.nodes[..];
-        let n = nodes.len();
-        let mut stack = [0u32; STACK];
-        let mut sp = 0usize;
-        let mut node = 0usize;
-        loop {
-            while node < n {
-                let ph = &nodes[node];
-                let d2 = ph.pos().distance_squared(p);
-                if d2 < r2 {
-                    found(node as u32, d2);
-                }
-                let axis = ph.axis();
-                if axis == LEAF_AXIS {
-                    break;
-                }
-                let delta = p[axis] - ph.position[axis];
-                let (near, far) = if delta < 0.0 {
-                    (2 * node + 1, 2 * node + 2)
-                } else {
-                    (2 * node + 2, 2 * node + 1)
-                };
-                if far < n && delta * delta < r2 {
-                    stack[sp] = far as u32;
-                    sp += 1;
-                }
-                node = near;
-            }
-            if sp == 0 {
-                return;
-            }
-            sp -= 1;
-            node = stack[sp] as usize;
-        }
+        self.search(p, r2, 0, &crate::observe::NoObserver, |id, _, d2, r2| {
+            found(id, d2);
+            r2
+        });
     }
 }

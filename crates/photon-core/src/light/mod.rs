@@ -133,46 +133,17 @@ impl LightSource {
     pub fn emit(&self, u: [f32; 5]) -> Emission {
         let u1 = Vec2::new(u[1], u[2]);
         let u2 = Vec2::new(u[3], u[4]);
+        if let Some((origin, n, area, radiance)) = self.sample_area_point(u[0], u1) {
+            let dir = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u2));
+            return Emission {
+                origin,
+                dir,
+                normal: n,
+                power: radiance * (area * PI),
+            };
+        }
         match self {
-            Self::AreaMesh {
-                radiance,
-                tris,
-                cdf,
-                area,
-                ..
-            } => {
-                let i = pick_cdf(cdf, u[0]);
-                let [p0, e1, e2, n] = tris[i];
-                let (b1, b2) = sample_uniform_triangle(u1);
-                let origin = p0 + e1 * b1 + e2 * b2;
-                let dir = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u2));
-                Emission {
-                    origin,
-                    dir,
-                    normal: n,
-                    power: *radiance * (*area * PI),
-                }
-            }
-            Self::AreaSphere {
-                radiance,
-                center,
-                radius,
-                flip,
-                ..
-            } => {
-                let mut n = sample_uniform_sphere(u1);
-                let origin = *center + n * *radius;
-                if *flip {
-                    n = -n;
-                }
-                let dir = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u2));
-                Emission {
-                    origin,
-                    dir,
-                    normal: n,
-                    power: *radiance * (4.0 * PI * radius * radius * PI),
-                }
-            }
+            Self::AreaMesh { .. } | Self::AreaSphere { .. } => unreachable!("handled above"),
             Self::Point {
                 position,
                 intensity,
@@ -224,32 +195,11 @@ impl LightSource {
                 light_normal: n,
             })
         };
+        if let Some((y, n, area, radiance)) = self.sample_area_point(u[0], u1) {
+            return area_sample(y, n, radiance, area);
+        }
         match self {
-            Self::AreaMesh {
-                radiance,
-                tris,
-                cdf,
-                area,
-                ..
-            } => {
-                let [p0, e1, e2, n] = tris[pick_cdf(cdf, u[0])];
-                let (b1, b2) = sample_uniform_triangle(u1);
-                area_sample(p0 + e1 * b1 + e2 * b2, n, *radiance, *area)
-            }
-            Self::AreaSphere {
-                radiance,
-                center,
-                radius,
-                flip,
-                ..
-            } => {
-                let mut n = sample_uniform_sphere(u1);
-                let y = *center + n * *radius;
-                if *flip {
-                    n = -n;
-                }
-                area_sample(y, n, *radiance, 4.0 * PI * radius * radius)
-            }
+            Self::AreaMesh { .. } | Self::AreaSphere { .. } => unreachable!("handled above"),
             Self::Point {
                 position,
                 intensity,
@@ -286,6 +236,41 @@ impl LightSource {
                     light_normal: Vec3::ZERO,
                 })
             }
+        }
+    }
+
+    /// For area lights: a point uniform by area with its front normal, the total area and the
+    /// radiance; `None` for point and spot lights. Photon emission and shadow rays share it.
+    fn sample_area_point(&self, u0: f32, u: Vec2) -> Option<(Vec3, Vec3, f32, Rgb)> {
+        match self {
+            Self::AreaMesh {
+                radiance,
+                tris,
+                cdf,
+                area,
+                ..
+            } => {
+                let [p0, e1, e2, n] = tris[pick_cdf(cdf, u0)];
+                let (b1, b2) = sample_uniform_triangle(u);
+                Some((p0 + e1 * b1 + e2 * b2, n, *area, *radiance))
+            }
+            Self::AreaSphere {
+                radiance,
+                center,
+                radius,
+                flip,
+                ..
+            } => {
+                let n = sample_uniform_sphere(u);
+                let y = *center + n * *radius;
+                Some((
+                    y,
+                    if *flip { -n } else { n },
+                    4.0 * PI * radius * radius,
+                    *radiance,
+                ))
+            }
+            Self::Point { .. } | Self::Spot { .. } => None,
         }
     }
 

@@ -98,14 +98,7 @@ impl Photon {
     /// surface with normal `n` the photon came from (all a diffuse BRDF needs to know).
     #[inline]
     pub fn arrives_from_front(&self, n: Vec3) -> bool {
-        let p = Vec2::new(self.dir[0] as f32, self.dir[1] as f32) * (2.0 / 65535.0) - Vec2::ONE;
-        let z = 1.0 - p.x.abs() - p.y.abs();
-        let (x, y) = if z < 0.0 {
-            ((1.0 - p.y.abs()) * sign(p.x), (1.0 - p.x.abs()) * sign(p.y))
-        } else {
-            (p.x, p.y)
-        };
-        Vec3::new(x, y, z).dot(n) > 0.0
+        oct_unnormalized(Vec2::new(self.dir[0] as f32, self.dir[1] as f32) / 65535.0).dot(n) > 0.0
     }
 
     /// True if the stored normal has a cosine of at least `min_cos` with the unit vector `n`.
@@ -114,14 +107,7 @@ impl Photon {
     /// normalisation of the decoded octahedral vector by comparing squares.
     #[inline]
     pub fn normal_agrees(&self, n: Vec3, min_cos: f32) -> bool {
-        let p = Vec2::new(self.normal[0] as f32, self.normal[1] as f32) * (2.0 / 255.0) - Vec2::ONE;
-        let z = 1.0 - p.x.abs() - p.y.abs();
-        let (x, y) = if z < 0.0 {
-            ((1.0 - p.y.abs()) * sign(p.x), (1.0 - p.x.abs()) * sign(p.y))
-        } else {
-            (p.x, p.y)
-        };
-        let v = Vec3::new(x, y, z);
+        let v = oct_unnormalized(Vec2::new(self.normal[0] as f32, self.normal[1] as f32) / 255.0);
         let d = v.dot(n);
         let c2 = min_cos * min_cos * v.length_squared();
         if min_cos >= 0.0 {
@@ -213,7 +199,9 @@ fn encode_oct8(v: Vec3) -> [u8; 2] {
     [p.x as u8, p.y as u8]
 }
 
-fn decode_oct(e: Vec2) -> Vec3 {
+/// The octahedral map's inverse before normalisation: the right direction, not unit length.
+#[inline]
+fn oct_unnormalized(e: Vec2) -> Vec3 {
     let p = e * 2.0 - Vec2::ONE;
     let z = 1.0 - p.x.abs() - p.y.abs();
     let (x, y) = if z < 0.0 {
@@ -221,7 +209,11 @@ fn decode_oct(e: Vec2) -> Vec3 {
     } else {
         (p.x, p.y)
     };
-    Vec3::new(x, y, z).normalize_or(Vec3::Z)
+    Vec3::new(x, y, z)
+}
+
+fn decode_oct(e: Vec2) -> Vec3 {
+    oct_unnormalized(e).normalize_or(Vec3::Z)
 }
 
 #[cfg(test)]
