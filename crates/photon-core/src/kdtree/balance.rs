@@ -1,6 +1,6 @@
 //! Balance: build the left-balanced kd-tree in O(n log n).
 
-use super::KdTree;
+use super::{BUCKET, KdTree};
 use crate::observe::Observer;
 use crate::photon::LEAF_AXIS;
 use crate::photon::Photon;
@@ -32,15 +32,16 @@ fn bounds_of(pts: &[Photon]) -> (Vec3, Vec3) {
     (lo, hi)
 }
 
-/// Puts the subtree's median at position `left_subtree_size`, recursively: the slice ends up in
-/// "in-order" layout (left subtree, median, right subtree).
-fn balance_in_order<O: Observer>(pts: &mut [Photon], node: usize, obs: &O) {
+/// Puts each subtree's median at position `left_subtree_size` of its range, recursively: the
+/// slice ends up in "in-order" layout (left subtree, median, right subtree), every subtree one
+/// contiguous run. Runs of at most [`BUCKET`] photons are left as they are: the search scans them.
+/// `base` is the index of `pts[0]` in the whole array (for the observer).
+fn balance_in_order<O: Observer>(pts: &mut [Photon], base: usize, obs: &O) {
     let n = pts.len();
-    if n == 0 {
-        return;
-    }
-    if n == 1 {
-        pts[0].set_axis(LEAF_AXIS);
+    if n <= BUCKET {
+        for p in pts.iter_mut() {
+            p.set_axis(LEAF_AXIS);
+        }
         return;
     }
     let (lo, hi) = bounds_of(pts);
@@ -48,32 +49,17 @@ fn balance_in_order<O: Observer>(pts: &mut [Photon], node: usize, obs: &O) {
     let m = left_subtree_size(n);
     pts.select_nth_unstable_by(m, |a, b| a.position[axis].total_cmp(&b.position[axis]));
     pts[m].set_axis(axis);
-    observe!(obs.split(node, axis, pts[m].pos(), (lo, hi)));
+    observe!(obs.split(base + m, axis, pts[m].pos(), (lo, hi)));
     let (left, rest) = pts.split_at_mut(m);
     let right = &mut rest[1..];
     if n >= PARALLEL_CUTOFF {
         rayon::join(
-            || balance_in_order(left, 2 * node + 1, obs),
-            || balance_in_order(right, 2 * node + 2, obs),
+            || balance_in_order(left, base, obs),
+            || balance_in_order(right, base + m + 1, obs),
         );
     } else {
-        balance_in_order(left, 2 * node + 1, obs);
-        balance_in_order(right, 2 * node + 2, obs);
-    }
-}
-
-/// Copies the in-order layout into heap order.
-fn to_heap(in_order: &[Photon], heap: &mut [Photon], node: usize) {
-    // Iterative over an explicit stack: no recursion depth to worry about.
-    let mut stack = vec![(node, 0usize, in_order.len())];
-    while let Some((h, lo, n)) = stack.pop() {
-        if n == 0 {
-            continue;
-        }
-        let m = left_subtree_size(n);
-        heap[h] = in_order[lo + m];
-        stack.push((2 * h + 1, lo, m));
-        stack.push((2 * h + 2, lo + m + 1, n - m - 1));
+        balance_in_order(left, base, obs);
+        balance_in_order(right, base + m + 1, obs);
     }
 }
 
@@ -92,10 +78,8 @@ impl KdTree {
         } else {
             bounds_of(&photons)
         };
-        let mut heap = photons.clone();
-        to_heap(&photons, &mut heap, 0);
         KdTree {
-            nodes: heap,
+            nodes: photons,
             bounds,
             rejected_nonfinite,
         }

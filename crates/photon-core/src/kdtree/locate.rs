@@ -3,12 +3,14 @@
 //! Depth-first with an explicit stack, near child first; the max-heap of the k best so far
 //! shrinks the search radius as it fills (Jensen's `locate_photons`, without recursion).
 
+use super::BUCKET;
 use super::KdTree;
+use super::balance::left_subtree_size;
 use crate::observe::{Observer, Rejection};
-use crate::photon::{LEAF_AXIS, Photon};
+use crate::photon::Photon;
 use glam::Vec3;
 
-/// One found photon: squared distance and heap index.
+/// One found photon: squared distance and index in the tree (plus the part offset).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Nearest {
     /// Squared distance to the query point.
@@ -93,24 +95,26 @@ impl NearestPhotons {
     }
 }
 
+/// Moves `h[i]` down to its place in the max-heap, shifting larger children up into the hole
+/// (one write per level instead of a swap).
 #[inline]
 fn sift_down(h: &mut [Nearest], mut i: usize) {
     let len = h.len();
+    let item = h[i];
     loop {
-        let (l, r) = (2 * i + 1, 2 * i + 2);
-        let mut big = i;
-        if l < len && h[l].d2 > h[big].d2 {
-            big = l;
+        let l = 2 * i + 1;
+        if l >= len {
+            break;
         }
-        if r < len && h[r].d2 > h[big].d2 {
-            big = r;
+        let r = l + 1;
+        let c = if r < len && h[r].d2 > h[l].d2 { r } else { l };
+        if h[c].d2 <= item.d2 {
+            break;
         }
-        if big == i {
-            return;
-        }
-        h.swap(i, big);
-        i = big;
+        h[i] = h[c];
+        i = c;
     }
+    h[i] = item;
 }
 
 /// Maximum depth of a left-balanced tree of up to 2⁶⁴ nodes, so the stack never overflows.
@@ -180,39 +184,59 @@ impl KdTree {
         mut inside: impl FnMut(u32, &Photon, f32, f32) -> f32,
     ) {
         let nodes = &self.nodes[..];
-        let n = nodes.len();
-        let mut stack = [(0u32, 0f32); STACK];
+        // Pending far subtrees: index range and the squared distance to their splitting plane.
+        let mut stack = [(0u32, 0u32, 0f32); STACK];
         let mut sp = 0usize;
-        let mut node = 0usize;
+        let (mut lo, mut hi) = (0usize, nodes.len());
         loop {
-            // Descend to a leaf, testing each node's photon and leaving far children on the stack.
-            while node < n {
-                let ph = &nodes[node];
+            // Descend toward the query, testing each median and leaving far subtrees on the stack.
+            while lo < hi {
+                let n = hi - lo;
+                if n <= BUCKET {
+                    // A small subtree is one contiguous run: scan it instead of descending.
+                    // Distances first (a tight loop the compiler can unroll), then the candidates.
+                    let run = &nodes[lo..hi];
+                    let mut d2s = [0f32; BUCKET];
+                    for (d, ph) in d2s.iter_mut().zip(run) {
+                        let [x, y, z] = ph.position;
+                        let (dx, dy, dz) = (x - p.x, y - p.y, z - p.z);
+                        *d = dx * dx + dy * dy + dz * dz;
+                    }
+                    for (i, (ph, &d2)) in run.iter().zip(&d2s).enumerate() {
+                        let id = (lo + i) as u32 + index_offset;
+                        observe!(obs.visit(id as usize, d2));
+                        if d2 < r2 {
+                            r2 = inside(id, ph, d2, r2);
+                        }
+                    }
+                    break;
+                }
+                let m = lo + left_subtree_size(n);
+                let ph = &nodes[m];
                 let d2 = ph.pos().distance_squared(p);
-                let id = node as u32 + index_offset;
+                let id = m as u32 + index_offset;
                 observe!(obs.visit(id as usize, d2));
                 if d2 < r2 {
                     r2 = inside(id, ph, d2, r2);
                 }
                 let axis = ph.axis();
-                if axis == LEAF_AXIS {
-                    break;
-                }
                 let delta = p[axis] - ph.position[axis];
                 let (near, far) = if delta < 0.0 {
-                    (2 * node + 1, 2 * node + 2)
+                    ((lo, m), (m + 1, hi))
                 } else {
-                    (2 * node + 2, 2 * node + 1)
+                    ((m + 1, hi), (lo, m))
                 };
                 // Far subtrees already beyond the radius are never pushed; the radius can only
                 // shrink, so the test is repeated when popping.
-                if far < n && delta * delta < r2 {
-                    stack[sp] = (far as u32, delta * delta);
-                    sp += 1;
-                } else if far < n {
-                    observe!(obs.prune((far as u32 + index_offset) as usize, delta * delta, r2));
+                if far.0 < far.1 {
+                    if delta * delta < r2 {
+                        stack[sp] = (far.0 as u32, far.1 as u32, delta * delta);
+                        sp += 1;
+                    } else {
+                        observe!(obs.prune(far.0 + index_offset as usize, delta * delta, r2));
+                    }
                 }
-                node = near;
+                (lo, hi) = near;
             }
             // Pop the next far subtree that can still hold a closer photon.
             loop {
@@ -220,12 +244,12 @@ impl KdTree {
                     return;
                 }
                 sp -= 1;
-                let (f, plane_d2) = stack[sp];
+                let (f_lo, f_hi, plane_d2) = stack[sp];
                 if plane_d2 < r2 {
-                    node = f as usize;
+                    (lo, hi) = (f_lo as usize, f_hi as usize);
                     break;
                 }
-                observe!(obs.prune((f + index_offset) as usize, plane_d2, r2));
+                observe!(obs.prune(f_lo as usize + index_offset as usize, plane_d2, r2));
             }
         }
     }

@@ -47,12 +47,13 @@ pub trait Observer: Sync {
     fn bounce(&self, _path: u64, _point: Vec3, _event: BounceEvent) {}
     /// Photon path `path` stored `photon` in map `map`.
     fn store(&self, _path: u64, _map: MapKind, _photon: &Photon) {}
-    /// The kd-tree build split heap node `node` on `axis` at `median`, bounding `bounds`.
+    /// The kd-tree build put the median `median` at index `node`, splitting on `axis` the
+    /// photons bounded by `bounds`.
     fn split(&self, _node: usize, _axis: usize, _median: Vec3, _bounds: (Vec3, Vec3)) {}
-    /// A query visited heap node `node`, at squared distance `d2` from the query point.
+    /// A query visited the photon at index `node` (map-wide), at squared distance `d2`.
     fn visit(&self, _node: usize, _d2: f32) {}
-    /// A query skipped the subtree under `node`: its splitting plane is `plane_d2` away, beyond
-    /// the current search radius `r2`.
+    /// A query skipped the subtree whose run starts at index `node`: its splitting plane is
+    /// `plane_d2` away, beyond the current search radius `r2`.
     fn prune(&self, _node: usize, _plane_d2: f32, _r2: f32) {}
     /// A query put the photon at `node` into its max-heap; the search radius is now `r2`.
     fn accept(&self, _node: usize, _d2: f32, _r2: f32) {}

@@ -80,7 +80,7 @@ impl PhotonMap {
         self.len() == 0
     }
 
-    /// The photon with map-wide index `index` (part offset + heap index).
+    /// The photon with map-wide index `index` (part offset + index in its tree).
     #[inline]
     pub fn photon(&self, index: u32) -> &Photon {
         for p in self.parts.iter().rev() {

@@ -10,7 +10,7 @@
 //! | flags | 1 | kd split axis (2 bits: x, y, z, leaf), path kind (2 bits) |
 //! | bounce | 1 | diffuse/specular bounces before storing, for the debugger |
 //!
-//! The kd-tree is an implicit heap array of these records, so the tree adds no bytes:
+//! The kd-tree is an implicit (pointer-free) array of these records, so the tree adds no bytes:
 //! 24 bytes per photon all-in.
 
 use crate::math::Rgb;
