@@ -10,7 +10,8 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use glam::Vec3;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use photon_core::kdtree::{KdTree, NearestPhotons};
-use photon_core::math::{Rgb, Rng, sample_uniform_sphere};
+use photon_core::kdtree::synthetic::cornell_like_points;
+use photon_core::math::Rgb;
 use photon_core::observe::NoObserver;
 use photon_core::photon::{PathKind, Photon};
 use std::hint::black_box;
@@ -20,36 +21,8 @@ const K: usize = 100;
 const MAX_D2: f32 = 0.25 * 0.25;
 const QUERIES: usize = 1000;
 
-/// One point of the cornell-glass-like distribution.
-fn sample_point(rng: &mut Rng) -> Vec3 {
-    let (a, b) = (rng.next_f32() * 2.0 - 1.0, rng.next_f32() * 2.0 - 1.0);
-    let u = rng.next_f32();
-    if u < 0.15 {
-        // The caustic under the glass sphere: a tight Gaussian-like spot on the floor.
-        let r = 0.08 * (rng.next_f32() + rng.next_f32() + rng.next_f32() - 1.5);
-        let s = 0.08 * (rng.next_f32() + rng.next_f32() + rng.next_f32() - 1.5);
-        return Vec3::new(0.4 + r, -1.0, 0.3 + s);
-    }
-    if u < 0.25 {
-        let d = sample_uniform_sphere(rng.next_2d());
-        return if rng.next_f32() < 0.5 {
-            Vec3::new(0.4, -0.45, 0.3) + d * 0.35
-        } else {
-            Vec3::new(-0.4, -0.6, -0.35) + d * 0.4
-        };
-    }
-    match (u * 20.0) as u32 % 5 {
-        0 => Vec3::new(a, -1.0, b),
-        1 => Vec3::new(a, 1.0, b),
-        2 => Vec3::new(a, b, -1.0),
-        3 => Vec3::new(-1.0, a, b),
-        _ => Vec3::new(1.0, a, b),
-    }
-}
-
 fn points(n: usize, seed: u64) -> Vec<Vec3> {
-    let mut rng = Rng::stream(seed, 0, 0);
-    (0..n).map(|_| sample_point(&mut rng)).collect()
+    cornell_like_points(n, seed)
 }
 
 fn photons(pts: &[Vec3]) -> Vec<Photon> {

@@ -19,6 +19,7 @@ pub use balance::left_subtree_size;
 /// and the search scans them, which beats descending the last few levels one photon at a time.
 pub const BUCKET: usize = 48;
 pub mod locate;
+pub mod synthetic;
 
 pub use locate::{Nearest, NearestPhotons};
 
