@@ -9,8 +9,8 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec3;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
-use photon_core::kdtree::{KdTree, NearestPhotons};
 use photon_core::kdtree::synthetic::cornell_like_points;
+use photon_core::kdtree::{KdTree, NearestPhotons};
 use photon_core::math::Rgb;
 use photon_core::observe::NoObserver;
 use photon_core::photon::{PathKind, Photon};

@@ -57,7 +57,7 @@ fn check(points: Vec<Vec3>, queries: &[Vec3], k: usize, max_d2: f32) {
         // Indices point at photons at those distances.
         for n in out.sorted() {
             assert_eq!(
-                tree.photons()[n.index as usize].pos().distance_squared(q),
+                tree.photon(n.index as usize).pos().distance_squared(q),
                 n.d2
             );
         }

@@ -88,13 +88,7 @@ fn counts_match_the_structures_built() {
     let inner: usize = [global, caustic]
         .iter()
         .flat_map(|m| &m.parts)
-        .map(|p| {
-            p.tree
-                .photons()
-                .iter()
-                .filter(|ph| ph.axis() != LEAF_AXIS)
-                .count()
-        })
+        .map(|p| p.tree.iter().filter(|ph| ph.axis() != LEAF_AXIS).count())
         .sum();
     assert_eq!(split, inner as u64);
     // The eye pass: one estimate event per gather, with visits and accepts behind them.

@@ -10,11 +10,29 @@ use std::sync::Mutex;
 
 #[derive(Debug, Clone, PartialEq)]
 enum Event {
-    Split { node: usize, axis: usize, median: Vec3, bounds: (Vec3, Vec3) },
-    Visit { node: usize, d2: f32 },
-    Prune { node: usize, plane_d2: f32, r2: f32 },
-    Accept { node: usize, d2: f32, r2: f32 },
-    Reject { node: usize },
+    Split {
+        node: usize,
+        axis: usize,
+        median: Vec3,
+        bounds: (Vec3, Vec3),
+    },
+    Visit {
+        node: usize,
+        d2: f32,
+    },
+    Prune {
+        node: usize,
+        plane_d2: f32,
+        r2: f32,
+    },
+    Accept {
+        node: usize,
+        d2: f32,
+        r2: f32,
+    },
+    Reject {
+        node: usize,
+    },
 }
 
 #[derive(Default)]
@@ -22,13 +40,21 @@ struct Recorder(Mutex<Vec<Event>>);
 
 impl Observer for Recorder {
     fn split(&self, node: usize, axis: usize, median: Vec3, bounds: (Vec3, Vec3)) {
-        self.0.lock().unwrap().push(Event::Split { node, axis, median, bounds });
+        self.0.lock().unwrap().push(Event::Split {
+            node,
+            axis,
+            median,
+            bounds,
+        });
     }
     fn visit(&self, node: usize, d2: f32) {
         self.0.lock().unwrap().push(Event::Visit { node, d2 });
     }
     fn prune(&self, node: usize, plane_d2: f32, r2: f32) {
-        self.0.lock().unwrap().push(Event::Prune { node, plane_d2, r2 });
+        self.0
+            .lock()
+            .unwrap()
+            .push(Event::Prune { node, plane_d2, r2 });
     }
     fn accept(&self, node: usize, d2: f32, r2: f32) {
         self.0.lock().unwrap().push(Event::Accept { node, d2, r2 });
@@ -57,7 +83,7 @@ fn cloud(n: usize) -> Vec<Photon> {
 
 /// Walks the tree's ranges and checks every inner node against its recorded split.
 fn check_structure(tree: &KdTree, splits: &[Event]) {
-    let ph = tree.photons();
+    let ph: Vec<Photon> = tree.iter().collect();
     let mut inner = 0;
     let mut stack = vec![(0usize, ph.len())];
     while let Some((lo, hi)) = stack.pop() {
@@ -69,8 +95,19 @@ fn check_structure(tree: &KdTree, splits: &[Event]) {
         inner += 1;
         let m = lo + left_subtree_size(n);
         let axis = ph[m].axis();
-        let rec = splits.iter().find(|e| matches!(e, Event::Split { node, .. } if *node == m)).expect("a split event for every inner node");
-        let Event::Split { axis: a, median, bounds, .. } = rec else { unreachable!() };
+        let rec = splits
+            .iter()
+            .find(|e| matches!(e, Event::Split { node, .. } if *node == m))
+            .expect("a split event for every inner node");
+        let Event::Split {
+            axis: a,
+            median,
+            bounds,
+            ..
+        } = rec
+        else {
+            unreachable!()
+        };
         assert_eq!((*a, *median), (axis, ph[m].pos()));
         let (mut bl, mut bh) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         for p in &ph[lo..hi] {
@@ -102,15 +139,25 @@ fn build_replays_onto_the_final_tree() {
 #[test]
 fn query_replays_to_the_brute_force_answer() {
     let tree = KdTree::balance(cloud(20_000), &photon_core::observe::NoObserver);
-    let ph = tree.photons();
+    let ph: Vec<Photon> = tree.iter().collect();
     let mut rng = Rng::stream(1, 1, 1);
     for _ in 0..50 {
-        let q = Vec3::new(rng.next_f32() * 2.0 - 1.0, -1.0 + 0.3 * rng.next_f32(), rng.next_f32() * 2.0 - 1.0);
+        let q = Vec3::new(
+            rng.next_f32() * 2.0 - 1.0,
+            -1.0 + 0.3 * rng.next_f32(),
+            rng.next_f32() * 2.0 - 1.0,
+        );
         let (k, max_d2) = (60, 0.2);
         let rec = Recorder::default();
         let mut out = NearestPhotons::new(k);
         // The corner fix on: photons on the x wall are rejected for a floor query.
-        let filter = |p: &Photon| if p.normal().dot(Vec3::Y) > 0.9 { Ok(()) } else { Err(Rejection::Normal) };
+        let filter = |p: &Photon| {
+            if p.normal().dot(Vec3::Y) > 0.9 {
+                Ok(())
+            } else {
+                Err(Rejection::Normal)
+            }
+        };
         tree.locate_nearest(q, k, max_d2, filter, &rec, &mut out);
         let events = rec.0.into_inner().unwrap();
         // Replay the max-heap from the accept events.
@@ -124,13 +171,25 @@ fn query_replays_to_the_brute_force_answer() {
                     visited.insert(node);
                 }
                 Event::Accept { node, d2, r2 } => {
-                    assert!(visited.contains(&node) && d2 < last_r2 && r2 <= last_r2, "accepts shrink the radius");
+                    assert!(
+                        visited.contains(&node) && d2 < last_r2 && r2 <= last_r2,
+                        "accepts shrink the radius"
+                    );
                     heap.push((d2, node));
                     if heap.len() > k {
-                        let far = heap.iter().enumerate().max_by(|a, b| a.1.0.total_cmp(&b.1.0)).unwrap().0;
+                        let far = heap
+                            .iter()
+                            .enumerate()
+                            .max_by(|a, b| a.1.0.total_cmp(&b.1.0))
+                            .unwrap()
+                            .0;
                         heap.swap_remove(far);
                     }
-                    let expect_r2 = if heap.len() == k { heap.iter().map(|h| h.0).fold(0.0, f32::max) } else { max_d2 };
+                    let expect_r2 = if heap.len() == k {
+                        heap.iter().map(|h| h.0).fold(0.0, f32::max)
+                    } else {
+                        max_d2
+                    };
                     assert_eq!(r2, expect_r2, "the heap after each insertion");
                     last_r2 = r2;
                 }
@@ -143,7 +202,12 @@ fn query_replays_to_the_brute_force_answer() {
         replayed.sort_by(f32::total_cmp);
         let got: Vec<f32> = out.sorted().iter().map(|n| n.d2).collect();
         assert_eq!(replayed, got);
-        let mut brute: Vec<f32> = ph.iter().filter(|p| p.normal().dot(Vec3::Y) > 0.9).map(|p| p.pos().distance_squared(q)).filter(|&d| d < max_d2).collect();
+        let mut brute: Vec<f32> = ph
+            .iter()
+            .filter(|p| p.normal().dot(Vec3::Y) > 0.9)
+            .map(|p| p.pos().distance_squared(q))
+            .filter(|&d| d < max_d2)
+            .collect();
         brute.sort_by(f32::total_cmp);
         brute.truncate(k);
         assert_eq!(got, brute);
@@ -151,7 +215,10 @@ fn query_replays_to_the_brute_force_answer() {
         let r2 = if out.is_full() { out.max_d2() } else { max_d2 };
         for (i, p) in ph.iter().enumerate() {
             if p.pos().distance_squared(q) < r2 {
-                assert!(visited.contains(&i), "photon {i} inside the final radius was never visited");
+                assert!(
+                    visited.contains(&i),
+                    "photon {i} inside the final radius was never visited"
+                );
             }
         }
     }

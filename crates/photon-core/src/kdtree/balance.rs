@@ -79,7 +79,8 @@ impl KdTree {
             bounds_of(&photons)
         };
         KdTree {
-            nodes: photons,
+            positions: photons.iter().map(|p| p.position).collect(),
+            data: photons.iter().map(|p| p.data).collect(),
             bounds,
             rejected_nonfinite,
         }

@@ -147,8 +147,7 @@ impl KdTree {
         out: &mut NearestPhotons,
         index_offset: u32,
     ) {
-        if out.k == 0 || self.nodes.is_empty() || max_d2.is_nan() || max_d2 <= 0.0 || !p.is_finite()
-        {
+        if out.k == 0 || self.is_empty() || max_d2.is_nan() || max_d2 <= 0.0 || !p.is_finite() {
             return;
         }
         let r2 = if out.is_full() {
@@ -156,8 +155,8 @@ impl KdTree {
         } else {
             max_d2
         };
-        self.search(p, r2, index_offset, obs, |id, ph, d2, r2| {
-            match filter(ph) {
+        self.search(p, r2, index_offset, obs, |id, i, d2, r2| {
+            match filter(&self.photon(i)) {
                 Ok(()) => {
                     out.push(Nearest { d2, index: id });
                     let r2 = if out.is_full() { out.max_d2() } else { r2 };
@@ -173,7 +172,7 @@ impl KdTree {
     }
 
     /// The traversal both queries share: depth-first, near child first, far children on an
-    /// explicit stack. `inside(id, photon, d2, r2)` is called for every photon closer than the
+    /// explicit stack. `inside(id, index, d2, r2)` is called for every photon closer than the
     /// current radius and returns the new (never larger) squared radius.
     fn search<O: Observer>(
         &self,
@@ -181,46 +180,39 @@ impl KdTree {
         mut r2: f32,
         index_offset: u32,
         obs: &O,
-        mut inside: impl FnMut(u32, &Photon, f32, f32) -> f32,
+        mut inside: impl FnMut(u32, usize, f32, f32) -> f32,
     ) {
-        let nodes = &self.nodes[..];
+        let positions = &self.positions[..];
         // Pending far subtrees: index range and the squared distance to their splitting plane.
         let mut stack = [(0u32, 0u32, 0f32); STACK];
         let mut sp = 0usize;
-        let (mut lo, mut hi) = (0usize, nodes.len());
+        let (mut lo, mut hi) = (0usize, positions.len());
         loop {
             // Descend toward the query, testing each median and leaving far subtrees on the stack.
             while lo < hi {
                 let n = hi - lo;
                 if n <= BUCKET {
                     // A small subtree is one contiguous run: scan it instead of descending.
-                    // Distances first (a tight loop the compiler can unroll), then the candidates.
-                    let run = &nodes[lo..hi];
-                    let mut d2s = [0f32; BUCKET];
-                    for (d, ph) in d2s.iter_mut().zip(run) {
-                        let [x, y, z] = ph.position;
-                        let (dx, dy, dz) = (x - p.x, y - p.y, z - p.z);
-                        *d = dx * dx + dy * dy + dz * dz;
-                    }
-                    for (i, (ph, &d2)) in run.iter().zip(&d2s).enumerate() {
+                    for (i, pos) in positions[lo..hi].iter().enumerate() {
+                        let d2 = Vec3::from_array(*pos).distance_squared(p);
                         let id = (lo + i) as u32 + index_offset;
                         observe!(obs.visit(id as usize, d2));
                         if d2 < r2 {
-                            r2 = inside(id, ph, d2, r2);
+                            r2 = inside(id, lo + i, d2, r2);
                         }
                     }
                     break;
                 }
                 let m = lo + left_subtree_size(n);
-                let ph = &nodes[m];
-                let d2 = ph.pos().distance_squared(p);
+                let pos = positions[m];
+                let d2 = Vec3::from_array(pos).distance_squared(p);
                 let id = m as u32 + index_offset;
                 observe!(obs.visit(id as usize, d2));
                 if d2 < r2 {
-                    r2 = inside(id, ph, d2, r2);
+                    r2 = inside(id, m, d2, r2);
                 }
-                let axis = ph.axis();
-                let delta = p[axis] - ph.position[axis];
+                let axis = self.data[m].axis();
+                let delta = p[axis] - pos[axis];
                 let (near, far) = if delta < 0.0 {
                     ((lo, m), (m + 1, hi))
                 } else {
@@ -256,7 +248,7 @@ impl KdTree {
 
     /// Calls `found(index, d2)` for every photon closer than `sqrt(r2)` to `p` (in tree order).
     pub fn locate_in_radius(&self, p: Vec3, r2: f32, mut found: impl FnMut(u32, f32)) {
-        if self.nodes.is_empty() || r2.is_nan() || r2 <= 0.0 || !p.is_finite() {
+        if self.is_empty() || r2.is_nan() || r2 <= 0.0 || !p.is_finite() {
             return;
         }
         self.search(p, r2, 0, &crate::observe::NoObserver, |id, _, d2, r2| {

@@ -23,14 +23,15 @@ pub mod synthetic;
 
 pub use locate::{Nearest, NearestPhotons};
 
-use crate::photon::Photon;
+use crate::photon::{Photon, PhotonData};
 use glam::Vec3;
 
-/// A balanced photon kd-tree.
+/// A balanced photon kd-tree, stored as two arrays in tree order: positions (what a search
+/// reads for most photons it passes) and the rest of each record. 24 bytes per photon in all.
 #[derive(Clone, Debug, Default)]
 pub struct KdTree {
-    /// Photons in kd-tree (in-order) order.
-    nodes: Vec<Photon>,
+    positions: Vec<[f32; 3]>,
+    data: Vec<PhotonData>,
     /// Bounds of all photons.
     pub bounds: (Vec3, Vec3),
     /// Photons dropped at insertion for a non-finite position or power.
@@ -40,21 +41,35 @@ pub struct KdTree {
 impl KdTree {
     /// Number of photons.
     pub fn len(&self) -> usize {
-        self.nodes.len()
+        self.positions.len()
     }
 
     /// True if it holds no photons.
     pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
+        self.positions.is_empty()
     }
 
-    /// The photons in tree order (node `i` is `photons()[i]`).
-    pub fn photons(&self) -> &[Photon] {
-        &self.nodes
+    /// Photon `i` in tree order.
+    #[inline]
+    pub fn photon(&self, i: usize) -> Photon {
+        Photon {
+            position: self.positions[i],
+            data: self.data[i],
+        }
+    }
+
+    /// All photons in tree order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = Photon> + '_ {
+        (0..self.len()).map(|i| self.photon(i))
+    }
+
+    /// Positions in tree order.
+    pub fn positions(&self) -> &[[f32; 3]] {
+        &self.positions
     }
 
     /// Memory used, in bytes (records only: the tree is implicit).
     pub fn bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<Photon>()
+        self.len() * (std::mem::size_of::<[f32; 3]>() + std::mem::size_of::<PhotonData>())
     }
 }

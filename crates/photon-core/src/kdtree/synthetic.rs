@@ -18,7 +18,11 @@ pub fn sample_point(rng: &mut Rng) -> Vec3 {
     }
     if u < 0.25 {
         let d = sample_uniform_sphere(rng.next_2d());
-        return if rng.next_f32() < 0.5 { Vec3::new(0.4, -0.45, 0.3) + d * 0.35 } else { Vec3::new(-0.4, -0.6, -0.35) + d * 0.4 };
+        return if rng.next_f32() < 0.5 {
+            Vec3::new(0.4, -0.45, 0.3) + d * 0.35
+        } else {
+            Vec3::new(-0.4, -0.6, -0.35) + d * 0.4
+        };
     }
     match (u * 20.0) as u32 % 5 {
         0 => Vec3::new(a, -1.0, b),

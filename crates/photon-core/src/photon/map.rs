@@ -82,10 +82,10 @@ impl PhotonMap {
 
     /// The photon with map-wide index `index` (part offset + index in its tree).
     #[inline]
-    pub fn photon(&self, index: u32) -> &Photon {
+    pub fn photon(&self, index: u32) -> Photon {
         for p in self.parts.iter().rev() {
             if index >= p.offset {
-                return &p.tree.photons()[(index - p.offset) as usize];
+                return p.tree.photon((index - p.offset) as usize);
             }
         }
         unreachable!("photon index {index} outside the map")

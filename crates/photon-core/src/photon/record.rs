@@ -27,21 +27,40 @@ pub enum PathKind {
     Indirect,
 }
 
-/// One stored photon.
+/// One stored photon: its position and the rest of the record.
+///
+/// The kd-tree keeps the two halves in separate arrays (positions are all a search reads for
+/// most photons it passes), so a `Photon` is assembled on demand from them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub struct Photon {
     /// Where it landed.
     pub position: [f32; 3],
+    /// Everything else: power, directions, flags.
+    pub data: PhotonData,
+}
+
+/// The record of a photon without its position: 12 bytes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub struct PhotonData {
     power: [u8; 4],
     dir: [u16; 2],
     normal: [u8; 2],
     flags: u8,
-    /// Bounces before it was stored (0 for direct photons).
-    pub bounce: u8,
+    bounce: u8,
 }
 
 const _: () = assert!(std::mem::size_of::<Photon>() == 24);
+
+impl PhotonData {
+    /// The kd-tree split axis (0, 1, 2) or [`LEAF_AXIS`].
+    #[inline]
+    pub fn axis(&self) -> usize {
+        (self.flags & 3) as usize
+    }
+}
+const _: () = assert!(std::mem::size_of::<PhotonData>() == 12);
 
 /// The kd split axis value of a leaf (no children).
 pub const LEAF_AXIS: usize = 3;
@@ -65,11 +84,13 @@ impl Photon {
         };
         Self {
             position: position.to_array(),
-            power: encode_rgbe(power),
-            dir: encode_oct16(incoming),
-            normal: encode_oct8(normal),
-            flags: (LEAF_AXIS as u8) | (k << 2),
-            bounce: bounce.min(255) as u8,
+            data: PhotonData {
+                power: encode_rgbe(power),
+                dir: encode_oct16(incoming),
+                normal: encode_oct8(normal),
+                flags: (LEAF_AXIS as u8) | (k << 2),
+                bounce: bounce.min(255) as u8,
+            },
         }
     }
 
@@ -81,24 +102,32 @@ impl Photon {
 
     /// Decoded power (before the map's `1 / emitted` scale).
     pub fn power(&self) -> Rgb {
-        decode_rgbe(self.power)
+        decode_rgbe(self.data.power)
     }
 
     /// Unit direction toward where the photon came from.
     pub fn incoming(&self) -> Vec3 {
-        decode_oct(Vec2::new(self.dir[0] as f32, self.dir[1] as f32) / 65535.0)
+        decode_oct(Vec2::new(self.data.dir[0] as f32, self.data.dir[1] as f32) / 65535.0)
     }
 
     /// Unit surface normal on the side the photon arrived from.
     pub fn normal(&self) -> Vec3 {
-        decode_oct(Vec2::new(self.normal[0] as f32, self.normal[1] as f32) / 255.0)
+        decode_oct(Vec2::new(self.data.normal[0] as f32, self.data.normal[1] as f32) / 255.0)
     }
 
     /// The sign of `incoming · n` without normalising the decoded direction: which side of a
     /// surface with normal `n` the photon came from (all a diffuse BRDF needs to know).
     #[inline]
     pub fn arrives_from_front(&self, n: Vec3) -> bool {
-        oct_unnormalized(Vec2::new(self.dir[0] as f32, self.dir[1] as f32) / 65535.0).dot(n) > 0.0
+        oct_unnormalized(Vec2::new(self.data.dir[0] as f32, self.data.dir[1] as f32) / 65535.0)
+            .dot(n)
+            > 0.0
+    }
+
+    /// The kd-tree split axis (0, 1, 2) or [`LEAF_AXIS`].
+    #[inline]
+    pub fn axis(&self) -> usize {
+        self.data.axis()
     }
 
     /// True if the stored normal has a cosine of at least `min_cos` with the unit vector `n`.
@@ -107,7 +136,9 @@ impl Photon {
     /// normalisation of the decoded octahedral vector by comparing squares.
     #[inline]
     pub fn normal_agrees(&self, n: Vec3, min_cos: f32) -> bool {
-        let v = oct_unnormalized(Vec2::new(self.normal[0] as f32, self.normal[1] as f32) / 255.0);
+        let v = oct_unnormalized(
+            Vec2::new(self.data.normal[0] as f32, self.data.normal[1] as f32) / 255.0,
+        );
         let d = v.dot(n);
         let c2 = min_cos * min_cos * v.length_squared();
         if min_cos >= 0.0 {
@@ -117,24 +148,23 @@ impl Photon {
         }
     }
 
+    /// Bounces before it was stored (0 for direct photons).
+    pub fn bounce(&self) -> u32 {
+        self.data.bounce as u32
+    }
+
     /// How the light got here.
     pub fn kind(&self) -> PathKind {
-        match (self.flags >> 2) & 3 {
+        match (self.data.flags >> 2) & 3 {
             0 => PathKind::Direct,
             1 => PathKind::Caustic,
             _ => PathKind::Indirect,
         }
     }
 
-    /// The kd-tree split axis (0, 1, 2) or [`LEAF_AXIS`].
-    #[inline]
-    pub fn axis(&self) -> usize {
-        (self.flags & 3) as usize
-    }
-
     /// Sets the kd-tree split axis.
     pub fn set_axis(&mut self, axis: usize) {
-        self.flags = (self.flags & !3) | (axis as u8 & 3);
+        self.data.flags = (self.data.flags & !3) | (axis as u8 & 3);
     }
 }
 
