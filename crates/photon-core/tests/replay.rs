@@ -160,10 +160,16 @@ fn query_replays_to_the_brute_force_answer() {
         };
         tree.locate_nearest(q, k, max_d2, filter, &rec, &mut out);
         let events = rec.0.into_inner().unwrap();
-        // Replay the max-heap from the accept events.
-        let mut heap: Vec<(f32, usize)> = Vec::new();
+        // Replay the candidate buffer from the accept events: up to 2k candidates, then the k
+        // nearest are kept and the farthest of them becomes the radius.
+        let mut buf: Vec<(f32, usize)> = Vec::new();
+        let mut bound = f32::INFINITY;
         let mut last_r2 = max_d2;
         let mut visited = std::collections::HashSet::new();
+        let keep_nearest = |buf: &mut Vec<(f32, usize)>| {
+            buf.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            buf.truncate(k);
+        };
         for e in &events {
             match *e {
                 Event::Visit { node, d2 } => {
@@ -173,24 +179,14 @@ fn query_replays_to_the_brute_force_answer() {
                 Event::Accept { node, d2, r2 } => {
                     assert!(
                         visited.contains(&node) && d2 < last_r2 && r2 <= last_r2,
-                        "accepts shrink the radius"
+                        "accepts never grow the radius"
                     );
-                    heap.push((d2, node));
-                    if heap.len() > k {
-                        let far = heap
-                            .iter()
-                            .enumerate()
-                            .max_by(|a, b| a.1.0.total_cmp(&b.1.0))
-                            .unwrap()
-                            .0;
-                        heap.swap_remove(far);
+                    buf.push((d2, node));
+                    if buf.len() >= 2 * k {
+                        keep_nearest(&mut buf);
+                        bound = buf.iter().map(|b| b.0).fold(0.0, f32::max);
                     }
-                    let expect_r2 = if heap.len() == k {
-                        heap.iter().map(|h| h.0).fold(0.0, f32::max)
-                    } else {
-                        max_d2
-                    };
-                    assert_eq!(r2, expect_r2, "the heap after each insertion");
+                    assert_eq!(r2, bound.min(last_r2), "the radius after each insertion");
                     last_r2 = r2;
                 }
                 Event::Reject { node } => assert!(ph[node].normal().dot(Vec3::Y) <= 0.9),
@@ -198,7 +194,8 @@ fn query_replays_to_the_brute_force_answer() {
                 Event::Split { .. } => panic!("no splits during a query"),
             }
         }
-        let mut replayed: Vec<f32> = heap.iter().map(|h| h.0).collect();
+        keep_nearest(&mut buf);
+        let mut replayed: Vec<f32> = buf.iter().map(|h| h.0).collect();
         replayed.sort_by(f32::total_cmp);
         let got: Vec<f32> = out.sorted().iter().map(|n| n.d2).collect();
         assert_eq!(replayed, got);

@@ -138,7 +138,7 @@ pub fn estimate_radiance<O: Observer>(
     let frame = Frame::from_normal(q.n);
     let f = bsdf.eval_diffuse(frame.to_local(q.wo), glam::Vec3::Z);
     let mut sum = Rgb::ZERO;
-    for found in &scratch.heap_unsorted {
+    for found in &scratch.found_unsorted {
         let ph = map.photon(found.index);
         if ph.arrives_from_front(q.n) {
             sum += ph.power() * filter::weight(q.filter, found.d2, r2);
@@ -167,7 +167,7 @@ pub fn estimate_flux_density<O: Observer>(
         q.max_d2
     };
     let mut sum = Rgb::ZERO;
-    for found in &scratch.heap_unsorted {
+    for found in &scratch.found_unsorted {
         sum += map.photon(found.index).power() * filter::weight(q.filter, found.d2, r2);
     }
     sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2))

@@ -79,8 +79,7 @@ impl KdTree {
             bounds_of(&photons)
         };
         KdTree {
-            positions: photons.iter().map(|p| p.position).collect(),
-            data: photons.iter().map(|p| p.data).collect(),
+            nodes: photons,
             bounds,
             rejected_nonfinite,
         }

@@ -23,15 +23,17 @@ pub mod synthetic;
 
 pub use locate::{Nearest, NearestPhotons};
 
-use crate::photon::{Photon, PhotonData};
+use crate::photon::Photon;
 use glam::Vec3;
 
-/// A balanced photon kd-tree, stored as two arrays in tree order: positions (what a search
-/// reads for most photons it passes) and the rest of each record. 24 bytes per photon in all.
+/// A balanced photon kd-tree: the photon records in tree order, 24 bytes per photon in all.
+///
+/// One array of whole records, not separate arrays of positions and the rest: every photon a
+/// search accepts is then read for its normal and power too, and one cache line serves both.
+/// (Split arrays measured no faster for bare queries and 10 % slower in the eye pass.)
 #[derive(Clone, Debug, Default)]
 pub struct KdTree {
-    positions: Vec<[f32; 3]>,
-    data: Vec<PhotonData>,
+    nodes: Vec<Photon>,
     /// Bounds of all photons.
     pub bounds: (Vec3, Vec3),
     /// Photons dropped at insertion for a non-finite position or power.
@@ -41,21 +43,18 @@ pub struct KdTree {
 impl KdTree {
     /// Number of photons.
     pub fn len(&self) -> usize {
-        self.positions.len()
+        self.nodes.len()
     }
 
     /// True if it holds no photons.
     pub fn is_empty(&self) -> bool {
-        self.positions.is_empty()
+        self.nodes.is_empty()
     }
 
     /// Photon `i` in tree order.
     #[inline]
     pub fn photon(&self, i: usize) -> Photon {
-        Photon {
-            position: self.positions[i],
-            data: self.data[i],
-        }
+        self.nodes[i]
     }
 
     /// All photons in tree order.
@@ -63,13 +62,8 @@ impl KdTree {
         (0..self.len()).map(|i| self.photon(i))
     }
 
-    /// Positions in tree order.
-    pub fn positions(&self) -> &[[f32; 3]] {
-        &self.positions
-    }
-
     /// Memory used, in bytes (records only: the tree is implicit).
     pub fn bytes(&self) -> usize {
-        self.len() * (std::mem::size_of::<[f32; 3]>() + std::mem::size_of::<PhotonData>())
+        self.len() * std::mem::size_of::<Photon>()
     }
 }

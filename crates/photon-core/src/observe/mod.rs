@@ -55,7 +55,8 @@ pub trait Observer: Sync {
     /// A query skipped the subtree whose run starts at index `node`: its splitting plane is
     /// `plane_d2` away, beyond the current search radius `r2`.
     fn prune(&self, _node: usize, _plane_d2: f32, _r2: f32) {}
-    /// A query put the photon at `node` into its max-heap; the search radius is now `r2`.
+    /// A query took the photon at `node` as a candidate; the search radius is now `r2` (it
+    /// shrinks when the candidate buffer is cut back to the k nearest).
     fn accept(&self, _node: usize, _d2: f32, _r2: f32) {}
     /// A query found the photon at `node` inside its radius but did not use it.
     fn reject(&self, _node: usize, _reason: Rejection) {}
