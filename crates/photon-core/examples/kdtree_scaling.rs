@@ -108,10 +108,9 @@ fn plot(rows: &[Row]) -> String {
     for e in lo as i32..=hi as i32 {
         let y = ly(10f64.powi(e));
         let label = match e {
-            0 => "1 µs".to_string(),
-            3 => "1 ms".into(),
-            6 => "1 s".into(),
-            _ => format!("10^{e} µs"),
+            0..=2 => format!("{} µs", 10i64.pow(e as u32)),
+            3..=5 => format!("{} ms", 10i64.pow(e as u32 - 3)),
+            _ => format!("{} s", 10i64.pow(e as u32 - 6)),
         };
         write!(s, r##"<line x1="{m}" y1="{y}" x2="{}" y2="{y}" stroke="#ddd"/><text x="{}" y="{}" text-anchor="end">{label}</text>"##, w - m, m - 6.0, y + 4.0).unwrap();
     }

@@ -7,7 +7,7 @@
 //! after it. Every subtree is then one contiguous run of memory, so the bottom of the tree —
 //! runs of at most [`BUCKET`] photons — is scanned linearly instead of descended one cache miss
 //! per level. Measured on 10⁶ clustered photons, k = 100: 17.0 ms per 1000 queries in heap order,
-//! 11.1 ms in order with buckets (benches/kdtree.rs). The split axis lives in two bits of the
+//! 11.1 ms in order with buckets (benches/kdtree.rs; the book's kd-tree chapter has the rest). The split axis lives in two bits of the
 //! photon record, so the tree costs no memory beyond the photons.
 //! [`balance`](KdTree::balance) builds it, [`locate`] searches it.
 
