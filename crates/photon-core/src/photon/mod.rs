@@ -7,4 +7,4 @@ mod record;
 pub mod trace;
 
 pub use map::{MapKind, PhotonMap, PhotonMaps, build_photon_maps};
-pub use record::{LEAF_AXIS, PathKind, Photon, PhotonData};
+pub use record::{LEAF_AXIS, PathKind, Photon, PhotonData, encode_normal_code};

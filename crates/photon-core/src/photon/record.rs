@@ -130,6 +130,12 @@ impl Photon {
         self.data.axis()
     }
 
+    /// The stored normal's 2-byte octahedral code.
+    #[inline]
+    pub fn normal_code(&self) -> [u8; 2] {
+        self.data.normal
+    }
+
     /// True if the stored normal has a cosine of at least `min_cos` with the unit vector `n`.
     ///
     /// The corner fix's test, run for every photon inside a gather sphere: it skips the
@@ -222,6 +228,11 @@ fn sign(x: f32) -> f32 {
 fn encode_oct16(v: Vec3) -> [u16; 2] {
     let p = (oct(v) * 65535.0).round();
     [p.x as u16, p.y as u16]
+}
+
+/// The 2-byte octahedral code a photon would store for normal `v`.
+pub fn encode_normal_code(v: Vec3) -> [u8; 2] {
+    encode_oct8(v)
 }
 
 fn encode_oct8(v: Vec3) -> [u8; 2] {
