@@ -10,8 +10,7 @@ use clap::{Parser, Subcommand};
 use photon_core::scene::Scene;
 use std::path::{Path, PathBuf};
 
-/// The built-in default scene: the Cornell box with a glass and a mirror sphere.
-pub const DEFAULT_SCENE: &str = include_str!("../../scenes/cornell-glass.xml");
+use photon_scene::DEFAULT_SCENE;
 
 /// photon: an educational, step-by-step photon-mapping renderer.
 #[derive(Parser, Debug)]
@@ -29,6 +28,11 @@ enum Command {
     Info(info::InfoArgs),
     /// Compare an image with a reference: relMSE, RMSE, max error, mean ratio.
     Compare(compare::CompareArgs),
+    /// Open the visual debugger on a scene (the default scene if none is given).
+    View {
+        /// Scene file.
+        scene: Option<PathBuf>,
+    },
 }
 
 /// Runs the parsed command line.
@@ -37,15 +41,17 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(a)) => render::run(a),
         Some(Command::Info(a)) => info::run(a),
         Some(Command::Compare(a)) => compare::run(a),
-        None => {
-            use clap::CommandFactory;
-            Cli::command().print_help()?;
-            println!(
-                "\n\nTry: photon render -o photon.png   (renders the built-in Cornell box with glass)"
-            );
-            Ok(())
-        }
+        Some(Command::View { scene }) => view(scene),
+        // No subcommand: the app on the default scene, as `photon view`.
+        None => view(None),
     }
+}
+
+/// Opens the app; without a display it says what to do instead.
+fn view(scene: Option<PathBuf>) -> Result<()> {
+    photon_app::run(scene).map_err(|e| {
+        anyhow::anyhow!("{e}\n(no display? `photon render -o out.png` renders without one)")
+    })
 }
 
 /// Parses `-D name=value` definitions.

@@ -16,6 +16,10 @@ mod xml;
 use photon_core::scene::Scene;
 use std::path::Path;
 
+/// The built-in default scene: the Cornell box with a glass and a mirror sphere
+/// (`scenes/cornell-glass.xml`, embedded so the binary and the app need no files).
+pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/cornell-glass.xml");
+
 /// A scene file error with its location.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}:{line}:{col}: {message}")]

@@ -1,0 +1,128 @@
+//! Rendering off the UI thread: one job at a time, progressive passes, cancellable.
+
+use photon_core::World;
+use photon_core::image::Image;
+use photon_core::observe::NoObserver;
+use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass, photon_pass};
+use photon_core::scene::{Component, Scene};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+
+/// What the worker reports.
+pub enum Update {
+    /// The photon maps are built.
+    Photons(RenderStats),
+    /// The image after `done` of `total` passes (the mean of all passes so far).
+    Image {
+        /// The accumulated image.
+        image: Image,
+        /// Passes finished.
+        done: u32,
+        /// Passes planned.
+        total: u32,
+        /// Seconds since the job started.
+        elapsed_s: f64,
+    },
+    /// The job ended (finished or cancelled).
+    Finished,
+}
+
+/// A running render: cancel it, or read its updates.
+pub struct RenderJob {
+    cancel: Arc<AtomicBool>,
+    /// Updates, oldest first.
+    pub updates: Receiver<Update>,
+}
+
+impl RenderJob {
+    /// Starts rendering `scene` at its film size in `scene.spp` passes of one sample each;
+    /// `wake` is called after every update (the UI's repaint request).
+    pub fn start(scene: Scene, component: Component, wake: impl Fn() + Send + 'static) -> Self {
+        let cancel = Arc::new(AtomicBool::new(false));
+        // Bounded: a slow UI slows the worker instead of piling up images.
+        let (tx, rx) = sync_channel(4);
+        let flag = cancel.clone();
+        // Detached: see `Drop`.
+        std::thread::Builder::new()
+            .name("photon-render".into())
+            .spawn(move || render(scene, component, &flag, &tx, &wake))
+            .expect("spawn the render thread");
+        Self {
+            cancel,
+            updates: rx,
+        }
+    }
+
+    /// Asks the job to stop after the pass it is in.
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+}
+
+impl Drop for RenderJob {
+    /// Cancels the job without waiting for it: the UI thread never blocks on rendering. The
+    /// worker notices at its next pass (or when its next send fails) and ends by itself.
+    fn drop(&mut self) {
+        self.cancel();
+    }
+}
+
+fn render(
+    scene: Scene,
+    component: Component,
+    cancel: &AtomicBool,
+    tx: &SyncSender<Update>,
+    wake: &dyn Fn(),
+) {
+    let t0 = std::time::Instant::now();
+    let total = scene.spp.max(1);
+    let (w, h) = (scene.film.width, scene.film.height);
+    let base_seed = scene.settings.seed;
+    let mut world = World::new(scene);
+    let mut stats = RenderStats::default();
+    let maps = photon_pass(&world, &NoObserver, &NoProgress, &mut stats);
+    if tx.send(Update::Photons(stats.clone())).is_err() {
+        return;
+    }
+    wake();
+    let opts = RenderOptions {
+        width: w,
+        height: h,
+        spp: 1,
+        component,
+    };
+    let mut sum = Image::new(w, h);
+    for pass in 0..total {
+        if cancel.load(Ordering::Relaxed) {
+            break;
+        }
+        // Each pass is an independent one-sample image with its own eye-ray seed; the photon
+        // maps were traced with the scene's seed and stay the same.
+        world.scene.settings.seed = base_seed.wrapping_add(1 + pass as u64);
+        let img = eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, &mut stats);
+        for (s, v) in sum.data.iter_mut().zip(&img.data) {
+            *s += *v;
+        }
+        let n = (pass + 1) as f32;
+        let mean = Image {
+            width: w,
+            height: h,
+            data: sum.data.iter().map(|c| *c / n).collect(),
+        };
+        if tx
+            .send(Update::Image {
+                image: mean,
+                done: pass + 1,
+                total,
+                elapsed_s: t0.elapsed().as_secs_f64(),
+            })
+            .is_err()
+        {
+            return;
+        }
+        wake();
+    }
+    let _ = tx.send(Update::Finished);
+    wake();
+}
