@@ -46,6 +46,12 @@ impl PhotonApp {
                 .unwrap_or_default(),
         };
         app.load(scene.as_deref());
+        if app.scene.is_none() {
+            // A bad scene on the command line: show its error over the default scene.
+            let error = app.error.take();
+            app.load(None);
+            app.error = error;
+        }
         app.start(&cc.egui_ctx);
         app
     }
