@@ -22,6 +22,12 @@ pub struct PhotonApp {
     elapsed_s: f64,
     photon_stats: Option<RenderStats>,
     path_input: String,
+    /// Before/after: also render the same view with the corner fix flipped, and the difference.
+    compare: bool,
+    other: Option<RenderJob>,
+    other_image: Option<Image>,
+    other_texture: Option<egui::TextureHandle>,
+    diff_texture: Option<egui::TextureHandle>,
 }
 
 impl PhotonApp {
@@ -44,6 +50,11 @@ impl PhotonApp {
                 .as_ref()
                 .map(|p| p.display().to_string())
                 .unwrap_or_default(),
+            compare: false,
+            other: None,
+            other_image: None,
+            other_texture: None,
+            diff_texture: None,
         };
         app.load(scene.as_deref());
         if app.scene.is_none() {
@@ -88,6 +99,21 @@ impl PhotonApp {
         self.job = None;
         self.progress = (0, scene.spp);
         self.photon_stats = None;
+        self.other = None;
+        self.other_image = None;
+        self.other_texture = None;
+        self.diff_texture = None;
+        if self.compare {
+            let mut flipped = scene.clone();
+            flipped.settings.normal_exclusion = match scene.settings.normal_exclusion {
+                Some(_) => None,
+                None => Some(0.9),
+            };
+            let ctx = ctx.clone();
+            self.other = Some(RenderJob::start(flipped, self.component, move || {
+                ctx.request_repaint()
+            }));
+        }
         let ctx = ctx.clone();
         self.job = Some(RenderJob::start(scene, self.component, move || {
             ctx.request_repaint()
@@ -116,6 +142,54 @@ impl PhotonApp {
         }
         if finished {
             self.job = None;
+        }
+        let mut other_done = false;
+        if let Some(job) = &self.other {
+            while let Ok(u) = job.updates.try_recv() {
+                match u {
+                    Update::Image { image, .. } => {
+                        self.other_image = Some(image);
+                        self.other_texture = None;
+                    }
+                    Update::Finished => other_done = true,
+                    Update::Photons(_) => {}
+                }
+            }
+        }
+        if other_done {
+            self.other = None;
+        }
+        if self.compare
+            && (self.texture.is_none() || self.other_texture.is_none())
+            && let (Some(a), Some(b)) = (&self.image, &self.other_image)
+            && a.width == b.width
+            && a.height == b.height
+        {
+            // |with − without| × 4, so the corner problem's light leaks stand out.
+            let diff = Image {
+                width: a.width,
+                height: a.height,
+                data: a
+                    .data
+                    .iter()
+                    .zip(&b.data)
+                    .map(|(x, y)| (*x - *y).abs() * 4.0)
+                    .collect(),
+            };
+            self.diff_texture = Some(ctx.load_texture(
+                "difference",
+                to_color_image(&diff, self.exposure),
+                egui::TextureOptions::NEAREST,
+            ));
+        }
+        if self.other_texture.is_none()
+            && let Some(img) = &self.other_image
+        {
+            self.other_texture = Some(ctx.load_texture(
+                "other",
+                to_color_image(img, self.exposure),
+                egui::TextureOptions::NEAREST,
+            ));
         }
         if self.texture.is_none()
             && let Some(img) = &self.image
@@ -282,6 +356,13 @@ impl PhotonApp {
             .changed()
         {
             self.texture = None;
+            self.other_texture = None;
+        }
+        if ui
+            .checkbox(&mut self.compare, "before/after: corner fix on and off")
+            .changed()
+        {
+            restart = true;
         }
         ui.add(
             egui::Slider::new(&mut self.zoom, 0.25..=8.0)
@@ -335,15 +416,43 @@ impl eframe::App for PhotonApp {
         egui::Panel::left("settings")
             .default_size(300.0)
             .show(ui, |ui| self.settings_panel(ui));
+        let fix_on = self
+            .scene
+            .as_ref()
+            .is_some_and(|s| s.settings.normal_exclusion.is_some());
         egui::CentralPanel::default().show(ui, |ui| {
-            if let Some(tex) = &self.texture {
-                let size = tex.size_vec2() * self.zoom;
-                egui::ScrollArea::both().show(ui, |ui| {
-                    ui.add(egui::Image::new(tex).fit_to_exact_size(size));
-                });
-            } else {
+            let Some(tex) = &self.texture else {
                 ui.centered_and_justified(|ui| ui.label("rendering…"));
-            }
+                return;
+            };
+            let zoom = self.zoom;
+            let shown = |ui: &mut egui::Ui, title: &str, t: Option<&egui::TextureHandle>| {
+                ui.vertical(|ui| {
+                    ui.label(title);
+                    match t {
+                        Some(t) => {
+                            ui.add(egui::Image::new(t).fit_to_exact_size(t.size_vec2() * zoom))
+                        }
+                        None => ui.label("rendering…"),
+                    };
+                });
+            };
+            egui::ScrollArea::both().show(ui, |ui| {
+                if self.compare {
+                    let (a, b) = if fix_on {
+                        ("corner fix on", "corner fix off")
+                    } else {
+                        ("corner fix off", "corner fix on")
+                    };
+                    ui.horizontal(|ui| {
+                        shown(ui, a, Some(tex));
+                        shown(ui, b, self.other_texture.as_ref());
+                        shown(ui, "difference × 4", self.diff_texture.as_ref());
+                    });
+                } else {
+                    ui.add(egui::Image::new(tex).fit_to_exact_size(tex.size_vec2() * zoom));
+                }
+            });
         });
     }
 }
