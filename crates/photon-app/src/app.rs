@@ -1,10 +1,14 @@
 //! The window: parameters on the left, the progressively rendered image in the middle.
 
 use crate::worker::{RenderJob, Update};
+use photon_core::World;
 use photon_core::image::Image;
+use photon_core::photon::PhotonMaps;
 use photon_core::render::RenderStats;
+use photon_core::render::inspect::{PixelInspection, inspect_pixel};
 use photon_core::scene::{Component, FilterKind, Scene};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// The photon app.
 pub struct PhotonApp {
@@ -28,6 +32,9 @@ pub struct PhotonApp {
     other_image: Option<Image>,
     other_texture: Option<egui::TextureHandle>,
     diff_texture: Option<egui::TextureHandle>,
+    /// The scene and photon maps of the current render, for the pixel inspector.
+    prepared: Option<(Arc<World>, Arc<PhotonMaps>)>,
+    inspection: Option<PixelInspection>,
 }
 
 impl PhotonApp {
@@ -55,6 +62,8 @@ impl PhotonApp {
             other_image: None,
             other_texture: None,
             diff_texture: None,
+            prepared: None,
+            inspection: None,
         };
         app.load(scene.as_deref());
         if app.scene.is_none() {
@@ -125,7 +134,11 @@ impl PhotonApp {
         let mut finished = false;
         while let Ok(u) = job.updates.try_recv() {
             match u {
-                Update::Photons(s) => self.photon_stats = Some(s),
+                Update::Photons(s, world, maps) => {
+                    self.photon_stats = Some(s);
+                    self.prepared = Some((world, maps));
+                    self.inspection = None;
+                }
                 Update::Image {
                     image,
                     done,
@@ -152,7 +165,7 @@ impl PhotonApp {
                         self.other_texture = None;
                     }
                     Update::Finished => other_done = true,
-                    Update::Photons(_) => {}
+                    Update::Photons(..) => {}
                 }
             }
         }
@@ -375,6 +388,50 @@ impl PhotonApp {
     }
 }
 
+impl PhotonApp {
+    /// The pixel inspector: the eye path and, at its diffuse hit, each estimate broken down.
+    fn inspector_panel(&mut self, ui: &mut egui::Ui) {
+        let Some(ins) = &self.inspection else { return };
+        ui.heading(format!("pixel {}, {}", ins.pixel.0, ins.pixel.1));
+        for (i, h) in ins.hits.iter().enumerate() {
+            ui.label(format!(
+                "{}. {} ({}) at ({:.3}, {:.3}, {:.3}): {}",
+                i + 1,
+                h.shape,
+                h.material,
+                h.point.x,
+                h.point.y,
+                h.point.z,
+                h.event
+            ));
+        }
+        if ins.hits.last().is_some_and(|h| h.event == "shade") {
+            let c = |v: glam::Vec3| format!("{:.4} {:.4} {:.4}", v.x, v.y, v.z);
+            ui.separator();
+            ui.label(format!("direct (shadow rays): {}", c(ins.direct)));
+            for e in &ins.estimates {
+                ui.separator();
+                ui.strong(format!("{} map", e.map.name()));
+                ui.label(format!("k found {} within radius {:.4}", e.found, e.radius));
+                ui.label(format!(
+                    "visited {}, candidates {}, rejected by the corner fix {}",
+                    e.visited, e.candidates, e.rejected_normal
+                ));
+                ui.label(format!("estimate {}", c(e.value)));
+                ui.label(format!("  no filter, no exclusion   {}", c(e.variants[0])));
+                ui.label(format!("  weighting only            {}", c(e.variants[1])));
+                ui.label(format!("  normal exclusion only     {}", c(e.variants[2])));
+                ui.label(format!("  both                      {}", c(e.variants[3])));
+            }
+        } else {
+            ui.label("the eye ray left the scene");
+        }
+        if ui.button("close").clicked() {
+            self.inspection = None;
+        }
+    }
+}
+
 /// Tone maps a linear image to an egui texture: exposure in stops, clamp, sRGB.
 fn to_color_image(img: &Image, exposure: f32) -> egui::ColorImage {
     let scale = 2f32.powf(exposure);
@@ -420,6 +477,12 @@ impl eframe::App for PhotonApp {
             .scene
             .as_ref()
             .is_some_and(|s| s.settings.normal_exclusion.is_some());
+        let mut clicked: Option<(egui::Vec2, [usize; 2])> = None;
+        if self.inspection.is_some() {
+            egui::Panel::right("inspector")
+                .default_size(320.0)
+                .show(ui, |ui| self.inspector_panel(ui));
+        }
         egui::CentralPanel::default().show(ui, |ui| {
             let Some(tex) = &self.texture else {
                 ui.centered_and_justified(|ui| ui.label("rendering…"));
@@ -450,9 +513,24 @@ impl eframe::App for PhotonApp {
                         shown(ui, "difference × 4", self.diff_texture.as_ref());
                     });
                 } else {
-                    ui.add(egui::Image::new(tex).fit_to_exact_size(tex.size_vec2() * zoom));
+                    let r = ui.add(
+                        egui::Image::new(tex)
+                            .fit_to_exact_size(tex.size_vec2() * zoom)
+                            .sense(egui::Sense::click()),
+                    );
+                    if r.clicked()
+                        && let Some(pos) = r.interact_pointer_pos()
+                    {
+                        clicked = Some(((pos - r.rect.min) / zoom, tex.size()));
+                    }
                 }
             });
         });
+        if let (Some((at, [w, h])), Some((world, maps))) = (clicked, &self.prepared) {
+            let (px, py) = (at.x.floor().max(0.0) as u32, at.y.floor().max(0.0) as u32);
+            if (px as usize) < w && (py as usize) < h {
+                self.inspection = Some(inspect_pixel(world, maps, w as u32, h as u32, px, py));
+            }
+        }
     }
 }

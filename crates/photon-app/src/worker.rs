@@ -3,7 +3,8 @@
 use photon_core::World;
 use photon_core::image::Image;
 use photon_core::observe::NoObserver;
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass, photon_pass};
+use photon_core::photon::PhotonMaps;
+use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass_seeded, photon_pass};
 use photon_core::scene::{Component, Scene};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -11,8 +12,8 @@ use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 /// What the worker reports.
 pub enum Update {
-    /// The photon maps are built.
-    Photons(RenderStats),
+    /// The photon maps are built: their figures, and the scene and maps for the inspector.
+    Photons(RenderStats, Arc<World>, Arc<PhotonMaps>),
     /// The image after `done` of `total` passes (the mean of all passes so far).
     Image {
         /// The accumulated image.
@@ -79,10 +80,13 @@ fn render(
     let total = scene.spp.max(1);
     let (w, h) = (scene.film.width, scene.film.height);
     let base_seed = scene.settings.seed;
-    let mut world = World::new(scene);
+    let world = Arc::new(World::new(scene));
     let mut stats = RenderStats::default();
-    let maps = photon_pass(&world, &NoObserver, &NoProgress, &mut stats);
-    if tx.send(Update::Photons(stats.clone())).is_err() {
+    let maps = Arc::new(photon_pass(&world, &NoObserver, &NoProgress, &mut stats));
+    if tx
+        .send(Update::Photons(stats.clone(), world.clone(), maps.clone()))
+        .is_err()
+    {
         return;
     }
     wake();
@@ -99,8 +103,16 @@ fn render(
         }
         // Each pass is an independent one-sample image with its own eye-ray seed; the photon
         // maps were traced with the scene's seed and stay the same.
-        world.scene.settings.seed = base_seed.wrapping_add(1 + pass as u64);
-        let img = eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, &mut stats);
+        let seed = base_seed.wrapping_add(1 + pass as u64);
+        let img = eye_pass_seeded(
+            &world,
+            &maps,
+            &opts,
+            seed,
+            &NoObserver,
+            &NoProgress,
+            &mut stats,
+        );
         for (s, v) in sum.data.iter_mut().zip(&img.data) {
             *s += *v;
         }

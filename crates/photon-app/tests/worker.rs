@@ -23,7 +23,7 @@ fn passes_stream_in_and_the_job_finishes() {
     let (mut photons, mut passes, mut finished) = (false, Vec::new(), false);
     while let Ok(u) = job.updates.recv_timeout(Duration::from_secs(60)) {
         match u {
-            Update::Photons(st) => photons = st.global_stored >= 5_000,
+            Update::Photons(st, _, _) => photons = st.global_stored >= 5_000,
             Update::Image {
                 image, done, total, ..
             } => {
@@ -50,7 +50,7 @@ fn cancel_stops_early() {
         match u {
             Update::Image { .. } => images += 1,
             Update::Finished => break,
-            Update::Photons(_) => {}
+            Update::Photons(..) => {}
         }
     }
     assert!(images < 10_000, "cancelled job rendered every pass");

@@ -2,6 +2,7 @@
 
 mod camera;
 mod film;
+pub mod inspect;
 pub mod shade;
 
 pub use camera::CameraRays;
@@ -135,6 +136,29 @@ pub fn eye_pass<O: Observer>(
     progress: &dyn Progress,
     stats: &mut RenderStats,
 ) -> Image {
+    eye_pass_seeded(
+        world,
+        maps,
+        opts,
+        world.scene.settings.seed,
+        obs,
+        progress,
+        stats,
+    )
+}
+
+/// [`eye_pass`] with the eye rays' seed given apart from the scene's (the app renders many
+/// independent passes over the same photon maps).
+#[allow(clippy::too_many_arguments)]
+pub fn eye_pass_seeded<O: Observer>(
+    world: &World,
+    maps: &PhotonMaps,
+    opts: &RenderOptions,
+    seed: u64,
+    obs: &O,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+) -> Image {
     let t0 = Instant::now();
     let (w, h) = (opts.width, opts.height);
     let settings = &world.scene.settings;
@@ -164,7 +188,7 @@ pub fn eye_pass<O: Observer>(
             let mut bad = 0;
             for py in y0..y1 {
                 for px in x0..x1 {
-                    let mut rng = Rng::stream(settings.seed, 3, py as u64 * w as u64 + px as u64);
+                    let mut rng = Rng::stream(seed, 3, py as u64 * w as u64 + px as u64);
                     for s in 0..spp {
                         let j = rng.next_2d();
                         let (ox, oy) = if stratified {

@@ -236,7 +236,7 @@ impl<O: Observer> Shader<'_, O> {
     }
 
     /// Direct light: one shadow ray per light.
-    fn direct(&self, hit: &Hit, n: Vec3, frame: &Frame, wo: Vec3, rng: &mut Rng) -> Rgb {
+    pub(crate) fn direct(&self, hit: &Hit, n: Vec3, frame: &Frame, wo: Vec3, rng: &mut Rng) -> Rgb {
         let bsdf = self.world.bsdf(hit.shape);
         let mut l = Rgb::ZERO;
         for light in &self.world.lights.sources {

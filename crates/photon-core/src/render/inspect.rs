@@ -1,0 +1,221 @@
+//! Inspect: what the eye pass computes for one pixel, broken down for the debugger's pixel
+//! inspector. It runs the same estimate code as the render, with a counting observer.
+
+use super::CameraRays;
+use super::shade::Shader;
+use crate::bsdf::{BsdfKind, dielectric_split};
+use crate::estimate::{GatherQuery, estimate_radiance};
+use crate::geometry::{Ray, offset_ray_origin};
+use crate::kdtree::NearestPhotons;
+use crate::math::{Frame, Rgb, Rng};
+use crate::observe::{CountingObserver, NoObserver};
+use crate::photon::{MapKind, PathKind, PhotonMap, PhotonMaps};
+use crate::scene::FilterKind;
+use crate::world::World;
+use glam::Vec3;
+
+/// One surface the pixel's eye ray met.
+#[derive(Clone, Debug)]
+pub struct HitReport {
+    /// Where.
+    pub point: Vec3,
+    /// The shape's name.
+    pub shape: String,
+    /// The material kind.
+    pub material: &'static str,
+    /// What the eye pass did there: "reflect", "refract" or "shade".
+    pub event: &'static str,
+}
+
+/// One radiance estimate at the shaded point, with the scene's settings.
+#[derive(Clone, Debug)]
+pub struct EstimateReport {
+    /// Which map.
+    pub map: MapKind,
+    /// Photons used (k found, at most k).
+    pub found: usize,
+    /// The gather radius.
+    pub radius: f32,
+    /// Photons taken as candidates while searching (inside the shrinking radius, passed the fix).
+    pub candidates: u64,
+    /// Photons inside the radius rejected by the corner fix (stored normal disagrees).
+    pub rejected_normal: u64,
+    /// Photons whose distance was tested.
+    pub visited: u64,
+    /// The estimate.
+    pub value: Rgb,
+    /// The same estimate without and with weighting (the filter) and normal exclusion:
+    /// `[neither, filter only, exclusion only, both]`.
+    pub variants: [Rgb; 4],
+}
+
+/// Everything the inspector shows for one pixel.
+#[derive(Clone, Debug, Default)]
+pub struct PixelInspection {
+    /// The pixel.
+    pub pixel: (u32, u32),
+    /// The surfaces along the (most likely) eye path.
+    pub hits: Vec<HitReport>,
+    /// Direct light at the shaded point (64 shadow-ray samples per light).
+    pub direct: Rgb,
+    /// The caustic and indirect estimates at the shaded point.
+    pub estimates: Vec<EstimateReport>,
+}
+
+fn material_name(kind: &BsdfKind) -> &'static str {
+    match kind {
+        BsdfKind::Diffuse { .. } => "diffuse",
+        BsdfKind::Mirror => "mirror",
+        BsdfKind::Dielectric { .. } => "glass",
+        BsdfKind::Phong { .. } => "phong",
+    }
+}
+
+/// Follows the centre ray of pixel `(px, py)` of a `width × height` image through mirrors and
+/// glass (taking the likelier of reflection and refraction) to its first diffuse surface, and
+/// breaks down what the eye pass computes there.
+pub fn inspect_pixel(
+    world: &World,
+    maps: &PhotonMaps,
+    width: u32,
+    height: u32,
+    px: u32,
+    py: u32,
+) -> PixelInspection {
+    let mut report = PixelInspection {
+        pixel: (px, py),
+        ..Default::default()
+    };
+    let camera = CameraRays::new(&world.scene.camera, width, height);
+    let mut ray = camera.ray(px as f32 + 0.5, py as f32 + 0.5);
+    let s = &world.scene.settings;
+    for _ in 0..16 {
+        let Some(hit) = world.geometry.intersect(&ray) else {
+            break;
+        };
+        let bsdf = world.bsdf(hit.shape);
+        let shape = world.scene.shapes[hit.shape as usize].name.clone();
+        let frame = Frame::from_normal(hit.ns);
+        let wo = frame.to_local(-ray.dir);
+        let next_dir = match bsdf.kind {
+            BsdfKind::Mirror => Some(Vec3::new(-wo.x, -wo.y, wo.z)),
+            BsdfKind::Dielectric { eta } => {
+                let [(r, wr), (t, wt)] = dielectric_split(wo, eta);
+                Some(if wt > wr && t != Vec3::ZERO { t } else { r })
+            }
+            _ => None,
+        };
+        if let Some(local) = next_dir {
+            let wi = frame.to_world(local);
+            let event = if wi.dot(hit.ng) * (-ray.dir).dot(hit.ng) < 0.0 {
+                "refract"
+            } else {
+                "reflect"
+            };
+            report.hits.push(HitReport {
+                point: hit.p,
+                shape,
+                material: material_name(&bsdf.kind),
+                event,
+            });
+            let side = if wi.dot(hit.ng) > 0.0 {
+                hit.ng
+            } else {
+                -hit.ng
+            };
+            ray = Ray::new(offset_ray_origin(hit.p, side), wi);
+            continue;
+        }
+        report.hits.push(HitReport {
+            point: hit.p,
+            shape,
+            material: material_name(&bsdf.kind),
+            event: "shade",
+        });
+        let n = if (-ray.dir).dot(hit.ng) >= 0.0 {
+            hit.ns
+        } else {
+            -hit.ns
+        };
+        let shader = Shader {
+            world,
+            maps,
+            settings: s,
+            obs: &NoObserver,
+        };
+        let mut rng = Rng::stream(s.seed, 4, py as u64 * width as u64 + px as u64);
+        let samples = 64;
+        for _ in 0..samples {
+            report.direct += shader.direct(&hit, n, &frame, wo, &mut rng) / samples as f32;
+        }
+        let mut scratch = NearestPhotons::new(s.lookup_size);
+        let mut estimate = |map: &PhotonMap, kind: Option<PathKind>, max_r: f32| {
+            let q = GatherQuery {
+                p: hit.p,
+                n,
+                wo: -ray.dir,
+                k: s.lookup_size,
+                max_d2: max_r * max_r,
+                kind,
+                normal_cos: s.normal_exclusion,
+                filter: s.filter,
+            };
+            let obs = CountingObserver::default();
+            let value = estimate_radiance(map, bsdf, &q, &obs, &mut scratch, &mut 0.0);
+            let r2 = if scratch.is_full() {
+                scratch.max_d2()
+            } else {
+                q.max_d2
+            };
+            let found = scratch.len();
+            let weighted = if s.filter == FilterKind::None {
+                FilterKind::Cone { k: 1.1 }
+            } else {
+                s.filter
+            };
+            let threshold = s.normal_exclusion.unwrap_or(0.9);
+            let mut variants = [Rgb::ZERO; 4];
+            for (i, (f, ne)) in [
+                (FilterKind::None, None),
+                (weighted, None),
+                (FilterKind::None, Some(threshold)),
+                (weighted, Some(threshold)),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let qv = GatherQuery {
+                    filter: f,
+                    normal_cos: ne,
+                    ..q
+                };
+                variants[i] =
+                    estimate_radiance(map, bsdf, &qv, &NoObserver, &mut scratch, &mut 0.0);
+            }
+            EstimateReport {
+                map: map.kind,
+                found,
+                radius: r2.sqrt(),
+                candidates: obs.get(6),
+                rejected_normal: obs.get(7),
+                visited: obs.get(4),
+                value,
+                variants,
+            }
+        };
+        if let Some(m) = &maps.caustic {
+            report
+                .estimates
+                .push(estimate(m, None, s.caustic_lookup_radius));
+        }
+        if let Some(m) = &maps.global {
+            report.estimates.push(estimate(
+                m,
+                Some(PathKind::Indirect),
+                s.global_lookup_radius,
+            ));
+        }
+        break;
+    }
+    report
+}
