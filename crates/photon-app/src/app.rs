@@ -189,29 +189,17 @@ impl PhotonApp {
                     .map(|(x, y)| (*x - *y).abs() * 4.0)
                     .collect(),
             };
-            self.diff_texture = Some(ctx.load_texture(
-                "difference",
-                to_color_image(&diff, self.exposure),
-                egui::TextureOptions::NEAREST,
-            ));
+            self.diff_texture = Some(texture(ctx, "difference", &diff, self.exposure));
         }
         if self.other_texture.is_none()
             && let Some(img) = &self.other_image
         {
-            self.other_texture = Some(ctx.load_texture(
-                "other",
-                to_color_image(img, self.exposure),
-                egui::TextureOptions::NEAREST,
-            ));
+            self.other_texture = Some(texture(ctx, "other", img, self.exposure));
         }
         if self.texture.is_none()
             && let Some(img) = &self.image
         {
-            self.texture = Some(ctx.load_texture(
-                "render",
-                to_color_image(img, self.exposure),
-                egui::TextureOptions::NEAREST,
-            ));
+            self.texture = Some(texture(ctx, "render", img, self.exposure));
         }
     }
 
@@ -430,6 +418,15 @@ impl PhotonApp {
             self.inspection = None;
         }
     }
+}
+
+/// Uploads `img`, tone mapped, as texture `name` (nearest filtering: pixels stay pixels).
+fn texture(ctx: &egui::Context, name: &str, img: &Image, exposure: f32) -> egui::TextureHandle {
+    ctx.load_texture(
+        name,
+        to_color_image(img, exposure),
+        egui::TextureOptions::NEAREST,
+    )
 }
 
 /// Tone maps a linear image to an egui texture: exposure in stops, clamp, sRGB.

@@ -139,13 +139,7 @@ pub fn estimate_radiance<O: Observer>(
         observe!(obs.estimate(q.p, q.max_d2, 0, Rgb::ZERO));
         return Rgb::ZERO;
     }
-    // With fewer than k photons inside the maximum radius, the density is the count over the
-    // whole disc: using the farthest photon's distance would overestimate it.
-    let r2 = if scratch.is_full() {
-        scratch.max_d2()
-    } else {
-        q.max_d2
-    };
+    let r2 = scratch.gather_r2(q.max_d2);
     // The diffuse part of every BSDF here is constant over the front hemisphere, so photons
     // only need a side test and the BRDF is applied once to the filtered sum of power.
     let frame = Frame::from_normal(q.n);
@@ -174,11 +168,7 @@ pub fn estimate_flux_density<O: Observer>(
     if scratch.is_empty() {
         return Rgb::ZERO;
     }
-    let r2 = if scratch.is_full() {
-        scratch.max_d2()
-    } else {
-        q.max_d2
-    };
+    let r2 = scratch.gather_r2(q.max_d2);
     let mut sum = Rgb::ZERO;
     for found in &scratch.found_unsorted {
         sum += map.photon(found.index).power() * filter::weight(q.filter, found.d2, r2);

@@ -63,6 +63,17 @@ impl NearestPhotons {
         self.found_unsorted.iter().fold(0.0, |m, n| m.max(n.d2))
     }
 
+    /// The squared radius of the gather disc after a query with maximum `max_d2`: the k-th
+    /// distance when k photons were found, else the whole maximum disc (using the farthest
+    /// photon's distance then would overestimate the density).
+    pub fn gather_r2(&self, max_d2: f32) -> f32 {
+        if self.is_full() {
+            self.max_d2()
+        } else {
+            max_d2
+        }
+    }
+
     /// Number of photons found.
     pub fn len(&self) -> usize {
         self.found_unsorted.len()

@@ -162,11 +162,7 @@ pub fn inspect_pixel(
             };
             let obs = CountingObserver::default();
             let value = estimate_radiance(map, bsdf, &q, &obs, &mut scratch, &mut 0.0);
-            let r2 = if scratch.is_full() {
-                scratch.max_d2()
-            } else {
-                q.max_d2
-            };
+            let r2 = scratch.gather_r2(q.max_d2);
             let found = scratch.len();
             let weighted = if s.filter == FilterKind::None {
                 FilterKind::Cone { k: 1.1 }
