@@ -5,7 +5,9 @@ use crate::geometry::Geometry;
 use crate::light::Lights;
 use crate::scene::Scene;
 
-/// A scene ready for tracing.
+/// A scene ready for tracing. Cloning copies the BVH (the app re-estimates with new settings
+/// over the same geometry this way, without rebuilding it).
+#[derive(Clone)]
 pub struct World {
     /// The scene description.
     pub scene: Scene,

@@ -157,6 +157,130 @@ pub fn estimate_radiance<O: Observer>(
     value
 }
 
+/// What an estimate made of one photon near the query point: the gather sphere's colours.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Verdict {
+    /// Among the k nearest admitted photons and arriving from the front: its power counts.
+    Used,
+    /// Among the k nearest but arriving from behind the surface: counted in k, adds nothing.
+    WrongSide,
+    /// Inside the search radius, but its stored normal disagrees (rejected by the corner fix).
+    NormalDisagrees,
+    /// Of a path kind this estimate does not use (direct photons, for the indirect estimate).
+    OtherKind,
+    /// Admitted, but farther than the k-th nearest: outside the gather radius.
+    OutsideRadius,
+}
+
+impl Verdict {
+    /// Every verdict, in the order the debugger lists them.
+    pub const ALL: [Verdict; 5] = [
+        Verdict::Used,
+        Verdict::WrongSide,
+        Verdict::NormalDisagrees,
+        Verdict::OtherKind,
+        Verdict::OutsideRadius,
+    ];
+
+    /// A short label.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Used => "used",
+            Verdict::WrongSide => "wrong side",
+            Verdict::NormalDisagrees => "normal disagrees",
+            Verdict::OtherKind => "other path kind",
+            Verdict::OutsideRadius => "outside radius",
+        }
+    }
+}
+
+/// One photon near a query and what the estimate made of it.
+#[derive(Clone, Copy, Debug)]
+pub struct SpherePhoton {
+    /// Where it is stored.
+    pub position: Vec3,
+    /// Its index in the map (see [`PhotonMap::photon`]).
+    pub index: u32,
+    /// Squared distance to the query point.
+    pub d2: f32,
+    /// Why it was or was not used.
+    pub verdict: Verdict,
+}
+
+/// The gather sphere of one estimate, photon by photon, with the estimate's own rules.
+#[derive(Clone, Debug, Default)]
+pub struct GatherSphere {
+    /// The query point.
+    pub center: Vec3,
+    /// The query normal.
+    pub normal: Vec3,
+    /// The gather radius: distance to the k-th nearest admitted photon, or the largest radius
+    /// when fewer than k were found.
+    pub radius: f32,
+    /// The largest radius the search may use.
+    pub max_radius: f32,
+    /// Every photon within `extent` of the query point, with its verdict.
+    pub photons: Vec<SpherePhoton>,
+    /// How far around the query point photons were listed.
+    pub extent: f32,
+}
+
+impl GatherSphere {
+    /// How many photons got verdict `v`.
+    pub fn count(&self, v: Verdict) -> usize {
+        self.photons.iter().filter(|p| p.verdict == v).count()
+    }
+}
+
+/// Classifies every photon within `extent_d2` of `q.p`: the same gather as
+/// [`estimate_radiance`] (the k nearest admitted photons of the wanted kind), then each nearby
+/// photon's verdict by the same rules the estimate applies.
+pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> GatherSphere {
+    let mut scratch = NearestPhotons::new(q.k);
+    gather(map, q, &crate::observe::NoObserver, &mut scratch);
+    let r2 = if scratch.is_empty() {
+        q.max_d2
+    } else {
+        scratch.gather_r2(q.max_d2)
+    };
+    let mut used: Vec<u32> = scratch.found_unsorted.iter().map(|f| f.index).collect();
+    used.sort_unstable();
+    let code = encode_normal_code(q.n);
+    let mut photons = Vec::new();
+    for part in &map.parts {
+        part.tree.locate_in_radius(q.p, extent_d2, |i, d2| {
+            let ph = part.tree.photon(i as usize);
+            let index = part.offset + i;
+            let verdict = if q.kind.is_some_and(|k| k != part.kind) {
+                Verdict::OtherKind
+            } else if q.admit_coded(&ph, code).is_err() {
+                Verdict::NormalDisagrees
+            } else if used.binary_search(&index).is_err() {
+                Verdict::OutsideRadius
+            } else if !ph.arrives_from_front(q.n) {
+                Verdict::WrongSide
+            } else {
+                Verdict::Used
+            };
+            photons.push(SpherePhoton {
+                position: ph.pos(),
+                index,
+                d2,
+                verdict,
+            });
+        });
+    }
+    photons.sort_by(|a, b| a.d2.total_cmp(&b.d2).then(a.index.cmp(&b.index)));
+    GatherSphere {
+        center: q.p,
+        normal: q.n,
+        radius: r2.sqrt(),
+        max_radius: q.max_d2.sqrt(),
+        photons,
+        extent: extent_d2.sqrt(),
+    }
+}
+
 /// Irradiance-like density `Σ w_p Φ_p / (N_w π r²)` (no BSDF): what the uniformly-lit-plane test checks.
 pub fn estimate_flux_density<O: Observer>(
     map: &PhotonMap,

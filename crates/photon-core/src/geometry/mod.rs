@@ -100,6 +100,7 @@ impl Primitive {
 }
 
 /// The scene's geometry, ready for closest-hit and shadow queries.
+#[derive(Clone)]
 pub struct Geometry {
     bvh: CwBvh,
     /// Primitives in BVH order.
@@ -110,6 +111,7 @@ pub struct Geometry {
     pub bounds: (Vec3, Vec3),
 }
 
+#[derive(Clone)]
 enum ShapeShading {
     Flat,
     Smooth {

@@ -67,3 +67,110 @@ impl KdTree {
         self.len() * std::mem::size_of::<Photon>()
     }
 }
+
+/// One cell of a [`KdTree`]: the region of space a subtree covers, as the debugger draws it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KdCell {
+    /// Depth below the root (the root is 0).
+    pub depth: u32,
+    /// The subtree's photons: indices `range.0..range.1` in tree order.
+    pub range: (usize, usize),
+    /// The cell: the root's bounds cut by every split plane above it.
+    pub bounds: (Vec3, Vec3),
+    /// The split of an inner node: axis, plane position and the median photon's index; `None`
+    /// for a bucket of at most [`BUCKET`] photons that is scanned, not split.
+    pub split: Option<(usize, f32, usize)>,
+}
+
+impl KdTree {
+    /// The cells down to depth `max_depth` (inclusive), parents before children (breadth
+    /// first). Follows the in-order layout exactly as the search does: the subtree over
+    /// `[lo, hi)` has its median at `lo + left_subtree_size(hi − lo)`.
+    pub fn cells(&self, max_depth: u32) -> Vec<KdCell> {
+        let mut out = Vec::new();
+        if self.is_empty() {
+            return out;
+        }
+        let mut level = vec![(0usize, self.len(), self.bounds)];
+        for depth in 0..=max_depth {
+            let mut next = Vec::new();
+            for (lo, hi, bounds) in level {
+                let n = hi - lo;
+                let split = if n > BUCKET {
+                    let m = lo + left_subtree_size(n);
+                    let ph = self.photon(m);
+                    let axis = ph.axis();
+                    Some((axis, ph.position[axis], m))
+                } else {
+                    None
+                };
+                out.push(KdCell {
+                    depth,
+                    range: (lo, hi),
+                    bounds,
+                    split,
+                });
+                if let Some((axis, value, m)) = split {
+                    let (mut left_hi, mut right_lo) = (bounds.1, bounds.0);
+                    left_hi[axis] = value;
+                    right_lo[axis] = value;
+                    next.push((lo, m, (bounds.0, left_hi)));
+                    next.push((m + 1, hi, (right_lo, bounds.1)));
+                }
+            }
+            level = next;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Rgb;
+    use crate::observe::NoObserver;
+    use crate::photon::PathKind;
+
+    /// Cells contain exactly their photons, children split their parent at the median and each
+    /// level's ranges tile the parent ranges without the medians.
+    #[test]
+    fn cells_partition_space_and_photons() {
+        let pts = synthetic::cornell_like_points(20_000, 7);
+        let photons = pts
+            .iter()
+            .map(|&p| Photon::new(p, Rgb::ONE, Vec3::Z, Vec3::Z, PathKind::Indirect, 1))
+            .collect();
+        let tree = KdTree::balance(photons, &NoObserver);
+        let cells = tree.cells(40);
+        assert_eq!(cells[0].range, (0, tree.len()));
+        let mut leaves = 0;
+        let mut medians = 0;
+        for c in &cells {
+            for i in c.range.0..c.range.1 {
+                let p = tree.photon(i).pos();
+                assert!(p.cmpge(c.bounds.0 - 1e-6).all() && p.cmple(c.bounds.1 + 1e-6).all());
+            }
+            match c.split {
+                Some((axis, v, m)) => {
+                    medians += 1;
+                    assert!(c.range.0 <= m && m < c.range.1);
+                    assert_eq!(tree.photon(m).position[axis], v);
+                    for i in c.range.0..m {
+                        assert!(tree.photon(i).position[axis] <= v);
+                    }
+                    for i in m + 1..c.range.1 {
+                        assert!(tree.photon(i).position[axis] >= v);
+                    }
+                }
+                None => {
+                    assert!(c.range.1 - c.range.0 <= BUCKET);
+                    leaves += c.range.1 - c.range.0;
+                }
+            }
+        }
+        // Deep enough to reach every bucket: medians and buckets account for every photon.
+        assert_eq!(leaves + medians, tree.len());
+        let per_level = |d| cells.iter().filter(|c| c.depth == d).count();
+        assert_eq!((per_level(0), per_level(1), per_level(2)), (1, 2, 4));
+    }
+}

@@ -229,6 +229,22 @@ pub fn build_map<O: Observer>(
     }
 }
 
+/// Traces path number `path` of map `kind` again, exactly as [`build_map`] traced it (same random
+/// stream), returning the photons it stored: the debugger draws the first paths this way
+/// without observing the whole photon pass.
+pub fn retrace_path<O: Observer>(
+    world: &World,
+    kind: MapKind,
+    settings: &PhotonSettings,
+    path: u64,
+    obs: &O,
+) -> Vec<Photon> {
+    let mut rng = Rng::stream(settings.seed, kind.domain(), path);
+    let mut out = Vec::new();
+    trace(world, kind, settings, path, &mut rng, obs, &mut out);
+    out
+}
+
 /// Builds the maps the scene needs: the global map if any surface is diffuse, the caustic map if
 /// also any surface is specular. A target of zero photons skips a map.
 pub fn build_photon_maps<O: Observer>(

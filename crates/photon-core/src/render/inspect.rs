@@ -4,7 +4,7 @@
 use super::CameraRays;
 use super::shade::Shader;
 use crate::bsdf::{BsdfKind, dielectric_split};
-use crate::estimate::{GatherQuery, estimate_radiance};
+use crate::estimate::{GatherQuery, GatherSphere, classify_gather, estimate_radiance};
 use crate::geometry::{Ray, offset_ray_origin};
 use crate::kdtree::NearestPhotons;
 use crate::math::{Frame, Rgb, Rng};
@@ -47,6 +47,9 @@ pub struct EstimateReport {
     /// The same estimate without and with weighting (the filter) and normal exclusion:
     /// `[neither, filter only, exclusion only, both]`.
     pub variants: [Rgb; 4],
+    /// Every photon out to 1.5 × the gather radius (at most the largest radius) with its
+    /// verdict: the debugger's gather sphere.
+    pub sphere: GatherSphere,
 }
 
 /// Everything the inspector shows for one pixel.
@@ -188,7 +191,13 @@ pub fn inspect_pixel(
                 variants[i] =
                     estimate_radiance(map, bsdf, &qv, &NoObserver, &mut scratch, &mut 0.0);
             }
+            let extent_d2 = if found == q.k {
+                (r2 * 2.25).min(q.max_d2)
+            } else {
+                q.max_d2
+            };
             EstimateReport {
+                sphere: classify_gather(map, &q, extent_d2),
                 map: map.kind,
                 found,
                 radius: r2.sqrt(),

@@ -187,4 +187,14 @@ impl PhotonSettings {
             .unwrap_or(Self::SAFETY_DEPTH)
             .min(Self::SAFETY_DEPTH)
     }
+
+    /// True if `other` traces the same photon maps: they differ at most in estimate-only
+    /// settings (k, radii, filter, corner fix), so a changed estimate needs no new photon pass.
+    pub fn same_photon_pass(&self, other: &PhotonSettings) -> bool {
+        self.global_photons == other.global_photons
+            && self.caustic_photons == other.caustic_photons
+            && self.max_depth == other.max_depth
+            && self.rr_depth == other.rr_depth
+            && self.seed == other.seed
+    }
 }
