@@ -1,79 +1,238 @@
-//! The window: parameters on the left, the progressively rendered image in the middle.
+//! The window: parameters on the left, the image (or an A/B comparison) in the middle, the 3D
+//! view below it and the pixel inspector on the right.
 
+use crate::browser::Browser;
+use crate::persist::Saved;
+use crate::view3d::View3d;
+use crate::view3d::gpu::Gpu3d;
 use crate::worker::{RenderJob, Update};
 use photon_core::World;
 use photon_core::image::Image;
-use photon_core::photon::PhotonMaps;
+use photon_core::photon::{MapKind, PhotonMaps};
 use photon_core::render::RenderStats;
 use photon_core::render::inspect::{PixelInspection, inspect_pixel};
-use photon_core::scene::{Component, FilterKind, Scene};
+use photon_core::scene::{Component, FilterKind, PhotonSettings, Scene};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// The photon app.
-pub struct PhotonApp {
-    scene_path: Option<PathBuf>,
-    scene: Option<Scene>,
-    /// The last scene error (file:line:col and what was wrong); the previous scene stays loaded.
-    error: Option<String>,
-    component: Component,
-    exposure: f32,
-    zoom: f32,
+/// What the image panel compares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Compare {
+    /// Just the image.
+    Off,
+    /// The same view with the corner fix flipped: before/after.
+    CornerFix,
+    /// Settings pinned earlier (A) against the current ones (B).
+    Pinned,
+}
+
+/// How two images are shown side by side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CompareView {
+    /// One image, A left of the split line and B right of it.
+    Split,
+    /// A, B and their difference next to each other.
+    SideBySide,
+}
+
+/// One render stream: its job, latest image and texture.
+#[derive(Default)]
+struct Stream {
     job: Option<RenderJob>,
     image: Option<Image>,
     texture: Option<egui::TextureHandle>,
     progress: (u32, u32),
     elapsed_s: f64,
-    photon_stats: Option<RenderStats>,
+    stats: Option<RenderStats>,
+    reused: bool,
+    /// The settings it renders with.
+    settings: Option<PhotonSettings>,
+}
+
+impl Stream {
+    fn finished(&self) -> bool {
+        self.job.is_none() && self.image.is_some()
+    }
+}
+
+/// Photon maps traced for a scene, reusable while only estimate settings change.
+struct Prepared {
+    serial: u64,
+    world: Arc<World>,
+    maps: Arc<PhotonMaps>,
+    stats: RenderStats,
+}
+
+/// The photon app.
+pub struct PhotonApp {
+    pub(crate) scene_path: Option<PathBuf>,
+    pub(crate) scene: Option<Scene>,
+    /// Bumped whenever a scene is loaded: photon maps are reused only within one.
+    serial: u64,
+    /// The last scene error (file:line:col and what was wrong); the previous scene stays loaded.
+    error: Option<String>,
+    pub(crate) component: Component,
+    pub(crate) exposure: f32,
+    pub(crate) zoom: f32,
     path_input: String,
-    /// Before/after: also render the same view with the corner fix flipped, and the difference.
-    compare: bool,
-    other: Option<RenderJob>,
-    other_image: Option<Image>,
-    other_texture: Option<egui::TextureHandle>,
+    main: Stream,
+    other: Stream,
+    /// The other stream's scene, started once the main stream's photon maps are ready.
+    pending_other: Option<Scene>,
+    compare: Compare,
+    compare_view: CompareView,
+    split: f32,
+    pinned: Option<PhotonSettings>,
     diff_texture: Option<egui::TextureHandle>,
-    /// The scene and photon maps of the current render, for the pixel inspector.
-    prepared: Option<(Arc<World>, Arc<PhotonMaps>)>,
+    prepared: Option<Prepared>,
     inspection: Option<PixelInspection>,
+    /// Which estimate's gather sphere the 3D view shows (index into the inspection's estimates).
+    sphere_of: MapKind,
+    pub(crate) view3d: View3d,
+    has_3d: bool,
+    started: bool,
+    reference_input: String,
+    reference: Option<Image>,
+    reference_error: Option<String>,
+    heatmap: bool,
+    heat_texture: Option<egui::TextureHandle>,
+    pub(crate) save_input: String,
+    status: Option<String>,
+    browser: Option<(Browser, bool)>,
+    /// Where the (main) image was drawn last frame, and its zoom: pixel (x, y) is at
+    /// `min + (x + ½, y + ½) × zoom`.
+    image_rect: Option<egui::Rect>,
 }
 
 impl PhotonApp {
-    /// Creates the app and starts rendering `scene` (or the default scene).
+    /// Creates the app in eframe: registers the 3D view's GPU resources and restores the
+    /// settings of the last run (unless a scene was given on the command line).
     pub fn new(cc: &eframe::CreationContext<'_>, scene: Option<PathBuf>) -> Self {
+        let has_3d = match &cc.wgpu_render_state {
+            Some(rs) => {
+                Gpu3d::register(rs);
+                true
+            }
+            None => false,
+        };
+        let saved = cc
+            .storage
+            .and_then(|s| s.get_string(crate::persist::KEY))
+            .map(|s| Saved::parse(&s));
+        Self::with_options(scene, has_3d, saved)
+    }
+
+    /// Creates the app without eframe (tests drive it through `egui_kittest`): `has_3d` says
+    /// whether [`Gpu3d`] was registered with the renderer; `saved` restores settings.
+    pub fn with_options(scene: Option<PathBuf>, has_3d: bool, saved: Option<Saved>) -> Self {
         let mut app = Self {
             scene_path: None,
             scene: None,
+            serial: 0,
             error: None,
             component: Component::All,
             exposure: 0.0,
-            zoom: 2.0,
-            job: None,
-            image: None,
-            texture: None,
-            progress: (0, 0),
-            elapsed_s: 0.0,
-            photon_stats: None,
-            path_input: scene
-                .as_ref()
-                .map(|p| p.display().to_string())
-                .unwrap_or_default(),
-            compare: false,
-            other: None,
-            other_image: None,
-            other_texture: None,
+            zoom: 1.5,
+            path_input: String::new(),
+            main: Stream::default(),
+            other: Stream::default(),
+            pending_other: None,
+            compare: Compare::Off,
+            compare_view: CompareView::Split,
+            split: 0.5,
+            pinned: None,
             diff_texture: None,
             prepared: None,
             inspection: None,
+            sphere_of: MapKind::Global,
+            view3d: View3d::default(),
+            has_3d,
+            started: false,
+            reference_input: String::new(),
+            reference: None,
+            reference_error: None,
+            heatmap: false,
+            heat_texture: None,
+            save_input: "photon.png".into(),
+            status: None,
+            browser: None,
+            image_rect: None,
         };
+        // A scene on the command line wins over the one of the last run.
+        let scene = scene.or_else(|| saved.as_ref().and_then(|s| s.scene.clone()));
+        app.path_input = scene
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default();
         app.load(scene.as_deref());
         if app.scene.is_none() {
-            // A bad scene on the command line: show its error over the default scene.
+            // A bad scene: show its error over the default scene.
             let error = app.error.take();
             app.load(None);
             app.error = error;
         }
-        app.start(&cc.egui_ctx);
+        if let Some(s) = &saved {
+            s.apply(&mut app);
+        }
         app
+    }
+
+    /// The loaded scene (tests lower its sample count before the first frame).
+    pub fn scene_mut(&mut self) -> Option<&mut Scene> {
+        self.scene.as_mut()
+    }
+
+    /// The current scene file (`None`: the built-in default scene).
+    pub fn scene_path(&self) -> Option<&Path> {
+        self.scene_path.as_deref()
+    }
+
+    /// The last scene error shown.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// True once every running render has delivered all its passes.
+    pub fn is_idle(&self) -> bool {
+        self.started
+            && self.main.finished()
+            && self.pending_other.is_none()
+            && (self.compare == Compare::Off || self.other.finished())
+    }
+
+    /// The main image and the compared one, when both are there.
+    pub fn images(&self) -> (Option<&Image>, Option<&Image>) {
+        (self.main.image.as_ref(), self.other.image.as_ref())
+    }
+
+    /// The world and photon maps of the main render.
+    pub fn prepared(&self) -> Option<(&Arc<World>, &Arc<PhotonMaps>)> {
+        self.prepared.as_ref().map(|p| (&p.world, &p.maps))
+    }
+
+    /// True if the last main render re-estimated over photon maps it did not trace.
+    pub fn reused_maps(&self) -> bool {
+        self.main.reused
+    }
+
+    /// The pixel inspector's current report.
+    pub fn inspection(&self) -> Option<&PixelInspection> {
+        self.inspection.as_ref()
+    }
+
+    /// The 3D view's state.
+    pub fn view3d(&self) -> &View3d {
+        &self.view3d
+    }
+
+    /// Where the image was drawn in the last frame (screen points).
+    pub fn image_rect(&self) -> Option<egui::Rect> {
+        self.image_rect
+    }
+
+    /// The current zoom: screen points per image pixel.
+    pub fn zoom(&self) -> f32 {
+        self.zoom
     }
 
     /// Loads a scene file (or the default one); on error keeps the previous scene.
@@ -96,89 +255,210 @@ impl PhotonApp {
                 self.scene = Some(s);
                 self.scene_path = path.map(Path::to_path_buf);
                 self.error = None;
+                self.serial += 1;
+                self.prepared = None;
+                self.inspection = None;
+                self.pinned = None;
+                if self.compare == Compare::Pinned {
+                    self.compare = Compare::Off;
+                }
             }
             Err(e) => self.error = Some(e.to_string()),
         }
     }
 
+    fn open(&mut self, path: Option<&Path>, ctx: &egui::Context) {
+        self.load(path);
+        if self.error.is_none() {
+            self.start(ctx);
+        }
+    }
+
+    /// The photon maps to reuse for `settings`, if they were traced for this scene with the
+    /// same photon-pass settings.
+    fn reusable(
+        &self,
+        settings: &PhotonSettings,
+    ) -> Option<(Arc<World>, Arc<PhotonMaps>, RenderStats)> {
+        self.prepared
+            .as_ref()
+            .filter(|p| {
+                p.serial == self.serial && p.world.scene.settings.same_photon_pass(settings)
+            })
+            .map(|p| (p.world.clone(), p.maps.clone(), p.stats.clone()))
+    }
+
+    /// (Re)starts rendering with the current settings, reusing photon maps where it can.
     fn start(&mut self, ctx: &egui::Context) {
         let Some(scene) = self.scene.clone() else {
             return;
         };
-        self.job = None;
-        self.progress = (0, scene.spp);
-        self.photon_stats = None;
-        self.other = None;
-        self.other_image = None;
-        self.other_texture = None;
+        self.started = true;
+        let reuse = self.reusable(&scene.settings);
+        self.main = Stream {
+            progress: (0, scene.spp),
+            settings: Some(scene.settings.clone()),
+            ..Default::default()
+        };
+        self.other = Stream::default();
         self.diff_texture = None;
-        if self.compare {
-            let mut flipped = scene.clone();
-            flipped.settings.normal_exclusion = match scene.settings.normal_exclusion {
-                Some(_) => None,
-                None => Some(0.9),
-            };
+        self.heat_texture = None;
+        self.pending_other = match self.compare {
+            Compare::Off => None,
+            Compare::CornerFix => {
+                let mut flipped = scene.clone();
+                flipped.settings.normal_exclusion = match scene.settings.normal_exclusion {
+                    Some(_) => None,
+                    None => Some(0.9),
+                };
+                Some(flipped)
+            }
+            Compare::Pinned => self.pinned.clone().map(|settings| {
+                let mut a = scene.clone();
+                a.settings = settings;
+                a
+            }),
+        };
+        let wake = {
             let ctx = ctx.clone();
-            self.other = Some(RenderJob::start(flipped, self.component, move || {
-                ctx.request_repaint()
-            }));
+            move || ctx.request_repaint()
+        };
+        self.main.job = Some(RenderJob::start_with(scene, self.component, reuse, wake));
+        self.start_other(ctx);
+    }
+
+    /// Starts the compared stream once photon maps it can share exist (or with its own).
+    fn start_other(&mut self, ctx: &egui::Context) {
+        let Some(scene) = &self.pending_other else {
+            return;
+        };
+        let reuse = self.reusable(&scene.settings);
+        let ready = self
+            .prepared
+            .as_ref()
+            .is_some_and(|p| p.serial == self.serial);
+        if reuse.is_none() && !ready {
+            // The main stream is still tracing: wait for its maps rather than trace twice.
+            return;
         }
+        let scene = self.pending_other.take().expect("checked above");
+        self.other = Stream {
+            progress: (0, scene.spp),
+            settings: Some(scene.settings.clone()),
+            ..Default::default()
+        };
         let ctx = ctx.clone();
-        self.job = Some(RenderJob::start(scene, self.component, move || {
-            ctx.request_repaint()
-        }));
+        self.other.job = Some(RenderJob::start_with(
+            scene,
+            self.component,
+            reuse,
+            move || ctx.request_repaint(),
+        ));
     }
 
     fn poll(&mut self, ctx: &egui::Context) {
-        let Some(job) = &self.job else { return };
-        let mut finished = false;
-        while let Ok(u) = job.updates.try_recv() {
-            match u {
-                Update::Photons(s, world, maps) => {
-                    self.photon_stats = Some(s);
-                    self.prepared = Some((world, maps));
-                    self.inspection = None;
-                }
-                Update::Image {
-                    image,
-                    done,
-                    total,
-                    elapsed_s,
-                } => {
-                    self.progress = (done, total);
-                    self.elapsed_s = elapsed_s;
-                    self.image = Some(image);
-                    self.texture = None;
-                }
-                Update::Finished => finished = true,
-            }
-        }
-        if finished {
-            self.job = None;
-        }
-        let mut other_done = false;
-        if let Some(job) = &self.other {
+        let mut new_maps = false;
+        if let Some(job) = &self.main.job {
+            let mut finished = false;
             while let Ok(u) = job.updates.try_recv() {
                 match u {
-                    Update::Image { image, .. } => {
-                        self.other_image = Some(image);
-                        self.other_texture = None;
+                    Update::Photons {
+                        stats,
+                        world,
+                        maps,
+                        reused,
+                    } => {
+                        self.main.stats = Some(stats.clone());
+                        self.main.reused = reused;
+                        let same_maps = self
+                            .prepared
+                            .as_ref()
+                            .is_some_and(|p| Arc::ptr_eq(&p.maps, &maps));
+                        self.prepared = Some(Prepared {
+                            serial: self.serial,
+                            world: world.clone(),
+                            maps: maps.clone(),
+                            stats,
+                        });
+                        if !same_maps {
+                            self.view3d.set_world(world);
+                            self.view3d.set_maps(maps);
+                        }
+                        new_maps = true;
                     }
-                    Update::Finished => other_done = true,
-                    Update::Photons(..) => {}
+                    Update::Image {
+                        image,
+                        done,
+                        total,
+                        elapsed_s,
+                    } => {
+                        self.main.progress = (done, total);
+                        self.main.elapsed_s = elapsed_s;
+                        self.main.image = Some(image);
+                        self.main.texture = None;
+                        self.heat_texture = None;
+                        self.diff_texture = None;
+                    }
+                    Update::Finished => finished = true,
                 }
             }
+            if finished {
+                self.main.job = None;
+            }
         }
-        if other_done {
-            self.other = None;
+        if new_maps {
+            // Settings changed under an open inspector: inspect the same pixel again.
+            if let Some(ins) = &self.inspection {
+                let (px, py) = ins.pixel;
+                self.inspect(px, py);
+            }
+            self.start_other(ctx);
         }
-        if self.compare
-            && (self.texture.is_none() || self.other_texture.is_none())
-            && let (Some(a), Some(b)) = (&self.image, &self.other_image)
+        if let Some(job) = &self.other.job {
+            let mut finished = false;
+            while let Ok(u) = job.updates.try_recv() {
+                match u {
+                    Update::Image {
+                        image,
+                        done,
+                        total,
+                        elapsed_s,
+                    } => {
+                        self.other.progress = (done, total);
+                        self.other.elapsed_s = elapsed_s;
+                        self.other.image = Some(image);
+                        self.other.texture = None;
+                        self.diff_texture = None;
+                    }
+                    Update::Photons { reused, .. } => self.other.reused = reused,
+                    Update::Finished => finished = true,
+                }
+            }
+            if finished {
+                self.other.job = None;
+            }
+        }
+        self.update_textures(ctx);
+    }
+
+    fn update_textures(&mut self, ctx: &egui::Context) {
+        if self.main.texture.is_none()
+            && let Some(img) = &self.main.image
+        {
+            self.main.texture = Some(texture(ctx, "render", img, self.exposure));
+        }
+        if self.other.texture.is_none()
+            && let Some(img) = &self.other.image
+        {
+            self.other.texture = Some(texture(ctx, "other", img, self.exposure));
+        }
+        if self.compare != Compare::Off
+            && self.diff_texture.is_none()
+            && let (Some(a), Some(b)) = (&self.main.image, &self.other.image)
             && a.width == b.width
             && a.height == b.height
         {
-            // |with − without| × 4, so the corner problem's light leaks stand out.
+            // |B − A| × 4, so the corner problem's light leaks stand out.
             let diff = Image {
                 width: a.width,
                 height: a.height,
@@ -191,16 +471,99 @@ impl PhotonApp {
             };
             self.diff_texture = Some(texture(ctx, "difference", &diff, self.exposure));
         }
-        if self.other_texture.is_none()
-            && let Some(img) = &self.other_image
+        if self.heatmap
+            && self.heat_texture.is_none()
+            && let (Some(img), Some(r)) = (&self.main.image, &self.reference)
+            && img.width == r.width
+            && img.height == r.height
         {
-            self.other_texture = Some(texture(ctx, "other", img, self.exposure));
+            self.heat_texture = Some(ctx.load_texture(
+                "error heat-map",
+                heat_map(img, r),
+                egui::TextureOptions::NEAREST,
+            ));
         }
-        if self.texture.is_none()
-            && let Some(img) = &self.image
-        {
-            self.texture = Some(texture(ctx, "render", img, self.exposure));
+    }
+
+    fn inspect(&mut self, px: u32, py: u32) {
+        let (Some(p), Some(img)) = (&self.prepared, &self.main.image) else {
+            return;
+        };
+        let ins = inspect_pixel(&p.world, &p.maps, img.width, img.height, px, py);
+        let sphere = ins
+            .estimates
+            .iter()
+            .find(|e| e.map == self.sphere_of)
+            .or(ins.estimates.first())
+            .map(|e| e.sphere.clone());
+        self.view3d.set_sphere(sphere);
+        self.inspection = Some(ins);
+    }
+
+    fn load_reference(&mut self) {
+        let p = self.reference_input.trim().to_string();
+        self.heat_texture = None;
+        if p.is_empty() {
+            self.reference = None;
+            self.reference_error = None;
+            return;
         }
+        match Image::read(Path::new(&p)) {
+            Ok(img) => {
+                self.reference = Some(img);
+                self.reference_error = None;
+                self.heatmap = true;
+            }
+            Err(e) => {
+                self.reference = None;
+                self.reference_error = Some(format!("{p}: {e}"));
+            }
+        }
+    }
+
+    fn save_image(&mut self) {
+        let Some(img) = &self.main.image else {
+            self.status = Some("nothing rendered yet".into());
+            return;
+        };
+        let path = PathBuf::from(self.save_input.trim());
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        // PNG is what the user sees (exposure applied); EXR keeps the linear radiance.
+        let scale = if ext.as_deref() == Some("png") {
+            2f32.powf(self.exposure)
+        } else {
+            1.0
+        };
+        let out = Image {
+            width: img.width,
+            height: img.height,
+            data: img.data.iter().map(|c| *c * scale).collect(),
+        };
+        self.status = Some(match out.write(&path) {
+            Ok(()) => format!("saved {}", path.display()),
+            Err(e) => format!("cannot save {}: {e}", path.display()),
+        });
+    }
+
+    fn screenshot(&mut self, ctx: &egui::Context) {
+        let path = PathBuf::from(self.save_input.trim()).with_file_name("photon-screenshot.png");
+        let path = if self.save_input.trim().is_empty() {
+            PathBuf::from("photon-screenshot.png")
+        } else {
+            path
+        };
+        self.status = Some(format!("screenshot → {}", path.display()));
+        ctx.request_screenshot(move |img| {
+            if let Err(e) = crate::persist::write_screenshot(&img, &path) {
+                eprintln!(
+                    "photon: cannot write the screenshot {}: {e}",
+                    path.display()
+                );
+            }
+        });
     }
 
     fn settings_panel(&mut self, ui: &mut egui::Ui) {
@@ -211,28 +574,41 @@ impl PhotonApp {
             .map_or("no scene".to_string(), |s| s.name.clone());
         ui.label(format!("scene: {name}"));
         ui.horizontal(|ui| {
-            ui.text_edit_singleline(&mut self.path_input)
+            ui.add(egui::TextEdit::singleline(&mut self.path_input).desired_width(150.0))
                 .on_hover_text("a scene file; empty for the default scene");
             if ui.button("Open").clicked() {
                 let p = self.path_input.trim().to_string();
-                self.load(if p.is_empty() {
-                    None
-                } else {
-                    Some(Path::new(&p))
-                });
-                if self.error.is_none() {
-                    self.start(ui.ctx());
-                }
+                let ctx = ui.ctx().clone();
+                self.open(
+                    if p.is_empty() {
+                        None
+                    } else {
+                        Some(Path::new(&p))
+                    },
+                    &ctx,
+                );
+            }
+            if ui.button("Browse…").clicked() {
+                let dir = self
+                    .scene_path
+                    .as_ref()
+                    .and_then(|p| p.parent().map(Path::to_path_buf))
+                    .unwrap_or_else(|| std::env::current_dir().unwrap_or_default());
+                self.browser = Some((Browser::new("Open a scene", &dir, &["xml"]), false));
             }
         });
         if let Some(e) = &self.error {
-            ui.colored_label(egui::Color32::from_rgb(220, 80, 60), e);
+            egui::Frame::group(ui.style())
+                .fill(egui::Color32::from_rgb(60, 20, 20))
+                .show(ui, |ui| {
+                    ui.colored_label(egui::Color32::from_rgb(255, 140, 120), e);
+                });
         }
         ui.separator();
         let mut restart = false;
         if let Some(s) = &mut self.scene {
             let st = &mut s.settings;
-            ui.label("photon settings");
+            ui.strong("photon pass");
             restart |= ui
                 .add(
                     egui::DragValue::new(&mut st.global_photons)
@@ -250,6 +626,10 @@ impl PhotonApp {
                 )
                 .changed();
             restart |= ui
+                .add(egui::DragValue::new(&mut st.seed).prefix("seed "))
+                .changed();
+            ui.strong("estimate (no re-tracing)");
+            restart |= ui
                 .add(
                     egui::DragValue::new(&mut st.lookup_size)
                         .range(1..=2000)
@@ -262,6 +642,14 @@ impl PhotonApp {
                         .range(0.001..=10.0)
                         .speed(0.005)
                         .prefix("radius "),
+                )
+                .changed();
+            restart |= ui
+                .add(
+                    egui::DragValue::new(&mut st.caustic_lookup_radius)
+                        .range(0.001..=10.0)
+                        .speed(0.002)
+                        .prefix("caustic radius "),
                 )
                 .changed();
             egui::ComboBox::from_label("filter")
@@ -288,15 +676,13 @@ impl PhotonApp {
                     .add(egui::Slider::new(c, 0.0..=1.0).text("min cos"))
                     .changed();
             }
+            ui.strong("eye pass");
             restart |= ui
                 .add(
                     egui::DragValue::new(&mut s.spp)
                         .range(1..=4096)
                         .prefix("spp "),
                 )
-                .changed();
-            restart |= ui
-                .add(egui::DragValue::new(&mut s.settings.seed).prefix("seed "))
                 .changed();
         }
         egui::ComboBox::from_label("component")
@@ -319,68 +705,127 @@ impl PhotonApp {
             if ui.button("Render").clicked() {
                 restart = true;
             }
-            if let Some(j) = &self.job
+            if (self.main.job.is_some() || self.other.job.is_some())
                 && ui.button("Cancel").clicked()
             {
-                j.cancel();
+                if let Some(j) = &self.main.job {
+                    j.cancel();
+                }
+                if let Some(j) = &self.other.job {
+                    j.cancel();
+                }
+                self.pending_other = None;
             }
         });
-        let (done, total) = self.progress;
+        let (done, total) = self.main.progress;
         ui.add(
             egui::ProgressBar::new(if total > 0 {
                 done as f32 / total as f32
             } else {
                 0.0
             })
-            .text(format!("{done}/{total} passes, {:.1} s", self.elapsed_s)),
+            .text(format!(
+                "{done}/{total} passes, {:.1} s",
+                self.main.elapsed_s
+            )),
         );
-        if let Some(st) = &self.photon_stats {
+        if let Some(st) = &self.main.stats {
             ui.label(format!(
                 "global map: {} photons ({} paths)",
                 st.global_stored, st.global_emitted
             ));
-            ui.label(
-                if st.built.contains(&photon_core::photon::MapKind::Caustic) {
-                    format!("caustic map: {} photons", st.caustic_stored)
-                } else {
-                    "caustic map: not needed".into()
-                },
-            );
-            ui.label(format!(
-                "photon pass {:.2} s, kd-trees {:.2} s",
-                st.emit_s, st.build_s
-            ));
+            ui.label(if st.built.contains(&MapKind::Caustic) {
+                format!("caustic map: {} photons", st.caustic_stored)
+            } else {
+                "caustic map: not needed".into()
+            });
+            ui.label(if self.main.reused {
+                "photon maps reused: only the estimate changed".to_string()
+            } else {
+                format!(
+                    "photon pass {:.2} s, kd-trees {:.2} s",
+                    st.emit_s, st.build_s
+                )
+            });
         }
         ui.separator();
-        if ui
-            .add(egui::Slider::new(&mut self.exposure, -5.0..=5.0).text("exposure (stops)"))
-            .changed()
-        {
-            self.texture = None;
-            self.other_texture = None;
-        }
-        if ui
-            .checkbox(&mut self.compare, "before/after: corner fix on and off")
-            .changed()
-        {
+        ui.strong("compare");
+        let before = self.compare;
+        ui.radio_value(&mut self.compare, Compare::Off, "off");
+        ui.radio_value(
+            &mut self.compare,
+            Compare::CornerFix,
+            "before/after: corner fix",
+        );
+        ui.horizontal(|ui| {
+            let can_pin = self.pinned.is_some();
+            ui.add_enabled_ui(can_pin, |ui| {
+                ui.radio_value(&mut self.compare, Compare::Pinned, "A/B: pinned vs current");
+            });
+            if ui
+                .button("Pin as A")
+                .on_hover_text("keep the current settings as A; change any setting for B")
+                .clicked()
+                && let Some(s) = &self.scene
+            {
+                self.pinned = Some(s.settings.clone());
+                self.compare = Compare::Pinned;
+            }
+        });
+        if self.compare != before {
             restart = true;
         }
-        ui.add(
-            egui::Slider::new(&mut self.zoom, 0.25..=8.0)
-                .logarithmic(true)
-                .text("zoom"),
-        );
+        ui.separator();
+        ui.strong("reference");
+        ui.horizontal(|ui| {
+            ui.add(egui::TextEdit::singleline(&mut self.reference_input).desired_width(150.0))
+                .on_hover_text("an EXR reference image (e.g. rendered by Mitsuba 3)");
+            if ui.button("Load").clicked() {
+                self.load_reference();
+            }
+        });
+        if let Some(e) = &self.reference_error {
+            ui.colored_label(egui::Color32::from_rgb(255, 140, 120), e);
+        }
+        if let (Some(r), Some(img)) = (&self.reference, &self.main.image) {
+            match photon_core::image::rel_mse(img, r) {
+                Ok(v) => {
+                    ui.label(format!("relative MSE {v:.5}"));
+                    if ui.checkbox(&mut self.heatmap, "error heat-map").changed() {
+                        self.heat_texture = None;
+                    }
+                }
+                Err(e) => {
+                    ui.label(format!("reference: {e}"));
+                }
+            }
+        }
+        ui.separator();
+        ui.strong("save");
+        ui.horizontal(|ui| {
+            ui.add(egui::TextEdit::singleline(&mut self.save_input).desired_width(120.0))
+                .on_hover_text(".png (as shown, exposure applied) or .exr (linear)");
+            if ui.button("Save image").clicked() {
+                self.save_image();
+            }
+        });
+        if ui.button("Screenshot").clicked() {
+            let ctx = ui.ctx().clone();
+            self.screenshot(&ctx);
+        }
+        if let Some(s) = &self.status {
+            ui.label(s);
+        }
         if restart {
             self.start(ui.ctx());
         }
     }
-}
 
-impl PhotonApp {
     /// The pixel inspector: the eye path and, at its diffuse hit, each estimate broken down.
     fn inspector_panel(&mut self, ui: &mut egui::Ui) {
         let Some(ins) = &self.inspection else { return };
         ui.heading(format!("pixel {}, {}", ins.pixel.0, ins.pixel.1));
+        ui.label("eye path:");
         for (i, h) in ins.hits.iter().enumerate() {
             ui.label(format!(
                 "{}. {} ({}) at ({:.3}, {:.3}, {:.3}): {}",
@@ -393,17 +838,55 @@ impl PhotonApp {
                 h.event
             ));
         }
+        let mut pick: Option<MapKind> = None;
         if ins.hits.last().is_some_and(|h| h.event == "shade") {
             let c = |v: glam::Vec3| format!("{:.4} {:.4} {:.4}", v.x, v.y, v.z);
             ui.separator();
             ui.label(format!("direct (shadow rays): {}", c(ins.direct)));
             for e in &ins.estimates {
                 ui.separator();
-                ui.strong(format!("{} map", e.map.name()));
+                ui.horizontal(|ui| {
+                    ui.strong(format!("{} map", e.map.name()));
+                    let shown = self.sphere_of == e.map;
+                    if ui
+                        .selectable_label(shown, "show sphere")
+                        .on_hover_text("draw this estimate's gather sphere in the 3D view")
+                        .clicked()
+                    {
+                        pick = Some(e.map);
+                    }
+                });
                 ui.label(format!("k found {} within radius {:.4}", e.found, e.radius));
                 ui.label(format!(
                     "visited {}, candidates {}, rejected by the corner fix {}",
                     e.visited, e.candidates, e.rejected_normal
+                ));
+                let s = &e.sphere;
+                use photon_core::estimate::Verdict;
+                ui.label(format!(
+                    "accepted {} (used {}, wrong side {})",
+                    s.count(Verdict::Used) + s.count(Verdict::WrongSide),
+                    s.count(Verdict::Used),
+                    s.count(Verdict::WrongSide)
+                ));
+                let r2 = s.radius * s.radius;
+                let normal_inside = s
+                    .photons
+                    .iter()
+                    .filter(|p| p.verdict == Verdict::NormalDisagrees && p.d2 <= r2)
+                    .count();
+                ui.label(format!(
+                    "rejected inside the radius: normal disagrees {}, other path kind {}",
+                    normal_inside,
+                    s.photons
+                        .iter()
+                        .filter(|p| p.verdict == Verdict::OtherKind && p.d2 <= r2)
+                        .count()
+                ));
+                ui.label(format!(
+                    "outside the radius (to {:.4}): {}",
+                    s.extent,
+                    s.count(Verdict::OutsideRadius)
                 ));
                 ui.label(format!("estimate {}", c(e.value)));
                 ui.label(format!("  no filter, no exclusion   {}", c(e.variants[0])));
@@ -414,9 +897,220 @@ impl PhotonApp {
         } else {
             ui.label("the eye ray left the scene");
         }
+        let px = ins.pixel;
+        if let Some(m) = pick {
+            self.sphere_of = m;
+            self.inspect(px.0, px.1);
+        }
         if ui.button("close").clicked() {
             self.inspection = None;
+            self.view3d.set_sphere(None);
         }
+    }
+
+    /// The image panel: the render, or two renders compared, with a click to inspect a pixel.
+    fn image_panel(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            if ui
+                .add(egui::Slider::new(&mut self.exposure, -5.0..=5.0).text("exposure"))
+                .changed()
+            {
+                self.main.texture = None;
+                self.other.texture = None;
+                self.diff_texture = None;
+            }
+            ui.add(
+                egui::Slider::new(&mut self.zoom, 0.25..=8.0)
+                    .logarithmic(true)
+                    .text("zoom"),
+            );
+            if self.compare != Compare::Off {
+                ui.radio_value(&mut self.compare_view, CompareView::Split, "split");
+                ui.radio_value(
+                    &mut self.compare_view,
+                    CompareView::SideBySide,
+                    "side by side",
+                );
+                if self.compare_view == CompareView::Split {
+                    ui.add(egui::Slider::new(&mut self.split, 0.0..=1.0).text("split"));
+                }
+            }
+        });
+        let Some(tex) = self.main.texture.clone() else {
+            ui.centered_and_justified(|ui| ui.label("rendering…"));
+            return;
+        };
+        let zoom = self.zoom;
+        let size = tex.size_vec2() * zoom;
+        let (a_label, b_label) = match self.compare {
+            Compare::CornerFix => {
+                let on = self
+                    .main
+                    .settings
+                    .as_ref()
+                    .is_some_and(|s| s.normal_exclusion.is_some());
+                if on {
+                    ("corner fix off", "corner fix on")
+                } else {
+                    ("corner fix on", "corner fix off")
+                }
+            }
+            _ => ("A: pinned", "B: current"),
+        };
+        let mut clicked: Option<egui::Vec2> = None;
+        let mut rect_out: Option<egui::Rect> = None;
+        let heat = if self.heatmap {
+            self.heat_texture.clone()
+        } else {
+            None
+        };
+        egui::ScrollArea::both().show(ui, |ui| {
+            let mut pick = |r: &egui::Response| {
+                rect_out.get_or_insert(r.rect);
+                if r.clicked()
+                    && let Some(pos) = r.interact_pointer_pos()
+                {
+                    clicked = Some((pos - r.rect.min) / zoom);
+                }
+            };
+            let other = self.other.texture.clone();
+            match (self.compare, self.compare_view) {
+                (Compare::Off, _) => {
+                    let t = heat.as_ref().unwrap_or(&tex);
+                    let r = ui.add(
+                        egui::Image::new(t)
+                            .fit_to_exact_size(size)
+                            .sense(egui::Sense::click()),
+                    );
+                    pick(&r);
+                }
+                (_, CompareView::Split) => {
+                    ui.label(format!("{a_label}  |  {b_label}"));
+                    let (rect, r) = ui.allocate_exact_size(size, egui::Sense::click());
+                    let x = rect.min.x + rect.width() * self.split;
+                    let uv_split = self.split;
+                    let left = egui::Rect::from_min_max(rect.min, egui::pos2(x, rect.max.y));
+                    let right = egui::Rect::from_min_max(egui::pos2(x, rect.min.y), rect.max);
+                    let painter = ui.painter_at(rect);
+                    let uv = |a: f32, b: f32| {
+                        egui::Rect::from_min_max(egui::pos2(a, 0.0), egui::pos2(b, 1.0))
+                    };
+                    if let Some(o) = &other {
+                        painter.image(o.id(), left, uv(0.0, uv_split), egui::Color32::WHITE);
+                    } else {
+                        painter.rect_filled(left, 0.0, egui::Color32::from_gray(40));
+                    }
+                    painter.image(tex.id(), right, uv(uv_split, 1.0), egui::Color32::WHITE);
+                    painter.line_segment(
+                        [egui::pos2(x, rect.min.y), egui::pos2(x, rect.max.y)],
+                        egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 220, 60)),
+                    );
+                    pick(&r);
+                }
+                (_, CompareView::SideBySide) => {
+                    ui.horizontal(|ui| {
+                        for (title, t) in [
+                            (a_label, other.as_ref()),
+                            (b_label, Some(&tex)),
+                            ("difference × 4", self.diff_texture.as_ref()),
+                        ] {
+                            ui.vertical(|ui| {
+                                ui.label(title);
+                                match t {
+                                    Some(t) => {
+                                        let r = ui.add(
+                                            egui::Image::new(t)
+                                                .fit_to_exact_size(size)
+                                                .sense(egui::Sense::click()),
+                                        );
+                                        pick(&r);
+                                    }
+                                    None => {
+                                        ui.label("rendering…");
+                                    }
+                                }
+                            });
+                        }
+                    });
+                }
+            }
+        });
+        self.image_rect = rect_out;
+        if let Some(at) = clicked {
+            let [w, h] = tex.size();
+            let (px, py) = (at.x.floor().max(0.0) as u32, at.y.floor().max(0.0) as u32);
+            if (px as usize) < w && (py as usize) < h {
+                self.inspect(px, py);
+            }
+        }
+    }
+
+    /// Draws the whole UI into `ui` (the eframe app and the UI tests both call this).
+    pub fn show(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        if !self.started {
+            self.start(&ctx);
+        }
+        // A file dropped on the window: a scene (.xml) is opened, an image becomes the reference.
+        let dropped: Option<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .find_map(|f| (!f.path().as_os_str().is_empty()).then(|| f.path().to_path_buf()))
+        });
+        if let Some(p) = dropped {
+            let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+            if ext.eq_ignore_ascii_case("exr") || ext.eq_ignore_ascii_case("png") {
+                self.reference_input = p.display().to_string();
+                self.load_reference();
+            } else {
+                self.path_input = p.display().to_string();
+                self.open(Some(&p), &ctx);
+            }
+        }
+        if let Some((b, _)) = &mut self.browser {
+            match b.show(&ctx) {
+                Some(Some(p)) => {
+                    self.browser = None;
+                    self.path_input = p.display().to_string();
+                    self.open(Some(&p), &ctx);
+                }
+                Some(None) => self.browser = None,
+                None => {}
+            }
+        }
+        self.poll(&ctx);
+        egui::Panel::left("settings")
+            .default_size(270.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.settings_panel(ui));
+            });
+        if self.inspection.is_some() {
+            egui::Panel::right("inspector")
+                .default_size(330.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| self.inspector_panel(ui));
+                });
+        }
+        let avail = ui.available_height();
+        egui::Panel::bottom("view3d")
+            .resizable(true)
+            .default_size((avail * 0.5).max(200.0))
+            .show(ui, |ui| {
+                self.view3d.controls(ui);
+                let size = ui.available_size().max(egui::vec2(64.0, 64.0));
+                if self.has_3d {
+                    self.view3d.show(ui, size);
+                } else {
+                    ui.label("the 3D view needs the wgpu renderer");
+                }
+            });
+        egui::CentralPanel::default().show(ui, |ui| self.image_panel(ui));
+    }
+
+    /// The settings to keep for the next run.
+    pub fn saved(&self) -> Saved {
+        Saved::of(self)
     }
 }
 
@@ -429,105 +1123,60 @@ fn texture(ctx: &egui::Context, name: &str, img: &Image, exposure: f32) -> egui:
     )
 }
 
+fn srgb(v: f32) -> u8 {
+    let v = v.clamp(0.0, 1.0);
+    let s = if v <= 0.003_130_8 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0 + 0.5) as u8
+}
+
 /// Tone maps a linear image to an egui texture: exposure in stops, clamp, sRGB.
 fn to_color_image(img: &Image, exposure: f32) -> egui::ColorImage {
     let scale = 2f32.powf(exposure);
-    let enc = |v: f32| {
-        let v = (v * scale).clamp(0.0, 1.0);
-        let s = if v <= 0.003_130_8 {
-            12.92 * v
-        } else {
-            1.055 * v.powf(1.0 / 2.4) - 0.055
-        };
-        (s * 255.0 + 0.5) as u8
-    };
     let pixels = img
         .data
         .iter()
-        .map(|c| egui::Color32::from_rgb(enc(c.x), enc(c.y), enc(c.z)))
+        .map(|c| egui::Color32::from_rgb(srgb(c.x * scale), srgb(c.y * scale), srgb(c.z * scale)))
+        .collect();
+    egui::ColorImage::new([img.width as usize, img.height as usize], pixels)
+}
+
+/// Per-pixel relative squared error against `reference` (the measure of `photon compare`:
+/// `(x − r)² / (r² + 0.01)`, averaged over channels), on a log scale from 10⁻⁴ (black) through
+/// red and yellow to 1 and above (white).
+pub fn heat_map(img: &Image, reference: &Image) -> egui::ColorImage {
+    let pixels = img
+        .data
+        .iter()
+        .zip(&reference.data)
+        .map(|(x, r)| {
+            let d = *x - *r;
+            let e = (d * d / (*r * *r + glam::Vec3::splat(0.01))).element_sum() / 3.0;
+            let t = if e.is_finite() {
+                ((e.max(1e-8).log10() + 4.0) / 4.0).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let ramp = |a: f32, b: f32| ((t - a) / (b - a)).clamp(0.0, 1.0);
+            egui::Color32::from_rgb(
+                (ramp(0.0, 0.4) * 255.0) as u8,
+                (ramp(0.4, 0.8) * 255.0) as u8,
+                (ramp(0.8, 1.0) * 255.0) as u8,
+            )
+        })
         .collect();
     egui::ColorImage::new([img.width as usize, img.height as usize], pixels)
 }
 
 impl eframe::App for PhotonApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        let ctx = ui.ctx().clone();
-        // A scene file dropped on the window is opened like one typed in.
-        let dropped: Option<PathBuf> = ctx.input(|i| {
-            i.raw
-                .dropped_files
-                .iter()
-                .find_map(|f| (!f.path().as_os_str().is_empty()).then(|| f.path().to_path_buf()))
-        });
-        if let Some(p) = dropped {
-            self.path_input = p.display().to_string();
-            self.load(Some(&p));
-            if self.error.is_none() {
-                self.start(&ctx);
-            }
-        }
-        self.poll(&ctx);
-        egui::Panel::left("settings")
-            .default_size(300.0)
-            .show(ui, |ui| self.settings_panel(ui));
-        let fix_on = self
-            .scene
-            .as_ref()
-            .is_some_and(|s| s.settings.normal_exclusion.is_some());
-        let mut clicked: Option<(egui::Vec2, [usize; 2])> = None;
-        if self.inspection.is_some() {
-            egui::Panel::right("inspector")
-                .default_size(320.0)
-                .show(ui, |ui| self.inspector_panel(ui));
-        }
-        egui::CentralPanel::default().show(ui, |ui| {
-            let Some(tex) = &self.texture else {
-                ui.centered_and_justified(|ui| ui.label("rendering…"));
-                return;
-            };
-            let zoom = self.zoom;
-            let shown = |ui: &mut egui::Ui, title: &str, t: Option<&egui::TextureHandle>| {
-                ui.vertical(|ui| {
-                    ui.label(title);
-                    match t {
-                        Some(t) => {
-                            ui.add(egui::Image::new(t).fit_to_exact_size(t.size_vec2() * zoom))
-                        }
-                        None => ui.label("rendering…"),
-                    };
-                });
-            };
-            egui::ScrollArea::both().show(ui, |ui| {
-                if self.compare {
-                    let (a, b) = if fix_on {
-                        ("corner fix on", "corner fix off")
-                    } else {
-                        ("corner fix off", "corner fix on")
-                    };
-                    ui.horizontal(|ui| {
-                        shown(ui, a, Some(tex));
-                        shown(ui, b, self.other_texture.as_ref());
-                        shown(ui, "difference × 4", self.diff_texture.as_ref());
-                    });
-                } else {
-                    let r = ui.add(
-                        egui::Image::new(tex)
-                            .fit_to_exact_size(tex.size_vec2() * zoom)
-                            .sense(egui::Sense::click()),
-                    );
-                    if r.clicked()
-                        && let Some(pos) = r.interact_pointer_pos()
-                    {
-                        clicked = Some(((pos - r.rect.min) / zoom, tex.size()));
-                    }
-                }
-            });
-        });
-        if let (Some((at, [w, h])), Some((world, maps))) = (clicked, &self.prepared) {
-            let (px, py) = (at.x.floor().max(0.0) as u32, at.y.floor().max(0.0) as u32);
-            if (px as usize) < w && (py as usize) < h {
-                self.inspection = Some(inspect_pixel(world, maps, w as u32, h as u32, px, py));
-            }
-        }
+        self.show(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        storage.set_string(crate::persist::KEY, self.saved().to_string());
     }
 }

@@ -6,9 +6,12 @@
 //! streams [`worker::Update`]s through a bounded channel.
 
 mod app;
+mod browser;
+pub mod persist;
+pub mod view3d;
 pub mod worker;
 
-pub use app::PhotonApp;
+pub use app::{Compare, CompareView, PhotonApp, heat_map};
 
 use std::path::PathBuf;
 

@@ -12,8 +12,18 @@ use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 /// What the worker reports.
 pub enum Update {
-    /// The photon maps are built: their figures, and the scene and maps for the inspector.
-    Photons(RenderStats, Arc<World>, Arc<PhotonMaps>),
+    /// The photon maps are ready: their figures, the scene and maps (for the inspector and the
+    /// 3D view), and whether they were reused from an earlier job instead of traced.
+    Photons {
+        /// The photon pass's figures (those of the traced maps when reused).
+        stats: RenderStats,
+        /// The scene ready for tracing, with this job's settings.
+        world: Arc<World>,
+        /// The photon maps.
+        maps: Arc<PhotonMaps>,
+        /// True if no photon was traced: only an estimate-only setting changed.
+        reused: bool,
+    },
     /// The image after `done` of `total` passes (the mean of all passes so far).
     Image {
         /// The accumulated image.
@@ -40,6 +50,20 @@ impl RenderJob {
     /// Starts rendering `scene` at its film size in `scene.spp` passes of one sample each;
     /// `wake` is called after every update (the UI's repaint request).
     pub fn start(scene: Scene, component: Component, wake: impl Fn() + Send + 'static) -> Self {
+        Self::start_with(scene, component, None, wake)
+    }
+
+    /// Like [`RenderJob::start`], but over photon maps already traced for the same scene:
+    /// `reuse` holds the world and maps of an earlier job whose settings differ from `scene`'s
+    /// at most in estimate-only ones (see `PhotonSettings::same_photon_pass`). Only the eye
+    /// pass runs: changing k, the radius, the filter or the corner fix re-estimates without
+    /// re-tracing a photon.
+    pub fn start_with(
+        scene: Scene,
+        component: Component,
+        reuse: Option<(Arc<World>, Arc<PhotonMaps>, RenderStats)>,
+        wake: impl Fn() + Send + 'static,
+    ) -> Self {
         let cancel = Arc::new(AtomicBool::new(false));
         // Bounded: a slow UI slows the worker instead of piling up images.
         let (tx, rx) = sync_channel(4);
@@ -47,7 +71,7 @@ impl RenderJob {
         // Detached: see `Drop`.
         std::thread::Builder::new()
             .name("photon-render".into())
-            .spawn(move || render(scene, component, &flag, &tx, &wake))
+            .spawn(move || render(scene, component, reuse, &flag, &tx, &wake))
             .expect("spawn the render thread");
         Self {
             cancel,
@@ -72,6 +96,7 @@ impl Drop for RenderJob {
 fn render(
     scene: Scene,
     component: Component,
+    reuse: Option<(Arc<World>, Arc<PhotonMaps>, RenderStats)>,
     cancel: &AtomicBool,
     tx: &SyncSender<Update>,
     wake: &dyn Fn(),
@@ -80,11 +105,32 @@ fn render(
     let total = scene.spp.max(1);
     let (w, h) = (scene.film.width, scene.film.height);
     let base_seed = scene.settings.seed;
-    let world = Arc::new(World::new(scene));
-    let mut stats = RenderStats::default();
-    let maps = Arc::new(photon_pass(&world, &NoObserver, &NoProgress, &mut stats));
+    let reused = reuse.is_some();
+    let (world, maps, mut stats) = match reuse {
+        Some((old, maps, stats)) => {
+            debug_assert!(old.scene.settings.same_photon_pass(&scene.settings));
+            // Same geometry and lights: copy them rather than rebuild the BVH.
+            let world = World {
+                scene,
+                geometry: old.geometry.clone(),
+                lights: old.lights.clone(),
+            };
+            (Arc::new(world), maps, stats)
+        }
+        None => {
+            let world = Arc::new(World::new(scene));
+            let mut stats = RenderStats::default();
+            let maps = Arc::new(photon_pass(&world, &NoObserver, &NoProgress, &mut stats));
+            (world, maps, stats)
+        }
+    };
     if tx
-        .send(Update::Photons(stats.clone(), world.clone(), maps.clone()))
+        .send(Update::Photons {
+            stats: stats.clone(),
+            world: world.clone(),
+            maps: maps.clone(),
+            reused,
+        })
         .is_err()
     {
         return;

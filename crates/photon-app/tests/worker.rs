@@ -23,7 +23,9 @@ fn passes_stream_in_and_the_job_finishes() {
     let (mut photons, mut passes, mut finished) = (false, Vec::new(), false);
     while let Ok(u) = job.updates.recv_timeout(Duration::from_secs(60)) {
         match u {
-            Update::Photons(st, _, _) => photons = st.global_stored >= 5_000,
+            Update::Photons { stats, reused, .. } => {
+                photons = stats.global_stored >= 5_000 && !reused
+            }
             Update::Image {
                 image, done, total, ..
             } => {
@@ -50,8 +52,53 @@ fn cancel_stops_early() {
         match u {
             Update::Image { .. } => images += 1,
             Update::Finished => break,
-            Update::Photons(..) => {}
+            Update::Photons { .. } => {}
         }
     }
     assert!(images < 10_000, "cancelled job rendered every pass");
+}
+
+/// Changing only k re-estimates over the same photon maps: no photon is traced again.
+#[test]
+fn an_estimate_only_change_reuses_the_photon_maps() {
+    let first = RenderJob::start(small_scene(1), Component::All, || {});
+    let mut prepared = None;
+    let mut image_k120 = None;
+    while let Ok(u) = first.updates.recv_timeout(Duration::from_secs(60)) {
+        match u {
+            Update::Photons {
+                stats, world, maps, ..
+            } => prepared = Some((world, maps, stats)),
+            Update::Image { image, .. } => image_k120 = Some(image),
+            Update::Finished => break,
+        }
+    }
+    let (world, maps, stats) = prepared.unwrap();
+    let mut scene = small_scene(1);
+    scene.settings.lookup_size = 10;
+    assert!(scene.settings.same_photon_pass(&world.scene.settings));
+    let second = RenderJob::start_with(
+        scene,
+        Component::All,
+        Some((world, maps.clone(), stats)),
+        || {},
+    );
+    let mut image_k10 = None;
+    while let Ok(u) = second.updates.recv_timeout(Duration::from_secs(60)) {
+        match u {
+            Update::Photons {
+                maps: m2,
+                reused,
+                world,
+                ..
+            } => {
+                assert!(reused && std::sync::Arc::ptr_eq(&m2, &maps));
+                assert_eq!(world.scene.settings.lookup_size, 10);
+            }
+            Update::Image { image, .. } => image_k10 = Some(image),
+            Update::Finished => break,
+        }
+    }
+    // Same photons, different k: a different image.
+    assert_ne!(image_k120.unwrap().data, image_k10.unwrap().data);
 }

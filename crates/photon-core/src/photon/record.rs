@@ -27,10 +27,7 @@ pub enum PathKind {
     Indirect,
 }
 
-/// One stored photon: its position and the rest of the record.
-///
-/// The kd-tree keeps the two halves in separate arrays (positions are all a search reads for
-/// most photons it passes), so a `Photon` is assembled on demand from them.
+/// One stored photon: its position and the rest of the record, 24 bytes in all.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub struct Photon {

@@ -1,0 +1,978 @@
+//! The 3D view: the scene, its lights and camera, and what the photon pass and one estimate did
+//! in it — photons, the first photon paths, kd-tree cells and the selected pixel's gather sphere.
+//!
+//! This half builds vertex layers on the CPU from photon-core's data (nothing here re-implements
+//! an algorithm: paths are re-traced with the core's own `retrace_path`, cells come from
+//! `KdTree::cells`, sphere verdicts from `classify_gather`); [`gpu`] draws them.
+
+pub mod gpu;
+
+use glam::{Mat4, Vec3};
+use gpu::{FlatVertex, Frame3d, FrameParams, Layer, LayerKind, MeshVertex, PhotonVertex};
+use photon_core::World;
+use photon_core::estimate::{GatherSphere, Verdict};
+use photon_core::kdtree::KdTree;
+use photon_core::math::Rgb;
+use photon_core::observe::{BounceEvent, Observer};
+use photon_core::photon::map::retrace_path;
+use photon_core::photon::{MapKind, PathKind, Photon, PhotonMaps};
+use photon_core::render::CameraRays;
+use photon_core::scene::{Light, ShapeGeometry};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+
+/// How photons are coloured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PhotonColor {
+    /// By their power (colour and brightness relative to the map's mean).
+    Power,
+    /// By map and path kind: direct, indirect (global map), caustic.
+    Map,
+    /// By the number of bounces before they were stored.
+    Bounce,
+}
+
+impl PhotonColor {
+    /// A label.
+    pub fn name(self) -> &'static str {
+        match self {
+            PhotonColor::Power => "power",
+            PhotonColor::Map => "map",
+            PhotonColor::Bounce => "bounce",
+        }
+    }
+}
+
+/// Colours of the path events, the verdicts and the kd-tree levels (also the legend's).
+pub mod palette {
+    use photon_core::estimate::Verdict;
+    use photon_core::observe::BounceEvent;
+    use photon_core::photon::PathKind;
+
+    /// A path segment's colour: the event at its end.
+    pub fn event(e: BounceEvent) -> [u8; 4] {
+        match e {
+            BounceEvent::Reflect => [90, 150, 255, 255],
+            BounceEvent::Refract => [0, 230, 230, 255],
+            BounceEvent::Diffuse => [110, 230, 90, 255],
+            BounceEvent::Absorb => [240, 70, 50, 255],
+            BounceEvent::Escape => [140, 140, 140, 255],
+            BounceEvent::BackFace | BounceEvent::MaxDepth => [90, 90, 90, 255],
+        }
+    }
+
+    /// Where a path stored a photon.
+    pub const STORE: [u8; 4] = [255, 230, 60, 255];
+
+    /// A gather-sphere photon's colour.
+    pub fn verdict(v: Verdict) -> [u8; 4] {
+        match v {
+            Verdict::Used => [60, 235, 90, 255],
+            Verdict::WrongSide => [255, 160, 30, 255],
+            Verdict::NormalDisagrees => [255, 40, 40, 255],
+            Verdict::OtherKind => [170, 110, 255, 255],
+            Verdict::OutsideRadius => [150, 150, 150, 255],
+        }
+    }
+
+    /// A photon's colour by path kind.
+    pub fn kind(k: PathKind) -> [u8; 4] {
+        match k {
+            PathKind::Direct => [255, 240, 180, 255],
+            PathKind::Indirect => [110, 170, 255, 255],
+            PathKind::Caustic => [255, 80, 200, 255],
+        }
+    }
+
+    /// A photon's colour by bounce count (8 and more share the last).
+    pub fn bounce(b: u32) -> [u8; 4] {
+        const P: [[u8; 4]; 8] = [
+            [255, 255, 255, 255],
+            [255, 220, 60, 255],
+            [255, 140, 40, 255],
+            [240, 60, 60, 255],
+            [220, 60, 200, 255],
+            [130, 80, 255, 255],
+            [60, 140, 255, 255],
+            [60, 220, 220, 255],
+        ];
+        P[(b as usize).min(7)]
+    }
+
+    /// kd-tree split planes by depth.
+    pub fn level(d: u32) -> [u8; 4] {
+        const P: [[u8; 4]; 6] = [
+            [255, 60, 60, 255],
+            [60, 230, 60, 255],
+            [70, 120, 255, 255],
+            [255, 220, 40, 255],
+            [230, 80, 255, 255],
+            [40, 230, 230, 255],
+        ];
+        P[d as usize % 6]
+    }
+
+    /// The highlighted kd-tree cell.
+    pub const SELECTED: [u8; 4] = [255, 255, 255, 255];
+}
+
+fn generation() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+fn layer<T: bytemuck::Pod>(name: &'static str, kind: LayerKind, v: &[T]) -> Layer {
+    Layer {
+        name,
+        kind,
+        generation: generation(),
+        bytes: Arc::new(bytemuck::cast_slice(v).to_vec()),
+        count: v.len() as u32,
+    }
+}
+
+fn srgb_byte(v: f32) -> u8 {
+    let v = v.clamp(0.0, 1.0);
+    let s = if v <= 0.003_130_8 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0 + 0.5) as u8
+}
+
+fn rgb_bytes(c: Rgb) -> [u8; 4] {
+    [srgb_byte(c.x), srgb_byte(c.y), srgb_byte(c.z), 255]
+}
+
+fn line(out: &mut Vec<FlatVertex>, a: Vec3, b: Vec3, color: [u8; 4]) {
+    out.push(FlatVertex {
+        pos: a.to_array(),
+        color,
+    });
+    out.push(FlatVertex {
+        pos: b.to_array(),
+        color,
+    });
+}
+
+fn cross(out: &mut Vec<FlatVertex>, p: Vec3, s: f32, color: [u8; 4]) {
+    for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
+        line(out, p - axis * s, p + axis * s, color);
+    }
+}
+
+fn circle(out: &mut Vec<FlatVertex>, c: Vec3, u: Vec3, v: Vec3, r: f32, color: [u8; 4]) {
+    let n = 48;
+    for i in 0..n {
+        let a = i as f32 / n as f32 * std::f32::consts::TAU;
+        let b = (i + 1) as f32 / n as f32 * std::f32::consts::TAU;
+        line(
+            out,
+            c + (u * a.cos() + v * a.sin()) * r,
+            c + (u * b.cos() + v * b.sin()) * r,
+            color,
+        );
+    }
+}
+
+fn box_lines(out: &mut Vec<FlatVertex>, lo: Vec3, hi: Vec3, color: [u8; 4]) {
+    let corner = |i: usize| {
+        Vec3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        )
+    };
+    for i in 0..8 {
+        for bit in [1, 2, 4] {
+            if i & bit == 0 {
+                line(out, corner(i), corner(i | bit), color);
+            }
+        }
+    }
+}
+
+/// A photon path as the core's observer reported it.
+#[derive(Debug, Default)]
+struct PathRecorder(Mutex<Vec<(Vec3, Option<BounceEvent>, bool)>>);
+
+impl Observer for PathRecorder {
+    fn emit(&self, _: u64, _: usize, origin: Vec3, _: Vec3, _: Rgb) {
+        self.0.lock().unwrap().push((origin, None, false));
+    }
+    fn bounce(&self, _: u64, point: Vec3, event: BounceEvent) {
+        self.0.lock().unwrap().push((point, Some(event), false));
+    }
+    fn store(&self, _: u64, _: MapKind, photon: &Photon) {
+        self.0.lock().unwrap().push((photon.pos(), None, true));
+    }
+}
+
+fn kind_name(k: PathKind) -> &'static str {
+    match k {
+        PathKind::Direct => "direct",
+        PathKind::Caustic => "caustic",
+        PathKind::Indirect => "indirect",
+    }
+}
+
+/// A kd-tree the view can show.
+struct TreeChoice {
+    label: String,
+    map: MapKind,
+    kind: PathKind,
+}
+
+/// The orbit camera and everything the 3D view shows.
+pub struct View3d {
+    // Orbit camera around `target`, in a frame whose up is the scene camera's up.
+    target: Vec3,
+    up: Vec3,
+    yaw: f32,
+    pitch: f32,
+    distance: f32,
+    fov_y: f32,
+    scene_size: f32,
+    home: (Vec3, f32, f32, f32),
+    /// Geometry as edges instead of shaded faces.
+    pub wireframe: bool,
+    /// Draw photons.
+    pub show_photons: bool,
+    /// How photons are coloured.
+    pub photon_color: PhotonColor,
+    /// How many photons are drawn (a uniform sample of all of them for any count).
+    pub photons_shown: usize,
+    /// How many photon paths are drawn (the first of the chosen map).
+    pub paths_shown: usize,
+    /// Whose paths: the global or the caustic map's.
+    pub paths_map: MapKind,
+    /// kd-tree split planes down to this depth (0: none).
+    pub kd_depth: u32,
+    /// Which kd-tree (index into the map's trees).
+    pub kd_tree: usize,
+    /// Draw the selected pixel's gather sphere.
+    pub show_sphere: bool,
+    world: Option<Arc<World>>,
+    maps: Option<Arc<PhotonMaps>>,
+    trees: Vec<TreeChoice>,
+    sphere: Option<GatherSphere>,
+    photon_total: usize,
+    /// Layers: geometry, lights and camera, photons, paths, kd cells, the gather sphere.
+    geometry: Option<Layer>,
+    wire: Option<Layer>,
+    fixtures: Option<Layer>,
+    photons: Option<Layer>,
+    paths: Option<Layer>,
+    paths_key: (usize, MapKind),
+    kd: Option<Layer>,
+    kd_key: (u32, usize, Option<Vec3>),
+    sphere_layer: Option<Layer>,
+    /// Split planes drawn per depth (for the label and tests).
+    pub kd_planes_per_level: Vec<usize>,
+}
+
+impl Default for View3d {
+    fn default() -> Self {
+        Self {
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            yaw: 0.0,
+            pitch: 0.0,
+            distance: 5.0,
+            fov_y: 40f32.to_radians(),
+            scene_size: 1.0,
+            home: (Vec3::ZERO, 0.0, 0.0, 5.0),
+            wireframe: false,
+            show_photons: true,
+            photon_color: PhotonColor::Power,
+            photons_shown: 200_000,
+            paths_shown: 0,
+            paths_map: MapKind::Global,
+            kd_depth: 0,
+            kd_tree: 0,
+            show_sphere: true,
+            world: None,
+            maps: None,
+            trees: Vec::new(),
+            sphere: None,
+            photon_total: 0,
+            geometry: None,
+            wire: None,
+            fixtures: None,
+            photons: None,
+            paths: None,
+            paths_key: (usize::MAX, MapKind::Global),
+            kd: None,
+            kd_key: (u32::MAX, 0, None),
+            sphere_layer: None,
+            kd_planes_per_level: Vec::new(),
+        }
+    }
+}
+
+impl View3d {
+    /// Shows `world`: builds its geometry, lights and camera frustum and frames the camera.
+    pub fn set_world(&mut self, world: Arc<World>) {
+        let scene = &world.scene;
+        let (lo, hi) = world.geometry.bounds;
+        let mut mesh = Vec::new();
+        let mut wire = Vec::new();
+        for shape in &scene.shapes {
+            let albedo = scene.bsdfs[shape.bsdf].diffuse_reflectance();
+            let color = if shape.emission.is_some() {
+                [255, 250, 200, 255]
+            } else if albedo.max_element() > 0.0 {
+                rgb_bytes(albedo)
+            } else {
+                // Mirrors and glass: a pale blue-grey so they read as "specular".
+                [170, 190, 215, 255]
+            };
+            let mut tri = |a: Vec3, b: Vec3, c: Vec3, na: Vec3, nb: Vec3, nc: Vec3| {
+                for (p, n) in [(a, na), (b, nb), (c, nc)] {
+                    mesh.push(MeshVertex {
+                        pos: p.to_array(),
+                        normal: n.to_array(),
+                        color,
+                    });
+                }
+                let wc = [
+                    color[0] / 2 + 100,
+                    color[1] / 2 + 100,
+                    color[2] / 2 + 100,
+                    255,
+                ];
+                line(&mut wire, a, b, wc);
+                line(&mut wire, b, c, wc);
+                line(&mut wire, c, a, wc);
+            };
+            match &shape.geometry {
+                ShapeGeometry::Mesh(m) => {
+                    for (t, idx) in m.indices.iter().enumerate() {
+                        let [a, b, c] = idx.map(|i| m.positions[i as usize]);
+                        let ng = (b - a).cross(c - a).normalize_or_zero();
+                        let [na, nb, nc] = match &m.normals {
+                            Some(ns) => idx.map(|i| ns[i as usize]),
+                            None => [ng; 3],
+                        };
+                        let _ = t;
+                        tri(a, b, c, na, nb, nc);
+                    }
+                }
+                ShapeGeometry::Sphere {
+                    center,
+                    radius,
+                    flip_normals,
+                } => {
+                    let (rings, segs) = (16, 32);
+                    let s = if *flip_normals { -1.0 } else { 1.0 };
+                    let at = |i: u32, j: u32| {
+                        let th = i as f32 / rings as f32 * std::f32::consts::PI;
+                        let ph = j as f32 / segs as f32 * std::f32::consts::TAU;
+                        Vec3::new(th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin())
+                    };
+                    for i in 0..rings {
+                        for j in 0..segs {
+                            let (a, b, c, d) =
+                                (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+                            let p = |v: Vec3| *center + v * *radius;
+                            tri(p(a), p(b), p(c), a * s, b * s, c * s);
+                            tri(p(a), p(c), p(d), a * s, c * s, d * s);
+                        }
+                    }
+                }
+            }
+        }
+        let size = (hi - lo).length().max(1e-3);
+        self.scene_size = size;
+        // Lights and the camera: yellow stars for point lights, cones for spots, the frustum.
+        let mut fix = Vec::new();
+        let yellow = [255, 220, 60, 255];
+        for l in &scene.lights {
+            match l {
+                Light::Point { position, .. } => cross(&mut fix, *position, size * 0.03, yellow),
+                Light::Spot {
+                    to_world, cutoff, ..
+                } => {
+                    let o = to_world.transform_point3(Vec3::ZERO);
+                    let z = to_world.transform_vector3(Vec3::Z).normalize();
+                    let x = to_world.transform_vector3(Vec3::X).normalize();
+                    let y = z.cross(x).normalize();
+                    let len = size * 0.15;
+                    let r = len * cutoff.tan();
+                    cross(&mut fix, o, size * 0.02, yellow);
+                    for k in 0..8 {
+                        let a = k as f32 / 8.0 * std::f32::consts::TAU;
+                        line(
+                            &mut fix,
+                            o,
+                            o + z * len + (x * a.cos() + y * a.sin()) * r,
+                            yellow,
+                        );
+                    }
+                    circle(&mut fix, o + z * len, x, y, r, yellow);
+                }
+            }
+        }
+        let (w, h) = (scene.film.width, scene.film.height);
+        let rays = CameraRays::new(&scene.camera, w, h);
+        let eye = scene.camera.to_world.transform_point3(Vec3::ZERO);
+        let reach = size * 0.25;
+        let corners: Vec<Vec3> = [
+            (0.0, 0.0),
+            (w as f32, 0.0),
+            (w as f32, h as f32),
+            (0.0, h as f32),
+        ]
+        .iter()
+        .map(|&(x, y)| {
+            let r = rays.ray(x, y);
+            r.origin + r.dir * reach
+        })
+        .collect();
+        let cam = [230, 230, 230, 255];
+        for i in 0..4 {
+            line(&mut fix, eye, corners[i], cam);
+            line(&mut fix, corners[i], corners[(i + 1) % 4], cam);
+        }
+        // The image's top edge gets a marker, so which way is up is visible.
+        let top = (corners[0] + corners[1]) * 0.5;
+        let fwd = rays.ray(w as f32 * 0.5, h as f32 * 0.5).dir;
+        let up = scene.camera.to_world.transform_vector3(Vec3::Y).normalize();
+        line(&mut fix, top, top + up * reach * 0.15 + fwd * 0.0, cam);
+
+        self.up = up;
+        self.target = (lo + hi) * 0.5;
+        let to_eye = eye - self.target;
+        let dist = to_eye.length().max(size * 0.5);
+        let (right, fwd_h) = self.frame();
+        let d = to_eye / dist;
+        let yaw = d.dot(right).atan2(d.dot(fwd_h));
+        let pitch = d.dot(up).clamp(-1.0, 1.0).asin();
+        // Start beside and above the scene camera: its frustum and the inside of the scene both show.
+        self.yaw = yaw + 0.5;
+        self.pitch = (pitch + 0.3).min(1.4);
+        self.distance = dist;
+        self.home = (self.target, self.yaw, self.pitch, self.distance);
+        self.fov_y = 45f32.to_radians();
+
+        self.geometry = Some(layer("geometry", LayerKind::Mesh, &mesh));
+        self.wire = Some(layer("wire", LayerKind::Lines, &wire));
+        self.fixtures = Some(layer("fixtures", LayerKind::Lines, &fix));
+        self.world = Some(world);
+        self.maps = None;
+        self.photons = None;
+        self.paths = None;
+        self.kd = None;
+        self.sphere = None;
+        self.sphere_layer = None;
+        self.trees.clear();
+        self.kd_planes_per_level.clear();
+    }
+
+    /// Horizontal right and forward axes of the orbit frame.
+    fn frame(&self) -> (Vec3, Vec3) {
+        let helper = if self.up.dot(Vec3::Z).abs() < 0.9 {
+            Vec3::Z
+        } else {
+            Vec3::X
+        };
+        let right = helper.cross(self.up).normalize();
+        let fwd = self.up.cross(right);
+        (right, fwd)
+    }
+
+    /// The eye position.
+    pub fn eye(&self) -> Vec3 {
+        let (right, fwd) = self.frame();
+        let d = (fwd * self.yaw.cos() + right * self.yaw.sin()) * self.pitch.cos()
+            + self.up * self.pitch.sin();
+        self.target + d * self.distance
+    }
+
+    /// World to clip space for a view of `aspect` (width / height).
+    pub fn view_proj(&self, aspect: f32) -> Mat4 {
+        let view = glam::camera::rh::view::look_at_mat4(self.eye(), self.target, self.up);
+        let near = (self.distance * 0.01).max(1e-4);
+        let far = self.distance * 4.0 + self.scene_size * 4.0;
+        glam::camera::rh::proj::directx::perspective(self.fov_y, aspect.max(1e-3), near, far) * view
+    }
+
+    /// Shows the photon maps: photons and the list of kd-trees.
+    pub fn set_maps(&mut self, maps: Arc<PhotonMaps>) {
+        let mut all: Vec<(Photon, MapKind, f32)> = Vec::new();
+        self.trees.clear();
+        for map in [&maps.global, &maps.caustic].into_iter().flatten() {
+            // Brightness relative to the map's mean power: the colour shows what a photon
+            // carries (bleeding from coloured walls), the brightness how much.
+            let n = map.len().max(1) as f32;
+            let mean = map
+                .parts
+                .iter()
+                .flat_map(|p| p.tree.iter())
+                .map(|ph| photon_core::math::luminance(ph.power()))
+                .sum::<f32>()
+                / n;
+            let scale = if mean > 0.0 { 0.5 / mean } else { 0.0 };
+            for part in &map.parts {
+                self.trees.push(TreeChoice {
+                    label: format!("{} map, {} photons", map.kind.name(), kind_name(part.kind)),
+                    map: map.kind,
+                    kind: part.kind,
+                });
+                all.extend(part.tree.iter().map(|ph| (ph, map.kind, scale)));
+            }
+        }
+        // A fixed stride through all photons: any prefix is a uniform sample, so the slider
+        // thins the whole distribution out instead of cutting regions off (the kd-tree order is
+        // spatially sorted).
+        let n = all.len();
+        let stride = coprime_stride(n);
+        let mut verts = Vec::with_capacity(n);
+        let mut i = 0usize;
+        for _ in 0..n {
+            let (ph, _, scale) = all[i];
+            verts.push(PhotonVertex {
+                pos: ph.position,
+                colors: [
+                    rgb_bytes(ph.power() * scale),
+                    palette::kind(ph.kind()),
+                    palette::bounce(ph.bounce()),
+                ],
+                normal: {
+                    let n = ph.normal() * 127.0;
+                    [n.x as i8, n.y as i8, n.z as i8, 0]
+                },
+            });
+            i = (i + stride) % n.max(1);
+        }
+        self.photon_total = n;
+        self.photons = Some(layer("photons", LayerKind::Photons, &verts));
+        // Start on the tree the indirect estimate searches (the one a student asks about).
+        if self.kd_tree >= self.trees.len() || self.maps.is_none() {
+            self.kd_tree = self
+                .trees
+                .iter()
+                .position(|t| t.map == MapKind::Global && t.kind == PathKind::Indirect)
+                .unwrap_or(0);
+        }
+        self.maps = Some(maps);
+        self.paths_key = (usize::MAX, MapKind::Global);
+        self.kd_key = (u32::MAX, 0, None);
+    }
+
+    /// Shows (or hides) the gather sphere of the selected pixel.
+    pub fn set_sphere(&mut self, sphere: Option<GatherSphere>) {
+        self.sphere_layer = sphere.as_ref().map(|s| {
+            let mut v = Vec::new();
+            let f = photon_core::math::Frame::from_normal(s.normal);
+            let (u, w) = (f.s, f.t);
+            let n = s.normal;
+            // The k-nearest boundary (white), the largest radius (dim) and the normal.
+            for (a, b) in [(u, w), (u, n), (w, n)] {
+                circle(&mut v, s.center, a, b, s.radius, [255, 255, 255, 255]);
+                if s.max_radius <= s.extent * 1.001 {
+                    circle(&mut v, s.center, a, b, s.max_radius, [120, 120, 120, 255]);
+                }
+            }
+            line(
+                &mut v,
+                s.center,
+                s.center + n * s.radius,
+                [255, 255, 255, 255],
+            );
+            let mark = s.radius * 0.025;
+            for p in &s.photons {
+                cross(&mut v, p.position, mark, palette::verdict(p.verdict));
+            }
+            layer("sphere", LayerKind::LinesOnTop, &v)
+        });
+        self.sphere = sphere;
+        self.kd_key.2 = None;
+        self.kd_key.0 = u32::MAX;
+    }
+
+    /// Photons in the maps.
+    pub fn photon_total(&self) -> usize {
+        self.photon_total
+    }
+
+    fn update_paths(&mut self) {
+        let key = (self.paths_shown, self.paths_map);
+        if key == self.paths_key {
+            return;
+        }
+        self.paths_key = key;
+        let (Some(world), Some(maps)) = (&self.world, &self.maps) else {
+            return;
+        };
+        let built = match self.paths_map {
+            MapKind::Global => maps.global.is_some(),
+            MapKind::Caustic => maps.caustic.is_some(),
+        };
+        if self.paths_shown == 0 || !built {
+            self.paths = None;
+            return;
+        }
+        let mut v = Vec::new();
+        let far = self.scene_size * 0.3;
+        let mark = self.scene_size * 0.004;
+        for path in 0..self.paths_shown as u64 {
+            let rec = PathRecorder::default();
+            retrace_path(world, self.paths_map, &world.scene.settings, path, &rec);
+            let events = rec.0.into_inner().unwrap();
+            let mut last: Option<Vec3> = None;
+            for (p, event, stored) in events {
+                if stored {
+                    cross(&mut v, p, mark, palette::STORE);
+                    continue;
+                }
+                match (last, event) {
+                    (Some(a), Some(BounceEvent::Escape)) => {
+                        // The core reports a unit step along the ray; draw it out of the scene.
+                        let dir = (p - a).normalize_or_zero();
+                        line(
+                            &mut v,
+                            a,
+                            a + dir * far,
+                            palette::event(BounceEvent::Escape),
+                        );
+                    }
+                    (Some(a), Some(e)) => line(&mut v, a, p, palette::event(e)),
+                    _ => {}
+                }
+                last = Some(p);
+            }
+        }
+        self.paths = Some(layer("paths", LayerKind::Lines, &v));
+    }
+
+    fn tree(&self) -> Option<&KdTree> {
+        let maps = self.maps.as_ref()?;
+        let choice = self.trees.get(self.kd_tree)?;
+        let map = match choice.map {
+            MapKind::Global => maps.global.as_ref(),
+            MapKind::Caustic => maps.caustic.as_ref(),
+        }?;
+        map.part(choice.kind).map(|p| &p.tree)
+    }
+
+    fn update_kd(&mut self) {
+        let focus = self.sphere.as_ref().map(|s| s.center);
+        let key = (self.kd_depth, self.kd_tree, focus);
+        if key == self.kd_key {
+            return;
+        }
+        self.kd_key = key;
+        self.kd_planes_per_level.clear();
+        if self.kd_depth == 0 {
+            self.kd = None;
+            return;
+        }
+        let Some(tree) = self.tree() else {
+            self.kd = None;
+            return;
+        };
+        let cells = tree.cells(self.kd_depth);
+        let mut v = Vec::new();
+        let mut per_level = vec![0usize; self.kd_depth as usize];
+        box_lines(&mut v, tree.bounds.0, tree.bounds.1, [200, 200, 200, 255]);
+        for c in &cells {
+            if c.depth < self.kd_depth
+                && let Some((axis, value, _)) = c.split
+            {
+                per_level[c.depth as usize] += 1;
+                // The split plane, clipped to the cell: a rectangle.
+                let (lo, hi) = c.bounds;
+                let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+                let corner = |sa: f32, sb: f32| {
+                    let mut p = Vec3::ZERO;
+                    p[axis] = value;
+                    p[a] = sa;
+                    p[b] = sb;
+                    p
+                };
+                let q = [
+                    corner(lo[a], lo[b]),
+                    corner(hi[a], lo[b]),
+                    corner(hi[a], hi[b]),
+                    corner(lo[a], hi[b]),
+                ];
+                let color = palette::level(c.depth);
+                for i in 0..4 {
+                    line(&mut v, q[i], q[(i + 1) % 4], color);
+                }
+            }
+        }
+        // The selected node: the deepest drawn cell holding the gather point.
+        if let Some(p) = focus
+            && let Some(c) = cells.iter().rev().find(|c| {
+                c.depth <= self.kd_depth && p.cmpge(c.bounds.0).all() && p.cmple(c.bounds.1).all()
+            })
+        {
+            box_lines(&mut v, c.bounds.0, c.bounds.1, palette::SELECTED);
+        }
+        while per_level.last() == Some(&0) {
+            per_level.pop();
+        }
+        self.kd_planes_per_level = per_level;
+        self.kd = Some(layer("kd", LayerKind::Lines, &v));
+    }
+
+    /// The controls above the view.
+    pub fn controls(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut self.wireframe, "wireframe");
+            ui.checkbox(&mut self.show_photons, "photons");
+            egui::ComboBox::from_label("colour")
+                .selected_text(self.photon_color.name())
+                .show_ui(ui, |ui| {
+                    for c in [PhotonColor::Power, PhotonColor::Map, PhotonColor::Bounce] {
+                        ui.selectable_value(&mut self.photon_color, c, c.name());
+                    }
+                });
+            // Only with photons: a slider over 0..=0 would clamp the saved count away.
+            if self.photon_total > 0 {
+                ui.add(
+                    egui::Slider::new(&mut self.photons_shown, 0..=self.photon_total)
+                        .logarithmic(true)
+                        .text("shown"),
+                );
+            }
+            if ui
+                .button("home")
+                .on_hover_text("reset the orbit camera")
+                .clicked()
+            {
+                (self.target, self.yaw, self.pitch, self.distance) = self.home;
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.add(
+                egui::DragValue::new(&mut self.paths_shown)
+                    .range(0..=5000)
+                    .prefix("paths "),
+            );
+            egui::ComboBox::from_label("map's")
+                .selected_text(self.paths_map.name())
+                .show_ui(ui, |ui| {
+                    for m in [MapKind::Global, MapKind::Caustic] {
+                        ui.selectable_value(&mut self.paths_map, m, m.name());
+                    }
+                });
+            ui.add(egui::Slider::new(&mut self.kd_depth, 0..=12).text("kd depth"))
+                .on_hover_text(
+                    "split planes of the kd-tree down to this depth, one colour per level",
+                );
+            if !self.trees.is_empty() {
+                let label = self.trees[self.kd_tree.min(self.trees.len() - 1)]
+                    .label
+                    .clone();
+                egui::ComboBox::from_label("tree")
+                    .selected_text(label)
+                    .show_ui(ui, |ui| {
+                        for (i, t) in self.trees.iter().enumerate() {
+                            ui.selectable_value(&mut self.kd_tree, i, t.label.clone());
+                        }
+                    });
+            }
+            ui.checkbox(&mut self.show_sphere, "gather sphere");
+        });
+        let c = |[r, g, b, _]: [u8; 4]| egui::Color32::from_rgb(r, g, b);
+        ui.horizontal_wrapped(|ui| {
+            if self.show_photons {
+                match self.photon_color {
+                    PhotonColor::Power => {
+                        ui.label("photons: colour and brightness of their power");
+                    }
+                    PhotonColor::Map => {
+                        for k in [PathKind::Direct, PathKind::Indirect, PathKind::Caustic] {
+                            swatch(ui, c(palette::kind(k)));
+                            ui.label(kind_name(k));
+                        }
+                    }
+                    PhotonColor::Bounce => {
+                        ui.label("bounces:");
+                        for b in 0..8 {
+                            swatch(ui, c(palette::bounce(b)));
+                            ui.label(if b == 7 {
+                                "7+".to_string()
+                            } else {
+                                b.to_string()
+                            });
+                        }
+                    }
+                }
+            }
+            if self.paths_shown > 0 {
+                ui.separator();
+                ui.label("paths:");
+                for (e, name) in [
+                    (BounceEvent::Reflect, "reflect"),
+                    (BounceEvent::Refract, "refract"),
+                    (BounceEvent::Diffuse, "diffuse"),
+                    (BounceEvent::Absorb, "absorbed (roulette)"),
+                    (BounceEvent::Escape, "escape"),
+                ] {
+                    swatch(ui, c(palette::event(e)));
+                    ui.label(name);
+                }
+                swatch(ui, c(palette::STORE));
+                ui.label("stored");
+            }
+        });
+        if !self.kd_planes_per_level.is_empty() {
+            let counts: Vec<String> = self
+                .kd_planes_per_level
+                .iter()
+                .map(|c| c.to_string())
+                .collect();
+            ui.label(format!(
+                "kd-tree cells: {} levels ({} split planes)",
+                self.kd_planes_per_level.len(),
+                counts.join(" + ")
+            ));
+        }
+        if let Some(s) = &self.sphere
+            && self.show_sphere
+        {
+            ui.horizontal_wrapped(|ui| {
+                for v in Verdict::ALL {
+                    let [r, g, b, _] = palette::verdict(v);
+                    swatch(ui, egui::Color32::from_rgb(r, g, b));
+                    ui.label(format!("{} {}", v.name(), s.count(v)));
+                }
+            });
+        }
+    }
+
+    /// The layers to draw now and the frame parameters, for a view of `size` pixels.
+    pub fn frame_data(&mut self, size: [u32; 2]) -> (FrameParams, Vec<Layer>) {
+        self.update_paths();
+        self.update_kd();
+        let mut layers = Vec::new();
+        let geo = if self.wireframe {
+            &self.wire
+        } else {
+            &self.geometry
+        };
+        layers.extend(geo.iter().cloned());
+        layers.extend(self.fixtures.iter().cloned());
+        if self.show_photons
+            && let Some(p) = &self.photons
+        {
+            let mut p = p.clone();
+            p.count = p.count.min(self.photons_shown as u32);
+            layers.push(p);
+        }
+        layers.extend(self.paths.iter().cloned());
+        layers.extend(self.kd.iter().cloned());
+        if self.show_sphere {
+            layers.extend(self.sphere_layer.iter().cloned());
+        }
+        let aspect = size[0] as f32 / size[1].max(1) as f32;
+        let params = FrameParams {
+            view_proj: self.view_proj(aspect),
+            eye: self.eye(),
+            pull: self.scene_size * 0.002,
+            photon_mode: match self.photon_color {
+                PhotonColor::Power => 0,
+                PhotonColor::Map => 1,
+                PhotonColor::Bounce => 2,
+            },
+            cull_back: true,
+            background: [24, 24, 28, 255],
+        };
+        (params, layers)
+    }
+
+    /// The view itself: orbit (drag), pan (right or middle drag, or shift + drag), zoom (scroll).
+    pub fn show(&mut self, ui: &mut egui::Ui, size: egui::Vec2) {
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        if response.dragged() {
+            let d = response.drag_delta();
+            let pan = response.dragged_by(egui::PointerButton::Secondary)
+                || response.dragged_by(egui::PointerButton::Middle)
+                || ui.input(|i| i.modifiers.shift);
+            if pan {
+                let (right, _) = self.frame();
+                let eye_dir = (self.eye() - self.target).normalize();
+                let side = eye_dir.cross(self.up).normalize_or(right);
+                let upv = side.cross(eye_dir);
+                let k = self.distance * 0.0025;
+                self.target += side * d.x * k + upv * d.y * k;
+            } else {
+                self.yaw -= d.x * 0.008;
+                self.pitch = (self.pitch + d.y * 0.008).clamp(-1.55, 1.55);
+            }
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.distance *= (-scroll * 0.003).exp();
+            }
+        }
+        if response.double_clicked() {
+            (self.target, self.yaw, self.pitch, self.distance) = self.home;
+        }
+        let ppp = ui.ctx().pixels_per_point();
+        let size_px = [
+            (rect.width() * ppp).round().max(1.0) as u32,
+            (rect.height() * ppp).round().max(1.0) as u32,
+        ];
+        let (params, layers) = self.frame_data(size_px);
+        ui.painter()
+            .add(eframe::egui_wgpu::Callback::new_paint_callback(
+                rect,
+                Frame3d {
+                    size_px,
+                    params,
+                    layers,
+                },
+            ));
+    }
+}
+
+/// A small filled square of `color`, for legends.
+pub fn swatch(ui: &mut egui::Ui, color: egui::Color32) {
+    let (r, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
+    ui.painter().rect_filled(r, 1.0, color);
+}
+
+/// A stride coprime to `n` near `n` × the golden ratio's fraction: stepping by it visits every
+/// index once, in an order that spreads any prefix evenly.
+fn coprime_stride(n: usize) -> usize {
+    if n < 2 {
+        return 1;
+    }
+    let gcd = |mut a: usize, mut b: usize| {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a
+    };
+    let mut s = ((n as f64 * 0.618_033_988_75) as usize).max(1);
+    while gcd(s, n) != 1 {
+        s += 1;
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coprime_stride;
+
+    #[test]
+    fn the_stride_visits_every_photon_once() {
+        for n in [1usize, 2, 3, 10, 97, 1000, 4096] {
+            let s = coprime_stride(n);
+            let mut seen = vec![false; n];
+            let mut i = 0;
+            for _ in 0..n {
+                assert!(!seen[i]);
+                seen[i] = true;
+                i = (i + s) % n;
+            }
+        }
+    }
+}
