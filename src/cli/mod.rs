@@ -32,6 +32,9 @@ enum Command {
     View {
         /// Scene file.
         scene: Option<PathBuf>,
+        /// A reference image (EXR) to show the error heat-map and relMSE against.
+        #[arg(long)]
+        reference: Option<PathBuf>,
     },
 }
 
@@ -41,15 +44,15 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(a)) => render::run(a),
         Some(Command::Info(a)) => info::run(a),
         Some(Command::Compare(a)) => compare::run(a),
-        Some(Command::View { scene }) => view(scene),
+        Some(Command::View { scene, reference }) => view(scene, reference),
         // No subcommand: the app on the default scene, as `photon view`.
-        None => view(None),
+        None => view(None, None),
     }
 }
 
 /// Opens the app; without a display it says what to do instead.
-fn view(scene: Option<PathBuf>) -> Result<()> {
-    photon_app::run(scene).map_err(|e| {
+fn view(scene: Option<PathBuf>, reference: Option<PathBuf>) -> Result<()> {
+    photon_app::run(scene, reference).map_err(|e| {
         anyhow::anyhow!("{e}\n(no display? `photon render -o out.png` renders without one)")
     })
 }

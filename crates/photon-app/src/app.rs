@@ -500,6 +500,17 @@ impl PhotonApp {
         self.inspection = Some(ins);
     }
 
+    /// Loads `path` as the reference image (its error shows in the settings panel).
+    pub fn set_reference(&mut self, path: &Path) {
+        self.reference_input = path.display().to_string();
+        self.load_reference();
+    }
+
+    /// The loaded reference image.
+    pub fn reference(&self) -> Option<&Image> {
+        self.reference.as_ref()
+    }
+
     fn load_reference(&mut self) {
         let p = self.reference_input.trim().to_string();
         self.heat_texture = None;

@@ -1,6 +1,8 @@
-//! photon-app: the visual debugger. This first part opens a scene, renders it progressively on
-//! worker threads and shows the image with the photon settings beside it; the 3D view, the
-//! pixel inspector and the before/after panels build on the same job/update plumbing.
+//! photon-app: the visual debugger. It renders a scene progressively beside its settings, shows
+//! the photon pass in 3D ([`view3d`]: photons, paths, kd-tree cells, the selected pixel's gather
+//! sphere), breaks one pixel's estimate down, and compares two settings (before/after the corner
+//! fix, or any A/B) with a split slider and their difference. Everything shown comes from
+//! photon-core's own code and data; nothing here re-implements an algorithm.
 //!
 //! The UI thread never waits on rendering: a [`worker::RenderJob`] runs on its own thread and
 //! streams [`worker::Update`]s through a bounded channel.
@@ -15,8 +17,9 @@ pub use app::{Compare, CompareView, PhotonApp, heat_map};
 
 use std::path::PathBuf;
 
-/// Opens the app window on `scene` (the built-in default scene if `None`).
-pub fn run(scene: Option<PathBuf>) -> Result<(), String> {
+/// Opens the app window on `scene` (the built-in default scene if `None`), with `reference`
+/// as the image to compare against if given.
+pub fn run(scene: Option<PathBuf>, reference: Option<PathBuf>) -> Result<(), String> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -26,7 +29,13 @@ pub fn run(scene: Option<PathBuf>) -> Result<(), String> {
     eframe::run_native(
         "photon",
         options,
-        Box::new(move |cc| Ok(Box::new(PhotonApp::new(cc, scene)))),
+        Box::new(move |cc| {
+            let mut app = PhotonApp::new(cc, scene);
+            if let Some(r) = reference {
+                app.set_reference(&r);
+            }
+            Ok(Box::new(app))
+        }),
     )
     .map_err(|e| format!("cannot open the app window: {e}"))
 }

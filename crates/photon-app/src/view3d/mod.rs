@@ -777,6 +777,15 @@ impl View3d {
                     });
             }
             ui.checkbox(&mut self.show_sphere, "gather sphere");
+            if let Some(sph) = &self.sphere
+                && ui
+                    .button("focus sphere")
+                    .on_hover_text("orbit around the gather sphere, close up")
+                    .clicked()
+            {
+                self.target = sph.center;
+                self.distance = (sph.extent * 5.0).max(self.scene_size * 0.02);
+            }
         });
         let c = |[r, g, b, _]: [u8; 4]| egui::Color32::from_rgb(r, g, b);
         ui.horizontal_wrapped(|ui| {

@@ -251,6 +251,7 @@ pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> Gath
         part.tree.locate_in_radius(q.p, extent_d2, |i, d2| {
             let ph = part.tree.photon(i as usize);
             let index = part.offset + i;
+            // ANCHOR: verdict
             let verdict = if q.kind.is_some_and(|k| k != part.kind) {
                 Verdict::OtherKind
             } else if q.admit_coded(&ph, code).is_err() {
@@ -262,6 +263,7 @@ pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> Gath
             } else {
                 Verdict::Used
             };
+            // ANCHOR_END: verdict
             photons.push(SpherePhoton {
                 position: ph.pos(),
                 index,
