@@ -74,6 +74,8 @@ pub struct PhotonApp {
     pub(crate) component: Component,
     pub(crate) exposure: f32,
     pub(crate) zoom: f32,
+    /// Zoom to fit the panel (until the zoom slider is moved).
+    fit: bool,
     path_input: String,
     main: Stream,
     other: Stream,
@@ -133,6 +135,7 @@ impl PhotonApp {
             component: Component::All,
             exposure: 0.0,
             zoom: 1.5,
+            fit: true,
             path_input: String::new(),
             main: Stream::default(),
             other: Stream::default(),
@@ -223,6 +226,11 @@ impl PhotonApp {
     /// The 3D view's state.
     pub fn view3d(&self) -> &View3d {
         &self.view3d
+    }
+
+    /// The 3D view's state, to change.
+    pub fn view3d_mut(&mut self) -> &mut View3d {
+        &mut self.view3d
     }
 
     /// Where the image was drawn in the last frame (screen points).
@@ -930,11 +938,23 @@ impl PhotonApp {
                 self.other.texture = None;
                 self.diff_texture = None;
             }
-            ui.add(
-                egui::Slider::new(&mut self.zoom, 0.25..=8.0)
-                    .logarithmic(true)
-                    .text("zoom"),
-            );
+            if ui
+                .add(
+                    egui::Slider::new(&mut self.zoom, 0.25..=8.0)
+                        .logarithmic(true)
+                        .text("zoom"),
+                )
+                .changed()
+            {
+                self.fit = false;
+            }
+            if ui
+                .selectable_label(self.fit, "fit")
+                .on_hover_text("zoom so the image fits the panel")
+                .clicked()
+            {
+                self.fit = true;
+            }
             if self.compare != Compare::Off {
                 ui.radio_value(&mut self.compare_view, CompareView::Split, "split");
                 ui.radio_value(
@@ -951,6 +971,17 @@ impl PhotonApp {
             ui.centered_and_justified(|ui| ui.label("rendering…"));
             return;
         };
+        if self.fit {
+            let avail = ui.available_size();
+            let across = match (self.compare, self.compare_view) {
+                (Compare::Off, _) | (_, CompareView::Split) => 1.0,
+                (_, CompareView::SideBySide) => 3.0,
+            };
+            let t = tex.size_vec2();
+            // Room for the titles above the image(s) and the scroll area's margins.
+            let z = ((avail.x - 12.0 * across) / (t.x * across)).min((avail.y - 30.0) / t.y);
+            self.zoom = z.clamp(0.25, 8.0);
+        }
         let zoom = self.zoom;
         let size = tex.size_vec2() * zoom;
         let (a_label, b_label) = match self.compare {
@@ -1047,6 +1078,16 @@ impl PhotonApp {
             }
         });
         self.image_rect = rect_out;
+        // Ctrl + scroll (or a pinch) over the image zooms it.
+        if let Some(r) = rect_out
+            && ui.rect_contains_pointer(r)
+        {
+            let z = ui.input(|i| i.zoom_delta());
+            if z != 1.0 {
+                self.zoom = (self.zoom * z).clamp(0.25, 8.0);
+                self.fit = false;
+            }
+        }
         if let Some(at) = clicked {
             let [w, h] = tex.size();
             let (px, py) = (at.x.floor().max(0.0) as u32, at.y.floor().max(0.0) as u32);
@@ -1106,7 +1147,7 @@ impl PhotonApp {
         let avail = ui.available_height();
         egui::Panel::bottom("view3d")
             .resizable(true)
-            .default_size((avail * 0.5).max(200.0))
+            .default_size((avail * 0.58).max(200.0))
             .show(ui, |ui| {
                 self.view3d.controls(ui);
                 let size = ui.available_size().max(egui::vec2(64.0, 64.0));
@@ -1189,5 +1230,11 @@ impl eframe::App for PhotonApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         storage.set_string(crate::persist::KEY, self.saved().to_string());
+    }
+
+    /// Often: a change is saved within seconds even if the window is never closed normally
+    /// (the settings are a few hundred bytes).
+    fn auto_save_interval(&self) -> std::time::Duration {
+        std::time::Duration::from_secs(2)
     }
 }

@@ -48,7 +48,6 @@ impl Saved {
         }
         put("component", f.component.name().to_string());
         put("exposure", f.exposure.to_string());
-        put("zoom", f.zoom.to_string());
         put("save", f.save_input.clone());
         let v3 = &f.view3d;
         put("wireframe", v3.wireframe.to_string());
@@ -136,9 +135,6 @@ impl Saved {
         }
         if let Some(v) = self.get::<f32>("exposure").filter(|v| v.is_finite()) {
             f.exposure = v.clamp(-5.0, 5.0);
-        }
-        if let Some(v) = self.get::<f32>("zoom").filter(|v| v.is_finite()) {
-            f.zoom = v.clamp(0.25, 8.0);
         }
         if let Some(v) = self.values.get("save") {
             f.save_input = v.clone();

@@ -20,9 +20,9 @@ use std::path::Path;
 /// (`scenes/cornell-glass.xml`, embedded so the binary and the app need no files).
 pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/cornell-glass.xml");
 
-/// A scene file error with its location.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{col}: {message}")]
+/// A scene file error with its location (`file:line:col: message`; just `file: message` when
+/// the file could not be read at all, line and column 0).
+#[derive(Debug, Clone, PartialEq)]
 pub struct LoadError {
     /// The file (as given).
     pub file: String,
@@ -33,6 +33,22 @@ pub struct LoadError {
     /// What was wrong, and what is allowed.
     pub message: String,
 }
+
+impl std::fmt::Display for LoadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.line == 0 {
+            write!(f, "{}: {}", self.file, self.message)
+        } else {
+            write!(
+                f,
+                "{}:{}:{}: {}",
+                self.file, self.line, self.col, self.message
+            )
+        }
+    }
+}
+
+impl std::error::Error for LoadError {}
 
 /// Loads a scene file; `overrides` replace `<default>` values (like Mitsuba's `-D name=value`).
 pub fn load_file(path: &Path, overrides: &[(String, String)]) -> Result<Scene, LoadError> {

@@ -122,7 +122,7 @@ struct Target {
     /// Per pixel: the nearest photon's depth key, then its colour (the compute splat).
     nearest: wgpu::Buffer,
     colors: wgpu::Buffer,
-    composite_group: wgpu::BindGroup,
+    composite_group: Option<wgpu::BindGroup>,
 }
 
 #[repr(C)]
@@ -279,7 +279,7 @@ pub struct Gpu3d {
     pipelines: HashMap<LayerKind, wgpu::RenderPipeline>,
     blit: wgpu::RenderPipeline,
     blit_layout: wgpu::BindGroupLayout,
-    splat: Splat,
+    splat: Option<Splat>,
     buffers: HashMap<&'static str, Uploaded>,
     target: Option<Target>,
 }
@@ -459,7 +459,15 @@ impl Gpu3d {
             multiview_mask: None,
             cache: None,
         });
-        let splat = Splat::new(device, &module, &uniform_layout);
+        // Downlevel devices (old GL) may lack compute shaders or storage buffers: the view then
+        // works without photons rather than failing to start.
+        let limits = device.limits();
+        let splat = (limits.max_compute_workgroups_per_dimension > 0
+            && limits.max_storage_buffers_per_shader_stage >= 3)
+            .then(|| Splat::new(device, &module, &uniform_layout));
+        if splat.is_none() {
+            eprintln!("photon: this GPU has no compute shaders; the 3D view draws no photons");
+        }
         Self {
             uniforms,
             uniform_group,
@@ -527,19 +535,21 @@ impl Gpu3d {
         };
         let nearest = device.create_buffer(&pixels);
         let colors = device.create_buffer(&pixels);
-        let composite_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("photon splat composite"),
-            layout: &self.splat.read_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: colors.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: self.splat.params.as_entire_binding(),
-                },
-            ],
+        let composite_group = self.splat.as_ref().map(|splat| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("photon splat composite"),
+                layout: &splat.read_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: colors.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: splat.params.as_entire_binding(),
+                    },
+                ],
+            })
         });
         self.target = Some(Target {
             size,
@@ -641,7 +651,8 @@ impl Gpu3d {
             .iter()
             .filter(|l| l.kind == LayerKind::Photons && l.count > 0)
             .find_map(|l| self.buffers.get(l.name).map(|b| (l.count, &b.buffer)));
-        if let Some((count, buffer)) = photons {
+        let photons = photons.zip(self.splat.as_ref());
+        if let Some(((count, buffer), splat)) = photons {
             encoder.clear_buffer(&target.nearest, 0, None);
             encoder.clear_buffer(&target.colors, 0, None);
             let groups = count.div_ceil(64);
@@ -653,10 +664,10 @@ impl Gpu3d {
                 count,
                 row: gx * 64,
             };
-            queue.write_buffer(&self.splat.params, 0, bytemuck::bytes_of(&sp));
+            queue.write_buffer(&splat.params, 0, bytemuck::bytes_of(&sp));
             let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("photon splat"),
-                layout: &self.splat.layout,
+                layout: &splat.layout,
                 entries: &[
                     wgpu::BindGroupEntry {
                         binding: 0,
@@ -676,11 +687,11 @@ impl Gpu3d {
                     },
                     wgpu::BindGroupEntry {
                         binding: 4,
-                        resource: self.splat.params.as_entire_binding(),
+                        resource: splat.params.as_entire_binding(),
                     },
                 ],
             });
-            for pipeline in [&self.splat.depth, &self.splat.color] {
+            for pipeline in [&splat.depth, &splat.color] {
                 let mut cp = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                     label: Some("photon splat"),
                     timestamp_writes: None,
@@ -715,10 +726,10 @@ impl Gpu3d {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if photons.is_some() {
-            pass.set_pipeline(&self.splat.composite);
+        if let (Some((_, splat)), Some(group)) = (photons, &target.composite_group) {
+            pass.set_pipeline(&splat.composite);
             pass.set_bind_group(0, &self.uniform_group, &[]);
-            pass.set_bind_group(1, &target.composite_group, &[]);
+            pass.set_bind_group(1, group, &[]);
             pass.draw(0..3, 0..1);
         }
         draw(

@@ -70,7 +70,7 @@ pub mod palette {
             Verdict::Used => [60, 235, 90, 255],
             Verdict::WrongSide => [255, 160, 30, 255],
             Verdict::NormalDisagrees => [255, 40, 40, 255],
-            Verdict::OtherKind => [170, 110, 255, 255],
+            Verdict::OtherKind => [125, 95, 175, 255],
             Verdict::OutsideRadius => [150, 150, 150, 255],
         }
     }
@@ -99,15 +99,15 @@ pub mod palette {
         P[(b as usize).min(7)]
     }
 
-    /// kd-tree split planes by depth.
+    /// kd-tree split planes by depth (away from the path colours, so both read at once).
     pub fn level(d: u32) -> [u8; 4] {
         const P: [[u8; 4]; 6] = [
-            [255, 60, 60, 255],
-            [60, 230, 60, 255],
-            [70, 120, 255, 255],
-            [255, 220, 40, 255],
-            [230, 80, 255, 255],
-            [40, 230, 230, 255],
+            [255, 90, 255, 255],
+            [255, 165, 40, 255],
+            [245, 245, 120, 255],
+            [120, 255, 215, 255],
+            [190, 150, 255, 255],
+            [255, 130, 165, 255],
         ];
         P[d as usize % 6]
     }
@@ -581,7 +581,7 @@ impl View3d {
                 s.center + n * s.radius,
                 [255, 255, 255, 255],
             );
-            let mark = s.radius * 0.025;
+            let mark = s.radius * 0.04;
             for p in &s.photons {
                 cross(&mut v, p.position, mark, palette::verdict(p.verdict));
             }
@@ -784,7 +784,7 @@ impl View3d {
                     .clicked()
             {
                 self.target = sph.center;
-                self.distance = (sph.extent * 5.0).max(self.scene_size * 0.02);
+                self.distance = (sph.extent * 3.5).max(self.scene_size * 0.02);
             }
         });
         let c = |[r, g, b, _]: [u8; 4]| egui::Color32::from_rgb(r, g, b);
