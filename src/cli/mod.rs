@@ -35,6 +35,9 @@ enum Command {
         /// A reference image (EXR) to show the error heat-map and relMSE against.
         #[arg(long)]
         reference: Option<PathBuf>,
+        /// A teaching demo (e.g. scenes/corner.demo) to present full-screen.
+        #[arg(long)]
+        demo: Option<PathBuf>,
     },
 }
 
@@ -44,15 +47,19 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(a)) => render::run(a),
         Some(Command::Info(a)) => info::run(a),
         Some(Command::Compare(a)) => compare::run(a),
-        Some(Command::View { scene, reference }) => view(scene, reference),
+        Some(Command::View {
+            scene,
+            reference,
+            demo,
+        }) => view(scene, reference, demo),
         // No subcommand: the app on the default scene, as `photon view`.
-        None => view(None, None),
+        None => view(None, None, None),
     }
 }
 
 /// Opens the app; without a display it says what to do instead.
-fn view(scene: Option<PathBuf>, reference: Option<PathBuf>) -> Result<()> {
-    photon_app::run(scene, reference).map_err(|e| {
+fn view(scene: Option<PathBuf>, reference: Option<PathBuf>, demo: Option<PathBuf>) -> Result<()> {
+    photon_app::run(scene, reference, demo).map_err(|e| {
         anyhow::anyhow!("{e}\n(no display? `photon render -o out.png` renders without one)")
     })
 }

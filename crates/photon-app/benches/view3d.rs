@@ -43,6 +43,7 @@ fn bench(c: &mut Criterion) {
         &mut RenderStats::default(),
     ));
     let mut view = View3d::default();
+    let (view_world, view_maps) = (world.clone(), maps.clone());
     view.set_world(world);
     view.set_maps(maps);
     view.photons_shown = usize::MAX;
@@ -65,6 +66,51 @@ fn bench(c: &mut Criterion) {
             b.iter(|| gpu.render_to_image(&rs.device, &rs.queue, size, &params, &layers))
         });
     }
+    // Stepping: record the default settings' steps for one pixel over the 10⁶-photon map (done
+    // once per pixel or map change), and a frame with the search step's overlay drawn.
+    let world = view_world.clone();
+    let maps = view_maps.clone();
+    let ins = photon_core::render::inspect::inspect_pixel(&world, &maps, 256, 256, 100, 90);
+    g.bench_function("stepper_record_1e6", |b| {
+        b.iter(|| {
+            photon_app::stepper::record::Recording::new(
+                &world,
+                &maps,
+                3,
+                6,
+                Some(&ins),
+                (256, 256),
+                1,
+                1,
+            )
+        })
+    });
+    let rec = photon_app::stepper::record::Recording::new(
+        &world,
+        &maps,
+        3,
+        6,
+        Some(&ins),
+        (256, 256),
+        1,
+        1,
+    );
+    let timeline = photon_app::stepper::Timeline::new(rec);
+    let mut stepper = photon_app::stepper::ui::Stepper::default();
+    stepper.timeline = Some(timeline);
+    let last_search = stepper
+        .timeline
+        .as_ref()
+        .and_then(|t| t.last_of(photon_app::stepper::Phase::Locate))
+        .expect("search steps");
+    stepper.go(last_search);
+    view.show_photons = true;
+    view.set_step_overlay(Some(&stepper.overlay(view.scene_size())));
+    let (params, layers) = view.frame_data(size);
+    gpu.render_to_image(&rs.device, &rs.queue, size, &params, &layers);
+    g.bench_function("frame_1e6_photons_stepping", |b| {
+        b.iter(|| gpu.render_to_image(&rs.device, &rs.queue, size, &params, &layers))
+    });
     g.finish();
 }
 

@@ -101,6 +101,24 @@ pub struct PhotonApp {
     pub(crate) save_input: String,
     status: Option<String>,
     browser: Option<(Browser, bool)>,
+    /// Stepping through the algorithm.
+    stepper: crate::stepper::ui::Stepper,
+    /// The charts window.
+    charts: crate::charts::Charts,
+    /// The teaching demo being presented, and its current slide.
+    demo: Option<(crate::demo::Demo, usize)>,
+    /// A slide to set up at the next frame.
+    pending_slide: Option<usize>,
+    /// A pixel to inspect once its render's photon maps are there.
+    pending_pixel: Option<(u32, u32)>,
+    /// Focus the 3D view on the gather sphere (true) or go home (false) after that.
+    pending_focus: Option<bool>,
+    /// A stepper phase to jump to once recorded.
+    pending_step: Option<crate::stepper::Phase>,
+    /// Full screen to switch to at the next frame.
+    want_fullscreen: Option<bool>,
+    /// The (recording, step) the 3D overlay shows.
+    step_shown: Option<(u64, usize)>,
     /// Where the (main) image was drawn last frame, and its zoom: pixel (x, y) is at
     /// `min + (x + ½, y + ½) × zoom`.
     image_rect: Option<egui::Rect>,
@@ -160,6 +178,15 @@ impl PhotonApp {
             status: None,
             browser: None,
             image_rect: None,
+            stepper: Default::default(),
+            step_shown: None,
+            charts: Default::default(),
+            demo: None,
+            pending_slide: None,
+            pending_pixel: None,
+            pending_focus: None,
+            pending_step: None,
+            want_fullscreen: None,
         };
         // A scene on the command line wins over the one of the last run.
         let scene = scene.or_else(|| saved.as_ref().and_then(|s| s.scene.clone()));
@@ -226,6 +253,215 @@ impl PhotonApp {
     /// The 3D view's state.
     pub fn view3d(&self) -> &View3d {
         &self.view3d
+    }
+
+    /// The stepper.
+    pub fn stepper(&self) -> &crate::stepper::ui::Stepper {
+        &self.stepper
+    }
+
+    /// Opens a teaching demo: loads its scene and sets up its first slide, full screen.
+    pub fn open_demo(&mut self, path: &Path) {
+        match crate::demo::Demo::load(path) {
+            Ok(d) => {
+                let scene = d.scene.clone();
+                self.load(Some(&scene));
+                if self.error.is_some() {
+                    return;
+                }
+                self.path_input = scene.display().to_string();
+                self.demo = Some((d, 0));
+                self.pending_slide = Some(0);
+                self.want_fullscreen = Some(true);
+                self.started = false;
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// The demo slide shown (index) and the number of slides, while presenting.
+    pub fn demo_slide(&self) -> Option<(usize, usize)> {
+        self.demo.as_ref().map(|(d, i)| (*i, d.slides.len()))
+    }
+
+    /// The comparison shown.
+    pub fn compare(&self) -> Compare {
+        self.compare
+    }
+
+    /// Sets up slide `i` of the demo.
+    fn apply_slide(&mut self, i: usize, ctx: &egui::Context) {
+        use crate::demo::Action;
+        let Some((demo, cur)) = &mut self.demo else {
+            return;
+        };
+        let Some(slide) = demo.slides.get(i).cloned() else {
+            return;
+        };
+        *cur = i;
+        let mut restart = !self.started;
+        for a in slide.actions {
+            match a {
+                Action::Set(name, value) => {
+                    if let Some(s) = &mut self.scene {
+                        let st = &mut s.settings;
+                        let f = value.parse::<f32>().ok();
+                        let n = value.parse::<usize>().ok();
+                        match name.as_str() {
+                            "normal_exclusion" => {
+                                st.normal_exclusion = match value.as_str() {
+                                    "off" => None,
+                                    "on" => Some(0.9),
+                                    _ => f.map(|c| c.clamp(0.0, 1.0)).or(st.normal_exclusion),
+                                }
+                            }
+                            "k" => st.lookup_size = n.unwrap_or(st.lookup_size).max(1),
+                            "radius" => {
+                                st.global_lookup_radius =
+                                    f.filter(|r| *r > 0.0).unwrap_or(st.global_lookup_radius)
+                            }
+                            "filter" => {
+                                st.filter = photon_core::scene::FilterKind::parse(&value)
+                                    .unwrap_or(st.filter)
+                            }
+                            "photons" => st.global_photons = n.unwrap_or(st.global_photons),
+                            "caustic_photons" => {
+                                st.caustic_photons = n.unwrap_or(st.caustic_photons)
+                            }
+                            "spp" => s.spp = n.map_or(s.spp, |n| n.clamp(1, 4096) as u32),
+                            _ => {}
+                        }
+                        restart = true;
+                    }
+                }
+                Action::CompareCornerFix(on) => {
+                    let c = if on { Compare::CornerFix } else { Compare::Off };
+                    if c != self.compare {
+                        self.compare = c;
+                        self.fit = true;
+                        restart = true;
+                    }
+                }
+                Action::SideBySide(on) => {
+                    self.compare_view = if on {
+                        CompareView::SideBySide
+                    } else {
+                        CompareView::Split
+                    };
+                    self.fit = true;
+                }
+                Action::Pixel(x, y) => self.pending_pixel = Some((x, y)),
+                Action::FocusSphere(on) => self.pending_focus = Some(on),
+                Action::Step(p) => {
+                    self.stepper.open = p.is_some();
+                    self.pending_step = p;
+                }
+                Action::KdDepth(d) => self.view3d.kd_depth = d,
+                Action::Paths(n) => self.view3d.paths_shown = n,
+                Action::Photons(n) => self.view3d.photons_shown = n,
+                Action::Colour(c) => self.view3d.photon_color = c,
+            }
+        }
+        if restart {
+            self.start(ctx);
+        }
+    }
+
+    /// The presenter's bar: the slide's title and caption, previous / next, end.
+    fn demo_bar(&mut self, ui: &mut egui::Ui) {
+        let Some((demo, i)) = &self.demo else { return };
+        let (i, n) = (*i, demo.slides.len());
+        let slide = demo.slides[i].clone();
+        let mut go: Option<usize> = None;
+        let mut end = false;
+        let (next, prev, esc) = ui.input(|inp| {
+            (
+                inp.key_pressed(egui::Key::ArrowRight)
+                    || inp.key_pressed(egui::Key::PageDown)
+                    || inp.key_pressed(egui::Key::Space),
+                inp.key_pressed(egui::Key::ArrowLeft) || inp.key_pressed(egui::Key::PageUp),
+                inp.key_pressed(egui::Key::Escape),
+            )
+        });
+        egui::Panel::top("demo").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.label(egui::RichText::new(&slide.title).size(26.0).strong());
+                ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                    if ui.button("end demo").clicked() {
+                        end = true;
+                    }
+                    if ui
+                        .add_enabled(i + 1 < n, egui::Button::new("next >"))
+                        .clicked()
+                    {
+                        go = Some(i + 1);
+                    }
+                    ui.label(format!("{} / {n}", i + 1));
+                    if ui
+                        .add_enabled(i > 0, egui::Button::new("< previous"))
+                        .clicked()
+                    {
+                        go = Some(i - 1);
+                    }
+                });
+            });
+            ui.label(egui::RichText::new(&slide.text).size(17.0));
+        });
+        if next && i + 1 < n {
+            go = Some(i + 1);
+        }
+        if prev && i > 0 {
+            go = Some(i - 1);
+        }
+        if end || esc {
+            self.demo = None;
+            self.want_fullscreen = Some(false);
+        } else if go.is_some() {
+            self.pending_slide = go;
+        }
+    }
+
+    /// Applies what a slide left pending once the render it needs is there.
+    fn apply_pending(&mut self) {
+        if let Some((x, y)) = self.pending_pixel
+            && self.prepared.is_some()
+            && self.main.image.is_some()
+        {
+            self.pending_pixel = None;
+            self.inspect(x, y);
+        }
+        if self.pending_pixel.is_none()
+            && let Some(on) = self.pending_focus
+        {
+            self.pending_focus = None;
+            if on {
+                self.view3d.focus_sphere();
+            } else {
+                self.view3d.home();
+            }
+        }
+        if let Some(p) = self.pending_step
+            && let Some(i) = self.stepper.timeline.as_ref().and_then(|t| t.first_of(p))
+            && self.pending_pixel.is_none()
+        {
+            self.pending_step = None;
+            self.stepper.go(i);
+        }
+    }
+
+    /// The charts.
+    pub fn charts(&self) -> &crate::charts::Charts {
+        &self.charts
+    }
+
+    /// The charts, to change.
+    pub fn charts_mut(&mut self) -> &mut crate::charts::Charts {
+        &mut self.charts
+    }
+
+    /// The stepper, to change.
+    pub fn stepper_mut(&mut self) -> &mut crate::stepper::ui::Stepper {
+        &mut self.stepper
     }
 
     /// The 3D view's state, to change.
@@ -494,10 +730,13 @@ impl PhotonApp {
     }
 
     fn inspect(&mut self, px: u32, py: u32) {
-        let (Some(p), Some(img)) = (&self.prepared, &self.main.image) else {
+        // The film's size, not the image's: right after a restart there is no image yet, but
+        // the inspection must already follow the new settings.
+        let Some(p) = &self.prepared else {
             return;
         };
-        let ins = inspect_pixel(&p.world, &p.maps, img.width, img.height, px, py);
+        let (w, h) = (p.world.scene.film.width, p.world.scene.film.height);
+        let ins = inspect_pixel(&p.world, &p.maps, w, h, px, py);
         let sphere = ins
             .estimates
             .iter()
@@ -614,6 +853,19 @@ impl PhotonApp {
                     .and_then(|p| p.parent().map(Path::to_path_buf))
                     .unwrap_or_else(|| std::env::current_dir().unwrap_or_default());
                 self.browser = Some((Browser::new("Open a scene", &dir, &["xml"]), false));
+            }
+            if ui
+                .button("Demo…")
+                .on_hover_text("present a teaching demo (a .demo file beside a scene)")
+                .clicked()
+            {
+                let dir = std::env::current_dir().unwrap_or_default();
+                let dir = if dir.join("scenes").is_dir() {
+                    dir.join("scenes")
+                } else {
+                    dir
+                };
+                self.browser = Some((Browser::new("Open a teaching demo", &dir, &["demo"]), true));
             }
         });
         if let Some(e) = &self.error {
@@ -1100,8 +1352,14 @@ impl PhotonApp {
     /// Draws the whole UI into `ui` (the eframe app and the UI tests both call this).
     pub fn show(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        if let Some(i) = self.pending_slide.take() {
+            self.apply_slide(i, &ctx);
+        }
         if !self.started {
             self.start(&ctx);
+        }
+        if let Some(f) = self.want_fullscreen.take() {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(f));
         }
         // A file dropped on the window: a scene (.xml) is opened, an image becomes the reference.
         let dropped: Option<PathBuf> = ctx.input(|i| {
@@ -1112,7 +1370,9 @@ impl PhotonApp {
         });
         if let Some(p) = dropped {
             let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
-            if ext.eq_ignore_ascii_case("exr") || ext.eq_ignore_ascii_case("png") {
+            if ext.eq_ignore_ascii_case("demo") {
+                self.open_demo(&p);
+            } else if ext.eq_ignore_ascii_case("exr") || ext.eq_ignore_ascii_case("png") {
                 self.reference_input = p.display().to_string();
                 self.load_reference();
             } else {
@@ -1120,8 +1380,13 @@ impl PhotonApp {
                 self.open(Some(&p), &ctx);
             }
         }
-        if let Some((b, _)) = &mut self.browser {
+        if let Some((b, is_demo)) = &mut self.browser {
+            let is_demo = *is_demo;
             match b.show(&ctx) {
+                Some(Some(p)) if is_demo => {
+                    self.browser = None;
+                    self.open_demo(&p);
+                }
                 Some(Some(p)) => {
                     self.browser = None;
                     self.path_input = p.display().to_string();
@@ -1132,6 +1397,8 @@ impl PhotonApp {
             }
         }
         self.poll(&ctx);
+        self.apply_pending();
+        self.demo_bar(ui);
         egui::Panel::left("settings")
             .default_size(270.0)
             .show(ui, |ui| {
@@ -1145,10 +1412,35 @@ impl PhotonApp {
                 });
         }
         let avail = ui.available_height();
+        self.stepper_window(&ctx);
+        if self.charts.open {
+            if let (Some(p), Some(img)) = (&self.prepared, &self.main.image) {
+                self.charts
+                    .update(&p.world, &p.maps, (img.width, img.height), &ctx);
+            }
+            let mut open = true;
+            egui::Window::new("Charts")
+                .open(&mut open)
+                .default_width(420.0)
+                .default_pos([860.0, 40.0])
+                .vscroll(true)
+                .show(&ctx, |ui| self.charts.ui(ui));
+            self.charts.open = open;
+        }
         egui::Panel::bottom("view3d")
             .resizable(true)
             .default_size((avail * 0.58).max(200.0))
             .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    ui.toggle_value(&mut self.stepper.open, "Step through…")
+                        .on_hover_text(
+                            "the algorithm one photon, one split, one candidate at a time",
+                        );
+                    ui.toggle_value(&mut self.charts.open, "Charts…")
+                        .on_hover_text(
+                            "photon power, photons per bounce, gather radii, speed against error",
+                        );
+                });
                 self.view3d.controls(ui);
                 let size = ui.available_size().max(egui::vec2(64.0, 64.0));
                 if self.has_3d {
@@ -1158,6 +1450,49 @@ impl PhotonApp {
                 }
             });
         egui::CentralPanel::default().show(ui, |ui| self.image_panel(ui));
+    }
+
+    /// The stepper window, and keeping its recording and 3D overlay up to date.
+    fn stepper_window(&mut self, ctx: &egui::Context) {
+        if !self.stepper.open {
+            if self.stepper.timeline.is_some() {
+                self.view3d.set_step_overlay(None);
+                self.stepper.timeline = None;
+                self.stepper.rerecord();
+                self.step_shown = None;
+            }
+            return;
+        }
+        if let (Some(p), Some(img)) = (&self.prepared, &self.main.image) {
+            self.stepper.update(
+                &p.world,
+                &p.maps,
+                self.inspection.as_ref(),
+                (img.width, img.height),
+            );
+        }
+        let mut open = true;
+        egui::Window::new("Step through the algorithm")
+            .open(&mut open)
+            .default_width(560.0)
+            .default_pos([300.0, 60.0])
+            .show(ctx, |ui| {
+                self.stepper.ui(ui);
+            });
+        if !open {
+            self.stepper.open = false;
+        }
+        let dt = ctx.input(|i| i.stable_dt).min(0.1);
+        self.stepper.tick(dt);
+        if self.stepper.playing {
+            ctx.request_repaint();
+        }
+        let shown = (self.stepper.generation, self.stepper.index);
+        if self.step_shown != Some(shown) {
+            self.step_shown = Some(shown);
+            let v = self.stepper.overlay(self.view3d.scene_size());
+            self.view3d.set_step_overlay(Some(&v));
+        }
     }
 
     /// The settings to keep for the next run.

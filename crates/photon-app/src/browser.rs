@@ -68,7 +68,7 @@ impl Browser {
             .default_size([420.0, 360.0])
             .show(ctx, |ui| {
                 ui.horizontal(|ui| {
-                    if ui.button("⬆ up").clicked()
+                    if ui.button("up").clicked()
                         && let Some(p) = self.dir.parent()
                     {
                         go = Some(p.to_path_buf());
@@ -82,7 +82,7 @@ impl Browser {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     for (name, path, is_dir) in &self.entries {
                         let label = if *is_dir {
-                            format!("📁 {name}")
+                            format!("{name}/")
                         } else {
                             name.clone()
                         };

@@ -9,7 +9,10 @@
 
 mod app;
 mod browser;
+pub mod charts;
+pub mod demo;
 pub mod persist;
+pub mod stepper;
 pub mod view3d;
 pub mod worker;
 
@@ -18,8 +21,12 @@ pub use app::{Compare, CompareView, PhotonApp, heat_map};
 use std::path::PathBuf;
 
 /// Opens the app window on `scene` (the built-in default scene if `None`), with `reference`
-/// as the image to compare against if given.
-pub fn run(scene: Option<PathBuf>, reference: Option<PathBuf>) -> Result<(), String> {
+/// as the image to compare against and `demo` as the teaching demo to present, if given.
+pub fn run(
+    scene: Option<PathBuf>,
+    reference: Option<PathBuf>,
+    demo: Option<PathBuf>,
+) -> Result<(), String> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -33,6 +40,9 @@ pub fn run(scene: Option<PathBuf>, reference: Option<PathBuf>) -> Result<(), Str
             let mut app = PhotonApp::new(cc, scene);
             if let Some(r) = reference {
                 app.set_reference(&r);
+            }
+            if let Some(d) = demo {
+                app.open_demo(&d);
             }
             Ok(Box::new(app))
         }),

@@ -255,3 +255,221 @@ fn a_bad_scene_shows_its_location_and_the_app_keeps_working() {
     wait(&mut h);
     assert!(h.state().images().0.is_some());
 }
+
+// ---- The stepper -------------------------------------------------------------------------
+
+use photon_app::stepper::record::{PathEvent, record_path};
+use photon_app::stepper::{Phase, Shown};
+
+fn open_stepper(h: &mut Harness<'_, PhotonApp>) {
+    h.get_by_label("Step through…").click();
+    h.run();
+    assert!(!h.state().stepper().is_empty(), "nothing recorded");
+}
+
+fn current(h: &Harness<'_, PhotonApp>) -> (Phase, Shown, String) {
+    let s = h.state().stepper().current().expect("a step").clone();
+    (s.phase, s.shown, s.text)
+}
+
+fn fmt3(v: glam::Vec3) -> String {
+    format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z)
+}
+
+#[test]
+fn stepping_three_photons_follows_the_cores_paths() {
+    let mut h = harness();
+    wait(&mut h);
+    open_stepper(&mut h);
+    // The core's own record of the first three paths, made here independently of the app.
+    let world = h.state().prepared().unwrap().0.clone();
+    let paths: Vec<Vec<PathEvent>> = (0..3)
+        .map(|p| record_path(&world, MapKind::Global, p))
+        .collect();
+    let total: usize = paths.iter().map(Vec::len).sum();
+    let mut seen = 0;
+    loop {
+        let (phase, shown, text) = current(&h);
+        if !matches!(phase, Phase::Emit | Phase::Trace | Phase::Store) {
+            break;
+        }
+        let Shown::Path { path, event } = shown else {
+            panic!("a path step shows {shown:?}")
+        };
+        let expected = &paths[path][event];
+        match expected {
+            PathEvent::Emit { origin, .. } => {
+                assert_eq!(phase, Phase::Emit);
+                assert!(text.contains(&fmt3(*origin)), "{text}");
+            }
+            PathEvent::Bounce { point, event } => {
+                assert_eq!(phase, Phase::Trace);
+                let word = match event {
+                    photon_core::observe::BounceEvent::Diffuse => "diffusely",
+                    photon_core::observe::BounceEvent::Reflect => "reflected",
+                    photon_core::observe::BounceEvent::Refract => "refracted",
+                    photon_core::observe::BounceEvent::Absorb => "absorbed",
+                    photon_core::observe::BounceEvent::Escape => "leaves the scene",
+                    _ => "",
+                };
+                assert!(text.contains(word), "{event:?}: {text}");
+                if *event != photon_core::observe::BounceEvent::Escape {
+                    assert!(text.contains(&fmt3(*point)), "{text}");
+                }
+            }
+            PathEvent::Decide { .. } => {
+                assert_eq!(phase, Phase::Trace);
+                assert!(text.contains("u = "), "{text}");
+            }
+            PathEvent::Store { photon, .. } => {
+                assert_eq!(phase, Phase::Store);
+                assert!(text.contains(&fmt3(photon.pos())), "{text}");
+            }
+        }
+        seen += 1;
+        h.get_by_label("step >").click();
+        h.run();
+    }
+    assert_eq!(seen, total, "every event of the three paths was a step");
+}
+
+#[test]
+fn stepping_the_build_three_levels_draws_the_trees_cells() {
+    let mut h = harness();
+    wait(&mut h);
+    open_stepper(&mut h);
+    h.get_by_label("balance").click();
+    h.run();
+    for _ in 0..7 {
+        h.get_by_label("step >").click();
+        h.run();
+    }
+    let drawn = h.state().stepper().drawn_cells();
+    let maps = h.state().prepared().unwrap().1.clone();
+    let tree = &maps
+        .global
+        .as_ref()
+        .unwrap()
+        .part(PathKind::Indirect)
+        .unwrap()
+        .tree;
+    let expected: Vec<_> = tree
+        .cells(2)
+        .into_iter()
+        .filter(|c| c.split.is_some())
+        .collect();
+    assert_eq!(expected.len(), 7);
+    assert_eq!(drawn, expected);
+    snapshot(&mut h, "stepper_balance");
+}
+
+#[test]
+fn stepping_a_search_to_the_end_finds_the_brute_force_k_nearest() {
+    let mut h = harness();
+    wait(&mut h);
+    let rect = h.state().image_rect().unwrap();
+    let zoom = h.state().zoom();
+    click_at(&mut h, rect.min + egui::vec2(100.5, 90.5) * zoom);
+    open_stepper(&mut h);
+    h.get_by_label("locate").click();
+    h.run();
+    h.get_by_label("end of phase >|").click();
+    h.run();
+    let (phase, _, text) = current(&h);
+    assert_eq!(phase, Phase::Locate);
+    assert!(text.starts_with("Done:"), "{text}");
+    let (found, _) = h.state().stepper().candidates();
+    // Brute force over every indirect photon, with the same question.
+    let q = h
+        .state()
+        .stepper()
+        .timeline
+        .as_ref()
+        .unwrap()
+        .recording
+        .pixel
+        .as_ref()
+        .unwrap()
+        .query;
+    let maps = h.state().prepared().unwrap().1.clone();
+    let map = maps.global.as_ref().unwrap();
+    let part = map.part(PathKind::Indirect).unwrap();
+    let mut all: Vec<(usize, f32)> = (0..part.tree.len())
+        .map(|i| (i, part.tree.photon(i)))
+        .filter(|(_, ph)| q.admit(ph).is_ok())
+        .map(|(i, ph)| (i + part.offset as usize, ph.pos().distance_squared(q.p)))
+        .filter(|(_, d2)| *d2 < q.max_d2)
+        .collect();
+    all.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+    all.truncate(q.k);
+    let ids = |v: &[(usize, f32)]| {
+        let mut v: Vec<usize> = v.iter().map(|x| x.0).collect();
+        v.sort_unstable();
+        v
+    };
+    assert_eq!(found.len(), q.k);
+    assert_eq!(ids(&found), ids(&all));
+    snapshot(&mut h, "stepper_locate");
+}
+
+#[test]
+fn the_corner_demo_walks_from_the_artefact_to_the_fix() {
+    let demo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/corner.demo");
+    let mut h = harness();
+    h.state_mut().open_demo(&demo);
+    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    // Fewer photons and samples, as for the default scene above.
+    let s = h.state_mut().scene_mut().unwrap();
+    s.settings.global_photons = 50_000;
+    s.spp = 2;
+    wait(&mut h);
+    assert_eq!(h.state_mut().demo_slide(), Some((0, 6)));
+    let fix = |h: &mut Harness<'_, PhotonApp>| {
+        h.state_mut().scene_mut().unwrap().settings.normal_exclusion
+    };
+    assert_eq!(fix(&mut h), None, "the first slide shows the artefact");
+    h.get_by_label("The corner problem");
+    h.get_by_label("next >").click();
+    wait(&mut h);
+    let ins = h
+        .state()
+        .inspection()
+        .expect("slide 2 selects a pixel")
+        .clone();
+    assert_eq!(ins.pixel, (124, 75));
+    let global = ins
+        .estimates
+        .iter()
+        .find(|e| e.map == MapKind::Global)
+        .unwrap();
+    assert_eq!(
+        global.sphere.count(Verdict::NormalDisagrees),
+        0,
+        "no fix yet"
+    );
+    for _ in 0..2 {
+        h.get_by_label("next >").click();
+        wait(&mut h);
+    }
+    assert_eq!(h.state_mut().demo_slide(), Some((3, 6)));
+    assert_eq!(fix(&mut h), Some(0.9));
+    let ins = h.state().inspection().unwrap().clone();
+    let global = ins
+        .estimates
+        .iter()
+        .find(|e| e.map == MapKind::Global)
+        .unwrap();
+    assert!(
+        global.sphere.count(Verdict::NormalDisagrees) > 0,
+        "with the fix, the other wall's photons are rejected"
+    );
+    h.get_by_label("next >").click();
+    wait(&mut h);
+    assert_eq!(h.state().compare(), photon_app::Compare::CornerFix);
+    let (a, b) = h.state().images();
+    assert_ne!(a.unwrap().data, b.unwrap().data);
+    snapshot(&mut h, "demo_before_after");
+    h.get_by_label("end demo").click();
+    h.run();
+    assert_eq!(h.state_mut().demo_slide(), None);
+}

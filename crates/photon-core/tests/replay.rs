@@ -50,7 +50,7 @@ impl Observer for Recorder {
     fn visit(&self, node: usize, d2: f32) {
         self.0.lock().unwrap().push(Event::Visit { node, d2 });
     }
-    fn prune(&self, node: usize, plane_d2: f32, r2: f32) {
+    fn prune(&self, node: usize, _len: usize, plane_d2: f32, r2: f32) {
         self.0
             .lock()
             .unwrap()

@@ -268,6 +268,7 @@ pub struct View3d {
     kd: Option<Layer>,
     kd_key: (u32, usize, Option<Vec3>),
     sphere_layer: Option<Layer>,
+    step_layer: Option<Layer>,
     /// Split planes drawn per depth (for the label and tests).
     pub kd_planes_per_level: Vec<usize>,
 }
@@ -306,6 +307,7 @@ impl Default for View3d {
             kd: None,
             kd_key: (u32::MAX, 0, None),
             sphere_layer: None,
+            step_layer: None,
             kd_planes_per_level: Vec::new(),
         }
     }
@@ -592,6 +594,29 @@ impl View3d {
         self.kd_key.0 = u32::MAX;
     }
 
+    /// Orbits around the gather sphere, close up (if one is shown).
+    pub fn focus_sphere(&mut self) {
+        if let Some(sph) = &self.sphere {
+            self.target = sph.center;
+            self.distance = (sph.extent * 3.5).max(self.scene_size * 0.02);
+        }
+    }
+
+    /// Back to the starting view.
+    pub fn home(&mut self) {
+        (self.target, self.yaw, self.pitch, self.distance) = self.home;
+    }
+
+    /// Shows what the stepper's current step draws (over everything), or nothing.
+    pub fn set_step_overlay(&mut self, lines: Option<&[FlatVertex]>) {
+        self.step_layer = lines.map(|v| layer("step", LayerKind::LinesOnTop, v));
+    }
+
+    /// The scene's size (its bounding box's diagonal).
+    pub fn scene_size(&self) -> f32 {
+        self.scene_size
+    }
+
     /// Photons in the maps.
     pub fn photon_total(&self) -> usize {
         self.photon_total
@@ -777,14 +802,13 @@ impl View3d {
                     });
             }
             ui.checkbox(&mut self.show_sphere, "gather sphere");
-            if let Some(sph) = &self.sphere
+            if self.sphere.is_some()
                 && ui
                     .button("focus sphere")
                     .on_hover_text("orbit around the gather sphere, close up")
                     .clicked()
             {
-                self.target = sph.center;
-                self.distance = (sph.extent * 3.5).max(self.scene_size * 0.02);
+                self.focus_sphere();
             }
         });
         let c = |[r, g, b, _]: [u8; 4]| egui::Color32::from_rgb(r, g, b);
@@ -879,6 +903,7 @@ impl View3d {
         if self.show_sphere {
             layers.extend(self.sphere_layer.iter().cloned());
         }
+        layers.extend(self.step_layer.iter().cloned());
         let aspect = size[0] as f32 / size[1].max(1) as f32;
         let params = FrameParams {
             view_proj: self.view_proj(aspect),

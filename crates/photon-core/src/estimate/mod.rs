@@ -8,7 +8,7 @@
 pub mod filter;
 
 use crate::bsdf::Bsdf;
-use crate::kdtree::NearestPhotons;
+use crate::kdtree::{Nearest, NearestPhotons};
 use crate::math::{Frame, Rgb};
 use crate::observe::{Observer, Rejection};
 use crate::photon::{PathKind, Photon, PhotonMap, encode_normal_code};
@@ -136,9 +136,26 @@ pub fn estimate_radiance<O: Observer>(
 ) -> Rgb {
     gather_with_hint(map, q, obs, scratch, hint);
     if scratch.is_empty() {
-        observe!(obs.estimate(q.p, q.max_d2, 0, Rgb::ZERO));
+        observe!(obs.estimate(map.kind, q.p, q.max_d2, 0, Rgb::ZERO));
         return Rgb::ZERO;
     }
+    let (value, r2) = radiance_of_gathered(map, bsdf, q, scratch, |_, _, _| {});
+    observe!(obs.estimate(map.kind, q.p, r2, scratch.len(), value));
+    value
+}
+
+/// The estimate over the photons `scratch` gathered: `Σ f_r Φ_p w_p / (N_w π r²)`, calling
+/// `each(found, photon, weight)` for every gathered photon (weight 0 for one arriving from
+/// behind). [`estimate_radiance`] and [`explain_radiance`] share it, so the debugger's
+/// breakdown is the estimate's own arithmetic. Returns the value and r².
+#[inline]
+fn radiance_of_gathered(
+    map: &PhotonMap,
+    bsdf: &Bsdf,
+    q: &GatherQuery,
+    scratch: &NearestPhotons,
+    mut each: impl FnMut(&Nearest, &Photon, f32),
+) -> (Rgb, f32) {
     let r2 = scratch.gather_r2(q.max_d2);
     // The diffuse part of every BSDF here is constant over the front hemisphere, so photons
     // only need a side test and the BRDF is applied once to the filtered sum of power.
@@ -148,13 +165,81 @@ pub fn estimate_radiance<O: Observer>(
     for found in &scratch.found_unsorted {
         let ph = map.photon(found.index);
         if ph.arrives_from_front(q.n) {
-            sum += ph.power() * filter::weight(q.filter, found.d2, r2);
+            let w = filter::weight(q.filter, found.d2, r2);
+            sum += ph.power() * w;
+            each(found, &ph, w);
+        } else {
+            each(found, &ph, 0.0);
         }
     }
     let sum = sum * f;
     let value = sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2));
-    observe!(obs.estimate(q.p, r2, scratch.len(), value));
-    value
+    (value, r2)
+}
+
+/// One gathered photon's term in an estimate.
+#[derive(Clone, Copy, Debug)]
+pub struct Term {
+    /// Its index in the map.
+    pub index: u32,
+    /// Squared distance to the query point.
+    pub d2: f32,
+    /// Its power Φ_p (before the map's 1 / emitted scale).
+    pub power: Rgb,
+    /// The filter weight w_p (0 if it arrives from behind the surface).
+    pub weight: f32,
+}
+
+/// An estimate worked out term by term, for the debugger's Estimate step.
+#[derive(Clone, Debug, Default)]
+pub struct EstimateBreakdown {
+    /// The gathered photons, nearest first.
+    pub terms: Vec<Term>,
+    /// The squared gather radius r².
+    pub r2: f32,
+    /// The diffuse BRDF f_r at the point.
+    pub brdf: Rgb,
+    /// The filter's normalisation N_w (1 without a filter).
+    pub normalization: f32,
+    /// The map's power scale (1 / photons emitted).
+    pub power_scale: f32,
+    /// Σ Φ_p w_p over the terms.
+    pub weighted_power: Rgb,
+    /// The estimate: brdf × weighted_power × power_scale / (N_w π r²), exactly
+    /// [`estimate_radiance`]'s value.
+    pub value: Rgb,
+}
+
+/// [`estimate_radiance`] with every term recorded (no radius hint: the full search).
+pub fn explain_radiance(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery) -> EstimateBreakdown {
+    let mut scratch = NearestPhotons::new(q.k);
+    gather(map, q, &crate::observe::NoObserver, &mut scratch);
+    let frame = Frame::from_normal(q.n);
+    let mut out = EstimateBreakdown {
+        brdf: bsdf.eval_diffuse(frame.to_local(q.wo), glam::Vec3::Z),
+        normalization: filter::normalization(q.filter),
+        power_scale: map.power_scale,
+        ..Default::default()
+    };
+    if scratch.is_empty() {
+        out.r2 = q.max_d2;
+        return out;
+    }
+    let mut terms = Vec::with_capacity(scratch.len());
+    let (value, r2) = radiance_of_gathered(map, bsdf, q, &scratch, |f, ph, w| {
+        terms.push(Term {
+            index: f.index,
+            d2: f.d2,
+            power: ph.power(),
+            weight: w,
+        });
+    });
+    out.weighted_power = terms.iter().map(|t| t.power * t.weight).sum();
+    terms.sort_by(|a, b| a.d2.total_cmp(&b.d2).then(a.index.cmp(&b.index)));
+    out.terms = terms;
+    out.r2 = r2;
+    out.value = value;
+    out
 }
 
 /// What an estimate made of one photon near the query point: the gather sphere's colours.

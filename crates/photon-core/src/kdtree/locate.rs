@@ -221,7 +221,12 @@ impl KdTree {
                         stack[sp] = (far.0 as u32, far.1 as u32, delta * delta);
                         sp += 1;
                     } else {
-                        observe!(obs.prune(far.0 + index_offset as usize, delta * delta, r2));
+                        observe!(obs.prune(
+                            far.0 + index_offset as usize,
+                            far.1 - far.0,
+                            delta * delta,
+                            r2
+                        ));
                     }
                 }
                 (lo, hi) = near;
@@ -237,7 +242,12 @@ impl KdTree {
                     (lo, hi) = (f_lo as usize, f_hi as usize);
                     break;
                 }
-                observe!(obs.prune(f_lo as usize + index_offset as usize, plane_d2, r2));
+                observe!(obs.prune(
+                    f_lo as usize + index_offset as usize,
+                    (f_hi - f_lo) as usize,
+                    plane_d2,
+                    r2
+                ));
             }
         }
     }

@@ -122,6 +122,39 @@ impl KdTree {
         }
         out
     }
+
+    /// The cell of the subtree over index range `range` (as a search's prune reports it), found
+    /// by descending from the root; `None` if no subtree has exactly that range.
+    pub fn cell_of(&self, range: (usize, usize)) -> Option<KdCell> {
+        let (mut lo, mut hi, mut bounds, mut depth) = (0usize, self.len(), self.bounds, 0u32);
+        loop {
+            let n = hi - lo;
+            let split = (n > BUCKET).then(|| {
+                let m = lo + left_subtree_size(n);
+                let ph = self.photon(m);
+                (ph.axis(), ph.position[ph.axis()], m)
+            });
+            if (lo, hi) == range {
+                return Some(KdCell {
+                    depth,
+                    range,
+                    bounds,
+                    split,
+                });
+            }
+            let (axis, value, m) = split?;
+            if range.1 <= m {
+                hi = m;
+                bounds.1[axis] = value;
+            } else if range.0 > m {
+                lo = m + 1;
+                bounds.0[axis] = value;
+            } else {
+                return None;
+            }
+            depth += 1;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -170,6 +203,11 @@ mod tests {
         }
         // Deep enough to reach every bucket: medians and buckets account for every photon.
         assert_eq!(leaves + medians, tree.len());
+        // Every cell is found again from its range alone.
+        for c in cells.iter().step_by(7) {
+            assert_eq!(tree.cell_of(c.range), Some(*c));
+        }
+        assert_eq!(tree.cell_of((1, 3)), None);
         let per_level = |d| cells.iter().filter(|c| c.depth == d).count();
         assert_eq!((per_level(0), per_level(1), per_level(2)), (1, 2, 4));
     }

@@ -29,6 +29,32 @@ pub enum BounceEvent {
     MaxDepth,
 }
 
+/// A random choice on a photon's path: its probabilities and the uniform number drawn, so a
+/// debugger can show why the path went where it went.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Decision {
+    /// Russian roulette at a diffuse or Phong surface: with `u` < `diffuse` the photon goes on
+    /// diffusely, with `u` < `diffuse + glossy` glossily, otherwise it is absorbed.
+    Roulette {
+        /// Probability of a diffuse bounce (the mean diffuse albedo).
+        diffuse: f32,
+        /// Probability of a glossy bounce (the mean specular albedo of a Phong surface).
+        glossy: f32,
+        /// The uniform draw in [0, 1).
+        u: f32,
+    },
+    /// Fresnel at a glass surface: with `u` < `reflectance` the photon is reflected, otherwise
+    /// refracted.
+    Fresnel {
+        /// Fresnel reflectance for this angle (1 under total internal reflection).
+        reflectance: f32,
+        /// The uniform draw in [0, 1).
+        u: f32,
+        /// No refracted direction exists: every photon is reflected.
+        total_internal: bool,
+    },
+}
+
 /// Why a photon inside the gather sphere was not used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Rejection {
@@ -45,6 +71,9 @@ pub trait Observer: Sync {
     fn emit(&self, _path: u64, _light: usize, _origin: Vec3, _dir: Vec3, _power: Rgb) {}
     /// Photon path `path` reached `point` and `event` happened there.
     fn bounce(&self, _path: u64, _point: Vec3, _event: BounceEvent) {}
+    /// Photon path `path` made a random choice at `point` (reported before the `bounce` it led
+    /// to).
+    fn decide(&self, _path: u64, _point: Vec3, _decision: Decision) {}
     /// Photon path `path` stored `photon` in map `map`.
     fn store(&self, _path: u64, _map: MapKind, _photon: &Photon) {}
     /// The kd-tree build put the median `median` at index `node`, splitting on `axis` the
@@ -52,16 +81,17 @@ pub trait Observer: Sync {
     fn split(&self, _node: usize, _axis: usize, _median: Vec3, _bounds: (Vec3, Vec3)) {}
     /// A query visited the photon at index `node` (map-wide), at squared distance `d2`.
     fn visit(&self, _node: usize, _d2: f32) {}
-    /// A query skipped the subtree whose run starts at index `node`: its splitting plane is
-    /// `plane_d2` away, beyond the current search radius `r2`.
-    fn prune(&self, _node: usize, _plane_d2: f32, _r2: f32) {}
+    /// A query skipped the subtree of `len` photons whose run starts at index `node`: its
+    /// splitting plane is `plane_d2` away, beyond the current search radius `r2`.
+    fn prune(&self, _node: usize, _len: usize, _plane_d2: f32, _r2: f32) {}
     /// A query took the photon at `node` as a candidate; the search radius is now `r2` (it
     /// shrinks when the candidate buffer is cut back to the k nearest).
     fn accept(&self, _node: usize, _d2: f32, _r2: f32) {}
     /// A query found the photon at `node` inside its radius but did not use it.
     fn reject(&self, _node: usize, _reason: Rejection) {}
-    /// A radiance estimate at `point` used `count` photons in radius² `r2` and gave `value`.
-    fn estimate(&self, _point: Vec3, _r2: f32, _count: usize, _value: Rgb) {}
+    /// A radiance estimate from map `map` at `point` used `count` photons in radius² `r2` and
+    /// gave `value`.
+    fn estimate(&self, _map: MapKind, _point: Vec3, _r2: f32, _count: usize, _value: Rgb) {}
 }
 
 /// The observer of headless runs: nothing, compiled away.
@@ -106,7 +136,7 @@ impl Observer for CountingObserver {
     fn visit(&self, _: usize, _: f32) {
         self.bump(4)
     }
-    fn prune(&self, _: usize, _: f32, _: f32) {
+    fn prune(&self, _: usize, _: usize, _: f32, _: f32) {
         self.bump(5)
     }
     fn accept(&self, _: usize, _: f32, _: f32) {
@@ -115,7 +145,7 @@ impl Observer for CountingObserver {
     fn reject(&self, _: usize, _: Rejection) {
         self.bump(7)
     }
-    fn estimate(&self, _: Vec3, _: f32, _: usize, _: Rgb) {
+    fn estimate(&self, _: MapKind, _: Vec3, _: f32, _: usize, _: Rgb) {
         self.bump(8)
     }
 }

@@ -7,10 +7,10 @@
 use super::emit::emit;
 use super::map::MapKind;
 use super::record::{PathKind, Photon};
-use crate::bsdf::{BsdfSample, Mode};
+use crate::bsdf::{BsdfKind, BsdfSample, Mode, fresnel_dielectric};
 use crate::geometry::{Ray, offset_ray_origin};
 use crate::math::{Frame, Rng, sample_cosine_hemisphere};
-use crate::observe::{BounceEvent, Observer};
+use crate::observe::{BounceEvent, Decision, Observer};
 use crate::scene::PhotonSettings;
 use crate::world::World;
 
@@ -86,6 +86,15 @@ pub fn trace<O: Observer>(
             let (pd, ps) = (kd.element_sum() / 3.0, ks.element_sum() / 3.0);
             let u = rng.next_f32();
             let uv = rng.next_2d();
+            observe!(obs.decide(
+                path,
+                hit.p,
+                Decision::Roulette {
+                    diffuse: pd,
+                    glossy: ps,
+                    u
+                }
+            ));
             if u < pd {
                 // Cosine-distributed on the side the photon arrived from.
                 let mut wi = sample_cosine_hemisphere(uv);
@@ -111,7 +120,23 @@ pub fn trace<O: Observer>(
                 (None, BounceEvent::Absorb)
             }
         } else {
-            let s = bsdf.sample(wo, rng.next_2d(), Mode::Power);
+            let u = rng.next_2d();
+            if let BsdfKind::Dielectric { eta } = bsdf.kind {
+                // The same reflectance the sampler compares `u.x` with.
+                observe!({
+                    let (reflectance, _, _) = fresnel_dielectric(wo.z, eta);
+                    obs.decide(
+                        path,
+                        hit.p,
+                        Decision::Fresnel {
+                            reflectance,
+                            u: u.x,
+                            total_internal: reflectance >= 1.0,
+                        },
+                    )
+                });
+            }
+            let s = bsdf.sample(wo, u, Mode::Power);
             let ev = match &s {
                 Some(s) if s.transmitted => BounceEvent::Refract,
                 Some(s) if s.specular => BounceEvent::Reflect,

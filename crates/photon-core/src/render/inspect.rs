@@ -2,7 +2,7 @@
 //! inspector. It runs the same estimate code as the render, with a counting observer.
 
 use super::CameraRays;
-use super::shade::Shader;
+use super::shade::{ShadeScratch, Shader};
 use crate::bsdf::{BsdfKind, dielectric_split};
 use crate::estimate::{GatherQuery, GatherSphere, classify_gather, estimate_radiance};
 use crate::geometry::{Ray, offset_ray_origin};
@@ -10,7 +10,7 @@ use crate::kdtree::NearestPhotons;
 use crate::math::{Frame, Rgb, Rng};
 use crate::observe::{CountingObserver, NoObserver};
 use crate::photon::{MapKind, PathKind, PhotonMap, PhotonMaps};
-use crate::scene::FilterKind;
+use crate::scene::{Component, FilterKind};
 use crate::world::World;
 use glam::Vec3;
 
@@ -21,6 +21,10 @@ pub struct HitReport {
     pub point: Vec3,
     /// The shape's name.
     pub shape: String,
+    /// The shape's index in the scene.
+    pub shape_index: u32,
+    /// Direction toward where the eye ray came from.
+    pub wo: Vec3,
     /// The material kind.
     pub material: &'static str,
     /// What the eye pass did there: "reflect", "refract" or "shade".
@@ -118,6 +122,8 @@ pub fn inspect_pixel(
             report.hits.push(HitReport {
                 point: hit.p,
                 shape,
+                shape_index: hit.shape,
+                wo: -ray.dir,
                 material: material_name(&bsdf.kind),
                 event,
             });
@@ -132,6 +138,8 @@ pub fn inspect_pixel(
         report.hits.push(HitReport {
             point: hit.p,
             shape,
+            shape_index: hit.shape,
+            wo: -ray.dir,
             material: material_name(&bsdf.kind),
             event: "shade",
         });
@@ -223,4 +231,51 @@ pub fn inspect_pixel(
         break;
     }
     report
+}
+
+/// The value of pixel `(px, py)` of a `width × height` image in each component (all, direct,
+/// specular, caustic, indirect), over `spp` samples drawn exactly as the eye pass with eye seed
+/// `seed` draws them, averaged within the pixel (the film's pixel filter, which also spreads
+/// samples into neighbours, is left out). The components add up to "all".
+pub fn pixel_components(
+    world: &World,
+    maps: &PhotonMaps,
+    width: u32,
+    height: u32,
+    (px, py): (u32, u32),
+    spp: u32,
+    seed: u64,
+) -> Vec<(Component, Rgb)> {
+    let camera = CameraRays::new(&world.scene.camera, width, height);
+    let shader = Shader {
+        world,
+        maps,
+        settings: &world.scene.settings,
+        obs: &NoObserver,
+    };
+    let spp = spp.max(1);
+    let mut scratch = ShadeScratch::new(world.scene.settings.lookup_size);
+    [
+        Component::All,
+        Component::Direct,
+        Component::Specular,
+        Component::Caustic,
+        Component::Indirect,
+    ]
+    .into_iter()
+    .map(|c| {
+        let mut rng = Rng::stream(seed, 3, py as u64 * width as u64 + px as u64);
+        scratch.hints = [0.0; 2];
+        let mut sum = Rgb::ZERO;
+        for s in 0..spp {
+            let (x, y) = super::sample_position(px, py, s, spp, &mut rng);
+            let l = shader.li(&camera.ray(x, y), 0, c, true, &mut rng, &mut scratch);
+            // The eye pass's guard: a NaN, infinite or negative sample counts as black.
+            if l.is_finite() && l.min_element() >= 0.0 {
+                sum += l;
+            }
+        }
+        (c, sum / spp as f32)
+    })
+    .collect()
 }

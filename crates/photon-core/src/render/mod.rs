@@ -177,8 +177,6 @@ pub fn eye_pass_seeded<O: Observer>(
     let done = AtomicU64::new(0);
     progress.begin("render", tiles.len() as u64);
     let spp = opts.spp.max(1);
-    let strata = (spp as f64).sqrt() as u32;
-    let stratified = strata * strata == spp;
     let films: Vec<TileFilm> = tiles
         .par_iter()
         .map(|&(x0, y0)| {
@@ -190,16 +188,7 @@ pub fn eye_pass_seeded<O: Observer>(
                 for px in x0..x1 {
                     let mut rng = Rng::stream(seed, 3, py as u64 * w as u64 + px as u64);
                     for s in 0..spp {
-                        let j = rng.next_2d();
-                        let (ox, oy) = if stratified {
-                            (
-                                ((s % strata) as f32 + j.x) / strata as f32,
-                                ((s / strata) as f32 + j.y) / strata as f32,
-                            )
-                        } else {
-                            (j.x, j.y)
-                        };
-                        let (x, y) = (px as f32 + ox, py as f32 + oy);
+                        let (x, y) = sample_position(px, py, s, spp, &mut rng);
                         let l = shader.li(
                             &camera.ray(x, y),
                             0,
@@ -232,6 +221,22 @@ pub fn eye_pass_seeded<O: Observer>(
     stats.nan_count += nan.load(Ordering::Relaxed);
     stats.render_s = t0.elapsed().as_secs_f64();
     resolve(&sum, &weight, w, h)
+}
+
+/// Where sample `s` of `spp` in pixel `(px, py)` lies, drawing its jitter from `rng` (the pixel's
+/// eye-pass stream): stratified on a √spp × √spp grid when spp is a square, jittered otherwise.
+pub(crate) fn sample_position(px: u32, py: u32, s: u32, spp: u32, rng: &mut Rng) -> (f32, f32) {
+    let strata = (spp as f64).sqrt() as u32;
+    let j = rng.next_2d();
+    let (ox, oy) = if strata * strata == spp {
+        (
+            ((s % strata) as f32 + j.x) / strata as f32,
+            ((s / strata) as f32 + j.y) / strata as f32,
+        )
+    } else {
+        (j.x, j.y)
+    };
+    (px as f32 + ox, py as f32 + oy)
 }
 
 /// Both passes: the photon maps, then the image.

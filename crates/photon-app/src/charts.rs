@@ -1,0 +1,427 @@
+//! Charts of the photon maps and the estimate (egui_plot): photon power, photons per bounce,
+//! gather radii over the image, and speed against error from a sweep CSV.
+
+use egui_plot::{Bar, BarChart, Legend, Line, Plot, PlotPoints, Points};
+use photon_core::World;
+use photon_core::math::{Rgb, luminance};
+use photon_core::observe::Observer;
+use photon_core::photon::{MapKind, PhotonMap, PhotonMaps};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass_seeded};
+use photon_core::scene::Component;
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc::{Receiver, channel};
+
+/// Radius histogram bins (over 0 … the largest radius).
+const RADIUS_BINS: usize = 40;
+/// Power histogram bins (over the decades the photons span).
+const POWER_BINS: usize = 40;
+
+/// A histogram: bin centres and counts.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Histogram {
+    /// Bin centres.
+    pub x: Vec<f64>,
+    /// Counts.
+    pub count: Vec<u64>,
+    /// Bin width.
+    pub width: f64,
+}
+
+/// log₁₀ of photon power (luminance), per map.
+pub fn power_histogram(map: &PhotonMap) -> Histogram {
+    let logs: Vec<f64> = map
+        .parts
+        .iter()
+        .flat_map(|p| p.tree.iter())
+        .map(|ph| luminance(ph.power()) as f64)
+        .filter(|l| *l > 0.0)
+        .map(f64::log10)
+        .collect();
+    if logs.is_empty() {
+        return Histogram::default();
+    }
+    let lo = logs.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let width = ((hi - lo) / POWER_BINS as f64).max(1e-3);
+    let mut count = vec![0u64; POWER_BINS];
+    for l in logs {
+        count[(((l - lo) / width) as usize).min(POWER_BINS - 1)] += 1;
+    }
+    Histogram {
+        x: (0..POWER_BINS)
+            .map(|i| lo + (i as f64 + 0.5) * width)
+            .collect(),
+        count,
+        width,
+    }
+}
+
+/// Photons per bounce count (index = bounces before the photon was stored), per map.
+pub fn bounce_counts(map: &PhotonMap) -> Vec<u64> {
+    let mut c = Vec::new();
+    for ph in map.parts.iter().flat_map(|p| p.tree.iter()) {
+        let b = ph.bounce() as usize;
+        if c.len() <= b {
+            c.resize(b + 1, 0);
+        }
+        c[b] += 1;
+    }
+    c
+}
+
+/// Counts every estimate's gather radius, per map, relative to the map's largest radius.
+struct RadiusObserver {
+    max_r: [f32; 2],
+    bins: [[AtomicU64; RADIUS_BINS]; 2],
+}
+
+impl Observer for RadiusObserver {
+    fn estimate(&self, map: MapKind, _: glam::Vec3, r2: f32, count: usize, _: Rgb) {
+        if count == 0 {
+            return;
+        }
+        let m = (map == MapKind::Caustic) as usize;
+        let t = r2.sqrt() / self.max_r[m].max(1e-12);
+        let b = ((t * RADIUS_BINS as f32) as usize).min(RADIUS_BINS - 1);
+        self.bins[m][b].fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+/// Gather radii over one 1-sample image: for the global and the caustic map, a histogram of the
+/// radius in the scene's units.
+pub fn radius_histograms(
+    world: &World,
+    maps: &PhotonMaps,
+    width: u32,
+    height: u32,
+) -> [Histogram; 2] {
+    let s = &world.scene.settings;
+    let obs = RadiusObserver {
+        max_r: [s.global_lookup_radius, s.caustic_lookup_radius],
+        bins: std::array::from_fn(|_| std::array::from_fn(|_| AtomicU64::new(0))),
+    };
+    let opts = RenderOptions {
+        width,
+        height,
+        spp: 1,
+        component: Component::All,
+    };
+    let _ = eye_pass_seeded(
+        world,
+        maps,
+        &opts,
+        s.seed.wrapping_add(1),
+        &obs,
+        &NoProgress,
+        &mut RenderStats::default(),
+    );
+    [0, 1].map(|m| {
+        let w = obs.max_r[m] as f64 / RADIUS_BINS as f64;
+        Histogram {
+            x: (0..RADIUS_BINS).map(|i| (i as f64 + 0.5) * w).collect(),
+            count: obs.bins[m]
+                .iter()
+                .map(|b| b.load(Ordering::Relaxed))
+                .collect(),
+            width: w,
+        }
+    })
+}
+
+/// Speed against error: one point per row of a sweep CSV.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// Seconds per render.
+    pub seconds: Vec<f64>,
+    /// relMSE against the reference.
+    pub error: Vec<f64>,
+    /// The columns used.
+    pub columns: (String, String),
+}
+
+/// Reads a sweep CSV: a header row naming a time column (`total_s`, `time_s`, `render_s` or
+/// `seconds`) and an error column (`rel_mse`, `relmse` or `error`), then one row per run.
+/// Errors name `file:line:col` and what was wrong.
+pub fn parse_sweep(text: &str, file: &str) -> Result<Sweep, String> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| format!("{file}:1:1: empty file; expected a header row"))?;
+    let names: Vec<String> = header
+        .split(',')
+        .map(|s| s.trim().to_ascii_lowercase())
+        .collect();
+    let find = |wanted: &[&str]| names.iter().position(|n| wanted.contains(&n.as_str()));
+    let time_names = ["total_s", "time_s", "render_s", "seconds"];
+    let err_names = ["rel_mse", "relmse", "error"];
+    let t = find(&time_names).ok_or_else(|| {
+        format!(
+            "{file}:1:1: no time column; the header needs one of {}",
+            time_names.join(", ")
+        )
+    })?;
+    let e = find(&err_names).ok_or_else(|| {
+        format!(
+            "{file}:1:1: no error column; the header needs one of {}",
+            err_names.join(", ")
+        )
+    })?;
+    let mut sweep = Sweep {
+        seconds: Vec::new(),
+        error: Vec::new(),
+        columns: (names[t].clone(), names[e].clone()),
+    };
+    for (i, line) in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        let get = |c: usize| -> Result<f64, String> {
+            let col = cells[..c.min(cells.len())]
+                .iter()
+                .map(|s| s.len() + 1)
+                .sum::<usize>()
+                + 1;
+            let raw = cells
+                .get(c)
+                .ok_or_else(|| format!("{file}:{}:{col}: missing column '{}'", i + 1, names[c]))?;
+            raw.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v >= 0.0)
+                .ok_or_else(|| {
+                    format!(
+                        "{file}:{}:{col}: '{}' is not a non-negative number (column '{}')",
+                        i + 1,
+                        raw.trim(),
+                        names[c]
+                    )
+                })
+        };
+        let (s, err) = (get(t)?, get(e)?);
+        sweep.seconds.push(s);
+        sweep.error.push(err);
+    }
+    if sweep.seconds.is_empty() {
+        return Err(format!("{file}:2:1: no rows after the header"));
+    }
+    Ok(sweep)
+}
+
+/// The charts window's state.
+#[derive(Default)]
+pub struct Charts {
+    /// The window is open.
+    pub open: bool,
+    made_for: usize,
+    power: Vec<(MapKind, Histogram)>,
+    bounces: Vec<(MapKind, Vec<u64>)>,
+    radius: Option<[Histogram; 2]>,
+    radius_job: Option<Receiver<[Histogram; 2]>>,
+    sweep_input: String,
+    sweep: Option<Sweep>,
+    sweep_error: Option<String>,
+}
+
+fn map_color(m: MapKind) -> egui::Color32 {
+    match m {
+        MapKind::Global => egui::Color32::from_rgb(110, 170, 255),
+        MapKind::Caustic => egui::Color32::from_rgb(255, 80, 200),
+    }
+}
+
+impl Charts {
+    /// Recomputes the map charts when the photon maps changed, and starts the radius pass.
+    pub fn update(
+        &mut self,
+        world: &Arc<World>,
+        maps: &Arc<PhotonMaps>,
+        size: (u32, u32),
+        ctx: &egui::Context,
+    ) {
+        let key = Arc::as_ptr(maps) as usize ^ Arc::as_ptr(world) as usize;
+        if self.made_for == key {
+            return;
+        }
+        self.made_for = key;
+        self.power.clear();
+        self.bounces.clear();
+        for (kind, map) in [
+            (MapKind::Global, &maps.global),
+            (MapKind::Caustic, &maps.caustic),
+        ] {
+            if let Some(m) = map {
+                self.power.push((kind, power_histogram(m)));
+                self.bounces.push((kind, bounce_counts(m)));
+            }
+        }
+        self.radius = None;
+        let (tx, rx) = channel();
+        let (w, m, ctx) = (world.clone(), maps.clone(), ctx.clone());
+        // Off the UI thread: one eye pass with an observer counting the radii.
+        std::thread::spawn(move || {
+            let _ = tx.send(radius_histograms(&w, &m, size.0, size.1));
+            ctx.request_repaint();
+        });
+        self.radius_job = Some(rx);
+    }
+
+    /// Loads a sweep CSV.
+    pub fn load_sweep(&mut self, path: &Path) {
+        self.sweep_input = path.display().to_string();
+        let file = path.display().to_string();
+        match std::fs::read_to_string(path) {
+            Ok(text) => match parse_sweep(&text, &file) {
+                Ok(s) => {
+                    self.sweep = Some(s);
+                    self.sweep_error = None;
+                }
+                Err(e) => {
+                    self.sweep = None;
+                    self.sweep_error = Some(e);
+                }
+            },
+            Err(e) => {
+                self.sweep = None;
+                self.sweep_error = Some(format!("{file}: cannot read: {e}"));
+            }
+        }
+    }
+
+    /// The radius histograms, once computed.
+    pub fn radius(&self) -> Option<&[Histogram; 2]> {
+        self.radius.as_ref()
+    }
+
+    /// The loaded sweep.
+    pub fn sweep(&self) -> Option<&Sweep> {
+        self.sweep.as_ref()
+    }
+
+    /// The window's contents.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        if let Some(rx) = &self.radius_job
+            && let Ok(r) = rx.try_recv()
+        {
+            self.radius = Some(r);
+            self.radius_job = None;
+        }
+        let h = 130.0;
+        ui.strong("photon power (log₁₀ of luminance)");
+        Plot::new("power")
+            .height(h)
+            .legend(Legend::default())
+            .allow_scroll(false)
+            .show(ui, |p| {
+                for (kind, hist) in &self.power {
+                    let bars = hist
+                        .x
+                        .iter()
+                        .zip(&hist.count)
+                        .map(|(x, c)| Bar::new(*x, *c as f64).width(hist.width))
+                        .collect();
+                    p.bar_chart(BarChart::new(kind.name(), bars).color(map_color(*kind)));
+                }
+            });
+        ui.strong("photons per bounce count");
+        Plot::new("bounces")
+            .height(h)
+            .legend(Legend::default())
+            .allow_scroll(false)
+            .show(ui, |p| {
+                for (i, (kind, counts)) in self.bounces.iter().enumerate() {
+                    let off = i as f64 * 0.4 - 0.2;
+                    let bars = counts
+                        .iter()
+                        .enumerate()
+                        .map(|(b, c)| Bar::new(b as f64 + off, *c as f64).width(0.4))
+                        .collect();
+                    p.bar_chart(BarChart::new(kind.name(), bars).color(map_color(*kind)));
+                }
+            });
+        ui.strong("gather radius over the image (one sample per pixel)");
+        match &self.radius {
+            None => {
+                ui.label("computing…");
+            }
+            Some(r) => {
+                Plot::new("radius")
+                    .height(h)
+                    .legend(Legend::default())
+                    .allow_scroll(false)
+                    .show(ui, |p| {
+                        for (m, kind) in [(0, MapKind::Global), (1, MapKind::Caustic)] {
+                            let hist = &r[m];
+                            if hist.count.iter().all(|c| *c == 0) {
+                                continue;
+                            }
+                            let bars = hist
+                                .x
+                                .iter()
+                                .zip(&hist.count)
+                                .map(|(x, c)| Bar::new(*x, *c as f64).width(hist.width))
+                                .collect();
+                            p.bar_chart(BarChart::new(kind.name(), bars).color(map_color(kind)));
+                        }
+                    });
+            }
+        }
+        ui.strong("speed against error (a sweep CSV)");
+        ui.horizontal(|ui| {
+            ui.add(egui::TextEdit::singleline(&mut self.sweep_input).desired_width(220.0))
+                .on_hover_text("a CSV with a time column (total_s) and an error column (rel_mse)");
+            if ui.button("Load CSV").clicked() {
+                let p = self.sweep_input.trim().to_string();
+                self.load_sweep(Path::new(&p));
+            }
+        });
+        if let Some(e) = &self.sweep_error {
+            ui.colored_label(egui::Color32::from_rgb(255, 140, 120), e);
+        }
+        if let Some(s) = &self.sweep {
+            let pts: Vec<[f64; 2]> = s
+                .seconds
+                .iter()
+                .zip(&s.error)
+                .map(|(t, e)| [*t, e.max(1e-12).log10()])
+                .collect();
+            Plot::new("sweep")
+                .height(h)
+                .x_axis_label(s.columns.0.clone())
+                .y_axis_label(format!("log₁₀ {}", s.columns.1))
+                .allow_scroll(false)
+                .show(ui, |p| {
+                    p.line(Line::new("runs", PlotPoints::from(pts.clone())));
+                    p.points(Points::new("", PlotPoints::from(pts)).radius(3.0));
+                });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sweep_csv_is_read_or_its_error_located() {
+        let s = parse_sweep(
+            "photons,total_s,rel_mse\n1000,0.5,0.1\n10000,1.5,0.02\n",
+            "s.csv",
+        )
+        .unwrap();
+        assert_eq!(s.seconds, vec![0.5, 1.5]);
+        assert_eq!(s.error, vec![0.1, 0.02]);
+        let e = parse_sweep("photons,total_s,rel_mse\n1000,0.5,x\n", "s.csv").unwrap_err();
+        assert!(e.starts_with("s.csv:2:10: 'x' is not"), "{e}");
+        let e = parse_sweep("photons,rel_mse\n1,2\n", "s.csv").unwrap_err();
+        assert!(e.contains("s.csv:1:1: no time column"), "{e}");
+        assert!(parse_sweep("", "s.csv").unwrap_err().contains("empty file"));
+        assert!(
+            parse_sweep("total_s,rel_mse\n", "s.csv")
+                .unwrap_err()
+                .contains("no rows")
+        );
+    }
+}

@@ -1,0 +1,290 @@
+//! Teaching demos: a small text file beside a scene that a presenter steps through full-screen,
+//! slide by slide, each slide setting up the app (settings, pixel, views) and showing a caption.
+//!
+//! ```text
+//! # comments start with '#'
+//! scene corner.xml                 # relative to the demo file; once, before the slides
+//! slide The corner problem         # a new slide and its title
+//! text A gather sphere near a corner also holds the other wall's photons.
+//! set normal_exclusion off         # a photon setting: see `Action::Set`
+//! compare corner-fix side-by-side  # off | corner-fix [split | side-by-side]
+//! pixel 124 75                     # inspect this pixel (its gather sphere shows in 3D)
+//! view sphere                      # sphere (focus the gather sphere) | home
+//! step locate                      # open the stepper at a phase (or `step off`)
+//! overlay kd_depth 3               # kd_depth N | paths N | photons N | colour power|map|bounce
+//! ```
+
+use crate::stepper::Phase;
+use crate::view3d::PhotonColor;
+use std::path::{Path, PathBuf};
+
+/// What a slide does to the app.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// A photon setting: `normal_exclusion on|off|COS`, `k N`, `radius R`, `filter none|cone|gaussian`,
+    /// `photons N`, `caustic_photons N`, `spp N`.
+    Set(String, String),
+    /// The comparison: false off, true before/after the corner fix.
+    CompareCornerFix(bool),
+    /// How the comparison is shown: true side by side with the difference, false split.
+    SideBySide(bool),
+    /// Inspect this pixel.
+    Pixel(u32, u32),
+    /// Orbit around the gather sphere (true) or return home (false).
+    FocusSphere(bool),
+    /// Open the stepper at this phase, or close it.
+    Step(Option<Phase>),
+    /// kd-tree depth in the 3D view.
+    KdDepth(u32),
+    /// Photon paths drawn.
+    Paths(usize),
+    /// Photons drawn.
+    Photons(usize),
+    /// Photon colours.
+    Colour(PhotonColor),
+}
+
+/// One slide.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Slide {
+    /// Its title.
+    pub title: String,
+    /// Its caption.
+    pub text: String,
+    /// What it sets up, in order.
+    pub actions: Vec<Action>,
+}
+
+/// A parsed demo.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Demo {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// The slides.
+    pub slides: Vec<Slide>,
+}
+
+const SETTINGS: &str = "normal_exclusion, k, radius, filter, photons, caustic_photons, spp";
+
+impl Demo {
+    /// Reads a demo file.
+    pub fn load(path: &Path) -> Result<Demo, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{}: cannot read demo file: {e}", path.display()))?;
+        Demo::parse(
+            &text,
+            &path.display().to_string(),
+            path.parent().unwrap_or(Path::new(".")),
+        )
+    }
+
+    /// Parses demo text; `file` names it in errors (`file:line:col: …`), `dir` resolves the
+    /// scene path.
+    pub fn parse(text: &str, file: &str, dir: &Path) -> Result<Demo, String> {
+        let mut scene = None;
+        let mut slides: Vec<Slide> = Vec::new();
+        for (i, raw) in text.lines().enumerate() {
+            let line_no = i + 1;
+            let line = raw.split('#').next().unwrap_or("");
+            let indent = line.len() - line.trim_start().len();
+            let line = line.trim();
+            if line.is_empty() {
+                continue;
+            }
+            let (key, rest) = line.split_once(char::is_whitespace).unwrap_or((line, ""));
+            let rest = rest.trim();
+            let at = |col: usize, msg: String| format!("{file}:{line_no}:{}: {msg}", col + 1);
+            let arg_col = indent + key.len() + 1;
+            let words: Vec<&str> = rest.split_whitespace().collect();
+            let num = |w: Option<&&str>, what: &str| -> Result<u64, String> {
+                w.and_then(|w| w.parse::<u64>().ok())
+                    .ok_or_else(|| at(arg_col, format!("{key} needs {what}, got '{rest}'")))
+            };
+            if key == "scene" {
+                if !slides.is_empty() {
+                    return Err(at(indent, "`scene` comes before the first slide".into()));
+                }
+                if rest.is_empty() {
+                    return Err(at(arg_col, "scene needs a file name".into()));
+                }
+                scene = Some(dir.join(rest));
+                continue;
+            }
+            if key == "slide" {
+                slides.push(Slide {
+                    title: rest.to_string(),
+                    ..Default::default()
+                });
+                continue;
+            }
+            let Some(slide) = slides.last_mut() else {
+                return Err(at(indent, format!("`{key}` before the first `slide`")));
+            };
+            let action = match key {
+                "text" => {
+                    if !slide.text.is_empty() {
+                        slide.text.push(' ');
+                    }
+                    slide.text.push_str(rest);
+                    continue;
+                }
+                "set" => {
+                    let [name, value] = words[..] else {
+                        return Err(at(
+                            arg_col,
+                            format!("set needs a name and a value ({SETTINGS})"),
+                        ));
+                    };
+                    if !SETTINGS.split(", ").any(|s| s == name) {
+                        return Err(at(
+                            arg_col,
+                            format!("unknown setting '{name}'; allowed: {SETTINGS}"),
+                        ));
+                    }
+                    Action::Set(name.into(), value.into())
+                }
+                "compare" => match words[..] {
+                    ["off"] => Action::CompareCornerFix(false),
+                    ["corner-fix"] => Action::CompareCornerFix(true),
+                    ["corner-fix", how @ ("split" | "side-by-side")] => {
+                        slide.actions.push(Action::CompareCornerFix(true));
+                        Action::SideBySide(how == "side-by-side")
+                    }
+                    _ => {
+                        return Err(at(
+                            arg_col,
+                            format!(
+                                "compare is off or corner-fix [split | side-by-side], got '{rest}'"
+                            ),
+                        ));
+                    }
+                },
+                "pixel" => {
+                    let (x, y) = (num(words.first(), "x y")?, num(words.get(1), "x y")?);
+                    Action::Pixel(x as u32, y as u32)
+                }
+                "view" => match rest {
+                    "sphere" => Action::FocusSphere(true),
+                    "home" => Action::FocusSphere(false),
+                    _ => return Err(at(arg_col, format!("view is sphere or home, got '{rest}'"))),
+                },
+                "step" => {
+                    if rest == "off" {
+                        Action::Step(None)
+                    } else {
+                        let p = Phase::ALL
+                            .into_iter()
+                            .find(|p| p.name() == rest)
+                            .ok_or_else(|| {
+                                let names: Vec<&str> =
+                                    Phase::ALL.iter().map(|p| p.name()).collect();
+                                at(
+                                    arg_col,
+                                    format!(
+                                        "unknown phase '{rest}'; allowed: off, {}",
+                                        names.join(", ")
+                                    ),
+                                )
+                            })?;
+                        Action::Step(Some(p))
+                    }
+                }
+                "overlay" => match words.first().copied() {
+                    Some("kd_depth") => {
+                        Action::KdDepth(num(words.get(1), "a depth")?.min(12) as u32)
+                    }
+                    Some("paths") => Action::Paths(num(words.get(1), "a count")? as usize),
+                    Some("photons") => Action::Photons(num(words.get(1), "a count")? as usize),
+                    Some("colour") => match words.get(1).copied() {
+                        Some("power") => Action::Colour(PhotonColor::Power),
+                        Some("map") => Action::Colour(PhotonColor::Map),
+                        Some("bounce") => Action::Colour(PhotonColor::Bounce),
+                        _ => {
+                            return Err(at(
+                                arg_col,
+                                "overlay colour is power, map or bounce".into(),
+                            ));
+                        }
+                    },
+                    _ => {
+                        return Err(at(
+                            arg_col,
+                            format!(
+                                "overlay is kd_depth N, paths N, photons N or colour C, got '{rest}'"
+                            ),
+                        ));
+                    }
+                },
+                _ => {
+                    return Err(at(
+                        indent,
+                        format!(
+                            "unknown line '{key}'; allowed: scene, slide, text, set, compare, pixel, view, step, overlay"
+                        ),
+                    ));
+                }
+            };
+            slide.actions.push(action);
+        }
+        let scene = scene.ok_or_else(|| {
+            format!("{file}:1:1: no `scene` line: which scene does the demo show?")
+        })?;
+        if slides.is_empty() {
+            return Err(format!("{file}:1:1: no slides"));
+        }
+        Ok(Demo { scene, slides })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn demos_parse_and_errors_are_located() {
+        let d = Demo::parse(
+            "scene corner.xml\nslide One\ntext a\ntext b\nset normal_exclusion off\npixel 3 4\n",
+            "d.demo",
+            Path::new("/x"),
+        )
+        .unwrap();
+        assert_eq!(d.scene, Path::new("/x/corner.xml"));
+        assert_eq!(d.slides[0].text, "a b");
+        assert_eq!(
+            d.slides[0].actions,
+            vec![
+                Action::Set("normal_exclusion".into(), "off".into()),
+                Action::Pixel(3, 4)
+            ]
+        );
+        let e = Demo::parse(
+            "scene a.xml\nslide s\nset colour red\n",
+            "d.demo",
+            Path::new("."),
+        )
+        .unwrap_err();
+        assert!(e.starts_with("d.demo:3:5: unknown setting 'colour'"), "{e}");
+        let e = Demo::parse(
+            "scene a.xml\nslide s\n  pixel 3 x\n",
+            "d.demo",
+            Path::new("."),
+        )
+        .unwrap_err();
+        assert!(e.starts_with("d.demo:3:9: pixel needs x y"), "{e}");
+        let e = Demo::parse("slide s\n", "d.demo", Path::new(".")).unwrap_err();
+        assert!(e.contains("no `scene` line"), "{e}");
+        let e = Demo::parse("scene a.xml\nfoo\n", "d.demo", Path::new(".")).unwrap_err();
+        assert!(
+            e.starts_with("d.demo:2:1: `foo` before the first `slide`"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_corner_demo_parses() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+        let d = Demo::load(&dir.join("corner.demo")).unwrap();
+        assert!(d.scene.ends_with("corner.xml") && d.scene.exists());
+        assert!(d.slides.len() >= 4);
+    }
+}

@@ -1,0 +1,408 @@
+//! Recordings of the algorithm at full detail, bounded: the first few photon paths, the top
+//! levels of one kd-tree build, one pixel's k-nearest search and estimate, and its components.
+//!
+//! Everything is recorded through photon-core's observer hooks or computed by photon-core's own
+//! functions (`retrace_path`, `KdTree::balance`, `gather`, `explain_radiance`,
+//! `classify_gather`, `pixel_components`); nothing here re-implements a step.
+
+use glam::Vec3;
+use photon_core::World;
+use photon_core::estimate::{
+    EstimateBreakdown, GatherQuery, GatherSphere, classify_gather, explain_radiance, gather,
+};
+use photon_core::kdtree::{KdCell, KdTree, NearestPhotons};
+use photon_core::math::Rgb;
+use photon_core::observe::{BounceEvent, Decision, Observer, Rejection};
+use photon_core::photon::map::retrace_path;
+use photon_core::photon::{MapKind, PathKind, Photon, PhotonMaps};
+use photon_core::render::inspect::{PixelInspection, pixel_components};
+use photon_core::scene::Component;
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+/// Paths recorded at most (each is a few events).
+pub const MAX_PATHS: usize = 200;
+/// kd-tree levels recorded at most: 2¹⁰ − 1 splits.
+pub const MAX_BUILD_DEPTH: u32 = 10;
+
+/// One event on a photon path, as the observer reported it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PathEvent {
+    /// Left a light.
+    Emit {
+        /// Which light.
+        light: usize,
+        /// Where.
+        origin: Vec3,
+        /// Direction.
+        dir: Vec3,
+        /// Power.
+        power: Rgb,
+    },
+    /// A random choice at a surface.
+    Decide {
+        /// Where.
+        point: Vec3,
+        /// What was drawn against what.
+        decision: Decision,
+    },
+    /// What happened at a surface.
+    Bounce {
+        /// Where.
+        point: Vec3,
+        /// What.
+        event: BounceEvent,
+    },
+    /// Stored.
+    Store {
+        /// Which map.
+        map: MapKind,
+        /// The record.
+        photon: Photon,
+    },
+}
+
+#[derive(Default)]
+struct PathRecorder(Mutex<Vec<PathEvent>>);
+
+impl Observer for PathRecorder {
+    fn emit(&self, _: u64, light: usize, origin: Vec3, dir: Vec3, power: Rgb) {
+        self.0.lock().unwrap().push(PathEvent::Emit {
+            light,
+            origin,
+            dir,
+            power,
+        });
+    }
+    fn decide(&self, _: u64, point: Vec3, decision: Decision) {
+        self.0
+            .lock()
+            .unwrap()
+            .push(PathEvent::Decide { point, decision });
+    }
+    fn bounce(&self, _: u64, point: Vec3, event: BounceEvent) {
+        self.0
+            .lock()
+            .unwrap()
+            .push(PathEvent::Bounce { point, event });
+    }
+    fn store(&self, _: u64, map: MapKind, photon: &Photon) {
+        self.0.lock().unwrap().push(PathEvent::Store {
+            map,
+            photon: *photon,
+        });
+    }
+}
+
+/// Re-traces path `path` of map `map` with the core's tracer and returns what it reported.
+pub fn record_path(world: &World, map: MapKind, path: u64) -> Vec<PathEvent> {
+    let rec = PathRecorder::default();
+    retrace_path(world, map, &world.scene.settings, path, &rec);
+    rec.0.into_inner().unwrap()
+}
+
+/// One split of the kd-tree build, as the observer reported it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Split {
+    /// The median's index in the tree.
+    pub node: usize,
+    /// Its depth (from the in-order layout).
+    pub depth: u32,
+    /// The split axis.
+    pub axis: usize,
+    /// The median photon's position.
+    pub median: Vec3,
+    /// The bounds of the photons being split (what the longest axis is measured on).
+    pub bounds: (Vec3, Vec3),
+}
+
+#[derive(Default)]
+struct SplitRecorder {
+    /// Median index → depth, for the levels recorded (bounds the recording).
+    depth_of: HashMap<usize, u32>,
+    splits: Mutex<Vec<Split>>,
+}
+
+impl Observer for SplitRecorder {
+    fn split(&self, node: usize, axis: usize, median: Vec3, bounds: (Vec3, Vec3)) {
+        if let Some(&depth) = self.depth_of.get(&node) {
+            self.splits.lock().unwrap().push(Split {
+                node,
+                depth,
+                axis,
+                median,
+                bounds,
+            });
+        }
+    }
+}
+
+/// The recorded top of one kd-tree build.
+#[derive(Clone, Debug)]
+pub struct BuildRecording {
+    /// Which tree.
+    pub label: String,
+    /// Photons in the tree.
+    pub len: usize,
+    /// Bounds of all its photons (the root cell).
+    pub bounds: (Vec3, Vec3),
+    /// Splits, level by level (breadth first, left to right).
+    pub splits: Vec<Split>,
+}
+
+impl BuildRecording {
+    /// Balances a copy of `tree`'s photons again with a recording observer (the result is the
+    /// same tree: balancing depends only on the set of photons), keeping the splits of the top
+    /// `depth` levels.
+    pub fn record(label: String, tree: &KdTree, depth: u32) -> Self {
+        let depth = depth.min(MAX_BUILD_DEPTH);
+        let mut rec = SplitRecorder::default();
+        if depth > 0 {
+            for c in tree.cells(depth - 1) {
+                if let Some((_, _, m)) = c.split {
+                    rec.depth_of.insert(m, c.depth);
+                }
+            }
+        }
+        let copy: Vec<Photon> = tree.iter().collect();
+        let rebuilt = KdTree::balance(copy, &rec);
+        debug_assert_eq!(rebuilt.len(), tree.len());
+        let mut splits = rec.splits.into_inner().unwrap();
+        // The build runs in parallel: order the splits as a student reads them, level by level.
+        splits.sort_by_key(|s| (s.depth, s.node));
+        Self {
+            label,
+            len: tree.len(),
+            bounds: rebuilt.bounds,
+            splits,
+        }
+    }
+
+    /// The cells the first `count` recorded splits define: the root's bounds cut by every
+    /// recorded plane above, each with its index range and split — derived from the recording
+    /// alone (tests compare them with `KdTree::cells`).
+    pub fn cells(&self, count: usize) -> Vec<KdCell> {
+        let mut out: Vec<KdCell> = Vec::new();
+        if self.len == 0 {
+            return out;
+        }
+        // The subtree over [lo, hi) has its median at lo + left_subtree_size(hi − lo).
+        let mut open = vec![(0usize, self.len, self.bounds, 0u32)];
+        let by_node: HashMap<usize, &Split> = self.splits[..count.min(self.splits.len())]
+            .iter()
+            .map(|s| (s.node, s))
+            .collect();
+        while let Some((lo, hi, bounds, depth)) = open.pop() {
+            let m = lo + photon_core::kdtree::left_subtree_size(hi - lo);
+            let Some(s) = by_node.get(&m) else { continue };
+            let value = s.median[s.axis];
+            out.push(KdCell {
+                depth,
+                range: (lo, hi),
+                bounds,
+                split: Some((s.axis, value, m)),
+            });
+            let (mut left_hi, mut right_lo) = (bounds.1, bounds.0);
+            left_hi[s.axis] = value;
+            right_lo[s.axis] = value;
+            open.push((lo, m, (bounds.0, left_hi), depth + 1));
+            open.push((m + 1, hi, (right_lo, bounds.1), depth + 1));
+        }
+        out.sort_by_key(|c| (c.depth, c.range.0));
+        out
+    }
+}
+
+/// One event of a k-nearest search.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum QueryEvent {
+    /// The distance to photon `node` was tested.
+    Visit {
+        /// Map-wide index.
+        node: usize,
+        /// Squared distance.
+        d2: f32,
+    },
+    /// A subtree was skipped.
+    Prune {
+        /// First index of its run.
+        node: usize,
+        /// Photons in it.
+        len: usize,
+        /// Squared distance to its splitting plane.
+        plane_d2: f32,
+        /// The squared search radius then.
+        r2: f32,
+    },
+    /// A photon became a candidate.
+    Accept {
+        /// Map-wide index.
+        node: usize,
+        /// Squared distance.
+        d2: f32,
+        /// The squared radius after it.
+        r2: f32,
+    },
+    /// A photon inside the radius was rejected.
+    Reject {
+        /// Map-wide index.
+        node: usize,
+        /// Why.
+        reason: Rejection,
+    },
+}
+
+#[derive(Default)]
+struct QueryRecorder(Mutex<Vec<QueryEvent>>);
+
+impl Observer for QueryRecorder {
+    fn visit(&self, node: usize, d2: f32) {
+        self.0.lock().unwrap().push(QueryEvent::Visit { node, d2 });
+    }
+    fn prune(&self, node: usize, len: usize, plane_d2: f32, r2: f32) {
+        self.0.lock().unwrap().push(QueryEvent::Prune {
+            node,
+            len,
+            plane_d2,
+            r2,
+        });
+    }
+    fn accept(&self, node: usize, d2: f32, r2: f32) {
+        self.0
+            .lock()
+            .unwrap()
+            .push(QueryEvent::Accept { node, d2, r2 });
+    }
+    fn reject(&self, node: usize, reason: Rejection) {
+        self.0
+            .lock()
+            .unwrap()
+            .push(QueryEvent::Reject { node, reason });
+    }
+}
+
+/// One pixel's search, estimate and components.
+#[derive(Clone, Debug)]
+pub struct PixelRecording {
+    /// The pixel.
+    pub pixel: (u32, u32),
+    /// The query (the global map's indirect estimate at the pixel's shaded point).
+    pub query: GatherQuery,
+    /// The search, event by event.
+    pub events: Vec<QueryEvent>,
+    /// The k nearest the search returned (map-wide indices, nearest first).
+    pub found: Vec<(u32, f32)>,
+    /// The estimate, term by term.
+    pub estimate: EstimateBreakdown,
+    /// Every photon near the point with its verdict.
+    pub sphere: GatherSphere,
+    /// The pixel's value per component.
+    pub components: Vec<(Component, Rgb)>,
+    /// Positions of the photons the search touched, by map-wide index.
+    pub positions: HashMap<usize, Vec3>,
+}
+
+/// Everything the stepper steps through.
+#[derive(Clone, Debug, Default)]
+pub struct Recording {
+    /// The first paths of the global map, event by event.
+    pub paths: Vec<Vec<PathEvent>>,
+    /// The top of the build of the global map's indirect tree.
+    pub build: Option<BuildRecording>,
+    /// The selected pixel, if one is selected and shaded.
+    pub pixel: Option<PixelRecording>,
+}
+
+impl Recording {
+    /// Records `paths` photon paths, `depth` kd-tree levels and, for `inspection`'s pixel of a
+    /// `size` image, the search, estimate and components (with `spp` samples, eye seed `seed`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        world: &World,
+        maps: &PhotonMaps,
+        paths: usize,
+        depth: u32,
+        inspection: Option<&PixelInspection>,
+        size: (u32, u32),
+        spp: u32,
+        seed: u64,
+    ) -> Self {
+        let mut rec = Recording::default();
+        if maps.global.is_some() {
+            rec.paths = (0..paths.min(MAX_PATHS) as u64)
+                .map(|p| record_path(world, MapKind::Global, p))
+                .collect();
+        }
+        let global = maps.global.as_ref();
+        if let Some(part) = global.and_then(|m| m.part(PathKind::Indirect)) {
+            rec.build = Some(BuildRecording::record(
+                "global map, indirect photons".into(),
+                &part.tree,
+                depth,
+            ));
+        }
+        if let (Some(ins), Some(map)) = (inspection, global)
+            && let Some(hit) = ins.hits.last().filter(|h| h.event == "shade")
+            && let Some(est) = ins.estimates.iter().find(|e| e.map == MapKind::Global)
+        {
+            let s = &world.scene.settings;
+            let q = GatherQuery {
+                p: hit.point,
+                n: est.sphere.normal,
+                wo: hit.wo,
+                k: s.lookup_size,
+                max_d2: s.global_lookup_radius * s.global_lookup_radius,
+                kind: Some(PathKind::Indirect),
+                normal_cos: s.normal_exclusion,
+                filter: s.filter,
+            };
+            let recorder = QueryRecorder::default();
+            let mut scratch = NearestPhotons::new(q.k);
+            gather(map, &q, &recorder, &mut scratch);
+            let events = recorder.0.into_inner().unwrap();
+            let found = scratch.sorted().iter().map(|n| (n.index, n.d2)).collect();
+            let mut positions = HashMap::new();
+            for e in &events {
+                if let QueryEvent::Visit { node, .. } = e {
+                    positions.insert(*node, map.photon(*node as u32).pos());
+                }
+            }
+            let estimate = explain_radiance(map, world.bsdf(hit.shape_index), &q);
+            let r2 = estimate.r2;
+            let sphere = classify_gather(map, &q, (r2 * 2.25).min(q.max_d2));
+            let components = pixel_components(world, maps, size.0, size.1, ins.pixel, spp, seed);
+            rec.pixel = Some(PixelRecording {
+                pixel: ins.pixel,
+                query: q,
+                events,
+                found,
+                estimate,
+                sphere,
+                components,
+                positions,
+            });
+        }
+        rec
+    }
+
+    /// Bytes held (the bound the stepper states).
+    pub fn bytes(&self) -> usize {
+        let paths: usize = self
+            .paths
+            .iter()
+            .map(|p| p.len() * std::mem::size_of::<PathEvent>())
+            .sum();
+        let build = self
+            .build
+            .as_ref()
+            .map_or(0, |b| b.splits.len() * std::mem::size_of::<Split>());
+        let pixel = self.pixel.as_ref().map_or(0, |p| {
+            p.events.len() * std::mem::size_of::<QueryEvent>()
+                + p.estimate.terms.len() * std::mem::size_of::<photon_core::estimate::Term>()
+                + p.sphere.photons.len()
+                    * std::mem::size_of::<photon_core::estimate::SpherePhoton>()
+                + p.positions.len() * 24
+        });
+        paths + build + pixel
+    }
+}

@@ -1,0 +1,698 @@
+//! The stepper's controls, its explanation panel and what the current step draws in 3D.
+
+use super::record::{PathEvent, QueryEvent, Recording};
+use super::{Phase, Shown, Step, Timeline};
+use crate::view3d::gpu::FlatVertex;
+use crate::view3d::palette;
+use glam::Vec3;
+use photon_core::World;
+use photon_core::kdtree::{KdCell, KdTree};
+use photon_core::observe::BounceEvent;
+use photon_core::photon::{PathKind, PhotonMaps};
+use photon_core::render::inspect::PixelInspection;
+use std::sync::Arc;
+
+/// The stepper's state.
+pub struct Stepper {
+    /// The window is open.
+    pub open: bool,
+    /// The steps (once recorded).
+    pub timeline: Option<Timeline>,
+    /// The current step.
+    pub index: usize,
+    /// Playing.
+    pub playing: bool,
+    /// Steps per second when playing.
+    pub speed: f32,
+    acc: f32,
+    /// Photon paths to record.
+    pub paths: usize,
+    /// kd-tree levels to record.
+    pub depth: u32,
+    /// What the recording was made for (maps, pixel): re-recorded when either changes.
+    made_for: Option<(usize, Option<(u32, u32)>)>,
+    world: Option<Arc<World>>,
+    maps: Option<Arc<PhotonMaps>>,
+    camera_eye: Vec3,
+    eye_path: Vec<Vec3>,
+    /// Bumped at every new recording.
+    pub generation: u64,
+}
+
+impl Default for Stepper {
+    fn default() -> Self {
+        Self {
+            open: false,
+            timeline: None,
+            index: 0,
+            playing: false,
+            speed: 4.0,
+            acc: 0.0,
+            paths: 3,
+            depth: 6,
+            made_for: None,
+            world: None,
+            maps: None,
+            camera_eye: Vec3::ZERO,
+            eye_path: Vec::new(),
+            generation: 0,
+        }
+    }
+}
+
+fn line(out: &mut Vec<FlatVertex>, a: Vec3, b: Vec3, color: [u8; 4]) {
+    out.push(FlatVertex {
+        pos: a.to_array(),
+        color,
+    });
+    out.push(FlatVertex {
+        pos: b.to_array(),
+        color,
+    });
+}
+
+fn cross(out: &mut Vec<FlatVertex>, p: Vec3, s: f32, color: [u8; 4]) {
+    for a in [Vec3::X, Vec3::Y, Vec3::Z] {
+        line(out, p - a * s, p + a * s, color);
+    }
+}
+
+fn box_lines(out: &mut Vec<FlatVertex>, (lo, hi): (Vec3, Vec3), color: [u8; 4]) {
+    let c = |i: usize| {
+        Vec3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        )
+    };
+    for i in 0..8 {
+        for bit in [1, 2, 4] {
+            if i & bit == 0 {
+                line(out, c(i), c(i | bit), color);
+            }
+        }
+    }
+}
+
+fn plane(out: &mut Vec<FlatVertex>, cell: &KdCell, color: [u8; 4]) {
+    let Some((axis, value, _)) = cell.split else {
+        return;
+    };
+    let (lo, hi) = cell.bounds;
+    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+    let corner = |sa: f32, sb: f32| {
+        let mut p = Vec3::ZERO;
+        p[axis] = value;
+        p[a] = sa;
+        p[b] = sb;
+        p
+    };
+    let q = [
+        corner(lo[a], lo[b]),
+        corner(hi[a], lo[b]),
+        corner(hi[a], hi[b]),
+        corner(lo[a], hi[b]),
+    ];
+    for i in 0..4 {
+        line(out, q[i], q[(i + 1) % 4], color);
+    }
+}
+
+fn sphere_lines(out: &mut Vec<FlatVertex>, c: Vec3, n: Vec3, r: f32, color: [u8; 4]) {
+    let f = photon_core::math::Frame::from_normal(n);
+    for (u, v) in [(f.s, f.t), (f.s, f.n), (f.t, f.n)] {
+        let k = 48;
+        for i in 0..k {
+            let a = i as f32 / k as f32 * std::f32::consts::TAU;
+            let b = (i + 1) as f32 / k as f32 * std::f32::consts::TAU;
+            line(
+                out,
+                c + (u * a.cos() + v * a.sin()) * r,
+                c + (u * b.cos() + v * b.sin()) * r,
+                color,
+            );
+        }
+    }
+}
+
+const DIM: [u8; 4] = [110, 110, 120, 255];
+const BRIGHT: [u8; 4] = [255, 255, 255, 255];
+
+impl Stepper {
+    /// Records again if the photon maps or the selected pixel changed since the last recording.
+    pub fn update(
+        &mut self,
+        world: &Arc<World>,
+        maps: &Arc<PhotonMaps>,
+        inspection: Option<&PixelInspection>,
+        size: (u32, u32),
+    ) {
+        let key = (Arc::as_ptr(maps) as usize, inspection.map(|i| i.pixel));
+        if self.made_for == Some(key) {
+            return;
+        }
+        self.made_for = Some(key);
+        let phase = self.current().map(|s| s.phase);
+        let spp = world.scene.spp;
+        let seed = world.scene.settings.seed.wrapping_add(1);
+        let rec = Recording::new(
+            world, maps, self.paths, self.depth, inspection, size, spp, seed,
+        );
+        let t = Timeline::new(rec);
+        // Stay in the same phase when only the pixel changed.
+        self.index = phase.and_then(|p| t.first_of(p)).unwrap_or(0);
+        self.timeline = Some(t);
+        self.generation += 1;
+        self.world = Some(world.clone());
+        self.maps = Some(maps.clone());
+        self.camera_eye = world.scene.camera.to_world.transform_point3(Vec3::ZERO);
+        self.eye_path = inspection.map_or(Vec::new(), |i| i.hits.iter().map(|h| h.point).collect());
+    }
+
+    /// Forces a new recording (after the number of paths or levels changed).
+    pub fn rerecord(&mut self) {
+        self.made_for = None;
+    }
+
+    /// The current step.
+    pub fn current(&self) -> Option<&Step> {
+        self.timeline.as_ref()?.steps.get(self.index)
+    }
+
+    /// Steps recorded.
+    pub fn len(&self) -> usize {
+        self.timeline.as_ref().map_or(0, |t| t.steps.len())
+    }
+
+    /// True before anything is recorded.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Moves to step `i` (clamped).
+    pub fn go(&mut self, i: usize) {
+        self.index = i.min(self.len().saturating_sub(1));
+    }
+
+    /// The tree the build recording is of.
+    fn tree(&self) -> Option<&KdTree> {
+        self.maps
+            .as_ref()?
+            .global
+            .as_ref()?
+            .part(PathKind::Indirect)
+            .map(|p| &p.tree)
+    }
+
+    /// The kd-tree cells the current step has built so far (from the recorded splits).
+    pub fn drawn_cells(&self) -> Vec<KdCell> {
+        let Some(t) = &self.timeline else {
+            return Vec::new();
+        };
+        let count = match self.current().map(|s| s.shown) {
+            Some(Shown::Splits { count }) => count,
+            _ if self.current().is_some_and(|s| s.phase > Phase::Balance) => usize::MAX,
+            _ => 0,
+        };
+        t.recording
+            .build
+            .as_ref()
+            .map_or(Vec::new(), |b| b.cells(count))
+    }
+
+    /// The search's candidates after the current step (map-wide index, squared distance),
+    /// nearest first, and the squared radius: reconstructed from the recorded accepts as the
+    /// search keeps them (the candidates inside the current radius).
+    pub fn candidates(&self) -> (Vec<(usize, f32)>, f32) {
+        let Some(px) = self
+            .timeline
+            .as_ref()
+            .and_then(|t| t.recording.pixel.as_ref())
+        else {
+            return (Vec::new(), 0.0);
+        };
+        let count = match self.current().map(|s| s.shown) {
+            Some(Shown::Search { count }) => count,
+            _ if self.current().is_some_and(|s| s.phase > Phase::Locate) => px.events.len(),
+            _ => 0,
+        };
+        let mut r2 = px.query.max_d2;
+        let mut cands: Vec<(usize, f32)> = Vec::new();
+        for e in &px.events[..count.min(px.events.len())] {
+            if let QueryEvent::Accept {
+                node,
+                d2,
+                r2: after,
+            } = *e
+            {
+                cands.push((node, d2));
+                r2 = after;
+            }
+        }
+        // A candidate farther than the current radius was cut when the buffer was trimmed to
+        // the k nearest.
+        cands.retain(|c| c.1 <= r2);
+        cands.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        cands.truncate(px.query.k);
+        (cands, r2)
+    }
+
+    /// What the current step draws in the 3D view.
+    pub fn overlay(&self, scene_size: f32) -> Vec<FlatVertex> {
+        let mut v = Vec::new();
+        let (Some(t), Some(step)) = (&self.timeline, self.current()) else {
+            return v;
+        };
+        let rec = &t.recording;
+        let mark = scene_size * 0.006;
+        match step.shown {
+            Shown::Path { path, event } => {
+                for (p, events) in rec.paths.iter().enumerate().take(path + 1) {
+                    let upto = if p == path { event + 1 } else { events.len() };
+                    let color_of = |e: BounceEvent| {
+                        if p == path { palette::event(e) } else { DIM }
+                    };
+                    let mut last: Option<Vec3> = None;
+                    for (i, e) in events.iter().take(upto).enumerate() {
+                        let current = p == path && i == event;
+                        match e {
+                            PathEvent::Emit { origin, dir, .. } => {
+                                if current {
+                                    cross(&mut v, *origin, mark * 2.0, palette::STORE);
+                                    line(
+                                        &mut v,
+                                        *origin,
+                                        *origin + *dir * scene_size * 0.08,
+                                        BRIGHT,
+                                    );
+                                }
+                                last = Some(*origin);
+                            }
+                            PathEvent::Decide { point, .. } => {
+                                if let Some(a) = last
+                                    && a != *point
+                                {
+                                    line(&mut v, a, *point, if p == path { BRIGHT } else { DIM });
+                                }
+                                if current {
+                                    cross(&mut v, *point, mark * 2.0, BRIGHT);
+                                }
+                                last = Some(*point);
+                            }
+                            PathEvent::Store { photon, .. } => {
+                                let at = photon.pos();
+                                if let Some(a) = last
+                                    && a != at
+                                {
+                                    line(&mut v, a, at, if p == path { BRIGHT } else { DIM });
+                                }
+                                cross(&mut v, at, mark, palette::STORE);
+                                if p == path {
+                                    line(
+                                        &mut v,
+                                        at,
+                                        at + photon.normal() * scene_size * 0.05,
+                                        palette::STORE,
+                                    );
+                                }
+                                last = Some(at);
+                            }
+                            PathEvent::Bounce { point, event: ev } => {
+                                let to = if *ev == BounceEvent::Escape {
+                                    let a = last.unwrap_or(*point);
+                                    a + (*point - a).normalize_or_zero() * scene_size * 0.3
+                                } else {
+                                    *point
+                                };
+                                if let Some(a) = last
+                                    && a != to
+                                {
+                                    line(&mut v, a, to, color_of(*ev));
+                                }
+                                if current {
+                                    cross(&mut v, to, mark * 2.0, palette::event(*ev));
+                                }
+                                last = Some(to);
+                            }
+                        }
+                    }
+                }
+            }
+            Shown::Splits { count } => {
+                if let Some(b) = &rec.build {
+                    box_lines(&mut v, b.bounds, DIM);
+                    let cells = b.cells(count);
+                    for c in &cells {
+                        plane(&mut v, c, palette::level(c.depth));
+                    }
+                    if let Some(s) = count.checked_sub(1).and_then(|i| b.splits.get(i))
+                        && let Some(c) = cells
+                            .iter()
+                            .find(|c| c.split.is_some_and(|(_, _, m)| m == s.node))
+                        && s.depth < super::SPLIT_BY_SPLIT
+                    {
+                        box_lines(&mut v, c.bounds, BRIGHT);
+                        cross(&mut v, s.median, mark * 2.0, BRIGHT);
+                    }
+                }
+            }
+            Shown::Search { count } => {
+                if let Some(px) = &rec.pixel {
+                    let (cands, r2) = self.candidates();
+                    let q = &px.query;
+                    cross(&mut v, q.p, mark * 2.0, BRIGHT);
+                    sphere_lines(&mut v, q.p, q.n, r2.sqrt(), BRIGHT);
+                    let offset = self
+                        .maps
+                        .as_ref()
+                        .and_then(|m| m.global.as_ref())
+                        .and_then(|m| m.part(PathKind::Indirect))
+                        .map_or(0, |p| p.offset as usize);
+                    let small = r2.sqrt() * 0.03;
+                    let mut accepted = std::collections::HashSet::new();
+                    for (n, _) in &cands {
+                        accepted.insert(*n);
+                    }
+                    for (i, e) in px.events[..count.min(px.events.len())].iter().enumerate() {
+                        let current = i + 1 == count || i + 2 == count;
+                        match *e {
+                            QueryEvent::Visit { node, .. } => {
+                                if let Some(p) = px.positions.get(&node) {
+                                    let c = if accepted.contains(&node) {
+                                        palette::verdict(photon_core::estimate::Verdict::Used)
+                                    } else {
+                                        DIM
+                                    };
+                                    cross(
+                                        &mut v,
+                                        *p,
+                                        if current { small * 3.0 } else { small },
+                                        if current { BRIGHT } else { c },
+                                    );
+                                }
+                            }
+                            QueryEvent::Reject { node, .. } => {
+                                if let Some(p) = px.positions.get(&node) {
+                                    cross(
+                                        &mut v,
+                                        *p,
+                                        small,
+                                        palette::verdict(
+                                            photon_core::estimate::Verdict::NormalDisagrees,
+                                        ),
+                                    );
+                                }
+                            }
+                            QueryEvent::Prune { node, len, .. } => {
+                                if let Some(tree) = self.tree()
+                                    && node >= offset
+                                    && let Some(c) =
+                                        tree.cell_of((node - offset, node - offset + len))
+                                {
+                                    let col = if current { BRIGHT } else { [150, 60, 60, 255] };
+                                    box_lines(&mut v, c.bounds, col);
+                                }
+                            }
+                            QueryEvent::Accept { .. } => {}
+                        }
+                    }
+                }
+            }
+            Shown::Verdicts | Shown::Terms { .. } => {
+                if let Some(px) = &rec.pixel {
+                    let e = &px.estimate;
+                    let r = e.r2.sqrt();
+                    sphere_lines(&mut v, px.query.p, px.query.n, r, BRIGHT);
+                    let small = r * 0.04;
+                    if let Shown::Terms { count } = step.shown {
+                        let positions = self.maps.as_ref().and_then(|m| m.global.as_ref());
+                        for (i, t) in e.terms.iter().enumerate().take(count) {
+                            if let Some(map) = positions {
+                                let p = map.photon(t.index).pos();
+                                let g = (60.0 + 195.0 * t.weight.clamp(0.0, 1.0)) as u8;
+                                let c = if i + 1 == count {
+                                    BRIGHT
+                                } else {
+                                    [40, g, 60, 255]
+                                };
+                                cross(
+                                    &mut v,
+                                    p,
+                                    if i + 1 == count { small * 2.0 } else { small },
+                                    c,
+                                );
+                            }
+                        }
+                    } else {
+                        for p in &px.sphere.photons {
+                            cross(&mut v, p.position, small, palette::verdict(p.verdict));
+                        }
+                    }
+                }
+            }
+            Shown::Component { .. } => {
+                let mut a = self.camera_eye;
+                for p in &self.eye_path {
+                    line(&mut v, a, *p, BRIGHT);
+                    cross(&mut v, *p, mark, BRIGHT);
+                    a = *p;
+                }
+            }
+        }
+        v
+    }
+
+    /// Advances playback by `dt` seconds; true if the step changed.
+    pub fn tick(&mut self, dt: f32) -> bool {
+        if !self.playing || self.is_empty() {
+            return false;
+        }
+        self.acc += dt * self.speed;
+        let n = self.acc.floor() as usize;
+        if n == 0 {
+            return false;
+        }
+        self.acc -= n as f32;
+        let before = self.index;
+        self.go(self.index + n);
+        if self.index + 1 >= self.len() {
+            self.playing = false;
+        }
+        self.index != before
+    }
+
+    /// The stepper window's contents; true if the step changed.
+    pub fn ui(&mut self, ui: &mut egui::Ui) -> bool {
+        let before = self.index;
+        let Some(t) = &self.timeline else {
+            ui.label("waiting for the photon maps…");
+            return false;
+        };
+        let n = t.steps.len();
+        let cur_phase = t.steps.get(self.index).map(|s| s.phase);
+        let summary = format!(
+            "recorded: {} paths, {} splits, {} search events — {:.1} KB",
+            t.recording.paths.len(),
+            t.recording.build.as_ref().map_or(0, |b| b.splits.len()),
+            t.recording.pixel.as_ref().map_or(0, |p| p.events.len()),
+            t.recording.bytes() as f64 / 1024.0
+        );
+        let has_pixel = t.recording.pixel.is_some();
+        let mut jump: Option<usize> = None;
+        ui.horizontal_wrapped(|ui| {
+            for p in Phase::ALL {
+                let first = t.first_of(p);
+                let r = ui.add_enabled(
+                    first.is_some(),
+                    egui::Button::selectable(cur_phase == Some(p), p.name()),
+                );
+                if r.clicked() {
+                    jump = first;
+                }
+            }
+        });
+        let end_of_phase = cur_phase.and_then(|p| t.last_of(p));
+        ui.horizontal(|ui| {
+            if ui
+                .button("|< first")
+                .on_hover_text("the first step")
+                .clicked()
+            {
+                jump = Some(0);
+            }
+            if ui.button("< back").clicked() {
+                jump = Some(self.index.saturating_sub(1));
+            }
+            let play = if self.playing { "pause" } else { "play" };
+            if ui.button(play).clicked() {
+                self.playing = !self.playing;
+            }
+            if ui.button("step >").clicked() {
+                jump = Some(self.index + 1);
+            }
+            if ui
+                .button("end of phase >|")
+                .on_hover_text("jump to the last step of this phase")
+                .clicked()
+            {
+                jump = end_of_phase;
+            }
+            ui.add(
+                egui::Slider::new(&mut self.speed, 0.5..=200.0)
+                    .logarithmic(true)
+                    .text("steps/s"),
+            );
+        });
+        let mut idx = self.index;
+        if ui
+            .add(
+                egui::Slider::new(&mut idx, 0..=n.saturating_sub(1))
+                    .text("step")
+                    .clamping(egui::SliderClamping::Always),
+            )
+            .changed()
+        {
+            jump = Some(idx);
+        }
+        if let Some(step) = t.steps.get(self.index) {
+            ui.separator();
+            ui.strong(format!(
+                "{} — step {} of {}",
+                step.phase.name(),
+                self.index + 1,
+                n
+            ));
+            ui.label(&step.text);
+            ui.small(format!("more: {}", step.phase.chapter()));
+            if let Shown::Splits { count } = step.shown
+                && let Some(b) = &t.recording.build
+            {
+                array_strip(ui, b, count);
+            }
+            if step.phase == Phase::Locate {
+                let (c, r2) = self.candidates();
+                let near: Vec<String> = c
+                    .iter()
+                    .take(8)
+                    .map(|(_, d2)| format!("{:.4}", d2.sqrt()))
+                    .collect();
+                let kth = t
+                    .recording
+                    .pixel
+                    .as_ref()
+                    .and_then(|p| c.get(p.query.k.saturating_sub(1)))
+                    .map_or(String::new(), |(_, d2)| {
+                        format!(", k-th nearest {:.4}", d2.sqrt())
+                    });
+                ui.label(format!(
+                    "candidates: {} (nearest: {}{}); search radius {:.4}{kth}",
+                    c.len(),
+                    near.join(", "),
+                    if c.len() > 8 { ", …" } else { "" },
+                    r2.sqrt()
+                ));
+                ui.small(
+                    "The search keeps up to 2k candidates and cuts them back to the k nearest when \
+                     the buffer fills, so its radius can be a little larger than the k-th distance \
+                     until the end.",
+                );
+            }
+        }
+        ui.separator();
+        ui.horizontal_wrapped(|ui| {
+            let mut changed = ui
+                .add(
+                    egui::DragValue::new(&mut self.paths)
+                        .range(1..=super::record::MAX_PATHS)
+                        .prefix("paths "),
+                )
+                .changed();
+            changed |= ui
+                .add(
+                    egui::DragValue::new(&mut self.depth)
+                        .range(1..=super::record::MAX_BUILD_DEPTH)
+                        .prefix("kd levels "),
+                )
+                .changed();
+            if changed {
+                self.rerecord();
+            }
+            ui.small(summary);
+        });
+        if !has_pixel {
+            ui.small("click a pixel of the image to step through its search, estimate and shading");
+        }
+        if let Some(j) = jump {
+            self.go(j);
+        }
+        self.index != before
+    }
+}
+
+/// The photon array of the tree being built: in photon's in-order layout every subtree is one
+/// run (each split's median marked at its index); below, the same splits in Jensen's heap
+/// layout (node j of depth d at index 2ᵈ − 1 + j), where the levels are far apart.
+fn array_strip(ui: &mut egui::Ui, b: &super::record::BuildRecording, count: usize) {
+    let cells = b.cells(count);
+    let w = ui.available_width().min(520.0);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(w, 44.0), egui::Sense::hover());
+    let p = ui.painter_at(rect);
+    let row =
+        |y: f32| egui::Rect::from_min_size(rect.min + egui::vec2(0.0, y), egui::vec2(w, 16.0));
+    let in_order = row(0.0);
+    let heap = row(24.0);
+    p.rect_filled(in_order, 0.0, egui::Color32::from_gray(45));
+    p.rect_filled(heap, 0.0, egui::Color32::from_gray(45));
+    let n = b.len.max(1) as f32;
+    let current = count
+        .checked_sub(1)
+        .and_then(|i| b.splits.get(i))
+        .map(|s| s.node);
+    for c in &cells {
+        let Some((_, _, m)) = c.split else { continue };
+        let [r, g, bl, _] = palette::level(c.depth);
+        let col = egui::Color32::from_rgb(r, g, bl);
+        if Some(m) == current {
+            let x0 = in_order.min.x + c.range.0 as f32 / n * w;
+            let x1 = in_order.min.x + c.range.1 as f32 / n * w;
+            p.rect_filled(
+                egui::Rect::from_min_max(
+                    egui::pos2(x0, in_order.min.y),
+                    egui::pos2(x1, in_order.max.y),
+                ),
+                0.0,
+                egui::Color32::from_gray(90),
+            );
+        }
+        let x = in_order.min.x + m as f32 / n * w;
+        p.line_segment(
+            [egui::pos2(x, in_order.min.y), egui::pos2(x, in_order.max.y)],
+            egui::Stroke::new(1.5, col),
+        );
+        // Heap index of this node: its position among the cells of its depth.
+        let j = cells
+            .iter()
+            .filter(|o| o.depth == c.depth && o.range.0 < c.range.0)
+            .count();
+        let hi = (1usize << c.depth) - 1 + j;
+        let x = heap.min.x + hi as f32 / n * w;
+        p.line_segment(
+            [egui::pos2(x, heap.min.y), egui::pos2(x, heap.max.y)],
+            egui::Stroke::new(1.5, col),
+        );
+    }
+    p.text(
+        in_order.right_top() + egui::vec2(-4.0, 1.0),
+        egui::Align2::RIGHT_TOP,
+        "in order (photon)",
+        egui::FontId::proportional(10.0),
+        egui::Color32::from_gray(200),
+    );
+    p.text(
+        heap.right_top() + egui::vec2(-4.0, 1.0),
+        egui::Align2::RIGHT_TOP,
+        "heap order (Jensen)",
+        egui::FontId::proportional(10.0),
+        egui::Color32::from_gray(200),
+    );
+}
