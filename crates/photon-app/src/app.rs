@@ -813,7 +813,7 @@ impl PhotonApp {
         } else {
             path
         };
-        self.status = Some(format!("screenshot → {}", path.display()));
+        self.status = Some(format!("screenshot saved to {}", path.display()));
         ctx.request_screenshot(move |img| {
             if let Err(e) = crate::persist::write_screenshot(&img, &path) {
                 eprintln!(
@@ -831,9 +831,9 @@ impl PhotonApp {
             .as_ref()
             .map_or("no scene".to_string(), |s| s.name.clone());
         ui.label(format!("scene: {name}"));
+        ui.add(egui::TextEdit::singleline(&mut self.path_input).desired_width(250.0))
+            .on_hover_text("a scene file; empty for the default scene");
         ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut self.path_input).desired_width(150.0))
-                .on_hover_text("a scene file; empty for the default scene");
             if ui.button("Open").clicked() {
                 let p = self.path_input.trim().to_string();
                 let ctx = ui.ctx().clone();
@@ -1422,7 +1422,8 @@ impl PhotonApp {
             egui::Window::new("Charts")
                 .open(&mut open)
                 .default_width(420.0)
-                .default_pos([860.0, 40.0])
+                .default_height(600.0)
+                .default_pos([560.0, 40.0])
                 .vscroll(true)
                 .show(&ctx, |ui| self.charts.ui(ui));
             self.charts.open = open;

@@ -410,6 +410,16 @@ fn stepping_a_search_to_the_end_finds_the_brute_force_k_nearest() {
     assert_eq!(found.len(), q.k);
     assert_eq!(ids(&found), ids(&all));
     snapshot(&mut h, "stepper_locate");
+    // Every step can be shown (the harness fails on a glyph the fonts lack).
+    let n = h.state().stepper().len();
+    for i in 0..n {
+        h.state_mut().stepper_mut().go(i);
+        h.step();
+    }
+    // The last step is the pixel, assembled from its components.
+    let (phase, _, text) = current(&h);
+    assert_eq!(phase, Phase::Shade);
+    assert!(text.starts_with("The pixel:"), "{text}");
 }
 
 #[test]

@@ -471,7 +471,7 @@ fn estimate_steps(px: &record::PixelRecording, steps: &mut Vec<Step>) {
             phase: Phase::Estimate,
             shown: Shown::Terms { count: i + 1 },
             text: format!(
-                "Photon #{} at {:.4} ({:.0} % of r): weight {:.3}{}; power {} → Σ Φ w = {}.",
+                "Photon #{} at {:.4} ({:.0} % of r): weight {:.3}{}; power {}; running Σ Φ w = {}.",
                 t.index,
                 t.d2.sqrt(),
                 100.0 * (t.d2 / e.r2.max(1e-30)).sqrt(),
