@@ -113,6 +113,8 @@ pub struct PhotonApp {
     pending_pixel: Option<(u32, u32)>,
     /// Focus the 3D view on the gather sphere (true) or go home (false) after that.
     pending_focus: Option<bool>,
+    /// A saved camera to set once the scene is in the 3D view.
+    pending_camera: Option<(glam::Vec3, f32, f32, f32)>,
     /// A stepper phase to jump to once recorded.
     pending_step: Option<crate::stepper::Phase>,
     /// Full screen to switch to at the next frame.
@@ -186,6 +188,7 @@ impl PhotonApp {
             pending_pixel: None,
             pending_focus: None,
             pending_step: None,
+            pending_camera: None,
             want_fullscreen: None,
         };
         // A scene on the command line wins over the one of the last run.
@@ -352,6 +355,10 @@ impl PhotonApp {
                 }
                 Action::Pixel(x, y) => self.pending_pixel = Some((x, y)),
                 Action::FocusSphere(on) => self.pending_focus = Some(on),
+                Action::Camera([x, y, z, yaw, pitch, d]) => {
+                    self.pending_focus = None;
+                    self.pending_camera = Some((glam::Vec3::new(x, y, z), yaw, pitch, d));
+                }
                 Action::Step(p) => {
                     self.stepper.open = p.is_some();
                     self.pending_step = p;
@@ -439,6 +446,12 @@ impl PhotonApp {
             } else {
                 self.view3d.home();
             }
+        }
+        // Only once this render's photon maps are in the 3D view (new maps reframe it).
+        if self.main.stats.is_some()
+            && let Some((t, yaw, pitch, d)) = self.pending_camera.take()
+        {
+            self.view3d.set_orbit(t, yaw, pitch, d);
         }
         if let Some(p) = self.pending_step
             && let Some(i) = self.stepper.timeline.as_ref().and_then(|t| t.first_of(p))

@@ -10,6 +10,7 @@
 //! compare corner-fix side-by-side  # off | corner-fix [split | side-by-side]
 //! pixel 124 75                     # inspect this pixel (its gather sphere shows in 3D)
 //! view sphere                      # sphere (focus the gather sphere) | home
+//! camera 0 0 0 0.5 0.3 4           # a saved orbit camera: target x y z, yaw, pitch, distance
 //! step locate                      # open the stepper at a phase (or `step off`)
 //! overlay kd_depth 3               # kd_depth N | paths N | photons N | colour power|map|bounce
 //! ```
@@ -32,6 +33,8 @@ pub enum Action {
     Pixel(u32, u32),
     /// Orbit around the gather sphere (true) or return home (false).
     FocusSphere(bool),
+    /// A saved 3D camera: target, yaw, pitch, distance (the app's *copy camera* writes it).
+    Camera([f32; 6]),
     /// Open the stepper at this phase, or close it.
     Step(Option<Phase>),
     /// kd-tree depth in the 3D view.
@@ -168,6 +171,16 @@ impl Demo {
                     "home" => Action::FocusSphere(false),
                     _ => return Err(at(arg_col, format!("view is sphere or home, got '{rest}'"))),
                 },
+                "camera" => {
+                    let v: Vec<f32> = words.iter().filter_map(|w| w.parse().ok()).collect();
+                    if v.len() != 6 || words.len() != 6 || v.iter().any(|x| !x.is_finite()) {
+                        return Err(at(
+                            arg_col,
+                            "camera needs six numbers: target x y z, yaw, pitch, distance".into(),
+                        ));
+                    }
+                    Action::Camera([v[0], v[1], v[2], v[3], v[4], v[5]])
+                }
                 "step" => {
                     if rest == "off" {
                         Action::Step(None)
@@ -219,7 +232,7 @@ impl Demo {
                     return Err(at(
                         indent,
                         format!(
-                            "unknown line '{key}'; allowed: scene, slide, text, set, compare, pixel, view, step, overlay"
+                            "unknown line '{key}'; allowed: scene, slide, text, set, compare, pixel, view, camera, step, overlay"
                         ),
                     ));
                 }
@@ -271,6 +284,23 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.starts_with("d.demo:3:9: pixel needs x y"), "{e}");
+        let d = Demo::parse(
+            "scene a.xml\nslide s\ncamera 0 1 2 0.5 0.25 3\n",
+            "d.demo",
+            Path::new("."),
+        )
+        .unwrap();
+        assert_eq!(
+            d.slides[0].actions,
+            vec![Action::Camera([0.0, 1.0, 2.0, 0.5, 0.25, 3.0])]
+        );
+        let e = Demo::parse(
+            "scene a.xml\nslide s\ncamera 0 1 2\n",
+            "d.demo",
+            Path::new("."),
+        )
+        .unwrap_err();
+        assert!(e.starts_with("d.demo:3:8: camera needs six numbers"), "{e}");
         let e = Demo::parse("slide s\n", "d.demo", Path::new(".")).unwrap_err();
         assert!(e.contains("no `scene` line"), "{e}");
         let e = Demo::parse("scene a.xml\nfoo\n", "d.demo", Path::new(".")).unwrap_err();

@@ -483,3 +483,43 @@ fn the_corner_demo_walks_from_the_artefact_to_the_fix() {
     h.run();
     assert_eq!(h.state_mut().demo_slide(), None);
 }
+
+#[test]
+fn the_charts_count_the_maps_and_every_estimate() {
+    let mut h = harness();
+    wait(&mut h);
+    h.get_by_label("Charts…").click();
+    h.run();
+    let t0 = Instant::now();
+    while h.state().charts().radius().is_none() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no radius histogram"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+        h.step();
+    }
+    h.run();
+    // Every pixel's global estimate at its first diffuse hit is one count; glass and mirror
+    // paths add more, pixels that see no surface none.
+    let [global, caustic] = h.state().charts().radius().unwrap().clone();
+    let n: u64 = global.count.iter().sum();
+    assert!(n > 40_000, "{n} global estimates for a 256 × 256 image");
+    assert!(caustic.count.iter().sum::<u64>() > 0);
+    // A sweep CSV: loaded, or its error located.
+    let dir = std::env::temp_dir().join("photon-ui-test");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("sweep.csv");
+    std::fs::write(
+        &csv,
+        "photons,total_s,rel_mse\n10000,0.4,0.05\n100000,1.2,0.01\n",
+    )
+    .unwrap();
+    h.state_mut().charts_mut().load_sweep(&csv);
+    h.run();
+    assert_eq!(h.state().charts().sweep().unwrap().error, vec![0.05, 0.01]);
+    std::fs::write(&csv, "photons,total_s,rel_mse\n10000,0.4,oops\n").unwrap();
+    h.state_mut().charts_mut().load_sweep(&csv);
+    h.run();
+    h.get_by_label_contains(&format!("{}:2:", csv.display()));
+}

@@ -648,6 +648,10 @@ fn array_strip(ui: &mut egui::Ui, b: &super::record::BuildRecording, count: usiz
         .checked_sub(1)
         .and_then(|i| b.splits.get(i))
         .map(|s| s.node);
+    // The heap row spans the nodes of the levels drawn (2^levels − 1 of them): the top of a
+    // heap is its first few entries, the rest of the array holds the deeper levels.
+    let levels = cells.iter().map(|c| c.depth + 1).max().unwrap_or(1);
+    let heap_span = ((1u64 << levels) - 1) as f32;
     for c in &cells {
         let Some((_, _, m)) = c.split else { continue };
         let [r, g, bl, _] = palette::level(c.depth);
@@ -675,7 +679,7 @@ fn array_strip(ui: &mut egui::Ui, b: &super::record::BuildRecording, count: usiz
             .filter(|o| o.depth == c.depth && o.range.0 < c.range.0)
             .count();
         let hi = (1usize << c.depth) - 1 + j;
-        let x = heap.min.x + hi as f32 / n * w;
+        let x = heap.min.x + (hi as f32 + 0.5) / heap_span * w;
         p.line_segment(
             [egui::pos2(x, heap.min.y), egui::pos2(x, heap.max.y)],
             egui::Stroke::new(1.5, col),
@@ -691,7 +695,10 @@ fn array_strip(ui: &mut egui::Ui, b: &super::record::BuildRecording, count: usiz
     p.text(
         heap.right_top() + egui::vec2(-4.0, 1.0),
         egui::Align2::RIGHT_TOP,
-        "heap order (Jensen)",
+        &format!(
+            "heap order (Jensen): its first {} entries",
+            heap_span as u64
+        ),
         egui::FontId::proportional(10.0),
         egui::Color32::from_gray(200),
     );

@@ -602,6 +602,23 @@ impl View3d {
         }
     }
 
+    /// The orbit camera as a demo file's `camera` line: target, yaw, pitch (radians), distance.
+    pub fn camera_line(&self) -> String {
+        let t = self.target;
+        format!(
+            "camera {:.4} {:.4} {:.4} {:.4} {:.4} {:.4}",
+            t.x, t.y, t.z, self.yaw, self.pitch, self.distance
+        )
+    }
+
+    /// Sets the orbit camera (what a demo's `camera` line saved).
+    pub fn set_orbit(&mut self, target: Vec3, yaw: f32, pitch: f32, distance: f32) {
+        self.target = target;
+        self.yaw = yaw;
+        self.pitch = pitch.clamp(-1.55, 1.55);
+        self.distance = distance.max(1e-4);
+    }
+
     /// Back to the starting view.
     pub fn home(&mut self) {
         (self.target, self.yaw, self.pitch, self.distance) = self.home;
@@ -770,6 +787,13 @@ impl View3d {
                 .clicked()
             {
                 (self.target, self.yaw, self.pitch, self.distance) = self.home;
+            }
+            if ui
+                .button("copy camera")
+                .on_hover_text("copy this view as a `camera` line for a teaching demo file")
+                .clicked()
+            {
+                ui.ctx().copy_text(self.camera_line());
             }
         });
         ui.horizontal_wrapped(|ui| {
