@@ -695,7 +695,7 @@ fn array_strip(ui: &mut egui::Ui, b: &super::record::BuildRecording, count: usiz
     p.text(
         heap.right_top() + egui::vec2(-4.0, 1.0),
         egui::Align2::RIGHT_TOP,
-        &format!(
+        format!(
             "heap order (Jensen): its first {} entries",
             heap_span as u64
         ),
