@@ -76,7 +76,12 @@ fn mask_timings(h: &mut Harness<'_, PhotonApp>) {
                 .collect::<Vec<_>>()
         })
         .collect();
-    for r in rects {
+    // Paths in text fields depend on where the repository is checked out.
+    let fields: Vec<egui::Rect> = h
+        .query_all_by_role(egui::accesskit::Role::TextInput)
+        .map(|n| n.rect())
+        .collect();
+    for r in rects.into_iter().chain(fields) {
         h.mask(r);
     }
 }
