@@ -49,9 +49,53 @@ struct Stream {
     settings: Option<PhotonSettings>,
 }
 
+/// A job's photon figures, world and maps, as its `Photons` update brought them.
+type MapsArrived = (RenderStats, Arc<World>, Arc<PhotonMaps>);
+
 impl Stream {
     fn finished(&self) -> bool {
         self.job.is_none() && self.image.is_some()
+    }
+
+    /// Takes the job's pending updates: keeps the newest image and the photon figures, ends
+    /// the job when it says so. Returns the photon maps if they arrived, and whether a new image
+    /// did.
+    fn poll(&mut self) -> (Option<MapsArrived>, bool) {
+        let (mut photons, mut new_image, mut finished) = (None, false, false);
+        let Some(job) = &self.job else {
+            return (None, false);
+        };
+        while let Ok(u) = job.updates.try_recv() {
+            match u {
+                Update::Photons {
+                    stats,
+                    world,
+                    maps,
+                    reused,
+                } => {
+                    self.stats = Some(stats.clone());
+                    self.reused = reused;
+                    photons = Some((stats, world, maps));
+                }
+                Update::Image {
+                    image,
+                    done,
+                    total,
+                    elapsed_s,
+                } => {
+                    self.progress = (done, total);
+                    self.elapsed_s = elapsed_s;
+                    self.image = Some(image);
+                    self.texture = None;
+                    new_image = true;
+                }
+                Update::Finished => finished = true,
+            }
+        }
+        if finished {
+            self.job = None;
+        }
+        (photons, new_image)
     }
 }
 
@@ -614,53 +658,26 @@ impl PhotonApp {
     }
 
     fn poll(&mut self, ctx: &egui::Context) {
-        let mut new_maps = false;
-        if let Some(job) = &self.main.job {
-            let mut finished = false;
-            while let Ok(u) = job.updates.try_recv() {
-                match u {
-                    Update::Photons {
-                        stats,
-                        world,
-                        maps,
-                        reused,
-                    } => {
-                        self.main.stats = Some(stats.clone());
-                        self.main.reused = reused;
-                        let same_maps = self
-                            .prepared
-                            .as_ref()
-                            .is_some_and(|p| Arc::ptr_eq(&p.maps, &maps));
-                        self.prepared = Some(Prepared {
-                            serial: self.serial,
-                            world: world.clone(),
-                            maps: maps.clone(),
-                            stats,
-                        });
-                        if !same_maps {
-                            self.view3d.set_world(world);
-                            self.view3d.set_maps(maps);
-                        }
-                        new_maps = true;
-                    }
-                    Update::Image {
-                        image,
-                        done,
-                        total,
-                        elapsed_s,
-                    } => {
-                        self.main.progress = (done, total);
-                        self.main.elapsed_s = elapsed_s;
-                        self.main.image = Some(image);
-                        self.main.texture = None;
-                        self.heat_texture = None;
-                        self.diff_texture = None;
-                    }
-                    Update::Finished => finished = true,
-                }
-            }
-            if finished {
-                self.main.job = None;
+        let (photons, new_image) = self.main.poll();
+        if new_image {
+            self.heat_texture = None;
+            self.diff_texture = None;
+        }
+        let new_maps = photons.is_some();
+        if let Some((stats, world, maps)) = photons {
+            let same_maps = self
+                .prepared
+                .as_ref()
+                .is_some_and(|p| Arc::ptr_eq(&p.maps, &maps));
+            self.prepared = Some(Prepared {
+                serial: self.serial,
+                world: world.clone(),
+                maps: maps.clone(),
+                stats,
+            });
+            if !same_maps {
+                self.view3d.set_world(world);
+                self.view3d.set_maps(maps);
             }
         }
         if new_maps {
@@ -671,29 +688,8 @@ impl PhotonApp {
             }
             self.start_other(ctx);
         }
-        if let Some(job) = &self.other.job {
-            let mut finished = false;
-            while let Ok(u) = job.updates.try_recv() {
-                match u {
-                    Update::Image {
-                        image,
-                        done,
-                        total,
-                        elapsed_s,
-                    } => {
-                        self.other.progress = (done, total);
-                        self.other.elapsed_s = elapsed_s;
-                        self.other.image = Some(image);
-                        self.other.texture = None;
-                        self.diff_texture = None;
-                    }
-                    Update::Photons { reused, .. } => self.other.reused = reused,
-                    Update::Finished => finished = true,
-                }
-            }
-            if finished {
-                self.other.job = None;
-            }
+        if self.other.poll().1 {
+            self.diff_texture = None;
         }
         self.update_textures(ctx);
     }
@@ -1524,15 +1520,7 @@ fn texture(ctx: &egui::Context, name: &str, img: &Image, exposure: f32) -> egui:
     )
 }
 
-fn srgb(v: f32) -> u8 {
-    let v = v.clamp(0.0, 1.0);
-    let s = if v <= 0.003_130_8 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    };
-    (s * 255.0 + 0.5) as u8
-}
+use crate::view3d::srgb_byte as srgb;
 
 /// Tone maps a linear image to an egui texture: exposure in stops, clamp, sRGB.
 fn to_color_image(img: &Image, exposure: f32) -> egui::ColorImage {

@@ -3,7 +3,7 @@
 use super::record::{PathEvent, QueryEvent, Recording};
 use super::{Phase, Shown, Step, Timeline};
 use crate::view3d::gpu::FlatVertex;
-use crate::view3d::palette;
+use crate::view3d::{cross, line, palette, sphere_circles};
 use glam::Vec3;
 use photon_core::World;
 use photon_core::kdtree::{KdCell, KdTree};
@@ -60,38 +60,8 @@ impl Default for Stepper {
     }
 }
 
-fn line(out: &mut Vec<FlatVertex>, a: Vec3, b: Vec3, color: [u8; 4]) {
-    out.push(FlatVertex {
-        pos: a.to_array(),
-        color,
-    });
-    out.push(FlatVertex {
-        pos: b.to_array(),
-        color,
-    });
-}
-
-fn cross(out: &mut Vec<FlatVertex>, p: Vec3, s: f32, color: [u8; 4]) {
-    for a in [Vec3::X, Vec3::Y, Vec3::Z] {
-        line(out, p - a * s, p + a * s, color);
-    }
-}
-
 fn box_lines(out: &mut Vec<FlatVertex>, (lo, hi): (Vec3, Vec3), color: [u8; 4]) {
-    let c = |i: usize| {
-        Vec3::new(
-            if i & 1 == 0 { lo.x } else { hi.x },
-            if i & 2 == 0 { lo.y } else { hi.y },
-            if i & 4 == 0 { lo.z } else { hi.z },
-        )
-    };
-    for i in 0..8 {
-        for bit in [1, 2, 4] {
-            if i & bit == 0 {
-                line(out, c(i), c(i | bit), color);
-            }
-        }
-    }
+    crate::view3d::box_lines(out, lo, hi, color);
 }
 
 fn plane(out: &mut Vec<FlatVertex>, cell: &KdCell, color: [u8; 4]) {
@@ -115,23 +85,6 @@ fn plane(out: &mut Vec<FlatVertex>, cell: &KdCell, color: [u8; 4]) {
     ];
     for i in 0..4 {
         line(out, q[i], q[(i + 1) % 4], color);
-    }
-}
-
-fn sphere_lines(out: &mut Vec<FlatVertex>, c: Vec3, n: Vec3, r: f32, color: [u8; 4]) {
-    let f = photon_core::math::Frame::from_normal(n);
-    for (u, v) in [(f.s, f.t), (f.s, f.n), (f.t, f.n)] {
-        let k = 48;
-        for i in 0..k {
-            let a = i as f32 / k as f32 * std::f32::consts::TAU;
-            let b = (i + 1) as f32 / k as f32 * std::f32::consts::TAU;
-            line(
-                out,
-                c + (u * a.cos() + v * a.sin()) * r,
-                c + (u * b.cos() + v * b.sin()) * r,
-                color,
-            );
-        }
     }
 }
 
@@ -361,7 +314,7 @@ impl Stepper {
                     let (cands, r2) = self.candidates();
                     let q = &px.query;
                     cross(&mut v, q.p, mark * 2.0, BRIGHT);
-                    sphere_lines(&mut v, q.p, q.n, r2.sqrt(), BRIGHT);
+                    sphere_circles(&mut v, q.p, q.n, r2.sqrt(), BRIGHT);
                     let offset = self
                         .maps
                         .as_ref()
@@ -422,7 +375,7 @@ impl Stepper {
                 if let Some(px) = &rec.pixel {
                     let e = &px.estimate;
                     let r = e.r2.sqrt();
-                    sphere_lines(&mut v, px.query.p, px.query.n, r, BRIGHT);
+                    sphere_circles(&mut v, px.query.p, px.query.n, r, BRIGHT);
                     let small = r * 0.04;
                     if let Shown::Terms { count } = step.shown {
                         let positions = self.maps.as_ref().and_then(|m| m.global.as_ref());

@@ -131,7 +131,8 @@ fn layer<T: bytemuck::Pod>(name: &'static str, kind: LayerKind, v: &[T]) -> Laye
     }
 }
 
-fn srgb_byte(v: f32) -> u8 {
+/// A linear value in [0, 1] as an sRGB-encoded byte.
+pub(crate) fn srgb_byte(v: f32) -> u8 {
     let v = v.clamp(0.0, 1.0);
     let s = if v <= 0.003_130_8 {
         12.92 * v
@@ -145,7 +146,8 @@ fn rgb_bytes(c: Rgb) -> [u8; 4] {
     [srgb_byte(c.x), srgb_byte(c.y), srgb_byte(c.z), 255]
 }
 
-fn line(out: &mut Vec<FlatVertex>, a: Vec3, b: Vec3, color: [u8; 4]) {
+/// Appends segment a–b.
+pub(crate) fn line(out: &mut Vec<FlatVertex>, a: Vec3, b: Vec3, color: [u8; 4]) {
     out.push(FlatVertex {
         pos: a.to_array(),
         color,
@@ -156,13 +158,15 @@ fn line(out: &mut Vec<FlatVertex>, a: Vec3, b: Vec3, color: [u8; 4]) {
     });
 }
 
-fn cross(out: &mut Vec<FlatVertex>, p: Vec3, s: f32, color: [u8; 4]) {
+/// Appends a three-axis cross of half-size `s` at `p`.
+pub(crate) fn cross(out: &mut Vec<FlatVertex>, p: Vec3, s: f32, color: [u8; 4]) {
     for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
         line(out, p - axis * s, p + axis * s, color);
     }
 }
 
-fn circle(out: &mut Vec<FlatVertex>, c: Vec3, u: Vec3, v: Vec3, r: f32, color: [u8; 4]) {
+/// Appends a circle of radius `r` around `c` in the plane of `u`, `v`.
+pub(crate) fn circle(out: &mut Vec<FlatVertex>, c: Vec3, u: Vec3, v: Vec3, r: f32, color: [u8; 4]) {
     let n = 48;
     for i in 0..n {
         let a = i as f32 / n as f32 * std::f32::consts::TAU;
@@ -176,7 +180,17 @@ fn circle(out: &mut Vec<FlatVertex>, c: Vec3, u: Vec3, v: Vec3, r: f32, color: [
     }
 }
 
-fn box_lines(out: &mut Vec<FlatVertex>, lo: Vec3, hi: Vec3, color: [u8; 4]) {
+/// Appends a sphere of radius `r` around `c` as three great circles, one in the plane
+/// perpendicular to `n`.
+pub(crate) fn sphere_circles(out: &mut Vec<FlatVertex>, c: Vec3, n: Vec3, r: f32, color: [u8; 4]) {
+    let f = photon_core::math::Frame::from_normal(n);
+    for (u, v) in [(f.s, f.t), (f.s, f.n), (f.t, f.n)] {
+        circle(out, c, u, v, r, color);
+    }
+}
+
+/// Appends the twelve edges of the box `lo`–`hi`.
+pub(crate) fn box_lines(out: &mut Vec<FlatVertex>, lo: Vec3, hi: Vec3, color: [u8; 4]) {
     let corner = |i: usize| {
         Vec3::new(
             if i & 1 == 0 { lo.x } else { hi.x },
@@ -567,15 +581,11 @@ impl View3d {
     pub fn set_sphere(&mut self, sphere: Option<GatherSphere>) {
         self.sphere_layer = sphere.as_ref().map(|s| {
             let mut v = Vec::new();
-            let f = photon_core::math::Frame::from_normal(s.normal);
-            let (u, w) = (f.s, f.t);
             let n = s.normal;
             // The k-nearest boundary (white), the largest radius (dim) and the normal.
-            for (a, b) in [(u, w), (u, n), (w, n)] {
-                circle(&mut v, s.center, a, b, s.radius, [255, 255, 255, 255]);
-                if s.max_radius <= s.extent * 1.001 {
-                    circle(&mut v, s.center, a, b, s.max_radius, [120, 120, 120, 255]);
-                }
+            sphere_circles(&mut v, s.center, n, s.radius, [255, 255, 255, 255]);
+            if s.max_radius <= s.extent * 1.001 {
+                sphere_circles(&mut v, s.center, n, s.max_radius, [120, 120, 120, 255]);
             }
             line(
                 &mut v,
