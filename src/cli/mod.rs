@@ -3,6 +3,7 @@
 mod compare;
 mod info;
 mod progress;
+mod reference;
 mod render;
 
 use anyhow::{Result, bail};
@@ -28,6 +29,8 @@ enum Command {
     Info(info::InfoArgs),
     /// Compare an image with a reference: relMSE, RMSE, max error, mean ratio.
     Compare(compare::CompareArgs),
+    /// Path trace a scene (unbiased, next-event estimation with MIS): the reference image.
+    Reference(reference::ReferenceArgs),
     /// Open the visual debugger on a scene (the default scene if none is given).
     View {
         /// Scene file.
@@ -47,6 +50,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(a)) => render::run(a),
         Some(Command::Info(a)) => info::run(a),
         Some(Command::Compare(a)) => compare::run(a),
+        Some(Command::Reference(a)) => reference::run(a),
         Some(Command::View {
             scene,
             reference,

@@ -37,6 +37,7 @@ pub mod light;
 pub mod math;
 pub mod observe;
 pub mod photon;
+pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod world;

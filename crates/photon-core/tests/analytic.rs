@@ -198,3 +198,47 @@ fn uniformly_lit_plane() {
         );
     }
 }
+
+/// The reference path tracer in the same furnace: next-event estimation toward the point light
+/// plus Russian roulette must give L = 1 (ρ = 0.5) and L = 4 (ρ = 0.8).
+#[test]
+fn path_tracer_furnace_with_a_point_light() {
+    for (rho, expected) in [(0.5, 1.0), (0.8, 4.0)] {
+        let world = World::new(furnace_scene(rho, std::f32::consts::PI));
+        let opts = RenderOptions {
+            width: 16,
+            height: 16,
+            spp: 16,
+            component: Component::All,
+        };
+        let mut stats = photon_core::render::RenderStats::default();
+        let img = photon_core::reference::path_trace(&world, &opts, 3, &NoProgress, &mut stats);
+        assert_eq!(stats.nan_count, 0);
+        let m = img.mean();
+        assert!(
+            (m / expected - 1.0).abs() < 0.03,
+            "ρ {rho}: mean {m}, expected {expected}"
+        );
+    }
+}
+
+/// A closed sphere glowing with radiance Le on its inside, albedo ρ: L = Le / (1 − ρ)
+/// everywhere. Light arrives both by shadow rays to the sphere and by BSDF-sampled rays hitting
+/// it, so this checks that multiple importance sampling counts it exactly once.
+#[test]
+fn path_tracer_emissive_furnace_counts_light_once() {
+    let mut scene = furnace_scene(0.5, 0.0);
+    scene.lights.clear();
+    scene.shapes[0].emission = Some(Rgb::splat(1.0));
+    let world = World::new(scene);
+    let opts = RenderOptions {
+        width: 16,
+        height: 16,
+        spp: 16,
+        component: Component::All,
+    };
+    let mut stats = photon_core::render::RenderStats::default();
+    let img = photon_core::reference::path_trace(&world, &opts, 5, &NoProgress, &mut stats);
+    let m = img.mean();
+    assert!((m / 2.0 - 1.0).abs() < 0.02, "mean {m}, expected 2");
+}

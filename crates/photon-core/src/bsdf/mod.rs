@@ -125,6 +125,23 @@ impl Bsdf {
         }
     }
 
+    /// The solid-angle density with which [`Bsdf::sample`] picks `wi` for `wo` (both local);
+    /// zero for delta BSDFs and for directions it never samples.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        if self.is_specular() {
+            return 0.0;
+        }
+        let Some((wo, wi)) = self.orient(wo, wi) else {
+            return 0.0;
+        };
+        if wi.z <= 0.0 {
+            return 0.0;
+        }
+        let (kd, ks, n) = self.phong_parts();
+        let pd = kd.element_sum() / (kd.element_sum() + ks.element_sum()).max(1e-12);
+        lobe_pdf(wo, wi, pd, n)
+    }
+
     /// The diffuse part of `f(wo, wi)`: what a photon-map estimate multiplies photon power with.
     pub fn eval_diffuse(&self, wo: Vec3, wi: Vec3) -> Rgb {
         let Some((_, wi)) = self.orient(wo, wi) else {
@@ -170,12 +187,7 @@ impl Bsdf {
                 if wi.z <= 0.0 {
                     return None;
                 }
-                let pdf = pd * wi.z * FRAC_1_PI
-                    + (1.0 - pd)
-                        * phong_lobe_pdf(
-                            Frame::from_normal(Vec3::new(-wo_f.x, -wo_f.y, wo_f.z)).to_local(wi),
-                            n,
-                        );
+                let pdf = lobe_pdf(wo_f, wi, pd, n);
                 let f = kd * FRAC_1_PI + ks * phong_lobe(wo_f, wi, n);
                 let weight = f * wi.z / pdf;
                 Some(BsdfSample {
@@ -231,6 +243,20 @@ impl Bsdf {
     }
 }
 
+/// Density of the diffuse-or-Phong sampling mixture (front side, local frame): cosine-weighted
+/// with probability `pd`, the Phong lobe around the mirror direction otherwise.
+fn lobe_pdf(wo: Vec3, wi: Vec3, pd: f32, n: f32) -> f32 {
+    let mut pdf = pd * wi.z * FRAC_1_PI;
+    if pd < 1.0 {
+        pdf += (1.0 - pd)
+            * phong_lobe_pdf(
+                Frame::from_normal(Vec3::new(-wo.x, -wo.y, wo.z)).to_local(wi),
+                n,
+            );
+    }
+    pdf
+}
+
 /// The normalised modified-Phong lobe `(n+2)/(2π) cosⁿ α`, α between `wi` and the mirror of `wo`.
 fn phong_lobe(wo: Vec3, wi: Vec3, n: f32) -> f32 {
     let cos_a = Vec3::new(-wo.x, -wo.y, wo.z).dot(wi);
@@ -280,6 +306,57 @@ pub fn dielectric_split(wo: Vec3, eta: f32) -> [(Vec3, f32); 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `pdf` is the density `sample` draws with: every sample's weight is f cos θ / pdf, and
+    /// the density integrates to one over the hemisphere.
+    #[test]
+    fn pdf_matches_sampling() {
+        let bsdfs = [
+            Bsdf::diffuse(Rgb::new(0.7, 0.5, 0.3)),
+            Bsdf {
+                kind: BsdfKind::Phong {
+                    diffuse: Rgb::splat(0.3),
+                    specular: Rgb::splat(0.4),
+                    exponent: 20.0,
+                },
+                twosided: false,
+            },
+        ];
+        let wo = Vec3::new(0.3, -0.2, 0.9).normalize();
+        let mut rng = crate::math::Rng::stream(1, 2, 3);
+        for b in &bsdfs {
+            for _ in 0..2000 {
+                let Some(s) = b.sample(wo, rng.next_2d(), Mode::Radiance) else {
+                    continue;
+                };
+                let expect = b.eval(wo, s.wi) * s.wi.z / b.pdf(wo, s.wi);
+                assert!(
+                    (s.weight - expect).abs().max_element() < 1e-3 * (1.0 + expect.max_element())
+                );
+            }
+            // ∫ pdf dω over the hemisphere, by uniform hemisphere sampling.
+            let n = 200_000;
+            let mut sum = 0.0f64;
+            for _ in 0..n {
+                let u = rng.next_2d();
+                let z = u.x;
+                let r = (1.0 - z * z).max(0.0).sqrt();
+                let phi = std::f32::consts::TAU * u.y;
+                let wi = Vec3::new(r * phi.cos(), r * phi.sin(), z);
+                sum += b.pdf(wo, wi) as f64 * std::f64::consts::TAU;
+            }
+            let total = sum / n as f64;
+            assert!((total - 1.0).abs() < 0.03, "∫ pdf = {total}");
+        }
+        assert_eq!(
+            Bsdf {
+                kind: BsdfKind::Mirror,
+                twosided: false
+            }
+            .pdf(wo, wo),
+            0.0
+        );
+    }
     use crate::math::{Rng, sample_uniform_sphere, uniform_sphere_pdf};
 
     fn all_bsdfs() -> Vec<Bsdf> {

@@ -274,6 +274,15 @@ impl LightSource {
         }
     }
 
+    /// The emitting area of an area light (`None` for point and spot lights).
+    pub fn area(&self) -> Option<f32> {
+        match self {
+            Self::AreaMesh { area, .. } => Some(*area),
+            Self::AreaSphere { radius, .. } => Some(4.0 * PI * radius * radius),
+            Self::Point { .. } | Self::Spot { .. } => None,
+        }
+    }
+
     /// A short name for reports.
     pub fn kind_name(&self) -> &'static str {
         match self {
@@ -392,11 +401,40 @@ impl Lights {
         *self.cdf.last().unwrap_or(&0.0)
     }
 
+    /// The probability that [`Lights::pick`] picks light `i`.
+    pub fn pick_probability(&self, i: usize) -> f32 {
+        let prev = if i == 0 { 0.0 } else { self.cdf[i - 1] };
+        (self.cdf[i] - prev) / self.total_luminance()
+    }
+
+    /// The solid-angle density with which that light's shadow-ray sample from `from` (a point
+    /// uniform over its area, see [`LightSource::sample_direct`]; every light gets one) lands
+    /// at `at` with normal `n` on the area light of shape `shape`; zero if that shape emits
+    /// nothing. Multiple importance sampling weighs a BSDF-sampled hit on a light with it.
+    pub fn direct_pdf(&self, shape: u32, from: Vec3, at: Vec3, n: Vec3) -> f32 {
+        let Some(area) = self.sources.iter().find_map(|s| match s {
+            LightSource::AreaMesh { shape: sh, .. } | LightSource::AreaSphere { shape: sh, .. }
+                if *sh == shape =>
+            {
+                s.area()
+            }
+            _ => None,
+        }) else {
+            return 0.0;
+        };
+        let d = at - from;
+        let dist2 = d.length_squared();
+        let cos_l = (d.dot(n) / dist2.sqrt()).abs();
+        if cos_l <= 0.0 || area <= 0.0 {
+            return 0.0;
+        }
+        dist2 / (cos_l * area)
+    }
+
     /// Picks a light in proportion to its power: `(index, probability)`.
     pub fn pick(&self, u: f32) -> (usize, f32) {
         let i = pick_cdf(&self.cdf, u);
-        let prev = if i == 0 { 0.0 } else { self.cdf[i - 1] };
-        (i, (self.cdf[i] - prev) / self.total_luminance())
+        (i, self.pick_probability(i))
     }
 }
 

@@ -159,17 +159,42 @@ pub fn eye_pass_seeded<O: Observer>(
     progress: &dyn Progress,
     stats: &mut RenderStats,
 ) -> Image {
-    let t0 = Instant::now();
-    let (w, h) = (opts.width, opts.height);
     let settings = &world.scene.settings;
-    let camera = CameraRays::new(&world.scene.camera, w, h);
-    let filter = world.scene.film.filter;
     let shader = Shader {
         world,
         maps,
         settings,
         obs,
     };
+    render_image(
+        world,
+        opts,
+        seed,
+        progress,
+        stats,
+        || ShadeScratch::new(settings.lookup_size),
+        |ray, rng, scratch| shader.li(ray, 0, opts.component, true, rng, scratch),
+    )
+}
+
+/// The image loop every integrator shares: tiles in parallel, `opts.spp` samples per pixel
+/// (each pixel its own random stream `(seed, 3, pixel)`, stratified when spp is a square), the
+/// film's pixel filter, the NaN/Inf guard (counted in `stats.nan_count`), tiles merged in a
+/// fixed order — so a seed gives the same image for any number of threads. `scratch` makes each
+/// tile's working memory, `li` the radiance along one camera ray.
+pub(crate) fn render_image<S>(
+    world: &World,
+    opts: &RenderOptions,
+    seed: u64,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+    scratch: impl Fn() -> S + Sync,
+    li: impl Fn(&crate::geometry::Ray, &mut Rng, &mut S) -> Rgb + Sync,
+) -> Image {
+    let t0 = Instant::now();
+    let (w, h) = (opts.width, opts.height);
+    let camera = CameraRays::new(&world.scene.camera, w, h);
+    let filter = world.scene.film.filter;
     let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE))
         .flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
         .collect();
@@ -182,21 +207,14 @@ pub fn eye_pass_seeded<O: Observer>(
         .map(|&(x0, y0)| {
             let (x1, y1) = ((x0 + TILE).min(w), (y0 + TILE).min(h));
             let mut film = TileFilm::new(x0, y0, x1, y1, filter);
-            let mut scratch = ShadeScratch::new(settings.lookup_size);
+            let mut scratch = scratch();
             let mut bad = 0;
             for py in y0..y1 {
                 for px in x0..x1 {
                     let mut rng = Rng::stream(seed, 3, py as u64 * w as u64 + px as u64);
                     for s in 0..spp {
                         let (x, y) = sample_position(px, py, s, spp, &mut rng);
-                        let l = shader.li(
-                            &camera.ray(x, y),
-                            0,
-                            opts.component,
-                            true,
-                            &mut rng,
-                            &mut scratch,
-                        );
+                        let l = li(&camera.ray(x, y), &mut rng, &mut scratch);
                         // Guard: a NaN or infinity never reaches the image; it is counted instead.
                         if l.is_finite() && l.min_element() >= 0.0 {
                             film.splat(px, py, x, y, l);

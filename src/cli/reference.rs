@@ -1,0 +1,131 @@
+//! `photon reference`: the scene path traced, to measure the photon mapper against.
+
+use super::progress::Bars;
+use super::{check_limits, ensure_parent, load_scene, parse_define, parse_size};
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use photon_core::World;
+use photon_core::reference::path_trace;
+use photon_core::render::{RenderOptions, RenderStats};
+use photon_core::scene::Component;
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `photon reference`.
+#[derive(Args, Debug)]
+pub struct ReferenceArgs {
+    /// Scene file; the built-in Cornell box with glass if absent.
+    pub scene: Option<PathBuf>,
+    /// Output image: .exr (linear float, for comparisons) or .png.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Samples per pixel (default: the scene's sampler's).
+    #[arg(long)]
+    pub spp: Option<u32>,
+    /// Image size, overriding the film's.
+    #[arg(long, value_parser = parse_size, value_name = "WxH")]
+    pub size: Option<(u32, u32)>,
+    /// Seed of the camera-path random streams.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Worker threads (default: all cores). The image does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print one JSON object with the timing instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Override a scene `<default>`: -D name=value.
+    #[arg(short = 'D', value_parser = parse_define, value_name = "NAME=VALUE")]
+    pub define: Vec<(String, String)>,
+}
+
+/// Runs `photon reference`.
+pub fn run(a: ReferenceArgs) -> Result<()> {
+    let t0 = Instant::now();
+    let mut scene = load_scene(a.scene.as_deref(), &a.define)?;
+    if let Some((w, h)) = a.size {
+        scene.film.width = w;
+        scene.film.height = h;
+    }
+    if let Some(spp) = a.spp {
+        scene.spp = spp;
+    }
+    let ext = a
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if !matches!(ext.as_deref(), Some("png" | "exr")) {
+        bail!(
+            "output {}: unsupported format (allowed: .exr, .png)",
+            a.output.display()
+        );
+    }
+    ensure_parent(&a.output)?;
+    let (w, h, spp) = (scene.film.width, scene.film.height, scene.spp);
+    check_limits(w, h, spp, 0)?;
+    if let Some(t) = a.threads
+        && !(1..=1024).contains(&t)
+    {
+        bail!("--threads {t} is out of range: 1 to 1024");
+    }
+    let threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting worker threads")?;
+    let name = scene.name.clone();
+    let delta_lights = scene.lights.len();
+    let opts = RenderOptions {
+        width: w,
+        height: h,
+        spp,
+        component: Component::All,
+    };
+    let bars = Bars::new(a.json);
+    let mut stats = RenderStats::default();
+    let image = pool.install(|| {
+        let world = World::new(scene);
+        path_trace(&world, &opts, a.seed, &bars, &mut stats)
+    });
+    image.write(&a.output)?;
+    let total_s = t0.elapsed().as_secs_f64();
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "scene": name,
+                "output": a.output.display().to_string(),
+                "integrator": "path",
+                "width": w,
+                "height": h,
+                "spp": spp,
+                "seed": a.seed,
+                "threads": threads,
+                "render_s": stats.render_s,
+                "total_s": total_s,
+                "nan_count": stats.nan_count,
+            })
+        );
+    } else {
+        eprintln!(
+            "{name}: path traced {w}x{h}, {spp} spp in {:.2}s (total {total_s:.2}s){} -> {}",
+            stats.render_s,
+            if stats.nan_count > 0 {
+                format!(", {} NaN/Inf samples dropped", stats.nan_count)
+            } else {
+                String::new()
+            },
+            a.output.display()
+        );
+        if delta_lights > 0 {
+            eprintln!(
+                "note: {delta_lights} point/spot light(s): seen only through shadow rays, so their caustics are missing from a path-traced reference"
+            );
+        }
+    }
+    Ok(())
+}
