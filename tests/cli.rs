@@ -171,3 +171,47 @@ fn a_scene_without_lights_or_shapes_renders_black() {
     let info = photon_ok(&["info", s(&scene)]);
     assert!(info.contains("lights       none"), "{info}");
 }
+
+#[test]
+fn compare_reports_metrics_masks_and_writes_a_heat_map() {
+    use photon_core::image::Image;
+    use photon_core::math::Rgb;
+    let d = tmp("compare");
+    let img = |v: &[f32]| Image {
+        width: 2,
+        height: 1,
+        data: v.iter().map(|x| Rgb::splat(*x)).collect(),
+    };
+    let (a, r, m) = (d.join("a.exr"), d.join("r.exr"), d.join("m.exr"));
+    img(&[0.5, 2.0]).write(&a).unwrap();
+    img(&[0.5, 1.0]).write(&r).unwrap();
+    img(&[0.0, 1.0]).write(&m).unwrap();
+    let heat = d.join("heat.png");
+    let v = photon_json(&["compare", s(&a), s(&r), "--heatmap", s(&heat)]);
+    // Pixel 2: (2 − 1)² / (1 + 0.01) per channel; pixel 1 exact.
+    let expect = (1.0 / 1.01) / 2.0;
+    assert!((v["relmse"].as_f64().unwrap() - expect).abs() < 1e-6, "{v}");
+    assert!((v["mae"].as_f64().unwrap() - 0.5).abs() < 1e-6);
+    assert!((v["max_error"].as_f64().unwrap() - 1.0).abs() < 1e-6);
+    assert!((v["mean_ratio"].as_f64().unwrap() - 2.5 / 1.5).abs() < 1e-5);
+    let h = Image::read(&heat).unwrap();
+    assert_eq!((h.width, h.height), (2, 1));
+    assert!(
+        h.data[0].max_element() < 0.01 && h.data[1].x > 0.9,
+        "black where exact, bright where off"
+    );
+    // Masked to the second pixel only.
+    let v = photon_json(&["compare", s(&a), s(&r), "--mask", s(&m)]);
+    assert_eq!(v["pixels"], 1);
+    assert!((v["relmse"].as_f64().unwrap() - 1.0 / 1.01).abs() < 1e-6);
+    // Different sizes: a clear error, not a panic.
+    let small = d.join("small.exr");
+    Image::new(1, 1).write(&small).unwrap();
+    let out = photon(&["compare", s(&a), s(&small)]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("is 2x1 but the reference") && err.contains("1x1"),
+        "{err}"
+    );
+}

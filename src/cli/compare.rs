@@ -1,8 +1,9 @@
 //! `photon compare`: error metrics of an image against a reference.
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 use clap::Args;
-use photon_core::image::{Image, rel_mse};
+use photon_core::image::{Image, heat_color, rel_se, srgb_decode};
+use photon_core::math::{Rgb, luminance};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -13,38 +14,151 @@ pub struct CompareArgs {
     pub image: PathBuf,
     /// The reference image.
     pub reference: PathBuf,
+    /// Only pixels where this image is bright (luminance > 0.5) count.
+    #[arg(long)]
+    pub mask: Option<PathBuf>,
+    /// Write the per-pixel error (relMSE term, log scale: black ≤ 10⁻⁴, white ≥ 1) as a PNG.
+    #[arg(long, value_name = "OUT.png")]
+    pub heatmap: Option<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The metrics of `photon compare`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Metrics {
+    /// Pixels compared.
+    pub pixels: usize,
+    /// Mean over pixels and channels of (x − r)² / (r² + 0.01).
+    pub relmse: f64,
+    /// Root mean squared error.
+    pub rmse: f64,
+    /// Mean absolute error.
+    pub mae: f64,
+    /// Largest absolute error of a channel.
+    pub max_error: f64,
+    /// Mean luminance of the image and of the reference.
+    pub mean_luminance: (f64, f64),
+}
+
+/// The metrics of `x` against `r` over the pixels `keep` selects.
+pub fn metrics(x: &Image, r: &Image, keep: impl Fn(usize) -> bool) -> Metrics {
+    let mut m = Metrics::default();
+    let (mut se, mut ae, mut rel, mut lx, mut lr) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for (i, (p, q)) in x.data.iter().zip(&r.data).enumerate() {
+        if !keep(i) {
+            continue;
+        }
+        m.pixels += 1;
+        rel += rel_se(*p, *q) as f64;
+        lx += luminance(*p) as f64;
+        lr += luminance(*q) as f64;
+        for c in 0..3 {
+            let d = (p[c] - q[c]) as f64;
+            se += d * d;
+            ae += d.abs();
+            m.max_error = m.max_error.max(d.abs());
+        }
+    }
+    let n = m.pixels.max(1) as f64;
+    m.relmse = rel / n;
+    m.rmse = (se / (3.0 * n)).sqrt();
+    m.mae = ae / (3.0 * n);
+    m.mean_luminance = (lx / n, lr / n);
+    m
 }
 
 /// Runs `photon compare`.
 pub fn run(a: CompareArgs) -> Result<()> {
     let x = Image::read(&a.image)?;
     let r = Image::read(&a.reference)?;
-    let rel = rel_mse(&x, &r)?;
-    let n = (3 * x.data.len()).max(1) as f64;
-    let mut se = 0.0f64;
-    let mut max_err = 0.0f64;
-    for (p, q) in x.data.iter().zip(&r.data) {
-        for c in 0..3 {
-            let d = (p[c] - q[c]) as f64;
-            se += d * d;
-            max_err = max_err.max(d.abs());
-        }
+    if (x.width, x.height) != (r.width, r.height) {
+        bail!(
+            "{} is {}x{} but the reference {} is {}x{}: compare images of the same size",
+            a.image.display(),
+            x.width,
+            x.height,
+            a.reference.display(),
+            r.width,
+            r.height
+        );
     }
-    let rmse = (se / n).sqrt();
-    let ratio = x.mean() / r.mean().max(1e-30);
+    let mask = match &a.mask {
+        Some(p) => {
+            let m = Image::read(p)?;
+            if (m.width, m.height) != (x.width, x.height) {
+                bail!(
+                    "mask {} is {}x{}, the images {}x{}: it must be the same size",
+                    p.display(),
+                    m.width,
+                    m.height,
+                    x.width,
+                    x.height
+                );
+            }
+            Some(
+                m.data
+                    .iter()
+                    .map(|c| luminance(*c) > 0.5)
+                    .collect::<Vec<bool>>(),
+            )
+        }
+        None => None,
+    };
+    let m = metrics(&x, &r, |i| mask.as_ref().is_none_or(|k| k[i]));
+    if m.pixels == 0 {
+        bail!("the mask selects no pixel");
+    }
+    if let Some(out) = &a.heatmap {
+        let heat = Image {
+            width: x.width,
+            height: x.height,
+            data: x
+                .data
+                .iter()
+                .zip(&r.data)
+                .map(|(p, q)| {
+                    // Display colours, stored linear so that writing the PNG encodes them back.
+                    let [cr, cg, cb] = heat_color(rel_se(*p, *q));
+                    Rgb::new(srgb_decode(cr), srgb_decode(cg), srgb_decode(cb))
+                })
+                .collect(),
+        };
+        heat.write(out)?;
+    }
+    let ratio = m.mean_luminance.0 / m.mean_luminance.1.max(1e-30);
     if a.json {
         println!(
             "{}",
-            json!({ "relmse": rel, "rmse": rmse, "max_error": max_err, "mean": x.mean(), "reference_mean": r.mean(), "mean_ratio": ratio })
+            json!({
+                "pixels": m.pixels,
+                "relmse": m.relmse,
+                "rmse": m.rmse,
+                "mae": m.mae,
+                "max_error": m.max_error,
+                "mean_luminance": m.mean_luminance.0,
+                "reference_mean_luminance": m.mean_luminance.1,
+                "mean_ratio": ratio,
+                "mean": x.mean(),
+                "reference_mean": r.mean(),
+                "heatmap": a.heatmap.as_ref().map(|p| p.display().to_string()),
+            })
         );
     } else {
         println!(
-            "relMSE {rel:.5}  RMSE {rmse:.5}  max error {max_err:.4}  mean {:.5} vs {:.5} (ratio {ratio:.4})",
-            x.mean(),
-            r.mean()
+            "relMSE {:.5}  RMSE {:.5}  MAE {:.5}  max error {:.4}  mean luminance {:.5} vs {:.5} (ratio {ratio:.4}){}",
+            m.relmse,
+            m.rmse,
+            m.mae,
+            m.max_error,
+            m.mean_luminance.0,
+            m.mean_luminance.1,
+            if mask.is_some() {
+                format!(", {} masked-in pixels", m.pixels)
+            } else {
+                String::new()
+            }
         );
     }
     Ok(())

@@ -1542,19 +1542,8 @@ pub fn heat_map(img: &Image, reference: &Image) -> egui::ColorImage {
         .iter()
         .zip(&reference.data)
         .map(|(x, r)| {
-            let d = *x - *r;
-            let e = (d * d / (*r * *r + glam::Vec3::splat(0.01))).element_sum() / 3.0;
-            let t = if e.is_finite() {
-                ((e.max(1e-8).log10() + 4.0) / 4.0).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
-            let ramp = |a: f32, b: f32| ((t - a) / (b - a)).clamp(0.0, 1.0);
-            egui::Color32::from_rgb(
-                (ramp(0.0, 0.4) * 255.0) as u8,
-                (ramp(0.4, 0.8) * 255.0) as u8,
-                (ramp(0.8, 1.0) * 255.0) as u8,
-            )
+            let [cr, cg, cb] = photon_core::image::heat_color(photon_core::image::rel_se(*x, *r));
+            egui::Color32::from_rgb((cr * 255.0) as u8, (cg * 255.0) as u8, (cb * 255.0) as u8)
         })
         .collect();
     egui::ColorImage::new([img.width as usize, img.height as usize], pixels)

@@ -143,15 +143,7 @@ impl Image {
         );
         let f = img.to_rgb32f();
         let (width, height) = f.dimensions();
-        let dec = |v: f32| {
-            if linear {
-                v
-            } else if v <= 0.04045 {
-                v / 12.92
-            } else {
-                ((v + 0.055) / 1.055).powf(2.4)
-            }
-        };
+        let dec = |v: f32| if linear { v } else { srgb_decode(v) };
         let data = f
             .pixels()
             .map(|p| Rgb::new(dec(p[0]), dec(p[1]), dec(p[2])))
@@ -162,6 +154,34 @@ impl Image {
             data,
         })
     }
+}
+
+/// The sRGB transfer function's inverse: display value in [0, 1] to linear.
+pub fn srgb_decode(v: f32) -> f32 {
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// One pixel's relMSE term: the mean over its channels of `(x − r)² / (r² + 0.01)`.
+pub fn rel_se(x: Rgb, r: Rgb) -> f32 {
+    let d = x - r;
+    (d * d / (r * r + Rgb::splat(0.01))).element_sum() / 3.0
+}
+
+/// The error heat-map colour of a per-pixel relative squared error, as display (sRGB) values:
+/// black at 10⁻⁴ and below, through red and yellow to white at 1 and above, on a log scale;
+/// non-finite errors are white. `photon compare --heatmap` and the app draw with it.
+pub fn heat_color(e: f32) -> [f32; 3] {
+    let t = if e.is_finite() {
+        ((e.max(1e-8).log10() + 4.0) / 4.0).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    let ramp = |a: f32, b: f32| ((t - a) / (b - a)).clamp(0.0, 1.0);
+    [ramp(0.0, 0.4), ramp(0.4, 0.8), ramp(0.8, 1.0)]
 }
 
 /// relMSE: mean over pixels and channels of `(x − r)² / (r² + 0.01)`.
