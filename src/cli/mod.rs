@@ -1,5 +1,6 @@
 //! Command-line parsing and the subcommands.
 
+mod check;
 mod compare;
 mod info;
 mod progress;
@@ -31,6 +32,8 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Path trace a scene (unbiased, next-event estimation with MIS): the reference image.
     Reference(reference::ReferenceArgs),
+    /// Render-test mode: render scenes, compare with references under each scene's tolerance.
+    Check(check::CheckArgs),
     /// Open the visual debugger on a scene (the default scene if none is given).
     View {
         /// Scene file.
@@ -51,6 +54,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Info(a)) => info::run(a),
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Reference(a)) => reference::run(a),
+        Some(Command::Check(a)) => check::run(a),
         Some(Command::View {
             scene,
             reference,
