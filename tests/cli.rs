@@ -215,3 +215,57 @@ fn compare_reports_metrics_masks_and_writes_a_heat_map() {
         "{err}"
     );
 }
+
+#[test]
+fn sweep_writes_csv_table_and_plot() {
+    let d = tmp("sweep");
+    let (csv, table, plot) = (d.join("r.csv"), d.join("r.md"), d.join("p.svg"));
+    let v = photon_json(&[
+        "sweep",
+        "tests/data/scenes/point-spot.xml",
+        "--reference",
+        "tests/data/refs/point-spot.exr",
+        "-o",
+        s(&csv),
+        "--table",
+        s(&table),
+        "--plot",
+        s(&plot),
+        "--photons",
+        "5000,20000",
+        "--spp",
+        "1",
+        "--path-tracer-spp",
+        "1",
+        "--target",
+        "10",
+    ]);
+    assert_eq!(v["runs"], 3);
+    // relMSE 10 is reached by the first run of each.
+    assert!(v["photon_mapper_s"].as_f64().unwrap() > 0.0);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("integrator,photons,") && lines[0].contains("total_s,rel_mse"));
+    assert_eq!(lines.len(), 4);
+    assert!(lines[1].starts_with("photon,5000,1250,") && lines[3].starts_with("path,"));
+    let err: Vec<f64> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').nth(11).unwrap().parse().unwrap())
+        .collect();
+    assert!(err.iter().all(|e| *e > 0.0 && e.is_finite()), "{err:?}");
+    assert_eq!(std::fs::read_to_string(&table).unwrap().lines().count(), 5);
+    assert!(std::fs::read_to_string(&plot).unwrap().contains("<svg"));
+    // A reference of the wrong size is refused before any work.
+    let out = photon(&[
+        "sweep",
+        "tests/data/scenes/point-spot.xml",
+        "--reference",
+        "tests/data/refs/cornell-box.exr",
+        "-o",
+        s(&csv),
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("is 256x256 but the scene renders 128x128")
+    );
+}

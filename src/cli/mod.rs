@@ -6,6 +6,7 @@ mod info;
 mod progress;
 mod reference;
 mod render;
+mod sweep;
 
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand};
@@ -34,6 +35,8 @@ enum Command {
     Reference(reference::ReferenceArgs),
     /// Render-test mode: render scenes, compare with references under each scene's tolerance.
     Check(check::CheckArgs),
+    /// Speed against error: render over a grid of settings, CSV and a log-log plot.
+    Sweep(sweep::SweepArgs),
     /// Open the visual debugger on a scene (the default scene if none is given).
     View {
         /// Scene file.
@@ -55,6 +58,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Reference(a)) => reference::run(a),
         Some(Command::Check(a)) => check::run(a),
+        Some(Command::Sweep(a)) => sweep::run(a),
         Some(Command::View {
             scene,
             reference,

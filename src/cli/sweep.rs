@@ -1,0 +1,507 @@
+//! `photon sweep`: speed against error. Renders a scene over a grid of settings, measures each
+//! run's time per phase and its error against a reference, writes a CSV (and a Markdown table),
+//! and plots error against time on log-log axes beside a path tracer's curve.
+
+use super::compare::metrics;
+use super::load_scene;
+use super::progress::Bars;
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use photon_core::World;
+use photon_core::image::Image;
+use photon_core::observe::NoObserver;
+use photon_core::reference::path_trace;
+use photon_core::render::{RenderOptions, RenderStats, render};
+use photon_core::scene::{Component, FilterKind};
+use plotters::prelude::*;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `photon sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Scene file; the built-in Cornell box with glass if absent.
+    pub scene: Option<PathBuf>,
+    /// The reference image (EXR) errors are measured against.
+    #[arg(long)]
+    pub reference: PathBuf,
+    /// The results, one row per run (CSV).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Plot relMSE against time, log-log (SVG).
+    #[arg(long, value_name = "PLOT.svg")]
+    pub plot: Option<PathBuf>,
+    /// The results as a Markdown table too (for the book).
+    #[arg(long, value_name = "TABLE.md")]
+    pub table: Option<PathBuf>,
+    /// Global photon counts (the caustic map gets a quarter as many).
+    #[arg(long, value_delimiter = ',', default_values_t = vec![25_000, 50_000, 100_000, 200_000, 400_000])]
+    pub photons: Vec<usize>,
+    /// k values.
+    #[arg(long, value_delimiter = ',', default_values_t = vec![120])]
+    pub k: Vec<usize>,
+    /// Filters (none, cone, gaussian); default the scene's.
+    #[arg(long, value_delimiter = ',')]
+    pub filter: Vec<String>,
+    /// Corner fix settings (on, off); default the scene's.
+    #[arg(long, value_delimiter = ',')]
+    pub normal_exclusion: Vec<String>,
+    /// Samples per pixel.
+    #[arg(long, value_delimiter = ',', default_values_t = vec![1, 4, 16])]
+    pub spp: Vec<u32>,
+    /// Also path trace at these sample counts (our reference path tracer's curve).
+    #[arg(long, value_delimiter = ',')]
+    pub path_tracer_spp: Vec<u32>,
+    /// Another renderer's curve to plot beside (CSV with `total_s` and `rel_mse` columns, e.g.
+    /// from tools/mitsuba_sweep.py).
+    #[arg(long, value_name = "CSV")]
+    pub compare_csv: Option<PathBuf>,
+    /// The compared curve's name in the plot's legend.
+    #[arg(long, default_value = "path tracing (compared CSV)")]
+    pub compare_label: String,
+    /// The error the summary reports the time to reach.
+    #[arg(long, default_value_t = 0.01)]
+    pub target: f64,
+    /// Print one JSON object (the summary) instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One run of the sweep.
+#[derive(Clone, Debug)]
+struct Run {
+    integrator: &'static str,
+    photons: usize,
+    caustic_photons: usize,
+    k: usize,
+    filter: String,
+    fix: String,
+    spp: u32,
+    emit_s: f64,
+    build_s: f64,
+    render_s: f64,
+    total_s: f64,
+    rel_mse: f64,
+    mae: f64,
+    mean_ratio: f64,
+}
+
+/// The time at which the best error reached so far first drops to `target`: along the Pareto
+/// frontier (runs sorted by time, each better than every faster one), interpolated in log-log
+/// between the two runs around the target. `None` if no run reaches it.
+pub fn time_to_reach(points: &[(f64, f64)], target: f64) -> Option<f64> {
+    let mut p: Vec<(f64, f64)> = points
+        .iter()
+        .copied()
+        .filter(|(t, e)| *t > 0.0 && *e > 0.0)
+        .collect();
+    p.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut frontier: Vec<(f64, f64)> = Vec::new();
+    for q in p {
+        if frontier.last().is_none_or(|l| q.1 < l.1) {
+            frontier.push(q);
+        }
+    }
+    let first = frontier.first()?;
+    if first.1 <= target {
+        return Some(first.0);
+    }
+    for w in frontier.windows(2) {
+        let ((t0, e0), (t1, e1)) = (w[0], w[1]);
+        if e1 <= target {
+            let f = (target.ln() - e0.ln()) / (e1.ln() - e0.ln());
+            return Some((t0.ln() + f * (t1.ln() - t0.ln())).exp());
+        }
+    }
+    None
+}
+
+/// Reads (total_s, rel_mse) pairs from a CSV with those columns.
+fn read_curve(path: &Path) -> Result<Vec<(f64, f64)>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .with_context(|| format!("{}:1:1: empty file", path.display()))?;
+    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |name: &str| {
+        cols.iter().position(|c| *c == name).with_context(|| {
+            format!(
+                "{}:1:1: no '{name}' column (the header needs total_s and rel_mse)",
+                path.display()
+            )
+        })
+    };
+    let (ti, ei) = (find("total_s")?, find("rel_mse")?);
+    let mut out = Vec::new();
+    for (i, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let get = |c: usize| -> Result<f64> {
+            cells
+                .get(c)
+                .and_then(|v| v.parse::<f64>().ok())
+                .with_context(|| {
+                    format!(
+                        "{}:{}: column {} is not a number",
+                        path.display(),
+                        i + 1,
+                        cols[c]
+                    )
+                })
+        };
+        out.push((get(ti)?, get(ei)?));
+    }
+    Ok(out)
+}
+
+/// Runs `photon sweep`.
+pub fn run(a: SweepArgs) -> Result<()> {
+    let base = load_scene(a.scene.as_deref(), &[])?;
+    let reference = Image::read(&a.reference)?;
+    if (reference.width, reference.height) != (base.film.width, base.film.height) {
+        bail!(
+            "the reference {} is {}x{} but the scene renders {}x{}",
+            a.reference.display(),
+            reference.width,
+            reference.height,
+            base.film.width,
+            base.film.height
+        );
+    }
+    let filters: Vec<FilterKind> = if a.filter.is_empty() {
+        vec![base.settings.filter]
+    } else {
+        a.filter
+            .iter()
+            .map(|f| {
+                FilterKind::parse(f).with_context(|| {
+                    format!("--filter '{f}' is unknown; allowed: {}", FilterKind::NAMES)
+                })
+            })
+            .collect::<Result<_>>()?
+    };
+    let fixes: Vec<Option<f32>> = if a.normal_exclusion.is_empty() {
+        vec![base.settings.normal_exclusion]
+    } else {
+        a.normal_exclusion
+            .iter()
+            .map(|v| match v.as_str() {
+                "on" => Ok(Some(0.9)),
+                "off" => Ok(None),
+                _ => bail!("--normal-exclusion '{v}': allowed on, off"),
+            })
+            .collect::<Result<_>>()?
+    };
+    for &p in &a.photons {
+        if p > 20_000_000 {
+            bail!("--photons {p}: at most 20000000 per run");
+        }
+    }
+    let bars = Bars::new(true);
+    let mut runs: Vec<Run> = Vec::new();
+    let opts_for = |spp: u32| RenderOptions {
+        width: base.film.width,
+        height: base.film.height,
+        spp,
+        component: Component::All,
+    };
+    let total = a.photons.len() * a.k.len() * filters.len() * fixes.len() * a.spp.len()
+        + a.path_tracer_spp.len();
+    for &photons in &a.photons {
+        for &k in &a.k {
+            for &filter in &filters {
+                for &fix in &fixes {
+                    for &spp in &a.spp {
+                        let mut scene = base.clone();
+                        scene.settings.global_photons = photons;
+                        scene.settings.caustic_photons = photons / 4;
+                        scene.settings.lookup_size = k;
+                        scene.settings.filter = filter;
+                        scene.settings.normal_exclusion = fix;
+                        let t0 = Instant::now();
+                        let world = World::new(scene);
+                        let (img, st) = render(&world, &opts_for(spp), &NoObserver, &bars);
+                        let total_s = t0.elapsed().as_secs_f64();
+                        let m = metrics(&img, &reference, |_| true);
+                        runs.push(Run {
+                            integrator: "photon",
+                            photons,
+                            caustic_photons: photons / 4,
+                            k,
+                            filter: filter.name().into(),
+                            fix: fix.map_or("off".into(), |c| c.to_string()),
+                            spp,
+                            emit_s: st.emit_s,
+                            build_s: st.build_s,
+                            render_s: st.render_s,
+                            total_s,
+                            rel_mse: m.relmse,
+                            mae: m.mae,
+                            mean_ratio: m.mean_luminance.0 / m.mean_luminance.1.max(1e-30),
+                        });
+                        if !a.json {
+                            eprintln!(
+                                "[{}/{total}] photons {photons}, k {k}, {}, fix {}, {spp} spp: {total_s:.2} s, relMSE {:.5}",
+                                runs.len(),
+                                filter.name(),
+                                runs.last().unwrap().fix,
+                                m.relmse
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    for &spp in &a.path_tracer_spp {
+        let t0 = Instant::now();
+        let world = World::new(base.clone());
+        let mut st = RenderStats::default();
+        let img = path_trace(&world, &opts_for(spp), 1, &bars, &mut st);
+        let total_s = t0.elapsed().as_secs_f64();
+        let m = metrics(&img, &reference, |_| true);
+        runs.push(Run {
+            integrator: "path",
+            photons: 0,
+            caustic_photons: 0,
+            k: 0,
+            filter: "-".into(),
+            fix: "-".into(),
+            spp,
+            emit_s: 0.0,
+            build_s: 0.0,
+            render_s: st.render_s,
+            total_s,
+            rel_mse: m.relmse,
+            mae: m.mae,
+            mean_ratio: m.mean_luminance.0 / m.mean_luminance.1.max(1e-30),
+        });
+        if !a.json {
+            eprintln!(
+                "[{}/{total}] path tracer {spp} spp: {total_s:.2} s, relMSE {:.5}",
+                runs.len(),
+                m.relmse
+            );
+        }
+    }
+    // The CSV.
+    let mut csv = String::from(
+        "integrator,photons,caustic_photons,k,filter,normal_exclusion,spp,emit_s,build_s,render_s,total_s,rel_mse,mae,mean_ratio\n",
+    );
+    for r in &runs {
+        csv += &format!(
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.6},{:.6},{:.5}\n",
+            r.integrator,
+            r.photons,
+            r.caustic_photons,
+            r.k,
+            r.filter,
+            r.fix,
+            r.spp,
+            r.emit_s,
+            r.build_s,
+            r.render_s,
+            r.total_s,
+            r.rel_mse,
+            r.mae,
+            r.mean_ratio
+        );
+    }
+    write_atomic(&a.output, &csv)?;
+    if let Some(t) = &a.table {
+        let mut md = String::from(
+            "| integrator | photons | k | filter | corner fix | spp | photon pass s | kd-tree s | render s | total s | relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        );
+        for r in &runs {
+            md += &format!(
+                "| {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |\n",
+                r.integrator,
+                r.photons,
+                r.k,
+                r.filter,
+                r.fix,
+                r.spp,
+                r.emit_s,
+                r.build_s,
+                r.render_s,
+                r.total_s,
+                r.rel_mse
+            );
+        }
+        write_atomic(t, &md)?;
+    }
+    let photon_pts: Vec<(f64, f64)> = runs
+        .iter()
+        .filter(|r| r.integrator == "photon")
+        .map(|r| (r.total_s, r.rel_mse))
+        .collect();
+    let path_pts: Vec<(f64, f64)> = runs
+        .iter()
+        .filter(|r| r.integrator == "path")
+        .map(|r| (r.total_s, r.rel_mse))
+        .collect();
+    let other = match &a.compare_csv {
+        Some(p) => Some(read_curve(p)?),
+        None => None,
+    };
+    if let Some(p) = &a.plot {
+        plot(
+            p,
+            &photon_pts,
+            &path_pts,
+            other.as_deref(),
+            &a.compare_label,
+            a.target,
+        )?;
+    }
+    let reach = |pts: &[(f64, f64)]| time_to_reach(pts, a.target);
+    let (tp, tpt, to) = (
+        reach(&photon_pts),
+        reach(&path_pts),
+        other.as_deref().and_then(reach),
+    );
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "runs": runs.len(),
+                "target_relmse": a.target,
+                "photon_mapper_s": tp,
+                "path_tracer_s": tpt,
+                "compare_s": to,
+                "csv": a.output.display().to_string(),
+            })
+        );
+    } else {
+        let f = |t: Option<f64>| t.map_or("not reached".to_string(), |t| format!("{t:.2} s"));
+        println!(
+            "time to relMSE {}: photon mapper {}, our path tracer {}{}",
+            a.target,
+            f(tp),
+            f(tpt),
+            a.compare_csv
+                .as_ref()
+                .map_or(String::new(), |_| format!(", compared renderer {}", f(to)))
+        );
+    }
+    Ok(())
+}
+
+fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// relMSE against time, log-log: every photon-mapper run, the path tracers' curves.
+fn plot(
+    path: &Path,
+    photon: &[(f64, f64)],
+    path_pts: &[(f64, f64)],
+    other: Option<&[(f64, f64)]>,
+    other_label: &str,
+    target: f64,
+) -> Result<()> {
+    let all: Vec<(f64, f64)> = photon
+        .iter()
+        .chain(path_pts)
+        .chain(other.unwrap_or(&[]))
+        .copied()
+        .filter(|(t, e)| *t > 0.0 && *e > 0.0)
+        .collect();
+    if all.is_empty() {
+        bail!("nothing to plot");
+    }
+    let (tmin, tmax) = all
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    let (emin, emax) = all
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let tmp = path.with_extension("svg.tmp");
+    {
+        let root = SVGBackend::new(&tmp, (760, 520)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("relMSE against time (log-log)", ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                (tmin * 0.8..tmax * 1.25).log_scale(),
+                (emin.min(target) * 0.8..emax * 1.25).log_scale(),
+            )?;
+        // Solid light greys rather than transparent black: some SVG viewers drop opacity.
+        chart
+            .configure_mesh()
+            .bold_line_style(RGBColor(215, 215, 215))
+            .light_line_style(RGBColor(238, 238, 238))
+            .x_desc("seconds per image")
+            .y_desc("relMSE")
+            .draw()?;
+        chart
+            .draw_series(LineSeries::new(
+                [(tmin * 0.8, target), (tmax * 1.25, target)],
+                RGBColor(120, 120, 120).stroke_width(1),
+            ))?
+            .label(format!("relMSE {target}"))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(120, 120, 120)));
+        let blue = RGBColor(40, 100, 220);
+        chart
+            .draw_series(photon.iter().map(|p| Circle::new(*p, 3, blue.filled())))?
+            .label("photon mapping (each run)")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 3, blue.filled()));
+        let mut curve = |pts: &[(f64, f64)], color: RGBColor, name: &str| -> Result<()> {
+            let mut v = pts.to_vec();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            chart
+                .draw_series(LineSeries::new(v.clone(), color.stroke_width(2)))?
+                .label(name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            chart.draw_series(v.into_iter().map(|p| Circle::new(p, 3, color.filled())))?;
+            Ok(())
+        };
+        if !path_pts.is_empty() {
+            curve(
+                path_pts,
+                RGBColor(220, 120, 30),
+                "path tracing (photon reference)",
+            )?;
+        }
+        if let Some(o) = other {
+            curve(o, RGBColor(200, 40, 60), other_label)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE)
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+    }
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::time_to_reach;
+
+    #[test]
+    fn time_to_reach_follows_the_frontier() {
+        // Errors 0.1 at 1 s, 0.02 at 2 s (and a slower, worse run), 0.005 at 8 s.
+        let pts = [(1.0, 0.1), (2.0, 0.02), (3.0, 0.05), (8.0, 0.005)];
+        let t = time_to_reach(&pts, 0.01).unwrap();
+        // Between (2, 0.02) and (8, 0.005) in log-log: halfway in log error → √(2·8) = 4.
+        assert!((t - 4.0).abs() < 1e-9, "{t}");
+        assert_eq!(time_to_reach(&pts, 0.2), Some(1.0));
+        assert_eq!(time_to_reach(&pts, 0.001), None);
+    }
+}
