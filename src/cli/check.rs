@@ -20,8 +20,7 @@ use super::progress::Bars;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use photon_core::World;
-use photon_core::image::{Image, heat_color, rel_se, srgb_decode};
-use photon_core::math::Rgb;
+use photon_core::image::{Image, error_heat_map};
 use photon_core::observe::NoObserver;
 use photon_core::render::{RenderOptions, render};
 use photon_core::scene::Component;
@@ -176,22 +175,6 @@ fn render_scene(
     Ok((img, t0.elapsed().as_secs_f64()))
 }
 
-fn heat_map(x: &Image, r: &Image) -> Image {
-    Image {
-        width: x.width,
-        height: x.height,
-        data: x
-            .data
-            .iter()
-            .zip(&r.data)
-            .map(|(p, q)| {
-                let [a, b, c] = heat_color(rel_se(*p, *q));
-                Rgb::new(srgb_decode(a), srgb_decode(b), srgb_decode(c))
-            })
-            .collect(),
-    }
-}
-
 struct Row {
     scene: String,
     seconds: f64,
@@ -262,7 +245,7 @@ pub fn run(a: CheckArgs) -> Result<()> {
                 let render_out = a.out.join(format!("{stem}.exr"));
                 let heat_out = a.out.join(format!("{stem}.error.png"));
                 img.write(&render_out)?;
-                heat_map(&img, &reference).write(&heat_out)?;
+                error_heat_map(&img, &reference).write(&heat_out)?;
                 why.push(format!(
                     "render {}, error map {}",
                     render_out.display(),

@@ -2,8 +2,8 @@
 
 use anyhow::{Result, bail};
 use clap::Args;
-use photon_core::image::{Image, heat_color, rel_se, srgb_decode};
-use photon_core::math::{Rgb, luminance};
+use photon_core::image::{Image, error_heat_map, rel_se};
+use photon_core::math::luminance;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -111,21 +111,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         bail!("the mask selects no pixel");
     }
     if let Some(out) = &a.heatmap {
-        let heat = Image {
-            width: x.width,
-            height: x.height,
-            data: x
-                .data
-                .iter()
-                .zip(&r.data)
-                .map(|(p, q)| {
-                    // Display colours, stored linear so that writing the PNG encodes them back.
-                    let [cr, cg, cb] = heat_color(rel_se(*p, *q));
-                    Rgb::new(srgb_decode(cr), srgb_decode(cg), srgb_decode(cb))
-                })
-                .collect(),
-        };
-        heat.write(out)?;
+        error_heat_map(&x, &r).write(out)?;
     }
     let ratio = m.mean_luminance.0 / m.mean_luminance.1.max(1e-30);
     if a.json {

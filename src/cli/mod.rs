@@ -8,7 +8,7 @@ mod reference;
 mod render;
 mod sweep;
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use photon_core::scene::Scene;
 use std::path::{Path, PathBuf};
@@ -149,6 +149,36 @@ fn check_limits(width: u32, height: u32, spp: u32, photons: usize) -> Result<()>
 }
 
 /// A helper for error context on output paths.
+/// Refuses an output image that is neither `.png` nor `.exr`.
+fn check_image_ext(path: &Path) -> Result<()> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if !matches!(ext.as_deref(), Some("png" | "exr")) {
+        bail!(
+            "output {}: unsupported format (allowed: .png, .exr)",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+/// The worker threads for `--threads` (default: every core) and their number.
+fn thread_pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize)> {
+    if let Some(t) = threads
+        && !(1..=1024).contains(&t)
+    {
+        bail!("--threads {t} is out of range: 1 to 1024");
+    }
+    let n = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .context("starting worker threads")?;
+    Ok((pool, n))
+}
+
 fn ensure_parent(path: &Path) -> Result<PathBuf> {
     let parent = path
         .parent()

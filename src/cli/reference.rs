@@ -1,8 +1,10 @@
 //! `photon reference`: the scene path traced, to measure the photon mapper against.
 
 use super::progress::Bars;
-use super::{check_limits, ensure_parent, load_scene, parse_define, parse_size};
-use anyhow::{Context, Result, bail};
+use super::{
+    check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_size, thread_pool,
+};
+use anyhow::Result;
 use clap::Args;
 use photon_core::World;
 use photon_core::reference::path_trace;
@@ -51,32 +53,11 @@ pub fn run(a: ReferenceArgs) -> Result<()> {
     if let Some(spp) = a.spp {
         scene.spp = spp;
     }
-    let ext = a
-        .output
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    if !matches!(ext.as_deref(), Some("png" | "exr")) {
-        bail!(
-            "output {}: unsupported format (allowed: .exr, .png)",
-            a.output.display()
-        );
-    }
+    check_image_ext(&a.output)?;
     ensure_parent(&a.output)?;
     let (w, h, spp) = (scene.film.width, scene.film.height, scene.spp);
     check_limits(w, h, spp, 0)?;
-    if let Some(t) = a.threads
-        && !(1..=1024).contains(&t)
-    {
-        bail!("--threads {t} is out of range: 1 to 1024");
-    }
-    let threads = a
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting worker threads")?;
+    let (pool, threads) = thread_pool(a.threads)?;
     let name = scene.name.clone();
     let delta_lights = scene.lights.len();
     let opts = RenderOptions {

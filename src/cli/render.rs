@@ -1,7 +1,9 @@
 //! `photon render`.
 
 use super::progress::Bars;
-use super::{check_limits, ensure_parent, load_scene, parse_define, parse_size};
+use super::{
+    check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_size, thread_pool,
+};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use photon_core::World;
@@ -125,17 +127,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     })?;
     let mut scene = load_scene(a.scene.as_deref(), &a.define)?;
     apply_overrides(&mut scene, &a)?;
-    let ext = a
-        .output
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    if !matches!(ext.as_deref(), Some("png" | "exr")) {
-        bail!(
-            "output {}: unsupported format (allowed: .png, .exr)",
-            a.output.display()
-        );
-    }
+    check_image_ext(&a.output)?;
     ensure_parent(&a.output)?;
     let (w, h, spp) = (scene.film.width, scene.film.height, scene.spp);
     check_limits(
@@ -144,18 +136,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         spp,
         scene.settings.global_photons + scene.settings.caustic_photons,
     )?;
-    if let Some(t) = a.threads
-        && !(1..=1024).contains(&t)
-    {
-        bail!("--threads {t} is out of range: 1 to 1024");
-    }
-    let threads = a
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting worker threads")?;
+    let (pool, threads) = thread_pool(a.threads)?;
     let settings = scene.settings.clone();
     let name = scene.name.clone();
     let opts = RenderOptions {

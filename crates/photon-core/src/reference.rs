@@ -9,7 +9,7 @@
 //! Russian roulette on the path throughput ends long paths without bias.
 
 use crate::bsdf::Mode;
-use crate::geometry::{Ray, offset_ray_origin};
+use crate::geometry::Ray;
 use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng};
 use crate::render::{Progress, RenderOptions, RenderStats, render_image};
@@ -77,17 +77,7 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
                 if f == Rgb::ZERO {
                     continue;
                 }
-                let side = if ds.wi.dot(hit.ng) > 0.0 {
-                    hit.ng
-                } else {
-                    -hit.ng
-                };
-                let shadow = Ray {
-                    origin: offset_ray_origin(hit.p, side),
-                    dir: ds.wi,
-                    t_max: ds.dist * (1.0 - 1e-4),
-                };
-                if !world.geometry.unoccluded(&shadow) {
+                if !world.geometry.unoccluded(&hit.shadow_ray(ds.wi, ds.dist)) {
                     continue;
                 }
                 let w = if light.is_delta() {
@@ -118,12 +108,7 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
             break;
         }
         let wi = frame.to_world(s.wi);
-        let side = if wi.dot(hit.ng) > 0.0 {
-            hit.ng
-        } else {
-            -hit.ng
-        };
-        ray = Ray::new(offset_ray_origin(hit.p, side), wi);
+        ray = hit.spawn(wi);
     }
     l
 }

@@ -3,7 +3,7 @@
 use super::record::{PathEvent, QueryEvent, Recording};
 use super::{Phase, Shown, Step, Timeline};
 use crate::view3d::gpu::FlatVertex;
-use crate::view3d::{cross, line, palette, sphere_circles};
+use crate::view3d::{cross, line, palette, sphere_circles, split_plane};
 use glam::Vec3;
 use photon_core::World;
 use photon_core::kdtree::{KdCell, KdTree};
@@ -62,30 +62,6 @@ impl Default for Stepper {
 
 fn box_lines(out: &mut Vec<FlatVertex>, (lo, hi): (Vec3, Vec3), color: [u8; 4]) {
     crate::view3d::box_lines(out, lo, hi, color);
-}
-
-fn plane(out: &mut Vec<FlatVertex>, cell: &KdCell, color: [u8; 4]) {
-    let Some((axis, value, _)) = cell.split else {
-        return;
-    };
-    let (lo, hi) = cell.bounds;
-    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
-    let corner = |sa: f32, sb: f32| {
-        let mut p = Vec3::ZERO;
-        p[axis] = value;
-        p[a] = sa;
-        p[b] = sb;
-        p
-    };
-    let q = [
-        corner(lo[a], lo[b]),
-        corner(hi[a], lo[b]),
-        corner(hi[a], hi[b]),
-        corner(lo[a], hi[b]),
-    ];
-    for i in 0..4 {
-        line(out, q[i], q[(i + 1) % 4], color);
-    }
 }
 
 const DIM: [u8; 4] = [110, 110, 120, 255];
@@ -296,7 +272,7 @@ impl Stepper {
                     box_lines(&mut v, b.bounds, DIM);
                     let cells = b.cells(count);
                     for c in &cells {
-                        plane(&mut v, c, palette::level(c.depth));
+                        split_plane(&mut v, c, palette::level(c.depth));
                     }
                     if let Some(s) = count.checked_sub(1).and_then(|i| b.splits.get(i))
                         && let Some(c) = cells

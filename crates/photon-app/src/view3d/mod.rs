@@ -189,6 +189,36 @@ pub(crate) fn sphere_circles(out: &mut Vec<FlatVertex>, c: Vec3, n: Vec3, r: f32
     }
 }
 
+/// Appends the split plane of kd-tree cell `cell` (if it has one), clipped to the cell: a
+/// rectangle.
+pub(crate) fn split_plane(
+    out: &mut Vec<FlatVertex>,
+    cell: &photon_core::kdtree::KdCell,
+    color: [u8; 4],
+) {
+    let Some((axis, value, _)) = cell.split else {
+        return;
+    };
+    let (lo, hi) = cell.bounds;
+    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+    let corner = |sa: f32, sb: f32| {
+        let mut p = Vec3::ZERO;
+        p[axis] = value;
+        p[a] = sa;
+        p[b] = sb;
+        p
+    };
+    let q = [
+        corner(lo[a], lo[b]),
+        corner(hi[a], lo[b]),
+        corner(hi[a], hi[b]),
+        corner(lo[a], hi[b]),
+    ];
+    for i in 0..4 {
+        line(out, q[i], q[(i + 1) % 4], color);
+    }
+}
+
 /// Appends the twelve edges of the box `lo`–`hi`.
 pub(crate) fn box_lines(out: &mut Vec<FlatVertex>, lo: Vec3, hi: Vec3, color: [u8; 4]) {
     let corner = |i: usize| {
@@ -730,30 +760,9 @@ impl View3d {
         let mut per_level = vec![0usize; self.kd_depth as usize];
         box_lines(&mut v, tree.bounds.0, tree.bounds.1, [200, 200, 200, 255]);
         for c in &cells {
-            if c.depth < self.kd_depth
-                && let Some((axis, value, _)) = c.split
-            {
+            if c.depth < self.kd_depth && c.split.is_some() {
                 per_level[c.depth as usize] += 1;
-                // The split plane, clipped to the cell: a rectangle.
-                let (lo, hi) = c.bounds;
-                let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
-                let corner = |sa: f32, sb: f32| {
-                    let mut p = Vec3::ZERO;
-                    p[axis] = value;
-                    p[a] = sa;
-                    p[b] = sb;
-                    p
-                };
-                let q = [
-                    corner(lo[a], lo[b]),
-                    corner(hi[a], lo[b]),
-                    corner(hi[a], hi[b]),
-                    corner(lo[a], hi[b]),
-                ];
-                let color = palette::level(c.depth);
-                for i in 0..4 {
-                    line(&mut v, q[i], q[(i + 1) % 4], color);
-                }
+                split_plane(&mut v, c, palette::level(c.depth));
             }
         }
         // The selected node: the deepest drawn cell holding the gather point.

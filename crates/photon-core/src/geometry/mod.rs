@@ -48,6 +48,30 @@ pub struct Hit {
     pub shape: u32,
 }
 
+impl Hit {
+    /// A ray leaving this surface point in direction `dir`, its origin pushed off the surface
+    /// on the side `dir` leaves from (Wächter–Binder, see [`offset_ray_origin`]), so it cannot
+    /// hit the same surface again.
+    #[inline]
+    pub fn spawn(&self, dir: Vec3) -> Ray {
+        let side = if dir.dot(self.ng) > 0.0 {
+            self.ng
+        } else {
+            -self.ng
+        };
+        Ray::new(offset_ray_origin(self.p, side), dir)
+    }
+
+    /// A shadow ray toward a point `dist` away along `dir`, stopping just short of it.
+    #[inline]
+    pub fn shadow_ray(&self, dir: Vec3, dist: f32) -> Ray {
+        Ray {
+            t_max: dist * (1.0 - 1e-4),
+            ..self.spawn(dir)
+        }
+    }
+}
+
 /// One primitive of the BVH: a triangle with precomputed edges, or a sphere.
 #[derive(Clone, Copy, Debug)]
 pub enum Primitive {

@@ -184,6 +184,24 @@ pub fn heat_color(e: f32) -> [f32; 3] {
     [ramp(0.0, 0.4), ramp(0.4, 0.8), ramp(0.8, 1.0)]
 }
 
+/// The error heat-map of `x` against `r` as an image: [`heat_color`] of every pixel's
+/// [`rel_se`], stored linear so that writing it as PNG gives exactly those display colours.
+pub fn error_heat_map(x: &Image, r: &Image) -> Image {
+    Image {
+        width: x.width,
+        height: x.height,
+        data: x
+            .data
+            .iter()
+            .zip(&r.data)
+            .map(|(p, q)| {
+                let [a, b, c] = heat_color(rel_se(*p, *q));
+                Rgb::new(srgb_decode(a), srgb_decode(b), srgb_decode(c))
+            })
+            .collect(),
+    }
+}
+
 /// relMSE: mean over pixels and channels of `(x − r)² / (r² + 0.01)`.
 pub fn rel_mse(x: &Image, r: &Image) -> Result<f64, ImageError> {
     same_size(x, r)?;

@@ -8,7 +8,7 @@ use super::emit::emit;
 use super::map::MapKind;
 use super::record::{PathKind, Photon};
 use crate::bsdf::{BsdfKind, BsdfSample, Mode, fresnel_dielectric};
-use crate::geometry::{Ray, offset_ray_origin};
+use crate::geometry::Ray;
 use crate::math::{Frame, Rng, sample_cosine_hemisphere};
 use crate::observe::{BounceEvent, Decision, Observer};
 use crate::scene::PhotonSettings;
@@ -155,12 +155,7 @@ pub fn trace<O: Observer>(
             return;
         }
         let wi = frame.to_world(s.wi);
-        let side = if wi.dot(hit.ng) > 0.0 {
-            hit.ng
-        } else {
-            -hit.ng
-        };
-        ray = Ray::new(offset_ray_origin(hit.p, side), wi);
+        ray = hit.spawn(wi);
     }
 }
 

@@ -5,7 +5,6 @@ use super::CameraRays;
 use super::shade::{ShadeScratch, Shader};
 use crate::bsdf::{BsdfKind, dielectric_split};
 use crate::estimate::{GatherQuery, GatherSphere, classify_gather, estimate_radiance};
-use crate::geometry::{Ray, offset_ray_origin};
 use crate::kdtree::NearestPhotons;
 use crate::math::{Frame, Rgb, Rng};
 use crate::observe::{CountingObserver, NoObserver};
@@ -127,12 +126,7 @@ pub fn inspect_pixel(
                 material: material_name(&bsdf.kind),
                 event,
             });
-            let side = if wi.dot(hit.ng) > 0.0 {
-                hit.ng
-            } else {
-                -hit.ng
-            };
-            ray = Ray::new(offset_ray_origin(hit.p, side), wi);
+            ray = hit.spawn(wi);
             continue;
         }
         report.hits.push(HitReport {

@@ -4,7 +4,7 @@
 
 use crate::bsdf::{BsdfKind, Mode, dielectric_split};
 use crate::estimate::{GatherQuery, estimate_radiance};
-use crate::geometry::{Hit, Ray, offset_ray_origin};
+use crate::geometry::{Hit, Ray};
 use crate::kdtree::NearestPhotons;
 use crate::math::{Frame, Rgb, Rng};
 use crate::observe::Observer;
@@ -107,12 +107,7 @@ impl<O: Observer> Shader<'_, O> {
         rng: &mut Rng,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
-        let side = if wi.dot(hit.ng) > 0.0 {
-            hit.ng
-        } else {
-            -hit.ng
-        };
-        let next = Ray::new(offset_ray_origin(hit.p, side), wi);
+        let next = hit.spawn(wi);
         self.li(&next, depth + 1, want, count_emission, rng, scratch)
     }
 
@@ -252,18 +247,11 @@ impl<O: Observer> Shader<'_, O> {
             if f == Rgb::ZERO {
                 continue;
             }
-            let side = if ds.wi.dot(hit.ng) > 0.0 {
-                hit.ng
-            } else {
-                -hit.ng
-            };
-            let origin = offset_ray_origin(hit.p, side);
-            let shadow = Ray {
-                origin,
-                dir: ds.wi,
-                t_max: ds.dist * (1.0 - 1e-4),
-            };
-            if self.world.geometry.unoccluded(&shadow) {
+            if self
+                .world
+                .geometry
+                .unoccluded(&hit.shadow_ray(ds.wi, ds.dist))
+            {
                 l += f * ds.value * cos;
             }
         }
