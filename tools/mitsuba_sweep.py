@@ -7,26 +7,16 @@ pixels and channels of (x - r)^2 / (r^2 + 0.01)). The scene's own <integrator> i
 Mitsuba's `path` (max_depth -1). One warm-up render (1 spp) first compiles the kernels and is not
 timed: llvm_ad_rgb JIT-compiles once per scene. Needs: pip install mitsuba (3.9.x); Debian's
 libllvm19 for llvm_ad_rgb, else scalar_rgb is used (slower)."""
-import os, re, sys, tempfile, time
+import os, sys, time
 import numpy as np
 import mitsuba as mi
-try:
-    mi.set_variant('llvm_ad_rgb'); variant = 'llvm_ad_rgb'
-except Exception:
-    mi.set_variant('scalar_rgb'); variant = 'scalar_rgb'
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mitsuba_scene import set_variant, load_without_integrator
+variant = set_variant()
 
 scene_fn, ref_fn, out = sys.argv[1], sys.argv[2], sys.argv[3]
 spps = [int(s) for s in (sys.argv[4] if len(sys.argv) > 4 else '4,8,16,32,64,128').split(',')]
-text = open(scene_fn).read()
-text, n = re.subn(r'<integrator\b[^>]*?/>', '', text, count=1)
-if not n:
-    text = re.sub(r'<integrator\b.*?</integrator>', '', text, count=1, flags=re.S)
-with tempfile.NamedTemporaryFile('w', suffix='.xml', dir=os.path.dirname(os.path.abspath(scene_fn)), delete=False) as f:
-    f.write(text); tmp = f.name
-try:
-    scene = mi.load_file(tmp)
-finally:
-    os.unlink(tmp)
+scene = load_without_integrator(scene_fn)
 integrator = mi.load_dict({'type': 'path', 'max_depth': -1})
 ref = np.array(mi.Bitmap(ref_fn), dtype=np.float64)[..., :3]
 mi.render(scene, integrator=integrator, spp=1, seed=1)  # warm-up: kernel compilation

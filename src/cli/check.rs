@@ -230,7 +230,7 @@ pub fn run(a: CheckArgs) -> Result<()> {
                 );
             }
             let m = metrics(&img, &reference, |_| true);
-            let ratio = m.mean_luminance.0 / m.mean_luminance.1.max(1e-30);
+            let ratio = m.mean_ratio();
             let mut why = Vec::new();
             if m.relmse > tol.relmse {
                 why.push(format!("relMSE {:.5} > {:.5}", m.relmse, tol.relmse));
@@ -296,7 +296,7 @@ pub fn run(a: CheckArgs) -> Result<()> {
                     "scene": r.scene,
                     "seconds": r.seconds,
                     "relmse": r.metrics.as_ref().map(|m| m.relmse),
-                    "mean_ratio": r.metrics.as_ref().map(|m| m.mean_luminance.0 / m.mean_luminance.1.max(1e-30)),
+                    "mean_ratio": r.metrics.as_ref().map(|m| m.mean_ratio()),
                     "tolerance_relmse": r.tolerance.as_ref().map(|t| t.relmse),
                     "tolerance_mean_ratio": r.tolerance.as_ref().map(|t| t.mean_ratio),
                     "pass": r.failure.is_none(),
@@ -311,9 +311,10 @@ pub fn run(a: CheckArgs) -> Result<()> {
             "scene", "time s", "relMSE", "tol", "ratio"
         );
         for r in &rows {
-            let (rel, ratio) = r.metrics.as_ref().map_or((f64::NAN, f64::NAN), |m| {
-                (m.relmse, m.mean_luminance.0 / m.mean_luminance.1.max(1e-30))
-            });
+            let (rel, ratio) = r
+                .metrics
+                .as_ref()
+                .map_or((f64::NAN, f64::NAN), |m| (m.relmse, m.mean_ratio()));
             let tol = r.tolerance.as_ref().map_or(f64::NAN, |t| t.relmse);
             println!(
                 "{:<16} {:>8.2} {:>9.5} {:>9.5} {:>8.4}  {}",
@@ -356,7 +357,7 @@ fn calibrate(files: &[PathBuf], references: &Path, n: u32, bars: &Bars) -> Resul
             let (img, _) = render_scene(file, spp, Some(1000 + seed), bars)?;
             let m = metrics(&img, &reference, |_| true);
             rel.push(m.relmse);
-            dev.push((m.mean_luminance.0 / m.mean_luminance.1.max(1e-30) - 1.0).abs());
+            dev.push((m.mean_ratio() - 1.0).abs());
         }
         let stats = |v: &[f64]| {
             let mean = v.iter().sum::<f64>() / v.len() as f64;

@@ -42,6 +42,13 @@ pub struct Metrics {
     pub mean_luminance: (f64, f64),
 }
 
+impl Metrics {
+    /// Mean luminance of the image over the reference's.
+    pub fn mean_ratio(&self) -> f64 {
+        self.mean_luminance.0 / self.mean_luminance.1.max(1e-30)
+    }
+}
+
 /// The metrics of `x` against `r` over the pixels `keep` selects.
 pub fn metrics(x: &Image, r: &Image, keep: impl Fn(usize) -> bool) -> Metrics {
     let mut m = Metrics::default();
@@ -113,7 +120,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     if let Some(out) = &a.heatmap {
         error_heat_map(&x, &r).write(out)?;
     }
-    let ratio = m.mean_luminance.0 / m.mean_luminance.1.max(1e-30);
+    let ratio = m.mean_ratio();
     if a.json {
         println!(
             "{}",

@@ -242,7 +242,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                             total_s,
                             rel_mse: m.relmse,
                             mae: m.mae,
-                            mean_ratio: m.mean_luminance.0 / m.mean_luminance.1.max(1e-30),
+                            mean_ratio: m.mean_ratio(),
                         });
                         if !a.json {
                             eprintln!(
@@ -279,7 +279,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
             total_s,
             rel_mse: m.relmse,
             mae: m.mae,
-            mean_ratio: m.mean_luminance.0 / m.mean_luminance.1.max(1e-30),
+            mean_ratio: m.mean_ratio(),
         });
         if !a.json {
             eprintln!(
