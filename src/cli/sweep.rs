@@ -117,6 +117,53 @@ pub fn time_to_reach(points: &[(f64, f64)], target: f64) -> Option<f64> {
     None
 }
 
+/// The least-squares slope of `ln y` against `ln x` (the exponent `a` of `y ∝ xᵃ`), over the
+/// points with both positive; `None` with fewer than three distinct `x`.
+pub fn loglog_slope(points: &[(f64, f64)]) -> Option<f64> {
+    let p: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
+        .map(|(x, y)| (x.ln(), y.ln()))
+        .collect();
+    let mut xs: Vec<f64> = p.iter().map(|q| q.0).collect();
+    xs.sort_by(f64::total_cmp);
+    xs.dedup();
+    if xs.len() < 3 {
+        return None;
+    }
+    let n = p.len() as f64;
+    let (mx, my) = (
+        p.iter().map(|q| q.0).sum::<f64>() / n,
+        p.iter().map(|q| q.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = p.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum();
+    let sxx: f64 = p.iter().map(|q| (q.0 - mx) * (q.0 - mx)).sum();
+    Some(sxy / sxx)
+}
+
+/// The convergence of the photon runs with the most samples per pixel (the least eye noise) and
+/// the first k, filter and corner-fix setting: the fitted exponent of relMSE against the global
+/// photon count, and what it was fitted on.
+fn photon_convergence(runs: &[Run]) -> Option<(f64, u32, usize)> {
+    let first = runs.iter().find(|r| r.integrator == "photon")?;
+    let photon: Vec<&Run> = runs
+        .iter()
+        .filter(|r| {
+            r.integrator == "photon"
+                && r.k == first.k
+                && r.filter == first.filter
+                && r.fix == first.fix
+        })
+        .collect();
+    let spp = photon.iter().map(|r| r.spp).max()?;
+    let pts: Vec<(f64, f64)> = photon
+        .iter()
+        .filter(|r| r.spp == spp)
+        .map(|r| (r.photons as f64, r.rel_mse))
+        .collect();
+    loglog_slope(&pts).map(|s| (s, spp, pts.len()))
+}
+
 /// Reads (total_s, rel_mse) pairs from a CSV with those columns.
 fn read_curve(path: &Path) -> Result<Vec<(f64, f64)>> {
     let text =
@@ -365,11 +412,14 @@ pub fn run(a: SweepArgs) -> Result<()> {
         reach(&path_pts),
         other.as_deref().and_then(reach),
     );
+    let convergence = photon_convergence(&runs);
     if a.json {
         println!(
             "{}",
             json!({
                 "runs": runs.len(),
+                "photon_slope": convergence.map(|c| c.0),
+                "photon_slope_spp": convergence.map(|c| c.1),
                 "target_relmse": a.target,
                 "photon_mapper_s": tp,
                 "path_tracer_s": tpt,
@@ -388,6 +438,11 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 .as_ref()
                 .map_or(String::new(), |_| format!(", compared renderer {}", f(to)))
         );
+        if let Some((slope, spp, n)) = convergence {
+            println!(
+                "convergence: relMSE ∝ photons^{slope:.2} at {spp} spp (least squares over {n} runs, log-log)"
+            );
+        }
     }
     Ok(())
 }
@@ -492,7 +547,17 @@ fn plot(
 
 #[cfg(test)]
 mod tests {
-    use super::time_to_reach;
+    use super::{loglog_slope, time_to_reach};
+
+    #[test]
+    fn loglog_slope_recovers_a_power_law() {
+        let pts: Vec<(f64, f64)> = [1e4, 3e4, 1e5, 3e5]
+            .iter()
+            .map(|&x: &f64| (x, 2.0 * x.powf(-0.7)))
+            .collect();
+        assert!((loglog_slope(&pts).unwrap() + 0.7).abs() < 1e-9);
+        assert_eq!(loglog_slope(&pts[..2]), None);
+    }
 
     #[test]
     fn time_to_reach_follows_the_frontier() {

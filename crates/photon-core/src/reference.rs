@@ -77,7 +77,10 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
                 if f == Rgb::ZERO {
                     continue;
                 }
-                if !world.geometry.unoccluded(&hit.shadow_ray(ds.wi, ds.dist)) {
+                if !world
+                    .geometry
+                    .unoccluded(&hit.shadow_ray_to(ds.point, ds.light_normal))
+                {
                     continue;
                 }
                 let w = if light.is_delta() {

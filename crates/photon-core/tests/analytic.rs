@@ -54,6 +54,7 @@ fn furnace_scene(rho: f32, intensity: f32) -> Scene {
             filter: FilterKind::None,
             ..PhotonSettings::default()
         },
+        origin: glam::DVec3::ZERO,
     }
 }
 

@@ -68,6 +68,7 @@ fn scene() -> Scene {
             normal_exclusion: Some(0.9999),
             ..PhotonSettings::default()
         },
+        origin: glam::DVec3::ZERO,
     }
 }
 

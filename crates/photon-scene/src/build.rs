@@ -4,7 +4,7 @@ use crate::LoadError;
 use crate::props::Props;
 use crate::shapes::build_shape;
 use crate::xml::{Node, Source};
-use glam::{Mat4, Vec3};
+use glam::{DMat4, DVec3, Mat4, Vec3};
 use photon_core::bsdf::{Bsdf, BsdfKind};
 use photon_core::scene::{
     Camera, Film, FilterKind, FovAxis, Light, PhotonSettings, PixelFilter, Scene,
@@ -29,9 +29,21 @@ pub struct Ctx<'a> {
     pub bsdf_ids: HashMap<String, usize>,
     pub bsdfs: Vec<Bsdf>,
     pub default_bsdf: Option<usize>,
+    /// Subtracted from every position before it is rounded to f32 (see [`recentre_shift`]).
+    pub shift: DVec3,
 }
 
 impl Ctx<'_> {
+    /// A transform composed in f64, moved by `-shift` and only then rounded to f32.
+    pub fn place(&self, m: DMat4) -> Mat4 {
+        (DMat4::from_translation(-self.shift) * m).as_mat4()
+    }
+
+    /// A world position in f64, moved by `-shift` and rounded to f32.
+    pub fn place_point(&self, p: DVec3) -> Vec3 {
+        (p - self.shift).as_vec3()
+    }
+
     pub fn err(&self, pos: usize, msg: impl Into<String>) -> LoadError {
         self.src.error(pos, msg)
     }
@@ -179,12 +191,14 @@ pub fn build_scene(
     substitute(src, &mut root, &vars)?;
 
     // Stage 3: objects. BSDFs with ids first, so shapes may refer to ones defined later.
+    let shift = recentre_shift(src, &root);
     let mut ctx = Ctx {
         src,
         base_dir,
         bsdf_ids: HashMap::new(),
         bsdfs: Vec::new(),
         default_bsdf: None,
+        shift,
     };
     for c in &root.children {
         if c.tag == "bsdf" {
@@ -245,7 +259,37 @@ pub fn build_scene(
         bsdfs: ctx.bsdfs,
         lights,
         settings,
+        origin: shift,
     })
+}
+
+/// Scenes whose camera lies within this distance of the origin (per axis) keep the file's
+/// coordinates exactly, so what the inspector shows is what the file says.
+const RECENTRE_BEYOND: f64 = 1024.0;
+
+/// How far to move the whole scene before rounding it to f32: the camera's position, when it lies
+/// more than 1024 units from the origin. f32 has 24 bits, so at 10⁵ its spacing is ~0.008 and a
+/// light 0.01 below a ceiling would land on it; composing every transform in f64 and subtracting
+/// the camera's position first gives what the camera sees the precision it has near the origin
+/// (camera-relative coordinates, as game engines do for large worlds).
+/// Errors in the sensor are reported later, where it is built; here they mean no shift.
+fn recentre_shift(src: &Source, root: &Node) -> DVec3 {
+    let Some(sensor) = root.children.iter().find(|c| c.tag == "sensor") else {
+        return DVec3::ZERO;
+    };
+    let to_world = sensor
+        .children
+        .iter()
+        .find(|c| c.tag == "transform" && c.attr("name").is_some_and(|a| a.value == "to_world"));
+    let Some(Ok(m)) = to_world.map(|t| crate::transform::parse_transform(src, t)) else {
+        return DVec3::ZERO;
+    };
+    let origin = m.transform_point3(DVec3::ZERO);
+    if origin.abs().max_element() > RECENTRE_BEYOND {
+        origin
+    } else {
+        DVec3::ZERO
+    }
 }
 
 pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
@@ -561,7 +605,7 @@ fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
             }
         },
     };
-    let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+    let to_world = ctx.place(p.transform("to_world")?.unwrap_or(DMat4::IDENTITY));
     let near_clip = p.float("near_clip", 0.01)?;
     let far_clip = p.float("far_clip", 10_000.0)?;
     if !(near_clip >= 0.0 && far_clip > near_clip) {
@@ -682,9 +726,9 @@ fn build_emitter(ctx: &Ctx, n: &Node) -> Result<Light, LoadError> {
                         "a point emitter takes position or to_world, not both",
                     ));
                 }
-                (Some(x), None) => x,
-                (None, Some(m)) => m.transform_point3(Vec3::ZERO),
-                (None, None) => Vec3::ZERO,
+                (Some(x), None) => ctx.place_point(x),
+                (None, Some(m)) => ctx.place_point(m.transform_point3(DVec3::ZERO)),
+                (None, None) => ctx.place_point(DVec3::ZERO),
             };
             p.finish()?;
             Ok(Light::Point {
@@ -714,7 +758,7 @@ fn build_emitter(ctx: &Ctx, n: &Node) -> Result<Light, LoadError> {
                     format!("beam_width {beam} must be between 0 and cutoff_angle ({cutoff})"),
                 ));
             }
-            let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+            let to_world = ctx.place(p.transform("to_world")?.unwrap_or(DMat4::IDENTITY));
             p.finish()?;
             Ok(Light::Spot {
                 to_world,

@@ -3,7 +3,7 @@
 use crate::LoadError;
 use crate::transform::parse_transform;
 use crate::xml::{Node, Source};
-use glam::{Mat4, Vec3};
+use glam::{DMat4, DVec3, Vec3};
 use std::cell::Cell;
 
 /// The property tags (Mitsuba's names).
@@ -30,9 +30,15 @@ pub struct Props<'a> {
 }
 
 pub fn parse_floats(s: &str) -> Option<Vec<f32>> {
+    Some(parse_doubles(s)?.into_iter().map(|v| v as f32).collect())
+}
+
+/// Numbers of a list in f64: positions and transforms are composed in double precision so a
+/// scene far from the origin keeps its small details until it is recentred (see `build`).
+pub fn parse_doubles(s: &str) -> Option<Vec<f64>> {
     s.split(|c: char| c == ',' || c.is_whitespace())
         .filter(|t| !t.is_empty())
-        .map(|t| t.parse::<f32>().ok().filter(|v| v.is_finite()))
+        .map(|t| t.parse::<f64>().ok().filter(|v| v.is_finite()))
         .collect()
 }
 
@@ -230,7 +236,7 @@ impl<'a> Props<'a> {
     }
 
     /// A `<point>` or `<vector>`: `x`, `y`, `z` attributes or `value="x, y, z"`.
-    pub fn point(&self, name: &str) -> Result<Option<Vec3>, LoadError> {
+    pub fn point(&self, name: &str) -> Result<Option<DVec3>, LoadError> {
         let Some(n) = self.find(name, &["point", "vector"])? else {
             return Ok(None);
         };
@@ -238,7 +244,7 @@ impl<'a> Props<'a> {
     }
 
     /// A `<transform name=...>`.
-    pub fn transform(&self, name: &str) -> Result<Option<Mat4>, LoadError> {
+    pub fn transform(&self, name: &str) -> Result<Option<DMat4>, LoadError> {
         let Some(n) = self.find(name, &["transform"])? else {
             return Ok(None);
         };
@@ -269,11 +275,11 @@ impl<'a> Props<'a> {
 }
 
 /// Reads a point from `x`/`y`/`z` attributes (missing ones are 0) or a `value` list.
-pub fn point_of(src: &Source, n: &Node) -> Result<Vec3, LoadError> {
+pub fn point_of(src: &Source, n: &Node) -> Result<DVec3, LoadError> {
     if let Some(v) = n.attr("value") {
-        return match parse_floats(&v.value).as_deref() {
-            Some([x, y, z]) => Ok(Vec3::new(*x, *y, *z)),
-            Some([s]) => Ok(Vec3::splat(*s)),
+        return match parse_doubles(&v.value).as_deref() {
+            Some([x, y, z]) => Ok(DVec3::new(*x, *y, *z)),
+            Some([s]) => Ok(DVec3::splat(*s)),
             _ => Err(src.error(
                 v.pos,
                 format!("'{}' is not three numbers \"x, y, z\"", v.value),
@@ -284,14 +290,14 @@ pub fn point_of(src: &Source, n: &Node) -> Result<Vec3, LoadError> {
 }
 
 /// Reads `x`, `y`, `z` attributes with a default for missing ones.
-pub fn xyz_of(src: &Source, n: &Node, default: f32) -> Result<Vec3, LoadError> {
+pub fn xyz_of(src: &Source, n: &Node, default: f64) -> Result<DVec3, LoadError> {
     let mut out = [default; 3];
     for (i, k) in ["x", "y", "z"].iter().enumerate() {
         if let Some(a) = n.attr(k) {
             out[i] = a
                 .value
                 .trim()
-                .parse::<f32>()
+                .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
@@ -305,7 +311,7 @@ pub fn xyz_of(src: &Source, n: &Node, default: f32) -> Result<Vec3, LoadError> {
                 })?;
         }
     }
-    Ok(Vec3::from_array(out))
+    Ok(DVec3::from_array(out))
 }
 
 /// Rejects attributes of `n` other than `allowed`.

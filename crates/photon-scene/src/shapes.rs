@@ -4,7 +4,7 @@ use crate::LoadError;
 use crate::build::{BSDF_TYPES, Ctx, build_bsdf};
 use crate::props::Props;
 use crate::xml::Node;
-use glam::{Mat3, Mat4, Vec3};
+use glam::{DMat4, DVec3, Mat3, Mat4, Vec3};
 use photon_core::scene::{Shape, ShapeGeometry, TriMesh};
 
 const SHAPE_TYPES: &str = "rectangle, cube, disk, sphere, obj";
@@ -215,14 +215,15 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
         }
     };
     let p = Props::new(ctx.src, n, what.clone(), accepted);
-    let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+    let to_world_f64 = p.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+    let to_world = ctx.place(to_world_f64);
     let flip = p.boolean("flip_normals", false)?;
     let geometry = match ty.as_str() {
         "rectangle" => ShapeGeometry::Mesh(transform_mesh(rectangle(), to_world, flip)),
         "cube" => ShapeGeometry::Mesh(transform_mesh(cube(), to_world, flip)),
         "disk" => ShapeGeometry::Mesh(transform_mesh(disk(), to_world, flip)),
         "sphere" => {
-            let center = p.point("center")?.unwrap_or(Vec3::ZERO);
+            let center = p.point("center")?.unwrap_or(DVec3::ZERO);
             let radius = p.float("radius", 1.0)?;
             if radius <= 0.0 {
                 return Err(ctx.err(n.pos, format!("sphere radius must be > 0, got {radius}")));
@@ -237,7 +238,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
                 return Err(ctx.err(n.pos, "a sphere's to_world may only rotate, translate and scale uniformly (non-uniform scale or shear is not allowed, as in Mitsuba)"));
             }
             ShapeGeometry::Sphere {
-                center: to_world.transform_point3(center),
+                center: ctx.place_point(to_world_f64.transform_point3(center)),
                 radius: radius * a,
                 flip_normals: flip,
             }

@@ -2,21 +2,21 @@
 //! child is applied after the ones before it).
 
 use crate::LoadError;
-use crate::props::{check_attrs, parse_floats, point_of, xyz_of};
+use crate::props::{check_attrs, parse_doubles, point_of, xyz_of};
 use crate::xml::{Node, Source};
-use glam::{Mat4, Vec3, Vec4};
+use glam::{DMat3, DMat4, DVec3, DVec4};
 
 const CHILDREN: &str = "translate, scale, rotate, lookat, matrix";
 
 /// Mitsuba's look-at: columns are left = up × dir, up' = dir × left, dir, origin.
-pub fn look_at(origin: Vec3, target: Vec3, up: Vec3) -> Option<Mat4> {
+pub fn look_at(origin: DVec3, target: DVec3, up: DVec3) -> Option<DMat4> {
     let dir = (target - origin).normalize_or_zero();
     let left = up.normalize_or_zero().cross(dir).normalize_or_zero();
-    if dir == Vec3::ZERO || left == Vec3::ZERO {
+    if dir == DVec3::ZERO || left == DVec3::ZERO {
         return None;
     }
     let new_up = dir.cross(left);
-    Some(Mat4::from_cols(
+    Some(DMat4::from_cols(
         left.extend(0.0),
         new_up.extend(0.0),
         dir.extend(0.0),
@@ -24,15 +24,16 @@ pub fn look_at(origin: Vec3, target: Vec3, up: Vec3) -> Option<Mat4> {
     ))
 }
 
-/// Parses a `<transform>` element into a matrix.
-pub fn parse_transform(src: &Source, node: &Node) -> Result<Mat4, LoadError> {
+/// Parses a `<transform>` element into a matrix, in f64: a scene translated far from the origin
+/// keeps its small offsets (a light 0.01 below a ceiling at 10⁵) until `build` recentres it.
+pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
     check_attrs(src, node, &["name"])?;
-    let mut m = Mat4::IDENTITY;
+    let mut m = DMat4::IDENTITY;
     for c in &node.children {
         let step = match c.tag.as_str() {
             "translate" => {
                 check_attrs(src, c, &["x", "y", "z", "value"])?;
-                Mat4::from_translation(point_of(src, c)?)
+                DMat4::from_translation(point_of(src, c)?)
             }
             "scale" => {
                 check_attrs(src, c, &["x", "y", "z", "value"])?;
@@ -40,13 +41,13 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<Mat4, LoadError> {
                     Some(_) => point_of(src, c)?,
                     None => xyz_of(src, c, 1.0)?,
                 };
-                Mat4::from_scale(s)
+                DMat4::from_scale(s)
             }
             "rotate" => {
                 check_attrs(src, c, &["x", "y", "z", "axis", "angle"])?;
                 let axis = match c.attr("axis") {
-                    Some(a) => match parse_floats(&a.value).as_deref() {
-                        Some([x, y, z]) => Vec3::new(*x, *y, *z),
+                    Some(a) => match parse_doubles(&a.value).as_deref() {
+                        Some([x, y, z]) => DVec3::new(*x, *y, *z),
                         _ => {
                             return Err(src.error(
                                 a.pos,
@@ -59,12 +60,12 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<Mat4, LoadError> {
                 let angle = c
                     .attr("angle")
                     .ok_or_else(|| src.error(c.pos, "<rotate> needs an angle (degrees)"))?;
-                let deg: f32 = angle
+                let deg: f64 = angle
                     .value
                     .trim()
                     .parse()
                     .ok()
-                    .filter(|v: &f32| v.is_finite())
+                    .filter(|v: &f64| v.is_finite())
                     .ok_or_else(|| {
                         src.error(
                             angle.pos,
@@ -72,20 +73,20 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<Mat4, LoadError> {
                         )
                     })?;
                 let axis = axis.normalize_or_zero();
-                if axis == Vec3::ZERO {
+                if axis == DVec3::ZERO {
                     return Err(src.error(
                         c.pos,
                         "<rotate> needs a non-zero axis (x, y, z or axis=\"x, y, z\")",
                     ));
                 }
-                Mat4::from_axis_angle(axis, deg.to_radians())
+                DMat4::from_axis_angle(axis, deg.to_radians())
             }
             "lookat" => {
                 check_attrs(src, c, &["origin", "target", "up"])?;
-                let get = |k: &str, default: Option<Vec3>| -> Result<Vec3, LoadError> {
+                let get = |k: &str, default: Option<DVec3>| -> Result<DVec3, LoadError> {
                     match c.attr(k) {
-                        Some(a) => match parse_floats(&a.value).as_deref() {
-                            Some([x, y, z]) => Ok(Vec3::new(*x, *y, *z)),
+                        Some(a) => match parse_doubles(&a.value).as_deref() {
+                            Some([x, y, z]) => Ok(DVec3::new(*x, *y, *z)),
                             _ => Err(src.error(
                                 a.pos,
                                 format!("lookat {k} '{}' is not three numbers", a.value),
@@ -99,7 +100,7 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<Mat4, LoadError> {
                 let (o, t, u) = (
                     get("origin", None)?,
                     get("target", None)?,
-                    get("up", Some(Vec3::Y))?,
+                    get("up", Some(DVec3::Y))?,
                 );
                 look_at(o, t, u).ok_or_else(|| {
                     src.error(
@@ -113,18 +114,18 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<Mat4, LoadError> {
                 let v = c.attr("value").ok_or_else(|| {
                     src.error(c.pos, "<matrix> needs value=\"16 numbers, row by row\"")
                 })?;
-                match parse_floats(&v.value) {
+                match parse_doubles(&v.value) {
                     Some(f) if f.len() == 16 => {
                         let row = |i: usize| {
-                            Vec4::new(f[4 * i], f[4 * i + 1], f[4 * i + 2], f[4 * i + 3])
+                            DVec4::new(f[4 * i], f[4 * i + 1], f[4 * i + 2], f[4 * i + 3])
                         };
-                        Mat4::from_cols(row(0), row(1), row(2), row(3)).transpose()
+                        DMat4::from_cols(row(0), row(1), row(2), row(3)).transpose()
                     }
                     Some(f) if f.len() == 9 => {
-                        let m3 = glam::Mat3::from_cols_array(&[
+                        let m3 = DMat3::from_cols_array(&[
                             f[0], f[3], f[6], f[1], f[4], f[7], f[2], f[5], f[8],
                         ]);
-                        Mat4::from_mat3(m3)
+                        DMat4::from_mat3(m3)
                     }
                     _ => {
                         return Err(src.error(

@@ -46,6 +46,9 @@ pub struct Hit {
     pub ns: Vec3,
     /// Index into [`Scene::shapes`].
     pub shape: u32,
+    /// The scene's largest coordinate magnitude, which sets the ray offset near the origin
+    /// ([`offset_ray_origin`]).
+    pub scene_scale: f32,
 }
 
 impl Hit {
@@ -59,17 +62,47 @@ impl Hit {
         } else {
             -self.ng
         };
-        Ray::new(offset_ray_origin(self.p, side), dir)
+        Ray::new(offset_ray_origin(self.p, side, self.scene_scale), dir)
     }
 
-    /// A shadow ray toward a point `dist` away along `dir`, stopping just short of it.
+    /// A shadow ray from this surface to `target`, a point on a light whose surface normal is
+    /// `target_normal` (zero for point and spot lights, which are not surfaces). Both ends are
+    /// pushed off their surfaces, so the ray hits neither the surface it leaves nor the light it
+    /// aims at: a fixed shortening (`dist · (1 − 10⁻⁴)`) is below the spacing of floats far
+    /// from the origin, where the light then shadows itself.
     #[inline]
-    pub fn shadow_ray(&self, dir: Vec3, dist: f32) -> Ray {
+    pub fn shadow_ray_to(&self, target: Vec3, target_normal: Vec3) -> Ray {
+        let dir = target - self.p;
+        let origin = self.spawn(dir).origin;
+        let end = if target_normal == Vec3::ZERO {
+            target
+        } else {
+            let toward = if target_normal.dot(dir) < 0.0 {
+                target_normal
+            } else {
+                -target_normal
+            };
+            offset_ray_origin(target, toward, self.scene_scale)
+        };
+        let d = end - origin;
+        let dist = d.length();
         Ray {
-            t_max: dist * (1.0 - 1e-4),
-            ..self.spawn(dir)
+            origin,
+            dir: d / dist,
+            t_max: dist,
         }
     }
+}
+
+/// The BVH's ray for `ray`, with negative zeros in the direction made positive: obvhs 0.4 picks
+/// the traversal octant by `d < 0` (false for −0.0) but inverts `d` with `signum` (−1 for −0.0),
+/// and a ray whose direction has a −0.0 component, such as one leaving along `−n` of an
+/// axis-aligned face, then misses boxes it starts in (found by the thin-slab hard case).
+#[inline]
+fn bvh_ray(ray: &Ray) -> obvhs::ray::Ray {
+    // −0.0 + 0.0 is +0.0; every other value is unchanged.
+    let dir = ray.dir + Vec3::ZERO;
+    obvhs::ray::Ray::new(ray.origin.into(), dir.into(), 0.0, ray.t_max)
 }
 
 /// One primitive of the BVH: a triangle with precomputed edges, or a sphere.
@@ -133,6 +166,8 @@ pub struct Geometry {
     shading: Vec<ShapeShading>,
     /// Bounds of everything.
     pub bounds: (Vec3, Vec3),
+    /// Largest coordinate magnitude of `bounds` (1 for an empty scene).
+    scene_scale: f32,
 }
 
 #[derive(Clone)]
@@ -213,12 +248,20 @@ impl Geometry {
             .iter()
             .map(|&i| prims[i as usize])
             .collect();
+        let scene_scale = bounds.0.abs().max(bounds.1.abs()).max_element();
         Self {
             bvh,
             prims,
             shading,
             bounds,
+            // An empty or point-sized scene still needs a positive scale.
+            scene_scale: if scene_scale > 0.0 { scene_scale } else { 1.0 },
         }
+    }
+
+    /// The largest coordinate magnitude of the scene, which sets ray offsets near the origin.
+    pub fn scene_scale(&self) -> f32 {
+        self.scene_scale
     }
 
     /// Number of primitives (triangles plus spheres).
@@ -231,7 +274,7 @@ impl Geometry {
         if self.prims.is_empty() {
             return None;
         }
-        let bray = obvhs::ray::Ray::new(ray.origin.into(), ray.dir.into(), 0.0, ray.t_max);
+        let bray = bvh_ray(ray);
         let mut hit = RayHit::none();
         let found = self.bvh.ray_traverse(bray, &mut hit, |r, id| {
             let rr = Ray {
@@ -252,7 +295,7 @@ impl Geometry {
         if self.prims.is_empty() {
             return true;
         }
-        let bray = obvhs::ray::Ray::new(ray.origin.into(), ray.dir.into(), 0.0, ray.t_max);
+        let bray = bvh_ray(ray);
         self.bvh.ray_traverse_miss(bray, |r, id| {
             let rr = Ray {
                 origin: r.origin.into(),
@@ -290,6 +333,7 @@ impl Geometry {
                     ng,
                     ns,
                     shape,
+                    scene_scale: self.scene_scale,
                 }
             }
             Primitive::Sphere {
@@ -310,6 +354,7 @@ impl Geometry {
                     ng: n,
                     ns: n,
                     shape,
+                    scene_scale: self.scene_scale,
                 }
             }
         }

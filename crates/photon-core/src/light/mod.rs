@@ -4,8 +4,8 @@
 //! Photons are shared among lights in proportion to their power ([`Lights::pick`]).
 
 use crate::math::{
-    Frame, Rgb, luminance, sample_cosine_hemisphere, sample_uniform_cone, sample_uniform_sphere,
-    sample_uniform_triangle, uniform_cone_pdf,
+    Frame, Rgb, angle_between, luminance, sample_cosine_hemisphere, sample_uniform_cone,
+    sample_uniform_sphere, sample_uniform_triangle, uniform_cone_pdf,
 };
 use crate::scene::{Light, Scene, ShapeGeometry};
 use glam::{Mat4, Vec2, Vec3};
@@ -85,21 +85,26 @@ pub struct DirectSample {
     pub wi: Vec3,
     /// Distance to the light point.
     pub dist: f32,
+    /// The sampled point on the light (the shadow ray's end).
+    pub point: Vec3,
     /// Incident radiance times the geometry term over the pdf (cosine at the receiver excluded).
     pub value: Rgb,
     /// Normal at the light point (zero for point lights), for offsetting the shadow ray's end.
     pub light_normal: Vec3,
 }
 
-/// Linear-in-angle spot falloff, as in Mitsuba 3.
-pub fn spot_falloff(cos_theta: f32, cutoff: f32, beam_width: f32) -> f32 {
-    if cos_theta <= cutoff.cos() {
+/// Linear-in-angle spot falloff, as in Mitsuba 3, of the angle `theta` from the spot's axis.
+///
+/// Takes the angle, not its cosine: for a spot of 0.01° every cosine inside the cone rounds to 1
+/// in f32, and the falloff could not tell the centre from the edge.
+pub fn spot_falloff(theta: f32, cutoff: f32, beam_width: f32) -> f32 {
+    if theta >= cutoff {
         return 0.0;
     }
-    if cos_theta >= beam_width.cos() {
+    if theta <= beam_width {
         return 1.0;
     }
-    ((cutoff - cos_theta.clamp(-1.0, 1.0).acos()) / (cutoff - beam_width).max(1e-9)).clamp(0.0, 1.0)
+    ((cutoff - theta) / (cutoff - beam_width).max(1e-12)).clamp(0.0, 1.0)
 }
 
 impl LightSource {
@@ -122,7 +127,7 @@ impl LightSource {
                 let mut s = 0.0;
                 for i in 0..n {
                     let th = (i as f32 + 0.5) / n as f32 * cutoff;
-                    s += spot_falloff(th.cos(), *cutoff, *beam_width) * th.sin();
+                    s += spot_falloff(th, *cutoff, *beam_width) * th.sin();
                 }
                 *intensity * (2.0 * PI * s * cutoff / n as f32)
             }
@@ -160,14 +165,13 @@ impl LightSource {
                 cutoff,
                 beam_width,
             } => {
-                let cos_max = cutoff.cos();
-                let local = sample_uniform_cone(u1, cos_max);
-                let f = spot_falloff(local.z, *cutoff, *beam_width);
+                let (local, theta) = sample_uniform_cone(u1, *cutoff);
+                let f = spot_falloff(theta, *cutoff, *beam_width);
                 Emission {
                     origin: *position,
                     dir: frame.to_world(local),
                     normal: Vec3::ZERO,
-                    power: *intensity * (f / uniform_cone_pdf(cos_max)),
+                    power: *intensity * (f / uniform_cone_pdf(*cutoff)),
                 }
             }
         }
@@ -191,6 +195,7 @@ impl LightSource {
             Some(DirectSample {
                 wi,
                 dist,
+                point: y,
                 value: radiance * (cos_l * area / dist2),
                 light_normal: n,
             })
@@ -210,6 +215,7 @@ impl LightSource {
                 (dist > 0.0).then(|| DirectSample {
                     wi: d / dist,
                     dist,
+                    point: *position,
                     value: *intensity / dist2,
                     light_normal: Vec3::ZERO,
                 })
@@ -228,10 +234,11 @@ impl LightSource {
                     return None;
                 }
                 let wi = d / dist;
-                let f = spot_falloff(-wi.dot(frame.n), *cutoff, *beam_width);
+                let f = spot_falloff(angle_between(-wi, frame.n), *cutoff, *beam_width);
                 (f > 0.0).then(|| DirectSample {
                     wi,
                     dist,
+                    point: *position,
                     value: *intensity * (f / dist2),
                     light_normal: Vec3::ZERO,
                 })
@@ -470,8 +477,8 @@ mod tests {
     #[test]
     fn falloff_is_linear_in_angle() {
         let (c, b) = (0.4f32, 0.2f32);
-        assert_eq!(spot_falloff(1.0, c, b), 1.0);
-        assert!((spot_falloff(0.3f32.cos(), c, b) - 0.5).abs() < 1e-4);
-        assert_eq!(spot_falloff(0.5f32.cos(), c, b), 0.0);
+        assert_eq!(spot_falloff(0.0, c, b), 1.0);
+        assert!((spot_falloff(0.3, c, b) - 0.5).abs() < 1e-6);
+        assert_eq!(spot_falloff(0.5, c, b), 0.0);
     }
 }

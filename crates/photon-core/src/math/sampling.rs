@@ -40,17 +40,36 @@ pub fn uniform_sphere_pdf() -> f32 {
     1.0 / (4.0 * PI)
 }
 
-/// A direction uniform in the cone of half-angle `acos(cos_max)` around +z.
-pub fn sample_uniform_cone(u: Vec2, cos_max: f32) -> Vec3 {
-    let z = 1.0 - u.x * (1.0 - cos_max);
-    let r = (1.0 - z * z).max(0.0).sqrt();
+/// `1 − cos θ`, computed as `2 sin²(θ/2)`: for a cone of 0.01° `cos θ` rounds to exactly 1 in
+/// f32 and `1 − cos θ` would be 0 (a cone with no solid angle and an infinite pdf).
+#[inline]
+pub fn one_minus_cos(theta: f32) -> f32 {
+    let s = (0.5 * theta).sin();
+    2.0 * s * s
+}
+
+/// A direction uniform in the cone of half-angle `theta_max` around +z, and its angle from +z.
+///
+/// Works in `1 − cos θ` throughout, so a cone far narrower than f32's spacing of cosines near 1
+/// still spreads its directions (the x and y components carry them; z is 1 to f32 precision).
+pub fn sample_uniform_cone(u: Vec2, theta_max: f32) -> (Vec3, f32) {
+    let omc = u.x * one_minus_cos(theta_max);
+    let r = (omc * (2.0 - omc)).max(0.0).sqrt();
+    let theta = 2.0 * (0.5 * omc).sqrt().min(1.0).asin();
     let phi = 2.0 * PI * u.y;
-    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+    (Vec3::new(r * phi.cos(), r * phi.sin(), 1.0 - omc), theta)
 }
 
 /// Density of [`sample_uniform_cone`] per steradian.
-pub fn uniform_cone_pdf(cos_max: f32) -> f32 {
-    1.0 / (2.0 * PI * (1.0 - cos_max))
+pub fn uniform_cone_pdf(theta_max: f32) -> f32 {
+    1.0 / (2.0 * PI * one_minus_cos(theta_max))
+}
+
+/// The angle between two unit vectors, accurate near 0 (`acos` of a dot product is not: in f32
+/// it cannot tell angles below ~0.02° from 0).
+#[inline]
+pub fn angle_between(a: Vec3, b: Vec3) -> f32 {
+    a.cross(b).length().atan2(a.dot(b))
 }
 
 /// Barycentric coordinates uniform over a triangle (the square-root warp).
@@ -97,9 +116,35 @@ mod tests {
     fn pdfs_integrate_to_one() {
         assert!((integrate_pdf(cosine_hemisphere_pdf) - 1.0).abs() < 0.01);
         assert!((integrate_pdf(|w| phong_lobe_pdf(w, 10.0)) - 1.0).abs() < 0.02);
-        let c = 0.8f32;
-        let cone = |w: Vec3| if w.z >= c { uniform_cone_pdf(c) } else { 0.0 };
+        let t = 0.8f32.acos();
+        let cone = |w: Vec3| {
+            if angle_between(w, Vec3::Z) <= t {
+                uniform_cone_pdf(t)
+            } else {
+                0.0
+            }
+        };
         assert!((integrate_pdf(cone) - 1.0).abs() < 0.02);
+    }
+
+    #[test]
+    fn narrow_cones_keep_their_solid_angle() {
+        // 0.01°: cos θ is 1 in f32, yet the cone has a solid angle and its samples spread.
+        let t = 0.01f32.to_radians();
+        assert_eq!(t.cos(), 1.0);
+        let expect = std::f64::consts::PI * (t as f64).powi(2);
+        assert!(((1.0 / uniform_cone_pdf(t)) as f64 / expect - 1.0).abs() < 1e-4);
+        let mut rng = Rng::stream(4, 5, 6);
+        let mut max = 0.0f32;
+        for _ in 0..10_000 {
+            let (w, th) = sample_uniform_cone(rng.next_2d(), t);
+            assert!(th <= t * 1.0001 && (angle_between(w, Vec3::Z) - th).abs() < 1e-3 * t);
+            max = max.max(th);
+        }
+        assert!(
+            max > 0.99 * t,
+            "samples fill the cone: max angle {max} of {t}"
+        );
     }
 
     #[test]

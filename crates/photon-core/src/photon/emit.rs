@@ -39,7 +39,7 @@ pub fn emit(world: &World, rng: &mut Rng) -> Option<EmittedPhoton> {
     let origin = if e.normal == Vec3::ZERO {
         e.origin
     } else {
-        offset_ray_origin(e.origin, e.normal)
+        offset_ray_origin(e.origin, e.normal, world.geometry.scene_scale())
     };
     Some(EmittedPhoton {
         light,

@@ -250,7 +250,7 @@ impl<O: Observer> Shader<'_, O> {
             if self
                 .world
                 .geometry
-                .unoccluded(&hit.shadow_ray(ds.wi, ds.dist))
+                .unoccluded(&hit.shadow_ray_to(ds.point, ds.light_normal))
             {
                 l += f * ds.value * cos;
             }

@@ -9,7 +9,7 @@ pub use settings::{Component, FilterKind, PhotonSettings, PixelFilter};
 
 use crate::bsdf::Bsdf;
 use crate::math::Rgb;
-use glam::{Mat4, Vec3};
+use glam::{DVec3, Mat4, Vec3};
 
 /// Everything one render needs, as a scene file describes it.
 #[derive(Clone, Debug)]
@@ -30,6 +30,9 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// The photon mapper's settings (`<integrator type="photon_mapper">`).
     pub settings: PhotonSettings,
+    /// Where this scene's origin lies in the file's coordinates: the loader moves scenes far from
+    /// the origin next to it before rounding to f32 (zero when the camera is within 1024 units of it).
+    pub origin: DVec3,
 }
 
 /// Which image axis `fov` measures (Mitsuba's `fov_axis`).
