@@ -90,6 +90,59 @@ fn diffuse_scene_builds_no_caustic_map() {
     ]);
     assert_eq!(v["photons"]["caustic"]["built"], false);
     assert_eq!(v["photons"]["global"]["built"], true);
+    // No medium, so no volume data: the render built the global map and nothing else.
+    let built: Vec<&String> = v["photons"].as_object().unwrap().keys().collect();
+    assert_eq!(built, ["caustic", "global"], "maps reported: {built:?}");
+    let info = photon_json(&["info", "scenes/cornell-box.xml"]);
+    assert_eq!(info["features"]["media"], false);
+    assert!(
+        info["features"]["volume_data"]
+            .as_str()
+            .unwrap()
+            .contains("no volume photon map"),
+        "{info}"
+    );
+}
+
+#[test]
+fn info_states_light_samplers_and_recentring() {
+    let v = photon_json(&["info", "scenes/phong.xml"]);
+    let lights = v["light_sampling"]["lights"].as_array().unwrap();
+    assert_eq!(lights.len(), 2, "{v}");
+    assert!(
+        v["light_sampling"]["photons"]
+            .as_str()
+            .unwrap()
+            .contains("power")
+    );
+    let spot = lights.iter().find(|l| l["kind"] == "spot").unwrap();
+    assert!(
+        spot["sampler"]
+            .as_str()
+            .unwrap()
+            .contains("shadow rays only")
+    );
+    let v = photon_json(&["info", "scenes/cornell-glass.xml"]);
+    let area = &v["light_sampling"]["lights"][0];
+    assert_eq!(area["kind"], "area");
+    assert!(
+        area["sampler"]
+            .as_str()
+            .unwrap()
+            .contains("2 triangles, points uniform by area")
+    );
+    assert!(v["recentred_by"].is_null());
+    // The hard case far from the origin says it was moved next to it.
+    let v = photon_json(&[
+        "info",
+        "scenes/hard/cornell-transformed.xml",
+        "-D",
+        "t=100000",
+    ]);
+    let by = v["recentred_by"].as_array().expect("recentred");
+    assert!((by[0].as_f64().unwrap() - 1e5).abs() < 1e-6, "{v}");
+    let text = photon_ok(&["info", "scenes/hard/degenerate-mesh.xml"]);
+    assert!(text.contains("4 of zero area never sampled"), "{text}");
 }
 
 #[test]

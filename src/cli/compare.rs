@@ -43,9 +43,14 @@ pub struct Metrics {
 }
 
 impl Metrics {
-    /// Mean luminance of the image over the reference's.
+    /// Mean luminance of the image over the reference's: 1 when both are black, infinite when
+    /// only the reference is (JSON writes it as null).
     pub fn mean_ratio(&self) -> f64 {
-        self.mean_luminance.0 / self.mean_luminance.1.max(1e-30)
+        match self.mean_luminance {
+            (0.0, 0.0) => 1.0,
+            (_, 0.0) => f64::INFINITY,
+            (x, r) => x / r,
+        }
     }
 }
 

@@ -5,6 +5,7 @@ use anyhow::Result;
 use clap::Args;
 use photon_core::World;
 use photon_core::bsdf::BsdfKind;
+use photon_core::light::LightSource;
 use photon_core::scene::ShapeGeometry;
 use serde_json::json;
 use std::collections::BTreeMap;
@@ -21,6 +22,64 @@ pub struct InfoArgs {
     /// Override a scene `<default>`: -D name=value.
     #[arg(short = 'D', value_parser = parse_define, value_name = "NAME=VALUE")]
     pub define: Vec<(String, String)>,
+}
+
+/// How photon emission chooses a light.
+const LIGHT_PICK: &str = "lights picked in proportion to their power (luminance)";
+/// How the eye pass samples direct light.
+const SHADOW_RAYS: &str = "one per light at every diffuse or glossy shading point";
+/// Why no volume data is built (participating media are not part of a scene yet).
+const NO_MEDIA: &str =
+    "no participating media in the scene, so no volume photon map or medium data is built";
+
+/// Each light's name, kind and how it is sampled, in the order of the light list.
+fn light_samplers(world: &World) -> Vec<(String, &'static str, String)> {
+    world
+        .lights
+        .sources
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            let (name, how) = match l {
+                LightSource::AreaMesh { shape, tris, .. } => {
+                    let sh = &world.scene.shapes[*shape as usize];
+                    let total = match &sh.geometry {
+                        ShapeGeometry::Mesh(m) => m.indices.len(),
+                        ShapeGeometry::Sphere { .. } => 0,
+                    };
+                    let skipped = total.saturating_sub(tris.len());
+                    (
+                        sh.name.clone(),
+                        format!(
+                            "{} triangles, points uniform by area{}; photons cosine-distributed",
+                            tris.len(),
+                            if skipped > 0 {
+                                format!(" ({skipped} of zero area never sampled)")
+                            } else {
+                                String::new()
+                            }
+                        ),
+                    )
+                }
+                LightSource::AreaSphere { shape, .. } => (
+                    world.scene.shapes[*shape as usize].name.clone(),
+                    "points uniform over the sphere's area; photons cosine-distributed".into(),
+                ),
+                LightSource::Point { .. } => (
+                    format!("light {i}"),
+                    "a point (delta): reached by shadow rays only; photons uniform over all directions".into(),
+                ),
+                LightSource::Spot { cutoff, .. } => (
+                    format!("light {i}"),
+                    format!(
+                        "a point (delta): reached by shadow rays only; photons uniform in its {:.4}° cone",
+                        cutoff.to_degrees()
+                    ),
+                ),
+            };
+            (name, l.kind_name(), how)
+        })
+        .collect()
 }
 
 /// Runs `photon info`.
@@ -72,6 +131,9 @@ pub fn run(a: InfoArgs) -> Result<()> {
         0
     };
     let bytes = photons * std::mem::size_of::<photon_core::photon::Photon>();
+    let samplers = light_samplers(&world);
+    let shift = sc.origin;
+    let recentred = shift.length_squared() > 0.0;
     let s = &sc.settings;
     let v = json!({
         "scene": sc.name,
@@ -87,6 +149,20 @@ pub fn run(a: InfoArgs) -> Result<()> {
             "global": { "build": global, "photons": if global { s.global_photons } else { 0 } },
             "caustic": { "build": caustic, "photons": if caustic { s.caustic_photons } else { 0 }, "why": caustic_why },
         },
+        "light_sampling": {
+            "photons": LIGHT_PICK,
+            "shadow_rays": SHADOW_RAYS,
+            "lights": samplers.iter().map(|(name, kind, how)| json!({"name": name, "kind": kind, "sampler": how})).collect::<Vec<_>>(),
+        },
+        "features": {
+            "direct_light": lit,
+            "specular_paths": specular,
+            "global_map": global,
+            "caustic_map": caustic,
+            "media": false,
+            "volume_data": NO_MEDIA,
+        },
+        "recentred_by": if recentred { Some(shift.to_array()) } else { None },
         "photon_memory_bytes": bytes,
         "bytes_per_photon": std::mem::size_of::<photon_core::photon::Photon>(),
         "notes": if delta_through_glass { vec!["point/spot light with specular surfaces: a path-traced reference cannot show its caustics"] } else { vec![] },
@@ -124,6 +200,12 @@ pub fn run(a: InfoArgs) -> Result<()> {
                 .join(", ")
         }
     );
+    if !lights.is_empty() {
+        println!("  sampling   photons: {LIGHT_PICK}; shadow rays: {SHADOW_RAYS}");
+        for (name, kind, how) in &samplers {
+            println!("  {kind:<9}  {name}: {how}");
+        }
+    }
     println!(
         "specular     {}",
         if specular {
@@ -148,6 +230,13 @@ pub fn run(a: InfoArgs) -> Result<()> {
             "not built".into()
         }
     );
+    println!("media        none: {NO_MEDIA}");
+    if recentred {
+        println!(
+            "origin       moved by ({:.6}, {:.6}, {:.6}): the camera is far from the file's origin, so coordinates are taken relative to it (f32 keeps its precision there)",
+            shift.x, shift.y, shift.z
+        );
+    }
     println!(
         "memory       {:.1} MiB of photons ({} bytes each, kd-tree included)",
         bytes as f64 / (1 << 20) as f64,
