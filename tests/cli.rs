@@ -226,6 +226,43 @@ fn a_scene_without_lights_or_shapes_renders_black() {
 }
 
 #[test]
+fn compare_reports_flip_and_writes_its_map() {
+    use photon_core::image::Image;
+    use photon_core::math::Rgb;
+    let d = tmp("flip");
+    let grey = Image {
+        width: 32,
+        height: 32,
+        data: vec![Rgb::splat(0.2); 32 * 32],
+    };
+    let mut spot = grey.clone();
+    for y in 12..20 {
+        for x in 12..20 {
+            spot.data[y * 32 + x] = Rgb::new(1.0, 0.1, 0.1);
+        }
+    }
+    let (g, sp, map) = (d.join("g.exr"), d.join("s.exr"), d.join("flip.png"));
+    grey.write(&g).unwrap();
+    spot.write(&sp).unwrap();
+    let v = photon_json(&["compare", s(&g), s(&g)]);
+    assert_eq!(v["flip"].as_f64().unwrap(), 0.0, "identical images: {v}");
+    let v = photon_json(&["compare", s(&sp), s(&g), "--flip-map", s(&map)]);
+    let f = v["flip"].as_f64().unwrap();
+    assert!(f > 0.01 && f < 1.0, "a red square on grey: FLIP {f}");
+    let m = Image::read(&map).unwrap();
+    let (inside, corner) = (m.get(16, 16), m.get(1, 1));
+    assert!(
+        inside.element_sum() > 4.0 * corner.element_sum(),
+        "the map is bright on the square ({inside}) and dark away from it ({corner})"
+    );
+    // A black reference: the mean ratio is undefined and says so (null), not a huge number.
+    let black = d.join("black.exr");
+    Image::new(32, 32).write(&black).unwrap();
+    let v = photon_json(&["compare", s(&g), s(&black)]);
+    assert!(v["mean_ratio"].is_null(), "{v}");
+}
+
+#[test]
 fn compare_reports_metrics_masks_and_writes_a_heat_map() {
     use photon_core::image::Image;
     use photon_core::math::Rgb;

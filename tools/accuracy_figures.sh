@@ -15,3 +15,9 @@ cargo run --release --quiet -- sweep "$scene" --reference "$ref" \
     --plot "$fig/sweep-cornell-glass.svg" --path-tracer-spp 16,64,256 \
     --compare-csv "$fig/sweep-mitsuba-cornell-glass.csv" \
     --compare-label "Mitsuba 3 path tracer (llvm_ad_rgb)"
+# Convergence: the error of the photon-mapped Cornell box against its Mitsuba reference as the
+# photon count grows (64 spp, so the eye pass's own noise stays small), with the fitted slope.
+cargo run --release --quiet -- sweep scenes/cornell-box.xml --reference tests/data/refs/cornell-box.exr \
+    -o "$fig/convergence-cornell-box.csv" --table "$fig/convergence-cornell-box.md" \
+    --photons 25000,50000,100000,200000,400000,800000,1600000 --spp 64 \
+    | grep '^convergence:' > "$fig/convergence-cornell-box.txt"

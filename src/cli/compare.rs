@@ -2,7 +2,7 @@
 
 use anyhow::{Result, bail};
 use clap::Args;
-use photon_core::image::{Image, error_heat_map, rel_se};
+use photon_core::image::{Image, error_heat_map, rel_se, srgb_decode};
 use photon_core::math::luminance;
 use serde_json::json;
 use std::path::PathBuf;
@@ -20,6 +20,9 @@ pub struct CompareArgs {
     /// Write the per-pixel error (relMSE term, log scale: black ≤ 10⁻⁴, white ≥ 1) as a PNG.
     #[arg(long, value_name = "OUT.png")]
     pub heatmap: Option<PathBuf>,
+    /// Write NVIDIA's FLIP error map (magma colours: black = no visible difference) as a PNG.
+    #[arg(long, value_name = "OUT.png")]
+    pub flip_map: Option<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -81,6 +84,23 @@ pub fn metrics(x: &Image, r: &Image, keep: impl Fn(usize) -> bool) -> Metrics {
     m
 }
 
+/// Mean LDR-FLIP (NVIDIA's perceptual difference, 0 = none, 1 = maximal) of `x` against `r`,
+/// both shown as their PNGs would be (sRGB, clamped at 1, no exposure), over the pixels `keep`
+/// selects, and the per-pixel map. 67 pixels per degree: a 0.7 m view of a 24-inch monitor.
+pub fn flip(x: &Image, r: &Image, keep: impl Fn(usize) -> bool) -> (f64, nv_flip::FlipImageFloat) {
+    let img = |i: &Image| nv_flip::FlipImageRgb8::with_data(i.width, i.height, &i.to_srgb8());
+    let map = nv_flip::flip(img(r), img(x), nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let v = map.to_vec();
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for (i, e) in v.iter().enumerate() {
+        if keep(i) {
+            sum += *e as f64;
+            n += 1;
+        }
+    }
+    (sum / n.max(1) as f64, map)
+}
+
 /// Runs `photon compare`.
 pub fn run(a: CompareArgs) -> Result<()> {
     let x = Image::read(&a.image)?;
@@ -125,6 +145,16 @@ pub fn run(a: CompareArgs) -> Result<()> {
     if let Some(out) = &a.heatmap {
         error_heat_map(&x, &r).write(out)?;
     }
+    let (flip_mean, flip_map) = flip(&x, &r, |i| mask.as_ref().is_none_or(|k| k[i]));
+    if let Some(out) = &a.flip_map {
+        let rgb = flip_map.apply_color_lut(&nv_flip::magma_lut()).to_vec();
+        let mut img = Image::new(x.width, x.height);
+        for (p, c) in img.data.iter_mut().zip(rgb.chunks_exact(3)) {
+            *p = glam::Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) / 255.0;
+            *p = p.map(srgb_decode);
+        }
+        img.write(out)?;
+    }
     let ratio = m.mean_ratio();
     if a.json {
         println!(
@@ -138,6 +168,8 @@ pub fn run(a: CompareArgs) -> Result<()> {
                 "mean_luminance": m.mean_luminance.0,
                 "reference_mean_luminance": m.mean_luminance.1,
                 "mean_ratio": ratio,
+                "flip": flip_mean,
+                "flip_map": a.flip_map.as_ref().map(|p| p.display().to_string()),
                 "mean": x.mean(),
                 "reference_mean": r.mean(),
                 "heatmap": a.heatmap.as_ref().map(|p| p.display().to_string()),
@@ -145,7 +177,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         );
     } else {
         println!(
-            "relMSE {:.5}  RMSE {:.5}  MAE {:.5}  max error {:.4}  mean luminance {:.5} vs {:.5} (ratio {ratio:.4}){}",
+            "relMSE {:.5}  RMSE {:.5}  MAE {:.5}  max error {:.4}  FLIP {flip_mean:.4}  mean luminance {:.5} vs {:.5} (ratio {ratio:.4}){}",
             m.relmse,
             m.rmse,
             m.mae,

@@ -42,6 +42,24 @@ fn srgb_encode(c: f32) -> f32 {
 }
 
 impl Image {
+    /// 8-bit sRGB bytes, RGB row by row, clamped to [0, 1] (non-finite values black): what a
+    /// PNG of this image shows.
+    pub fn to_srgb8(&self) -> Vec<u8> {
+        self.data
+            .iter()
+            .flat_map(|c| {
+                c.to_array().map(|v| {
+                    (srgb_encode(if v.is_finite() {
+                        v.clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    }) * 255.0
+                        + 0.5) as u8
+                })
+            })
+            .collect()
+    }
+
     /// A black image.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
@@ -88,21 +106,7 @@ impl Image {
                 )
             }
             Some("png") => {
-                let raw: Vec<u8> = self
-                    .data
-                    .iter()
-                    .flat_map(|c| {
-                        c.to_array().map(|v| {
-                            (srgb_encode(if v.is_finite() {
-                                v.clamp(0.0, 1.0)
-                            } else {
-                                0.0
-                            }) * 255.0
-                                + 0.5) as u8
-                        })
-                    })
-                    .collect();
-                let img = image::RgbImage::from_raw(self.width, self.height, raw)
+                let img = image::RgbImage::from_raw(self.width, self.height, self.to_srgb8())
                     .expect("buffer size matches");
                 (image::ImageFormat::Png, image::DynamicImage::ImageRgb8(img))
             }
