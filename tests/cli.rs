@@ -105,6 +105,60 @@ fn diffuse_scene_builds_no_caustic_map() {
 }
 
 #[test]
+fn render_takes_the_image_quality_settings() {
+    let d = tmp("quality");
+    let out = d.join("a.exr");
+    let base = [
+        "render",
+        "scenes/cornell-box.xml",
+        "-o",
+        s(&out),
+        "--size",
+        "16x16",
+        "--spp",
+        "1",
+        "--photons",
+        "20000",
+    ];
+    let mut a = base.to_vec();
+    a.extend([
+        "--radius",
+        "auto",
+        "--gather",
+        "disc",
+        "--final-gather",
+        "4",
+    ]);
+    let v = photon_json(&a);
+    let st = &v["settings"];
+    assert_eq!(st["auto_radius"], true);
+    assert_eq!(st["gather"], "disc");
+    assert_eq!(st["final_gather"], 4);
+    // 2 √(k A / (π N)) with k 120, N 20 000 and the box's diffuse area of 25.96.
+    let expect = 2.0 * (120.0 * 25.96 / (std::f64::consts::PI * 20_000.0)).sqrt();
+    let r = st["global_lookup_radius"].as_f64().unwrap();
+    assert!(
+        (r / expect - 1.0).abs() < 0.01,
+        "auto radius {r}, expected {expect}"
+    );
+    assert_eq!(v["nan_count"], 0);
+    for (flag, bad, says) in [
+        ("--radius", "big", "allowed auto or a positive number"),
+        ("--gather", "cube", "allowed: sphere, disc"),
+        ("--final-gather", "5000", "0 (off) to 4096"),
+    ] {
+        let mut a = base.to_vec();
+        a.extend([flag, bad]);
+        let o = photon(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains(says),
+            "{flag} {bad}: {err}"
+        );
+    }
+}
+
+#[test]
 fn info_states_light_samplers_and_recentring() {
     let v = photon_json(&["info", "scenes/phong.xml"]);
     let lights = v["light_sampling"]["lights"].as_array().unwrap();

@@ -10,7 +10,7 @@ use photon_core::World;
 use photon_core::observe::NoObserver;
 use photon_core::photon::MapKind;
 use photon_core::render::{RenderOptions, RenderStats, render};
-use photon_core::scene::{Component, FilterKind, Scene};
+use photon_core::scene::{Component, FilterKind, GatherShape, Scene};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -38,15 +38,22 @@ pub struct RenderArgs {
     /// k: photons per radiance estimate.
     #[arg(long)]
     pub k: Option<usize>,
-    /// Largest gather radius of the global map (scene units).
-    #[arg(long)]
-    pub radius: Option<f32>,
+    /// Largest gather radius of the global map (scene units), or `auto`: twice the radius
+    /// that holds k photons on average over the scene's diffuse area.
+    #[arg(long, value_name = "auto|R")]
+    pub radius: Option<String>,
     /// Density filter: none, cone or gaussian.
     #[arg(long)]
     pub filter: Option<String>,
     /// The corner fix: on, off, or a cosine threshold (on = 0.9).
     #[arg(long, value_name = "on|off|COS")]
     pub normal_exclusion: Option<String>,
+    /// The gather region: sphere, or disc (flattened along the normal to 1/5 of its radius).
+    #[arg(long, value_name = "sphere|disc")]
+    pub gather: Option<String>,
+    /// Final gathering: hemisphere rays per first diffuse hit (0 = off).
+    #[arg(long, value_name = "N")]
+    pub final_gather: Option<u32>,
     /// Render one component: all, direct, caustic, indirect or specular.
     #[arg(long, default_value = "all")]
     pub component: String,
@@ -79,11 +86,29 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
         }
         s.lookup_size = k;
     }
-    if let Some(r) = a.radius {
-        if !(r > 0.0 && r.is_finite()) {
-            bail!("--radius {r} must be a positive number");
+    if let Some(r) = &a.radius {
+        if r == "auto" {
+            s.auto_radius = true;
+        } else {
+            match r.parse::<f32>() {
+                Ok(v) if v > 0.0 && v.is_finite() => {
+                    s.global_lookup_radius = v;
+                    s.auto_radius = false;
+                }
+                _ => bail!("--radius '{r}': allowed auto or a positive number"),
+            }
         }
-        s.global_lookup_radius = r;
+    }
+    if let Some(g) = &a.gather {
+        s.gather = GatherShape::parse(g).with_context(|| {
+            format!("--gather '{g}' is unknown; allowed: {}", GatherShape::NAMES)
+        })?;
+    }
+    if let Some(n) = a.final_gather {
+        if n > 4096 {
+            bail!("--final-gather {n} is out of range: 0 (off) to 4096");
+        }
+        s.final_gather = n;
     }
     if let Some(f) = &a.filter {
         s.filter = FilterKind::parse(f).with_context(|| {
@@ -137,7 +162,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         scene.settings.global_photons + scene.settings.caustic_photons,
     )?;
     let (pool, threads) = thread_pool(a.threads)?;
-    let settings = scene.settings.clone();
+    let mut settings = scene.settings.clone();
     let name = scene.name.clone();
     let opts = RenderOptions {
         width: w,
@@ -148,6 +173,8 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let bars = Bars::new(a.json);
     let (image, stats) = pool.install(|| {
         let world = World::new(scene);
+        // Report the radius the render used (the derived one with `--radius auto`).
+        settings.global_lookup_radius = world.global_radius();
         render(&world, &opts, &NoObserver, &bars)
     });
     image.write(&a.output)?;
@@ -236,6 +263,9 @@ fn report(
             "caustic_lookup_radius": short(s.caustic_lookup_radius),
             "filter": s.filter.name(),
             "normal_exclusion": s.normal_exclusion.map(short),
+            "auto_radius": s.auto_radius,
+            "gather": s.gather.name(),
+            "final_gather": s.final_gather,
             "max_depth": s.max_depth,
             "rr_depth": s.rr_depth,
             "seed": s.seed,

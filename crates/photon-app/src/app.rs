@@ -11,7 +11,7 @@ use photon_core::image::Image;
 use photon_core::photon::{MapKind, PhotonMaps};
 use photon_core::render::RenderStats;
 use photon_core::render::inspect::{PixelInspection, inspect_pixel};
-use photon_core::scene::{Component, FilterKind, PhotonSettings, Scene};
+use photon_core::scene::{Component, FilterKind, GatherShape, PhotonSettings, Scene};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -363,13 +363,19 @@ impl PhotonApp {
                                 }
                             }
                             "k" => st.lookup_size = n.unwrap_or(st.lookup_size).max(1),
+                            "radius" if value == "auto" => st.auto_radius = true,
                             "radius" => {
+                                st.auto_radius = false;
                                 st.global_lookup_radius =
                                     f.filter(|r| *r > 0.0).unwrap_or(st.global_lookup_radius)
                             }
                             "filter" => {
                                 st.filter = photon_core::scene::FilterKind::parse(&value)
                                     .unwrap_or(st.filter)
+                            }
+                            "gather" => st.gather = GatherShape::parse(&value).unwrap_or(st.gather),
+                            "final_gather" => {
+                                st.final_gather = n.map_or(st.final_gather, |v| v.min(1024) as u32)
                             }
                             "photons" => st.global_photons = n.unwrap_or(st.global_photons),
                             "caustic_photons" => {
@@ -916,14 +922,22 @@ impl PhotonApp {
                         .prefix("k "),
                 )
                 .changed();
-            restart |= ui
-                .add(
-                    egui::DragValue::new(&mut st.global_lookup_radius)
-                        .range(0.001..=10.0)
-                        .speed(0.005)
-                        .prefix("radius "),
-                )
-                .changed();
+            ui.horizontal(|ui| {
+                ui.add_enabled_ui(!st.auto_radius, |ui| {
+                    restart |= ui
+                        .add(
+                            egui::DragValue::new(&mut st.global_lookup_radius)
+                                .range(0.001..=10.0)
+                                .speed(0.005)
+                                .prefix("radius "),
+                        )
+                        .changed();
+                });
+                restart |= ui
+                    .checkbox(&mut st.auto_radius, "auto")
+                    .on_hover_text("2 √(k A / (π N)): twice the radius holding k photons on average over the diffuse area A")
+                    .changed();
+            });
             restart |= ui
                 .add(
                     egui::DragValue::new(&mut st.caustic_lookup_radius)
@@ -943,6 +957,21 @@ impl PhotonApp {
                         restart |= ui.selectable_value(&mut st.filter, f, f.name()).changed();
                     }
                 });
+            egui::ComboBox::from_label("gather")
+                .selected_text(st.gather.name())
+                .show_ui(ui, |ui| {
+                    for g in [GatherShape::Sphere, GatherShape::Disc] {
+                        restart |= ui.selectable_value(&mut st.gather, g, g.name()).changed();
+                    }
+                });
+            restart |= ui
+                .add(
+                    egui::DragValue::new(&mut st.final_gather)
+                        .range(0..=1024)
+                        .prefix("final gather rays "),
+                )
+                .on_hover_text("0: read the global map where the eye ray lands; N: average N hemisphere rays that read it where they land")
+                .changed();
             let mut on = st.normal_exclusion.is_some();
             if ui
                 .checkbox(&mut on, "corner fix (normal exclusion)")

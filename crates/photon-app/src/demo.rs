@@ -22,7 +22,8 @@ use std::path::{Path, PathBuf};
 /// What a slide does to the app.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Action {
-    /// A photon setting: `normal_exclusion on|off|COS`, `k N`, `radius R`, `filter none|cone|gaussian`,
+    /// A photon setting: `normal_exclusion on|off|COS`, `k N`, `radius R|auto`,
+    /// `filter none|cone|gaussian`, `gather sphere|disc`, `final_gather N`,
     /// `photons N`, `caustic_photons N`, `spp N`.
     Set(String, String),
     /// The comparison: false off, true before/after the corner fix.
@@ -67,7 +68,8 @@ pub struct Demo {
     pub slides: Vec<Slide>,
 }
 
-const SETTINGS: &str = "normal_exclusion, k, radius, filter, photons, caustic_photons, spp";
+const SETTINGS: &str =
+    "normal_exclusion, k, radius, filter, gather, final_gather, photons, caustic_photons, spp";
 
 impl Demo {
     /// Reads a demo file.

@@ -43,6 +43,9 @@ impl Saved {
                 "normal_exclusion",
                 st.normal_exclusion.map_or("off".into(), |c| c.to_string()),
             );
+            put("gather", st.gather.name().to_string());
+            put("final_gather", st.final_gather.to_string());
+            put("auto_radius", st.auto_radius.to_string());
             put("seed", st.seed.to_string());
             put("spp", s.spp.to_string());
         }
@@ -118,6 +121,19 @@ impl Saved {
                     }
                 }
                 None => {}
+            }
+            if let Some(v) = self
+                .values
+                .get("gather")
+                .and_then(|v| photon_core::scene::GatherShape::parse(v))
+            {
+                st.gather = v;
+            }
+            if let Some(v) = self.get::<u32>("final_gather") {
+                st.final_gather = v.min(1024);
+            }
+            if let Some(v) = self.get::<bool>("auto_radius") {
+                st.auto_radius = v;
             }
             if let Some(v) = self.get("seed") {
                 st.seed = v;

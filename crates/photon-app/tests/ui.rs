@@ -137,6 +137,7 @@ fn clicking_a_pixel_shows_the_cores_estimate() {
         kind: Some(PathKind::Indirect),
         normal_cos: s.normal_exclusion,
         filter: s.filter,
+        shape: s.gather,
     };
     let mut scratch = NearestPhotons::new(q.k);
     gather(maps.global.as_ref().unwrap(), &q, &NoObserver, &mut scratch);

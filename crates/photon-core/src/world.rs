@@ -15,6 +15,9 @@ pub struct World {
     pub geometry: Geometry,
     /// Its lights.
     pub lights: Lights,
+    /// Total area of the surfaces that store photons (those with a diffuse part), for the
+    /// automatic gather radius.
+    pub diffuse_area: f32,
 }
 
 impl World {
@@ -22,10 +25,28 @@ impl World {
     pub fn new(scene: Scene) -> Self {
         let geometry = Geometry::build(&scene);
         let lights = Lights::build(&scene);
+        let diffuse_area = scene
+            .shapes
+            .iter()
+            .filter(|s| scene.bsdfs[s.bsdf].diffuse_reflectance().max_element() > 0.0)
+            .map(|s| s.geometry.area())
+            .sum();
         Self {
             scene,
             geometry,
             lights,
+            diffuse_area,
+        }
+    }
+
+    /// The global map's largest gather radius: the setting, or with `auto_radius` the one
+    /// [`crate::scene::PhotonSettings::auto_radius_for`] derives from the diffuse area.
+    pub fn global_radius(&self) -> f32 {
+        let s = &self.scene.settings;
+        if s.auto_radius {
+            s.auto_radius_for(self.diffuse_area)
+        } else {
+            s.global_lookup_radius
         }
     }
 

@@ -10,8 +10,8 @@ use photon_core::observe::NoObserver;
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMap, map::MapPart};
 use photon_core::render::{NoProgress, RenderOptions, render};
 use photon_core::scene::{
-    Camera, Component, Film, FilterKind, FovAxis, Light, PhotonSettings, PixelFilter, Scene, Shape,
-    ShapeGeometry,
+    Camera, Component, Film, FilterKind, FovAxis, GatherShape, Light, PhotonSettings, PixelFilter,
+    Scene, Shape, ShapeGeometry,
 };
 
 fn furnace_scene(rho: f32, intensity: f32) -> Scene {
@@ -55,6 +55,35 @@ fn furnace_scene(rho: f32, intensity: f32) -> Scene {
             ..PhotonSettings::default()
         },
         origin: glam::DVec3::ZERO,
+    }
+}
+
+/// The furnace with final gathering and with the disc-shaped gather: each must still give
+/// L = 1 (direct 0.5, indirect 0.5), with no more noise than the plain estimate allows.
+#[test]
+fn furnace_with_final_gathering_and_disc_gather_is_one() {
+    for (fg, shape) in [
+        (16, GatherShape::Sphere),
+        (0, GatherShape::Disc),
+        (8, GatherShape::Disc),
+    ] {
+        let mut scene = furnace_scene(0.5, std::f32::consts::PI);
+        scene.settings.final_gather = fg;
+        scene.settings.gather = shape;
+        let world = World::new(scene);
+        let opts = RenderOptions {
+            width: 32,
+            height: 32,
+            spp: 4,
+            component: Component::Indirect,
+        };
+        let (img, stats) = render(&world, &opts, &NoObserver, &NoProgress);
+        assert_eq!(stats.nan_count, 0);
+        let mean = img.mean();
+        assert!(
+            (mean - 0.5).abs() < 0.02,
+            "final gather {fg}, {shape:?}: indirect {mean}, expected 0.5"
+        );
     }
 }
 
@@ -162,41 +191,44 @@ fn uniformly_lit_plane() {
         hit_emission_cap: false,
     };
     let exact = total_power / 100.0;
-    for filter in [
-        FilterKind::None,
-        FilterKind::Cone { k: 1.1 },
-        FilterKind::Gaussian,
-    ] {
-        let mut scratch = NearestPhotons::new(200);
-        let mut sum = 0.0f64;
-        let mut count = 0;
-        for i in 0..10 {
-            for j in 0..10 {
-                let p = Vec3::new(2.0 + 0.6 * i as f32, 2.0 + 0.6 * j as f32, 0.0);
-                let q = GatherQuery {
-                    p,
-                    n: Vec3::Z,
-                    wo: Vec3::Z,
-                    k: 200,
-                    max_d2: 1.0,
-                    kind: None,
-                    normal_cos: Some(0.9),
-                    filter,
-                };
-                let e = estimate_flux_density(&map, &q, &NoObserver, &mut scratch).x;
-                assert!(
-                    (e / exact - 1.0).abs() < 0.35,
-                    "{filter:?} at {p}: {e} vs {exact}"
-                );
-                sum += e as f64;
-                count += 1;
+    for shape in [GatherShape::Sphere, GatherShape::Disc] {
+        for filter in [
+            FilterKind::None,
+            FilterKind::Cone { k: 1.1 },
+            FilterKind::Gaussian,
+        ] {
+            let mut scratch = NearestPhotons::new(200);
+            let mut sum = 0.0f64;
+            let mut count = 0;
+            for i in 0..10 {
+                for j in 0..10 {
+                    let p = Vec3::new(2.0 + 0.6 * i as f32, 2.0 + 0.6 * j as f32, 0.0);
+                    let q = GatherQuery {
+                        p,
+                        n: Vec3::Z,
+                        wo: Vec3::Z,
+                        k: 200,
+                        max_d2: 1.0,
+                        kind: None,
+                        normal_cos: Some(0.9),
+                        filter,
+                        shape,
+                    };
+                    let e = estimate_flux_density(&map, &q, &NoObserver, &mut scratch).x;
+                    assert!(
+                        (e / exact - 1.0).abs() < 0.35,
+                        "{filter:?} {shape:?} at {p}: {e} vs {exact}"
+                    );
+                    sum += e as f64;
+                    count += 1;
+                }
             }
+            let mean = sum / count as f64;
+            assert!(
+                (mean / exact as f64 - 1.0).abs() < 0.02,
+                "{filter:?}: mean {mean} vs exact {exact}"
+            );
         }
-        let mean = sum / count as f64;
-        assert!(
-            (mean / exact as f64 - 1.0).abs() < 0.02,
-            "{filter:?}: mean {mean} vs exact {exact}"
-        );
     }
 }
 

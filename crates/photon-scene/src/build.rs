@@ -7,7 +7,7 @@ use crate::xml::{Node, Source};
 use glam::{DMat4, DVec3, Mat4, Vec3};
 use photon_core::bsdf::{Bsdf, BsdfKind};
 use photon_core::scene::{
-    Camera, Film, FilterKind, FovAxis, Light, PhotonSettings, PixelFilter, Scene,
+    Camera, Film, FilterKind, FovAxis, GatherShape, Light, PhotonSettings, PixelFilter, Scene,
 };
 use std::collections::HashMap;
 use std::path::Path;
@@ -18,6 +18,11 @@ pub const MAX_RESOLUTION: i64 = 16384;
 pub const MAX_SPP: i64 = 1 << 16;
 /// Largest photon count accepted per map (10⁸ photons is 2.4 GB of records).
 pub const MAX_PHOTONS: i64 = 100_000_000;
+
+/// Most final-gather rays per shading point accepted.
+pub const MAX_FINAL_GATHER: i64 = 4096;
+/// Most progressive passes accepted.
+pub const MAX_SPPM_PASSES: i64 = 100_000;
 
 const SCENE_CHILDREN: &str = "default, integrator, sensor, bsdf, shape, emitter";
 pub const BSDF_TYPES: &str = "diffuse, conductor, dielectric, twosided, phong";
@@ -441,11 +446,29 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                     "filter",
                     "normal_exclusion",
                     "normal_threshold",
+                    "gather",
+                    "final_gather",
+                    "auto_radius",
+                    "sppm_passes",
+                    "sppm_alpha",
                     "max_depth",
                     "rr_depth",
                     "seed",
                 ],
             );
+            let gather = match p.string("gather")? {
+                None => d.gather,
+                Some((s, pos)) => GatherShape::parse(&s).ok_or_else(|| {
+                    ctx.err(
+                        pos,
+                        format!("unknown gather '{s}'; accepted: {}", GatherShape::NAMES),
+                    )
+                })?,
+            };
+            let alpha = p.float("sppm_alpha", d.sppm_alpha)?;
+            if !(alpha > 0.0 && alpha < 1.0) {
+                return Err(ctx.err(n.pos, format!("sppm_alpha {alpha} must be in (0, 1)")));
+            }
             let filter = match p.string("filter")? {
                 None => d.filter,
                 Some((s, pos)) => FilterKind::parse(&s).ok_or_else(|| {
@@ -488,6 +511,11 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                 } else {
                     None
                 },
+                gather,
+                final_gather: p.int_in("final_gather", 0, 0, MAX_FINAL_GATHER)? as u32,
+                auto_radius: p.boolean("auto_radius", false)?,
+                sppm_passes: p.int_in("sppm_passes", 0, 0, MAX_SPPM_PASSES)? as u32,
+                sppm_alpha: alpha,
                 max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?),
                 rr_depth: p.int_in("rr_depth", d.rr_depth as i64, 0, 100_000)? as u32,
                 seed: p.int_in("seed", 0, 0, i64::MAX)? as u64,

@@ -86,6 +86,36 @@ fn unknown_things() {
         23,
         "unknown filter 'box'; accepted: none, cone, gaussian",
     );
+    expect(
+        "<integrator type=\"photon_mapper\">\n<string name=\"gather\" value=\"cube\"/>\n</integrator>",
+        4,
+        23,
+        "unknown gather 'cube'; accepted: sphere, disc",
+    );
+}
+
+#[test]
+fn image_quality_settings_load() {
+    let text = format!(
+        "{HEAD}<integrator type=\"photon_mapper\"><string name=\"gather\" value=\"disc\"/>\
+         <integer name=\"final_gather\" value=\"32\"/><boolean name=\"auto_radius\" value=\"true\"/>\
+         <integer name=\"sppm_passes\" value=\"8\"/><float name=\"sppm_alpha\" value=\"0.7\"/></integrator></scene>"
+    );
+    let s = load_str(&text, "ok.xml", Path::new("."), &[])
+        .unwrap()
+        .settings;
+    assert_eq!(s.gather, photon_core::scene::GatherShape::Disc);
+    assert_eq!(
+        (s.final_gather, s.auto_radius, s.sppm_passes),
+        (32, true, 8)
+    );
+    assert!((s.sppm_alpha - 0.7).abs() < 1e-6);
+    let bad = text.replace("0.7", "1.5");
+    let err = load_str(&bad, "bad.xml", Path::new("."), &[]).unwrap_err();
+    assert!(
+        err.to_string().contains("sppm_alpha 1.5 must be in (0, 1)"),
+        "{err}"
+    );
 }
 
 #[test]

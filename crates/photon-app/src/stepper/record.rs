@@ -351,10 +351,11 @@ impl Recording {
                 n: est.sphere.normal,
                 wo: hit.wo,
                 k: s.lookup_size,
-                max_d2: s.global_lookup_radius * s.global_lookup_radius,
+                max_d2: world.global_radius().powi(2),
                 kind: Some(PathKind::Indirect),
                 normal_cos: s.normal_exclusion,
                 filter: s.filter,
+                shape: s.gather,
             };
             let recorder = QueryRecorder::default();
             let mut scratch = NearestPhotons::new(q.k);

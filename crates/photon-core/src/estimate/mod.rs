@@ -6,13 +6,14 @@
 //! its normalisation, so every filter gives the same answer on a uniform photon density.
 
 pub mod filter;
+pub mod irradiance;
 
 use crate::bsdf::Bsdf;
 use crate::kdtree::{Nearest, NearestPhotons};
 use crate::math::{Frame, Rgb};
 use crate::observe::{Observer, Rejection};
 use crate::photon::{PathKind, Photon, PhotonMap, encode_normal_code};
-use crate::scene::FilterKind;
+use crate::scene::{FilterKind, GatherShape};
 use glam::Vec3;
 use std::f32::consts::PI;
 
@@ -35,9 +36,20 @@ pub struct GatherQuery {
     pub normal_cos: Option<f32>,
     /// The density filter.
     pub filter: FilterKind,
+    /// Sphere or disc.
+    pub shape: GatherShape,
 }
 
 impl GatherQuery {
+    /// The distance metric's flattening for [`crate::kdtree::KdTree::locate_nearest_more`].
+    #[inline]
+    pub fn stretch(&self) -> Option<(Vec3, f32)> {
+        match self.shape {
+            GatherShape::Sphere => None,
+            GatherShape::Disc => Some((self.n, GatherShape::DISC_STRETCH)),
+        }
+    }
+
     /// Whether photon `ph` may be used; the reason if not.
     pub fn admit(&self, ph: &Photon) -> Result<(), Rejection> {
         self.admit_coded(ph, encode_normal_code(self.n))
@@ -75,6 +87,7 @@ pub fn gather<O: Observer>(
             part.tree.locate_nearest_more(
                 q.p,
                 q.max_d2,
+                q.stretch(),
                 |ph| q.admit_coded(ph, code),
                 obs,
                 scratch,
@@ -382,7 +395,11 @@ pub fn estimate_flux_density<O: Observer>(
     let r2 = scratch.gather_r2(q.max_d2);
     let mut sum = Rgb::ZERO;
     for found in &scratch.found_unsorted {
-        sum += map.photon(found.index).power() * filter::weight(q.filter, found.d2, r2);
+        let ph = map.photon(found.index);
+        // As in the radiance estimate: light arriving from behind the surface is not its light.
+        if ph.arrives_from_front(q.n) {
+            sum += ph.power() * filter::weight(q.filter, found.d2, r2);
+        }
     }
     sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2))
 }
@@ -391,6 +408,77 @@ pub fn estimate_flux_density<O: Observer>(
 mod tests {
     use super::*;
     use crate::math::{Rng, sample_uniform_sphere};
+
+    /// In a corner the sphere reaches photons on the wall; the disc keeps to within r/5 of the
+    /// floor's plane, with no help from the corner fix.
+    #[test]
+    fn the_disc_gather_stays_near_the_tangent_plane() {
+        use crate::kdtree::KdTree;
+        use crate::observe::NoObserver;
+        use crate::photon::MapKind;
+        use crate::photon::map::MapPart;
+        let mut rng = Rng::stream(9, 9, 9);
+        let mut photons = Vec::new();
+        for _ in 0..4000 {
+            let (a, b) = (rng.next_f32(), rng.next_f32() - 0.5);
+            photons.push(Photon::new(
+                Vec3::new(a, b, 0.0),
+                Rgb::ONE,
+                Vec3::Z,
+                Vec3::Z,
+                PathKind::Indirect,
+                1,
+            ));
+            photons.push(Photon::new(
+                Vec3::new(0.0, b, a),
+                Rgb::ONE,
+                Vec3::X,
+                Vec3::X,
+                PathKind::Indirect,
+                1,
+            ));
+        }
+        let map = PhotonMap {
+            kind: MapKind::Global,
+            parts: vec![MapPart {
+                kind: PathKind::Indirect,
+                tree: KdTree::balance(photons, &NoObserver),
+                offset: 0,
+            }],
+            emitted: 1,
+            power_scale: 1.0,
+            trace_s: 0.0,
+            build_s: 0.0,
+            hit_emission_cap: false,
+        };
+        let q = |shape| GatherQuery {
+            p: Vec3::new(0.05, 0.0, 0.0),
+            n: Vec3::Z,
+            wo: Vec3::Z,
+            k: 100,
+            max_d2: 0.3 * 0.3,
+            kind: None,
+            normal_cos: None,
+            filter: FilterKind::None,
+            shape,
+        };
+        let mut scratch = NearestPhotons::new(100);
+        let on_wall = |scratch: &NearestPhotons| {
+            scratch
+                .found_unsorted
+                .iter()
+                .filter(|f| map.photon(f.index).pos().z > 0.01)
+                .count()
+        };
+        gather(&map, &q(GatherShape::Sphere), &NoObserver, &mut scratch);
+        assert!(on_wall(&scratch) > 10, "the sphere reaches the wall");
+        gather(&map, &q(GatherShape::Disc), &NoObserver, &mut scratch);
+        let r = scratch.gather_r2(0.09).sqrt();
+        assert!(scratch.is_full());
+        for f in &scratch.found_unsorted {
+            assert!(map.photon(f.index).pos().z <= r / 5.0 + 1e-5);
+        }
+    }
 
     /// The same-code fast path of the corner fix never admits a photon the full test would
     /// reject, for every threshold it is used with.
@@ -419,6 +507,7 @@ mod tests {
                     kind: None,
                     normal_cos: Some(c),
                     filter: FilterKind::None,
+                    shape: GatherShape::Sphere,
                 };
                 let code = encode_normal_code(n);
                 if q.admit_coded(&ph, code).is_ok() {

@@ -133,15 +133,23 @@ impl KdTree {
         out: &mut NearestPhotons,
     ) {
         out.reset(k);
-        self.locate_nearest_more(p, max_d2, filter, obs, out, 0);
+        self.locate_nearest_more(p, max_d2, None, filter, obs, out, 0);
     }
 
     /// Like [`KdTree::locate_nearest`] but keeps what `out` already holds (from another tree of
     /// the same map) and adds `index_offset` to the indices it stores and reports.
+    ///
+    /// `stretch = Some((n, s))` measures distance as `|Δ|² + s (Δ·n)²` (an ellipsoid flattened
+    /// along `n`, the disc-shaped gather); the Euclidean pruning stays exact because this
+    /// distance is never smaller than the Euclidean one.
+    // The query's parts (point, radius, metric, filter, observer, output, offset) are each
+    // needed by the traversal; bundling them would only rename them.
+    #[allow(clippy::too_many_arguments)]
     pub fn locate_nearest_more<O: Observer>(
         &self,
         p: Vec3,
         max_d2: f32,
+        stretch: Option<(Vec3, f32)>,
         filter: impl Fn(&Photon) -> Result<(), Rejection>,
         obs: &O,
         out: &mut NearestPhotons,
@@ -152,6 +160,17 @@ impl KdTree {
         }
         let r2 = out.bound.min(max_d2);
         self.search(p, r2, index_offset, obs, |id, i, d2, r2| {
+            let d2 = match stretch {
+                None => d2,
+                Some((n, s)) => {
+                    let off = (self.nodes[i].pos() - p).dot(n);
+                    let d2 = d2 + s * off * off;
+                    if d2 >= r2 {
+                        return r2;
+                    }
+                    d2
+                }
+            };
             match filter(&self.nodes[i]) {
                 Ok(()) => {
                     let r2 = out.push(Nearest { d2, index: id }).min(r2);

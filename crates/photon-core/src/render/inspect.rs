@@ -143,6 +143,7 @@ pub fn inspect_pixel(
             -hit.ns
         };
         let shader = Shader {
+            irradiance: None,
             world,
             maps,
             settings: s,
@@ -164,6 +165,7 @@ pub fn inspect_pixel(
                 kind,
                 normal_cos: s.normal_exclusion,
                 filter: s.filter,
+                shape: s.gather,
             };
             let obs = CountingObserver::default();
             let value = estimate_radiance(map, bsdf, &q, &obs, &mut scratch, &mut 0.0);
@@ -216,11 +218,9 @@ pub fn inspect_pixel(
                 .push(estimate(m, None, s.caustic_lookup_radius));
         }
         if let Some(m) = &maps.global {
-            report.estimates.push(estimate(
-                m,
-                Some(PathKind::Indirect),
-                s.global_lookup_radius,
-            ));
+            report
+                .estimates
+                .push(estimate(m, Some(PathKind::Indirect), world.global_radius()));
         }
         break;
     }
@@ -242,6 +242,7 @@ pub fn pixel_components(
 ) -> Vec<(Component, Rgb)> {
     let camera = CameraRays::new(&world.scene.camera, width, height);
     let shader = Shader {
+        irradiance: None,
         world,
         maps,
         settings: &world.scene.settings,

@@ -7,6 +7,8 @@ pub mod shade;
 
 pub use camera::CameraRays;
 
+use crate::estimate::irradiance::IrradianceCache;
+
 use crate::image::Image;
 use crate::math::{Rgb, Rng};
 use crate::observe::Observer;
@@ -160,11 +162,22 @@ pub fn eye_pass_seeded<O: Observer>(
     stats: &mut RenderStats,
 ) -> Image {
     let settings = &world.scene.settings;
+    // Final gathering reads precomputed irradiance; building it is part of the eye pass's
+    // preparation (it depends on k, radius and filter, which the app changes without new maps).
+    let t_cache = Instant::now();
+    let cache = match &maps.global {
+        Some(g) if settings.final_gather > 0 => {
+            Some(IrradianceCache::build(g, settings, world.global_radius()))
+        }
+        _ => None,
+    };
+    stats.build_s += t_cache.elapsed().as_secs_f64();
     let shader = Shader {
         world,
         maps,
         settings,
         obs,
+        irradiance: cache.as_ref(),
     };
     render_image(
         world,

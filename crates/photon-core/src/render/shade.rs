@@ -3,10 +3,11 @@
 //! and the global-map estimate of indirect light (direct visualisation of the global map).
 
 use crate::bsdf::{BsdfKind, Mode, dielectric_split};
+use crate::estimate::irradiance::IrradianceCache;
 use crate::estimate::{GatherQuery, estimate_radiance};
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::NearestPhotons;
-use crate::math::{Frame, Rgb, Rng};
+use crate::math::{Frame, Rgb, Rng, sample_cosine_hemisphere};
 use crate::observe::Observer;
 use crate::photon::{PathKind, PhotonMaps};
 use crate::scene::{Component, PhotonSettings};
@@ -27,6 +28,8 @@ pub struct Shader<'a, O: Observer> {
     pub settings: &'a PhotonSettings,
     /// The observer.
     pub obs: &'a O,
+    /// Precomputed irradiance for final gathering (built when `final_gather > 0`).
+    pub irradiance: Option<&'a IrradianceCache>,
 }
 
 /// Per-thread scratch space.
@@ -91,7 +94,7 @@ impl<O: Observer> Shader<'_, O> {
         if want == Component::Specular || (!front && !bsdf.twosided) {
             return emitted;
         }
-        emitted + self.diffuse(ray, &hit, depth, want, rng, scratch)
+        emitted + self.diffuse(ray, &hit, depth, want, count_emission, rng, scratch)
     }
 
     // The recursion state (depth, component, emission flag) travels with the ray; bundling it
@@ -153,12 +156,19 @@ impl<O: Observer> Shader<'_, O> {
     }
 
     /// Diffuse and Phong: direct + caustic + indirect (+ the glossy lobe, traced).
+    ///
+    /// `first` is false past a glossy bounce: final gathering happens at the first diffuse or
+    /// glossy surface an eye path reaches (through mirrors and glass), never deeper, or its cost
+    /// would multiply at every bounce.
+    // The recursion state travels with the ray, as in `trace_next`.
+    #[allow(clippy::too_many_arguments)]
     fn diffuse(
         &self,
         ray: &Ray,
         hit: &Hit,
         depth: u32,
         want: Component,
+        first: bool,
         rng: &mut Rng,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
@@ -187,6 +197,7 @@ impl<O: Observer> Shader<'_, O> {
             kind,
             normal_cos: s.normal_exclusion,
             filter: s.filter,
+            shape: s.gather,
         };
         if wants(Component::Caustic)
             && let Some(map) = &self.maps.caustic
@@ -201,12 +212,14 @@ impl<O: Observer> Shader<'_, O> {
             );
         }
         if wants(Component::Indirect) {
-            if let Some(map) = &self.maps.global {
+            if s.final_gather > 0 && first && depth + 1 < s.depth_limit() {
+                l += self.final_gather(hit, n, depth, rng, scratch);
+            } else if let Some(map) = &self.maps.global {
                 // Without a caustic map (no specular surface), caustic-kind photons cannot exist.
                 l += estimate_radiance(
                     map,
                     bsdf,
-                    &query(Some(PathKind::Indirect), s.global_lookup_radius),
+                    &query(Some(PathKind::Indirect), self.world.global_radius()),
                     self.obs,
                     &mut scratch.nearest,
                     &mut scratch.hints[1],
@@ -228,6 +241,96 @@ impl<O: Observer> Shader<'_, O> {
             }
         }
         l
+    }
+
+    /// Final gathering (Jensen): the indirect light at a first diffuse hit from `final_gather`
+    /// cosine-distributed rays, each reading the whole global map (direct, caustic and indirect
+    /// photons) where it lands. The map's blotches are then averaged over many estimates
+    /// instead of seen directly. Light sources a gather ray reaches are not counted (shadow rays
+    /// did), nor light that reaches them through mirrors and glass (the caustic map did).
+    fn final_gather(
+        &self,
+        hit: &Hit,
+        n: Vec3,
+        depth: u32,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Rgb {
+        let kd = self.world.bsdf(hit.shape).diffuse_reflectance();
+        let Some(map) = &self.maps.global else {
+            return Rgb::ZERO;
+        };
+        if kd == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
+        let frame = Frame::from_normal(n);
+        let m = self.settings.final_gather;
+        let mut sum = Rgb::ZERO;
+        for _ in 0..m {
+            // Cosine-distributed: f cos θ / pdf = (kd / π) cos θ / (cos θ / π) = kd.
+            let wi = frame.to_world(sample_cosine_hemisphere(rng.next_2d()));
+            sum += self.gathered(map, hit.spawn(wi), depth + 1, rng, scratch);
+        }
+        kd * (sum / m as f32)
+    }
+
+    /// What one final-gather ray sees: the global map's estimate at the first diffuse surface
+    /// it reaches, following one sampled branch through mirrors and glass.
+    fn gathered(
+        &self,
+        map: &crate::photon::PhotonMap,
+        mut ray: Ray,
+        mut depth: u32,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Rgb {
+        let s = self.settings;
+        let mut throughput = Rgb::ONE;
+        loop {
+            let Some(hit) = self.world.geometry.intersect(&ray) else {
+                return Rgb::ZERO;
+            };
+            let bsdf = self.world.bsdf(hit.shape);
+            let frame = Frame::from_normal(hit.ns);
+            let wo = frame.to_local(-ray.dir);
+            if bsdf.is_specular() {
+                depth += 1;
+                if depth >= s.depth_limit() {
+                    return Rgb::ZERO;
+                }
+                let Some(smp) = bsdf.sample(wo, rng.next_2d(), Mode::Radiance) else {
+                    return Rgb::ZERO;
+                };
+                throughput *= smp.weight;
+                ray = hit.spawn(frame.to_world(smp.wi));
+                continue;
+            }
+            let front = ray.dir.dot(hit.ng) < 0.0;
+            if !front && !bsdf.twosided {
+                return Rgb::ZERO;
+            }
+            let n = if front { hit.ns } else { -hit.ns };
+            let q = GatherQuery {
+                p: hit.p,
+                n,
+                wo: -ray.dir,
+                k: s.lookup_size,
+                max_d2: self.world.global_radius().powi(2),
+                kind: None,
+                normal_cos: s.normal_exclusion,
+                filter: s.filter,
+                shape: s.gather,
+            };
+            if let Some(cache) = self.irradiance
+                && let Some(e) = cache.lookup(hit.p, n, q.max_d2, &mut scratch.nearest)
+            {
+                let f = bsdf.eval_diffuse(Frame::from_normal(n).to_local(q.wo), Vec3::Z);
+                return throughput * f * e;
+            }
+            // Gather rays scatter, so the previous estimate's radius is no guess for this one.
+            let l = estimate_radiance(map, bsdf, &q, self.obs, &mut scratch.nearest, &mut 0.0);
+            return throughput * l;
+        }
     }
 
     /// Direct light: one shadow ray per light.

@@ -5,7 +5,7 @@
 
 mod settings;
 
-pub use settings::{Component, FilterKind, PhotonSettings, PixelFilter};
+pub use settings::{Component, FilterKind, GatherShape, PhotonSettings, PixelFilter};
 
 use crate::bsdf::Bsdf;
 use crate::math::Rgb;
@@ -130,6 +130,16 @@ pub enum ShapeGeometry {
         /// Normals point inward instead of outward.
         flip_normals: bool,
     },
+}
+
+impl ShapeGeometry {
+    /// Surface area.
+    pub fn area(&self) -> f32 {
+        match self {
+            Self::Mesh(m) => m.area(),
+            Self::Sphere { radius, .. } => 4.0 * std::f32::consts::PI * radius * radius,
+        }
+    }
 }
 
 /// An indexed triangle mesh in world space.

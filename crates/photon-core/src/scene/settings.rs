@@ -36,6 +36,44 @@ impl FilterKind {
     }
 }
 
+/// The shape of the region a radiance estimate gathers photons from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GatherShape {
+    /// A sphere of radius r around the point: near a concave edge it reaches photons on the
+    /// other surface.
+    Sphere,
+    /// The sphere flattened along the surface normal to an ellipsoid 1/5 as thick (Jensen's
+    /// disc): photons more than r/5 off the tangent plane are not gathered, so the next wall
+    /// of a corner stays out while the disc's area on the surface is still πr².
+    Disc,
+}
+
+impl GatherShape {
+    /// The names accepted in scene files and on the command line.
+    pub const NAMES: &'static str = "sphere, disc";
+
+    /// How much farther, squared, a photon counts per unit of offset along the normal: with
+    /// d² = |Δ|² + S·(Δ·n)² the disc of radius r is (1 + S)^(−1/2) r = r/5 thick.
+    pub const DISC_STRETCH: f32 = 24.0;
+
+    /// Parses `sphere` or `disc`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "sphere" => Some(Self::Sphere),
+            "disc" => Some(Self::Disc),
+            _ => None,
+        }
+    }
+
+    /// The name used in files and reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Sphere => "sphere",
+            Self::Disc => "disc",
+        }
+    }
+}
+
 /// The pixel reconstruction filter of the film (`rfilter`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PixelFilter {
@@ -130,6 +168,11 @@ impl Component {
 /// | `caustic_lookup_radius` | float | 0.05 | largest gather radius in the caustic map |
 /// | `filter` | string | `none` | `none`, `cone` or `gaussian` |
 /// | `normal_exclusion` | boolean | true | skip photons whose stored normal disagrees |
+/// | `gather` | string | `sphere` | `sphere` or `disc` (the sphere flattened along the normal) |
+/// | `final_gather` | integer | 0 | hemisphere rays per first diffuse hit (0: read the global map directly) |
+/// | `auto_radius` | boolean | false | set `global_lookup_radius` from the scene's area and photon count |
+/// | `sppm_passes` | integer | 0 | stochastic progressive photon mapping passes (0: off) |
+/// | `sppm_alpha` | float | 0.667 | SPPM's radius reduction α |
 /// | `normal_threshold` | float | 0.9 | least cosine between stored and query normal |
 /// | `max_depth` | integer | -1 | longest path (bounces), -1 for unbounded |
 /// | `rr_depth` | integer | 0 | bounces before Russian roulette starts |
@@ -151,6 +194,18 @@ pub struct PhotonSettings {
     /// `Some(cos)`: exclude photons whose stored normal has a cosine below `cos` with the query
     /// normal (the seed paper's corner fix); `None`: keep them.
     pub normal_exclusion: Option<f32>,
+    /// The gather region's shape.
+    pub gather: GatherShape,
+    /// Final gathering: rays over the hemisphere at the first diffuse hit, each reading the
+    /// global map where it lands (0: the global map is read at the hit itself).
+    pub final_gather: u32,
+    /// Whether `global_lookup_radius` is derived from the scene (see
+    /// [`PhotonSettings::auto_radius_for`]) instead of taken as given.
+    pub auto_radius: bool,
+    /// Stochastic progressive photon mapping: passes (0: ordinary photon mapping).
+    pub sppm_passes: u32,
+    /// SPPM's α in (0, 1): the fraction of new photons kept each pass (radius reduction).
+    pub sppm_alpha: f32,
     /// Longest path in bounces; `None` is unbounded (a hard safety cap still applies).
     pub max_depth: Option<u32>,
     /// Bounces before Russian roulette starts (0: Jensen's roulette from the first bounce).
@@ -169,6 +224,11 @@ impl Default for PhotonSettings {
             caustic_lookup_radius: 0.05,
             filter: FilterKind::None,
             normal_exclusion: Some(0.9),
+            gather: GatherShape::Sphere,
+            final_gather: 0,
+            auto_radius: false,
+            sppm_passes: 0,
+            sppm_alpha: 2.0 / 3.0,
             max_depth: None,
             rr_depth: 0,
             seed: 0,
@@ -186,6 +246,16 @@ impl PhotonSettings {
         self.max_depth
             .unwrap_or(Self::SAFETY_DEPTH)
             .min(Self::SAFETY_DEPTH)
+    }
+
+    /// The automatic global gather radius for a scene whose diffuse surfaces have total area
+    /// `area`: twice the radius that holds k photons on average if the map's photons were
+    /// spread evenly, `2 √(k A / (π N))`. The radius is only the search's limit (the k-th
+    /// nearest photon sets the estimate's own), so a margin of 2 costs little where photons are
+    /// dense and keeps k photons in reach where they are sparser than average.
+    pub fn auto_radius_for(&self, area: f32) -> f32 {
+        let n = self.global_photons.max(1) as f32;
+        2.0 * (self.lookup_size as f32 * area / (std::f32::consts::PI * n)).sqrt()
     }
 
     /// True if `other` traces the same photon maps: they differ at most in estimate-only
