@@ -12,7 +12,9 @@ use photon_core::image::Image;
 use photon_core::observe::NoObserver;
 use photon_core::reference::path_trace;
 use photon_core::render::{RenderOptions, RenderStats, render};
-use photon_core::scene::{Component, FilterKind};
+use photon_core::math::Rgb;
+use photon_core::render::mask::corner_mask;
+use photon_core::scene::{Component, FilterKind, GatherShape};
 use plotters::prelude::*;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -44,9 +46,22 @@ pub struct SweepArgs {
     /// Filters (none, cone, gaussian); default the scene's.
     #[arg(long, value_delimiter = ',')]
     pub filter: Vec<String>,
-    /// Corner fix settings (on, off); default the scene's.
+    /// Corner fix settings (on, off, or a cosine threshold); default the scene's.
     #[arg(long, value_delimiter = ',')]
     pub normal_exclusion: Vec<String>,
+    /// Gather shapes (sphere, disc); default the scene's.
+    #[arg(long, value_delimiter = ',')]
+    pub gather: Vec<String>,
+    /// Final-gather ray counts (0 = off); default the scene's.
+    #[arg(long, value_delimiter = ',')]
+    pub final_gather: Vec<u32>,
+    /// Global gather radii (auto or a number); default the scene's.
+    #[arg(long, value_delimiter = ',')]
+    pub radius: Vec<String>,
+    /// Also measure every run's error only on the pixels within DIST of a concave edge (the
+    /// corner problem's pixels); the mask is written beside the CSV as NAME.corners.png.
+    #[arg(long, value_name = "DIST")]
+    pub corner_mask: Option<f32>,
     /// Samples per pixel.
     #[arg(long, value_delimiter = ',', default_values_t = vec![1, 4, 16])]
     pub spp: Vec<u32>,
@@ -77,14 +92,40 @@ struct Run {
     k: usize,
     filter: String,
     fix: String,
+    gather: String,
+    final_gather: u32,
+    radius: String,
     spp: u32,
     emit_s: f64,
     build_s: f64,
     render_s: f64,
     total_s: f64,
     rel_mse: f64,
+    /// relMSE over the corner mask's pixels (NaN without a mask).
+    corner_rel_mse: f64,
     mae: f64,
     mean_ratio: f64,
+}
+
+impl Run {
+    /// The settings other than photons and spp: runs that share it form one curve.
+    fn series(&self) -> String {
+        format!(
+            "k {}, {}, fix {}, {}, fg {}, r {}",
+            self.k, self.filter, self.fix, self.gather, self.final_gather, self.radius
+        )
+    }
+}
+
+/// A gather-radius choice of the sweep.
+#[derive(Clone, Copy, Debug)]
+enum RadiusChoice {
+    /// The scene's own setting.
+    Scene,
+    /// `--radius auto`.
+    Auto,
+    /// A given radius.
+    Fixed(f32),
 }
 
 /// The time at which the best error reached so far first drops to `target`: along the Pareto
@@ -142,18 +183,13 @@ pub fn loglog_slope(points: &[(f64, f64)]) -> Option<f64> {
 }
 
 /// The convergence of the photon runs with the most samples per pixel (the least eye noise) and
-/// the first k, filter and corner-fix setting: the fitted exponent of relMSE against the global
+/// the first run's other settings: the fitted exponent of relMSE against the global
 /// photon count, and what it was fitted on.
 fn photon_convergence(runs: &[Run]) -> Option<(f64, u32, usize)> {
     let first = runs.iter().find(|r| r.integrator == "photon")?;
     let photon: Vec<&Run> = runs
         .iter()
-        .filter(|r| {
-            r.integrator == "photon"
-                && r.k == first.k
-                && r.filter == first.filter
-                && r.fix == first.fix
-        })
+        .filter(|r| r.integrator == "photon" && r.series() == first.series())
         .collect();
     let spp = photon.iter().map(|r| r.spp).max()?;
     let pts: Vec<(f64, f64)> = photon
@@ -240,9 +276,70 @@ pub fn run(a: SweepArgs) -> Result<()> {
             .map(|v| match v.as_str() {
                 "on" => Ok(Some(0.9)),
                 "off" => Ok(None),
-                _ => bail!("--normal-exclusion '{v}': allowed on, off"),
+                c => match c.parse::<f32>() {
+                    Ok(x) if (-1.0..=1.0).contains(&x) => Ok(Some(x)),
+                    _ => bail!(
+                        "--normal-exclusion '{c}': allowed on, off, or a cosine between -1 and 1"
+                    ),
+                },
             })
             .collect::<Result<_>>()?
+    };
+    let gathers: Vec<GatherShape> = if a.gather.is_empty() {
+        vec![base.settings.gather]
+    } else {
+        a.gather
+            .iter()
+            .map(|g| {
+                GatherShape::parse(g).with_context(|| {
+                    format!("--gather '{g}' is unknown; allowed: {}", GatherShape::NAMES)
+                })
+            })
+            .collect::<Result<_>>()?
+    };
+    let final_gathers: Vec<u32> = if a.final_gather.is_empty() {
+        vec![base.settings.final_gather]
+    } else {
+        a.final_gather.clone()
+    };
+    if let Some(n) = final_gathers.iter().find(|n| **n > 4096) {
+        bail!("--final-gather {n} is out of range: 0 (off) to 4096");
+    }
+    let radii: Vec<RadiusChoice> = if a.radius.is_empty() {
+        vec![RadiusChoice::Scene]
+    } else {
+        a.radius
+            .iter()
+            .map(|r| match r.as_str() {
+                "auto" => Ok(RadiusChoice::Auto),
+                v => match v.parse::<f32>() {
+                    Ok(x) if x > 0.0 && x.is_finite() => Ok(RadiusChoice::Fixed(x)),
+                    _ => bail!("--radius '{v}': allowed auto or a positive number"),
+                },
+            })
+            .collect::<Result<_>>()?
+    };
+    let mask = match a.corner_mask {
+        Some(d) if !(d > 0.0 && d.is_finite()) => bail!("--corner-mask {d} must be positive"),
+        Some(d) => {
+            let world = World::new(base.clone());
+            let m = corner_mask(&world, base.film.width, base.film.height, d);
+            let n = m.iter().filter(|b| **b).count();
+            if n == 0 {
+                bail!("--corner-mask {d}: no pixel of the image lies that close to a concave edge");
+            }
+            let mut img = Image::new(base.film.width, base.film.height);
+            for (p, b) in img.data.iter_mut().zip(&m) {
+                *p = if *b { Rgb::ONE } else { Rgb::ZERO };
+            }
+            let out = a.output.with_extension("corners.png");
+            img.write(&out)?;
+            if !a.json {
+                eprintln!("corner mask: {n} pixels within {d} of a concave edge -> {}", out.display());
+            }
+            Some(m)
+        }
+        None => None,
     };
     for &p in &a.photons {
         if p > 20_000_000 {
@@ -257,52 +354,90 @@ pub fn run(a: SweepArgs) -> Result<()> {
         spp,
         component: Component::All,
     };
-    let total = a.photons.len() * a.k.len() * filters.len() * fixes.len() * a.spp.len()
-        + a.path_tracer_spp.len();
+    // Every combination, photons outermost (the order of the CSV's rows).
+    let mut grid = Vec::new();
     for &photons in &a.photons {
         for &k in &a.k {
             for &filter in &filters {
                 for &fix in &fixes {
-                    for &spp in &a.spp {
-                        let mut scene = base.clone();
-                        scene.settings.global_photons = photons;
-                        scene.settings.caustic_photons = photons / 4;
-                        scene.settings.lookup_size = k;
-                        scene.settings.filter = filter;
-                        scene.settings.normal_exclusion = fix;
-                        let t0 = Instant::now();
-                        let world = World::new(scene);
-                        let (img, st) = render(&world, &opts_for(spp), &NoObserver, &bars);
-                        let total_s = t0.elapsed().as_secs_f64();
-                        let m = metrics(&img, &reference, |_| true);
-                        runs.push(Run {
-                            integrator: "photon",
-                            photons,
-                            caustic_photons: photons / 4,
-                            k,
-                            filter: filter.name().into(),
-                            fix: fix.map_or("off".into(), |c| c.to_string()),
-                            spp,
-                            emit_s: st.emit_s,
-                            build_s: st.build_s,
-                            render_s: st.render_s,
-                            total_s,
-                            rel_mse: m.relmse,
-                            mae: m.mae,
-                            mean_ratio: m.mean_ratio(),
-                        });
-                        if !a.json {
-                            eprintln!(
-                                "[{}/{total}] photons {photons}, k {k}, {}, fix {}, {spp} spp: {total_s:.2} s, relMSE {:.5}",
-                                runs.len(),
-                                filter.name(),
-                                runs.last().unwrap().fix,
-                                m.relmse
-                            );
+                    for &gather in &gathers {
+                        for &fg in &final_gathers {
+                            for &radius in &radii {
+                                for &spp in &a.spp {
+                                    grid.push((photons, k, filter, fix, gather, fg, radius, spp));
+                                }
+                            }
                         }
                     }
                 }
             }
+        }
+    }
+    let total = grid.len() + a.path_tracer_spp.len();
+    let corner_err = |img: &Image| {
+        mask.as_ref()
+            .map_or(f64::NAN, |m| metrics(img, &reference, |i| m[i]).relmse)
+    };
+    for (photons, k, filter, fix, gather, fg, radius, spp) in grid {
+        let mut scene = base.clone();
+        let st = &mut scene.settings;
+        st.global_photons = photons;
+        st.caustic_photons = photons / 4;
+        st.lookup_size = k;
+        st.filter = filter;
+        st.normal_exclusion = fix;
+        st.gather = gather;
+        st.final_gather = fg;
+        match radius {
+            RadiusChoice::Scene => {}
+            RadiusChoice::Auto => st.auto_radius = true,
+            RadiusChoice::Fixed(r) => {
+                st.auto_radius = false;
+                st.global_lookup_radius = r;
+            }
+        }
+        let t0 = Instant::now();
+        let world = World::new(scene);
+        let radius_used = world.global_radius();
+        let (img, st) = render(&world, &opts_for(spp), &NoObserver, &bars);
+        let total_s = t0.elapsed().as_secs_f64();
+        let m = metrics(&img, &reference, |_| true);
+        runs.push(Run {
+            integrator: "photon",
+            photons,
+            caustic_photons: photons / 4,
+            k,
+            filter: filter.name().into(),
+            fix: fix.map_or("off".into(), |c| c.to_string()),
+            gather: gather.name().into(),
+            final_gather: fg,
+            radius: match radius {
+                RadiusChoice::Auto => format!("auto {radius_used:.4}"),
+                _ => format!("{radius_used}"),
+            },
+            spp,
+            emit_s: st.emit_s,
+            build_s: st.build_s,
+            render_s: st.render_s,
+            total_s,
+            rel_mse: m.relmse,
+            corner_rel_mse: corner_err(&img),
+            mae: m.mae,
+            mean_ratio: m.mean_ratio(),
+        });
+        if !a.json {
+            let r = runs.last().unwrap();
+            eprintln!(
+                "[{}/{total}] photons {photons}, {}, {spp} spp: {total_s:.2} s, relMSE {:.5}{}",
+                runs.len(),
+                r.series(),
+                m.relmse,
+                if mask.is_some() {
+                    format!(", corners {:.5}", r.corner_rel_mse)
+                } else {
+                    String::new()
+                }
+            );
         }
     }
     for &spp in &a.path_tracer_spp {
@@ -319,12 +454,16 @@ pub fn run(a: SweepArgs) -> Result<()> {
             k: 0,
             filter: "-".into(),
             fix: "-".into(),
+            gather: "-".into(),
+            final_gather: 0,
+            radius: "-".into(),
             spp,
             emit_s: 0.0,
             build_s: 0.0,
             render_s: st.render_s,
             total_s,
             rel_mse: m.relmse,
+            corner_rel_mse: corner_err(&img),
             mae: m.mae,
             mean_ratio: m.mean_ratio(),
         });
@@ -338,40 +477,60 @@ pub fn run(a: SweepArgs) -> Result<()> {
     }
     // The CSV.
     let mut csv = String::from(
-        "integrator,photons,caustic_photons,k,filter,normal_exclusion,spp,emit_s,build_s,render_s,total_s,rel_mse,mae,mean_ratio\n",
+        "integrator,photons,caustic_photons,k,filter,normal_exclusion,gather,final_gather,radius,spp,emit_s,build_s,render_s,total_s,rel_mse,corner_rel_mse,mae,mean_ratio\n",
     );
+    let opt = |v: f64| {
+        if v.is_nan() {
+            String::new()
+        } else {
+            format!("{v:.6}")
+        }
+    };
     for r in &runs {
         csv += &format!(
-            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.6},{:.6},{:.5}\n",
+            "{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.6},{},{:.6},{:.5}\n",
             r.integrator,
             r.photons,
             r.caustic_photons,
             r.k,
             r.filter,
             r.fix,
+            r.gather,
+            r.final_gather,
+            r.radius,
             r.spp,
             r.emit_s,
             r.build_s,
             r.render_s,
             r.total_s,
             r.rel_mse,
+            opt(r.corner_rel_mse),
             r.mae,
             r.mean_ratio
         );
     }
     write_atomic(&a.output, &csv)?;
     if let Some(t) = &a.table {
+        let corners = mask.is_some();
         let mut md = String::from(
-            "| integrator | photons | k | filter | corner fix | spp | photon pass s | kd-tree s | render s | total s | relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+            "| integrator | photons | k | filter | corner fix | gather | final gather | radius | spp | photon pass s | kd-tree s | render s | total s | relMSE |",
         );
+        md += if corners {
+            " corner relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+        } else {
+            "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+        };
         for r in &runs {
             md += &format!(
-                "| {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |",
                 r.integrator,
                 r.photons,
                 r.k,
                 r.filter,
                 r.fix,
+                r.gather,
+                r.final_gather,
+                r.radius,
                 r.spp,
                 r.emit_s,
                 r.build_s,
@@ -379,6 +538,11 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 r.total_s,
                 r.rel_mse
             );
+            md += &if corners {
+                format!(" {:.5} |\n", r.corner_rel_mse)
+            } else {
+                "\n".to_string()
+            };
         }
         write_atomic(t, &md)?;
     }
@@ -387,6 +551,15 @@ pub fn run(a: SweepArgs) -> Result<()> {
         .filter(|r| r.integrator == "photon")
         .map(|r| (r.total_s, r.rel_mse))
         .collect();
+    // One series per combination of the settings other than photons and spp.
+    let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for r in runs.iter().filter(|r| r.integrator == "photon") {
+        let key = r.series();
+        match series.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push((r.total_s, r.rel_mse)),
+            None => series.push((key, vec![(r.total_s, r.rel_mse)])),
+        }
+    }
     let path_pts: Vec<(f64, f64)> = runs
         .iter()
         .filter(|r| r.integrator == "path")
@@ -399,7 +572,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         plot(
             p,
-            &photon_pts,
+            &series,
             &path_pts,
             other.as_deref(),
             &a.compare_label,
@@ -456,14 +629,15 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
 /// relMSE against time, log-log: every photon-mapper run, the path tracers' curves.
 fn plot(
     path: &Path,
-    photon: &[(f64, f64)],
+    series: &[(String, Vec<(f64, f64)>)],
     path_pts: &[(f64, f64)],
     other: Option<&[(f64, f64)]>,
     other_label: &str,
     target: f64,
 ) -> Result<()> {
-    let all: Vec<(f64, f64)> = photon
+    let all: Vec<(f64, f64)> = series
         .iter()
+        .flat_map(|(_, v)| v.iter())
         .chain(path_pts)
         .chain(other.unwrap_or(&[]))
         .copied()
@@ -506,11 +680,27 @@ fn plot(
             ))?
             .label(format!("relMSE {target}"))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(120, 120, 120)));
-        let blue = RGBColor(40, 100, 220);
-        chart
-            .draw_series(photon.iter().map(|p| Circle::new(*p, 3, blue.filled())))?
-            .label("photon mapping (each run)")
-            .legend(move |(x, y)| Circle::new((x + 10, y), 3, blue.filled()));
+        // One colour per series; with a single series it is simply "photon mapping".
+        const PALETTE: [RGBColor; 6] = [
+            RGBColor(40, 100, 220),
+            RGBColor(30, 150, 90),
+            RGBColor(140, 60, 190),
+            RGBColor(20, 160, 180),
+            RGBColor(120, 120, 40),
+            RGBColor(90, 90, 90),
+        ];
+        for (i, (name, pts)) in series.iter().enumerate() {
+            let c = PALETTE[i % PALETTE.len()];
+            let label = if series.len() == 1 {
+                "photon mapping (each run)".to_string()
+            } else {
+                format!("photon mapping: {name}")
+            };
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new(*p, 3, c.filled())))?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
+        }
         let mut curve = |pts: &[(f64, f64)], color: RGBColor, name: &str| -> Result<()> {
             let mut v = pts.to_vec();
             v.sort_by(|a, b| a.0.total_cmp(&b.0));

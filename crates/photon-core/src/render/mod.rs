@@ -3,6 +3,7 @@
 mod camera;
 mod film;
 pub mod inspect;
+pub mod mask;
 pub mod shade;
 
 pub use camera::CameraRays;
