@@ -51,6 +51,9 @@ pub struct RenderArgs {
     /// The gather region: sphere, or disc (flattened along the normal to 1/5 of its radius).
     #[arg(long, value_name = "sphere|disc")]
     pub gather: Option<String>,
+    /// Boundary correction: divide by the part of the gather disc the photons found cover.
+    #[arg(long, value_name = "on|off")]
+    pub boundary_correction: Option<String>,
     /// Final gathering: hemisphere rays per first diffuse hit (0 = off).
     #[arg(long, value_name = "N")]
     pub final_gather: Option<u32>,
@@ -103,6 +106,13 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
         s.gather = GatherShape::parse(g).with_context(|| {
             format!("--gather '{g}' is unknown; allowed: {}", GatherShape::NAMES)
         })?;
+    }
+    if let Some(b) = &a.boundary_correction {
+        s.boundary_correction = match b.as_str() {
+            "on" => true,
+            "off" => false,
+            _ => bail!("--boundary-correction '{b}': allowed on, off"),
+        };
     }
     if let Some(n) = a.final_gather {
         if n > 4096 {
@@ -265,6 +275,7 @@ fn report(
             "normal_exclusion": s.normal_exclusion.map(short),
             "auto_radius": s.auto_radius,
             "gather": s.gather.name(),
+            "boundary_correction": s.boundary_correction,
             "final_gather": s.final_gather,
             "max_depth": s.max_depth,
             "rr_depth": s.rr_depth,

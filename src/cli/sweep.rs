@@ -9,11 +9,11 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use photon_core::World;
 use photon_core::image::Image;
+use photon_core::math::Rgb;
 use photon_core::observe::NoObserver;
 use photon_core::reference::path_trace;
-use photon_core::render::{RenderOptions, RenderStats, render};
-use photon_core::math::Rgb;
 use photon_core::render::mask::corner_mask;
+use photon_core::render::{RenderOptions, RenderStats, render};
 use photon_core::scene::{Component, FilterKind, GatherShape};
 use plotters::prelude::*;
 use serde_json::json;
@@ -52,6 +52,9 @@ pub struct SweepArgs {
     /// Gather shapes (sphere, disc); default the scene's.
     #[arg(long, value_delimiter = ',')]
     pub gather: Vec<String>,
+    /// Boundary correction settings (on, off); default the scene's.
+    #[arg(long, value_delimiter = ',')]
+    pub boundary_correction: Vec<String>,
     /// Final-gather ray counts (0 = off); default the scene's.
     #[arg(long, value_delimiter = ',')]
     pub final_gather: Vec<u32>,
@@ -93,6 +96,7 @@ struct Run {
     filter: String,
     fix: String,
     gather: String,
+    boundary: bool,
     final_gather: u32,
     radius: String,
     spp: u32,
@@ -111,8 +115,14 @@ impl Run {
     /// The settings other than photons and spp: runs that share it form one curve.
     fn series(&self) -> String {
         format!(
-            "k {}, {}, fix {}, {}, fg {}, r {}",
-            self.k, self.filter, self.fix, self.gather, self.final_gather, self.radius
+            "k {}, {}, fix {}, {}{}, fg {}, r {}",
+            self.k,
+            self.filter,
+            self.fix,
+            self.gather,
+            if self.boundary { ", boundary" } else { "" },
+            self.final_gather,
+            self.radius
         )
     }
 }
@@ -297,6 +307,18 @@ pub fn run(a: SweepArgs) -> Result<()> {
             })
             .collect::<Result<_>>()?
     };
+    let boundaries: Vec<bool> = if a.boundary_correction.is_empty() {
+        vec![base.settings.boundary_correction]
+    } else {
+        a.boundary_correction
+            .iter()
+            .map(|v| match v.as_str() {
+                "on" => Ok(true),
+                "off" => Ok(false),
+                _ => bail!("--boundary-correction '{v}': allowed on, off"),
+            })
+            .collect::<Result<_>>()?
+    };
     let final_gathers: Vec<u32> = if a.final_gather.is_empty() {
         vec![base.settings.final_gather]
     } else {
@@ -335,7 +357,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
             let out = a.output.with_extension("corners.png");
             img.write(&out)?;
             if !a.json {
-                eprintln!("corner mask: {n} pixels within {d} of a concave edge -> {}", out.display());
+                eprintln!(
+                    "corner mask: {n} pixels within {d} of a concave edge -> {}",
+                    out.display()
+                );
             }
             Some(m)
         }
@@ -361,10 +386,15 @@ pub fn run(a: SweepArgs) -> Result<()> {
             for &filter in &filters {
                 for &fix in &fixes {
                     for &gather in &gathers {
-                        for &fg in &final_gathers {
-                            for &radius in &radii {
-                                for &spp in &a.spp {
-                                    grid.push((photons, k, filter, fix, gather, fg, radius, spp));
+                        for &boundary in &boundaries {
+                            for &fg in &final_gathers {
+                                for &radius in &radii {
+                                    for &spp in &a.spp {
+                                        grid.push((
+                                            photons, k, filter, fix, gather, boundary, fg, radius,
+                                            spp,
+                                        ));
+                                    }
                                 }
                             }
                         }
@@ -378,7 +408,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         mask.as_ref()
             .map_or(f64::NAN, |m| metrics(img, &reference, |i| m[i]).relmse)
     };
-    for (photons, k, filter, fix, gather, fg, radius, spp) in grid {
+    for (photons, k, filter, fix, gather, boundary, fg, radius, spp) in grid {
         let mut scene = base.clone();
         let st = &mut scene.settings;
         st.global_photons = photons;
@@ -387,6 +417,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         st.filter = filter;
         st.normal_exclusion = fix;
         st.gather = gather;
+        st.boundary_correction = boundary;
         st.final_gather = fg;
         match radius {
             RadiusChoice::Scene => {}
@@ -410,6 +441,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
             filter: filter.name().into(),
             fix: fix.map_or("off".into(), |c| c.to_string()),
             gather: gather.name().into(),
+            boundary,
             final_gather: fg,
             radius: match radius {
                 RadiusChoice::Auto => format!("auto {radius_used:.4}"),
@@ -455,6 +487,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
             filter: "-".into(),
             fix: "-".into(),
             gather: "-".into(),
+            boundary: false,
             final_gather: 0,
             radius: "-".into(),
             spp,
@@ -477,7 +510,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     }
     // The CSV.
     let mut csv = String::from(
-        "integrator,photons,caustic_photons,k,filter,normal_exclusion,gather,final_gather,radius,spp,emit_s,build_s,render_s,total_s,rel_mse,corner_rel_mse,mae,mean_ratio\n",
+        "integrator,photons,caustic_photons,k,filter,normal_exclusion,gather,boundary_correction,final_gather,radius,spp,emit_s,build_s,render_s,total_s,rel_mse,corner_rel_mse,mae,mean_ratio\n",
     );
     let opt = |v: f64| {
         if v.is_nan() {
@@ -488,7 +521,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     };
     for r in &runs {
         csv += &format!(
-            "{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.6},{},{:.6},{:.5}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.6},{},{:.6},{:.5}\n",
             r.integrator,
             r.photons,
             r.caustic_photons,
@@ -496,6 +529,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
             r.filter,
             r.fix,
             r.gather,
+            r.boundary,
             r.final_gather,
             r.radius,
             r.spp,
@@ -513,22 +547,23 @@ pub fn run(a: SweepArgs) -> Result<()> {
     if let Some(t) = &a.table {
         let corners = mask.is_some();
         let mut md = String::from(
-            "| integrator | photons | k | filter | corner fix | gather | final gather | radius | spp | photon pass s | kd-tree s | render s | total s | relMSE |",
+            "| integrator | photons | k | filter | corner fix | gather | boundary | final gather | radius | spp | photon pass s | kd-tree s | render s | total s | relMSE |",
         );
         md += if corners {
-            " corner relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+            " corner relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
         } else {
-            "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+            "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
         };
         for r in &runs {
             md += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |",
                 r.integrator,
                 r.photons,
                 r.k,
                 r.filter,
                 r.fix,
                 r.gather,
+                if r.boundary { "on" } else { "off" },
                 r.final_gather,
                 r.radius,
                 r.spp,

@@ -965,6 +965,10 @@ impl PhotonApp {
                     }
                 });
             restart |= ui
+                .checkbox(&mut st.boundary_correction, "boundary correction")
+                .on_hover_text("divide by the part of the gather disc the photons found cover (edges, and corners with the corner fix)")
+                .changed();
+            restart |= ui
                 .add(
                     egui::DragValue::new(&mut st.final_gather)
                         .range(0..=1024)

@@ -45,6 +45,7 @@ impl Saved {
             );
             put("gather", st.gather.name().to_string());
             put("final_gather", st.final_gather.to_string());
+            put("boundary_correction", st.boundary_correction.to_string());
             put("auto_radius", st.auto_radius.to_string());
             put("seed", st.seed.to_string());
             put("spp", s.spp.to_string());
@@ -131,6 +132,9 @@ impl Saved {
             }
             if let Some(v) = self.get::<u32>("final_gather") {
                 st.final_gather = v.min(1024);
+            }
+            if let Some(v) = self.get::<bool>("boundary_correction") {
+                st.boundary_correction = v;
             }
             if let Some(v) = self.get::<bool>("auto_radius") {
                 st.auto_radius = v;

@@ -138,6 +138,7 @@ fn clicking_a_pixel_shows_the_cores_estimate() {
         normal_cos: s.normal_exclusion,
         filter: s.filter,
         shape: s.gather,
+        boundary: s.boundary_correction,
     };
     let mut scratch = NearestPhotons::new(q.k);
     gather(maps.global.as_ref().unwrap(), &q, &NoObserver, &mut scratch);

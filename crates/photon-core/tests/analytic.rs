@@ -213,6 +213,7 @@ fn uniformly_lit_plane() {
                         normal_cos: Some(0.9),
                         filter,
                         shape,
+                        boundary: false,
                     };
                     let e = estimate_flux_density(&map, &q, &NoObserver, &mut scratch).x;
                     assert!(

@@ -77,6 +77,7 @@ fn every_nearby_photon_gets_the_estimates_verdict() {
             normal_cos: fix,
             filter: FilterKind::None,
             shape: photon_core::scene::GatherShape::Sphere,
+            boundary: false,
         };
         let extent_d2 = 0.15f32 * 0.15;
         let sphere = classify_gather(&map, &q, extent_d2);

@@ -447,6 +447,7 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                     "normal_exclusion",
                     "normal_threshold",
                     "gather",
+                    "boundary_correction",
                     "final_gather",
                     "auto_radius",
                     "sppm_passes",
@@ -512,6 +513,7 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                     None
                 },
                 gather,
+                boundary_correction: p.boolean("boundary_correction", false)?,
                 final_gather: p.int_in("final_gather", 0, 0, MAX_FINAL_GATHER)? as u32,
                 auto_radius: p.boolean("auto_radius", false)?,
                 sppm_passes: p.int_in("sppm_passes", 0, 0, MAX_SPPM_PASSES)? as u32,

@@ -356,6 +356,7 @@ impl Recording {
                 normal_cos: s.normal_exclusion,
                 filter: s.filter,
                 shape: s.gather,
+                boundary: s.boundary_correction,
             };
             let recorder = QueryRecorder::default();
             let mut scratch = NearestPhotons::new(q.k);

@@ -51,6 +51,7 @@ impl IrradianceCache {
                         normal_cos: s.normal_exclusion,
                         filter: s.filter,
                         shape: s.gather,
+                        boundary: s.boundary_correction,
                     };
                     let e = estimate_flux_density(map, &q, &NoObserver, scratch);
                     Photon::new(p, e, normal, normal, PathKind::Indirect, 0)

@@ -38,6 +38,9 @@ pub struct GatherQuery {
     pub filter: FilterKind,
     /// Sphere or disc.
     pub shape: GatherShape,
+    /// Boundary correction: divide by the part of the disc πr² the found photons actually
+    /// cover (see [`covered_fraction`]) instead of all of it.
+    pub boundary: bool,
 }
 
 impl GatherQuery {
@@ -186,8 +189,70 @@ fn radiance_of_gathered(
         }
     }
     let sum = sum * f;
-    let value = sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2));
+    let area = PI
+        * r2
+        * if q.boundary {
+            covered_fraction(map, q, scratch, r2)
+        } else {
+            1.0
+        };
+    let value = sum * (map.power_scale / (filter::normalization(q.filter) * area));
     (value, r2)
+}
+
+/// Angular sectors of the boundary correction.
+const SECTORS: usize = 16;
+
+/// Which of the 16 wedges of 22.5° around the origin `(x, y)` lies in, by comparisons only (an
+/// `atan2` per photon made the estimate 60 % slower): the quadrant from the signs, then the
+/// wedge within it from `tan 22.5°`, 1 and `tan 67.5°`. Wedges are numbered in no angular
+/// order, which coverage does not need.
+#[inline]
+fn sector(x: f32, y: f32) -> usize {
+    const T: f32 = 0.414_213_57; // tan 22.5°
+    let quadrant = (usize::from(x < 0.0) << 1) | usize::from(y < 0.0);
+    let (ax, ay) = (x.abs(), y.abs());
+    let wedge = if ay < T * ax {
+        0
+    } else if ay < ax {
+        1
+    } else if ax > T * ay {
+        2
+    } else {
+        3
+    };
+    quadrant * 4 + wedge
+}
+
+/// The fraction of the gather disc the found photons cover, for the boundary correction.
+///
+/// Near a free edge (a table's rim) or, with the corner fix, a concave edge (the photons on
+/// the other wall excluded) part of the disc of radius r holds no surface, and dividing by the
+/// whole πr² darkens the estimate: a point on an edge gets half its radiance. The photons found
+/// show where the surface is: the disc is split into 16 sectors around the point (in the tangent
+/// plane), and a sector counts as covered if one of the photons lies in its outer part (beyond
+/// r/2), so the covered fraction follows the surface out to the rim. With k photons spread
+/// evenly each sector's outer part holds 3k/64 of them on average (5.6 for k = 120), so an
+/// open surface is almost never short of a sector (e^−5.6 ≈ 0.4 % per sector); a straight
+/// edge through the point empties half of them.
+pub fn covered_fraction(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    scratch: &NearestPhotons,
+    r2: f32,
+) -> f32 {
+    let frame = Frame::from_normal(q.n);
+    let mut covered = [false; SECTORS];
+    for found in &scratch.found_unsorted {
+        if found.d2 * 4.0 < r2 {
+            continue;
+        }
+        let d = frame.to_local(map.photon(found.index).pos() - q.p);
+        covered[sector(d.x, d.y)] = true;
+    }
+    let n = covered.iter().filter(|c| **c).count();
+    // An estimate always has at least its own photons' sector.
+    (n.max(1) as f32) / SECTORS as f32
 }
 
 /// One gathered photon's term in an estimate.
@@ -401,13 +466,87 @@ pub fn estimate_flux_density<O: Observer>(
             sum += ph.power() * filter::weight(q.filter, found.d2, r2);
         }
     }
-    sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2))
+    let cover = if q.boundary {
+        covered_fraction(map, q, scratch, r2)
+    } else {
+        1.0
+    };
+    sum * (map.power_scale / (filter::normalization(q.filter) * PI * r2 * cover))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::{Rng, sample_uniform_sphere};
+
+    /// The wedges are 22.5° each: equally many of evenly spread angles fall in every one.
+    #[test]
+    fn sectors_are_equal_wedges() {
+        let mut count = [0usize; SECTORS];
+        let n = 16_000;
+        for i in 0..n {
+            let a = (i as f32 + 0.5) / n as f32 * 2.0 * PI;
+            count[sector(a.cos(), a.sin())] += 1;
+        }
+        assert!(count.iter().all(|c| *c == n / SECTORS), "{count:?}");
+    }
+
+    /// Photons spread evenly over a disc cover it all; on a half plane, half of it.
+    #[test]
+    fn covered_fraction_sees_an_edge() {
+        use crate::kdtree::KdTree;
+        use crate::observe::NoObserver;
+        use crate::photon::MapKind;
+        use crate::photon::map::MapPart;
+        let mut rng = Rng::stream(5, 6, 7);
+        let photons: Vec<Photon> = (0..20_000)
+            .map(|_| {
+                let (x, y) = (rng.next_f32() * 2.0 - 1.0, rng.next_f32() * 2.0 - 1.0);
+                Photon::new(
+                    Vec3::new(x, y, 0.0),
+                    Rgb::ONE,
+                    Vec3::Z,
+                    Vec3::Z,
+                    PathKind::Indirect,
+                    1,
+                )
+            })
+            .collect();
+        let map = PhotonMap {
+            kind: MapKind::Global,
+            parts: vec![MapPart {
+                kind: PathKind::Indirect,
+                tree: KdTree::balance(photons, &NoObserver),
+                offset: 0,
+            }],
+            emitted: 1,
+            power_scale: 1.0,
+            trace_s: 0.0,
+            build_s: 0.0,
+            hit_emission_cap: false,
+        };
+        for (p, expect) in [(Vec3::ZERO, 1.0), (Vec3::new(1.0, 0.3, 0.0), 0.5)] {
+            let q = GatherQuery {
+                p,
+                n: Vec3::Z,
+                wo: Vec3::Z,
+                k: 120,
+                max_d2: 1.0,
+                kind: None,
+                normal_cos: None,
+                filter: FilterKind::None,
+                shape: GatherShape::Sphere,
+                boundary: true,
+            };
+            let mut scratch = NearestPhotons::new(120);
+            gather(&map, &q, &NoObserver, &mut scratch);
+            let f = covered_fraction(&map, &q, &scratch, scratch.gather_r2(1.0));
+            assert!(
+                (f - expect).abs() <= 1.0 / 16.0,
+                "at {p}: {f}, expected {expect}"
+            );
+        }
+    }
 
     /// In a corner the sphere reaches photons on the wall; the disc keeps to within r/5 of the
     /// floor's plane, with no help from the corner fix.
@@ -461,6 +600,7 @@ mod tests {
             normal_cos: None,
             filter: FilterKind::None,
             shape,
+            boundary: false,
         };
         let mut scratch = NearestPhotons::new(100);
         let on_wall = |scratch: &NearestPhotons| {
@@ -508,6 +648,7 @@ mod tests {
                     normal_cos: Some(c),
                     filter: FilterKind::None,
                     shape: GatherShape::Sphere,
+                    boundary: false,
                 };
                 let code = encode_normal_code(n);
                 if q.admit_coded(&ph, code).is_ok() {

@@ -166,6 +166,7 @@ pub fn inspect_pixel(
                 normal_cos: s.normal_exclusion,
                 filter: s.filter,
                 shape: s.gather,
+                boundary: s.boundary_correction,
             };
             let obs = CountingObserver::default();
             let value = estimate_radiance(map, bsdf, &q, &obs, &mut scratch, &mut 0.0);

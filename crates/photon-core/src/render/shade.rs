@@ -198,6 +198,7 @@ impl<O: Observer> Shader<'_, O> {
             normal_cos: s.normal_exclusion,
             filter: s.filter,
             shape: s.gather,
+            boundary: s.boundary_correction,
         };
         if wants(Component::Caustic)
             && let Some(map) = &self.maps.caustic
@@ -320,6 +321,7 @@ impl<O: Observer> Shader<'_, O> {
                 normal_cos: s.normal_exclusion,
                 filter: s.filter,
                 shape: s.gather,
+                boundary: s.boundary_correction,
             };
             if let Some(cache) = self.irradiance
                 && let Some(e) = cache.lookup(hit.p, n, q.max_d2, &mut scratch.nearest)

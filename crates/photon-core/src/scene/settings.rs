@@ -169,6 +169,7 @@ impl Component {
 /// | `filter` | string | `none` | `none`, `cone` or `gaussian` |
 /// | `normal_exclusion` | boolean | true | skip photons whose stored normal disagrees |
 /// | `gather` | string | `sphere` | `sphere` or `disc` (the sphere flattened along the normal) |
+/// | `boundary_correction` | boolean | false | divide by the part of the disc the photons found cover |
 /// | `final_gather` | integer | 0 | hemisphere rays per first diffuse hit (0: read the global map directly) |
 /// | `auto_radius` | boolean | false | set `global_lookup_radius` from the scene's area and photon count |
 /// | `sppm_passes` | integer | 0 | stochastic progressive photon mapping passes (0: off) |
@@ -196,6 +197,9 @@ pub struct PhotonSettings {
     pub normal_exclusion: Option<f32>,
     /// The gather region's shape.
     pub gather: GatherShape,
+    /// Boundary correction: divide by the part of the gather disc the photons found cover
+    /// (free edges, and concave edges with the corner fix on).
+    pub boundary_correction: bool,
     /// Final gathering: rays over the hemisphere at the first diffuse hit, each reading the
     /// global map where it lands (0: the global map is read at the hit itself).
     pub final_gather: u32,
@@ -225,6 +229,7 @@ impl Default for PhotonSettings {
             filter: FilterKind::None,
             normal_exclusion: Some(0.9),
             gather: GatherShape::Sphere,
+            boundary_correction: false,
             final_gather: 0,
             auto_radius: false,
             sppm_passes: 0,
