@@ -9,6 +9,7 @@ use clap::Args;
 use photon_core::World;
 use photon_core::observe::NoObserver;
 use photon_core::photon::MapKind;
+use photon_core::render::sppm::render_sppm;
 use photon_core::render::{RenderOptions, RenderStats, render};
 use photon_core::scene::{Component, FilterKind, GatherShape, Scene};
 use serde_json::json;
@@ -57,6 +58,13 @@ pub struct RenderArgs {
     /// Final gathering: hemisphere rays per first diffuse hit (0 = off).
     #[arg(long, value_name = "N")]
     pub final_gather: Option<u32>,
+    /// Stochastic progressive photon mapping: this many passes, each tracing `--photons`
+    /// photons (0 = ordinary photon mapping).
+    #[arg(long, value_name = "PASSES")]
+    pub sppm: Option<u32>,
+    /// SPPM's α in (0, 1): the share of each pass's photons a pixel keeps (radius reduction).
+    #[arg(long, value_name = "A")]
+    pub alpha: Option<f32>,
     /// Render one component: all, direct, caustic, indirect or specular.
     #[arg(long, default_value = "all")]
     pub component: String,
@@ -137,6 +145,18 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
             },
         };
     }
+    if let Some(n) = a.sppm {
+        if n > 100_000 {
+            bail!("--sppm {n} is out of range: 0 (off) to 100000 passes");
+        }
+        s.sppm_passes = n;
+    }
+    if let Some(al) = a.alpha {
+        if !(al > 0.0 && al < 1.0) {
+            bail!("--alpha {al} must be in (0, 1)");
+        }
+        s.sppm_alpha = al;
+    }
     if let Some(seed) = a.seed {
         s.seed = seed;
     }
@@ -181,20 +201,55 @@ pub fn run(a: RenderArgs) -> Result<()> {
         component,
     };
     let bars = Bars::new(a.json);
-    let (image, stats) = pool.install(|| {
+    if settings.sppm_passes > 0 && component != Component::All {
+        bail!("--sppm renders the whole image only: leave --component at all");
+    }
+    let (image, stats, sppm) = pool.install(|| {
         let world = World::new(scene);
         // Report the radius the render used (the derived one with `--radius auto`).
         settings.global_lookup_radius = world.global_radius();
-        render(&world, &opts, &NoObserver, &bars)
+        if settings.sppm_passes > 0 {
+            let mut st = RenderStats::default();
+            let (img, sp) = render_sppm(&world, &opts, &NoObserver, &bars, &mut st, |_, _| {});
+            (img, st, Some(sp))
+        } else {
+            let (img, st) = render(&world, &opts, &NoObserver, &bars);
+            (img, st, None)
+        }
     });
     image.write(&a.output)?;
     let total_s = t0.elapsed().as_secs_f64();
     if a.json {
-        println!(
-            "{}",
-            report(&name, &a, &opts, &settings, &stats, threads, total_s)
-        );
+        let mut v = report(&name, &a, &opts, &settings, &stats, threads, total_s);
+        if let Some(sp) = &sppm {
+            v["sppm"] = json!({
+                "passes": sp.passes,
+                "alpha": short(settings.sppm_alpha),
+                "photons_emitted": sp.photons_emitted,
+                "pixel_state_bytes": sp.pixel_state_bytes,
+                "max_pass_map_bytes": sp.max_pass_map_bytes,
+                "mean_radius": sp.mean_radius.last().copied().map(short),
+            });
+        }
+        println!("{v}");
     } else {
+        if let Some(sp) = &sppm {
+            eprintln!(
+                "{name}: {w}x{h}, SPPM {} passes (α {}): {} photon paths, radius {:.4} -> {:.4} (mean); photons {:.2}s, kd-trees {:.2}s, eye passes and gathers {:.2}s, total {total_s:.2}s; {:.1} MiB per-pixel state, {:.1} MiB largest pass map -> {}",
+                sp.passes,
+                settings.sppm_alpha,
+                sp.photons_emitted,
+                settings.global_lookup_radius,
+                sp.mean_radius.last().copied().unwrap_or(0.0),
+                stats.emit_s,
+                stats.build_s,
+                stats.render_s,
+                sp.pixel_state_bytes as f64 / (1 << 20) as f64,
+                sp.max_pass_map_bytes as f64 / (1 << 20) as f64,
+                a.output.display()
+            );
+            return Ok(());
+        }
         eprintln!(
             "{name}: {w}x{h}, {spp} spp, component {}: photons {:.2}s (global {} stored, caustic {}), kd-tree {:.2}s, render {:.2}s, total {:.2}s{} -> {}",
             component.name(),

@@ -13,6 +13,7 @@ use photon_core::math::Rgb;
 use photon_core::observe::NoObserver;
 use photon_core::reference::path_trace;
 use photon_core::render::mask::corner_mask;
+use photon_core::render::sppm::render_sppm;
 use photon_core::render::{RenderOptions, RenderStats, render};
 use photon_core::scene::{Component, FilterKind, GatherShape};
 use plotters::prelude::*;
@@ -68,6 +69,13 @@ pub struct SweepArgs {
     /// Samples per pixel.
     #[arg(long, value_delimiter = ',', default_values_t = vec![1, 4, 16])]
     pub spp: Vec<u32>,
+    /// Also run stochastic progressive photon mapping for this many passes (each tracing
+    /// `--photons` photons, the first value), recording the error after passes 1, 2, 4, ….
+    #[arg(long, value_name = "PASSES")]
+    pub sppm: Option<u32>,
+    /// SPPM's α.
+    #[arg(long, default_value_t = 2.0 / 3.0)]
+    pub alpha: f32,
     /// Also path trace at these sample counts (our reference path tracer's curve).
     #[arg(long, value_delimiter = ',')]
     pub path_tracer_spp: Vec<u32>,
@@ -472,6 +480,67 @@ pub fn run(a: SweepArgs) -> Result<()> {
             );
         }
     }
+    if let Some(passes) = a.sppm {
+        if passes == 0 || passes > 100_000 {
+            bail!("--sppm {passes}: allowed 1 to 100000 passes");
+        }
+        if !(a.alpha > 0.0 && a.alpha < 1.0) {
+            bail!("--alpha {} must be in (0, 1)", a.alpha);
+        }
+        let photons = a.photons[0];
+        let mut scene = base.clone();
+        scene.settings.global_photons = photons;
+        scene.settings.sppm_passes = passes;
+        scene.settings.sppm_alpha = a.alpha;
+        let world = World::new(scene);
+        let radius = world.global_radius();
+        let mut st = RenderStats::default();
+        let t0 = Instant::now();
+        // Time spent measuring is not the renderer's: it is taken out of the clock.
+        let mut measuring = 0.0f64;
+        let mut rows = Vec::new();
+        let (_, sp) = render_sppm(&world, &opts_for(1), &NoObserver, &bars, &mut st, |pass, img| {
+            if pass.is_power_of_two() || pass == passes {
+                let tm = Instant::now();
+                let m = metrics(img, &reference, |_| true);
+                rows.push((pass, t0.elapsed().as_secs_f64() - measuring, m.relmse, corner_err(img), m.mae, m.mean_ratio()));
+                measuring += tm.elapsed().as_secs_f64();
+            }
+        });
+        for (pass, total_s, rel, corner, mae, ratio) in rows {
+            runs.push(Run {
+                integrator: "sppm",
+                photons: photons * pass as usize,
+                caustic_photons: 0,
+                k: 0,
+                filter: "-".into(),
+                fix: base.settings.normal_exclusion.map_or("off".into(), |c| c.to_string()),
+                gather: "-".into(),
+                boundary: false,
+                final_gather: 0,
+                radius: format!("{radius}"),
+                spp: pass,
+                emit_s: 0.0,
+                build_s: 0.0,
+                render_s: total_s,
+                total_s,
+                rel_mse: rel,
+                corner_rel_mse: corner,
+                mae,
+                mean_ratio: ratio,
+            });
+            if !a.json {
+                eprintln!("SPPM pass {pass}: {total_s:.2} s, relMSE {rel:.5}");
+            }
+        }
+        if !a.json {
+            eprintln!(
+                "SPPM: {:.1} MiB per-pixel state and at most {:.1} MiB of photons alive, whatever the pass count",
+                sp.pixel_state_bytes as f64 / (1 << 20) as f64,
+                sp.max_pass_map_bytes as f64 / (1 << 20) as f64
+            );
+        }
+    }
     for &spp in &a.path_tracer_spp {
         let t0 = Instant::now();
         let world = World::new(base.clone());
@@ -600,6 +669,15 @@ pub fn run(a: SweepArgs) -> Result<()> {
         .filter(|r| r.integrator == "path")
         .map(|r| (r.total_s, r.rel_mse))
         .collect();
+    let sppm_runs: Vec<&Run> = runs.iter().filter(|r| r.integrator == "sppm").collect();
+    let sppm_pts: Vec<(f64, f64)> = sppm_runs.iter().map(|r| (r.total_s, r.rel_mse)).collect();
+    // SPPM's convergence: relMSE against photons traced in all (theory: MSE ∝ N^−2/3 at α 2/3).
+    let sppm_slope = loglog_slope(
+        &sppm_runs
+            .iter()
+            .map(|r| (r.photons as f64, r.rel_mse))
+            .collect::<Vec<_>>(),
+    );
     let other = match &a.compare_csv {
         Some(p) => Some(read_curve(p)?),
         None => None,
@@ -608,6 +686,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         plot(
             p,
             &series,
+            &sppm_pts,
             &path_pts,
             other.as_deref(),
             &a.compare_label,
@@ -627,6 +706,8 @@ pub fn run(a: SweepArgs) -> Result<()> {
             json!({
                 "runs": runs.len(),
                 "photon_slope": convergence.map(|c| c.0),
+                "sppm_slope": sppm_slope,
+                "sppm_s": reach(&sppm_pts),
                 "photon_slope_spp": convergence.map(|c| c.1),
                 "target_relmse": a.target,
                 "photon_mapper_s": tp,
@@ -646,6 +727,13 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 .as_ref()
                 .map_or(String::new(), |_| format!(", compared renderer {}", f(to)))
         );
+        if let Some(sl) = sppm_slope {
+            println!(
+                "SPPM convergence: relMSE ∝ photons^{sl:.2} (least squares over {} measurements, log-log; theory for the photon part: −2/3){}",
+                sppm_pts.len(),
+                reach(&sppm_pts).map_or(String::new(), |t| format!(", relMSE {} after {t:.2} s", a.target))
+            );
+        }
         if let Some((slope, spp, n)) = convergence {
             println!(
                 "convergence: relMSE ∝ photons^{slope:.2} at {spp} spp (least squares over {n} runs, log-log)"
@@ -662,9 +750,12 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
 }
 
 /// relMSE against time, log-log: every photon-mapper run, the path tracers' curves.
+// Each curve is its own argument so the legend's order is fixed here.
+#[allow(clippy::too_many_arguments)]
 fn plot(
     path: &Path,
     series: &[(String, Vec<(f64, f64)>)],
+    sppm_pts: &[(f64, f64)],
     path_pts: &[(f64, f64)],
     other: Option<&[(f64, f64)]>,
     other_label: &str,
@@ -673,6 +764,7 @@ fn plot(
     let all: Vec<(f64, f64)> = series
         .iter()
         .flat_map(|(_, v)| v.iter())
+        .chain(sppm_pts)
         .chain(path_pts)
         .chain(other.unwrap_or(&[]))
         .copied()
@@ -748,6 +840,13 @@ fn plot(
             chart.draw_series(v.into_iter().map(|p| Circle::new(p, 3, color.filled())))?;
             Ok(())
         };
+        if !sppm_pts.is_empty() {
+            curve(
+                sppm_pts,
+                RGBColor(30, 30, 30),
+                "progressive photon mapping (SPPM, by pass)",
+            )?;
+        }
         if !path_pts.is_empty() {
             curve(
                 path_pts,

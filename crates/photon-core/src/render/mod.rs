@@ -4,6 +4,7 @@ mod camera;
 mod film;
 pub mod inspect;
 pub mod mask;
+pub mod sppm;
 pub mod shade;
 
 pub use camera::CameraRays;

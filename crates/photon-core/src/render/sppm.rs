@@ -1,0 +1,269 @@
+//! Stochastic progressive photon mapping (Hachisuka & Jensen 2009), pixel-centric as in pbrt.
+//!
+//! Ordinary photon mapping is biased for good: its gather radius never shrinks to zero. SPPM
+//! alternates an eye pass and a photon pass many times. Every pass, each pixel's eye ray finds a
+//! visible point (through mirrors and glass) where direct light is sampled as usual; then a fresh
+//! photon map is traced and every photon within the pixel's radius of that point adds its
+//! power. Between passes each pixel keeps only four numbers — its photon count N, radius R,
+//! accumulated flux τ and direct light — and shrinks its radius by
+//! `N' = N + α M`, `R'² = R² N' / (N + M)`, `τ' = (τ + Φ) R'² / R²`
+//! (M photons found this pass, Φ their weighted power). The image `direct / passes +
+//! τ / (passes · π R²)` converges to the right answer as passes grow (MSE ∝ passes^−2/3 at
+//! α = 2/3), with memory that does not grow: each pass's photon map is dropped before the next.
+
+use super::{Progress, RenderOptions, RenderStats, shade::Shader};
+use crate::bsdf::Mode;
+use crate::geometry::Ray;
+use crate::image::Image;
+use crate::math::{Frame, Rgb, Rng};
+use crate::observe::Observer;
+use crate::photon::{MapKind, PathKind, PhotonMaps, build_photon_maps};
+use crate::world::World;
+use glam::Vec3;
+use rayon::prelude::*;
+use std::f32::consts::PI;
+use std::time::Instant;
+
+/// What a pixel keeps between passes.
+#[derive(Clone, Copy, Debug)]
+pub struct PixelStats {
+    /// Current squared gather radius.
+    pub r2: f32,
+    /// Photon count N (fractional: α of each pass's photons is kept).
+    pub n: f32,
+    /// Accumulated weighted flux τ (already times the throughput to the eye).
+    pub tau: Rgb,
+    /// Sum over passes of the light seen directly or through specular surfaces plus direct
+    /// light at the visible point.
+    pub direct: Rgb,
+}
+
+/// This pass's visible point of a pixel.
+#[derive(Clone, Copy, Debug)]
+struct VisiblePoint {
+    p: Vec3,
+    /// Shading normal on the viewer's side.
+    n: Vec3,
+    /// Toward the eye, world space.
+    wo: Vec3,
+    shape: u32,
+    /// Throughput from the eye to here.
+    beta: Rgb,
+}
+
+/// Figures of an SPPM render.
+#[derive(Clone, Debug, Default)]
+pub struct SppmStats {
+    /// Passes run.
+    pub passes: u32,
+    /// Photon paths emitted over all passes.
+    pub photons_emitted: u64,
+    /// Bytes of per-pixel state (constant over passes).
+    pub pixel_state_bytes: usize,
+    /// The largest photon map of a pass, in bytes (one at a time is alive).
+    pub max_pass_map_bytes: usize,
+    /// Mean radius over pixels with a visible point after each pass.
+    pub mean_radius: Vec<f32>,
+}
+
+/// Renders `passes` SPPM passes of `world.scene.settings.global_photons` stored photons each,
+/// α = `settings.sppm_alpha`, initial radius the global gather radius. `each_pass(pass, image)`
+/// sees the estimate after every pass (the convergence curve is measured with it).
+pub fn render_sppm<O: Observer>(
+    world: &World,
+    opts: &RenderOptions,
+    obs: &O,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+    mut each_pass: impl FnMut(u32, &Image),
+) -> (Image, SppmStats) {
+    let s = &world.scene.settings;
+    let passes = s.sppm_passes.max(1);
+    let alpha = s.sppm_alpha;
+    let (w, h) = (opts.width, opts.height);
+    let r0 = world.global_radius();
+    let mut pixels = vec![
+        PixelStats {
+            r2: r0 * r0,
+            n: 0.0,
+            tau: Rgb::ZERO,
+            direct: Rgb::ZERO,
+        };
+        (w * h) as usize
+    ];
+    let mut visible: Vec<Option<VisiblePoint>> = vec![None; (w * h) as usize];
+    let mut out = SppmStats {
+        pixel_state_bytes: pixels.len()
+            * (std::mem::size_of::<PixelStats>() + std::mem::size_of::<Option<VisiblePoint>>()),
+        ..Default::default()
+    };
+    let camera = super::CameraRays::new(&world.scene.camera, w, h);
+    let no_maps = PhotonMaps::default();
+    let shader = Shader {
+        world,
+        maps: &no_maps,
+        settings: s,
+        obs,
+        irradiance: None,
+    };
+    let mut image = Image::new(w, h);
+    progress.begin("sppm passes", passes as u64);
+    for pass in 0..passes {
+        // Eye pass: one jittered ray per pixel, its own random stream per (pass, pixel).
+        let t0 = Instant::now();
+        let dropped: u64 = pixels
+            .par_iter_mut()
+            .zip(visible.par_iter_mut())
+            .enumerate()
+            .map(|(i, (px, vp))| {
+                let mut rng = Rng::stream(s.seed, 0x5_9900 + pass as u64, i as u64);
+                let (x, y) = ((i as u32 % w) as f32, (i as u32 / w) as f32);
+                let ray = camera.ray(x + rng.next_f32(), y + rng.next_f32());
+                let (l, point) = trace_eye(world, &shader, ray, &mut rng);
+                *vp = point;
+                // The NaN guard of every integrator: a non-finite sample is dropped and counted.
+                if l.is_finite() {
+                    px.direct += l;
+                    0
+                } else {
+                    1
+                }
+            })
+            .sum();
+        stats.nan_count += dropped;
+        stats.render_s += t0.elapsed().as_secs_f64();
+
+        // Photon pass: a fresh global map (direct photons are skipped below: shadow rays at
+        // the visible points already counted that light).
+        let mut ps = s.clone();
+        ps.seed = s
+            .seed
+            .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+            .wrapping_add(pass as u64 + 1);
+        ps.caustic_photons = 0;
+        let maps = build_photon_maps(world, &ps, obs, &|_, _| {});
+        let t1 = Instant::now();
+        if let Some(map) = &maps.global {
+            stats.emit_s += map.trace_s;
+            stats.build_s += map.build_s;
+            out.photons_emitted += map.emitted;
+            out.max_pass_map_bytes = out.max_pass_map_bytes.max(map.bytes());
+            let scale = map.power_scale;
+            pixels
+                .par_iter_mut()
+                .zip(visible.par_iter())
+                .for_each(|(px, vp)| {
+                    let Some(v) = vp else {
+                        return;
+                    };
+                    let bsdf = world.bsdf(v.shape);
+                    let frame = Frame::from_normal(v.n);
+                    let wo = frame.to_local(v.wo);
+                    let mut phi = Rgb::ZERO;
+                    let mut m = 0u32;
+                    for part in &map.parts {
+                        if part.kind == PathKind::Direct {
+                            continue;
+                        }
+                        part.tree.locate_in_radius(v.p, px.r2, |j, _| {
+                            let ph = part.tree.photon(j as usize);
+                            // Light from behind the surface, or stored on another surface
+                            // (corner fix), is not this point's light.
+                            if !ph.arrives_from_front(v.n)
+                                || s.normal_exclusion.is_some_and(|c| !ph.normal_agrees(v.n, c))
+                            {
+                                return;
+                            }
+                            let f = bsdf.eval(wo, frame.to_local(ph.incoming()));
+                            phi += f * ph.power();
+                            m += 1;
+                        });
+                    }
+                    if m > 0 {
+                        let m = m as f32;
+                        let n_new = px.n + alpha * m;
+                        let shrink = n_new / (px.n + m);
+                        let add = v.beta * phi * scale;
+                        if add.is_finite() {
+                            px.tau = (px.tau + add) * shrink;
+                        } else {
+                            px.tau *= shrink;
+                        }
+                        px.r2 *= shrink;
+                        px.n = n_new;
+                    }
+                });
+            // The map is dropped here, before the next pass traces its own.
+        }
+        stats.render_s += t1.elapsed().as_secs_f64();
+        let done = (pass + 1) as f32;
+        for (p, px) in image.data.iter_mut().zip(&pixels) {
+            *p = px.direct / done + px.tau / (done * PI * px.r2);
+        }
+        let (sum, cnt) = pixels
+            .iter()
+            .zip(&visible)
+            .filter(|(_, v)| v.is_some())
+            .fold((0.0f64, 0usize), |(a, c), (px, _)| (a + px.r2.sqrt() as f64, c + 1));
+        out.mean_radius.push((sum / cnt.max(1) as f64) as f32);
+        out.passes = pass + 1;
+        each_pass(pass + 1, &image);
+        progress.set(pass as u64 + 1);
+    }
+    progress.end();
+    stats.built = vec![MapKind::Global];
+    stats.global_emitted = out.photons_emitted;
+    (image, out)
+}
+
+/// One eye path of a pass: the light it sees directly and through mirrors and glass plus the
+/// direct light at its first diffuse or glossy hit, and that hit as the visible point.
+fn trace_eye<O: Observer>(
+    world: &World,
+    shader: &Shader<'_, O>,
+    mut ray: Ray,
+    rng: &mut Rng,
+) -> (Rgb, Option<VisiblePoint>) {
+    let s = &world.scene.settings;
+    let mut beta = Rgb::ONE;
+    let mut l = Rgb::ZERO;
+    for _ in 0..s.depth_limit() {
+        let Some(hit) = world.geometry.intersect(&ray) else {
+            return (l, None);
+        };
+        let shape = &world.scene.shapes[hit.shape as usize];
+        let bsdf = world.bsdf(hit.shape);
+        let front = ray.dir.dot(hit.ng) < 0.0;
+        if let Some(le) = shape.emission
+            && front
+        {
+            l += beta * le;
+        }
+        let frame = Frame::from_normal(hit.ns);
+        let wo = frame.to_local(-ray.dir);
+        if bsdf.is_specular() {
+            let Some(smp) = bsdf.sample(wo, rng.next_2d(), Mode::Radiance) else {
+                return (l, None);
+            };
+            beta *= smp.weight;
+            ray = hit.spawn(frame.to_world(smp.wi));
+            continue;
+        }
+        if !front && !bsdf.twosided {
+            return (l, None);
+        }
+        let n = if front { hit.ns } else { -hit.ns };
+        l += beta * shader.direct(&hit, n, &frame, wo, rng);
+        return (
+            l,
+            Some(VisiblePoint {
+                p: hit.p,
+                n,
+                wo: -ray.dir,
+                shape: hit.shape,
+                beta,
+            }),
+        );
+    }
+    (l, None)
+}
