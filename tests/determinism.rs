@@ -62,3 +62,46 @@ fn gaussian_filter_and_phong_are_deterministic_too() {
         "phong scene differs between thread counts"
     );
 }
+
+/// Final gathering, the disc, the boundary correction and SPPM keep the promise too.
+#[test]
+fn image_quality_modes_are_deterministic() {
+    let d = tmp("det-quality");
+    let run = |name: &str, threads: &str, extra: &[&str]| {
+        let out = d.join(name);
+        let mut a = vec![
+            "render",
+            "-o",
+            s(&out),
+            "--size",
+            "32x24",
+            "--spp",
+            "2",
+            "--photons",
+            "20000",
+            "--threads",
+            threads,
+        ];
+        a.extend_from_slice(extra);
+        photon_ok(&a);
+        std::fs::read(&out).unwrap()
+    };
+    for (i, extra) in [
+        &[
+            "--final-gather",
+            "8",
+            "--gather",
+            "disc",
+            "--boundary-correction",
+            "on",
+        ][..],
+        &["--sppm", "3"][..],
+    ]
+    .iter()
+    .enumerate()
+    {
+        let a = run(&format!("{i}-1.exr"), "1", extra);
+        let b = run(&format!("{i}-2.exr"), "2", extra);
+        assert!(a == b, "{extra:?}: images differ between 1 and 2 threads");
+    }
+}

@@ -210,7 +210,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         settings.global_lookup_radius = world.global_radius();
         if settings.sppm_passes > 0 {
             let mut st = RenderStats::default();
-            let (img, sp) = render_sppm(&world, &opts, &NoObserver, &bars, &mut st, |_, _| {});
+            let (img, sp) = render_sppm(&world, &opts, &NoObserver, &bars, &mut st, |_, _| true);
             (img, st, Some(sp))
         } else {
             let (img, st) = render(&world, &opts, &NoObserver, &bars);

@@ -499,14 +499,29 @@ pub fn run(a: SweepArgs) -> Result<()> {
         // Time spent measuring is not the renderer's: it is taken out of the clock.
         let mut measuring = 0.0f64;
         let mut rows = Vec::new();
-        let (_, sp) = render_sppm(&world, &opts_for(1), &NoObserver, &bars, &mut st, |pass, img| {
-            if pass.is_power_of_two() || pass == passes {
-                let tm = Instant::now();
-                let m = metrics(img, &reference, |_| true);
-                rows.push((pass, t0.elapsed().as_secs_f64() - measuring, m.relmse, corner_err(img), m.mae, m.mean_ratio()));
-                measuring += tm.elapsed().as_secs_f64();
-            }
-        });
+        let (_, sp) = render_sppm(
+            &world,
+            &opts_for(1),
+            &NoObserver,
+            &bars,
+            &mut st,
+            |pass, img| {
+                if pass.is_power_of_two() || pass == passes {
+                    let tm = Instant::now();
+                    let m = metrics(img, &reference, |_| true);
+                    rows.push((
+                        pass,
+                        t0.elapsed().as_secs_f64() - measuring,
+                        m.relmse,
+                        corner_err(img),
+                        m.mae,
+                        m.mean_ratio(),
+                    ));
+                    measuring += tm.elapsed().as_secs_f64();
+                }
+                true
+            },
+        );
         for (pass, total_s, rel, corner, mae, ratio) in rows {
             runs.push(Run {
                 integrator: "sppm",
@@ -514,7 +529,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 caustic_photons: 0,
                 k: 0,
                 filter: "-".into(),
-                fix: base.settings.normal_exclusion.map_or("off".into(), |c| c.to_string()),
+                fix: base
+                    .settings
+                    .normal_exclusion
+                    .map_or("off".into(), |c| c.to_string()),
                 gather: "-".into(),
                 boundary: false,
                 final_gather: 0,
@@ -731,7 +749,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
             println!(
                 "SPPM convergence: relMSE ∝ photons^{sl:.2} (least squares over {} measurements, log-log; theory for the photon part: −2/3){}",
                 sppm_pts.len(),
-                reach(&sppm_pts).map_or(String::new(), |t| format!(", relMSE {} after {t:.2} s", a.target))
+                reach(&sppm_pts).map_or(String::new(), |t| format!(
+                    ", relMSE {} after {t:.2} s",
+                    a.target
+                ))
             );
         }
         if let Some((slope, spp, n)) = convergence {

@@ -976,6 +976,21 @@ impl PhotonApp {
                 )
                 .on_hover_text("0: read the global map where the eye ray lands; N: average N hemisphere rays that read it where they land")
                 .changed();
+            ui.horizontal(|ui| {
+                restart |= ui
+                    .add(
+                        egui::DragValue::new(&mut st.sppm_passes)
+                            .range(0..=100_000)
+                            .prefix("SPPM passes "),
+                    )
+                    .on_hover_text("stochastic progressive photon mapping: 0 off; N passes of fresh photons with shrinking radii")
+                    .changed();
+                if st.sppm_passes > 0 {
+                    restart |= ui
+                        .add(egui::Slider::new(&mut st.sppm_alpha, 0.05..=0.95).text("α"))
+                        .changed();
+                }
+            });
             let mut on = st.normal_exclusion.is_some();
             if ui
                 .checkbox(&mut on, "corner fix (normal exclusion)")

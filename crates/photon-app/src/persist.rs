@@ -46,6 +46,8 @@ impl Saved {
             put("gather", st.gather.name().to_string());
             put("final_gather", st.final_gather.to_string());
             put("boundary_correction", st.boundary_correction.to_string());
+            put("sppm_passes", st.sppm_passes.to_string());
+            put("sppm_alpha", st.sppm_alpha.to_string());
             put("auto_radius", st.auto_radius.to_string());
             put("seed", st.seed.to_string());
             put("spp", s.spp.to_string());
@@ -132,6 +134,15 @@ impl Saved {
             }
             if let Some(v) = self.get::<u32>("final_gather") {
                 st.final_gather = v.min(1024);
+            }
+            if let Some(v) = self.get::<u32>("sppm_passes") {
+                st.sppm_passes = v.min(100_000);
+            }
+            if let Some(v) = self
+                .get::<f32>("sppm_alpha")
+                .filter(|a| *a > 0.0 && *a < 1.0)
+            {
+                st.sppm_alpha = v;
             }
             if let Some(v) = self.get::<bool>("boundary_correction") {
                 st.boundary_correction = v;

@@ -143,6 +143,38 @@ fn render(
         spp: 1,
         component,
     };
+    if world.scene.settings.sppm_passes > 0 {
+        // Progressive photon mapping: its own passes (eye pass, fresh photons, radius update),
+        // each shown as it ends; the maps above are only for the 3D view and the inspector.
+        let passes = world.scene.settings.sppm_passes;
+        let mut st = stats.clone();
+        let _ = photon_core::render::sppm::render_sppm(
+            &world,
+            &RenderOptions {
+                spp: 1,
+                ..opts.clone()
+            },
+            &NoObserver,
+            &NoProgress,
+            &mut st,
+            |pass, img| {
+                if cancel.load(Ordering::Relaxed) {
+                    return false;
+                }
+                let sent = tx.send(Update::Image {
+                    image: img.clone(),
+                    done: pass,
+                    total: passes,
+                    elapsed_s: t0.elapsed().as_secs_f64(),
+                });
+                wake();
+                sent.is_ok()
+            },
+        );
+        let _ = tx.send(Update::Finished);
+        wake();
+        return;
+    }
     let mut sum = Image::new(w, h);
     for pass in 0..total {
         if cancel.load(Ordering::Relaxed) {

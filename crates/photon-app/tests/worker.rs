@@ -102,3 +102,25 @@ fn an_estimate_only_change_reuses_the_photon_maps() {
     // Same photons, different k: a different image.
     assert_ne!(image_k120.unwrap().data, image_k10.unwrap().data);
 }
+
+#[test]
+fn sppm_passes_stream_in_too() {
+    let mut scene = small_scene(1);
+    scene.settings.sppm_passes = 4;
+    let job = RenderJob::start(scene, Component::All, || {});
+    let mut passes = Vec::new();
+    while let Ok(u) = job.updates.recv_timeout(Duration::from_secs(60)) {
+        match u {
+            Update::Image {
+                image, done, total, ..
+            } => {
+                assert_eq!(total, 4);
+                assert!(image.mean() > 0.0 && image.nonfinite_count() == 0);
+                passes.push(done);
+            }
+            Update::Finished => break,
+            Update::Photons { .. } => {}
+        }
+    }
+    assert_eq!(passes, vec![1, 2, 3, 4]);
+}

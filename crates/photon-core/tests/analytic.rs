@@ -8,7 +8,7 @@ use photon_core::kdtree::{KdTree, NearestPhotons};
 use photon_core::math::{Rgb, Rng};
 use photon_core::observe::NoObserver;
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMap, map::MapPart};
-use photon_core::render::{NoProgress, RenderOptions, render};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats, render};
 use photon_core::scene::{
     Camera, Component, Film, FilterKind, FovAxis, GatherShape, Light, PhotonSettings, PixelFilter,
     Scene, Shape, ShapeGeometry,
@@ -56,6 +56,59 @@ fn furnace_scene(rho: f32, intensity: f32) -> Scene {
         },
         origin: glam::DVec3::ZERO,
     }
+}
+
+/// SPPM in the furnace: L = 1 after a few passes, the error falls with passes, and the state
+/// it keeps does not grow with them.
+#[test]
+fn sppm_furnace_converges_to_one_with_flat_memory() {
+    use photon_core::render::sppm::render_sppm;
+    let mut scene = furnace_scene(0.5, std::f32::consts::PI);
+    scene.settings.global_photons = 20_000;
+    scene.settings.sppm_passes = 16;
+    let world = World::new(scene);
+    let opts = RenderOptions {
+        width: 24,
+        height: 24,
+        spp: 1,
+        component: Component::All,
+    };
+    let mut err = Vec::new();
+    let mut st = RenderStats::default();
+    let (img, sp) = render_sppm(&world, &opts, &NoObserver, &NoProgress, &mut st, |_, im| {
+        let e: f64 = im
+            .data
+            .iter()
+            .map(|c| ((c.x - 1.0) as f64).powi(2))
+            .sum::<f64>()
+            / im.data.len() as f64;
+        err.push(e);
+        true
+    });
+    assert_eq!(st.nan_count, 0);
+    let mean = img.mean();
+    assert!((mean - 1.0).abs() < 0.03, "SPPM furnace mean {mean}");
+    assert!(
+        err[15] < 0.5 * err[1],
+        "MSE after 16 passes {} vs after 2 {}",
+        err[15],
+        err[1]
+    );
+    assert!(sp.mean_radius[15] < sp.mean_radius[0], "the radius shrinks");
+    // The state is per pixel, fixed at the start; each pass's map is dropped.
+    let mut scene = furnace_scene(0.5, std::f32::consts::PI);
+    scene.settings.global_photons = 20_000;
+    scene.settings.sppm_passes = 2;
+    let (_, short) = render_sppm(
+        &World::new(scene),
+        &opts,
+        &NoObserver,
+        &NoProgress,
+        &mut RenderStats::default(),
+        |_, _| true,
+    );
+    assert_eq!(short.pixel_state_bytes, sp.pixel_state_bytes);
+    assert!(sp.max_pass_map_bytes <= 2 * short.max_pass_map_bytes);
 }
 
 /// The furnace with final gathering and with the disc-shaped gather: each must still give

@@ -4,8 +4,8 @@ mod camera;
 mod film;
 pub mod inspect;
 pub mod mask;
-pub mod sppm;
 pub mod shade;
+pub mod sppm;
 
 pub use camera::CameraRays;
 

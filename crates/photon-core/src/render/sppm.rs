@@ -68,14 +68,15 @@ pub struct SppmStats {
 
 /// Renders `passes` SPPM passes of `world.scene.settings.global_photons` stored photons each,
 /// α = `settings.sppm_alpha`, initial radius the global gather radius. `each_pass(pass, image)`
-/// sees the estimate after every pass (the convergence curve is measured with it).
+/// sees the estimate after every pass (the convergence curve is measured with it, the app shows
+/// it) and returns false to stop early.
 pub fn render_sppm<O: Observer>(
     world: &World,
     opts: &RenderOptions,
     obs: &O,
     progress: &dyn Progress,
     stats: &mut RenderStats,
-    mut each_pass: impl FnMut(u32, &Image),
+    mut each_pass: impl FnMut(u32, &Image) -> bool,
 ) -> (Image, SppmStats) {
     let s = &world.scene.settings;
     let passes = s.sppm_passes.max(1);
@@ -170,7 +171,8 @@ pub fn render_sppm<O: Observer>(
                             // Light from behind the surface, or stored on another surface
                             // (corner fix), is not this point's light.
                             if !ph.arrives_from_front(v.n)
-                                || s.normal_exclusion.is_some_and(|c| !ph.normal_agrees(v.n, c))
+                                || s.normal_exclusion
+                                    .is_some_and(|c| !ph.normal_agrees(v.n, c))
                             {
                                 return;
                             }
@@ -204,11 +206,15 @@ pub fn render_sppm<O: Observer>(
             .iter()
             .zip(&visible)
             .filter(|(_, v)| v.is_some())
-            .fold((0.0f64, 0usize), |(a, c), (px, _)| (a + px.r2.sqrt() as f64, c + 1));
+            .fold((0.0f64, 0usize), |(a, c), (px, _)| {
+                (a + px.r2.sqrt() as f64, c + 1)
+            });
         out.mean_radius.push((sum / cnt.max(1) as f64) as f32);
         out.passes = pass + 1;
-        each_pass(pass + 1, &image);
         progress.set(pass as u64 + 1);
+        if !each_pass(pass + 1, &image) {
+            break;
+        }
     }
     progress.end();
     stats.built = vec![MapKind::Global];
