@@ -257,6 +257,8 @@ pub fn run(a: RenderArgs) -> Result<()> {
             stats.global_stored,
             if stats.built.contains(&MapKind::Caustic) {
                 stats.caustic_stored.to_string()
+            } else if settings.caustic_photons == 0 {
+                "none asked for".into()
             } else {
                 "not needed".into()
             },

@@ -50,6 +50,14 @@ pub struct SweepArgs {
     /// Corner fix settings (on, off, or a cosine threshold); default the scene's.
     #[arg(long, value_delimiter = ',')]
     pub normal_exclusion: Vec<String>,
+    /// Caustic photon counts (0: no caustic map, the global map's caustic photons are used);
+    /// default a quarter of each global count.
+    #[arg(long, value_delimiter = ',')]
+    pub caustic_photons: Vec<usize>,
+    /// Caustic photons aimed at the mirrors and glass (on) or emitted everywhere (off);
+    /// default the scene's.
+    #[arg(long, value_delimiter = ',')]
+    pub aim_caustics: Vec<String>,
     /// Gather shapes (sphere, disc); default the scene's.
     #[arg(long, value_delimiter = ',')]
     pub gather: Vec<String>,
@@ -103,6 +111,8 @@ struct Run {
     k: usize,
     filter: String,
     fix: String,
+    /// The caustic setting when the sweep varies it ("" otherwise).
+    caustic: String,
     gather: String,
     boundary: bool,
     final_gather: u32,
@@ -123,7 +133,8 @@ impl Run {
     /// The settings other than photons and spp: runs that share it form one curve.
     fn series(&self) -> String {
         format!(
-            "k {}, {}, fix {}, {}{}, fg {}, r {}",
+            "{}k {}, {}, fix {}, {}{}, fg {}, r {}",
+            self.caustic,
             self.k,
             self.filter,
             self.fix,
@@ -315,6 +326,40 @@ pub fn run(a: SweepArgs) -> Result<()> {
             })
             .collect::<Result<_>>()?
     };
+    // (caustic photons or None for a quarter of the global count, aimed, label).
+    let caustics: Vec<(Option<usize>, bool, String)> = {
+        let aims: Vec<bool> = if a.aim_caustics.is_empty() {
+            vec![base.settings.aim_caustics]
+        } else {
+            a.aim_caustics
+                .iter()
+                .map(|v| match v.as_str() {
+                    "on" => Ok(true),
+                    "off" => Ok(false),
+                    _ => bail!("--aim-caustics '{v}': allowed on, off"),
+                })
+                .collect::<Result<_>>()?
+        };
+        let counts: Vec<Option<usize>> = if a.caustic_photons.is_empty() {
+            vec![None]
+        } else {
+            a.caustic_photons.iter().map(|c| Some(*c)).collect()
+        };
+        let mut v = Vec::new();
+        for c in &counts {
+            for &aim in &aims {
+                let mut label = String::new();
+                if let Some(c) = c {
+                    label += &format!("caustic {c}, ");
+                }
+                if !a.aim_caustics.is_empty() {
+                    label += if aim { "aimed, " } else { "not aimed, " };
+                }
+                v.push((*c, aim, label));
+            }
+        }
+        v
+    };
     let boundaries: Vec<bool> = if a.boundary_correction.is_empty() {
         vec![base.settings.boundary_correction]
     } else {
@@ -390,18 +435,28 @@ pub fn run(a: SweepArgs) -> Result<()> {
     // Every combination, photons outermost (the order of the CSV's rows).
     let mut grid = Vec::new();
     for &photons in &a.photons {
-        for &k in &a.k {
-            for &filter in &filters {
-                for &fix in &fixes {
-                    for &gather in &gathers {
-                        for &boundary in &boundaries {
-                            for &fg in &final_gathers {
-                                for &radius in &radii {
-                                    for &spp in &a.spp {
-                                        grid.push((
-                                            photons, k, filter, fix, gather, boundary, fg, radius,
-                                            spp,
-                                        ));
+        for caustic in &caustics {
+            for &k in &a.k {
+                for &filter in &filters {
+                    for &fix in &fixes {
+                        for &gather in &gathers {
+                            for &boundary in &boundaries {
+                                for &fg in &final_gathers {
+                                    for &radius in &radii {
+                                        for &spp in &a.spp {
+                                            grid.push((
+                                                photons,
+                                                caustic.clone(),
+                                                k,
+                                                filter,
+                                                fix,
+                                                gather,
+                                                boundary,
+                                                fg,
+                                                radius,
+                                                spp,
+                                            ));
+                                        }
                                     }
                                 }
                             }
@@ -416,11 +471,24 @@ pub fn run(a: SweepArgs) -> Result<()> {
         mask.as_ref()
             .map_or(f64::NAN, |m| metrics(img, &reference, |i| m[i]).relmse)
     };
-    for (photons, k, filter, fix, gather, boundary, fg, radius, spp) in grid {
+    for (
+        photons,
+        (caustic, aim, caustic_label),
+        k,
+        filter,
+        fix,
+        gather,
+        boundary,
+        fg,
+        radius,
+        spp,
+    ) in grid
+    {
         let mut scene = base.clone();
         let st = &mut scene.settings;
         st.global_photons = photons;
-        st.caustic_photons = photons / 4;
+        st.caustic_photons = caustic.unwrap_or(photons / 4);
+        st.aim_caustics = aim;
         st.lookup_size = k;
         st.filter = filter;
         st.normal_exclusion = fix;
@@ -444,7 +512,8 @@ pub fn run(a: SweepArgs) -> Result<()> {
         runs.push(Run {
             integrator: "photon",
             photons,
-            caustic_photons: photons / 4,
+            caustic_photons: caustic.unwrap_or(photons / 4),
+            caustic: caustic_label,
             k,
             filter: filter.name().into(),
             fix: fix.map_or("off".into(), |c| c.to_string()),
@@ -527,6 +596,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 integrator: "sppm",
                 photons: photons * pass as usize,
                 caustic_photons: 0,
+                caustic: String::new(),
                 k: 0,
                 filter: "-".into(),
                 fix: base
@@ -570,6 +640,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
             integrator: "path",
             photons: 0,
             caustic_photons: 0,
+            caustic: String::new(),
             k: 0,
             filter: "-".into(),
             fix: "-".into(),
@@ -634,18 +705,19 @@ pub fn run(a: SweepArgs) -> Result<()> {
     if let Some(t) = &a.table {
         let corners = mask.is_some();
         let mut md = String::from(
-            "| integrator | photons | k | filter | corner fix | gather | boundary | final gather | radius | spp | photon pass s | kd-tree s | render s | total s | relMSE |",
+            "| integrator | photons | caustic | k | filter | corner fix | gather | boundary | final gather | radius | spp | photon pass s | kd-tree s | render s | total s | relMSE |",
         );
         md += if corners {
-            " corner relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+            " corner relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
         } else {
-            "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+            "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
         };
         for r in &runs {
             md += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |",
                 r.integrator,
                 r.photons,
+                r.caustic_photons,
                 r.k,
                 r.filter,
                 r.fix,

@@ -114,6 +114,7 @@ fn render(
                 scene,
                 geometry: old.geometry.clone(),
                 lights: old.lights.clone(),
+                specular_bounds: old.specular_bounds.clone(),
                 diffuse_area: old.diffuse_area,
             };
             (Arc::new(world), maps, stats)

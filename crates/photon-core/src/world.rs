@@ -15,6 +15,9 @@ pub struct World {
     pub geometry: Geometry,
     /// Its lights.
     pub lights: Lights,
+    /// Bounding spheres (centre, radius) of the mirrors and glass, which caustic photons are
+    /// aimed at.
+    pub specular_bounds: Vec<(glam::Vec3, f32)>,
     /// Total area of the surfaces that store photons (those with a diffuse part), for the
     /// automatic gather radius.
     pub diffuse_area: f32,
@@ -31,10 +34,17 @@ impl World {
             .filter(|s| scene.bsdfs[s.bsdf].diffuse_reflectance().max_element() > 0.0)
             .map(|s| s.geometry.area())
             .sum();
+        let specular_bounds = scene
+            .shapes
+            .iter()
+            .filter(|s| scene.bsdfs[s.bsdf].is_specular())
+            .filter_map(|s| s.geometry.bounding_sphere())
+            .collect();
         Self {
             scene,
             geometry,
             lights,
+            specular_bounds,
             diffuse_area,
         }
     }

@@ -281,6 +281,36 @@ impl LightSource {
         }
     }
 
+    /// A point on an area light uniform by area, with its normal, the light's area and
+    /// radiance, from three uniform numbers (`None` for point and spot lights).
+    pub fn sample_point(&self, u0: f32, u: Vec2) -> Option<(Vec3, Vec3, f32, Rgb)> {
+        self.sample_area_point(u0, u)
+    }
+
+    /// Where a point or spot light sits (`None` for area lights).
+    pub fn position(&self) -> Option<Vec3> {
+        match self {
+            Self::Point { position, .. } | Self::Spot { position, .. } => Some(*position),
+            Self::AreaMesh { .. } | Self::AreaSphere { .. } => None,
+        }
+    }
+
+    /// The radiant intensity (W/sr) of a point or spot light in direction `dir` (zero for area
+    /// lights and outside a spot's cone).
+    pub fn intensity_toward(&self, dir: Vec3) -> Rgb {
+        match self {
+            Self::Point { intensity, .. } => *intensity,
+            Self::Spot {
+                frame,
+                intensity,
+                cutoff,
+                beam_width,
+                ..
+            } => *intensity * spot_falloff(angle_between(dir, frame.n), *cutoff, *beam_width),
+            Self::AreaMesh { .. } | Self::AreaSphere { .. } => Rgb::ZERO,
+        }
+    }
+
     /// The emitting area of an area light (`None` for point and spot lights).
     pub fn area(&self) -> Option<f32> {
         match self {

@@ -4,7 +4,7 @@
 //! internal reflection included); diffuse and Phong surfaces store it, then Russian roulette on
 //! the surface's albedo decides whether it goes on, so the power of survivors stays unbiased.
 
-use super::emit::emit;
+use super::emit::{emit, emit_toward_specular};
 use super::map::MapKind;
 use super::record::{PathKind, Photon};
 use crate::bsdf::{BsdfKind, BsdfSample, Mode, fresnel_dielectric};
@@ -27,7 +27,12 @@ pub fn trace<O: Observer>(
     obs: &O,
     out: &mut Vec<Photon>,
 ) {
-    let Some(start) = emit(world, rng) else {
+    let start = if map == MapKind::Caustic && settings.aim_caustics {
+        emit_toward_specular(world, rng)
+    } else {
+        emit(world, rng)
+    };
+    let Some(start) = start else {
         return;
     };
     observe!(obs.emit(path, start.light, start.origin, start.dir, start.power));

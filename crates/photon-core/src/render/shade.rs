@@ -200,17 +200,30 @@ impl<O: Observer> Shader<'_, O> {
             shape: s.gather,
             boundary: s.boundary_correction,
         };
-        if wants(Component::Caustic)
-            && let Some(map) = &self.maps.caustic
-        {
-            l += estimate_radiance(
-                map,
-                bsdf,
-                &query(None, s.caustic_lookup_radius),
-                self.obs,
-                &mut scratch.nearest,
-                &mut scratch.hints[0],
-            );
+        if wants(Component::Caustic) {
+            if let Some(map) = &self.maps.caustic {
+                l += estimate_radiance(
+                    map,
+                    bsdf,
+                    &query(None, s.caustic_lookup_radius),
+                    self.obs,
+                    &mut scratch.nearest,
+                    &mut scratch.hints[0],
+                );
+            } else if let Some(map) = &self.maps.global
+                && map.part(PathKind::Caustic).is_some()
+            {
+                // No caustic map (none asked for): the global map's own caustic photons, with
+                // its k and radius — blurrier, but the light is not lost.
+                l += estimate_radiance(
+                    map,
+                    bsdf,
+                    &query(Some(PathKind::Caustic), self.world.global_radius()),
+                    self.obs,
+                    &mut scratch.nearest,
+                    &mut scratch.hints[0],
+                );
+            }
         }
         if wants(Component::Indirect) {
             if s.final_gather > 0 && first && depth + 1 < s.depth_limit() {

@@ -133,6 +133,21 @@ pub enum ShapeGeometry {
 }
 
 impl ShapeGeometry {
+    /// A sphere holding the whole shape (centre, radius): the box's centre and half its
+    /// diagonal for meshes, a little larger than the shape so rounding never leaves it out.
+    pub fn bounding_sphere(&self) -> Option<(Vec3, f32)> {
+        match self {
+            Self::Sphere { center, radius, .. } => Some((*center, radius * 1.0001)),
+            Self::Mesh(m) => {
+                let (lo, hi) = m.positions.iter().fold(
+                    (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+                    |(a, b), p| (a.min(*p), b.max(*p)),
+                );
+                (lo.x <= hi.x).then(|| ((lo + hi) * 0.5, (hi - lo).length() * 0.5 * 1.0001))
+            }
+        }
+    }
+
     /// Surface area.
     pub fn area(&self) -> f32 {
         match self {

@@ -172,6 +172,7 @@ impl Component {
 /// | `boundary_correction` | boolean | false | divide by the part of the disc the photons found cover |
 /// | `final_gather` | integer | 0 | hemisphere rays per first diffuse hit (0: read the global map directly) |
 /// | `auto_radius` | boolean | false | set `global_lookup_radius` from the scene's area and photon count |
+/// | `aim_caustics` | boolean | true | emit caustic photons toward the mirrors and glass only |
 /// | `sppm_passes` | integer | 0 | stochastic progressive photon mapping passes (0: off) |
 /// | `sppm_alpha` | float | 0.667 | SPPM's radius reduction α |
 /// | `normal_threshold` | float | 0.9 | least cosine between stored and query normal |
@@ -206,6 +207,9 @@ pub struct PhotonSettings {
     /// Whether `global_lookup_radius` is derived from the scene (see
     /// [`PhotonSettings::auto_radius_for`]) instead of taken as given.
     pub auto_radius: bool,
+    /// Aim caustic photons at the mirrors and glass (their bounding spheres) instead of
+    /// emitting them everywhere and keeping the few that hit one.
+    pub aim_caustics: bool,
     /// Stochastic progressive photon mapping: passes (0: ordinary photon mapping).
     pub sppm_passes: u32,
     /// SPPM's α in (0, 1): the fraction of new photons kept each pass (radius reduction).
@@ -232,6 +236,7 @@ impl Default for PhotonSettings {
             boundary_correction: false,
             final_gather: 0,
             auto_radius: false,
+            aim_caustics: true,
             sppm_passes: 0,
             sppm_alpha: 2.0 / 3.0,
             max_depth: None,
@@ -268,6 +273,7 @@ impl PhotonSettings {
     pub fn same_photon_pass(&self, other: &PhotonSettings) -> bool {
         self.global_photons == other.global_photons
             && self.caustic_photons == other.caustic_photons
+            && self.aim_caustics == other.aim_caustics
             && self.max_depth == other.max_depth
             && self.rr_depth == other.rr_depth
             && self.seed == other.seed
