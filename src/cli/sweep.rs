@@ -843,6 +843,15 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
 }
 
 /// relMSE against time, log-log: every photon-mapper run, the path tracers' curves.
+/// A log axis's tick label with two significant digits (0.0099999 printed in full is noise).
+fn tick(v: f64) -> String {
+    if v <= 0.0 || !v.is_finite() {
+        return String::new();
+    }
+    let digits = (1 - v.log10().floor() as i32).max(0) as usize;
+    format!("{v:.digits$}")
+}
+
 // Each curve is its own argument so the legend's order is fixed here.
 #[allow(clippy::too_many_arguments)]
 fn plot(
@@ -892,6 +901,8 @@ fn plot(
             .light_line_style(RGBColor(238, 238, 238))
             .x_desc("seconds per image")
             .y_desc("relMSE")
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
             .draw()?;
         chart
             .draw_series(LineSeries::new(

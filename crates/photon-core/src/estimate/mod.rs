@@ -229,12 +229,14 @@ fn sector(x: f32, y: f32) -> usize {
 /// Near a free edge (a table's rim) or, with the corner fix, a concave edge (the photons on
 /// the other wall excluded) part of the disc of radius r holds no surface, and dividing by the
 /// whole πr² darkens the estimate: a point on an edge gets half its radiance. The photons found
-/// show where the surface is: the disc is split into 16 sectors around the point (in the tangent
-/// plane), and a sector counts as covered if one of the photons lies in its outer part (beyond
-/// r/2), so the covered fraction follows the surface out to the rim. With k photons spread
-/// evenly each sector's outer part holds 3k/64 of them on average (5.6 for k = 120), so an
-/// open surface is almost never short of a sector (e^−5.6 ≈ 0.4 % per sector); a straight
-/// edge through the point empties half of them.
+/// show where the surface is: the disc is split into 16 wedges around the point (in the tangent
+/// plane). A wedge with a photon in its outer part (beyond r/2) counts as covered: with k
+/// photons spread evenly each wedge's outer part holds 3k/64 of them on average (5.6 for
+/// k = 120), so an open surface is almost never short of a wedge (e^−5.6 ≈ 0.4 % each). A wedge
+/// without one is cut by an edge nearer than r/2 and counts for the part its photons reach:
+/// the farthest of its n photons at ρ estimates the reach as ρ² (n + 1) / n (the largest of n
+/// points uniform over a wedge of radius R lies at R² n / (n + 1) on average), so a point just
+/// inside an edge is not taken for one beyond it.
 pub fn covered_fraction(
     map: &PhotonMap,
     q: &GatherQuery,
@@ -242,17 +244,31 @@ pub fn covered_fraction(
     r2: f32,
 ) -> f32 {
     let frame = Frame::from_normal(q.n);
-    let mut covered = [false; SECTORS];
+    let mut outer = [false; SECTORS];
+    let mut count = [0u32; SECTORS];
+    let mut far = [0f32; SECTORS];
     for found in &scratch.found_unsorted {
-        if found.d2 * 4.0 < r2 {
-            continue;
-        }
         let d = frame.to_local(map.photon(found.index).pos() - q.p);
-        covered[sector(d.x, d.y)] = true;
+        let i = sector(d.x, d.y);
+        if found.d2 * 4.0 >= r2 {
+            outer[i] = true;
+        }
+        count[i] += 1;
+        far[i] = far[i].max(d.x * d.x + d.y * d.y);
     }
-    let n = covered.iter().filter(|c| **c).count();
-    // An estimate always has at least its own photons' sector.
-    (n.max(1) as f32) / SECTORS as f32
+    let mut covered = 0.0f32;
+    for i in 0..SECTORS {
+        covered += if outer[i] {
+            1.0
+        } else if count[i] > 0 {
+            let n = count[i] as f32;
+            (far[i] * (n + 1.0) / (n * r2)).min(1.0)
+        } else {
+            0.0
+        };
+    }
+    // An estimate always has at least its own photons' wedge.
+    (covered / SECTORS as f32).max(1.0 / SECTORS as f32)
 }
 
 /// One gathered photon's term in an estimate.
@@ -546,6 +562,31 @@ mod tests {
                 "at {p}: {f}, expected {expect}"
             );
         }
+        // Just inside the edge (closer than r/2): the disc minus the segment beyond x = 1,
+        // 1 − (acos t − t √(1 − t²)) / π for the edge at t·r.
+        let q = GatherQuery {
+            p: Vec3::new(0.97, 0.3, 0.0),
+            n: Vec3::Z,
+            wo: Vec3::Z,
+            k: 120,
+            max_d2: 1.0,
+            kind: None,
+            normal_cos: None,
+            filter: FilterKind::None,
+            shape: GatherShape::Sphere,
+            boundary: true,
+        };
+        let mut scratch = NearestPhotons::new(120);
+        gather(&map, &q, &NoObserver, &mut scratch);
+        let r2 = scratch.gather_r2(1.0);
+        let t = 0.03 / r2.sqrt();
+        assert!(t < 0.5, "the edge is within r/2: t = {t}");
+        let expect = 1.0 - (t.acos() - t * (1.0 - t * t).sqrt()) / PI;
+        let f = covered_fraction(&map, &q, &scratch, r2);
+        assert!(
+            (f - expect).abs() < 0.08,
+            "near the edge: {f}, expected {expect}"
+        );
     }
 
     /// In a corner the sphere reaches photons on the wall; the disc keeps to within r/5 of the
