@@ -59,7 +59,10 @@ fn without_a_caustic_map_the_global_map_carries_the_caustics() {
         component: Component::Caustic,
     };
     let mean = |caustic: &str| {
-        let world = World::new(glass(&[("caustic_photons", caustic), ("photons", "200000")]));
+        let world = World::new(glass(&[
+            ("caustic_photons", caustic),
+            ("photons", "200000"),
+        ]));
         let (img, st) = render(&world, &opts, &NoObserver, &NoProgress);
         assert_eq!(st.nan_count, 0);
         img.mean()

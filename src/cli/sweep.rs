@@ -892,7 +892,10 @@ fn plot(
             .y_label_area_size(60)
             .build_cartesian_2d(
                 (tmin * 0.8..tmax * 1.25).log_scale(),
-                (emin.min(target) * 0.8..emax * 1.25).log_scale(),
+                // From a power of ten, so even a narrow range has a labelled tick, and up to
+                // past the target line.
+                (10f64.powf((emin.min(target) * 0.8).log10().floor())..emax.max(target) * 1.25)
+                    .log_scale(),
             )?;
         // Solid light greys rather than transparent black: some SVG viewers drop opacity.
         chart
