@@ -392,9 +392,10 @@ fn sweep_writes_csv_table_and_plot() {
     assert!(lines[0].starts_with("integrator,photons,") && lines[0].contains("total_s,rel_mse"));
     assert_eq!(lines.len(), 4);
     assert!(lines[1].starts_with("photon,5000,1250,") && lines[3].starts_with("path,"));
+    let col = lines[0].split(',').position(|c| c == "rel_mse").unwrap();
     let err: Vec<f64> = lines[1..]
         .iter()
-        .map(|l| l.split(',').nth(11).unwrap().parse().unwrap())
+        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
         .collect();
     assert!(err.iter().all(|e| *e > 0.0 && e.is_finite()), "{err:?}");
     assert_eq!(std::fs::read_to_string(&table).unwrap().lines().count(), 5);

@@ -71,3 +71,62 @@ fn without_a_caustic_map_the_global_map_carries_the_caustics() {
     println!("caustic component: with a caustic map {with:.5}, without {without:.5}");
     assert!(without > 0.0 && (without / with - 1.0).abs() < 0.15);
 }
+
+/// Photon mapping's boundary bias at a free edge, and the boundary correction: on the rim of a
+/// floating plate the gather disc is half empty, so the plain estimate is too dark there; the
+/// correction brings the rim's indirect light back to the path tracer's.
+#[test]
+fn the_boundary_correction_removes_the_free_edge_darkening() {
+    use photon_core::geometry::Ray;
+    use photon_core::reference::path_trace;
+    use photon_core::render::CameraRays;
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/scenes/floating-plate.xml");
+    let d = [("res".to_string(), "64".to_string())];
+    let base = photon_scene::load_file(&path, &d).unwrap();
+    let plate = base.shapes.iter().position(|s| s.name == "plate").unwrap() as u32;
+    let opts = RenderOptions {
+        width: 64,
+        height: 64,
+        spp: 16,
+        component: Component::All,
+    };
+    // The rim: pixels whose centre sees the plate within 0.12 of its edge (it spans ±0.4).
+    let world = World::new(base.clone());
+    let cam = CameraRays::new(&world.scene.camera, 64, 64);
+    let mut rim = Vec::new();
+    for y in 0..64 {
+        for x in 0..64 {
+            let ray: Ray = cam.ray(x as f32 + 0.5, y as f32 + 0.5);
+            if let Some(h) = world.geometry.intersect(&ray)
+                && h.shape == plate
+                && (h.p.x.abs() > 0.28 || h.p.z.abs() > 0.28)
+            {
+                rim.push((y * 64 + x) as usize);
+            }
+        }
+    }
+    assert!(rim.len() > 40, "{} rim pixels", rim.len());
+    let rim_mean = |img: &photon_core::image::Image| {
+        rim.iter()
+            .map(|&i| img.data[i].element_sum() as f64)
+            .sum::<f64>()
+            / rim.len() as f64
+    };
+    let mut st = RenderStats::default();
+    let pt = rim_mean(&path_trace(&world, &opts, 3, &NoProgress, &mut st));
+    let pm = |boundary: bool| {
+        let mut s = base.clone();
+        s.settings.boundary_correction = boundary;
+        let (img, st) = render(&World::new(s), &opts, &NoObserver, &NoProgress);
+        assert_eq!(st.nan_count, 0);
+        rim_mean(&img) / pt
+    };
+    let (off, on) = (pm(false), pm(true));
+    println!("plate rim against the path tracer: plain {off:.4}, boundary correction {on:.4}");
+    assert!(
+        (on - 1.0).abs() < (off - 1.0).abs(),
+        "plain {off}, corrected {on}"
+    );
+    assert!((on - 1.0).abs() < 0.03, "corrected rim {on}");
+}
