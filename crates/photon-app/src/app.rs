@@ -22,8 +22,90 @@ pub enum Compare {
     Off,
     /// The same view with the corner fix flipped: before/after.
     CornerFix,
+    /// The same view with another remedy flipped: before/after.
+    Remedy(Remedy),
     /// Settings pinned earlier (A) against the current ones (B).
     Pinned,
+}
+
+/// The image-quality remedies a before/after comparison can flip with one click.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Remedy {
+    /// No filter ↔ the cone filter.
+    Filter,
+    /// Sphere ↔ disc gather.
+    Disc,
+    /// Boundary correction off ↔ on.
+    Boundary,
+    /// Final gathering off ↔ 16 rays.
+    FinalGather,
+    /// Ordinary photon mapping ↔ 16 SPPM passes.
+    Sppm,
+    /// The scene's radius ↔ the automatic one.
+    AutoRadius,
+}
+
+impl Remedy {
+    /// Every remedy, in the menu's order.
+    pub const ALL: [Remedy; 6] = [
+        Remedy::Filter,
+        Remedy::Disc,
+        Remedy::Boundary,
+        Remedy::FinalGather,
+        Remedy::Sppm,
+        Remedy::AutoRadius,
+    ];
+
+    /// The menu entry.
+    pub fn name(self) -> &'static str {
+        match self {
+            Remedy::Filter => "cone filter",
+            Remedy::Disc => "disc gather",
+            Remedy::Boundary => "boundary correction",
+            Remedy::FinalGather => "final gathering",
+            Remedy::Sppm => "progressive (SPPM)",
+            Remedy::AutoRadius => "automatic radius",
+        }
+    }
+
+    /// Whether `s` has this remedy on.
+    pub fn is_on(self, s: &PhotonSettings) -> bool {
+        match self {
+            Remedy::Filter => s.filter != FilterKind::None,
+            Remedy::Disc => s.gather == GatherShape::Disc,
+            Remedy::Boundary => s.boundary_correction,
+            Remedy::FinalGather => s.final_gather > 0,
+            Remedy::Sppm => s.sppm_passes > 0,
+            Remedy::AutoRadius => s.auto_radius,
+        }
+    }
+
+    /// `s` with this remedy switched the other way.
+    pub fn flipped(self, s: &PhotonSettings) -> PhotonSettings {
+        let mut f = s.clone();
+        let on = self.is_on(s);
+        match self {
+            Remedy::Filter => {
+                f.filter = if on {
+                    FilterKind::None
+                } else {
+                    FilterKind::Cone { k: 1.1 }
+                }
+            }
+            Remedy::Disc => {
+                f.gather = if on {
+                    GatherShape::Sphere
+                } else {
+                    GatherShape::Disc
+                }
+            }
+            Remedy::Boundary => f.boundary_correction = !on,
+            Remedy::FinalGather => f.final_gather = if on { 0 } else { 16 },
+            Remedy::Sppm => f.sppm_passes = if on { 0 } else { 16 },
+            Remedy::AutoRadius => f.auto_radius = !on,
+        }
+        f
+    }
 }
 
 /// How two images are shown side by side.
@@ -129,6 +211,8 @@ pub struct PhotonApp {
     compare_view: CompareView,
     split: f32,
     pinned: Option<PhotonSettings>,
+    /// The remedy the before/after menu shows.
+    remedy: Remedy,
     diff_texture: Option<egui::TextureHandle>,
     prepared: Option<Prepared>,
     inspection: Option<PixelInspection>,
@@ -208,6 +292,7 @@ impl PhotonApp {
             compare_view: CompareView::Split,
             split: 0.5,
             pinned: None,
+            remedy: Remedy::FinalGather,
             diff_texture: None,
             prepared: None,
             inspection: None,
@@ -618,6 +703,11 @@ impl PhotonApp {
                     Some(_) => None,
                     None => Some(0.9),
                 };
+                Some(flipped)
+            }
+            Compare::Remedy(r) => {
+                let mut flipped = scene.clone();
+                flipped.settings = r.flipped(&scene.settings);
                 Some(flipped)
             }
             Compare::Pinned => self.pinned.clone().map(|settings| {
@@ -1086,6 +1176,25 @@ impl PhotonApp {
             "before/after: corner fix",
         );
         ui.horizontal(|ui| {
+            let current = match self.compare {
+                Compare::Remedy(r) => r,
+                _ => self.remedy,
+            };
+            let mut chosen = current;
+            ui.radio_value(&mut self.compare, Compare::Remedy(current), "before/after:");
+            egui::ComboBox::from_label("remedy")
+                .selected_text(current.name())
+                .show_ui(ui, |ui| {
+                    for r in Remedy::ALL {
+                        ui.selectable_value(&mut chosen, r, r.name());
+                    }
+                });
+            if chosen != current {
+                self.remedy = chosen;
+                self.compare = Compare::Remedy(chosen);
+            }
+        });
+        ui.horizontal(|ui| {
             let can_pin = self.pinned.is_some();
             ui.add_enabled_ui(can_pin, |ui| {
                 ui.radio_value(&mut self.compare, Compare::Pinned, "A/B: pinned vs current");
@@ -1293,7 +1402,7 @@ impl PhotonApp {
         }
         let zoom = self.zoom;
         let size = tex.size_vec2() * zoom;
-        let (a_label, b_label) = match self.compare {
+        let (a_label, b_label): (String, String) = match self.compare {
             Compare::CornerFix => {
                 let on = self
                     .main
@@ -1301,12 +1410,18 @@ impl PhotonApp {
                     .as_ref()
                     .is_some_and(|s| s.normal_exclusion.is_some());
                 if on {
-                    ("corner fix off", "corner fix on")
+                    ("corner fix off".into(), "corner fix on".into())
                 } else {
-                    ("corner fix on", "corner fix off")
+                    ("corner fix on".into(), "corner fix off".into())
                 }
             }
-            _ => ("A: pinned", "B: current"),
+            Compare::Remedy(r) => {
+                // The other stream (A) shows the flipped setting, the main one (B) the current.
+                let on = self.main.settings.as_ref().is_some_and(|s| r.is_on(s));
+                let (with, without) = (r.name().to_string(), format!("no {}", r.name()));
+                if on { (without, with) } else { (with, without) }
+            }
+            _ => ("A: pinned".into(), "B: current".into()),
         };
         let mut clicked: Option<egui::Vec2> = None;
         let mut rect_out: Option<egui::Rect> = None;
@@ -1361,8 +1476,8 @@ impl PhotonApp {
                 (_, CompareView::SideBySide) => {
                     ui.horizontal(|ui| {
                         for (title, t) in [
-                            (a_label, other.as_ref()),
-                            (b_label, Some(&tex)),
+                            (a_label.as_str(), other.as_ref()),
+                            (b_label.as_str(), Some(&tex)),
                             ("difference × 4", self.diff_texture.as_ref()),
                         ] {
                             ui.vertical(|ui| {

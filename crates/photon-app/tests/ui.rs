@@ -200,6 +200,28 @@ fn the_corner_fix_before_and_after_differ_and_reuse_the_photons() {
     h.get_by_label("photon maps reused: only the estimate changed");
 }
 
+#[test]
+fn one_click_compares_final_gathering_before_and_after() {
+    let mut h = harness();
+    wait(&mut h);
+    // The menu opens on final gathering; choosing the radio compares without/with it.
+    h.get_by_label("before/after:").click();
+    wait(&mut h);
+    let (a, b) = h.state().images();
+    let (a, b) = (a.unwrap(), b.expect("the compared image"));
+    let max_diff = a
+        .data
+        .iter()
+        .zip(&b.data)
+        .map(|(x, y)| (*x - *y).abs().max_element())
+        .fold(0.0f32, f32::max);
+    assert!(
+        max_diff > 1e-3,
+        "with and without final gathering are the same image"
+    );
+    h.get_by_label("final gathering  |  no final gathering");
+}
+
 fn count_color(img: &image::RgbaImage, c: [u8; 4]) -> usize {
     img.pixels()
         .filter(|p| (0..3).all(|i| p.0[i].abs_diff(c[i]) <= 2))
