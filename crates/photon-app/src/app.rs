@@ -56,6 +56,19 @@ impl Remedy {
         Remedy::AutoRadius,
     ];
 
+    /// The remedy a demo's `compare KEY` names (see `demo::REMEDIES`).
+    pub fn from_key(key: &str) -> Option<Remedy> {
+        Some(match key {
+            "cone-filter" => Remedy::Filter,
+            "disc" => Remedy::Disc,
+            "boundary-correction" => Remedy::Boundary,
+            "final-gather" => Remedy::FinalGather,
+            "sppm" => Remedy::Sppm,
+            "auto-radius" => Remedy::AutoRadius,
+            _ => return None,
+        })
+    }
+
     /// The menu entry.
     pub fn name(self) -> &'static str {
         match self {
@@ -459,6 +472,13 @@ impl PhotonApp {
                                     .unwrap_or(st.filter)
                             }
                             "gather" => st.gather = GatherShape::parse(&value).unwrap_or(st.gather),
+                            "boundary_correction" => {
+                                st.boundary_correction = match value.as_str() {
+                                    "on" => true,
+                                    "off" => false,
+                                    _ => st.boundary_correction,
+                                }
+                            }
                             "final_gather" => {
                                 st.final_gather = n.map_or(st.final_gather, |v| v.min(1024) as u32)
                             }
@@ -470,6 +490,17 @@ impl PhotonApp {
                             _ => {}
                         }
                         restart = true;
+                    }
+                }
+                Action::CompareRemedy(key) => {
+                    if let Some(r) = Remedy::from_key(&key) {
+                        let c = Compare::Remedy(r);
+                        self.remedy = r;
+                        if c != self.compare {
+                            self.compare = c;
+                            self.fit = true;
+                            restart = true;
+                        }
                     }
                 }
                 Action::CompareCornerFix(on) => {

@@ -23,11 +23,14 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, PartialEq)]
 pub enum Action {
     /// A photon setting: `normal_exclusion on|off|COS`, `k N`, `radius R|auto`,
-    /// `filter none|cone|gaussian`, `gather sphere|disc`, `final_gather N`,
+    /// `filter none|cone|gaussian`, `gather sphere|disc`, `boundary_correction on|off`,
+    /// `final_gather N`,
     /// `photons N`, `caustic_photons N`, `spp N`.
     Set(String, String),
     /// The comparison: false off, true before/after the corner fix.
     CompareCornerFix(bool),
+    /// Before/after another remedy, by its key (see [`REMEDIES`]).
+    CompareRemedy(String),
     /// How the comparison is shown: true side by side with the difference, false split.
     SideBySide(bool),
     /// Inspect this pixel.
@@ -68,8 +71,11 @@ pub struct Demo {
     pub slides: Vec<Slide>,
 }
 
-const SETTINGS: &str =
-    "normal_exclusion, k, radius, filter, gather, final_gather, photons, caustic_photons, spp";
+/// The remedies `compare` accepts besides `corner-fix` (the app's before/after menu).
+pub const REMEDIES: &str =
+    "cone-filter, disc, boundary-correction, final-gather, sppm, auto-radius";
+
+const SETTINGS: &str = "normal_exclusion, k, radius, filter, gather, boundary_correction, final_gather, photons, caustic_photons, spp";
 
 impl Demo {
     /// Reads a demo file.
@@ -148,22 +154,33 @@ impl Demo {
                     }
                     Action::Set(name.into(), value.into())
                 }
-                "compare" => match words[..] {
-                    ["off"] => Action::CompareCornerFix(false),
-                    ["corner-fix"] => Action::CompareCornerFix(true),
-                    ["corner-fix", how @ ("split" | "side-by-side")] => {
-                        slide.actions.push(Action::CompareCornerFix(true));
-                        Action::SideBySide(how == "side-by-side")
+                "compare" => {
+                    let what = |w: &str| -> Option<Action> {
+                        match w {
+                            "corner-fix" => Some(Action::CompareCornerFix(true)),
+                            r if REMEDIES.split(", ").any(|k| k == r) => {
+                                Some(Action::CompareRemedy(r.into()))
+                            }
+                            _ => None,
+                        }
+                    };
+                    match words[..] {
+                        ["off"] => Action::CompareCornerFix(false),
+                        [w] if what(w).is_some() => what(w).unwrap(),
+                        [w, how @ ("split" | "side-by-side")] if what(w).is_some() => {
+                            slide.actions.push(what(w).unwrap());
+                            Action::SideBySide(how == "side-by-side")
+                        }
+                        _ => {
+                            return Err(at(
+                                arg_col,
+                                format!(
+                                    "compare is off, corner-fix or one of {REMEDIES}, then optionally split or side-by-side; got '{rest}'"
+                                ),
+                            ));
+                        }
                     }
-                    _ => {
-                        return Err(at(
-                            arg_col,
-                            format!(
-                                "compare is off or corner-fix [split | side-by-side], got '{rest}'"
-                            ),
-                        ));
-                    }
-                },
+                }
                 "pixel" => {
                     let (x, y) = (num(words.first(), "x y")?, num(words.get(1), "x y")?);
                     Action::Pixel(x as u32, y as u32)
@@ -308,6 +325,40 @@ mod tests {
         let e = Demo::parse("scene a.xml\nfoo\n", "d.demo", Path::new(".")).unwrap_err();
         assert!(
             e.starts_with("d.demo:2:1: `foo` before the first `slide`"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn compare_takes_every_remedy() {
+        let d = Demo::parse(
+            "scene a.xml\nslide s\ncompare final-gather side-by-side\ncompare disc\n",
+            "d.demo",
+            Path::new("."),
+        )
+        .unwrap();
+        assert_eq!(
+            d.slides[0].actions,
+            vec![
+                Action::CompareRemedy("final-gather".into()),
+                Action::SideBySide(true),
+                Action::CompareRemedy("disc".into()),
+            ]
+        );
+        for key in REMEDIES.split(", ") {
+            assert!(
+                crate::app::Remedy::from_key(key).is_some(),
+                "{key} has no remedy"
+            );
+        }
+        let e = Demo::parse(
+            "scene a.xml\nslide s\ncompare teapot\n",
+            "d.demo",
+            Path::new("."),
+        )
+        .unwrap_err();
+        assert!(
+            e.starts_with("d.demo:3:9: compare is off, corner-fix or one of"),
             "{e}"
         );
     }

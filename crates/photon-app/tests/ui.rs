@@ -462,7 +462,7 @@ fn the_corner_demo_walks_from_the_artefact_to_the_fix() {
     s.settings.global_photons = 50_000;
     s.spp = 2;
     wait(&mut h);
-    assert_eq!(h.state_mut().demo_slide(), Some((0, 6)));
+    assert_eq!(h.state_mut().demo_slide(), Some((0, 7)));
     let fix = |h: &mut Harness<'_, PhotonApp>| {
         h.state_mut().scene_mut().unwrap().settings.normal_exclusion
     };
@@ -490,7 +490,7 @@ fn the_corner_demo_walks_from_the_artefact_to_the_fix() {
         h.get_by_label("next >").click();
         wait(&mut h);
     }
-    assert_eq!(h.state_mut().demo_slide(), Some((3, 6)));
+    assert_eq!(h.state_mut().demo_slide(), Some((3, 7)));
     assert_eq!(fix(&mut h), Some(0.9));
     let ins = h.state().inspection().unwrap().clone();
     let global = ins
@@ -508,6 +508,21 @@ fn the_corner_demo_walks_from_the_artefact_to_the_fix() {
     let (a, b) = h.state().images();
     assert_ne!(a.unwrap().data, b.unwrap().data);
     snapshot(&mut h, "demo_before_after");
+    // The last slides compare the boundary correction, then final gathering, one click each.
+    h.get_by_label("next >").click();
+    wait(&mut h);
+    assert_eq!(
+        h.state().compare(),
+        photon_app::Compare::Remedy(photon_app::Remedy::Boundary)
+    );
+    h.get_by_label("next >").click();
+    wait(&mut h);
+    assert_eq!(
+        h.state().compare(),
+        photon_app::Compare::Remedy(photon_app::Remedy::FinalGather)
+    );
+    let (a, b) = h.state().images();
+    assert_ne!(a.unwrap().data, b.unwrap().data);
     h.get_by_label("end demo").click();
     h.run();
     assert_eq!(h.state_mut().demo_slide(), None);
