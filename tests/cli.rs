@@ -159,6 +159,52 @@ fn render_takes_the_image_quality_settings() {
 }
 
 #[test]
+fn sweep_measures_error_on_a_mask() {
+    let d = tmp("sweep-mask");
+    let csv = d.join("c.csv");
+    photon_ok(&[
+        "sweep",
+        "scenes/cornell-glass.xml",
+        "--reference",
+        "tests/data/refs/cornell-glass.exr",
+        "-o",
+        s(&csv),
+        "--photons",
+        "5000",
+        "--spp",
+        "1",
+        "--caustic-photons",
+        "0,5000",
+        "--caustic-mask",
+        "0.05",
+    ]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|c| *c == "caustic_rel_mse").expect("masked column");
+    for line in text.lines().skip(1) {
+        let v: f64 = line.split(',').nth(col).unwrap().parse().unwrap();
+        assert!(v > 0.0 && v.is_finite(), "{line}");
+    }
+    let mask = photon_core::image::Image::read(&d.join("c.caustics.png")).unwrap();
+    let lit = mask.data.iter().filter(|c| c.x > 0.5).count();
+    assert!(lit > 50 && lit < mask.data.len() / 10, "{lit} caustic pixels");
+    // Both masks at once make no sense and are refused.
+    let out = photon(&[
+        "sweep",
+        "scenes/cornell-glass.xml",
+        "--reference",
+        "tests/data/refs/cornell-glass.exr",
+        "-o",
+        s(&csv),
+        "--caustic-mask",
+        "0.05",
+        "--corner-mask",
+        "0.3",
+    ]);
+    assert!(!out.status.success());
+}
+
+#[test]
 fn info_states_light_samplers_and_recentring() {
     let v = photon_json(&["info", "scenes/phong.xml"]);
     let lights = v["light_sampling"]["lights"].as_array().unwrap();

@@ -32,7 +32,7 @@ photon render scenes/cornell-box.xml --component indirect --final-gather 64 \
 photon sweep scenes/cornell-glass.xml --reference tests/data/refs/cornell-glass.exr \
     -o "$fig/quality-caustic.csv" --table "$fig/quality-caustic.md" \
     --plot "$fig/quality-caustic.svg" --photons 100000,400000 --spp 4,16 \
-    --caustic-photons 0,100000 --aim-caustics on,off > /dev/null
+    --caustic-photons 0,100000 --aim-caustics on,off --caustic-mask 0.05 > /dev/null
 
 # Progressive photon mapping on cornell-glass, beside ordinary photon mapping.
 photon sweep scenes/cornell-glass.xml --reference tests/data/refs/cornell-glass.exr \

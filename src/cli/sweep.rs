@@ -9,7 +9,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use photon_core::World;
 use photon_core::image::Image;
-use photon_core::math::Rgb;
+use photon_core::math::{Rgb, luminance};
 use photon_core::observe::NoObserver;
 use photon_core::reference::path_trace;
 use photon_core::render::mask::corner_mask;
@@ -74,6 +74,11 @@ pub struct SweepArgs {
     /// corner problem's pixels); the mask is written beside the CSV as NAME.corners.png.
     #[arg(long, value_name = "DIST")]
     pub corner_mask: Option<f32>,
+    /// Also measure every run's error only on the caustics: the pixels where the scene's own
+    /// caustic estimate (4× its caustic photons, 4 spp) is brighter than LUM; written beside
+    /// the CSV as NAME.caustics.png.
+    #[arg(long, value_name = "LUM", conflicts_with = "corner_mask")]
+    pub caustic_mask: Option<f32>,
     /// Samples per pixel.
     #[arg(long, value_delimiter = ',', default_values_t = vec![1, 4, 16])]
     pub spp: Vec<u32>,
@@ -144,6 +149,30 @@ impl Run {
             self.radius
         )
     }
+}
+
+/// Writes a mask beside the CSV as NAME.SUFFIX.png and reports its size; refuses an empty one.
+fn write_mask(
+    a: &SweepArgs,
+    base: &photon_core::scene::Scene,
+    m: Vec<bool>,
+    suffix: &str,
+    what: &str,
+) -> Result<Vec<bool>> {
+    let n = m.iter().filter(|b| **b).count();
+    if n == 0 {
+        bail!("the {suffix} mask is empty: no pixel {what}");
+    }
+    let mut img = Image::new(base.film.width, base.film.height);
+    for (p, b) in img.data.iter_mut().zip(&m) {
+        *p = if *b { Rgb::ONE } else { Rgb::ZERO };
+    }
+    let out = a.output.with_extension(format!("{suffix}.png"));
+    img.write(&out)?;
+    if !a.json {
+        eprintln!("{suffix} mask: {n} pixels {what} -> {}", out.display());
+    }
+    Ok(m)
 }
 
 /// A gather-radius choice of the sweep.
@@ -394,30 +423,51 @@ pub fn run(a: SweepArgs) -> Result<()> {
             })
             .collect::<Result<_>>()?
     };
-    let mask = match a.corner_mask {
-        Some(d) if !(d > 0.0 && d.is_finite()) => bail!("--corner-mask {d} must be positive"),
-        Some(d) => {
+    let (mask, mask_name) = match (a.corner_mask, a.caustic_mask) {
+        (Some(d), _) if !(d > 0.0 && d.is_finite()) => {
+            bail!("--corner-mask {d} must be positive")
+        }
+        (_, Some(t)) if !(t > 0.0 && t.is_finite()) => {
+            bail!("--caustic-mask {t} must be positive")
+        }
+        (Some(d), _) => {
             let world = World::new(base.clone());
             let m = corner_mask(&world, base.film.width, base.film.height, d);
-            let n = m.iter().filter(|b| **b).count();
-            if n == 0 {
-                bail!("--corner-mask {d}: no pixel of the image lies that close to a concave edge");
-            }
-            let mut img = Image::new(base.film.width, base.film.height);
-            for (p, b) in img.data.iter_mut().zip(&m) {
-                *p = if *b { Rgb::ONE } else { Rgb::ZERO };
-            }
-            let out = a.output.with_extension("corners.png");
-            img.write(&out)?;
-            if !a.json {
-                eprintln!(
-                    "corner mask: {n} pixels within {d} of a concave edge -> {}",
-                    out.display()
-                );
-            }
-            Some(m)
+            (
+                Some(write_mask(
+                    &a,
+                    &base,
+                    m,
+                    "corners",
+                    &format!("within {d} of a concave edge"),
+                )?),
+                "corner",
+            )
         }
-        None => None,
+        (_, Some(t)) => {
+            let mut scene = base.clone();
+            scene.settings.caustic_photons = scene.settings.caustic_photons.max(25_000) * 4;
+            let world = World::new(scene);
+            let opts = RenderOptions {
+                width: base.film.width,
+                height: base.film.height,
+                spp: 4,
+                component: Component::Caustic,
+            };
+            let (img, _) = render(&world, &opts, &NoObserver, &Bars::new(true));
+            let m = img.data.iter().map(|c| luminance(*c) > t).collect();
+            (
+                Some(write_mask(
+                    &a,
+                    &base,
+                    m,
+                    "caustics",
+                    &format!("with caustic light above {t}"),
+                )?),
+                "caustic",
+            )
+        }
+        _ => (None, ""),
     };
     for &p in &a.photons {
         if p > 20_000_000 {
@@ -542,7 +592,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 r.series(),
                 m.relmse,
                 if mask.is_some() {
-                    format!(", corners {:.5}", r.corner_rel_mse)
+                    format!(", {mask_name}s {:.5}", r.corner_rel_mse)
                 } else {
                     String::new()
                 }
@@ -667,8 +717,13 @@ pub fn run(a: SweepArgs) -> Result<()> {
         }
     }
     // The CSV.
-    let mut csv = String::from(
-        "integrator,photons,caustic_photons,k,filter,normal_exclusion,gather,boundary_correction,final_gather,radius,spp,emit_s,build_s,render_s,total_s,rel_mse,corner_rel_mse,mae,mean_ratio\n",
+    let masked_col = if mask_name.is_empty() {
+        "corner".to_string()
+    } else {
+        mask_name.to_string()
+    };
+    let mut csv = format!(
+        "integrator,photons,caustic_photons,k,filter,normal_exclusion,gather,boundary_correction,final_gather,radius,spp,emit_s,build_s,render_s,total_s,rel_mse,{masked_col}_rel_mse,mae,mean_ratio\n",
     );
     let opt = |v: f64| {
         if v.is_nan() {
@@ -707,11 +762,13 @@ pub fn run(a: SweepArgs) -> Result<()> {
         let mut md = String::from(
             "| integrator | photons | caustic | k | filter | corner fix | gather | boundary | final gather | radius | spp | photon pass s | kd-tree s | render s | total s | relMSE |",
         );
-        md += if corners {
-            " corner relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+        if corners {
+            md += &format!(
+                " {mask_name} relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+            );
         } else {
-            "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
-        };
+            md += "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        }
         for r in &runs {
             md += &format!(
                 "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |",
