@@ -180,14 +180,20 @@ fn sweep_measures_error_on_a_mask() {
     ]);
     let text = std::fs::read_to_string(&csv).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let col = header.iter().position(|c| *c == "caustic_rel_mse").expect("masked column");
+    let col = header
+        .iter()
+        .position(|c| *c == "caustic_rel_mse")
+        .expect("masked column");
     for line in text.lines().skip(1) {
         let v: f64 = line.split(',').nth(col).unwrap().parse().unwrap();
         assert!(v > 0.0 && v.is_finite(), "{line}");
     }
     let mask = photon_core::image::Image::read(&d.join("c.caustics.png")).unwrap();
     let lit = mask.data.iter().filter(|c| c.x > 0.5).count();
-    assert!(lit > 50 && lit < mask.data.len() / 10, "{lit} caustic pixels");
+    assert!(
+        lit > 50 && lit < mask.data.len() / 10,
+        "{lit} caustic pixels"
+    );
     // Both masks at once make no sense and are refused.
     let out = photon(&[
         "sweep",
