@@ -189,3 +189,52 @@ fn ensure_parent(path: &Path) -> Result<PathBuf> {
     }
     Ok(path.to_path_buf())
 }
+
+/// `on` or `off` of the flag `flag`.
+fn parse_on_off(flag: &str, v: &str) -> Result<bool> {
+    match v {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => anyhow::bail!("{flag} '{v}': allowed on, off"),
+    }
+}
+
+/// `--normal-exclusion on|off|COS`: the corner fix's threshold (on = 0.9), or none.
+fn parse_normal_exclusion(v: &str) -> Result<Option<f32>> {
+    match v {
+        "on" => Ok(Some(0.9)),
+        "off" => Ok(None),
+        c => match c.parse::<f32>() {
+            Ok(x) if (-1.0..=1.0).contains(&x) => Ok(Some(x)),
+            _ => anyhow::bail!(
+                "--normal-exclusion '{c}': allowed on, off, or a cosine between -1 and 1"
+            ),
+        },
+    }
+}
+
+/// `--gather sphere|disc`.
+fn parse_gather(v: &str) -> Result<photon_core::scene::GatherShape> {
+    use photon_core::scene::GatherShape;
+    GatherShape::parse(v).ok_or_else(|| {
+        anyhow::anyhow!("--gather '{v}' is unknown; allowed: {}", GatherShape::NAMES)
+    })
+}
+
+/// `--filter none|cone|gaussian`.
+fn parse_filter(v: &str) -> Result<photon_core::scene::FilterKind> {
+    use photon_core::scene::FilterKind;
+    FilterKind::parse(v)
+        .ok_or_else(|| anyhow::anyhow!("--filter '{v}' is unknown; allowed: {}", FilterKind::NAMES))
+}
+
+/// `--radius auto|R`: `None` for auto, else the radius.
+fn parse_radius(v: &str) -> Result<Option<f32>> {
+    match v {
+        "auto" => Ok(None),
+        r => match r.parse::<f32>() {
+            Ok(x) if x > 0.0 && x.is_finite() => Ok(Some(x)),
+            _ => anyhow::bail!("--radius '{r}': allowed auto or a positive number"),
+        },
+    }
+}

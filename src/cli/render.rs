@@ -2,7 +2,8 @@
 
 use super::progress::Bars;
 use super::{
-    check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_size, thread_pool,
+    check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_filter,
+    parse_gather, parse_normal_exclusion, parse_on_off, parse_radius, parse_size, thread_pool,
 };
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -11,7 +12,7 @@ use photon_core::observe::NoObserver;
 use photon_core::photon::MapKind;
 use photon_core::render::sppm::render_sppm;
 use photon_core::render::{RenderOptions, RenderStats, render};
-use photon_core::scene::{Component, FilterKind, GatherShape, Scene};
+use photon_core::scene::{Component, Scene};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -98,29 +99,19 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
         s.lookup_size = k;
     }
     if let Some(r) = &a.radius {
-        if r == "auto" {
-            s.auto_radius = true;
-        } else {
-            match r.parse::<f32>() {
-                Ok(v) if v > 0.0 && v.is_finite() => {
-                    s.global_lookup_radius = v;
-                    s.auto_radius = false;
-                }
-                _ => bail!("--radius '{r}': allowed auto or a positive number"),
+        match parse_radius(r)? {
+            None => s.auto_radius = true,
+            Some(v) => {
+                s.global_lookup_radius = v;
+                s.auto_radius = false;
             }
         }
     }
     if let Some(g) = &a.gather {
-        s.gather = GatherShape::parse(g).with_context(|| {
-            format!("--gather '{g}' is unknown; allowed: {}", GatherShape::NAMES)
-        })?;
+        s.gather = parse_gather(g)?;
     }
     if let Some(b) = &a.boundary_correction {
-        s.boundary_correction = match b.as_str() {
-            "on" => true,
-            "off" => false,
-            _ => bail!("--boundary-correction '{b}': allowed on, off"),
-        };
+        s.boundary_correction = parse_on_off("--boundary-correction", b)?;
     }
     if let Some(n) = a.final_gather {
         if n > 4096 {
@@ -129,21 +120,10 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
         s.final_gather = n;
     }
     if let Some(f) = &a.filter {
-        s.filter = FilterKind::parse(f).with_context(|| {
-            format!("--filter '{f}' is unknown; allowed: {}", FilterKind::NAMES)
-        })?;
+        s.filter = parse_filter(f)?;
     }
     if let Some(ne) = &a.normal_exclusion {
-        s.normal_exclusion = match ne.as_str() {
-            "on" => Some(0.9),
-            "off" => None,
-            c => match c.parse::<f32>() {
-                Ok(v) if (-1.0..=1.0).contains(&v) => Some(v),
-                _ => {
-                    bail!("--normal-exclusion '{c}': allowed on, off, or a cosine between -1 and 1")
-                }
-            },
-        };
+        s.normal_exclusion = parse_normal_exclusion(ne)?;
     }
     if let Some(n) = a.sppm {
         if n > 100_000 {

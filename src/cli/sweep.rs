@@ -3,8 +3,10 @@
 //! and plots error against time on log-log axes beside a path tracer's curve.
 
 use super::compare::metrics;
-use super::load_scene;
 use super::progress::Bars;
+use super::{
+    load_scene, parse_filter, parse_gather, parse_normal_exclusion, parse_on_off, parse_radius,
+};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use photon_core::World;
@@ -15,7 +17,7 @@ use photon_core::reference::path_trace;
 use photon_core::render::mask::corner_mask;
 use photon_core::render::sppm::render_sppm;
 use photon_core::render::{RenderOptions, RenderStats, render};
-use photon_core::scene::{Component, FilterKind, GatherShape};
+use photon_core::scene::Component;
 use plotters::prelude::*;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -149,6 +151,15 @@ impl Run {
             self.radius
         )
     }
+}
+
+/// One axis of the grid: the scene's own `default` when the flag was not given, else every
+/// value parsed.
+fn grid<T>(values: &[String], default: T, parse: impl Fn(&str) -> Result<T>) -> Result<Vec<T>> {
+    if values.is_empty() {
+        return Ok(vec![default]);
+    }
+    values.iter().map(|v| parse(v)).collect()
 }
 
 /// Writes a mask beside the CSV as NAME.SUFFIX.png and reports its size; refuses an empty one.
@@ -314,61 +325,18 @@ pub fn run(a: SweepArgs) -> Result<()> {
             base.film.height
         );
     }
-    let filters: Vec<FilterKind> = if a.filter.is_empty() {
-        vec![base.settings.filter]
-    } else {
-        a.filter
-            .iter()
-            .map(|f| {
-                FilterKind::parse(f).with_context(|| {
-                    format!("--filter '{f}' is unknown; allowed: {}", FilterKind::NAMES)
-                })
-            })
-            .collect::<Result<_>>()?
-    };
-    let fixes: Vec<Option<f32>> = if a.normal_exclusion.is_empty() {
-        vec![base.settings.normal_exclusion]
-    } else {
-        a.normal_exclusion
-            .iter()
-            .map(|v| match v.as_str() {
-                "on" => Ok(Some(0.9)),
-                "off" => Ok(None),
-                c => match c.parse::<f32>() {
-                    Ok(x) if (-1.0..=1.0).contains(&x) => Ok(Some(x)),
-                    _ => bail!(
-                        "--normal-exclusion '{c}': allowed on, off, or a cosine between -1 and 1"
-                    ),
-                },
-            })
-            .collect::<Result<_>>()?
-    };
-    let gathers: Vec<GatherShape> = if a.gather.is_empty() {
-        vec![base.settings.gather]
-    } else {
-        a.gather
-            .iter()
-            .map(|g| {
-                GatherShape::parse(g).with_context(|| {
-                    format!("--gather '{g}' is unknown; allowed: {}", GatherShape::NAMES)
-                })
-            })
-            .collect::<Result<_>>()?
-    };
+    let filters = grid(&a.filter, base.settings.filter, parse_filter)?;
+    let fixes = grid(
+        &a.normal_exclusion,
+        base.settings.normal_exclusion,
+        parse_normal_exclusion,
+    )?;
+    let gathers = grid(&a.gather, base.settings.gather, parse_gather)?;
     // (caustic photons or None for a quarter of the global count, aimed, label).
     let caustics: Vec<(Option<usize>, bool, String)> = {
-        let aims: Vec<bool> = if a.aim_caustics.is_empty() {
-            vec![base.settings.aim_caustics]
-        } else {
-            a.aim_caustics
-                .iter()
-                .map(|v| match v.as_str() {
-                    "on" => Ok(true),
-                    "off" => Ok(false),
-                    _ => bail!("--aim-caustics '{v}': allowed on, off"),
-                })
-                .collect::<Result<_>>()?
-        };
+        let aims = grid(&a.aim_caustics, base.settings.aim_caustics, |v| {
+            parse_on_off("--aim-caustics", v)
+        })?;
         let counts: Vec<Option<usize>> = if a.caustic_photons.is_empty() {
             vec![None]
         } else {
@@ -389,18 +357,11 @@ pub fn run(a: SweepArgs) -> Result<()> {
         }
         v
     };
-    let boundaries: Vec<bool> = if a.boundary_correction.is_empty() {
-        vec![base.settings.boundary_correction]
-    } else {
-        a.boundary_correction
-            .iter()
-            .map(|v| match v.as_str() {
-                "on" => Ok(true),
-                "off" => Ok(false),
-                _ => bail!("--boundary-correction '{v}': allowed on, off"),
-            })
-            .collect::<Result<_>>()?
-    };
+    let boundaries = grid(
+        &a.boundary_correction,
+        base.settings.boundary_correction,
+        |v| parse_on_off("--boundary-correction", v),
+    )?;
     let final_gathers: Vec<u32> = if a.final_gather.is_empty() {
         vec![base.settings.final_gather]
     } else {
@@ -409,20 +370,12 @@ pub fn run(a: SweepArgs) -> Result<()> {
     if let Some(n) = final_gathers.iter().find(|n| **n > 4096) {
         bail!("--final-gather {n} is out of range: 0 (off) to 4096");
     }
-    let radii: Vec<RadiusChoice> = if a.radius.is_empty() {
-        vec![RadiusChoice::Scene]
-    } else {
-        a.radius
-            .iter()
-            .map(|r| match r.as_str() {
-                "auto" => Ok(RadiusChoice::Auto),
-                v => match v.parse::<f32>() {
-                    Ok(x) if x > 0.0 && x.is_finite() => Ok(RadiusChoice::Fixed(x)),
-                    _ => bail!("--radius '{v}': allowed auto or a positive number"),
-                },
-            })
-            .collect::<Result<_>>()?
-    };
+    let radii = grid(&a.radius, RadiusChoice::Scene, |v| {
+        Ok(match parse_radius(v)? {
+            None => RadiusChoice::Auto,
+            Some(r) => RadiusChoice::Fixed(r),
+        })
+    })?;
     let (mask, mask_name) = match (a.corner_mask, a.caustic_mask) {
         (Some(d), _) if !(d > 0.0 && d.is_finite()) => {
             bail!("--corner-mask {d} must be positive")
