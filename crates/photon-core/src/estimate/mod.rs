@@ -493,6 +493,27 @@ pub fn estimate_flux_density<O: Observer>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A global map of indirect photons, each of power scale 1.
+    fn map_of(photons: Vec<Photon>) -> PhotonMap {
+        use crate::kdtree::KdTree;
+        use crate::observe::NoObserver;
+        use crate::photon::MapKind;
+        use crate::photon::map::MapPart;
+        PhotonMap {
+            kind: MapKind::Global,
+            parts: vec![MapPart {
+                kind: PathKind::Indirect,
+                tree: KdTree::balance(photons, &NoObserver),
+                offset: 0,
+            }],
+            emitted: 1,
+            power_scale: 1.0,
+            trace_s: 0.0,
+            build_s: 0.0,
+            hit_emission_cap: false,
+        }
+    }
     use crate::math::{Rng, sample_uniform_sphere};
 
     /// The wedges are 22.5° each: equally many of evenly spread angles fall in every one.
@@ -510,10 +531,7 @@ mod tests {
     /// Photons spread evenly over a disc cover it all; on a half plane, half of it.
     #[test]
     fn covered_fraction_sees_an_edge() {
-        use crate::kdtree::KdTree;
         use crate::observe::NoObserver;
-        use crate::photon::MapKind;
-        use crate::photon::map::MapPart;
         let mut rng = Rng::stream(5, 6, 7);
         let photons: Vec<Photon> = (0..20_000)
             .map(|_| {
@@ -528,19 +546,7 @@ mod tests {
                 )
             })
             .collect();
-        let map = PhotonMap {
-            kind: MapKind::Global,
-            parts: vec![MapPart {
-                kind: PathKind::Indirect,
-                tree: KdTree::balance(photons, &NoObserver),
-                offset: 0,
-            }],
-            emitted: 1,
-            power_scale: 1.0,
-            trace_s: 0.0,
-            build_s: 0.0,
-            hit_emission_cap: false,
-        };
+        let map = map_of(photons);
         for (p, expect) in [(Vec3::ZERO, 1.0), (Vec3::new(1.0, 0.3, 0.0), 0.5)] {
             let q = GatherQuery {
                 p,
@@ -593,10 +599,7 @@ mod tests {
     /// floor's plane, with no help from the corner fix.
     #[test]
     fn the_disc_gather_stays_near_the_tangent_plane() {
-        use crate::kdtree::KdTree;
         use crate::observe::NoObserver;
-        use crate::photon::MapKind;
-        use crate::photon::map::MapPart;
         let mut rng = Rng::stream(9, 9, 9);
         let mut photons = Vec::new();
         for _ in 0..4000 {
@@ -618,19 +621,7 @@ mod tests {
                 1,
             ));
         }
-        let map = PhotonMap {
-            kind: MapKind::Global,
-            parts: vec![MapPart {
-                kind: PathKind::Indirect,
-                tree: KdTree::balance(photons, &NoObserver),
-                offset: 0,
-            }],
-            emitted: 1,
-            power_scale: 1.0,
-            trace_s: 0.0,
-            build_s: 0.0,
-            hit_emission_cap: false,
-        };
+        let map = map_of(photons);
         let q = |shape| GatherQuery {
             p: Vec3::new(0.05, 0.0, 0.0),
             n: Vec3::Z,
