@@ -161,6 +161,12 @@ pub fn run(a: InfoArgs) -> Result<()> {
             "caustic_map": caustic,
             "media": false,
             "volume_data": NO_MEDIA,
+            "gather": s.gather.name(),
+            "boundary_correction": s.boundary_correction,
+            "final_gather": s.final_gather,
+            "sppm_passes": s.sppm_passes,
+            "global_lookup_radius": world.global_radius(),
+            "auto_radius": s.auto_radius,
         },
         "recentred_by": if recentred { Some(shift.to_array()) } else { None },
         "photon_memory_bytes": bytes,
@@ -228,6 +234,26 @@ pub fn run(a: InfoArgs) -> Result<()> {
             format!("built, {} photons", s.caustic_photons)
         } else {
             "not built".into()
+        }
+    );
+    println!(
+        "estimate     k {}, radius {:.4}{}, filter {}, corner fix {}, {} gather{}{}",
+        s.lookup_size,
+        world.global_radius(),
+        if s.auto_radius { " (auto)" } else { "" },
+        s.filter.name(),
+        s.normal_exclusion
+            .map_or("off".to_string(), |c| format!("cos ≥ {c}")),
+        s.gather.name(),
+        if s.boundary_correction {
+            ", boundary correction"
+        } else {
+            ""
+        },
+        match (s.final_gather, s.sppm_passes) {
+            (_, p) if p > 0 => format!(", progressive: {p} SPPM passes (α {:.3})", s.sppm_alpha),
+            (0, _) => String::new(),
+            (n, _) => format!(", final gathering with {n} rays"),
         }
     );
     println!("media        none: {NO_MEDIA}");
