@@ -172,20 +172,24 @@ fn clicking_a_pixel_shows_the_cores_estimate() {
     snapshot(&mut h, "inspector");
 }
 
+/// The largest per-channel difference between the image and the one it is compared with.
+fn compared_max_diff(h: &Harness<'_, PhotonApp>) -> f32 {
+    let (a, b) = h.state().images();
+    let (a, b) = (a.unwrap(), b.expect("the compared image"));
+    a.data
+        .iter()
+        .zip(&b.data)
+        .map(|(x, y)| (*x - *y).abs().max_element())
+        .fold(0.0f32, f32::max)
+}
+
 #[test]
 fn the_corner_fix_before_and_after_differ_and_reuse_the_photons() {
     let mut h = harness();
     wait(&mut h);
     h.get_by_label("before/after: corner fix").click();
     wait(&mut h);
-    let (a, b) = h.state().images();
-    let (a, b) = (a.unwrap(), b.expect("the compared image"));
-    let max_diff = a
-        .data
-        .iter()
-        .zip(&b.data)
-        .map(|(x, y)| (*x - *y).abs().max_element())
-        .fold(0.0f32, f32::max);
+    let max_diff = compared_max_diff(&h);
     assert!(max_diff > 1e-3, "before and after are the same image");
     snapshot(&mut h, "before_after");
     // Flipping the fix itself re-estimates over the same photon maps.
@@ -207,14 +211,7 @@ fn one_click_compares_final_gathering_before_and_after() {
     // The menu opens on final gathering; choosing the radio compares without/with it.
     h.get_by_label("before/after:").click();
     wait(&mut h);
-    let (a, b) = h.state().images();
-    let (a, b) = (a.unwrap(), b.expect("the compared image"));
-    let max_diff = a
-        .data
-        .iter()
-        .zip(&b.data)
-        .map(|(x, y)| (*x - *y).abs().max_element())
-        .fold(0.0f32, f32::max);
+    let max_diff = compared_max_diff(&h);
     assert!(
         max_diff > 1e-3,
         "with and without final gathering are the same image"

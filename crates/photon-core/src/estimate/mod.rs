@@ -547,31 +547,8 @@ mod tests {
             })
             .collect();
         let map = map_of(photons);
-        for (p, expect) in [(Vec3::ZERO, 1.0), (Vec3::new(1.0, 0.3, 0.0), 0.5)] {
-            let q = GatherQuery {
-                p,
-                n: Vec3::Z,
-                wo: Vec3::Z,
-                k: 120,
-                max_d2: 1.0,
-                kind: None,
-                normal_cos: None,
-                filter: FilterKind::None,
-                shape: GatherShape::Sphere,
-                boundary: true,
-            };
-            let mut scratch = NearestPhotons::new(120);
-            gather(&map, &q, &NoObserver, &mut scratch);
-            let f = covered_fraction(&map, &q, &scratch, scratch.gather_r2(1.0));
-            assert!(
-                (f - expect).abs() <= 1.0 / 16.0,
-                "at {p}: {f}, expected {expect}"
-            );
-        }
-        // Just inside the edge (closer than r/2): the disc minus the segment beyond x = 1,
-        // 1 − (acos t − t √(1 − t²)) / π for the edge at t·r.
-        let q = GatherQuery {
-            p: Vec3::new(0.97, 0.3, 0.0),
+        let query_at = |p: Vec3| GatherQuery {
+            p,
             n: Vec3::Z,
             wo: Vec3::Z,
             k: 120,
@@ -582,6 +559,19 @@ mod tests {
             shape: GatherShape::Sphere,
             boundary: true,
         };
+        for (p, expect) in [(Vec3::ZERO, 1.0), (Vec3::new(1.0, 0.3, 0.0), 0.5)] {
+            let q = query_at(p);
+            let mut scratch = NearestPhotons::new(120);
+            gather(&map, &q, &NoObserver, &mut scratch);
+            let f = covered_fraction(&map, &q, &scratch, scratch.gather_r2(1.0));
+            assert!(
+                (f - expect).abs() <= 1.0 / 16.0,
+                "at {p}: {f}, expected {expect}"
+            );
+        }
+        // Just inside the edge (closer than r/2): the disc minus the segment beyond x = 1,
+        // 1 − (acos t − t √(1 − t²)) / π for the edge at t·r.
+        let q = query_at(Vec3::new(0.97, 0.3, 0.0));
         let mut scratch = NearestPhotons::new(120);
         gather(&map, &q, &NoObserver, &mut scratch);
         let r2 = scratch.gather_r2(1.0);
