@@ -8,15 +8,25 @@ cd "$(dirname "$0")/.."
 fig=book/src/figures
 photon() { cargo run --release --quiet -- "$@"; }
 
-# The corner fix: every filter, corner-fix and boundary-correction combination, and the disc.
-photon sweep scenes/corner.xml --reference tests/data/refs/corner.exr \
-    -o "$fig/quality-corner.csv" --table "$fig/quality-corner.md" --corner-mask 0.3 \
-    --photons 200000 --k 200 --spp 16 --filter none,cone,gaussian \
-    --normal-exclusion off,0.9 --gather sphere,disc --boundary-correction off,on > /dev/null
-for v in "none off off" "none 0.9 off" "none 0.9 on"; do
+# The corner fix on scenes/corner.xml at k = 200 (the scene's own: the map's noise dominates) and
+# k = 800 (the corner bias dominates): every filter, corner-fix and boundary-correction
+# combination; then the disc gather, the normal threshold, and the Cornell box.
+corner() { photon sweep "$1" --reference "$2" -o "$fig/$3.csv" --table "$fig/$3.md" \
+    --corner-mask 0.3 --spp 16 "${@:4}" > /dev/null; }
+corner scenes/corner.xml tests/data/refs/corner.exr quality-corner --photons 200000 --k 200,800 \
+    --filter none,cone,gaussian --normal-exclusion off,0.9 --boundary-correction off,on
+corner scenes/corner.xml tests/data/refs/corner.exr quality-corner-disc --photons 200000 --k 800 \
+    --filter none --normal-exclusion off,0.9 --gather sphere,disc --boundary-correction off,on
+corner scenes/corner.xml tests/data/refs/corner.exr quality-corner-threshold --photons 200000 \
+    --k 800 --filter cone --normal-exclusion off,0.1,0.5,0.9,0.99 --boundary-correction on
+corner scenes/cornell-box.xml tests/data/refs/cornell-box.exr quality-corner-cornell \
+    --photons 200000 --k 800 --filter none,cone --normal-exclusion off,0.9 \
+    --boundary-correction off,on
+# Before and after: indirect light only, k = 800.
+for v in "naive none off off" "fix-only none 0.9 off" "full-fix cone 0.9 on"; do
     set -- $v
-    photon render scenes/corner.xml --component indirect --filter "$1" --normal-exclusion "$2" \
-        --boundary-correction "$3" -o "$fig/quality-corner-$1-$2-$3.png" 2> /dev/null
+    photon render scenes/corner.xml --component indirect --k 800 --filter "$2" \
+        --normal-exclusion "$3" --boundary-correction "$4" -o "$fig/quality-corner-$1.png" 2> /dev/null
 done
 
 # Final gathering on the Cornell box: the global map's blotches against the gather's cost.

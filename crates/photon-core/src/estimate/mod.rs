@@ -201,27 +201,26 @@ fn radiance_of_gathered(
 }
 
 /// Angular sectors of the boundary correction.
-const SECTORS: usize = 16;
+const SECTORS: usize = 32;
 
-/// Which of the 16 wedges of 22.5° around the origin `(x, y)` lies in, by comparisons only (an
-/// `atan2` per photon made the estimate 60 % slower): the quadrant from the signs, then the
-/// wedge within it from `tan 22.5°`, 1 and `tan 67.5°`. Wedges are numbered in no angular
-/// order, which coverage does not need.
+/// Which of the 32 wedges of 11.25° around the origin `(x, y)` lies in, by comparisons only (an
+/// `atan2` per photon made the estimate 60 % slower): the quadrant from the signs, the octant
+/// from |x| against |y|, then the wedge within it from the tangents of 11.25°, 22.5° and
+/// 33.75°. Wedges are numbered in no angular order, which coverage does not need.
 #[inline]
 fn sector(x: f32, y: f32) -> usize {
-    const T: f32 = 0.414_213_57; // tan 22.5°
+    const T1: f32 = 0.198_912_37; // tan 11.25°
+    const T2: f32 = 0.414_213_57; // tan 22.5°
+    const T3: f32 = 0.668_178_6; // tan 33.75°
     let quadrant = (usize::from(x < 0.0) << 1) | usize::from(y < 0.0);
     let (ax, ay) = (x.abs(), y.abs());
-    let wedge = if ay < T * ax {
-        0
-    } else if ay < ax {
-        1
-    } else if ax > T * ay {
-        2
+    let (octant, lo, hi) = if ay <= ax { (0, ay, ax) } else { (1, ax, ay) };
+    let wedge = if lo < T2 * hi {
+        usize::from(lo >= T1 * hi)
     } else {
-        3
+        2 + usize::from(lo >= T3 * hi)
     };
-    quadrant * 4 + wedge
+    (quadrant * 2 + octant) * 4 + wedge
 }
 
 /// The fraction of the gather disc the found photons cover, for the boundary correction.
@@ -229,14 +228,18 @@ fn sector(x: f32, y: f32) -> usize {
 /// Near a free edge (a table's rim) or, with the corner fix, a concave edge (the photons on
 /// the other wall excluded) part of the disc of radius r holds no surface, and dividing by the
 /// whole πr² darkens the estimate: a point on an edge gets half its radiance. The photons found
-/// show where the surface is: the disc is split into 16 wedges around the point (in the tangent
-/// plane). A wedge with a photon in its outer part (beyond r/2) counts as covered: with k
-/// photons spread evenly each wedge's outer part holds 3k/64 of them on average (5.6 for
-/// k = 120), so an open surface is almost never short of a wedge (e^−5.6 ≈ 0.4 % each). A wedge
-/// without one is cut by an edge nearer than r/2 and counts for the part its photons reach:
-/// the farthest of its n photons at ρ estimates the reach as ρ² (n + 1) / n (the largest of n
-/// points uniform over a wedge of radius R lies at R² n / (n + 1) on average), so a point just
-/// inside an edge is not taken for one beyond it.
+/// show where the surface is: the disc is split into 32 wedges of 11.25° around the point (in
+/// the tangent plane), and each wedge counts for the part of it its photons reach. Photons
+/// spread evenly over a wedge of radius R have ρ² uniform in [0, R²], and the farthest of n lies
+/// at R² n / (n + 1) on average, so ρ²_max (n + 1) / n estimates R² without bias; the k-th
+/// photon, which sets r and so lies at r by construction, is left out. Measured on an evenly
+/// covered plane (k = 200; `coverage_follows_edges_and_corners`): within 2 % of the exact area
+/// from an edge's line to beyond r and 5 % near a right-angled corner, except within r/10 of its
+/// apex (14 % over: the two wedges the edges cut there count whole); 16 wedges that counted
+/// any wedge with a photon beyond r/2 as whole were 15–40 % off between r/2 and r. Whole wedges are
+/// not capped at 1, so an open surface averages 1: capping made interiors 3 % bright. With a
+/// filter each wedge counts for its share of the filter's weight ([`filter::weight_within`]),
+/// not of the area: the photons the filter favours sit near the point.
 pub fn covered_fraction(
     map: &PhotonMap,
     q: &GatherQuery,
@@ -244,31 +247,39 @@ pub fn covered_fraction(
     r2: f32,
 ) -> f32 {
     let frame = Frame::from_normal(q.n);
-    let mut outer = [false; SECTORS];
     let mut count = [0u32; SECTORS];
     let mut far = [0f32; SECTORS];
+    let mut off_plane = [false; SECTORS];
+    let full = scratch.is_full();
+    let mut skipped = false;
     for found in &scratch.found_unsorted {
+        if full && !skipped && found.d2 >= r2 {
+            skipped = true;
+            continue;
+        }
         let d = frame.to_local(map.photon(found.index).pos() - q.p);
         let i = sector(d.x, d.y);
-        if found.d2 * 4.0 >= r2 {
-            outer[i] = true;
-        }
         count[i] += 1;
         far[i] = far[i].max(d.x * d.x + d.y * d.y);
+        // A photon well off the tangent plane (on the other wall of a corner, when the corner
+        // fix does not exclude it) lies on surface the disc does not picture: its wedge counts
+        // whole, so without the corner fix a corner keeps the plain sphere's estimate.
+        off_plane[i] |= d.z * d.z * 16.0 > r2;
     }
     let mut covered = 0.0f32;
     for i in 0..SECTORS {
-        covered += if outer[i] {
+        covered += if off_plane[i] {
             1.0
         } else if count[i] > 0 {
             let n = count[i] as f32;
-            (far[i] * (n + 1.0) / (n * r2)).min(1.0)
+            filter::weight_within(q.filter, far[i] * (n + 1.0) / (n * r2))
         } else {
             0.0
         };
     }
-    // An estimate always has at least its own photons' wedge.
-    (covered / SECTORS as f32).max(1.0 / SECTORS as f32)
+    // An estimate always has at least its own photons' wedge; a disc never more than twice
+    // over (photons off the tangent plane of a curved surface may project beyond r).
+    (covered / SECTORS as f32).clamp(1.0 / SECTORS as f32, 2.0)
 }
 
 /// One gathered photon's term in an estimate.
@@ -495,7 +506,7 @@ mod tests {
     use super::*;
 
     /// A global map of indirect photons, each of power scale 1.
-    fn map_of(photons: Vec<Photon>) -> PhotonMap {
+    pub(super) fn map_of(photons: Vec<Photon>) -> PhotonMap {
         use crate::kdtree::KdTree;
         use crate::observe::NoObserver;
         use crate::photon::MapKind;
@@ -516,7 +527,7 @@ mod tests {
     }
     use crate::math::{Rng, sample_uniform_sphere};
 
-    /// The wedges are 22.5° each: equally many of evenly spread angles fall in every one.
+    /// The wedges are 11.25° each: equally many of evenly spread angles fall in every one.
     #[test]
     fn sectors_are_equal_wedges() {
         let mut count = [0usize; SECTORS];
@@ -528,61 +539,93 @@ mod tests {
         assert!(count.iter().all(|c| *c == n / SECTORS), "{count:?}");
     }
 
-    /// Photons spread evenly over a disc cover it all; on a half plane, half of it.
+    /// The covered fraction against the exact area of the disc on the surface, averaged over
+    /// points at each distance from a straight edge and from a right-angled corner, with
+    /// photons spread evenly (k = 200). The old 16-wedge rule (a wedge with any photon beyond
+    /// r/2 counted whole) was 15–40 % off between r/2 and r from an edge or corner; this must
+    /// stay within 3 % near an edge and 6 % near a corner (15 % at its apex, see the bound),
+    /// and at 1 (± 1.5 %) in the open.
     #[test]
-    fn covered_fraction_sees_an_edge() {
+    fn coverage_follows_edges_and_corners() {
         use crate::observe::NoObserver;
+        const DENSITY: f32 = 25_000.0;
+        const K: usize = 200;
         let mut rng = Rng::stream(5, 6, 7);
-        let photons: Vec<Photon> = (0..20_000)
-            .map(|_| {
-                let (x, y) = (rng.next_f32() * 2.0 - 1.0, rng.next_f32() * 2.0 - 1.0);
-                Photon::new(
-                    Vec3::new(x, y, 0.0),
-                    Rgb::ONE,
-                    Vec3::Z,
-                    Vec3::Z,
-                    PathKind::Indirect,
-                    1,
-                )
-            })
-            .collect();
-        let map = map_of(photons);
-        let query_at = |p: Vec3| GatherQuery {
-            p,
-            n: Vec3::Z,
-            wo: Vec3::Z,
-            k: 120,
-            max_d2: 1.0,
-            kind: None,
-            normal_cos: None,
-            filter: FilterKind::None,
-            shape: GatherShape::Sphere,
-            boundary: true,
+        // The surface: x < 0 (an edge along y), and for the corner also y < 0.
+        let plane = |corner: bool, rng: &mut Rng| -> PhotonMap {
+            let n = (DENSITY * 16.0) as usize;
+            let photons = (0..n)
+                .map(|_| Vec3::new(rng.next_f32() * 4.0 - 4.0, rng.next_f32() * 4.0 - 2.0, 0.0))
+                .filter(|p| !corner || p.y < 0.0)
+                .map(|p| Photon::new(p, Rgb::ONE, Vec3::Z, Vec3::Z, PathKind::Indirect, 1))
+                .collect();
+            map_of(photons)
         };
-        for (p, expect) in [(Vec3::ZERO, 1.0), (Vec3::new(1.0, 0.3, 0.0), 0.5)] {
-            let q = query_at(p);
-            let mut scratch = NearestPhotons::new(120);
-            gather(&map, &q, &NoObserver, &mut scratch);
-            let f = covered_fraction(&map, &q, &scratch, scratch.gather_r2(1.0));
-            assert!(
-                (f - expect).abs() <= 1.0 / 16.0,
-                "at {p}: {f}, expected {expect}"
-            );
+        // The exact fraction of the disc of radius r around (px, py) on the surface, by a grid.
+        let exact = |corner: bool, px: f32, py: f32, r: f32| -> f32 {
+            let (mut inside, mut total) = (0u32, 0u32);
+            for ix in 0..200 {
+                for iy in 0..200 {
+                    let (dx, dy) = (
+                        (ix as f32 + 0.5) / 100.0 - 1.0,
+                        (iy as f32 + 0.5) / 100.0 - 1.0,
+                    );
+                    if dx * dx + dy * dy < 1.0 {
+                        total += 1;
+                        let (x, y) = (px + dx * r, py + dy * r);
+                        inside += u32::from(x < 0.0 && (!corner || y < 0.0));
+                    }
+                }
+            }
+            inside as f32 / total as f32
+        };
+        let r_open = (K as f32 / (PI * DENSITY)).sqrt();
+        for corner in [false, true] {
+            let map = plane(corner, &mut rng);
+            for t in [0.0f32, 0.25, 0.5, 0.75, 1.0, 2.0] {
+                let (mut got, mut want) = (0.0, 0.0);
+                for j in 0..24 {
+                    // Along the edge, or on the corner's diagonal, spread over 0.1 r.
+                    let (px, py) = if corner {
+                        let d = (t + j as f32 / 240.0) * r_open;
+                        (-d, -d)
+                    } else {
+                        (-t * r_open, -1.0 + j as f32 * 0.08)
+                    };
+                    let q = GatherQuery {
+                        p: Vec3::new(px, py, 0.0),
+                        n: Vec3::Z,
+                        wo: Vec3::Z,
+                        k: K,
+                        max_d2: 1.0,
+                        kind: None,
+                        normal_cos: None,
+                        filter: FilterKind::None,
+                        shape: GatherShape::Sphere,
+                        boundary: true,
+                    };
+                    let mut scratch = NearestPhotons::new(K);
+                    gather(&map, &q, &NoObserver, &mut scratch);
+                    let r2 = scratch.gather_r2(1.0);
+                    got += covered_fraction(&map, &q, &scratch, r2);
+                    want += exact(corner, px, py, r2.sqrt());
+                }
+                let ratio = got / want;
+                // At a corner's apex the two wedges the edges cut near the point count whole: 14 %.
+                let bound = match (corner, t) {
+                    (_, 2.0) => 0.015,
+                    (true, 0.0) => 0.15,
+                    (true, _) => 0.06,
+                    (false, _) => 0.03,
+                };
+                assert!(
+                    (ratio - 1.0).abs() <= bound,
+                    "corner {corner}, {t} r from the edge: covered {:.3}, exact {:.3}",
+                    got / 24.0,
+                    want / 24.0
+                );
+            }
         }
-        // Just inside the edge (closer than r/2): the disc minus the segment beyond x = 1,
-        // 1 − (acos t − t √(1 − t²)) / π for the edge at t·r.
-        let q = query_at(Vec3::new(0.97, 0.3, 0.0));
-        let mut scratch = NearestPhotons::new(120);
-        gather(&map, &q, &NoObserver, &mut scratch);
-        let r2 = scratch.gather_r2(1.0);
-        let t = 0.03 / r2.sqrt();
-        assert!(t < 0.5, "the edge is within r/2: t = {t}");
-        let expect = 1.0 - (t.acos() - t * (1.0 - t * t).sqrt()) / PI;
-        let f = covered_fraction(&map, &q, &scratch, r2);
-        assert!(
-            (f - expect).abs() < 0.08,
-            "near the edge: {f}, expected {expect}"
-        );
     }
 
     /// In a corner the sphere reaches photons on the wall; the disc keeps to within r/5 of the
