@@ -128,5 +128,5 @@ fn the_boundary_correction_removes_the_free_edge_darkening() {
         (on - 1.0).abs() < (off - 1.0).abs(),
         "plain {off}, corrected {on}"
     );
-    assert!((on - 1.0).abs() < 0.03, "corrected rim {on}");
+    assert!((on - 1.0).abs() < 0.015, "corrected rim {on}");
 }

@@ -22,6 +22,7 @@ corner scenes/corner.xml tests/data/refs/corner.exr quality-corner-threshold --p
 corner scenes/cornell-box.xml tests/data/refs/cornell-box.exr quality-corner-cornell \
     --photons 200000 --k 800 --filter none,cone --normal-exclusion off,0.9 \
     --boundary-correction off,on
+rm -f "$fig"/quality-corner-{disc,threshold}.corners.png  # the same mask again
 # Before and after: indirect light only, k = 800.
 for v in "naive none off off" "fix-only none 0.9 off" "full-fix cone 0.9 on"; do
     set -- $v

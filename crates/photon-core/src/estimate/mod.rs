@@ -580,6 +580,7 @@ mod tests {
             inside as f32 / total as f32
         };
         let r_open = (K as f32 / (PI * DENSITY)).sqrt();
+        let (mut wedge_error, mut hull_error) = (0.0f32, 0.0f32);
         for corner in [false, true] {
             let map = plane(corner, &mut rng);
             for t in [0.0f32, 0.25, 0.5, 0.75, 1.0, 2.0] {
@@ -607,8 +608,14 @@ mod tests {
                     let mut scratch = NearestPhotons::new(K);
                     gather(&map, &q, &NoObserver, &mut scratch);
                     let r2 = scratch.gather_r2(1.0);
-                    got += covered_fraction(&map, &q, &scratch, r2);
-                    want += exact(corner, px, py, r2.sqrt());
+                    let (c, e) = (
+                        covered_fraction(&map, &q, &scratch, r2),
+                        exact(corner, px, py, r2.sqrt()),
+                    );
+                    got += c;
+                    want += e;
+                    wedge_error += (c / e - 1.0).abs();
+                    hull_error += (hull_fraction(&map, &q, &scratch, r2) / e - 1.0).abs();
                 }
                 let ratio = got / want;
                 // At a corner's apex the two wedges the edges cut near the point count whole: 14 %.
@@ -626,6 +633,58 @@ mod tests {
                 );
             }
         }
+        // Jensen's other suggestion, the convex hull of the photons, misses the rim between
+        // the outermost photons (9 % of an open disc at k = 200) and cannot see a concave cut.
+        let points = 2.0 * 6.0 * 24.0;
+        let (wedge_error, hull_error) = (wedge_error / points, hull_error / points);
+        println!("mean |error|: wedges {wedge_error:.3}, convex hull {hull_error:.3}");
+        assert!(
+            wedge_error < 0.5 * hull_error,
+            "{wedge_error} vs {hull_error}"
+        );
+    }
+
+    /// The area of the convex hull of the found photons (in the tangent plane) over πr².
+    fn hull_fraction(map: &PhotonMap, q: &GatherQuery, scratch: &NearestPhotons, r2: f32) -> f32 {
+        let frame = Frame::from_normal(q.n);
+        let mut pts: Vec<(f32, f32)> = scratch
+            .found_unsorted
+            .iter()
+            .map(|f| {
+                let d = frame.to_local(map.photon(f.index).pos() - q.p);
+                (d.x, d.y)
+            })
+            .collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let cross = |o: (f32, f32), a: (f32, f32), b: (f32, f32)| {
+            (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+        };
+        // Andrew's monotone chain: the lower hull left to right, then the upper back.
+        let mut hull: Vec<(f32, f32)> = Vec::new();
+        for pass in [true, false] {
+            let start = hull.len();
+            let ordered: Vec<_> = if pass {
+                pts.clone()
+            } else {
+                pts.iter().rev().copied().collect()
+            };
+            for p in ordered {
+                while hull.len() >= start + 2
+                    && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+                {
+                    hull.pop();
+                }
+                hull.push(p);
+            }
+            hull.pop();
+        }
+        let area: f32 = (0..hull.len())
+            .map(|i| {
+                let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
+                a.0 * b.1 - b.0 * a.1
+            })
+            .sum();
+        0.5 * area / (PI * r2)
     }
 
     /// In a corner the sphere reaches photons on the wall; the disc keeps to within r/5 of the
