@@ -130,3 +130,71 @@ fn the_boundary_correction_removes_the_free_edge_darkening() {
     );
     assert!((on - 1.0).abs() < 0.015, "corrected rim {on}");
 }
+
+/// The corner fix measured as the book does (`tools/quality_figures.sh`), smaller: on
+/// scenes/corner.xml with wide gather spheres (k = 800), the cone filter, the corner fix and
+/// the boundary correction together must at least halve the error on the pixels within 0.3
+/// of a concave edge against no filter and no fix, at the same photon count; the corner fix
+/// without the boundary correction must be worse than nothing (the dark edges).
+#[test]
+fn the_full_corner_fix_halves_the_corner_error() {
+    use photon_core::image::Image;
+    use photon_core::render::mask::corner_mask;
+    use photon_core::scene::FilterKind;
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let d = [("res".to_string(), "64".to_string())];
+    let base = photon_scene::load_file(&root.join("scenes/corner.xml"), &d).unwrap();
+    // The 256² Mitsuba reference, averaged over 4 × 4 blocks: the 64² film's pixels.
+    let full = Image::read(&root.join("tests/data/refs/corner.exr")).unwrap();
+    let reference: Vec<[f32; 3]> = (0..64 * 64)
+        .map(|i| {
+            let (x, y) = (i % 64, i / 64);
+            let mut s = [0f32; 3];
+            for dy in 0..4 {
+                for dx in 0..4 {
+                    let p = full.data[(y * 4 + dy) * 256 + x * 4 + dx];
+                    for c in 0..3 {
+                        s[c] += p[c] / 16.0;
+                    }
+                }
+            }
+            s
+        })
+        .collect();
+    let world = World::new(base.clone());
+    let mask = corner_mask(&world, 64, 64, 0.3);
+    assert!(mask.iter().filter(|m| **m).count() > 400);
+    let opts = RenderOptions {
+        width: 64,
+        height: 64,
+        spp: 16,
+        component: Component::All,
+    };
+    let corner_error = |filter: FilterKind, fix: Option<f32>, boundary: bool| {
+        let mut s = base.clone();
+        s.settings.lookup_size = 800;
+        s.settings.filter = filter;
+        s.settings.normal_exclusion = fix;
+        s.settings.boundary_correction = boundary;
+        let (img, st) = render(&World::new(s), &opts, &NoObserver, &NoProgress);
+        assert_eq!(st.nan_count, 0);
+        let (mut e, mut n) = (0.0f64, 0usize);
+        for (i, _) in mask.iter().enumerate().filter(|(_, m)| **m) {
+            for c in 0..3 {
+                let (a, b) = (img.data[i][c] as f64, reference[i][c] as f64);
+                e += (a - b) * (a - b) / (b * b + 0.01);
+            }
+            n += 3;
+        }
+        e / n as f64
+    };
+    let naive = corner_error(FilterKind::None, None, false);
+    let fix_only = corner_error(FilterKind::None, Some(0.9), false);
+    let full_fix = corner_error(FilterKind::Cone { k: 1.1 }, Some(0.9), true);
+    println!(
+        "corner relMSE: naive {naive:.5}, corner fix alone {fix_only:.5}, full fix {full_fix:.5} ({:.2}x)",
+        naive / full_fix
+    );
+    assert!(full_fix * 2.0 <= naive, "{full_fix} vs {naive}");
+    assert!(fix_only > naive, "{fix_only} vs {naive}");
+}
