@@ -31,6 +31,9 @@ pub enum Compare {
 /// The image-quality remedies a before/after comparison can flip with one click.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Remedy {
+    /// Nothing ↔ the full corner fix: the cone filter, the corner fix (cos ≥ 0.9) and the
+    /// boundary correction together, the book's corner table's headline comparison.
+    FullCornerFix,
     /// No filter ↔ the cone filter.
     Filter,
     /// Sphere ↔ disc gather.
@@ -47,7 +50,8 @@ pub enum Remedy {
 
 impl Remedy {
     /// Every remedy, in the menu's order.
-    pub const ALL: [Remedy; 6] = [
+    pub const ALL: [Remedy; 7] = [
+        Remedy::FullCornerFix,
         Remedy::Filter,
         Remedy::Disc,
         Remedy::Boundary,
@@ -59,6 +63,7 @@ impl Remedy {
     /// The remedy a demo's `compare KEY` names (see `demo::REMEDIES`).
     pub fn from_key(key: &str) -> Option<Remedy> {
         Some(match key {
+            "full-corner-fix" => Remedy::FullCornerFix,
             "cone-filter" => Remedy::Filter,
             "disc" => Remedy::Disc,
             "boundary-correction" => Remedy::Boundary,
@@ -72,6 +77,7 @@ impl Remedy {
     /// The menu entry.
     pub fn name(self) -> &'static str {
         match self {
+            Remedy::FullCornerFix => "full corner fix (filter, exclusion, boundary)",
             Remedy::Filter => "cone filter",
             Remedy::Disc => "disc gather",
             Remedy::Boundary => "boundary correction",
@@ -84,6 +90,11 @@ impl Remedy {
     /// Whether `s` has this remedy on.
     pub fn is_on(self, s: &PhotonSettings) -> bool {
         match self {
+            Remedy::FullCornerFix => {
+                s.filter != FilterKind::None
+                    && s.normal_exclusion.is_some()
+                    && s.boundary_correction
+            }
             Remedy::Filter => s.filter != FilterKind::None,
             Remedy::Disc => s.gather == GatherShape::Disc,
             Remedy::Boundary => s.boundary_correction,
@@ -98,6 +109,13 @@ impl Remedy {
         let mut f = s.clone();
         let on = self.is_on(s);
         match self {
+            Remedy::FullCornerFix => {
+                (f.filter, f.normal_exclusion, f.boundary_correction) = if on {
+                    (FilterKind::None, None, false)
+                } else {
+                    (FilterKind::Cone { k: 1.1 }, Some(0.9), true)
+                }
+            }
             Remedy::Filter => {
                 f.filter = if on {
                     FilterKind::None
@@ -1756,5 +1774,33 @@ impl eframe::App for PhotonApp {
     /// (the settings are a few hundred bytes).
     fn auto_save_interval(&self) -> std::time::Duration {
         std::time::Duration::from_secs(2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every remedy flips its own setting and back, and its demo key names it.
+    #[test]
+    fn remedies_flip_and_flip_back() {
+        let plain = PhotonSettings {
+            filter: FilterKind::None,
+            normal_exclusion: None,
+            boundary_correction: false,
+            ..PhotonSettings::default()
+        };
+        for r in Remedy::ALL {
+            let on = r.flipped(&plain);
+            assert!(!r.is_on(&plain) && r.is_on(&on), "{}", r.name());
+            assert!(!r.is_on(&r.flipped(&on)), "{}", r.name());
+        }
+        let full = Remedy::FullCornerFix.flipped(&plain);
+        assert_eq!(full.filter, FilterKind::Cone { k: 1.1 });
+        assert_eq!(full.normal_exclusion, Some(0.9));
+        assert!(full.boundary_correction);
+        for key in crate::demo::REMEDIES.split(", ") {
+            assert!(Remedy::from_key(key).is_some(), "{key}");
+        }
     }
 }

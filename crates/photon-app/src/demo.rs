@@ -73,7 +73,7 @@ pub struct Demo {
 
 /// The remedies `compare` accepts besides `corner-fix` (the app's before/after menu).
 pub const REMEDIES: &str =
-    "cone-filter, disc, boundary-correction, final-gather, sppm, auto-radius";
+    "full-corner-fix, cone-filter, disc, boundary-correction, final-gather, sppm, auto-radius";
 
 const SETTINGS: &str = "normal_exclusion, k, radius, filter, gather, boundary_correction, final_gather, photons, caustic_photons, spp";
 

@@ -40,15 +40,22 @@ fn harness() -> Harness<'static, PhotonApp> {
 fn wait(h: &mut Harness<'_, PhotonApp>) {
     let t0 = Instant::now();
     h.step();
-    while !h.state().is_idle() {
-        assert!(
-            t0.elapsed() < Duration::from_secs(300),
-            "render did not finish"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        h.step();
+    // A click's effect (a demo slide, a restart) may only start a render a frame or two
+    // later, after the first idle check: run the frames and look again until it stays idle.
+    loop {
+        while !h.state().is_idle() {
+            assert!(
+                t0.elapsed() < Duration::from_secs(300),
+                "render did not finish"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+            h.step();
+        }
+        h.run();
+        if h.state().is_idle() {
+            break;
+        }
     }
-    h.run();
 }
 
 fn click_at(h: &mut Harness<'_, PhotonApp>, pos: egui::Pos2) {
@@ -459,7 +466,7 @@ fn the_corner_demo_walks_from_the_artefact_to_the_fix() {
     s.settings.global_photons = 50_000;
     s.spp = 2;
     wait(&mut h);
-    assert_eq!(h.state_mut().demo_slide(), Some((0, 7)));
+    assert_eq!(h.state_mut().demo_slide(), Some((0, 8)));
     let fix = |h: &mut Harness<'_, PhotonApp>| {
         h.state_mut().scene_mut().unwrap().settings.normal_exclusion
     };
@@ -487,7 +494,7 @@ fn the_corner_demo_walks_from_the_artefact_to_the_fix() {
         h.get_by_label("next >").click();
         wait(&mut h);
     }
-    assert_eq!(h.state_mut().demo_slide(), Some((3, 7)));
+    assert_eq!(h.state_mut().demo_slide(), Some((3, 8)));
     assert_eq!(fix(&mut h), Some(0.9));
     let ins = h.state().inspection().unwrap().clone();
     let global = ins
@@ -505,13 +512,21 @@ fn the_corner_demo_walks_from_the_artefact_to_the_fix() {
     let (a, b) = h.state().images();
     assert_ne!(a.unwrap().data, b.unwrap().data);
     snapshot(&mut h, "demo_before_after");
-    // The last slides compare the boundary correction, then final gathering, one click each.
+    // The last slides compare the boundary correction, the full corner fix at k = 800, then
+    // final gathering, one click each.
     h.get_by_label("next >").click();
     wait(&mut h);
     assert_eq!(
         h.state().compare(),
         photon_app::Compare::Remedy(photon_app::Remedy::Boundary)
     );
+    h.get_by_label("next >").click();
+    wait(&mut h);
+    assert_eq!(
+        h.state().compare(),
+        photon_app::Compare::Remedy(photon_app::Remedy::FullCornerFix)
+    );
+    assert_eq!(h.state_mut().scene_mut().unwrap().settings.lookup_size, 800);
     h.get_by_label("next >").click();
     wait(&mut h);
     assert_eq!(
