@@ -180,8 +180,8 @@ fn the_full_corner_fix_halves_the_corner_error() {
         assert_eq!(st.nan_count, 0);
         let (mut e, mut n) = (0.0f64, 0usize);
         for (i, _) in mask.iter().enumerate().filter(|(_, m)| **m) {
-            for c in 0..3 {
-                let (a, b) = (img.data[i][c] as f64, reference[i][c] as f64);
+            for (c, &b) in reference[i].iter().enumerate() {
+                let (a, b) = (img.data[i][c] as f64, b as f64);
                 e += (a - b) * (a - b) / (b * b + 0.01);
             }
             n += 3;
