@@ -60,6 +60,8 @@ fn bench(c: &mut Criterion) {
         geometry: ShapeGeometry::Mesh(mesh),
         bsdf: 0,
         emission: None,
+        interior: None,
+        exterior: None,
     });
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)

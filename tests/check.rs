@@ -35,6 +35,8 @@ fn every_scene_matches_its_reference_within_its_tolerance() {
             "cornell-glass",
             "corner",
             "phong",
+            "smoke-cornell",
+            "volume-caustic",
             "point-spot"
         ]
     );
@@ -50,7 +52,7 @@ fn every_scene_matches_its_reference_within_its_tolerance() {
     }
     assert_eq!(v["failed"], 0);
     let x = std::fs::read_to_string(&junit).unwrap();
-    assert!(x.contains("tests=\"5\" failures=\"0\""), "{x}");
+    assert!(x.contains("tests=\"7\" failures=\"0\""), "{x}");
 }
 
 #[test]

@@ -105,3 +105,40 @@ fn image_quality_modes_are_deterministic() {
         assert!(a == b, "{extra:?}: images differ between 1 and 2 threads");
     }
 }
+
+/// Media too: free flights, volume photons and ray marching are drawn from the same
+/// per-path and per-pixel streams, so both media scenes (haze with an area light; a spot
+/// through glass, with a volume caustic map) are bit-identical for 1 and 2 threads, for the
+/// photon mapper and the path tracer.
+#[test]
+fn media_scenes_are_deterministic() {
+    let d = tmp("det-media");
+    for scene in ["scenes/smoke-cornell.xml", "scenes/volume-caustic.xml"] {
+        for command in ["render", "reference"] {
+            let run = |name: &str, threads: &str| {
+                let out = d.join(name);
+                let mut args = vec![
+                    command,
+                    scene,
+                    "-o",
+                    s(&out),
+                    "--size",
+                    "32x32",
+                    "--spp",
+                    "2",
+                    "--threads",
+                    threads,
+                ];
+                if command == "render" {
+                    args.extend(["--photons", "20000", "--caustic-photons", "20000"]);
+                }
+                photon_ok(&args);
+                std::fs::read(out).unwrap()
+            };
+            assert!(
+                run("a.exr", "1") == run("b.exr", "2"),
+                "{command} {scene} differs between thread counts"
+            );
+        }
+    }
+}

@@ -13,19 +13,29 @@ use common::*;
 use photon_core::image::{Image, rel_mse};
 
 fn check(file: &str, name: &str, spp: u32) {
+    check_at(file, name, spp, None);
+}
+
+/// [`check`] at an image size other than the scene's (its reference's size).
+fn check_at(file: &str, name: &str, spp: u32, size: Option<&str>) {
     let d = tmp(&format!("pt-{name}"));
     let render = |seed: u64| {
         let out = d.join(format!("{name}-{seed}.exr"));
-        let v = photon_json(&[
+        let (spp, seed) = (spp.to_string(), seed.to_string());
+        let mut args = vec![
             "reference",
             file,
             "-o",
             s(&out),
             "--spp",
-            &spp.to_string(),
+            &spp,
             "--seed",
-            &seed.to_string(),
-        ]);
+            &seed,
+        ];
+        if let Some(size) = size {
+            args.extend(["--size", size]);
+        }
+        let v = photon_json(&args);
         assert_eq!(v["nan_count"], 0, "{name}: NaN/Inf samples");
         Image::read(&out).unwrap()
     };
@@ -71,4 +81,27 @@ fn path_tracer_matches_mitsuba_in_the_corner_scene() {
 #[test]
 fn path_tracer_matches_mitsuba_with_point_and_spot_lights() {
     check("tests/data/scenes/point-spot.xml", "point-spot", 64);
+}
+
+/// Media: the Cornell box in haze (an area light, Henyey–Greenstein scattering) and a spot
+/// light through glass into haze (isotropic; neither path tracer can see the spot's caustics,
+/// so both leave them out alike), against Mitsuba 3's `volpath` at 16384 spp, 128².
+#[test]
+fn path_tracer_matches_mitsuba_volpath_in_haze() {
+    check_at(
+        "scenes/smoke-cornell.xml",
+        "smoke-cornell",
+        64,
+        Some("128x128"),
+    );
+}
+
+#[test]
+fn path_tracer_matches_mitsuba_volpath_with_a_spot_through_glass() {
+    check_at(
+        "scenes/volume-caustic.xml",
+        "volume-caustic",
+        256,
+        Some("128x128"),
+    );
 }

@@ -12,8 +12,9 @@ def set_variant():
         mi.set_variant('scalar_rgb'); return 'scalar_rgb'
 
 
-def load_without_integrator(scene_fn):
-    """The scene, loaded beside its file (relative mesh paths resolve), minus its integrator."""
+def load_without_integrator(scene_fn, **defaults):
+    """The scene, loaded beside its file (relative mesh paths resolve), minus its integrator;
+    `defaults` override the file's <default> values (e.g. res=128)."""
     text = open(scene_fn).read()
     text, n = re.subn(r'<integrator\b[^>]*?/>', '', text, count=1)
     if not n:
@@ -22,6 +23,6 @@ def load_without_integrator(scene_fn):
                                      delete=False) as f:
         f.write(text); tmp = f.name
     try:
-        return mi.load_file(tmp)
+        return mi.load_file(tmp, **{k: str(v) for k, v in defaults.items()})
     finally:
         os.unlink(tmp)

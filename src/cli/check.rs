@@ -7,6 +7,7 @@
 //! relmse = 0.012        # largest relMSE against the reference
 //! mean_ratio = 0.02     # largest |mean luminance ratio − 1|
 //! spp = 16              # optional: samples per pixel (default: the scene's)
+//! res = 128             # optional: the scene's `res` default (image size) for the check
 //! reference = NAME.exr  # optional: the reference's file name in --references
 //! ```
 //!
@@ -57,6 +58,7 @@ struct Tolerance {
     relmse: f64,
     mean_ratio: f64,
     spp: Option<u32>,
+    res: Option<u32>,
     reference: Option<String>,
 }
 
@@ -72,6 +74,7 @@ fn read_tolerance(path: &Path) -> Result<Tolerance> {
         relmse: f64::NAN,
         mean_ratio: f64::NAN,
         spp: None,
+        res: None,
         reference: None,
     };
     for (i, raw) in text.lines().enumerate() {
@@ -106,9 +109,17 @@ fn read_tolerance(path: &Path) -> Result<Tolerance> {
                         .with_context(|| format!("{}: spp '{v}' must be 1 to 65536", at(vcol)))?,
                 )
             }
+            "res" => {
+                t.res = Some(
+                    v.parse::<u32>()
+                        .ok()
+                        .filter(|n| (1..=16384).contains(n))
+                        .with_context(|| format!("{}: res '{v}' must be 1 to 16384", at(vcol)))?,
+                )
+            }
             "reference" => t.reference = Some(v.to_string()),
             _ => bail!(
-                "{}: unknown key '{k}'; allowed: relmse, mean_ratio, spp, reference",
+                "{}: unknown key '{k}'; allowed: relmse, mean_ratio, spp, res, reference",
                 at(line.len() - line.trim_start().len())
             ),
         }
@@ -150,10 +161,15 @@ fn scene_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
 fn render_scene(
     file: &Path,
     spp: Option<u32>,
+    res: Option<u32>,
     seed: Option<u64>,
     bars: &Bars,
 ) -> Result<(Image, f64)> {
-    let mut scene = load_scene(Some(file), &[])?;
+    let defines: Vec<(String, String)> = res
+        .map(|r| ("res".to_string(), r.to_string()))
+        .into_iter()
+        .collect();
+    let mut scene = load_scene(Some(file), &defines)?;
     if let Some(s) = spp {
         scene.spp = s;
     }
@@ -168,6 +184,9 @@ fn render_scene(
     };
     let t0 = Instant::now();
     let world = World::new(scene);
+    if let Some(why) = photon_core::render::unsupported(&world) {
+        bail!("{}: {why}", file.display());
+    }
     let (img, stats) = render(&world, &opts, &NoObserver, bars);
     if stats.nan_count > 0 {
         bail!("{}: {} NaN/Inf samples", file.display(), stats.nan_count);
@@ -218,7 +237,7 @@ pub fn run(a: CheckArgs) -> Result<()> {
             let ref_name = tol.reference.clone().unwrap_or(format!("{stem}.exr"));
             let reference = Image::read(&a.references.join(&ref_name))?;
             row.tolerance = Some(tol.clone());
-            let (img, secs) = render_scene(file, tol.spp, None, &bars)?;
+            let (img, secs) = render_scene(file, tol.spp, tol.res, None, &bars)?;
             row.seconds = secs;
             if (img.width, img.height) != (reference.width, reference.height) {
                 bail!(
@@ -352,9 +371,10 @@ fn calibrate(files: &[PathBuf], references: &Path, n: u32, bars: &Bars) -> Resul
             .unwrap_or(format!("{stem}.exr"));
         let reference = Image::read(&references.join(&ref_name))?;
         let spp = old.as_ref().and_then(|t| t.spp);
+        let res = old.as_ref().and_then(|t| t.res);
         let (mut rel, mut dev) = (Vec::new(), Vec::new());
         for seed in 0..n as u64 {
-            let (img, _) = render_scene(file, spp, Some(1000 + seed), bars)?;
+            let (img, _) = render_scene(file, spp, res, Some(1000 + seed), bars)?;
             let m = metrics(&img, &reference, |_| true);
             rel.push(m.relmse);
             dev.push((m.mean_ratio() - 1.0).abs());
@@ -376,6 +396,9 @@ fn calibrate(files: &[PathBuf], references: &Path, n: u32, bars: &Bars) -> Resul
         );
         if let Some(s) = spp {
             text += &format!("spp = {s}\n");
+        }
+        if let Some(r) = res {
+            text += &format!("res = {r}\n");
         }
         if let Some(r) = old.and_then(|t| t.reference) {
             text += &format!("reference = {r}\n");

@@ -28,9 +28,67 @@ pub struct InfoArgs {
 const LIGHT_PICK: &str = "lights picked in proportion to their power (luminance)";
 /// How the eye pass samples direct light.
 const SHADOW_RAYS: &str = "one per light at every diffuse or glossy shading point";
-/// Why no volume data is built (participating media are not part of a scene yet).
+/// Why no volume data is built when a scene has no medium.
 const NO_MEDIA: &str =
     "no participating media in the scene, so no volume photon map or medium data is built";
+
+/// What the scene's media are and what is built for them (one line each, or why nothing is).
+fn media_lines(world: &World) -> Vec<String> {
+    let sc = &world.scene;
+    if !world.has_media {
+        return vec![NO_MEDIA.to_string()];
+    }
+    let s = &sc.settings;
+    let mut out: Vec<String> = sc
+        .media
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let i = i as u32;
+            let mut users: Vec<String> = Vec::new();
+            if sc.camera.medium == Some(i) {
+                users.push("the camera".into());
+            }
+            for sh in &sc.shapes {
+                if sh.interior == Some(i) {
+                    users.push(format!("inside {}", sh.name));
+                }
+                if sh.exterior == Some(i) {
+                    users.push(format!("around {}", sh.name));
+                }
+            }
+            let lights = world.lights.media.iter().filter(|l| **l == Some(i)).count();
+            if lights > 0 {
+                users.push(format!("{lights} light(s)"));
+            }
+            let phase = match m.phase {
+                photon_core::medium::Phase::Isotropic => "isotropic".to_string(),
+                photon_core::medium::Phase::HenyeyGreenstein { g } => format!("Henyey–Greenstein g {g}"),
+            };
+            format!(
+                "{}: homogeneous, σ_t ({:.4}, {:.4}, {:.4}) per unit (mean free path {:.3}), albedo ({:.3}, {:.3}, {:.3}), {phase}; {}",
+                m.name,
+                m.sigma_t.x,
+                m.sigma_t.y,
+                m.sigma_t.z,
+                1.0 / m.sigma_t.max_element().max(1e-30),
+                m.albedo.x,
+                m.albedo.y,
+                m.albedo.z,
+                if users.is_empty() { "used by nothing".to_string() } else { users.join(", ") }
+            )
+        })
+        .collect();
+    let caustic = world.has_specular() && s.caustic_photons > 0;
+    out.push(format!(
+        "volume photon map built from the global pass{}: k {}, radius {:.4}; ray-marching step {}; single scattering by shadow rays at every step",
+        if caustic { ", a volume caustic map from the caustic pass" } else { "" },
+        s.volume_lookup_size,
+        s.volume_lookup_radius,
+        s.volume_step.map_or("auto (1/24 of the scene's size)".to_string(), |v| format!("{v}"))
+    ));
+    out
+}
 
 /// Each light's name, kind and how it is sampled, in the order of the light list.
 fn light_samplers(world: &World) -> Vec<(String, &'static str, String)> {
@@ -101,6 +159,7 @@ pub fn run(a: InfoArgs) -> Result<()> {
             BsdfKind::Diffuse { .. } => "diffuse",
             BsdfKind::Mirror => "mirror",
             BsdfKind::Dielectric { .. } => "dielectric",
+            BsdfKind::Null => "null (medium boundary)",
             BsdfKind::Phong { .. } => "phong",
         };
         *bsdfs.entry(name).or_default() += 1;
@@ -159,8 +218,8 @@ pub fn run(a: InfoArgs) -> Result<()> {
             "specular_paths": specular,
             "global_map": global,
             "caustic_map": caustic,
-            "media": false,
-            "volume_data": NO_MEDIA,
+            "media": world.has_media,
+            "volume_data": media_lines(&world).join("; "),
             "gather": s.gather.name(),
             "boundary_correction": s.boundary_correction,
             "final_gather": s.final_gather,
@@ -256,7 +315,20 @@ pub fn run(a: InfoArgs) -> Result<()> {
             (n, _) => format!(", final gathering with {n} rays"),
         }
     );
-    println!("media        none: {NO_MEDIA}");
+    if world.has_media {
+        for (i, line) in media_lines(&world).iter().enumerate() {
+            println!(
+                "{}{line}",
+                if i == 0 {
+                    "media        "
+                } else {
+                    "             "
+                }
+            );
+        }
+    } else {
+        println!("media        none: {NO_MEDIA}");
+    }
     if recentred {
         println!(
             "origin       moved by ({:.6}, {:.6}, {:.6}): the camera is far from the file's origin, so coordinates are taken relative to it (f32 keeps its precision there)",

@@ -184,8 +184,11 @@ pub fn run(a: RenderArgs) -> Result<()> {
     if settings.sppm_passes > 0 && component != Component::All {
         bail!("--sppm renders the whole image only: leave --component at all");
     }
+    let world = pool.install(|| World::new(scene));
+    if let Some(why) = photon_core::render::unsupported(&world) {
+        bail!("{why}");
+    }
     let (image, stats, sppm) = pool.install(|| {
-        let world = World::new(scene);
         // Report the radius the render used (the derived one with `--radius auto`).
         settings.global_lookup_radius = world.global_radius();
         if settings.sppm_passes > 0 {

@@ -31,6 +31,9 @@ pub struct SweepArgs {
     /// The reference image (EXR) errors are measured against.
     #[arg(long)]
     pub reference: PathBuf,
+    /// Override a scene `<default>` (e.g. `-D res=128` to match a smaller reference).
+    #[arg(short = 'D', value_parser = super::parse_define, value_name = "NAME=VALUE")]
+    pub define: Vec<(String, String)>,
     /// The results, one row per run (CSV).
     #[arg(short, long)]
     pub output: PathBuf,
@@ -313,7 +316,7 @@ fn read_curve(path: &Path) -> Result<Vec<(f64, f64)>> {
 
 /// Runs `photon sweep`.
 pub fn run(a: SweepArgs) -> Result<()> {
-    let base = load_scene(a.scene.as_deref(), &[])?;
+    let base = load_scene(a.scene.as_deref(), &a.define)?;
     let reference = Image::read(&a.reference)?;
     if (reference.width, reference.height) != (base.film.width, base.film.height) {
         bail!(
@@ -508,6 +511,9 @@ pub fn run(a: SweepArgs) -> Result<()> {
         }
         let t0 = Instant::now();
         let world = World::new(scene);
+        if let Some(why) = photon_core::render::unsupported(&world) {
+            bail!("{why}");
+        }
         let radius_used = world.global_radius();
         let (img, st) = render(&world, &opts_for(spp), &NoObserver, &bars);
         let total_s = t0.elapsed().as_secs_f64();
@@ -565,6 +571,9 @@ pub fn run(a: SweepArgs) -> Result<()> {
         scene.settings.sppm_passes = passes;
         scene.settings.sppm_alpha = a.alpha;
         let world = World::new(scene);
+        if let Some(why) = photon_core::render::unsupported(&world) {
+            bail!("{why}");
+        }
         let radius = world.global_radius();
         let mut st = RenderStats::default();
         let t0 = Instant::now();

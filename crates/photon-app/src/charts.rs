@@ -229,6 +229,8 @@ fn map_color(m: MapKind) -> egui::Color32 {
     match m {
         MapKind::Global => egui::Color32::from_rgb(110, 170, 255),
         MapKind::Caustic => egui::Color32::from_rgb(255, 80, 200),
+        MapKind::Volume => egui::Color32::from_rgb(250, 170, 60),
+        MapKind::VolumeCaustic => egui::Color32::from_rgb(255, 120, 60),
     }
 }
 

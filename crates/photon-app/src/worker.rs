@@ -116,6 +116,8 @@ fn render(
                 lights: old.lights.clone(),
                 specular_bounds: old.specular_bounds.clone(),
                 diffuse_area: old.diffuse_area,
+                has_media: old.has_media,
+                has_null: old.has_null,
             };
             (Arc::new(world), maps, stats)
         }
@@ -144,7 +146,9 @@ fn render(
         spp: 1,
         component,
     };
-    if world.scene.settings.sppm_passes > 0 {
+    // SPPM does not follow light through media (`photon_core::render::unsupported`): a scene
+    // with a medium renders by ordinary photon mapping instead of wrongly.
+    if world.scene.settings.sppm_passes > 0 && !world.has_media {
         // Progressive photon mapping: its own passes (eye pass, fresh photons, radius update),
         // each shown as it ends; the maps above are only for the 3D view and the inspector.
         let passes = world.scene.settings.sppm_passes;

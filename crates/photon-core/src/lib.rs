@@ -35,6 +35,7 @@ pub mod image;
 pub mod kdtree;
 pub mod light;
 pub mod math;
+pub mod medium;
 pub mod observe;
 pub mod photon;
 pub mod reference;

@@ -12,9 +12,11 @@ use crate::bsdf::Mode;
 use crate::geometry::Ray;
 use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng};
+use crate::medium::{FreeFlight, Medium};
 use crate::render::{Progress, RenderOptions, RenderStats, render_image};
 use crate::scene::PhotonSettings;
 use crate::world::World;
+use glam::Vec3;
 
 /// Bounces before Russian roulette may end a path.
 const RR_START: u32 = 3;
@@ -25,7 +27,14 @@ fn power_heuristic(a: f32, b: f32) -> f32 {
     if a2 + b2 > 0.0 { a2 / (a2 + b2) } else { 0.0 }
 }
 
-/// Radiance arriving along `ray`, by path tracing.
+/// Radiance arriving along `ray`, by path tracing. The ray starts at the camera, so in the
+/// camera's medium.
+///
+/// In a medium the distance to the next interaction is sampled (free flight, [`Medium::sample_distance`]):
+/// a collision before the next surface scatters there — one shadow ray per light, attenuated by
+/// the media it crosses, and a new direction from the phase function, weighted against the
+/// lights by MIS like a BSDF sample — and otherwise the path reaches the surface with the
+/// transmittance accounted for. `null` surfaces are crossed without counting as a bounce.
 pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
     let depth_limit = world
         .scene
@@ -37,15 +46,54 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
     let mut l = Rgb::ZERO;
     let mut beta = Rgb::ONE;
     let mut ray = *ray;
+    let mut medium = world.scene.camera.medium;
     // How the current ray was sampled: `None` from the camera or a delta lobe (emission counts
-    // in full), else the BSDF density (emission is weighted against the shadow rays).
+    // in full), else the BSDF or phase density (emission is weighted against the shadow rays).
     let mut last_pdf: Option<f32> = None;
     let mut last_p = ray.origin;
-    for depth in 0..=depth_limit {
-        let Some(hit) = world.geometry.intersect(&ray) else {
+    let mut depth = 0;
+    let mut crossings = 0;
+    loop {
+        let hit = world.geometry.intersect(&ray);
+        if let Some(m) = world.medium(medium) {
+            let t_hit = hit.map_or(f32::INFINITY, |h| h.t);
+            match m.sample_distance(t_hit, rng.next_f32(), rng.next_f32()) {
+                FreeFlight::Scatter { t, weight } => {
+                    beta *= weight * m.albedo;
+                    let p = ray.origin + ray.dir * t;
+                    l += beta * scatter_nee(world, m, medium, p, ray.dir, true, rng);
+                    if depth == depth_limit {
+                        break;
+                    }
+                    let wi = m.phase.sample(ray.dir, rng.next_2d());
+                    last_pdf = Some(m.phase.eval(ray.dir, wi));
+                    last_p = p;
+                    depth += 1;
+                    if !roulette(&mut beta, depth, rng) {
+                        break;
+                    }
+                    ray = Ray::new(p, wi);
+                    continue;
+                }
+                FreeFlight::Pass { weight } => beta *= weight,
+            }
+        }
+        let Some(hit) = hit else {
             break;
         };
         let shape = &world.scene.shapes[hit.shape as usize];
+        let bsdf = world.bsdf(hit.shape);
+        if bsdf.is_null() {
+            // A medium boundary: straight on, into the medium beyond; MIS keeps the last
+            // scattering point and density.
+            medium = shape.medium_toward(ray.dir, hit.ng);
+            crossings += 1;
+            if crossings > 4 * PhotonSettings::SAFETY_DEPTH {
+                break;
+            }
+            ray = hit.spawn(ray.dir);
+            continue;
+        }
         let front = ray.dir.dot(hit.ng) < 0.0;
         if let Some(le) = shape.emission
             && front
@@ -62,7 +110,6 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
         if depth == depth_limit {
             break;
         }
-        let bsdf = world.bsdf(hit.shape);
         let frame = Frame::from_normal(hit.ns);
         let wo = frame.to_local(-ray.dir);
         if !bsdf.is_specular() {
@@ -77,10 +124,8 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
                 if f == Rgb::ZERO {
                     continue;
                 }
-                if !world
-                    .geometry
-                    .unoccluded(&hit.shadow_ray_to(ds.point, ds.light_normal))
-                {
+                let tr = world.transmittance(&hit.shadow_ray_to(ds.point, ds.light_normal), medium);
+                if tr == Rgb::ZERO {
                     continue;
                 }
                 let w = if light.is_delta() {
@@ -91,7 +136,7 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
                     let pdf_light = ds.dist * ds.dist / (cos_l.max(1e-12) * area);
                     power_heuristic(pdf_light, bsdf.pdf(wo, wi))
                 };
-                l += beta * f * ds.value * (wi.z.abs() * w);
+                l += beta * f * ds.value * tr * (wi.z.abs() * w);
             }
         }
         let Some(s) = bsdf.sample(wo, rng.next_2d(), Mode::Radiance) else {
@@ -100,20 +145,99 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
         beta *= s.weight;
         last_pdf = (!s.specular).then(|| bsdf.pdf(wo, s.wi));
         last_p = hit.p;
-        if depth >= RR_START {
-            let q = beta.max_element().min(0.95);
-            if rng.next_f32() >= q {
-                break;
-            }
-            beta /= q;
+        let wi = frame.to_world(s.wi);
+        if s.transmitted {
+            medium = shape.medium_toward(wi, hit.ng);
         }
-        if !beta.is_finite() || beta.max_element() <= 0.0 {
+        depth += 1;
+        if !roulette(&mut beta, depth, rng) {
             break;
         }
-        let wi = frame.to_world(s.wi);
         ray = hit.spawn(wi);
     }
     l
+}
+
+/// Russian roulette past [`RR_START`] bounces on the throughput (which it rescales); false
+/// when the path ends, or when the throughput is no longer a finite positive number.
+fn roulette(beta: &mut Rgb, depth: u32, rng: &mut Rng) -> bool {
+    if depth > RR_START {
+        let q = beta.max_element().min(0.95);
+        if rng.next_f32() >= q {
+            return false;
+        }
+        *beta /= q;
+    }
+    beta.is_finite() && beta.max_element() > 0.0
+}
+
+/// Next-event estimation at a scattering point `p` in medium `m` (index `medium`) for light
+/// that travelled along `travel`: one shadow ray per light, through the media on the way, with
+/// the phase function in place of the BSDF. With `mis`, weighted against phase sampling for
+/// area lights (the path tracer also counts the lights its phase samples hit); without, in
+/// full (the photon mapper's eye pass, where nothing else counts direct light).
+pub(crate) fn scatter_nee(
+    world: &World,
+    m: &Medium,
+    medium: Option<u32>,
+    p: Vec3,
+    travel: Vec3,
+    mis: bool,
+    rng: &mut Rng,
+) -> Rgb {
+    let mut l = Rgb::ZERO;
+    for light in &world.lights.sources {
+        let u = [rng.next_f32(), rng.next_f32(), rng.next_f32()];
+        let Some(ds) = light.sample_direct(p, u) else {
+            continue;
+        };
+        // Light arrives travelling along −wi and leaves toward where `travel` came from.
+        let ph = m.phase.eval(-ds.wi, -travel);
+        if ph <= 0.0 {
+            continue;
+        }
+        let tr = world.transmittance(
+            &point_shadow_ray(world, p, ds.point, ds.light_normal),
+            medium,
+        );
+        if tr == Rgb::ZERO {
+            continue;
+        }
+        let w = if light.is_delta() || !mis {
+            1.0
+        } else {
+            let cos_l = -ds.wi.dot(ds.light_normal);
+            let area = light.area().unwrap_or(0.0);
+            let pdf_light = ds.dist * ds.dist / (cos_l.max(1e-12) * area);
+            power_heuristic(pdf_light, ph)
+        };
+        l += ds.value * tr * (ph * w);
+    }
+    l
+}
+
+/// A shadow ray from a point in a medium (no surface to leave) to a light point, its far end
+/// pushed off the light's surface like [`crate::geometry::Hit::shadow_ray_to`].
+pub(crate) fn point_shadow_ray(world: &World, p: Vec3, target: Vec3, target_normal: Vec3) -> Ray {
+    let scale = world.geometry.scene_scale();
+    let dir = target - p;
+    let end = if target_normal == Vec3::ZERO {
+        target
+    } else {
+        let toward = if target_normal.dot(dir) < 0.0 {
+            target_normal
+        } else {
+            -target_normal
+        };
+        crate::geometry::offset_ray_origin(target, toward, scale)
+    };
+    let d = end - p;
+    let dist = d.length();
+    Ray {
+        origin: p,
+        dir: d / dist.max(f32::MIN_POSITIVE),
+        t_max: dist,
+    }
 }
 
 /// Renders the reference image: `opts.spp` path-traced samples per pixel with eye seed `seed`,

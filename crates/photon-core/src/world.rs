@@ -1,8 +1,10 @@
 //! The scene together with what the passes need to trace it: BVH and light sampler.
 
 use crate::bsdf::Bsdf;
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, Hit, Ray};
 use crate::light::Lights;
+use crate::math::Rgb;
+use crate::medium::Medium;
 use crate::scene::Scene;
 
 /// A scene ready for tracing. Cloning copies the BVH (the app re-estimates with new settings
@@ -21,6 +23,11 @@ pub struct World {
     /// Total area of the surfaces that store photons (those with a diffuse part), for the
     /// automatic gather radius.
     pub diffuse_area: f32,
+    /// True if anything sits in or bounds a medium that attenuates: only then do the passes
+    /// sample media and build a volume photon map.
+    pub has_media: bool,
+    /// True if some surface is a `null` medium boundary, which shadow rays must cross.
+    pub has_null: bool,
 }
 
 impl World {
@@ -40,13 +47,82 @@ impl World {
             .filter(|s| scene.bsdfs[s.bsdf].is_specular())
             .filter_map(|s| s.geometry.bounding_sphere())
             .collect();
+        let thick = |m: &Option<u32>| {
+            m.is_some_and(|i| scene.media[i as usize].sigma_t.max_element() > 0.0)
+        };
+        let has_media = thick(&scene.camera.medium)
+            || lights.media.iter().any(thick)
+            || scene
+                .shapes
+                .iter()
+                .any(|s| thick(&s.interior) || thick(&s.exterior));
+        let has_null = scene.shapes.iter().any(|s| scene.bsdfs[s.bsdf].is_null());
         Self {
             scene,
             geometry,
             lights,
             specular_bounds,
             diffuse_area,
+            has_media,
+            has_null,
         }
+    }
+
+    /// The medium with index `m`, if it attenuates (a medium with σ_t = 0 is vacuum).
+    #[inline]
+    pub fn medium(&self, m: Option<u32>) -> Option<&Medium> {
+        m.map(|i| &self.scene.media[i as usize])
+            .filter(|m| m.sigma_t.max_element() > 0.0)
+    }
+
+    /// How much of the light travelling along the shadow ray `ray` (up to its `t_max`) arrives,
+    /// per channel, starting in `medium`: zero if a surface blocks it; through `null` medium
+    /// boundaries it continues (into the medium beyond) and every medium's transmittance
+    /// multiplies in. Without media or null surfaces it is the plain occlusion test.
+    pub fn transmittance(&self, ray: &Ray, medium: Option<u32>) -> Rgb {
+        if !self.has_media && !self.has_null {
+            return if self.geometry.unoccluded(ray) {
+                Rgb::ONE
+            } else {
+                Rgb::ZERO
+            };
+        }
+        let mut tr = Rgb::ONE;
+        let mut ray = *ray;
+        let mut medium = medium;
+        // A closed boundary is crossed twice per shape; the cap only stops a degenerate loop.
+        for _ in 0..64 {
+            let Some(hit) = self.geometry.intersect(&ray) else {
+                if let Some(m) = self.medium(medium) {
+                    tr *= m.transmittance(ray.t_max);
+                }
+                return tr;
+            };
+            if !self.bsdf(hit.shape).is_null() {
+                return Rgb::ZERO;
+            }
+            if let Some(m) = self.medium(medium) {
+                tr *= m.transmittance(hit.t);
+            }
+            medium = self.scene.shapes[hit.shape as usize].medium_toward(ray.dir, hit.ng);
+            let next = hit.spawn(ray.dir);
+            let left = ray.t_max - (next.origin - ray.origin).dot(ray.dir);
+            if left <= 0.0 {
+                return tr;
+            }
+            ray = Ray {
+                origin: next.origin,
+                dir: ray.dir,
+                t_max: left,
+            };
+        }
+        tr
+    }
+
+    /// The medium a ray crossing the surface of `hit` along `dir` enters.
+    #[inline]
+    pub fn medium_across(&self, hit: &Hit, dir: glam::Vec3) -> Option<u32> {
+        self.scene.shapes[hit.shape as usize].medium_toward(dir, hit.ng)
     }
 
     /// The global map's largest gather radius: the setting, or with `auto_radius` the one

@@ -24,6 +24,7 @@ fn furnace_scene(rho: f32, intensity: f32) -> Scene {
             fov_axis: FovAxis::X,
             near_clip: 0.0,
             far_clip: 1e4,
+            medium: None,
         },
         film: Film {
             width: 32,
@@ -40,11 +41,15 @@ fn furnace_scene(rho: f32, intensity: f32) -> Scene {
             },
             bsdf: 0,
             emission: None,
+            interior: None,
+            exterior: None,
         }],
         bsdfs: vec![Bsdf::diffuse(Rgb::splat(rho))],
+        media: Vec::new(),
         lights: vec![Light::Point {
             position: Vec3::new(0.0, 0.0, 0.0),
             intensity: Rgb::splat(intensity),
+            medium: None,
         }],
         settings: PhotonSettings {
             global_photons: 200_000,
@@ -328,4 +333,74 @@ fn path_tracer_emissive_furnace_counts_light_once() {
     let img = photon_core::reference::path_trace(&world, &opts, 5, &NoProgress, &mut stats);
     let m = img.mean();
     assert!((m / 2.0 - 1.0).abs() < 0.02, "mean {m}, expected 2");
+}
+
+/// The emissive furnace filled with a medium that scatters without absorbing (albedo 1,
+/// forward Henyey–Greenstein, one mean free path to the wall), seen from inside it:
+/// the radiance is Le / (1 − ρ) everywhere, as without the medium — scattering only moves
+/// light between directions of a field that is already the same in all of them. Both the
+/// path tracer and the photon mapper must give it, and the photon pass must lose no power:
+/// each emitted unit reaches the walls 1 / (1 − ρ) times on average (the medium only delays
+/// it), so the stored surface power is Φ / (1 − ρ) up to Russian roulette's variance.
+#[test]
+fn a_non_absorbing_medium_keeps_the_furnace_at_its_radiance() {
+    use photon_core::medium::{Medium, Phase};
+    let rho = 0.5;
+    let mut scene = furnace_scene(rho, 0.0);
+    scene.lights.clear();
+    scene.shapes[0].emission = Some(Rgb::splat(1.0));
+    scene.media.push(Medium {
+        name: "fog".into(),
+        sigma_t: Rgb::splat(1.0),
+        albedo: Rgb::ONE,
+        phase: Phase::HenyeyGreenstein { g: 0.5 },
+    });
+    scene.shapes[0].interior = Some(0);
+    scene.shapes[0].exterior = Some(0);
+    scene.camera.medium = Some(0);
+    scene.settings.global_photons = 400_000;
+    scene.settings.volume_lookup_radius = 0.3;
+    let expected = 1.0 / (1.0 - rho as f64);
+    let world = World::new(scene);
+    assert!(world.has_media);
+    let opts = RenderOptions {
+        width: 16,
+        height: 16,
+        spp: 16,
+        component: Component::All,
+    };
+    let mut st = RenderStats::default();
+    let pt = photon_core::reference::path_trace(&world, &opts, 5, &NoProgress, &mut st).mean();
+    let (img, st) = render(&world, &opts, &NoObserver, &NoProgress);
+    assert_eq!(st.nan_count, 0);
+    let pm = img.mean();
+    // The photon pass: surface power per emitted path against the light's power / (1 − ρ).
+    let maps = photon_core::render::photon_pass(
+        &world,
+        &NoObserver,
+        &NoProgress,
+        &mut RenderStats::default(),
+    );
+    let g = maps.global.as_ref().unwrap();
+    let stored: f64 = g
+        .parts
+        .iter()
+        .flat_map(|p| p.tree.iter())
+        .map(|ph| ph.power().x as f64)
+        .sum::<f64>()
+        * g.power_scale as f64;
+    let phi = world.lights.total_power.x as f64;
+    let volume = maps.volume.as_ref().map_or(0, |v| v.len());
+    println!(
+        "furnace in fog: path tracer {pt:.4}, photon map {pm:.4} (expected {expected}); \
+         surface power stored {:.4} of Φ/(1−ρ); {volume} volume photons",
+        stored / (phi / (1.0 - rho as f64))
+    );
+    assert!(volume > 0);
+    assert!((pt / expected - 1.0).abs() < 0.02, "path tracer {pt}");
+    assert!((pm / expected - 1.0).abs() < 0.03, "photon map {pm}");
+    assert!(
+        (stored / (phi / (1.0 - rho as f64)) - 1.0).abs() < 0.01,
+        "stored {stored}"
+    );
 }

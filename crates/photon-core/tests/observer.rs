@@ -28,6 +28,7 @@ fn scene() -> Scene {
             fov_axis: FovAxis::X,
             near_clip: 0.0,
             far_clip: 1e4,
+            medium: None,
         },
         film: Film {
             width: 16,
@@ -41,12 +42,16 @@ fn scene() -> Scene {
                 geometry: room,
                 bsdf: 0,
                 emission: None,
+                interior: None,
+                exterior: None,
             },
             Shape {
                 name: "glass".into(),
                 geometry: glass,
                 bsdf: 1,
                 emission: None,
+                interior: None,
+                exterior: None,
             },
         ],
         bsdfs: vec![
@@ -56,9 +61,11 @@ fn scene() -> Scene {
                 twosided: false,
             },
         ],
+        media: Vec::new(),
         lights: vec![Light::Point {
             position: Vec3::new(0.0, 1.0, 0.5),
             intensity: Rgb::splat(3.0),
+            medium: None,
         }],
         // A strict corner-fix threshold, so the curved wall makes the query reject some photons.
         settings: PhotonSettings {

@@ -6,6 +6,7 @@ use crate::shapes::build_shape;
 use crate::xml::{Node, Source};
 use glam::{DMat4, DVec3, Mat4, Vec3};
 use photon_core::bsdf::{Bsdf, BsdfKind};
+use photon_core::medium::Medium;
 use photon_core::scene::{
     Camera, Film, FilterKind, FovAxis, GatherShape, Light, PhotonSettings, PixelFilter, Scene,
 };
@@ -24,8 +25,8 @@ pub const MAX_FINAL_GATHER: i64 = 4096;
 /// Most progressive passes accepted.
 pub const MAX_SPPM_PASSES: i64 = 100_000;
 
-const SCENE_CHILDREN: &str = "default, integrator, sensor, bsdf, shape, emitter";
-pub const BSDF_TYPES: &str = "diffuse, conductor, dielectric, twosided, phong";
+const SCENE_CHILDREN: &str = "default, integrator, sensor, bsdf, medium, shape, emitter";
+pub const BSDF_TYPES: &str = "diffuse, conductor, dielectric, twosided, phong, null";
 const EMITTER_TYPES: &str = "area (inside a shape), point, spot";
 
 pub struct Ctx<'a> {
@@ -34,6 +35,10 @@ pub struct Ctx<'a> {
     pub bsdf_ids: HashMap<String, usize>,
     pub bsdfs: Vec<Bsdf>,
     pub default_bsdf: Option<usize>,
+    /// Media by id (scene-level ones; nested ones get generated names).
+    pub medium_ids: HashMap<String, u32>,
+    /// Every medium, in the order built.
+    pub media: Vec<Medium>,
     /// Subtracted from every position before it is rounded to f32 (see [`recentre_shift`]).
     pub shift: DVec3,
 }
@@ -82,6 +87,17 @@ impl Ctx<'_> {
             }
         }
         Ok(())
+    }
+
+    /// Builds a nested `<medium>` and returns its index.
+    pub fn add_medium(&mut self, n: &Node) -> Result<u32, LoadError> {
+        let name = n.attr("id").map_or_else(
+            || format!("medium_{}", self.media.len()),
+            |a| a.value.clone(),
+        );
+        let m = crate::media::build_medium(self, n, name)?;
+        self.media.push(m);
+        Ok(self.media.len() as u32 - 1)
     }
 
     /// The index of Mitsuba's default BSDF (diffuse 0.5), created on first use.
@@ -203,8 +219,25 @@ pub fn build_scene(
         bsdf_ids: HashMap::new(),
         bsdfs: Vec::new(),
         default_bsdf: None,
+        medium_ids: HashMap::new(),
+        media: Vec::new(),
         shift,
     };
+    for c in &root.children {
+        if c.tag == "medium" {
+            let id = c.attr("id").ok_or_else(|| {
+                src.error(
+                    c.pos,
+                    "a <medium> at scene level needs an id so shapes, the sensor and emitters can refer to it",
+                )
+            })?;
+            if ctx.medium_ids.contains_key(&id.value) {
+                return Err(src.error(id.pos, format!("id '{}' is defined twice", id.value)));
+            }
+            let m = ctx.add_medium(c)?;
+            ctx.medium_ids.insert(id.value.clone(), m);
+        }
+    }
     for c in &root.children {
         if c.tag == "bsdf" {
             let id = c.attr("id").ok_or_else(|| {
@@ -228,7 +261,7 @@ pub fn build_scene(
     let mut lights = Vec::new();
     for c in &root.children {
         match c.tag.as_str() {
-            "default" | "bsdf" => {}
+            "default" | "bsdf" | "medium" => {}
             "integrator" => {
                 if integrator_seen {
                     return Err(src.error(c.pos, "only one <integrator> is allowed"));
@@ -240,10 +273,10 @@ pub fn build_scene(
                 if sensor.is_some() {
                     return Err(src.error(c.pos, "only one <sensor> is supported"));
                 }
-                sensor = Some(build_sensor(&ctx, c)?);
+                sensor = Some(build_sensor(&mut ctx, c)?);
             }
             "shape" => shapes.push(build_shape(&mut ctx, c, shapes.len())?),
-            "emitter" => lights.push(build_emitter(&ctx, c)?),
+            "emitter" => lights.push(build_emitter(&mut ctx, c)?),
             other => {
                 return Err(src.error(
                     c.pos,
@@ -263,6 +296,7 @@ pub fn build_scene(
         shapes,
         bsdfs: ctx.bsdfs,
         lights,
+        media: ctx.media,
         settings,
         origin: shift,
     })
@@ -321,7 +355,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             ));
         };
         let mut b = build_bsdf(ctx, inner)?;
-        if b.is_specular() {
+        if b.is_specular() || b.is_null() {
             return Err(ctx.err(
                 inner.pos,
                 "twosided wraps diffuse or phong BSDFs (mirrors and glass are handled as they are)",
@@ -335,6 +369,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         "diffuse" => (&["reflectance"], None),
         "conductor" => (&["material"], None),
         "dielectric" => (&["int_ior", "ext_ior"], None),
+        "null" => (&[], None),
         "phong" => (
             &["diffuse_reflectance", "specular_reflectance", "exponent"],
             None,
@@ -367,6 +402,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             }
             BsdfKind::Mirror
         }
+        "null" => BsdfKind::Null,
         "dielectric" => {
             let int = ior(&p, "int_ior", 1.5046)?;
             let ext = ior(&p, "ext_ior", 1.000277)?;
@@ -453,6 +489,9 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                     "aim_caustics",
                     "sppm_passes",
                     "sppm_alpha",
+                    "volume_lookup_size",
+                    "volume_lookup_radius",
+                    "volume_step",
                     "max_depth",
                     "rr_depth",
                     "seed",
@@ -520,6 +559,23 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                 aim_caustics: p.boolean("aim_caustics", true)?,
                 sppm_passes: p.int_in("sppm_passes", 0, 0, MAX_SPPM_PASSES)? as u32,
                 sppm_alpha: alpha,
+                volume_lookup_size: p.int_in(
+                    "volume_lookup_size",
+                    d.volume_lookup_size as i64,
+                    1,
+                    10_000,
+                )? as usize,
+                volume_lookup_radius: radius("volume_lookup_radius", d.volume_lookup_radius)?,
+                volume_step: match p.float_opt("volume_step")? {
+                    None => None,
+                    Some(v) if v > 0.0 && v.is_finite() => Some(v),
+                    Some(v) => {
+                        return Err(ctx.err(
+                            n.pos,
+                            format!("volume_step {v} must be a finite number > 0"),
+                        ));
+                    }
+                },
                 max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?),
                 rr_depth: p.int_in("rr_depth", d.rr_depth as i64, 0, 100_000)? as u32,
                 seed: p.int_in("seed", 0, 0, i64::MAX)? as u64,
@@ -546,7 +602,7 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
     }
 }
 
-fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
+fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
     ctx.check_attrs(n, &["type", "id", "name"])?;
     let ty = ctx.type_of(n, "perspective")?;
     if ty != "perspective" {
@@ -596,11 +652,12 @@ fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
                 let _ = p.int("seed", 0)?;
                 p.finish()?;
             }
+            "ref" | "medium" => {}
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
             other => return Err(ctx.err(
                 c.pos,
                 format!(
-                    "unexpected <{other}> inside <sensor>; accepted: film, sampler and properties"
+                    "unexpected <{other}> inside <sensor>; accepted: film, sampler, a medium (ref or nested) and properties"
                 ),
             )),
         }
@@ -644,6 +701,7 @@ fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
         return Err(ctx.err(n.pos, "near_clip must be ≥ 0 and below far_clip"));
     }
     p.finish()?;
+    let medium = crate::media::endpoint_medium(ctx, n, "<sensor>")?;
     Ok((
         Camera {
             to_world,
@@ -651,6 +709,7 @@ fn build_sensor(ctx: &Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
             fov_axis,
             near_clip,
             far_clip,
+            medium,
         },
         film,
         spp,
@@ -740,11 +799,25 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
     })
 }
 
-fn build_emitter(ctx: &Ctx, n: &Node) -> Result<Light, LoadError> {
+fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError> {
     ctx.check_attrs(n, &["type", "id", "name"])?;
-    let ty = ctx.type_of(n, EMITTER_TYPES)?;
+    let ty = ctx.type_of(n, EMITTER_TYPES)?.to_string();
+    let ty = ty.as_str();
     let what = format!("<emitter type=\"{ty}\">");
-    ctx.only_properties(n, &what)?;
+    for c in &n.children {
+        if !crate::props::PROPERTY_TAGS.contains(&c.tag.as_str())
+            && !matches!(c.tag.as_str(), "ref" | "medium")
+        {
+            return Err(ctx.err(
+                c.pos,
+                format!(
+                    "unexpected <{}> inside {what}; accepted: properties and a medium (ref or nested)",
+                    c.tag
+                ),
+            ));
+        }
+    }
+    let medium = crate::media::endpoint_medium(ctx, n, &what)?;
     match ty {
         "point" => {
             let p = Props::new(ctx.src, n, what, &["intensity", "position", "to_world"]);
@@ -766,6 +839,7 @@ fn build_emitter(ctx: &Ctx, n: &Node) -> Result<Light, LoadError> {
             Ok(Light::Point {
                 position,
                 intensity,
+                medium,
             })
         }
         "spot" => {
@@ -797,6 +871,7 @@ fn build_emitter(ctx: &Ctx, n: &Node) -> Result<Light, LoadError> {
                 intensity,
                 cutoff: cutoff.to_radians(),
                 beam_width: beam.to_radians(),
+                medium,
             })
         }
         "area" => Err(ctx.err(n.pos, "an area emitter must be placed inside a <shape>")),

@@ -8,6 +8,7 @@
 //! `book/src/scene-format.md`, one table per element type.
 
 mod build;
+mod media;
 mod props;
 mod shapes;
 mod transform;

@@ -164,7 +164,38 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
     // Nested objects: at most one BSDF (inline or <ref>) and one area emitter.
     let mut bsdf = None;
     let mut emission = None;
+    let (mut interior, mut exterior) = (None, None);
     for c in &n.children {
+        // A medium, referenced or nested, named for the side it fills.
+        let side = c.attr("name").map(|a| a.value.as_str());
+        let medium_side = match (c.tag.as_str(), side) {
+            ("medium", _) | ("ref", Some("interior" | "exterior")) => Some(side),
+            _ => None,
+        };
+        if let Some(side) = medium_side {
+            let slot = match side {
+                Some("interior") => &mut interior,
+                Some("exterior") => &mut exterior,
+                _ => {
+                    return Err(ctx.err(
+                        c.pos,
+                        format!("a <medium> inside {what} needs name=\"interior\" or name=\"exterior\" (the side of the surface it fills)"),
+                    ));
+                }
+            };
+            if slot.is_some() {
+                return Err(ctx.err(
+                    c.pos,
+                    format!("{what} has more than one {} medium", side.unwrap_or("")),
+                ));
+            }
+            *slot = Some(if c.tag == "ref" {
+                crate::media::medium_ref(ctx, c)?
+            } else {
+                ctx.add_medium(c)?
+            });
+            continue;
+        }
         match c.tag.as_str() {
             "bsdf" | "ref" => {
                 if bsdf.is_some() {
@@ -200,7 +231,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
                 emission = Some(r);
             }
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
-            other => return Err(ctx.err(c.pos, format!("unexpected <{other}> inside {what}; accepted: bsdf, ref, emitter and properties (BSDF types: {BSDF_TYPES})"))),
+            other => return Err(ctx.err(c.pos, format!("unexpected <{other}> inside {what}; accepted: bsdf, ref, emitter, medium and properties (BSDF types: {BSDF_TYPES})"))),
         }
     }
     let accepted: &[&str] = match ty.as_str() {
@@ -263,10 +294,18 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
         Some(b) => b,
         None => ctx.default_bsdf(),
     };
+    if ctx.bsdfs[bsdf].is_null() && emission.is_some() {
+        return Err(ctx.err(
+            n.pos,
+            format!("{what} has a null BSDF and an area emitter; a medium boundary cannot emit (give it a diffuse BSDF)"),
+        ));
+    }
     Ok(Shape {
         name,
         geometry,
         bsdf,
         emission,
+        interior,
+        exterior,
     })
 }

@@ -355,3 +355,127 @@ fn defaults_substitute_and_first_wins() {
     };
     assert_eq!(radius, 2.0);
 }
+
+/// Media: each mistake is located and says what is allowed.
+#[test]
+fn media_errors() {
+    expect(
+        r#"<medium type="heterogeneous" id="m"/>"#,
+        3,
+        9,
+        "unknown medium type 'heterogeneous'; accepted: homogeneous",
+    );
+    expect(
+        r#"<medium type="homogeneous"/>"#,
+        3,
+        1,
+        "a <medium> at scene level needs an id",
+    );
+    expect(
+        r#"<medium type="homogeneous" id="m"><rgb name="albedo" value="1.5"/></medium>"#,
+        3,
+        35,
+        "albedo of <medium type=\"homogeneous\"> exceeds 1",
+    );
+    expect(
+        r#"<medium type="homogeneous" id="m"><float name="sigma_t" value="-1"/></medium>"#,
+        3,
+        35,
+        "'sigma_t' of <medium type=\"homogeneous\"> must not be negative",
+    );
+    expect(
+        r#"<medium type="homogeneous" id="m"><float name="sigma_t" value="1"/><float name="sigma_s" value="1"/></medium>"#,
+        3,
+        1,
+        "takes sigma_t and albedo, or sigma_a and sigma_s, not both pairs",
+    );
+    expect(
+        r#"<medium type="homogeneous" id="m"><float name="density" value="1"/></medium>"#,
+        3,
+        35,
+        "density",
+    );
+    expect(
+        r#"<medium type="homogeneous" id="m"><phase type="hg"><float name="g" value="1"/></phase></medium>"#,
+        3,
+        35,
+        "strictly between -1 and 1",
+    );
+    expect(
+        r#"<medium type="homogeneous" id="m"><phase type="rayleigh"/></medium>"#,
+        3,
+        42,
+        "unknown phase function 'rayleigh'; accepted: isotropic, hg",
+    );
+    expect(
+        r#"<shape type="cube"><bsdf type="null"/><ref name="interior" id="fog"/></shape>"#,
+        3,
+        60,
+        "no medium with id 'fog'; defined: none",
+    );
+    expect(
+        r#"<shape type="cube"><bsdf type="null"/><medium type="homogeneous"/></shape>"#,
+        3,
+        39,
+        "needs name=\"interior\" or name=\"exterior\"",
+    );
+    expect(
+        r#"<shape type="cube"><bsdf type="null"/><emitter type="area"/></shape>"#,
+        3,
+        1,
+        "a null BSDF and an area emitter",
+    );
+    expect(
+        r#"<medium type="homogeneous" id="a"/><medium type="homogeneous" id="b"/><emitter type="point"><ref id="a"/><ref id="b"/></emitter>"#,
+        3,
+        106,
+        "may sit in one medium only",
+    );
+}
+
+/// Media load in Mitsuba 3's form: scene-level and nested, on shapes (interior, exterior), the
+/// sensor and emitters; `scale` multiplies σ_t; sigma_a/sigma_s give the same medium.
+#[test]
+fn media_load() {
+    let text = r#"<scene version="3.0.0">
+<medium type="homogeneous" id="fog">
+  <rgb name="sigma_t" value="0.5, 1, 2"/><float name="albedo" value="0.8"/><float name="scale" value="2"/>
+  <phase type="hg"><float name="g" value="0.3"/></phase>
+</medium>
+<sensor type="perspective"><ref id="fog"/><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>
+<shape type="cube"><bsdf type="null"/><ref name="interior" id="fog"/></shape>
+<shape type="sphere"><bsdf type="dielectric"/><ref name="exterior" id="fog"/>
+  <medium type="homogeneous" name="interior"><float name="sigma_a" value="0.1"/><float name="sigma_s" value="0.3"/></medium>
+</shape>
+<emitter type="point"><ref id="fog"/></emitter>
+</scene>"#;
+    let s = load_str(text, "fog.xml", Path::new("."), &[]).unwrap();
+    assert_eq!(s.media.len(), 2);
+    let fog = &s.media[0];
+    assert_eq!(fog.sigma_t, glam::Vec3::new(1.0, 2.0, 4.0));
+    assert_eq!(fog.albedo, glam::Vec3::splat(0.8));
+    assert_eq!(
+        fog.phase,
+        photon_core::medium::Phase::HenyeyGreenstein { g: 0.3 }
+    );
+    let inner = &s.media[1];
+    assert!((inner.sigma_t - glam::Vec3::splat(0.4)).abs().max_element() < 1e-6);
+    assert!((inner.albedo - glam::Vec3::splat(0.75)).abs().max_element() < 1e-6);
+    assert_eq!(s.camera.medium, Some(0));
+    assert_eq!(
+        (s.shapes[0].interior, s.shapes[0].exterior),
+        (Some(0), None)
+    );
+    assert_eq!(
+        (s.shapes[1].interior, s.shapes[1].exterior),
+        (Some(1), Some(0))
+    );
+    assert!(s.bsdfs[s.shapes[0].bsdf].is_null());
+    assert!(matches!(
+        s.lights[0],
+        photon_core::scene::Light::Point {
+            medium: Some(0),
+            ..
+        }
+    ));
+}

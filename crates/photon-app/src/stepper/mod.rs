@@ -11,7 +11,7 @@ use glam::Vec3;
 use photon_core::estimate::Verdict;
 use photon_core::math::Rgb;
 use photon_core::observe::{BounceEvent, Decision, Rejection};
-use photon_core::photon::{MapKind, PathKind};
+use photon_core::photon::PathKind;
 use record::{PathEvent, QueryEvent, Recording};
 
 /// The phases of the algorithm, in order.
@@ -305,6 +305,10 @@ fn path_steps(p: usize, events: &[PathEvent], steps: &mut Vec<Step>) {
                     }
                     BounceEvent::Reflect => format!("At {} it is reflected.", v3(*point)),
                     BounceEvent::Refract => format!("At {} it is refracted.", v3(*point)),
+                    BounceEvent::Scatter => format!(
+                        "At {} it collides with the medium and scatters (phase function).",
+                        v3(*point)
+                    ),
                     BounceEvent::Absorb => {
                         format!("At {} the path ends: absorbed.", v3(*point))
                     }
@@ -325,10 +329,7 @@ fn path_steps(p: usize, events: &[PathEvent], steps: &mut Vec<Step>) {
                      (bounce {}): position, power (RGBE), incoming direction and the surface \
                      normal (drawn) in 24 bytes.",
                     v3(photon.pos()),
-                    match map {
-                        MapKind::Global => "global",
-                        MapKind::Caustic => "caustic",
-                    },
+                    map.name(),
                     match photon.kind() {
                         PathKind::Indirect => "an indirect",
                         k => {

@@ -55,6 +55,7 @@ pub mod palette {
             BounceEvent::Reflect => [90, 150, 255, 255],
             BounceEvent::Refract => [0, 230, 230, 255],
             BounceEvent::Diffuse => [110, 230, 90, 255],
+            BounceEvent::Scatter => [250, 170, 60, 255],
             BounceEvent::Absorb => [240, 70, 50, 255],
             BounceEvent::Escape => [140, 140, 140, 255],
             BounceEvent::BackFace | BounceEvent::MaxDepth => [90, 90, 90, 255],
@@ -688,10 +689,7 @@ impl View3d {
         let (Some(world), Some(maps)) = (&self.world, &self.maps) else {
             return;
         };
-        let built = match self.paths_map {
-            MapKind::Global => maps.global.is_some(),
-            MapKind::Caustic => maps.caustic.is_some(),
-        };
+        let built = maps.get(self.paths_map).is_some();
         if self.paths_shown == 0 || !built {
             self.paths = None;
             return;
@@ -732,10 +730,7 @@ impl View3d {
     fn tree(&self) -> Option<&KdTree> {
         let maps = self.maps.as_ref()?;
         let choice = self.trees.get(self.kd_tree)?;
-        let map = match choice.map {
-            MapKind::Global => maps.global.as_ref(),
-            MapKind::Caustic => maps.caustic.as_ref(),
-        }?;
+        let map = maps.get(choice.map)?;
         map.part(choice.kind).map(|p| &p.tree)
     }
 

@@ -36,6 +36,8 @@ pub enum BsdfKind {
         /// The Phong exponent n.
         exponent: f32,
     },
+    /// No surface at all (`null`): the boundary of a medium. Light passes straight through.
+    Null,
 }
 
 /// A BSDF and whether it reflects on both sides.
@@ -84,6 +86,12 @@ impl Bsdf {
         matches!(self.kind, BsdfKind::Mirror | BsdfKind::Dielectric { .. })
     }
 
+    /// True for a `null` medium boundary, which every pass crosses as if it were not there.
+    #[inline]
+    pub fn is_null(&self) -> bool {
+        matches!(self.kind, BsdfKind::Null)
+    }
+
     /// The diffuse albedo (zero for specular BSDFs); photons are stored where it is non-zero.
     pub fn diffuse_reflectance(&self) -> Rgb {
         match self.kind {
@@ -121,14 +129,14 @@ impl Bsdf {
                 specular,
                 exponent,
             } => diffuse * FRAC_1_PI + specular * phong_lobe(wo, wi, exponent),
-            BsdfKind::Mirror | BsdfKind::Dielectric { .. } => Rgb::ZERO,
+            BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::Null => Rgb::ZERO,
         }
     }
 
     /// The solid-angle density with which [`Bsdf::sample`] picks `wi` for `wo` (both local);
     /// zero for delta BSDFs and for directions it never samples.
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if self.is_specular() {
+        if self.is_specular() || self.is_null() {
             return 0.0;
         }
         let Some((wo, wi)) = self.orient(wo, wi) else {
@@ -173,6 +181,12 @@ impl Bsdf {
                 })
             }
             BsdfKind::Dielectric { eta } => Some(sample_dielectric(wo, eta, u.x, mode)),
+            BsdfKind::Null => Some(BsdfSample {
+                wi: -wo,
+                weight: Rgb::ONE,
+                specular: true,
+                transmitted: true,
+            }),
             BsdfKind::Diffuse { .. } | BsdfKind::Phong { .. } => {
                 let (wo_f, _) = self.orient(wo, Vec3::Z)?;
                 let (kd, ks, n) = self.phong_parts();

@@ -7,6 +7,7 @@
 
 pub mod filter;
 pub mod irradiance;
+pub mod volume;
 
 use crate::bsdf::Bsdf;
 use crate::kdtree::{Nearest, NearestPhotons};

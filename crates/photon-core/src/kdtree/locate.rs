@@ -281,4 +281,108 @@ impl KdTree {
             r2
         });
     }
+
+    /// Calls `found(index, t)` for every photon within `r` of the ray segment from `origin`
+    /// along the unit `dir` to `t_max` whose projection `t` on the ray lies on the segment (a
+    /// cylinder of radius r, no end caps): the photons of a beam radiance estimate. Each
+    /// subtree's box (the tree's bounds cut by the splits above it) is entered only if the
+    /// segment passes within it grown by r — a long diagonal segment's own bounding box would
+    /// hold most of the tree.
+    pub fn locate_near_segment(
+        &self,
+        origin: Vec3,
+        dir: Vec3,
+        t_max: f32,
+        r: f32,
+        mut found: impl FnMut(u32, f32),
+    ) {
+        let usable = |v: f32| v > 0.0 && v.is_finite();
+        if self.is_empty() || !usable(r) || !usable(t_max) {
+            return;
+        }
+        let r2 = r * r;
+        let grow = Vec3::splat(r);
+        let inv = dir.recip();
+        // Slab test of the segment against a box grown by r.
+        let crosses = |lo: Vec3, hi: Vec3| {
+            let (a, b) = ((lo - grow - origin) * inv, (hi + grow - origin) * inv);
+            let (near, far) = (a.min(b), a.max(b));
+            let t0 = near.max_element().max(0.0);
+            let t1 = far.min_element().min(t_max);
+            // NaN (a zero direction component on the box's face) keeps the box: safe.
+            t0 <= t1 || t0.is_nan() || t1.is_nan()
+        };
+        let nodes = &self.nodes[..];
+        let mut test = |i: usize| {
+            let v = nodes[i].pos() - origin;
+            let t = v.dot(dir);
+            if (0.0..=t_max).contains(&t) && (v - dir * t).length_squared() < r2 {
+                found(i as u32, t);
+            }
+        };
+        let mut stack: Vec<(usize, usize, Vec3, Vec3)> = Vec::with_capacity(64);
+        if crosses(self.bounds.0, self.bounds.1) {
+            stack.push((0, nodes.len(), self.bounds.0, self.bounds.1));
+        }
+        while let Some((lo, hi, bmin, bmax)) = stack.pop() {
+            let n = hi - lo;
+            if n == 0 {
+                continue;
+            }
+            if n <= BUCKET {
+                (lo..hi).for_each(&mut test);
+                continue;
+            }
+            let m = lo + left_subtree_size(n);
+            test(m);
+            let axis = nodes[m].axis();
+            let c = nodes[m].position[axis];
+            let (mut left_max, mut right_min) = (bmax, bmin);
+            left_max[axis] = c;
+            right_min[axis] = c;
+            if crosses(bmin, left_max) {
+                stack.push((lo, m, bmin, left_max));
+            }
+            if crosses(right_min, bmax) {
+                stack.push((m + 1, hi, right_min, bmax));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod segment_tests {
+    use super::*;
+    use crate::math::{Rgb, Rng};
+    use crate::photon::{PathKind, Photon};
+
+    /// The segment query finds exactly the photons a brute-force scan finds.
+    #[test]
+    fn segment_query_matches_brute_force() {
+        let mut rng = Rng::stream(3, 1, 4);
+        let photons: Vec<Photon> = (0..20_000)
+            .map(|_| {
+                let p = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+                Photon::new(p, Rgb::ONE, Vec3::Z, Vec3::Z, PathKind::Caustic, 1)
+            })
+            .collect();
+        let tree = KdTree::balance(photons, &crate::observe::NoObserver);
+        for _ in 0..20 {
+            let origin = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 3.0 - 1.5;
+            let dir = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5).normalize();
+            let (t_max, r) = (0.5 + 2.0 * rng.next_f32(), 0.02 + 0.1 * rng.next_f32());
+            let mut got = Vec::new();
+            tree.locate_near_segment(origin, dir, t_max, r, |i, _| got.push(i));
+            got.sort_unstable();
+            let want: Vec<u32> = (0..tree.len())
+                .filter(|&i| {
+                    let v = tree.photon(i).pos() - origin;
+                    let t = v.dot(dir);
+                    (0.0..=t_max).contains(&t) && (v - dir * t).length_squared() < r * r
+                })
+                .map(|i| i as u32)
+                .collect();
+            assert_eq!(got, want);
+        }
+    }
 }

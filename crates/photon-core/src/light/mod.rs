@@ -351,6 +351,9 @@ pub struct Lights {
     cdf: Vec<f32>,
     /// Total power per channel.
     pub total_power: Rgb,
+    /// The medium each light's photons start in: a point or spot light's own, an area light's
+    /// shape's exterior.
+    pub media: Vec<Option<u32>>,
 }
 
 impl Lights {
@@ -405,6 +408,7 @@ impl Lights {
                 Light::Point {
                     position,
                     intensity,
+                    ..
                 } => LightSource::Point {
                     position: *position,
                     intensity: *intensity,
@@ -414,6 +418,7 @@ impl Lights {
                     intensity,
                     cutoff,
                     beam_width,
+                    ..
                 } => spot_from(to_world, *intensity, *cutoff, *beam_width),
             });
         }
@@ -426,10 +431,26 @@ impl Lights {
             acc += luminance(p).max(0.0);
             cdf.push(acc);
         }
+        // Area lights come first (one per emissive shape), then the scene's point and spot
+        // lights in order.
+        let mut media: Vec<Option<u32>> = sources
+            .iter()
+            .filter_map(|s| match s {
+                LightSource::AreaMesh { shape, .. } | LightSource::AreaSphere { shape, .. } => {
+                    Some(scene.shapes[*shape as usize].exterior)
+                }
+                _ => None,
+            })
+            .collect();
+        media.extend(scene.lights.iter().map(|l| match l {
+            Light::Point { medium, .. } | Light::Spot { medium, .. } => *medium,
+        }));
+        debug_assert_eq!(media.len(), sources.len());
         Self {
             sources,
             cdf,
             total_power,
+            media,
         }
     }
 

@@ -21,6 +21,8 @@ pub enum BounceEvent {
     Refract,
     /// Absorbed by Russian roulette.
     Absorb,
+    /// Scattered by a participating medium (the phase function picked the new direction).
+    Scatter,
     /// Hit the black back of a one-sided surface.
     BackFace,
     /// Left the scene.

@@ -17,14 +17,19 @@ pub enum MapKind {
     Global,
     /// L S+ D paths only, for sharp caustics.
     Caustic,
+    /// Collisions in participating media on the global map's paths: single (direct), caustic
+    /// and multiple scattering, flagged.
+    Volume,
+    /// L S+ V paths only: volume caustics, from the caustic map's paths.
+    VolumeCaustic,
 }
 
 impl MapKind {
     /// The random-stream domain of this map's photon paths.
     fn domain(self) -> u64 {
         match self {
-            MapKind::Global => 1,
-            MapKind::Caustic => 2,
+            MapKind::Global | MapKind::Volume => 1,
+            MapKind::Caustic | MapKind::VolumeCaustic => 2,
         }
     }
 
@@ -33,6 +38,16 @@ impl MapKind {
         match self {
             MapKind::Global => "global",
             MapKind::Caustic => "caustic",
+            MapKind::Volume => "volume",
+            MapKind::VolumeCaustic => "volume caustic",
+        }
+    }
+
+    /// The map of medium collisions on this map's paths.
+    fn volume(self) -> MapKind {
+        match self {
+            MapKind::Caustic | MapKind::VolumeCaustic => MapKind::VolumeCaustic,
+            MapKind::Global | MapKind::Volume => MapKind::Volume,
         }
     }
 }
@@ -114,6 +129,35 @@ pub struct PhotonMaps {
     pub global: Option<PhotonMap>,
     /// The caustic map.
     pub caustic: Option<PhotonMap>,
+    /// The volume map: collisions in media on the global map's paths (built only when the
+    /// scene has a medium).
+    pub volume: Option<PhotonMap>,
+    /// The volume caustic map: L S+ V collisions on the caustic map's paths.
+    pub volume_caustic: Option<PhotonMap>,
+}
+
+impl PhotonMaps {
+    /// The map of kind `kind`, if built.
+    pub fn get(&self, kind: MapKind) -> Option<&PhotonMap> {
+        match kind {
+            MapKind::Global => self.global.as_ref(),
+            MapKind::Caustic => self.caustic.as_ref(),
+            MapKind::Volume => self.volume.as_ref(),
+            MapKind::VolumeCaustic => self.volume_caustic.as_ref(),
+        }
+    }
+
+    /// Every map built: global, caustic, volume, volume caustic.
+    pub fn all(&self) -> impl Iterator<Item = &PhotonMap> {
+        [
+            &self.global,
+            &self.caustic,
+            &self.volume,
+            &self.volume_caustic,
+        ]
+        .into_iter()
+        .flatten()
+    }
 }
 
 /// Paths per batch: a batch is the unit of parallel work and of the deterministic order.
@@ -123,8 +167,9 @@ const ROUND: u64 = 16;
 
 struct Batch {
     photons: Vec<Photon>,
-    /// Photons stored by the end of each path of the batch (cumulative).
-    cumulative: Vec<u32>,
+    volume: Vec<Photon>,
+    /// Surface and volume photons stored by the end of each path of the batch (cumulative).
+    cumulative: Vec<(u32, u32)>,
 }
 
 /// Traces photon paths for `kind` until `target` photons are stored, and balances them.
@@ -140,6 +185,20 @@ pub fn build_map<O: Observer>(
     obs: &O,
     progress: &(dyn Fn(usize) + Sync),
 ) -> PhotonMap {
+    build_maps_of_pass(world, kind, target, settings, obs, progress).0
+}
+
+/// [`build_map`] with the photons the same paths stored in media: the surface map and, when
+/// the scene has a medium, the volume map, both over the same emitted paths. The target counts
+/// surface and volume photons together.
+pub fn build_maps_of_pass<O: Observer>(
+    world: &World,
+    kind: MapKind,
+    target: usize,
+    settings: &PhotonSettings,
+    obs: &O,
+    progress: &(dyn Fn(usize) + Sync),
+) -> (PhotonMap, Option<PhotonMap>) {
     let t0 = Instant::now();
     // Scenes where few paths store anything (a caustic map behind a small glass object) need many
     // paths per stored photon; the cap keeps a hopeless target from running forever.
@@ -156,15 +215,25 @@ pub fn build_map<O: Observer>(
         let round: Vec<Batch> = (next_batch..next_batch + ROUND)
             .into_par_iter()
             .map(|b| {
-                let mut photons = Vec::new();
+                let (mut photons, mut volume) = (Vec::new(), Vec::new());
                 let mut cumulative = Vec::with_capacity(BATCH as usize);
                 for path in b * BATCH..(b + 1) * BATCH {
                     let mut rng = Rng::stream(settings.seed, kind.domain(), path);
-                    trace(world, kind, settings, path, &mut rng, obs, &mut photons);
-                    cumulative.push(photons.len() as u32);
+                    trace(
+                        world,
+                        kind,
+                        settings,
+                        path,
+                        &mut rng,
+                        obs,
+                        &mut photons,
+                        &mut volume,
+                    );
+                    cumulative.push((photons.len() as u32, volume.len() as u32));
                 }
                 Batch {
                     photons,
+                    volume,
                     cumulative,
                 }
             })
@@ -174,7 +243,7 @@ pub fn build_map<O: Observer>(
             if stored >= target {
                 break;
             }
-            stored += b.photons.len();
+            stored += b.photons.len() + b.volume.len();
             batches.push(b);
         }
         progress(stored.min(target));
@@ -184,19 +253,39 @@ pub fn build_map<O: Observer>(
     if stored > target
         && let Some(last) = batches.last_mut()
     {
-        let before = stored - last.photons.len();
+        let before = stored - last.photons.len() - last.volume.len();
         let need = (target - before) as u32;
-        let j = last.cumulative.partition_point(|&c| c < need);
-        let keep = last.cumulative[j.min(last.cumulative.len() - 1)] as usize;
-        last.photons.truncate(keep);
+        let j = last.cumulative.partition_point(|&(a, b)| a + b < need);
+        let (keep, keep_volume) = last.cumulative[j.min(last.cumulative.len() - 1)];
+        last.photons.truncate(keep as usize);
+        last.volume.truncate(keep_volume as usize);
         emitted = emitted - BATCH + j as u64 + 1;
     }
     let mut photons = Vec::with_capacity(target.min(stored));
+    let mut volume = Vec::new();
     for b in batches {
         photons.extend_from_slice(&b.photons);
+        volume.extend_from_slice(&b.volume);
     }
     let trace_s = t0.elapsed().as_secs_f64();
+    let volume_map = world.has_media.then(|| {
+        let t1 = Instant::now();
+        let mut m = balanced(kind.volume(), volume, emitted, obs);
+        m.trace_s = trace_s;
+        m.build_s = t1.elapsed().as_secs_f64();
+        m.hit_emission_cap = capped;
+        m
+    });
     let t1 = Instant::now();
+    let mut map = balanced(kind, photons, emitted, obs);
+    map.trace_s = trace_s;
+    map.build_s = t1.elapsed().as_secs_f64();
+    map.hit_emission_cap = capped;
+    (map, volume_map)
+}
+
+/// The photons of one map, one balanced kd-tree per path kind.
+fn balanced<O: Observer>(kind: MapKind, photons: Vec<Photon>, emitted: u64, obs: &O) -> PhotonMap {
     let mut parts = Vec::new();
     let mut offset = 0u32;
     for pk in [PathKind::Direct, PathKind::Caustic, PathKind::Indirect] {
@@ -223,9 +312,9 @@ pub fn build_map<O: Observer>(
         } else {
             0.0
         },
-        trace_s,
-        build_s: t1.elapsed().as_secs_f64(),
-        hit_emission_cap: capped,
+        trace_s: 0.0,
+        build_s: 0.0,
+        hit_emission_cap: false,
     }
 }
 
@@ -240,8 +329,18 @@ pub fn retrace_path<O: Observer>(
     obs: &O,
 ) -> Vec<Photon> {
     let mut rng = Rng::stream(settings.seed, kind.domain(), path);
-    let mut out = Vec::new();
-    trace(world, kind, settings, path, &mut rng, obs, &mut out);
+    let (mut out, mut volume) = (Vec::new(), Vec::new());
+    trace(
+        world,
+        kind,
+        settings,
+        path,
+        &mut rng,
+        obs,
+        &mut out,
+        &mut volume,
+    );
+    out.extend(volume);
     out
 }
 
@@ -254,28 +353,32 @@ pub fn build_photon_maps<O: Observer>(
     progress: &(dyn Fn(MapKind, usize) + Sync),
 ) -> PhotonMaps {
     let mut maps = PhotonMaps::default();
-    if world.lights.total_luminance() <= 0.0 || !world.has_diffuse() {
+    if world.lights.total_luminance() <= 0.0 || !(world.has_diffuse() || world.has_media) {
         return maps;
     }
     if settings.global_photons > 0 {
-        maps.global = Some(build_map(
+        let (global, volume) = build_maps_of_pass(
             world,
             MapKind::Global,
             settings.global_photons,
             settings,
             obs,
             &|n| progress(MapKind::Global, n),
-        ));
+        );
+        maps.global = Some(global);
+        maps.volume = volume;
     }
     if settings.caustic_photons > 0 && world.has_specular() {
-        maps.caustic = Some(build_map(
+        let (caustic, volume) = build_maps_of_pass(
             world,
             MapKind::Caustic,
             settings.caustic_photons,
             settings,
             obs,
             &|n| progress(MapKind::Caustic, n),
-        ));
+        );
+        maps.caustic = Some(caustic);
+        maps.volume_caustic = volume;
     }
     maps
 }

@@ -3,6 +3,8 @@
 //! Mirrors and glass scatter it specularly (Fresnel decides reflection or refraction, total
 //! internal reflection included); diffuse and Phong surfaces store it, then Russian roulette on
 //! the surface's albedo decides whether it goes on, so the power of survivors stays unbiased.
+//! In participating media it collides after a sampled free flight, is stored in the volume
+//! map there, and scatters or is absorbed by the same roulette on the medium's albedo.
 
 use super::emit::{emit, emit_toward_specular};
 use super::map::MapKind;
@@ -10,14 +12,22 @@ use super::record::{PathKind, Photon};
 use crate::bsdf::{BsdfKind, BsdfSample, Mode, fresnel_dielectric};
 use crate::geometry::Ray;
 use crate::math::{Frame, Rng, sample_cosine_hemisphere};
+use crate::medium::FreeFlight;
 use crate::observe::{BounceEvent, Decision, Observer};
 use crate::scene::PhotonSettings;
 use crate::world::World;
 
-/// Traces photon path number `path` for map `map`, appending what it stores to `out`.
+/// Traces photon path number `path` for map `map`, appending what it stores at surfaces to
+/// `out` and in media to `out_volume`.
 ///
-/// For the global map every diffuse hit is stored, flagged by [`PathKind`]. For the caustic map
-/// only L S+ D hits are, and the path ends at its first diffuse surface.
+/// For the global map every diffuse hit and every collision in a medium is stored, flagged by
+/// [`PathKind`]. For the caustic map only L S+ D and L S+ V interactions are, and the path ends
+/// at its first diffuse surface or medium collision. In a medium the distance to the next
+/// collision is sampled (free flight); at a collision the photon is stored, then Russian
+/// roulette on the albedo decides whether it scatters (by the phase function) or is absorbed.
+/// `null` medium boundaries are crossed without a bounce.
+// The streams a path writes to (surface and volume photons) and what it reads are all needed.
+#[allow(clippy::too_many_arguments)]
 pub fn trace<O: Observer>(
     world: &World,
     map: MapKind,
@@ -26,6 +36,7 @@ pub fn trace<O: Observer>(
     rng: &mut Rng,
     obs: &O,
     out: &mut Vec<Photon>,
+    out_volume: &mut Vec<Photon>,
 ) {
     let start = if map == MapKind::Caustic && settings.aim_caustics {
         emit_toward_specular(world, rng)
@@ -38,10 +49,52 @@ pub fn trace<O: Observer>(
     observe!(obs.emit(path, start.light, start.origin, start.dir, start.power));
     let mut power = start.power;
     let mut ray = Ray::new(start.origin, start.dir);
+    let mut medium = world.lights.media.get(start.light).copied().flatten();
     let mut only_specular = true;
     let depth_limit = settings.depth_limit();
-    for bounce in 0..=depth_limit {
-        let Some(hit) = world.geometry.intersect(&ray) else {
+    let mut bounce = 0;
+    let mut crossings = 0;
+    loop {
+        let found = world.geometry.intersect(&ray);
+        if let Some(m) = world.medium(medium) {
+            let t_hit = found.map_or(f32::INFINITY, |h| h.t);
+            // ANCHOR: free_flight
+            match m.sample_distance(t_hit, rng.next_f32(), rng.next_f32()) {
+                FreeFlight::Scatter { t, weight } => {
+                    power *= weight;
+                    let p = ray.origin + ray.dir * t;
+                    let kind = path_kind(bounce, only_specular);
+                    if map == MapKind::Global || kind == PathKind::Caustic {
+                        store(
+                            path, map, p, power, -ray.dir, -ray.dir, kind, bounce, obs, out_volume,
+                        );
+                    }
+                    if map == MapKind::Caustic || bounce == depth_limit {
+                        return;
+                    }
+                    // Russian roulette on the albedo, as at a diffuse surface.
+                    let survive = m.albedo.element_sum() / 3.0;
+                    let u = rng.next_f32();
+                    if u >= survive {
+                        observe!(obs.bounce(path, p, BounceEvent::Absorb));
+                        return;
+                    }
+                    observe!(obs.bounce(path, p, BounceEvent::Scatter));
+                    power *= m.albedo / survive;
+                    only_specular = false;
+                    let dir = m.phase.sample(ray.dir, rng.next_2d());
+                    ray = Ray::new(p, dir);
+                    bounce += 1;
+                    continue;
+                }
+                FreeFlight::Pass { weight } => power *= weight,
+            }
+            // ANCHOR_END: free_flight
+            if !power.is_finite() || power.max_element() <= 0.0 {
+                return;
+            }
+        }
+        let Some(hit) = found else {
             observe!(obs.bounce(path, ray.origin + ray.dir, BounceEvent::Escape));
             return;
         };
@@ -50,18 +103,22 @@ pub fn trace<O: Observer>(
             return;
         }
         let bsdf = world.bsdf(hit.shape);
+        if bsdf.is_null() {
+            // A medium boundary: straight on, into the medium beyond.
+            medium = world.medium_across(&hit, ray.dir);
+            crossings += 1;
+            if crossings > 4 * PhotonSettings::SAFETY_DEPTH {
+                return;
+            }
+            ray = hit.spawn(ray.dir);
+            continue;
+        }
         let front = ray.dir.dot(hit.ng) < 0.0;
         let frame = Frame::from_normal(hit.ns);
         let wo = frame.to_local(-ray.dir);
         let diffuse = !bsdf.is_specular();
         if diffuse && (front || bsdf.twosided) {
-            let kind = if bounce == 0 {
-                PathKind::Direct
-            } else if only_specular {
-                PathKind::Caustic
-            } else {
-                PathKind::Indirect
-            };
+            let kind = path_kind(bounce, only_specular);
             if map == MapKind::Global || kind == PathKind::Caustic {
                 store(
                     path,
@@ -160,7 +217,23 @@ pub fn trace<O: Observer>(
             return;
         }
         let wi = frame.to_world(s.wi);
+        if s.transmitted {
+            medium = world.medium_across(&hit, wi);
+        }
         ray = hit.spawn(wi);
+        bounce += 1;
+    }
+}
+
+/// The path kind of an interaction after `bounce` earlier ones, all specular if `only_specular`.
+#[inline]
+fn path_kind(bounce: u32, only_specular: bool) -> PathKind {
+    if bounce == 0 {
+        PathKind::Direct
+    } else if only_specular {
+        PathKind::Caustic
+    } else {
+        PathKind::Indirect
     }
 }
 

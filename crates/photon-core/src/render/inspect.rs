@@ -74,6 +74,7 @@ fn material_name(kind: &BsdfKind) -> &'static str {
         BsdfKind::Mirror => "mirror",
         BsdfKind::Dielectric { .. } => "glass",
         BsdfKind::Phong { .. } => "phong",
+        BsdfKind::Null => "null (medium boundary)",
     }
 }
 
@@ -152,7 +153,9 @@ pub fn inspect_pixel(
         let mut rng = Rng::stream(s.seed, 4, py as u64 * width as u64 + px as u64);
         let samples = 64;
         for _ in 0..samples {
-            report.direct += shader.direct(&hit, n, &frame, wo, &mut rng) / samples as f32;
+            report.direct +=
+                shader.direct(&hit, n, &frame, wo, world.scene.camera.medium, &mut rng)
+                    / samples as f32;
         }
         let mut scratch = NearestPhotons::new(s.lookup_size);
         let mut estimate = |map: &PhotonMap, kind: Option<PathKind>, max_r: f32| {
@@ -261,7 +264,7 @@ pub fn pixel_components(
     .into_iter()
     .map(|c| {
         let mut rng = Rng::stream(seed, 3, py as u64 * width as u64 + px as u64);
-        scratch.hints = [0.0; 2];
+        scratch.hints = [0.0; 3];
         let mut sum = Rgb::ZERO;
         for s in 0..spp {
             let (x, y) = super::sample_position(px, py, s, spp, &mut rng);

@@ -70,6 +70,10 @@ pub struct RenderStats {
     pub caustic_stored: usize,
     /// Photon paths emitted for the caustic map.
     pub caustic_emitted: u64,
+    /// Photons stored in the volume map (0 if not built).
+    pub volume_stored: usize,
+    /// Photons stored in the volume caustic map (0 if not built).
+    pub volume_caustic_stored: usize,
     /// Whether each map was built.
     pub built: Vec<MapKind>,
     /// Samples that were NaN or infinite and were dropped.
@@ -78,6 +82,30 @@ pub struct RenderStats {
     pub photons_rejected: usize,
     /// Maps whose tracing stopped at the emission cap.
     pub capped: Vec<MapKind>,
+}
+
+/// Why the photon mapper cannot render `world` with its settings, if it cannot: final
+/// gathering and progressive photon mapping do not follow light through participating media
+/// (their gather rays and visible points would need ray marching too), so with a medium they
+/// are refused rather than rendered wrong.
+pub fn unsupported(world: &World) -> Option<String> {
+    let s = &world.scene.settings;
+    if !world.has_media {
+        return None;
+    }
+    if s.final_gather > 0 {
+        return Some(format!(
+            "final gathering (final_gather {}) does not follow light through participating media yet; this scene has a medium: use final_gather 0",
+            s.final_gather
+        ));
+    }
+    if s.sppm_passes > 0 {
+        return Some(format!(
+            "progressive photon mapping (sppm_passes {}) does not follow light through participating media yet; this scene has a medium: use sppm_passes 0",
+            s.sppm_passes
+        ));
+    }
+    None
 }
 
 /// Pass 1: builds the photon maps the scene needs, filling the timing fields of `stats`.
@@ -108,7 +136,15 @@ pub fn photon_pass<O: Observer>(
         progress.set(base + n as u64);
     });
     progress.end();
-    for map in [&maps.global, &maps.caustic].into_iter().flatten() {
+    for map in [
+        &maps.global,
+        &maps.caustic,
+        &maps.volume,
+        &maps.volume_caustic,
+    ]
+    .into_iter()
+    .flatten()
+    {
         stats.emit_s += map.trace_s;
         stats.build_s += map.build_s;
         stats.built.push(map.kind);
@@ -124,6 +160,15 @@ pub fn photon_pass<O: Observer>(
             MapKind::Caustic => {
                 stats.caustic_stored = map.len();
                 stats.caustic_emitted = map.emitted;
+            }
+            // Traced with the surface map of their pass: its time and paths, counted once.
+            MapKind::Volume | MapKind::VolumeCaustic => {
+                stats.emit_s -= map.trace_s;
+                if map.kind == MapKind::Volume {
+                    stats.volume_stored = map.len();
+                } else {
+                    stats.volume_caustic_stored = map.len();
+                }
             }
         }
     }

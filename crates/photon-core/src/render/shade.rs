@@ -4,12 +4,15 @@
 
 use crate::bsdf::{BsdfKind, Mode, dielectric_split};
 use crate::estimate::irradiance::IrradianceCache;
+use crate::estimate::volume::{beam_estimate, estimate_volume};
 use crate::estimate::{GatherQuery, estimate_radiance};
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::NearestPhotons;
 use crate::math::{Frame, Rgb, Rng, sample_cosine_hemisphere};
+use crate::medium::Medium;
 use crate::observe::Observer;
 use crate::photon::{PathKind, PhotonMaps};
+use crate::reference::scatter_nee;
 use crate::scene::{Component, PhotonSettings};
 use crate::world::World;
 use glam::Vec3;
@@ -17,6 +20,9 @@ use glam::Vec3;
 /// Depth below which a glass hit traces both the reflected and the refracted ray (less noise);
 /// deeper, one of them is chosen with the Fresnel probability.
 const SPLIT_DEPTH: u32 = 2;
+
+/// Ray-marching steps per volume-map reading (see [`Shader::march`]).
+const MAP_STRIDE: u32 = 4;
 
 /// What the eye pass needs at every shading point.
 pub struct Shader<'a, O: Observer> {
@@ -37,8 +43,9 @@ pub struct ShadeScratch {
     /// The k-nearest heap, reused.
     pub nearest: NearestPhotons,
     /// Squared gather radii of the last caustic and global estimates: the next search's first
-    /// guess (see [`crate::estimate::gather_with_hint`]). Reset at every tile.
-    pub hints: [f32; 2],
+    /// guess (see [`crate::estimate::gather_with_hint`]), and of the last volume estimate.
+    /// Reset at every tile.
+    pub hints: [f32; 3],
 }
 
 impl ShadeScratch {
@@ -46,13 +53,13 @@ impl ShadeScratch {
     pub fn new(k: usize) -> Self {
         Self {
             nearest: NearestPhotons::new(k),
-            hints: [0.0; 2],
+            hints: [0.0; 3],
         }
     }
 }
 
 impl<O: Observer> Shader<'_, O> {
-    /// Radiance arriving along `ray` (toward its origin), restricted to `want`.
+    /// Radiance arriving along the camera ray `ray` (toward its origin), restricted to `want`.
     ///
     /// `count_emission` is false on rays sampled from a glossy lobe: light sources are already
     /// counted by that surface's shadow rays.
@@ -65,10 +72,82 @@ impl<O: Observer> Shader<'_, O> {
         rng: &mut Rng,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
-        let Some(hit) = self.world.geometry.intersect(ray) else {
-            return Rgb::ZERO;
+        let medium = self.world.scene.camera.medium;
+        self.li_in(ray, medium, depth, want, count_emission, rng, scratch)
+    }
+
+    /// [`Shader::li`] for a ray travelling through `medium`: what the medium scatters toward
+    /// the ray's origin before the next surface (ray marched, [`Shader::march`]), plus that
+    /// surface's radiance attenuated by the medium. `null` boundaries are crossed.
+    #[allow(clippy::too_many_arguments)]
+    fn li_in(
+        &self,
+        ray: &Ray,
+        medium: Option<u32>,
+        depth: u32,
+        want: Component,
+        count_emission: bool,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Rgb {
+        let found = self.world.geometry.intersect(ray);
+        let (in_scattered, tr) = match self.world.medium(medium) {
+            Some(m) => {
+                let t_hit = found.map_or(f32::INFINITY, |h| h.t);
+                self.march(ray, t_hit, m, medium, want, rng, scratch)
+            }
+            None => (Rgb::ZERO, Rgb::ONE),
         };
+        let Some(hit) = found else {
+            return in_scattered;
+        };
+        if tr == Rgb::ZERO {
+            return in_scattered;
+        }
         let shape = &self.world.scene.shapes[hit.shape as usize];
+        let bsdf = self.world.bsdf(hit.shape);
+        if bsdf.is_null() {
+            let beyond = self.world.medium_across(&hit, ray.dir);
+            return in_scattered
+                + tr * self.li_in(
+                    &hit.spawn(ray.dir),
+                    beyond,
+                    depth,
+                    want,
+                    count_emission,
+                    rng,
+                    scratch,
+                );
+        }
+        in_scattered
+            + tr * self.surface(
+                ray,
+                &hit,
+                shape,
+                medium,
+                depth,
+                want,
+                count_emission,
+                rng,
+                scratch,
+            )
+    }
+
+    /// The radiance leaving the surface point `hit` toward the ray's origin.
+    #[allow(clippy::too_many_arguments)]
+    fn surface(
+        &self,
+        ray: &Ray,
+        hit: &Hit,
+        shape: &crate::scene::Shape,
+        medium: Option<u32>,
+        depth: u32,
+        want: Component,
+        count_emission: bool,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Rgb {
+        let hit = *hit;
         let bsdf = self.world.bsdf(hit.shape);
         let front = ray.dir.dot(hit.ng) < 0.0;
         let emitted = match shape.emission {
@@ -89,12 +168,120 @@ impl<O: Observer> Shader<'_, O> {
             if depth + 1 >= self.settings.depth_limit() {
                 return emitted;
             }
-            return emitted + self.specular(ray, &hit, depth, sub, rng, scratch);
+            return emitted + self.specular(ray, &hit, medium, depth, sub, rng, scratch);
         }
         if want == Component::Specular || (!front && !bsdf.twosided) {
             return emitted;
         }
-        emitted + self.diffuse(ray, &hit, depth, want, count_emission, rng, scratch)
+        emitted + self.diffuse(ray, &hit, medium, depth, want, count_emission, rng, scratch)
+    }
+
+    /// The in-scattered light from `map`'s photons of kind `kind` along `ray` up to `t_end`, at
+    /// `n` stratified points (one jittered offset), each times the transmittance from the origin.
+    #[allow(clippy::too_many_arguments)]
+    fn march_map(
+        &self,
+        ray: &Ray,
+        t_end: f32,
+        m: &Medium,
+        map: Option<&crate::photon::PhotonMap>,
+        kind: PathKind,
+        n: u32,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Rgb {
+        let Some(map) = map.filter(|map| map.part(kind).is_some()) else {
+            return Rgb::ZERO;
+        };
+        let s = self.settings;
+        let dt = t_end / n as f32;
+        let offset = rng.next_f32();
+        let mut l = Rgb::ZERO;
+        for i in 0..n {
+            let t = (i as f32 + offset) * dt;
+            let x = ray.origin + ray.dir * t;
+            let source = estimate_volume(
+                map,
+                kind,
+                m,
+                x,
+                -ray.dir,
+                s.volume_lookup_size,
+                s.volume_lookup_radius,
+                self.obs,
+                &mut scratch.nearest,
+                &mut scratch.hints[2],
+            );
+            l += m.transmittance(t) * source * dt;
+        }
+        l
+    }
+
+    /// Ray marching through medium `m` (index `medium`) along `ray` up to the surface at
+    /// `t_hit`: at stratified points (one jittered offset, steps of `volume_step`) the light
+    /// scattered toward the origin — single scattering from shadow rays to every light, through
+    /// the media on the way, and multiple scattering and volume caustics from the volume maps —
+    /// times the transmittance from the origin, summed over the steps. Returns that and the
+    /// transmittance to `t_hit`.
+    #[allow(clippy::too_many_arguments)]
+    fn march(
+        &self,
+        ray: &Ray,
+        t_hit: f32,
+        m: &Medium,
+        medium: Option<u32>,
+        want: Component,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> (Rgb, Rgb) {
+        let s = self.settings;
+        let size = self.world.geometry.scene_scale().max(1e-6);
+        // A ray that leaves the scene in a medium: nothing beyond twice the scene's size lights it.
+        let t_end = t_hit.min(4.0 * size);
+        let step = s.volume_step.unwrap_or(size / 12.0);
+        let n = ((t_end / step).ceil() as u32).clamp(1, 256);
+        let dt = t_end / n as f32;
+        let offset = rng.next_f32();
+        let wants = |c: Component| want == Component::All || want == c;
+        let sigma_s = m.sigma_s();
+        let mut l = Rgb::ZERO;
+        if wants(Component::Direct) {
+            for i in 0..n {
+                let t = (i as f32 + offset) * dt;
+                let x = ray.origin + ray.dir * t;
+                let single = sigma_s * scatter_nee(self.world, m, medium, x, ray.dir, false, rng);
+                l += m.transmittance(t) * single * dt;
+            }
+        }
+        if !(wants(Component::Indirect) || wants(Component::Caustic)) {
+            return (l, m.transmittance(t_hit));
+        }
+        // Multiple scattering changes slowly along a ray (it is what is left after at least one
+        // scattering): read every MAP_STRIDE steps. Volume caustics are as sharp as their lens
+        // makes them: a marched ray would mostly step over a thin focused cone, so they are
+        // gathered along the whole segment at once (the beam estimate), with the caustic radius.
+        if wants(Component::Indirect) {
+            l += self.march_map(
+                ray,
+                t_end,
+                m,
+                self.maps.volume.as_ref(),
+                PathKind::Indirect,
+                n.div_ceil(MAP_STRIDE),
+                rng,
+                scratch,
+            );
+        }
+        if wants(Component::Caustic) {
+            let (map, r) = match &self.maps.volume_caustic {
+                Some(map) => (Some(map), s.caustic_lookup_radius),
+                None => (self.maps.volume.as_ref(), s.volume_lookup_radius),
+            };
+            if let Some(map) = map {
+                l += beam_estimate(map, PathKind::Caustic, m, ray.origin, ray.dir, t_end, r);
+            }
+        }
+        (l, m.transmittance(t_hit))
     }
 
     // The recursion state (depth, component, emission flag) travels with the ray; bundling it
@@ -104,6 +291,7 @@ impl<O: Observer> Shader<'_, O> {
         &self,
         hit: &Hit,
         wi: Vec3,
+        medium: Option<u32>,
         depth: u32,
         want: Component,
         count_emission: bool,
@@ -111,14 +299,28 @@ impl<O: Observer> Shader<'_, O> {
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let next = hit.spawn(wi);
-        self.li(&next, depth + 1, want, count_emission, rng, scratch)
+        self.li_in(&next, medium, depth + 1, want, count_emission, rng, scratch)
+    }
+
+    /// The medium a ray leaving `hit` along `wi` travels in, given that the ray arriving along
+    /// `dir` travelled in `medium`: the same on the side it came from, the one beyond if it
+    /// crossed the surface.
+    #[inline]
+    fn medium_after(&self, hit: &Hit, dir: Vec3, wi: Vec3, medium: Option<u32>) -> Option<u32> {
+        if (dir.dot(hit.ng) < 0.0) == (wi.dot(hit.ng) < 0.0) {
+            self.world.medium_across(hit, wi)
+        } else {
+            medium
+        }
     }
 
     /// Mirror and glass: follow the reflected and refracted rays.
+    #[allow(clippy::too_many_arguments)]
     fn specular(
         &self,
         ray: &Ray,
         hit: &Hit,
+        medium: Option<u32>,
         depth: u32,
         want: Component,
         rng: &mut Rng,
@@ -133,9 +335,11 @@ impl<O: Observer> Shader<'_, O> {
             let mut l = Rgb::ZERO;
             for (wi, w) in dielectric_split(wo, eta) {
                 if w > 0.0 && wi != Vec3::ZERO {
+                    let wi = frame.to_world(wi);
                     l += w * self.trace_next(
                         hit,
-                        frame.to_world(wi),
+                        wi,
+                        self.medium_after(hit, ray.dir, wi, medium),
                         depth,
                         want,
                         true,
@@ -148,8 +352,9 @@ impl<O: Observer> Shader<'_, O> {
         }
         match bsdf.sample(wo, rng.next_2d(), Mode::Radiance) {
             Some(s) => {
-                s.weight
-                    * self.trace_next(hit, frame.to_world(s.wi), depth, want, true, rng, scratch)
+                let wi = frame.to_world(s.wi);
+                let next = self.medium_after(hit, ray.dir, wi, medium);
+                s.weight * self.trace_next(hit, wi, next, depth, want, true, rng, scratch)
             }
             None => Rgb::ZERO,
         }
@@ -166,6 +371,7 @@ impl<O: Observer> Shader<'_, O> {
         &self,
         ray: &Ray,
         hit: &Hit,
+        medium: Option<u32>,
         depth: u32,
         want: Component,
         first: bool,
@@ -185,7 +391,7 @@ impl<O: Observer> Shader<'_, O> {
         let wants = |c: Component| want == Component::All || want == c;
         let mut l = Rgb::ZERO;
         if wants(Component::Direct) {
-            l += self.direct(hit, n, &frame, wo, rng);
+            l += self.direct(hit, n, &frame, wo, medium, rng);
         }
         let s = self.settings;
         let query = |kind, max_r: f32| GatherQuery {
@@ -226,7 +432,9 @@ impl<O: Observer> Shader<'_, O> {
             }
         }
         if wants(Component::Indirect) {
-            if s.final_gather > 0 && first && depth + 1 < s.depth_limit() {
+            // Final gathering ignores media (its gather rays would need marching too); the
+            // renderer refuses the combination (`unsupported`), so this only guards.
+            if s.final_gather > 0 && first && depth + 1 < s.depth_limit() && !self.world.has_media {
                 l += self.final_gather(hit, n, depth, rng, scratch);
             } else if let Some(map) = &self.maps.global {
                 // Without a caustic map (no specular surface), caustic-kind photons cannot exist.
@@ -246,6 +454,7 @@ impl<O: Observer> Shader<'_, O> {
                     * self.trace_next(
                         hit,
                         frame.to_world(g.wi),
+                        medium,
                         depth,
                         Component::All,
                         false,
@@ -348,8 +557,17 @@ impl<O: Observer> Shader<'_, O> {
         }
     }
 
-    /// Direct light: one shadow ray per light.
-    pub(crate) fn direct(&self, hit: &Hit, n: Vec3, frame: &Frame, wo: Vec3, rng: &mut Rng) -> Rgb {
+    /// Direct light: one shadow ray per light, attenuated by the media it crosses (starting
+    /// in `medium`, the one the shaded ray arrived through).
+    pub(crate) fn direct(
+        &self,
+        hit: &Hit,
+        n: Vec3,
+        frame: &Frame,
+        wo: Vec3,
+        medium: Option<u32>,
+        rng: &mut Rng,
+    ) -> Rgb {
         let bsdf = self.world.bsdf(hit.shape);
         let mut l = Rgb::ZERO;
         for light in &self.world.lights.sources {
@@ -365,13 +583,10 @@ impl<O: Observer> Shader<'_, O> {
             if f == Rgb::ZERO {
                 continue;
             }
-            if self
+            let tr = self
                 .world
-                .geometry
-                .unoccluded(&hit.shadow_ray_to(ds.point, ds.light_normal))
-            {
-                l += f * ds.value * cos;
-            }
+                .transmittance(&hit.shadow_ray_to(ds.point, ds.light_normal), medium);
+            l += f * ds.value * tr * cos;
         }
         l
     }

@@ -259,7 +259,7 @@ fn trace_eye<O: Observer>(
             return (l, None);
         }
         let n = if front { hit.ns } else { -hit.ns };
-        l += beta * shader.direct(&hit, n, &frame, wo, rng);
+        l += beta * shader.direct(&hit, n, &frame, wo, None, rng);
         return (
             l,
             Some(VisiblePoint {

@@ -9,6 +9,7 @@ pub use settings::{Component, FilterKind, GatherShape, PhotonSettings, PixelFilt
 
 use crate::bsdf::Bsdf;
 use crate::math::Rgb;
+use crate::medium::Medium;
 use glam::{DVec3, Mat4, Vec3};
 
 /// Everything one render needs, as a scene file describes it.
@@ -28,6 +29,8 @@ pub struct Scene {
     pub bsdfs: Vec<Bsdf>,
     /// Point and spot lights (area lights live on their shapes).
     pub lights: Vec<Light>,
+    /// The participating media that shapes, the camera and lights refer to by index.
+    pub media: Vec<Medium>,
     /// The photon mapper's settings (`<integrator type="photon_mapper">`).
     pub settings: PhotonSettings,
     /// Where this scene's origin lies in the file's coordinates: the loader moves scenes far from
@@ -63,6 +66,8 @@ pub struct Camera {
     pub near_clip: f32,
     /// Distance beyond which nothing is seen.
     pub far_clip: f32,
+    /// The medium the camera sits in (index into [`Scene::media`]).
+    pub medium: Option<u32>,
 }
 
 impl Camera {
@@ -114,6 +119,24 @@ pub struct Shape {
     pub bsdf: usize,
     /// Radiance of an `area` emitter on its front side, if it has one.
     pub emission: Option<Rgb>,
+    /// The medium inside it (Mitsuba's `interior`; index into [`Scene::media`]).
+    pub interior: Option<u32>,
+    /// The medium around it (Mitsuba's `exterior`).
+    pub exterior: Option<u32>,
+}
+
+impl Shape {
+    /// The medium a ray leaving this shape's surface along `dir` enters, when it crosses the
+    /// surface (refraction, or a `null` boundary): the interior if `dir` points against the
+    /// geometric normal `ng`, the exterior otherwise (Mitsuba's `target_medium`).
+    #[inline]
+    pub fn medium_toward(&self, dir: Vec3, ng: Vec3) -> Option<u32> {
+        if dir.dot(ng) < 0.0 {
+            self.interior
+        } else {
+            self.exterior
+        }
+    }
 }
 
 /// Geometry of a shape, already transformed to world space.
@@ -190,6 +213,8 @@ pub enum Light {
         position: Vec3,
         /// Radiant intensity in W/sr.
         intensity: Rgb,
+        /// The medium it sits in.
+        medium: Option<u32>,
     },
     /// A spot light looking along the local +z of `to_world`.
     Spot {
@@ -201,5 +226,7 @@ pub enum Light {
         cutoff: f32,
         /// Half-angle in radians up to which the beam is at full intensity.
         beam_width: f32,
+        /// The medium it sits in.
+        medium: Option<u32>,
     },
 }

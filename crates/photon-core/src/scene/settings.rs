@@ -176,6 +176,9 @@ impl Component {
 /// | `sppm_passes` | integer | 0 | stochastic progressive photon mapping passes (0: off) |
 /// | `sppm_alpha` | float | 0.667 | SPPM's radius reduction α |
 /// | `normal_threshold` | float | 0.9 | least cosine between stored and query normal |
+/// | `volume_lookup_size` | integer | 60 | k of the volume radiance estimate (media only) |
+/// | `volume_lookup_radius` | float | 0.25 | largest gather radius in the volume maps |
+/// | `volume_step` | float | auto | ray-marching step through media (auto: 1/24 of the scene's size, at most 256 steps a ray) |
 /// | `max_depth` | integer | -1 | longest path (bounces), -1 for unbounded |
 /// | `rr_depth` | integer | 0 | bounces before Russian roulette starts |
 /// | `seed` | integer | 0 | seed of every random stream |
@@ -214,6 +217,12 @@ pub struct PhotonSettings {
     pub sppm_passes: u32,
     /// SPPM's α in (0, 1): the fraction of new photons kept each pass (radius reduction).
     pub sppm_alpha: f32,
+    /// k of the volume radiance estimate.
+    pub volume_lookup_size: usize,
+    /// Largest gather radius (of the gather sphere) in the volume maps.
+    pub volume_lookup_radius: f32,
+    /// The eye pass's ray-marching step through media; `None`: 1/24 of the scene's size.
+    pub volume_step: Option<f32>,
     /// Longest path in bounces; `None` is unbounded (a hard safety cap still applies).
     pub max_depth: Option<u32>,
     /// Bounces before Russian roulette starts (0: Jensen's roulette from the first bounce).
@@ -239,6 +248,9 @@ impl Default for PhotonSettings {
             aim_caustics: true,
             sppm_passes: 0,
             sppm_alpha: 2.0 / 3.0,
+            volume_lookup_size: 60,
+            volume_lookup_radius: 0.25,
+            volume_step: None,
             max_depth: None,
             rr_depth: 0,
             seed: 0,
