@@ -47,7 +47,7 @@ impl PhotonColor {
 pub mod palette {
     use photon_core::estimate::Verdict;
     use photon_core::observe::BounceEvent;
-    use photon_core::photon::PathKind;
+    use photon_core::photon::{MapKind, PathKind};
 
     /// A path segment's colour: the event at its end.
     pub fn event(e: BounceEvent) -> [u8; 4] {
@@ -82,6 +82,16 @@ pub mod palette {
             PathKind::Direct => [255, 240, 180, 255],
             PathKind::Indirect => [110, 170, 255, 255],
             PathKind::Caustic => [255, 80, 200, 255],
+        }
+    }
+
+    /// A volume photon's colour in the by-map view, whatever its path kind: orange, apart from
+    /// every surface kind (a volume caustic photon a deeper orange).
+    pub fn volume(map: MapKind) -> [u8; 4] {
+        if map == MapKind::VolumeCaustic {
+            [255, 120, 40, 255]
+        } else {
+            [250, 170, 60, 255]
         }
     }
 
@@ -367,7 +377,12 @@ impl View3d {
         let mut wire = Vec::new();
         for shape in &scene.shapes {
             let albedo = scene.bsdfs[shape.bsdf].diffuse_reflectance();
-            let color = if shape.emission.is_some() {
+            // A medium's null boundary is no surface: not drawn as one (it would hide what is
+            // inside); its edges show in the wireframe, in the volume photons' orange.
+            let boundary = scene.bsdfs[shape.bsdf].is_null();
+            let color = if boundary {
+                palette::volume(photon_core::photon::MapKind::Volume)
+            } else if shape.emission.is_some() {
                 [255, 250, 200, 255]
             } else if albedo.max_element() > 0.0 {
                 rgb_bytes(albedo)
@@ -377,6 +392,9 @@ impl View3d {
             };
             let mut tri = |a: Vec3, b: Vec3, c: Vec3, na: Vec3, nb: Vec3, nc: Vec3| {
                 for (p, n) in [(a, na), (b, nb), (c, nc)] {
+                    if boundary {
+                        break;
+                    }
                     mesh.push(MeshVertex {
                         pos: p.to_array(),
                         normal: n.to_array(),
@@ -549,7 +567,7 @@ impl View3d {
     pub fn set_maps(&mut self, maps: Arc<PhotonMaps>) {
         let mut all: Vec<(Photon, MapKind, f32)> = Vec::new();
         self.trees.clear();
-        for map in [&maps.global, &maps.caustic].into_iter().flatten() {
+        for map in maps.all() {
             // Brightness relative to the map's mean power: the colour shows what a photon
             // carries (bleeding from coloured walls), the brightness how much.
             let n = map.len().max(1) as f32;
@@ -578,12 +596,16 @@ impl View3d {
         let mut verts = Vec::with_capacity(n);
         let mut i = 0usize;
         for _ in 0..n {
-            let (ph, _, scale) = all[i];
+            let (ph, map, scale) = all[i];
+            let by_map = match map {
+                MapKind::Volume | MapKind::VolumeCaustic => palette::volume(map),
+                _ => palette::kind(ph.kind()),
+            };
             verts.push(PhotonVertex {
                 pos: ph.position,
                 colors: [
                     rgb_bytes(ph.power() * scale),
-                    palette::kind(ph.kind()),
+                    by_map,
                     palette::bounce(ph.bounce()),
                 ],
                 normal: {
