@@ -9,7 +9,7 @@
 //! Russian roulette on the path throughput ends long paths without bias.
 
 use crate::bsdf::Mode;
-use crate::geometry::Ray;
+use crate::geometry::{Ray, shadow_ray_from};
 use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng};
 use crate::medium::{FreeFlight, Medium};
@@ -196,10 +196,8 @@ pub(crate) fn scatter_nee(
         if ph <= 0.0 {
             continue;
         }
-        let tr = world.transmittance(
-            &point_shadow_ray(world, p, ds.point, ds.light_normal),
-            medium,
-        );
+        let shadow = shadow_ray_from(p, ds.point, ds.light_normal, world.geometry.scene_scale());
+        let tr = world.transmittance(&shadow, medium);
         if tr == Rgb::ZERO {
             continue;
         }
@@ -214,30 +212,6 @@ pub(crate) fn scatter_nee(
         l += ds.value * tr * (ph * w);
     }
     l
-}
-
-/// A shadow ray from a point in a medium (no surface to leave) to a light point, its far end
-/// pushed off the light's surface like [`crate::geometry::Hit::shadow_ray_to`].
-pub(crate) fn point_shadow_ray(world: &World, p: Vec3, target: Vec3, target_normal: Vec3) -> Ray {
-    let scale = world.geometry.scene_scale();
-    let dir = target - p;
-    let end = if target_normal == Vec3::ZERO {
-        target
-    } else {
-        let toward = if target_normal.dot(dir) < 0.0 {
-            target_normal
-        } else {
-            -target_normal
-        };
-        crate::geometry::offset_ray_origin(target, toward, scale)
-    };
-    let d = end - p;
-    let dist = d.length();
-    Ray {
-        origin: p,
-        dir: d / dist.max(f32::MIN_POSITIVE),
-        t_max: dist,
-    }
 }
 
 /// Renders the reference image: `opts.spp` path-traced samples per pixel with eye seed `seed`,

@@ -72,25 +72,34 @@ impl Hit {
     /// from the origin, where the light then shadows itself.
     #[inline]
     pub fn shadow_ray_to(&self, target: Vec3, target_normal: Vec3) -> Ray {
-        let dir = target - self.p;
-        let origin = self.spawn(dir).origin;
-        let end = if target_normal == Vec3::ZERO {
-            target
+        let origin = self.spawn(target - self.p).origin;
+        shadow_ray_from(origin, target, target_normal, self.scene_scale)
+    }
+}
+
+/// A shadow ray from `origin` (already off any surface it leaves, or a point in a medium) to
+/// `target` on a light whose surface normal is `target_normal` (zero for point and spot
+/// lights): its far end is pushed off the light's surface toward `origin`, so the light does
+/// not shadow itself (see [`Hit::shadow_ray_to`]).
+#[inline]
+pub fn shadow_ray_from(origin: Vec3, target: Vec3, target_normal: Vec3, scene_scale: f32) -> Ray {
+    let dir = target - origin;
+    let end = if target_normal == Vec3::ZERO {
+        target
+    } else {
+        let toward = if target_normal.dot(dir) < 0.0 {
+            target_normal
         } else {
-            let toward = if target_normal.dot(dir) < 0.0 {
-                target_normal
-            } else {
-                -target_normal
-            };
-            offset_ray_origin(target, toward, self.scene_scale)
+            -target_normal
         };
-        let d = end - origin;
-        let dist = d.length();
-        Ray {
-            origin,
-            dir: d / dist,
-            t_max: dist,
-        }
+        offset_ray_origin(target, toward, scene_scale)
+    };
+    let d = end - origin;
+    let dist = d.length();
+    Ray {
+        origin,
+        dir: d / dist.max(f32::MIN_POSITIVE),
+        t_max: dist,
     }
 }
 
