@@ -161,8 +161,8 @@ impl Component {
 ///
 /// | property | type | default | meaning |
 /// |---|---|---|---|
-/// | `global_photons` | integer | 400000 | photons to store in the global map |
-/// | `caustic_photons` | integer | 100000 | photons to store in the caustic map |
+/// | `global_photons` | integer | 400000 | photons to store in the global map (with a medium: and the volume map) |
+/// | `caustic_photons` | integer | 100000 | photons to store in the caustic map (with a medium: and the volume caustic map) |
 /// | `lookup_size` | integer | 120 | k, photons per radiance estimate |
 /// | `global_lookup_radius` | float | 0.25 | largest gather radius in the global map (scene units) |
 /// | `caustic_lookup_radius` | float | 0.05 | largest gather radius in the caustic map |
