@@ -112,6 +112,18 @@ impl Ctx<'_> {
     }
 }
 
+/// The names a map defines, sorted and comma-separated ("none" if empty): what an error about
+/// an unknown `$name` or `<ref id>` lists as allowed.
+pub fn defined_names<V>(names: &HashMap<String, V>) -> String {
+    let mut known: Vec<&str> = names.keys().map(String::as_str).collect();
+    known.sort_unstable();
+    if known.is_empty() {
+        "none".to_string()
+    } else {
+        known.join(", ")
+    }
+}
+
 /// Replaces `$name` in every attribute value (defaults first-wins, overrides win over defaults).
 fn substitute(
     src: &Source,
@@ -134,17 +146,7 @@ fn substitute(
             match vars.get(name) {
                 Some(v) => out.push_str(v),
                 None => {
-                    let mut known: Vec<&String> = vars.keys().collect();
-                    known.sort();
-                    let known = if known.is_empty() {
-                        "none".to_string()
-                    } else {
-                        known
-                            .iter()
-                            .map(|s| s.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    };
+                    let known = defined_names(vars);
                     return Err(src.error(
                         a.pos,
                         format!("'${name}' has no <default>; defined: {known}"),

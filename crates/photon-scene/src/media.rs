@@ -153,20 +153,13 @@ pub fn medium_ref(ctx: &Ctx, r: &Node) -> Result<u32, LoadError> {
         .attr("id")
         .ok_or_else(|| ctx.err(r.pos, "<ref> needs an id"))?;
     ctx.medium_ids.get(&id.value).copied().ok_or_else(|| {
-        let mut known: Vec<&String> = ctx.medium_ids.keys().collect();
-        known.sort();
-        let known = if known.is_empty() {
-            "none".to_string()
-        } else {
-            known
-                .iter()
-                .map(|s| s.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
         ctx.err(
             id.pos,
-            format!("no medium with id '{}'; defined: {known}", id.value),
+            format!(
+                "no medium with id '{}'; defined: {}",
+                id.value,
+                crate::build::defined_names(&ctx.medium_ids)
+            ),
         )
     })
 }

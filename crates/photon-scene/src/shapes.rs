@@ -205,9 +205,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
                     ctx.check_attrs(c, &["id", "name"])?;
                     let id = c.attr("id").ok_or_else(|| ctx.err(c.pos, "<ref> needs an id"))?;
                     *ctx.bsdf_ids.get(&id.value).ok_or_else(|| {
-                        let mut known: Vec<&String> = ctx.bsdf_ids.keys().collect();
-                        known.sort();
-                        ctx.err(id.pos, format!("no BSDF with id '{}'; defined: {}", id.value, if known.is_empty() { "none".into() } else { known.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ") }))
+                        ctx.err(id.pos, format!("no BSDF with id '{}'; defined: {}", id.value, crate::build::defined_names(&ctx.bsdf_ids)))
                     })?
                 } else {
                     let b = build_bsdf(ctx, c)?;
