@@ -142,3 +142,32 @@ fn media_scenes_are_deterministic() {
         }
     }
 }
+
+/// `benches/media.rs` compares the renderer with and without its media code on scenes without
+/// media; that only measures the price of media support if both do the same work.
+#[test]
+fn without_media_the_media_code_changes_nothing() {
+    use photon_core::World;
+    use photon_core::observe::NoObserver;
+    use photon_core::render::{
+        NoProgress, RenderOptions, RenderStats, eye_pass, media_free, photon_pass,
+    };
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let defines = [("photons".to_string(), "20000".to_string())];
+    let scene = photon_scene::load_file(&root.join("scenes/cornell-glass.xml"), &defines).unwrap();
+    let world = World::new(scene);
+    assert!(!world.has_media);
+    let opts = RenderOptions {
+        width: 32,
+        height: 32,
+        spp: 2,
+        component: photon_core::scene::Component::All,
+    };
+    let st = &mut RenderStats::default();
+    let maps = photon_pass(&world, &NoObserver, &NoProgress, st);
+    let free = media_free::photon_pass(&world, &NoObserver, &NoProgress, st);
+    let a = eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, st);
+    let b = media_free::eye_pass(&world, &free, &opts, &NoObserver, &NoProgress, st);
+    assert!(a.data == b.data, "the media-free build renders differently");
+    assert!(a.mean() > 0.0);
+}

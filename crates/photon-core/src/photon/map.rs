@@ -1,7 +1,7 @@
 //! The photon maps: photons traced in deterministic batches, then balanced into kd-trees.
 
 use super::record::{PathKind, Photon};
-use super::trace::trace;
+use super::trace::{trace, trace_with};
 use crate::kdtree::KdTree;
 use crate::math::Rng;
 use crate::observe::Observer;
@@ -199,6 +199,19 @@ pub fn build_maps_of_pass<O: Observer>(
     obs: &O,
     progress: &(dyn Fn(usize) + Sync),
 ) -> (PhotonMap, Option<PhotonMap>) {
+    build_maps_of_pass_with::<O, true>(world, kind, target, settings, obs, progress)
+}
+
+/// [`build_maps_of_pass`] with the media code compiled in or out (see
+/// [`super::trace::trace_with`]).
+fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
+    world: &World,
+    kind: MapKind,
+    target: usize,
+    settings: &PhotonSettings,
+    obs: &O,
+    progress: &(dyn Fn(usize) + Sync),
+) -> (PhotonMap, Option<PhotonMap>) {
     let t0 = Instant::now();
     // Scenes where few paths store anything (a caustic map behind a small glass object) need many
     // paths per stored photon; the cap keeps a hopeless target from running forever.
@@ -219,7 +232,7 @@ pub fn build_maps_of_pass<O: Observer>(
                 let mut cumulative = Vec::with_capacity(BATCH as usize);
                 for path in b * BATCH..(b + 1) * BATCH {
                     let mut rng = Rng::stream(settings.seed, kind.domain(), path);
-                    trace(
+                    trace_with::<O, MEDIA>(
                         world,
                         kind,
                         settings,
@@ -268,7 +281,7 @@ pub fn build_maps_of_pass<O: Observer>(
         volume.extend_from_slice(&b.volume);
     }
     let trace_s = t0.elapsed().as_secs_f64();
-    let volume_map = world.has_media.then(|| {
+    let volume_map = (MEDIA && world.has_media).then(|| {
         let t1 = Instant::now();
         let mut m = balanced(kind.volume(), volume, emitted, obs);
         m.trace_s = trace_s;
@@ -352,12 +365,23 @@ pub fn build_photon_maps<O: Observer>(
     obs: &O,
     progress: &(dyn Fn(MapKind, usize) + Sync),
 ) -> PhotonMaps {
+    build_photon_maps_with::<O, true>(world, settings, obs, progress)
+}
+
+/// [`build_photon_maps`] with the media code compiled in or out (see
+/// [`super::trace::trace_with`]); `false` is for measuring what media support costs.
+pub(crate) fn build_photon_maps_with<O: Observer, const MEDIA: bool>(
+    world: &World,
+    settings: &PhotonSettings,
+    obs: &O,
+    progress: &(dyn Fn(MapKind, usize) + Sync),
+) -> PhotonMaps {
     let mut maps = PhotonMaps::default();
-    if world.lights.total_luminance() <= 0.0 || !(world.has_diffuse() || world.has_media) {
+    if world.lights.total_luminance() <= 0.0 || !(world.has_diffuse() || MEDIA && world.has_media) {
         return maps;
     }
     if settings.global_photons > 0 {
-        let (global, volume) = build_maps_of_pass(
+        let (global, volume) = build_maps_of_pass_with::<O, MEDIA>(
             world,
             MapKind::Global,
             settings.global_photons,
@@ -369,7 +393,7 @@ pub fn build_photon_maps<O: Observer>(
         maps.volume = volume;
     }
     if settings.caustic_photons > 0 && world.has_specular() {
-        let (caustic, volume) = build_maps_of_pass(
+        let (caustic, volume) = build_maps_of_pass_with::<O, MEDIA>(
             world,
             MapKind::Caustic,
             settings.caustic_photons,

@@ -38,6 +38,23 @@ pub fn trace<O: Observer>(
     out: &mut Vec<Photon>,
     out_volume: &mut Vec<Photon>,
 ) {
+    trace_with::<O, true>(world, map, settings, path, rng, obs, out, out_volume);
+}
+
+/// [`trace`] with the media code compiled in (`MEDIA = true`) or out (`false`: every medium is
+/// vacuum and `null` boundaries are ordinary surfaces — the tracer as it was before media,
+/// kept so `benches/media.rs` can show that media support costs nothing without media).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
+    world: &World,
+    map: MapKind,
+    settings: &PhotonSettings,
+    path: u64,
+    rng: &mut Rng,
+    obs: &O,
+    out: &mut Vec<Photon>,
+    out_volume: &mut Vec<Photon>,
+) {
     let start = if map == MapKind::Caustic && settings.aim_caustics {
         emit_toward_specular(world, rng)
     } else {
@@ -56,7 +73,7 @@ pub fn trace<O: Observer>(
     let mut crossings = 0;
     loop {
         let found = world.geometry.intersect(&ray);
-        if let Some(m) = world.medium(medium) {
+        if let Some(m) = if MEDIA { world.medium(medium) } else { None } {
             let t_hit = found.map_or(f32::INFINITY, |h| h.t);
             // ANCHOR: free_flight
             match m.sample_distance(t_hit, rng.next_f32(), rng.next_f32()) {
@@ -103,7 +120,7 @@ pub fn trace<O: Observer>(
             return;
         }
         let bsdf = world.bsdf(hit.shape);
-        if bsdf.is_null() {
+        if MEDIA && bsdf.is_null() {
             // A medium boundary: straight on, into the medium beyond.
             medium = world.medium_across(&hit, ray.dir);
             crossings += 1;
@@ -217,7 +234,7 @@ pub fn trace<O: Observer>(
             return;
         }
         let wi = frame.to_world(s.wi);
-        if s.transmitted {
+        if MEDIA && s.transmitted {
             medium = world.medium_across(&hit, wi);
         }
         ray = hit.spawn(wi);

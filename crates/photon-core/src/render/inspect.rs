@@ -143,7 +143,7 @@ pub fn inspect_pixel(
         } else {
             -hit.ns
         };
-        let shader = Shader {
+        let shader: Shader<_> = Shader {
             irradiance: None,
             world,
             maps,
@@ -245,7 +245,7 @@ pub fn pixel_components(
     seed: u64,
 ) -> Vec<(Component, Rgb)> {
     let camera = CameraRays::new(&world.scene.camera, width, height);
-    let shader = Shader {
+    let shader: Shader<_> = Shader {
         irradiance: None,
         world,
         maps,

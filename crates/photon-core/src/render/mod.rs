@@ -14,7 +14,8 @@ use crate::estimate::irradiance::IrradianceCache;
 use crate::image::Image;
 use crate::math::{Rgb, Rng};
 use crate::observe::Observer;
-use crate::photon::{MapKind, PhotonMaps, build_photon_maps};
+use crate::photon::map::build_photon_maps_with;
+use crate::photon::{MapKind, PhotonMaps};
 use crate::scene::Component;
 use crate::world::World;
 use film::{TileFilm, resolve};
@@ -115,6 +116,16 @@ pub fn photon_pass<O: Observer>(
     progress: &dyn Progress,
     stats: &mut RenderStats,
 ) -> PhotonMaps {
+    photon_pass_with::<O, true>(world, obs, progress, stats)
+}
+
+/// [`photon_pass`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]).
+fn photon_pass_with<O: Observer, const MEDIA: bool>(
+    world: &World,
+    obs: &O,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+) -> PhotonMaps {
     let settings = &world.scene.settings;
     let total = settings.global_photons as u64
         + if world.has_specular() {
@@ -124,7 +135,7 @@ pub fn photon_pass<O: Observer>(
         };
     progress.begin("photons", total);
     let global_done = AtomicU64::new(0);
-    let maps = build_photon_maps(world, settings, obs, &|kind, n| {
+    let maps = build_photon_maps_with::<O, MEDIA>(world, settings, obs, &|kind, n| {
         let base = if kind == MapKind::Caustic {
             global_done.load(Ordering::Relaxed)
         } else {
@@ -208,6 +219,20 @@ pub fn eye_pass_seeded<O: Observer>(
     progress: &dyn Progress,
     stats: &mut RenderStats,
 ) -> Image {
+    eye_pass_with::<O, true>(world, maps, opts, seed, obs, progress, stats)
+}
+
+/// [`eye_pass_seeded`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]).
+#[allow(clippy::too_many_arguments)]
+fn eye_pass_with<O: Observer, const MEDIA: bool>(
+    world: &World,
+    maps: &PhotonMaps,
+    opts: &RenderOptions,
+    seed: u64,
+    obs: &O,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+) -> Image {
     let settings = &world.scene.settings;
     // Final gathering reads precomputed irradiance; building it is part of the eye pass's
     // preparation (it depends on k, radius and filter, which the app changes without new maps).
@@ -219,7 +244,7 @@ pub fn eye_pass_seeded<O: Observer>(
         _ => None,
     };
     stats.build_s += t_cache.elapsed().as_secs_f64();
-    let shader = Shader {
+    let shader: Shader<O, MEDIA> = Shader {
         world,
         maps,
         settings,
@@ -328,4 +353,36 @@ pub fn render<O: Observer>(
     let maps = photon_pass(world, obs, progress, &mut stats);
     let image = eye_pass(world, &maps, opts, obs, progress, &mut stats);
     (image, stats)
+}
+
+/// Both passes with the media code compiled out: every medium is vacuum, shadow rays are plain
+/// occlusion tests and `null` boundaries ordinary (black) surfaces — the renderer as it was
+/// before participating media. Nothing renders with it; `benches/media.rs` runs it beside
+/// [`photon_pass`] and [`eye_pass`] on scenes without media to show that supporting media costs
+/// those scenes nothing.
+pub mod media_free {
+    use super::*;
+
+    /// [`super::photon_pass`] without the media code.
+    pub fn photon_pass<O: Observer>(
+        world: &World,
+        obs: &O,
+        progress: &dyn Progress,
+        stats: &mut RenderStats,
+    ) -> PhotonMaps {
+        photon_pass_with::<O, false>(world, obs, progress, stats)
+    }
+
+    /// [`super::eye_pass`] without the media code.
+    pub fn eye_pass<O: Observer>(
+        world: &World,
+        maps: &PhotonMaps,
+        opts: &RenderOptions,
+        obs: &O,
+        progress: &dyn Progress,
+        stats: &mut RenderStats,
+    ) -> Image {
+        let seed = world.scene.settings.seed;
+        eye_pass_with::<O, false>(world, maps, opts, seed, obs, progress, stats)
+    }
 }

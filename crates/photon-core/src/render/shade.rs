@@ -25,7 +25,11 @@ const SPLIT_DEPTH: u32 = 2;
 const MAP_STRIDE: u32 = 4;
 
 /// What the eye pass needs at every shading point.
-pub struct Shader<'a, O: Observer> {
+///
+/// `MEDIA = false` compiles the media code out (every medium is vacuum, shadow rays are plain
+/// occlusion tests): [`crate::render::media_free`] renders that way only to measure what media
+/// support costs scenes without media.
+pub struct Shader<'a, O: Observer, const MEDIA: bool = true> {
     /// The scene.
     pub world: &'a World,
     /// The photon maps.
@@ -58,7 +62,26 @@ impl ShadeScratch {
     }
 }
 
-impl<O: Observer> Shader<'_, O> {
+impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
+    /// The medium with index `m` if it attenuates ([`World::medium`]); none with `MEDIA` off.
+    #[inline]
+    fn medium(&self, m: Option<u32>) -> Option<&Medium> {
+        if MEDIA { self.world.medium(m) } else { None }
+    }
+
+    /// What arrives along the shadow ray `ray` ([`World::transmittance`]); with `MEDIA` off the
+    /// plain occlusion test.
+    #[inline]
+    fn transmittance(&self, ray: &Ray, medium: Option<u32>) -> Rgb {
+        if MEDIA {
+            self.world.transmittance(ray, medium)
+        } else if self.world.geometry.unoccluded(ray) {
+            Rgb::ONE
+        } else {
+            Rgb::ZERO
+        }
+    }
+
     /// Radiance arriving along the camera ray `ray` (toward its origin), restricted to `want`.
     ///
     /// `count_emission` is false on rays sampled from a glossy lobe: light sources are already
@@ -91,7 +114,7 @@ impl<O: Observer> Shader<'_, O> {
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let found = self.world.geometry.intersect(ray);
-        let (in_scattered, tr) = match self.world.medium(medium) {
+        let (in_scattered, tr) = match self.medium(medium) {
             Some(m) => {
                 let t_hit = found.map_or(f32::INFINITY, |h| h.t);
                 self.march(ray, t_hit, m, medium, want, rng, scratch)
@@ -106,7 +129,7 @@ impl<O: Observer> Shader<'_, O> {
         }
         let shape = &self.world.scene.shapes[hit.shape as usize];
         let bsdf = self.world.bsdf(hit.shape);
-        if bsdf.is_null() {
+        if MEDIA && bsdf.is_null() {
             let beyond = self.world.medium_across(&hit, ray.dir);
             return in_scattered
                 + tr * self.li_in(
@@ -307,7 +330,9 @@ impl<O: Observer> Shader<'_, O> {
     /// crossed the surface.
     #[inline]
     fn medium_after(&self, hit: &Hit, dir: Vec3, wi: Vec3, medium: Option<u32>) -> Option<u32> {
-        if (dir.dot(hit.ng) < 0.0) == (wi.dot(hit.ng) < 0.0) {
+        if !MEDIA {
+            None
+        } else if (dir.dot(hit.ng) < 0.0) == (wi.dot(hit.ng) < 0.0) {
             self.world.medium_across(hit, wi)
         } else {
             medium
@@ -583,9 +608,7 @@ impl<O: Observer> Shader<'_, O> {
             if f == Rgb::ZERO {
                 continue;
             }
-            let tr = self
-                .world
-                .transmittance(&hit.shadow_ray_to(ds.point, ds.light_normal), medium);
+            let tr = self.transmittance(&hit.shadow_ray_to(ds.point, ds.light_normal), medium);
             l += f * ds.value * tr * cos;
         }
         l

@@ -100,7 +100,7 @@ pub fn render_sppm<O: Observer>(
     };
     let camera = super::CameraRays::new(&world.scene.camera, w, h);
     let no_maps = PhotonMaps::default();
-    let shader = Shader {
+    let shader: Shader<O> = Shader {
         world,
         maps: &no_maps,
         settings: s,

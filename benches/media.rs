@@ -1,0 +1,169 @@
+//! No cost when absent: on scenes without participating media, the photon and eye passes as
+//! shipped (media code compiled in, skipped at run time) beside the same passes with the media
+//! code compiled out ([`photon_core::render::media_free`], the renderer as it was before
+//! media). The two are measured side by side in one run; their ratio is the price of media
+//! support for a scene that has none.
+//!
+//! Criterion times each variant in turn; because a shared machine drifts over the minutes
+//! that takes, the benchmark then also times them interleaved (A, B, A, B, … 15 rounds) and
+//! prints the median of the per-round ratios, the figure to quote.
+//!
+//! Both run in one thread: on a two-core machine multi-threaded timings wander by ±8 % from
+//! run to run, more than the difference being measured.
+//!
+//! Besides timing, each run checks that both variants render the same image bit for bit, so
+//! the comparison is between two ways of doing the same work.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use photon_core::World;
+use photon_core::observe::NoObserver;
+use photon_core::render::{
+    NoProgress, RenderOptions, RenderStats, eye_pass, media_free, photon_pass,
+};
+use photon_core::scene::Component;
+use std::path::Path;
+
+fn world(name: &str) -> World {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut scene = photon_scene::load_file(&root.join("scenes").join(name), &[]).unwrap();
+    scene.settings.global_photons = 100_000;
+    scene.settings.caustic_photons = 20_000;
+    let world = World::new(scene);
+    assert!(!world.has_media && !world.has_null, "{name} has media");
+    world
+}
+
+fn bench(c: &mut Criterion) {
+    // Before anything touches rayon's global pool.
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build_global()
+        .expect("the benchmark sets up rayon's pool first");
+    let opts = RenderOptions {
+        width: 128,
+        height: 128,
+        spp: 4,
+        component: Component::All,
+    };
+    let mut g = c.benchmark_group("media");
+    g.sample_size(20);
+    for name in ["cornell-box.xml", "cornell-glass.xml"] {
+        let world = world(name);
+        let stats = &mut RenderStats::default();
+        let maps = photon_pass(&world, &NoObserver, &NoProgress, stats);
+        let free_maps = media_free::photon_pass(&world, &NoObserver, &NoProgress, stats);
+        let a = eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, stats);
+        let b = media_free::eye_pass(&world, &free_maps, &opts, &NoObserver, &NoProgress, stats);
+        assert!(a.data == b.data, "{name}: the two variants differ");
+
+        let scene = name.trim_end_matches(".xml");
+        interleaved(
+            &format!("{scene}/photon_pass"),
+            || {
+                drop(photon_pass(
+                    &world,
+                    &NoObserver,
+                    &NoProgress,
+                    &mut RenderStats::default(),
+                ))
+            },
+            || {
+                drop(media_free::photon_pass(
+                    &world,
+                    &NoObserver,
+                    &NoProgress,
+                    &mut RenderStats::default(),
+                ))
+            },
+        );
+        interleaved(
+            &format!("{scene}/eye_pass"),
+            || {
+                drop(eye_pass(
+                    &world,
+                    &maps,
+                    &opts,
+                    &NoObserver,
+                    &NoProgress,
+                    &mut RenderStats::default(),
+                ))
+            },
+            || {
+                drop(media_free::eye_pass(
+                    &world,
+                    &maps,
+                    &opts,
+                    &NoObserver,
+                    &NoProgress,
+                    &mut RenderStats::default(),
+                ))
+            },
+        );
+        g.bench_function(format!("{scene}/photon_pass/with-media-code"), |b| {
+            b.iter(|| {
+                photon_pass(
+                    &world,
+                    &NoObserver,
+                    &NoProgress,
+                    &mut RenderStats::default(),
+                )
+            })
+        });
+        g.bench_function(format!("{scene}/photon_pass/media-compiled-out"), |b| {
+            b.iter(|| {
+                media_free::photon_pass(
+                    &world,
+                    &NoObserver,
+                    &NoProgress,
+                    &mut RenderStats::default(),
+                )
+            })
+        });
+        g.bench_function(format!("{scene}/eye_pass/with-media-code"), |b| {
+            b.iter(|| {
+                eye_pass(
+                    &world,
+                    &maps,
+                    &opts,
+                    &NoObserver,
+                    &NoProgress,
+                    &mut RenderStats::default(),
+                )
+            })
+        });
+        g.bench_function(format!("{scene}/eye_pass/media-compiled-out"), |b| {
+            b.iter(|| {
+                media_free::eye_pass(
+                    &world,
+                    &maps,
+                    &opts,
+                    &NoObserver,
+                    &NoProgress,
+                    &mut RenderStats::default(),
+                )
+            })
+        });
+    }
+    g.finish();
+}
+
+/// Times `with` and `without` alternately and prints the median ratio with-media-code /
+/// media-compiled-out and the range of the middle half of the rounds.
+fn interleaved(name: &str, mut with: impl FnMut(), mut without: impl FnMut()) {
+    let time = |f: &mut dyn FnMut()| {
+        let t = std::time::Instant::now();
+        f();
+        t.elapsed().as_secs_f64()
+    };
+    let mut ratios: Vec<f64> = (0..15)
+        .map(|_| time(&mut with) / time(&mut without))
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    println!(
+        "media/{name}: with-media-code / media-compiled-out = {:.3} (middle half {:.3}..{:.3})",
+        ratios[7], ratios[4], ratios[11]
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
