@@ -139,6 +139,10 @@ impl Remedy {
     }
 }
 
+/// Why final gathering and SPPM are greyed out for a scene with a medium.
+const NOT_WITH_MEDIA: &str = "not available with participating media yet: \
+     final gathering and SPPM do not follow light through a medium (the command line refuses them)";
+
 /// How two images are shown side by side.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CompareView {
@@ -1032,6 +1036,7 @@ impl PhotonApp {
         ui.separator();
         let mut restart = false;
         if let Some(s) = &mut self.scene {
+            let media = s.has_media();
             let st = &mut s.settings;
             ui.strong("photon pass");
             restart |= ui
@@ -1107,29 +1112,43 @@ impl PhotonApp {
                 .checkbox(&mut st.boundary_correction, "boundary correction")
                 .on_hover_text("divide by the part of the gather disc the photons found cover (edges, and corners with the corner fix)")
                 .changed();
-            restart |= ui
-                .add(
-                    egui::DragValue::new(&mut st.final_gather)
-                        .range(0..=1024)
-                        .prefix("final gather rays "),
-                )
-                .on_hover_text("0: read the global map where the eye ray lands; N: average N hemisphere rays that read it where they land")
-                .changed();
-            ui.horizontal(|ui| {
+            // Neither follows light through participating media yet: with a medium they are
+            // greyed out and the render is ordinary photon mapping (the command line refuses).
+            ui.add_enabled_ui(!media, |ui| {
                 restart |= ui
                     .add(
-                        egui::DragValue::new(&mut st.sppm_passes)
-                            .range(0..=100_000)
-                            .prefix("SPPM passes "),
+                        egui::DragValue::new(&mut st.final_gather)
+                            .range(0..=1024)
+                            .prefix("final gather rays "),
                     )
-                    .on_hover_text("stochastic progressive photon mapping: 0 off; N passes of fresh photons with shrinking radii")
+                    .on_hover_text("0: read the global map where the eye ray lands; N: average N hemisphere rays that read it where they land")
+                    .on_disabled_hover_text(NOT_WITH_MEDIA)
                     .changed();
-                if st.sppm_passes > 0 {
+                ui.horizontal(|ui| {
                     restart |= ui
-                        .add(egui::Slider::new(&mut st.sppm_alpha, 0.05..=0.95).text("α"))
+                        .add(
+                            egui::DragValue::new(&mut st.sppm_passes)
+                                .range(0..=100_000)
+                                .prefix("SPPM passes "),
+                        )
+                        .on_hover_text("stochastic progressive photon mapping: 0 off; N passes of fresh photons with shrinking radii")
+                        .on_disabled_hover_text(NOT_WITH_MEDIA)
                         .changed();
-                }
+                    if st.sppm_passes > 0 {
+                        restart |= ui
+                            .add(egui::Slider::new(&mut st.sppm_alpha, 0.05..=0.95).text("α"))
+                            .changed();
+                    }
+                });
             });
+            if media {
+                ui.label(if st.final_gather > 0 || st.sppm_passes > 0 {
+                    "this scene has a medium: final gathering and SPPM are not available, \
+                     so it renders by ordinary photon mapping"
+                } else {
+                    "this scene has a medium: final gathering and SPPM are not available"
+                });
+            }
             let mut on = st.normal_exclusion.is_some();
             if ui
                 .checkbox(&mut on, "corner fix (normal exclusion)")
@@ -1224,6 +1243,17 @@ impl PhotonApp {
             Compare::CornerFix,
             "before/after: corner fix",
         );
+        let media = self.scene.as_ref().is_some_and(|s| s.has_media());
+        let usable = |r: Remedy| !(media && matches!(r, Remedy::FinalGather | Remedy::Sppm));
+        if !usable(self.remedy) {
+            // A scene with a medium: offer a remedy that changes something there.
+            self.remedy = Remedy::FullCornerFix;
+        }
+        if let Compare::Remedy(r) = self.compare
+            && !usable(r)
+        {
+            self.compare = Compare::Remedy(self.remedy);
+        }
         ui.horizontal(|ui| {
             let current = match self.compare {
                 Compare::Remedy(r) => r,
@@ -1235,7 +1265,10 @@ impl PhotonApp {
                 .selected_text(current.name())
                 .show_ui(ui, |ui| {
                     for r in Remedy::ALL {
-                        ui.selectable_value(&mut chosen, r, r.name());
+                        ui.add_enabled_ui(usable(r), |ui| {
+                            ui.selectable_value(&mut chosen, r, r.name())
+                                .on_disabled_hover_text(NOT_WITH_MEDIA);
+                        });
                     }
                 });
             if chosen != current {
@@ -1324,10 +1357,25 @@ impl PhotonApp {
                 h.event
             ));
         }
+        let c = |v: glam::Vec3| format!("{:.4} {:.4} {:.4}", v.x, v.y, v.z);
+        for (i, seg) in ins.media.iter().enumerate() {
+            ui.separator();
+            medium_breakdown(
+                ui,
+                i,
+                seg,
+                ins.hits.get(seg.before_hit).map(|h| &h.shape[..]),
+            );
+        }
         let mut pick: Option<MapKind> = None;
         if ins.hits.last().is_some_and(|h| h.event == "shade") {
-            let c = |v: glam::Vec3| format!("{:.4} {:.4} {:.4}", v.x, v.y, v.z);
             ui.separator();
+            if !ins.media.is_empty() {
+                ui.label(format!(
+                    "the shaded surface, seen through transmittance {}:",
+                    c(ins.surface_transmittance)
+                ));
+            }
             ui.label(format!("direct (shadow rays): {}", c(ins.direct)));
             for e in &ins.estimates {
                 ui.separator();
@@ -1730,6 +1778,73 @@ fn texture(ctx: &egui::Context, name: &str, img: &Image, exposure: f32) -> egui:
         to_color_image(img, exposure),
         egui::TextureOptions::NEAREST,
     )
+}
+
+/// One medium segment of the inspected pixel's ray: what it adds (single and multiple
+/// scattering, volume caustics) and, plotted along the ray, where it adds it. Segment `i`
+/// ends at the surface `end` (none: the ray leaves the scene).
+fn medium_breakdown(
+    ui: &mut egui::Ui,
+    i: usize,
+    seg: &photon_core::render::inspect::MediumReport,
+    end: Option<&str>,
+) {
+    use egui_plot::{Legend, Line, Plot, PlotPoints};
+    use photon_core::math::luminance;
+    let c = |v: glam::Vec3| format!("{:.4} {:.4} {:.4}", v.x, v.y, v.z);
+    ui.strong(format!(
+        "medium {}: {:.3} to {} in {} steps of {:.3}",
+        seg.medium,
+        seg.length,
+        end.unwrap_or("the scene's end"),
+        seg.steps.len(),
+        seg.step
+    ));
+    ui.label(format!(
+        "transmittance across {}, from the camera to here {}",
+        c(seg.transmittance),
+        c(seg.eye_transmittance)
+    ));
+    ui.label(format!(
+        "  single scattering (shadow rays)  {}",
+        c(seg.single())
+    ));
+    ui.label(format!(
+        "  multiple scattering (volume map) {}",
+        c(seg.multiple())
+    ));
+    ui.label(format!(
+        "  volume caustics (beam estimate)  {}",
+        c(seg.caustic())
+    ));
+    ui.label(format!(
+        "  reaching the camera              {}",
+        c(seg.at_camera())
+    ));
+    // Per unit length, so the curves do not depend on the step length.
+    let curve = |f: fn(&photon_core::render::inspect::MarchStep) -> glam::Vec3| {
+        PlotPoints::from(
+            seg.steps
+                .iter()
+                .map(|s| [s.t as f64, (luminance(f(s)) / seg.step) as f64])
+                .collect::<Vec<_>>(),
+        )
+    };
+    Plot::new(("march", i))
+        .height(110.0)
+        .legend(Legend::default())
+        .x_axis_label("distance along the ray")
+        .allow_scroll(false)
+        .show(ui, |p| {
+            p.line(Line::new("single", curve(|s| s.single)));
+            p.line(Line::new("multiple", curve(|s| s.multiple)));
+            p.line(Line::new("caustic", curve(|s| s.caustic)));
+        })
+        .response
+        .on_hover_text(
+            "light added per unit length along the ray toward the camera (luminance), \
+             already attenuated back to the segment's start",
+        );
 }
 
 use crate::view3d::srgb_byte as srgb;

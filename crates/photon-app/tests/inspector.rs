@@ -50,3 +50,75 @@ fn inspector_breaks_down_the_estimate_at_a_pixel() {
     );
     assert_eq!(through.hits.last().unwrap().event, "shade");
 }
+
+fn scene(name: &str, defines: &[(&str, &str)]) -> World {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes")
+        .join(name);
+    let d: Vec<(String, String)> = defines
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    World::new(photon_scene::load_file(&path, &d).unwrap())
+}
+
+/// Through haze the inspector marches the pixel's ray as the eye pass does; its breakdown (the
+/// media's single and multiple scattering and volume caustics, and the shaded surface behind
+/// them, attenuated) adds up to the pixel the renderer computes.
+#[test]
+fn inspector_breaks_down_the_light_scattered_along_the_ray() {
+    use photon_core::render::inspect::pixel_components;
+    // The second pixel looks through the volume caustic under the glass sphere.
+    for (name, pixel, photons, caustic) in [
+        ("smoke-cornell.xml", (20, 24), "200000", false),
+        ("volume-caustic.xml", (32, 40), "100000", true),
+    ] {
+        let world = scene(name, &[("photons", photons)]);
+        let maps = photon_pass(
+            &world,
+            &NoObserver,
+            &NoProgress,
+            &mut RenderStats::default(),
+        );
+        let ins = inspect_pixel(&world, &maps, 64, 64, pixel.0, pixel.1);
+        assert!(!ins.media.is_empty(), "{name}: no medium on the ray");
+        let mut total = photon_core::math::Rgb::ZERO;
+        for seg in &ins.media {
+            let n = seg.steps.len();
+            assert!(n > 1 && (seg.step * n as f32 - seg.length).abs() < 1e-3 * seg.length);
+            // Transmittance falls along the segment.
+            assert!(
+                seg.steps
+                    .windows(2)
+                    .all(|w| w[1].transmittance.x <= w[0].transmittance.x)
+            );
+            total += seg.at_camera();
+        }
+        let sum = |f: fn(&photon_core::render::inspect::MediumReport) -> photon_core::math::Rgb| {
+            ins.media.iter().map(|s| f(s).element_sum()).sum::<f32>()
+        };
+        let (single, multiple) = (sum(|s| s.single()), sum(|s| s.multiple()));
+        assert!(
+            single > 0.0 && multiple > 0.0,
+            "{name}: {single} {multiple}"
+        );
+        assert_eq!(
+            sum(|s| s.caustic()) > 0.1 * (single + multiple),
+            caustic,
+            "{name}"
+        );
+        let surface: photon_core::math::Rgb = ins.direct
+            + ins
+                .estimates
+                .iter()
+                .map(|e| e.value)
+                .sum::<photon_core::math::Rgb>();
+        total += ins.surface_transmittance * surface;
+        let all = pixel_components(&world, &maps, 64, 64, pixel, 256, 1)[0].1;
+        let ratio = total.element_sum() / all.element_sum();
+        assert!(
+            (ratio - 1.0).abs() < 0.05,
+            "{name}: breakdown/pixel {ratio}"
+        );
+    }
+}

@@ -179,6 +179,57 @@ fn clicking_a_pixel_shows_the_cores_estimate() {
     snapshot(&mut h, "inspector");
 }
 
+#[test]
+fn the_inspector_breaks_down_the_light_a_medium_scatters() {
+    let rs = create_render_state(
+        default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    Gpu3d::register(&rs);
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/smoke-cornell.xml");
+    let mut app = PhotonApp::with_options(Some(path), true, None);
+    let scene = app.scene_mut().expect("smoke-cornell loads");
+    scene.settings.global_photons = 100_000;
+    scene.spp = 1;
+    (scene.film.width, scene.film.height) = (128, 128);
+    let mut h = Harness::builder()
+        .with_size(SIZE)
+        .renderer(WgpuTestRenderer::from_render_state(rs))
+        .build_ui_state(|ui, app: &mut PhotonApp| app.show(ui), app);
+    wait(&mut h);
+    // Final gathering and SPPM do not follow light through media: the app says so.
+    h.get_by_label("this scene has a medium: final gathering and SPPM are not available");
+    let rect = h.state().image_rect().expect("the image is shown");
+    let zoom = h.state().zoom();
+    click_at(&mut h, rect.min + egui::vec2(40.5, 48.5) * zoom);
+    let ins = h
+        .state()
+        .inspection()
+        .expect("the inspector opened")
+        .clone();
+    let (world, maps) = h.state().prepared().expect("photon maps");
+    let core = inspect_pixel(world, maps, 128, 128, ins.pixel.0, ins.pixel.1);
+    assert_eq!(core.media.len(), 1, "one stretch of haze: {:?}", core.hits);
+    let seg = &core.media[0];
+    assert!(seg.single().x > 0.0 && seg.multiple().x > 0.0);
+    let c = |v: glam::Vec3| format!("{:.4} {:.4} {:.4}", v.x, v.y, v.z);
+    h.get_by_label(&format!(
+        "  single scattering (shadow rays)  {}",
+        c(seg.single())
+    ));
+    h.get_by_label(&format!(
+        "  multiple scattering (volume map) {}",
+        c(seg.multiple())
+    ));
+    h.get_by_label(&format!(
+        "  reaching the camera              {}",
+        c(seg.at_camera())
+    ));
+    h.get_by_label_contains(&format!("medium haze: {:.3} to haze_boundary", seg.length));
+    snapshot(&mut h, "inspector-media");
+}
+
 /// The largest per-channel difference between the image and the one it is compared with.
 fn compared_max_diff(h: &Harness<'_, PhotonApp>) -> f32 {
     let (a, b) = h.state().images();

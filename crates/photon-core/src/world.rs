@@ -47,15 +47,7 @@ impl World {
             .filter(|s| scene.bsdfs[s.bsdf].is_specular())
             .filter_map(|s| s.geometry.bounding_sphere())
             .collect();
-        let thick = |m: &Option<u32>| {
-            m.is_some_and(|i| scene.media[i as usize].sigma_t.max_element() > 0.0)
-        };
-        let has_media = thick(&scene.camera.medium)
-            || lights.media.iter().any(thick)
-            || scene
-                .shapes
-                .iter()
-                .any(|s| thick(&s.interior) || thick(&s.exterior));
+        let has_media = scene.has_media();
         let has_null = scene.shapes.iter().any(|s| scene.bsdfs[s.bsdf].is_null());
         Self {
             scene,

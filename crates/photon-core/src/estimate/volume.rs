@@ -81,16 +81,34 @@ pub fn beam_estimate(
     t_max: f32,
     r: f32,
 ) -> Rgb {
+    let mut sum = Rgb::ZERO;
+    beam_contributions(map, kind, m, origin, dir, t_max, r, |_, l| sum += l);
+    sum
+}
+
+/// [`beam_estimate`] photon by photon: `each(t_p, contribution)` for every photon within `r`
+/// of the segment, `t_p` its distance along it (the pixel inspector bins them by march step).
+#[allow(clippy::too_many_arguments)]
+pub fn beam_contributions(
+    map: &PhotonMap,
+    kind: PathKind,
+    m: &Medium,
+    origin: Vec3,
+    dir: Vec3,
+    t_max: f32,
+    r: f32,
+    mut each: impl FnMut(f32, Rgb),
+) {
     let Some(part) = map.part(kind) else {
-        return Rgb::ZERO;
+        return;
     };
     // ANCHOR: beam_estimate
-    let mut sum = Rgb::ZERO;
+    let scale = m.albedo * (map.power_scale / (PI * r * r));
     part.tree
         .locate_near_segment(origin, dir, t_max, r, |i, t| {
             let ph = part.tree.photon(i as usize);
-            sum += ph.power() * m.transmittance(t) * m.phase.eval(-ph.incoming(), -dir);
+            let p = m.phase.eval(-ph.incoming(), -dir);
+            each(t, ph.power() * m.transmittance(t) * p * scale);
         });
-    sum * m.albedo * (map.power_scale / (PI * r * r))
     // ANCHOR_END: beam_estimate
 }

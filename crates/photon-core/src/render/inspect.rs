@@ -55,13 +55,83 @@ pub struct EstimateReport {
     pub sphere: GatherSphere,
 }
 
+/// One ray-marching step through a medium (see [`MediumReport`]). Each value is the light the
+/// step adds toward the segment's start: what scatters toward the viewer there, times the
+/// transmittance back to the start and the step's length.
+#[derive(Clone, Copy, Debug)]
+pub struct MarchStep {
+    /// Distance from the segment's start to the step's midpoint.
+    pub t: f32,
+    /// The midpoint.
+    pub point: Vec3,
+    /// Transmittance from the segment's start to the midpoint.
+    pub transmittance: Rgb,
+    /// Single scattering: light from the lights by shadow rays (through the media between).
+    pub single: Rgb,
+    /// Multiple scattering: the volume map's estimate (photons after more than one bounce).
+    pub multiple: Rgb,
+    /// Volume caustics: the beam estimate's photons (L S+ V) projecting into this step.
+    pub caustic: Rgb,
+}
+
+/// The part of the eye path that runs through a participating medium, marched as the eye pass
+/// marches it and broken down step by step.
+#[derive(Clone, Debug)]
+pub struct MediumReport {
+    /// The medium's name (its id in the scene file).
+    pub medium: String,
+    /// The index in [`PixelInspection::hits`] of the surface that ends the segment; equal to
+    /// the number of hits if the ray leaves the scene in the medium.
+    pub before_hit: usize,
+    /// Where the segment starts (the camera or the last surface).
+    pub start: Vec3,
+    /// How far it is marched (to the surface, or at most twice the scene's size).
+    pub length: f32,
+    /// The step length.
+    pub step: f32,
+    /// Transmittance from the camera to the segment's start, through the media before it.
+    pub eye_transmittance: Rgb,
+    /// Transmittance across the segment, to the surface that ends it (zero if none does).
+    pub transmittance: Rgb,
+    /// The steps.
+    pub steps: Vec<MarchStep>,
+}
+
+impl MediumReport {
+    /// Single scattering over the segment, toward its start.
+    pub fn single(&self) -> Rgb {
+        self.steps.iter().map(|s| s.single).sum()
+    }
+
+    /// Multiple scattering over the segment, toward its start.
+    pub fn multiple(&self) -> Rgb {
+        self.steps.iter().map(|s| s.multiple).sum()
+    }
+
+    /// Volume caustics over the segment, toward its start.
+    pub fn caustic(&self) -> Rgb {
+        self.steps.iter().map(|s| s.caustic).sum()
+    }
+
+    /// All the segment's in-scattered light as it reaches the camera (times
+    /// [`MediumReport::eye_transmittance`]).
+    pub fn at_camera(&self) -> Rgb {
+        self.eye_transmittance * (self.single() + self.multiple() + self.caustic())
+    }
+}
+
 /// Everything the inspector shows for one pixel.
 #[derive(Clone, Debug, Default)]
 pub struct PixelInspection {
     /// The pixel.
     pub pixel: (u32, u32),
-    /// The surfaces along the (most likely) eye path.
+    /// The surfaces along the (most likely) eye path: "cross" for a medium boundary.
     pub hits: Vec<HitReport>,
+    /// The segments of the eye path inside media, in order.
+    pub media: Vec<MediumReport>,
+    /// Transmittance through the media from the camera to the shaded surface (one if no medium
+    /// lies between; the mirrors' and glass's own weights are not in it).
+    pub surface_transmittance: Rgb,
     /// Direct light at the shaded point (64 shadow-ray samples per light).
     pub direct: Rgb,
     /// The caustic and indirect estimates at the shaded point.
@@ -79,8 +149,9 @@ fn material_name(kind: &BsdfKind) -> &'static str {
 }
 
 /// Follows the centre ray of pixel `(px, py)` of a `width × height` image through mirrors and
-/// glass (taking the likelier of reflection and refraction) to its first diffuse surface, and
-/// breaks down what the eye pass computes there.
+/// glass (taking the likelier of reflection and refraction) and medium boundaries to its first
+/// diffuse surface, and breaks down what the eye pass computes there and in the media on the
+/// way (single and multiple scattering and volume caustics, step by step).
 pub fn inspect_pixel(
     world: &World,
     maps: &PhotonMaps,
@@ -91,17 +162,60 @@ pub fn inspect_pixel(
 ) -> PixelInspection {
     let mut report = PixelInspection {
         pixel: (px, py),
+        surface_transmittance: Rgb::ONE,
         ..Default::default()
     };
     let camera = CameraRays::new(&world.scene.camera, width, height);
     let mut ray = camera.ray(px as f32 + 0.5, py as f32 + 0.5);
     let s = &world.scene.settings;
+    let shader: Shader<_> = Shader {
+        irradiance: None,
+        world,
+        maps,
+        settings: s,
+        obs: &NoObserver,
+    };
+    let mut rng = Rng::stream(s.seed, 4, py as u64 * width as u64 + px as u64);
+    let mut medium = world.scene.camera.medium;
+    let mut eye_tr = Rgb::ONE;
     for _ in 0..16 {
-        let Some(hit) = world.geometry.intersect(&ray) else {
+        let found = world.geometry.intersect(&ray);
+        if let Some(m) = world.medium(medium) {
+            let t_hit = found.map_or(f32::INFINITY, |h| h.t);
+            let mut scratch = ShadeScratch::new(s.volume_lookup_size);
+            let steps = shader.march_steps(&ray, t_hit, m, medium, 16, &mut rng, &mut scratch);
+            let (length, _, step) = shader.march_layout(t_hit);
+            let tr = m.transmittance(t_hit);
+            report.media.push(MediumReport {
+                medium: m.name.clone(),
+                before_hit: report.hits.len(),
+                start: ray.origin,
+                length,
+                step,
+                eye_transmittance: eye_tr,
+                transmittance: tr,
+                steps,
+            });
+            eye_tr *= tr;
+        }
+        let Some(hit) = found else {
             break;
         };
         let bsdf = world.bsdf(hit.shape);
         let shape = world.scene.shapes[hit.shape as usize].name.clone();
+        if bsdf.is_null() {
+            report.hits.push(HitReport {
+                point: hit.p,
+                shape,
+                shape_index: hit.shape,
+                wo: -ray.dir,
+                material: material_name(&bsdf.kind),
+                event: "cross",
+            });
+            medium = world.medium_across(&hit, ray.dir);
+            ray = hit.spawn(ray.dir);
+            continue;
+        }
         let frame = Frame::from_normal(hit.ns);
         let wo = frame.to_local(-ray.dir);
         let next_dir = match bsdf.kind {
@@ -114,19 +228,18 @@ pub fn inspect_pixel(
         };
         if let Some(local) = next_dir {
             let wi = frame.to_world(local);
-            let event = if wi.dot(hit.ng) * (-ray.dir).dot(hit.ng) < 0.0 {
-                "refract"
-            } else {
-                "reflect"
-            };
+            let refracted = wi.dot(hit.ng) * (-ray.dir).dot(hit.ng) < 0.0;
             report.hits.push(HitReport {
                 point: hit.p,
                 shape,
                 shape_index: hit.shape,
                 wo: -ray.dir,
                 material: material_name(&bsdf.kind),
-                event,
+                event: if refracted { "refract" } else { "reflect" },
             });
+            if refracted {
+                medium = world.medium_across(&hit, wi);
+            }
             ray = hit.spawn(wi);
             continue;
         }
@@ -138,24 +251,15 @@ pub fn inspect_pixel(
             material: material_name(&bsdf.kind),
             event: "shade",
         });
+        report.surface_transmittance = eye_tr;
         let n = if (-ray.dir).dot(hit.ng) >= 0.0 {
             hit.ns
         } else {
             -hit.ns
         };
-        let shader: Shader<_> = Shader {
-            irradiance: None,
-            world,
-            maps,
-            settings: s,
-            obs: &NoObserver,
-        };
-        let mut rng = Rng::stream(s.seed, 4, py as u64 * width as u64 + px as u64);
         let samples = 64;
         for _ in 0..samples {
-            report.direct +=
-                shader.direct(&hit, n, &frame, wo, world.scene.camera.medium, &mut rng)
-                    / samples as f32;
+            report.direct += shader.direct(&hit, n, &frame, wo, medium, &mut rng) / samples as f32;
         }
         let mut scratch = NearestPhotons::new(s.lookup_size);
         let mut estimate = |map: &PhotonMap, kind: Option<PathKind>, max_r: f32| {

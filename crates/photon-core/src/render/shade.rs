@@ -2,9 +2,10 @@
 //! at diffuse and Phong surfaces the sum of direct light (shadow rays), the caustic-map estimate
 //! and the global-map estimate of indirect light (direct visualisation of the global map).
 
+use super::inspect::MarchStep;
 use crate::bsdf::{BsdfKind, Mode, dielectric_split};
 use crate::estimate::irradiance::IrradianceCache;
-use crate::estimate::volume::{beam_estimate, estimate_volume};
+use crate::estimate::volume::{beam_contributions, beam_estimate, estimate_volume};
 use crate::estimate::{GatherQuery, estimate_radiance};
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::NearestPhotons;
@@ -258,12 +259,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         scratch: &mut ShadeScratch,
     ) -> (Rgb, Rgb) {
         let s = self.settings;
-        let size = self.world.geometry.scene_scale().max(1e-6);
-        // A ray that leaves the scene in a medium: nothing beyond twice the scene's size lights it.
-        let t_end = t_hit.min(4.0 * size);
-        let step = s.volume_step.unwrap_or(size / 12.0);
-        let n = ((t_end / step).ceil() as u32).clamp(1, 256);
-        let dt = t_end / n as f32;
+        let (t_end, n, dt) = self.march_layout(t_hit);
         let offset = rng.next_f32();
         let wants = |c: Component| want == Component::All || want == c;
         let sigma_s = m.sigma_s();
@@ -305,6 +301,94 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             }
         }
         (l, m.transmittance(t_hit))
+    }
+
+    /// Where ray marching toward a surface at `t_hit` ends, in how many steps of what length:
+    /// steps of `volume_step` (auto: 1/12 of the scene's size), at most 256.
+    pub(crate) fn march_layout(&self, t_hit: f32) -> (f32, u32, f32) {
+        let size = self.world.geometry.scene_scale().max(1e-6);
+        // A ray that leaves the scene in a medium: nothing beyond twice the scene's size lights it.
+        let t_end = t_hit.min(4.0 * size);
+        let step = self.settings.volume_step.unwrap_or(size / 12.0);
+        let n = ((t_end / step).ceil() as u32).clamp(1, 256);
+        (t_end, n, t_end / n as f32)
+    }
+
+    /// [`Shader::march`] step by step, for the pixel inspector: the same steps, each read at its
+    /// midpoint; single scattering averaged over `samples` shadow-ray samples per step, multiple
+    /// scattering read at every step (the render reads it every `MAP_STRIDE`-th, jittered), and
+    /// each volume-caustic photon of the beam estimate given to the step it projects into. Every
+    /// value is what the step adds toward the ray's origin (times the transmittance from the
+    /// origin and the step's length), so the steps sum to what `march` estimates.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn march_steps(
+        &self,
+        ray: &Ray,
+        t_hit: f32,
+        m: &Medium,
+        medium: Option<u32>,
+        samples: u32,
+        rng: &mut Rng,
+        scratch: &mut ShadeScratch,
+    ) -> Vec<MarchStep> {
+        let s = self.settings;
+        let (t_end, n, dt) = self.march_layout(t_hit);
+        let sigma_s = m.sigma_s();
+        let samples = samples.max(1);
+        let mut steps: Vec<MarchStep> = (0..n)
+            .map(|i| {
+                let t = (i as f32 + 0.5) * dt;
+                let x = ray.origin + ray.dir * t;
+                let tr = m.transmittance(t);
+                let mut single = Rgb::ZERO;
+                for _ in 0..samples {
+                    single += scatter_nee(self.world, m, medium, x, ray.dir, false, rng);
+                }
+                let multiple = match &self.maps.volume {
+                    Some(map) => estimate_volume(
+                        map,
+                        PathKind::Indirect,
+                        m,
+                        x,
+                        -ray.dir,
+                        s.volume_lookup_size,
+                        s.volume_lookup_radius,
+                        self.obs,
+                        &mut scratch.nearest,
+                        &mut scratch.hints[2],
+                    ),
+                    None => Rgb::ZERO,
+                };
+                MarchStep {
+                    t,
+                    point: x,
+                    transmittance: tr,
+                    single: tr * sigma_s * single / samples as f32 * dt,
+                    multiple: tr * multiple * dt,
+                    caustic: Rgb::ZERO,
+                }
+            })
+            .collect();
+        let (map, r) = match &self.maps.volume_caustic {
+            Some(map) => (Some(map), s.caustic_lookup_radius),
+            None => (self.maps.volume.as_ref(), s.volume_lookup_radius),
+        };
+        if let Some(map) = map {
+            let dir = ray.dir;
+            beam_contributions(
+                map,
+                PathKind::Caustic,
+                m,
+                ray.origin,
+                dir,
+                t_end,
+                r,
+                |t, l| {
+                    steps[((t / dt) as usize).min(n as usize - 1)].caustic += l;
+                },
+            );
+        }
+        steps
     }
 
     // The recursion state (depth, component, emission flag) travels with the ray; bundling it

@@ -70,6 +70,23 @@ pub struct Camera {
     pub medium: Option<u32>,
 }
 
+impl Scene {
+    /// True if anything sits in or bounds a medium that attenuates (σ_t > 0): the camera, a
+    /// light or a shape's inside or outside. Only then is light followed through media.
+    pub fn has_media(&self) -> bool {
+        let thick =
+            |m: &Option<u32>| m.is_some_and(|i| self.media[i as usize].sigma_t.max_element() > 0.0);
+        thick(&self.camera.medium)
+            || self.lights.iter().any(|l| match l {
+                Light::Point { medium, .. } | Light::Spot { medium, .. } => thick(medium),
+            })
+            || self
+                .shapes
+                .iter()
+                .any(|s| thick(&s.interior) || thick(&s.exterior))
+    }
+}
+
 impl Camera {
     /// tan(fov_x / 2) for an image of the given aspect (width / height).
     pub fn tan_half_fov_x(&self, aspect: f32) -> f32 {
