@@ -155,13 +155,22 @@ fn interleaved(name: &str, mut with: impl FnMut(), mut without: impl FnMut()) {
         f();
         t.elapsed().as_secs_f64()
     };
-    let mut ratios: Vec<f64> = (0..15)
+    // `cargo test --benches` runs every benchmark once without `--bench`: one round there.
+    let rounds = if std::env::args().any(|a| a == "--bench") {
+        15
+    } else {
+        1
+    };
+    let mut ratios: Vec<f64> = (0..rounds)
         .map(|_| time(&mut with) / time(&mut without))
         .collect();
     ratios.sort_by(f64::total_cmp);
+    let at = |q: usize| ratios[q * (rounds - 1) / 4];
     println!(
         "media/{name}: with-media-code / media-compiled-out = {:.3} (middle half {:.3}..{:.3})",
-        ratios[7], ratios[4], ratios[11]
+        at(2),
+        at(1),
+        at(3)
     );
 }
 
