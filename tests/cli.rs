@@ -271,11 +271,12 @@ fn bad_input_is_a_located_error_not_a_panic() {
     assert!(!d.join("x.png").exists());
     for args in [
         vec!["render", "-o", "x.jpg"],
-        vec!["render", "-o", "x.png", "--size", "100000x10"],
+        vec!["render", "-o", "x.png", "--size", "0x10"],
         vec!["render", "-o", "x.png", "--filter", "box"],
         vec!["render", "-o", "x.png", "--component", "glossy"],
         vec!["render", "-o", "x.png", "--normal-exclusion", "maybe"],
-        vec!["render", "-o", "x.png", "--photons", "1000000000"],
+        vec!["render", "-o", "x.png", "--photons", "10000000000"],
+        vec!["render", "-o", "x.png", "--memory-limit", "lots"],
         vec!["render", "-o", "/nonexistent-dir/x.png"],
         vec!["render", "missing.xml", "-o", "x.png"],
     ] {
@@ -465,4 +466,108 @@ fn sweep_writes_csv_table_and_plot() {
     assert!(
         String::from_utf8_lossy(&out.stderr).contains("is 256x256 but the scene renders 128x128")
     );
+}
+
+/// Limits before work: absurd photon counts and films are refused with the estimate, and a
+/// smaller `--memory-limit` refuses what would otherwise render.
+#[test]
+fn renders_beyond_the_memory_limit_are_refused_before_they_start() {
+    let d = tmp("limits");
+    let out_png = d.join("x.png");
+    let refused = |args: &[&str]| {
+        let out = photon(args);
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(!out_png.exists(), "{args:?} wrote an image");
+        err
+    };
+    let o = s(&out_png);
+    let err = refused(&["render", "-o", o, "--photons", "10000000000"]);
+    assert!(
+        err.contains("photons are more than a photon map can index"),
+        "{err}"
+    );
+    assert!(err.contains("the render would need ≈ "), "{err}");
+    let err = refused(&["render", "-o", o, "--size", "1000000x1000000"]);
+    assert!(
+        err.contains("1 000 000 000 000 pixels are more than an image can hold"),
+        "{err}"
+    );
+    let err = refused(&["render", "-o", o, "--memory-limit", "1M"]);
+    assert!(
+        err.contains("more than the memory limit of 1.0 MiB (as given)"),
+        "{err}"
+    );
+    // The same from the scene file itself, located at the film.
+    let scene = d.join("huge.xml");
+    std::fs::write(
+        &scene,
+        "<scene version=\"3.0.0\">\n  <sensor type=\"perspective\">\n    <film type=\"hdrfilm\">\n      <integer name=\"width\" value=\"1000000\"/>\n      <integer name=\"height\" value=\"1000000\"/>\n    </film>\n  </sensor>\n</scene>\n",
+    )
+    .unwrap();
+    let err = refused(&["info", s(&scene)]);
+    assert!(
+        err.contains("huge.xml:3:5: 1 000 000 000 000 pixels"),
+        "{err}"
+    );
+    // And `info` states the estimate and the limit.
+    let v = photon_json(&["info", "scenes/cornell-box.xml", "--memory-limit", "4G"]);
+    assert_eq!(v["memory_limit_bytes"], 4u64 << 30);
+    assert!(v["render_memory_estimate_bytes"].as_u64().unwrap() > 0);
+}
+
+/// A handed-out scene may not read the student's files: mesh paths that leave the scene's
+/// folder are refused unless `--allow-outside-paths` is given.
+#[test]
+fn scenes_may_not_read_files_outside_their_folder() {
+    let d = tmp("outside");
+    let inner = d.join("scene");
+    std::fs::create_dir_all(&inner).unwrap();
+    std::fs::write(d.join("tri.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let scene = inner.join("s.xml");
+    let text = |mesh: &str| {
+        format!(
+            "<scene version=\"3.0.0\">\n  <sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"width\" value=\"8\"/><integer name=\"height\" value=\"8\"/></film></sensor>\n  <shape type=\"obj\"><string name=\"filename\" value=\"{mesh}\"/></shape>\n</scene>\n"
+        )
+    };
+    for mesh in ["../tri.obj", "../../../../../../etc/passwd"] {
+        std::fs::write(&scene, text(mesh)).unwrap();
+        let out = photon(&["info", s(&scene)]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains("s.xml:3:"), "{err}");
+        assert!(
+            err.contains(&format!(
+                "mesh file '{mesh}' lies outside the scene's folder"
+            )),
+            "{err}"
+        );
+        assert!(err.contains("--allow-outside-paths"), "{err}");
+    }
+    // Allowed, the mesh outside loads.
+    std::fs::write(&scene, text("../tri.obj")).unwrap();
+    photon_ok(&["info", s(&scene), "--allow-outside-paths"]);
+    // A symbolic link inside that points outside is outside too.
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink(d.join("tri.obj"), inner.join("link.obj")).unwrap();
+        std::fs::write(&scene, text("link.obj")).unwrap();
+        let out = photon(&["info", s(&scene)]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("lies outside the scene's folder"), "{err}");
+    }
+}
+
+/// Outputs never replace the inputs: a render written over its own scene file is refused.
+#[test]
+fn an_output_may_not_overwrite_the_input() {
+    let d = tmp("overwrite");
+    let scene = d.join("scene.png");
+    std::fs::copy(root().join("scenes/cornell-box.xml"), &scene).unwrap();
+    let before = std::fs::read(&scene).unwrap();
+    let out = photon(&["render", s(&scene), "-o", s(&scene), "--size", "8x8"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("refusing to overwrite it"), "{err}");
+    assert_eq!(std::fs::read(&scene).unwrap(), before);
 }

@@ -138,6 +138,14 @@ pub fn run(a: CompareArgs) -> Result<()> {
         }
         None => None,
     };
+    let inputs = [
+        Some(a.image.as_path()),
+        Some(a.reference.as_path()),
+        a.mask.as_deref(),
+    ];
+    for out in [&a.heatmap, &a.flip_map].into_iter().flatten() {
+        super::refuse_overwriting(out, &inputs)?;
+    }
     let m = metrics(&x, &r, |i| mask.as_ref().is_none_or(|k| k[i]));
     if m.pixels == 0 {
         bail!("the mask selects no pixel");

@@ -190,6 +190,12 @@ pub fn run(a: InfoArgs) -> Result<()> {
         0
     };
     let bytes = photons * std::mem::size_of::<photon_core::photon::Photon>();
+    let estimate = photon_core::render::budget::MemoryEstimate::of(
+        &sc.settings,
+        sc.film.width,
+        sc.film.height,
+    );
+    let limit = super::guards().memory_limit;
     let samplers = light_samplers(&world);
     let shift = sc.origin;
     let recentred = shift.length_squared() > 0.0;
@@ -229,6 +235,8 @@ pub fn run(a: InfoArgs) -> Result<()> {
         },
         "recentred_by": if recentred { Some(shift.to_array()) } else { None },
         "photon_memory_bytes": bytes,
+        "render_memory_estimate_bytes": estimate.total(),
+        "memory_limit_bytes": limit.bytes,
         "bytes_per_photon": std::mem::size_of::<photon_core::photon::Photon>(),
         "notes": if delta_through_glass { vec!["point/spot light with specular surfaces: a path-traced reference cannot show its caustics"] } else { vec![] },
     });
@@ -336,7 +344,7 @@ pub fn run(a: InfoArgs) -> Result<()> {
         );
     }
     println!(
-        "memory       {:.1} MiB of photons ({} bytes each, kd-tree included)",
+        "memory       {:.1} MiB of photons ({} bytes each, kd-tree included); the render needs {estimate} at its peak, limit {limit}",
         bytes as f64 / (1 << 20) as f64,
         std::mem::size_of::<photon_core::photon::Photon>()
     );

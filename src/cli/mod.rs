@@ -10,8 +10,10 @@ mod sweep;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
+use photon_core::render::budget::{MemoryEstimate, MemoryLimit};
 use photon_core::scene::Scene;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use photon_scene::DEFAULT_SCENE;
 
@@ -21,6 +23,31 @@ use photon_scene::DEFAULT_SCENE;
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Let a scene read mesh files outside its own folder tree (a handed-out scene may not, by
+    /// default).
+    #[arg(long, global = true)]
+    allow_outside_paths: bool,
+    /// The most memory a render may plan to use, e.g. 8G or 512M (default: PHOTON_MEMORY_LIMIT,
+    /// else half of physical memory).
+    #[arg(long, global = true, value_name = "SIZE")]
+    memory_limit: Option<String>,
+}
+
+/// The guards every subcommand loads and renders under, from the global flags.
+#[derive(Clone, Copy, Debug)]
+struct Guards {
+    allow_outside_paths: bool,
+    memory_limit: MemoryLimit,
+}
+
+static GUARDS: OnceLock<Guards> = OnceLock::new();
+
+/// The guards `run` set (defaults if it has not, as in unit tests).
+fn guards() -> Guards {
+    *GUARDS.get_or_init(|| Guards {
+        allow_outside_paths: false,
+        memory_limit: MemoryLimit::machine(),
+    })
 }
 
 #[derive(Subcommand, Debug)]
@@ -52,6 +79,15 @@ enum Command {
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
+    let memory_limit = match &cli.memory_limit {
+        Some(t) => MemoryLimit::user(t).map_err(|e| anyhow::anyhow!("--memory-limit: {e}"))?,
+        None => MemoryLimit::from_env().map_err(anyhow::Error::msg)?,
+    };
+    // Set once, before any subcommand runs.
+    let _ = GUARDS.set(Guards {
+        allow_outside_paths: cli.allow_outside_paths,
+        memory_limit,
+    });
     match cli.command {
         Some(Command::Render(a)) => render::run(a),
         Some(Command::Info(a)) => info::run(a),
@@ -85,14 +121,20 @@ fn parse_define(s: &str) -> Result<(String, String), String> {
 
 /// Loads `path`, or the built-in default scene when none is given.
 fn load_scene(path: Option<&Path>, defines: &[(String, String)]) -> Result<Scene> {
+    let g = guards();
+    let opts = photon_scene::LoadOptions {
+        overrides: defines.to_vec(),
+        allow_outside_paths: g.allow_outside_paths,
+        memory_limit: Some(g.memory_limit),
+    };
     match path {
-        Some(p) => Ok(photon_scene::load_file(p, defines)?),
+        Some(p) => Ok(photon_scene::load_file_with(p, &opts)?),
         None => {
-            let mut s = photon_scene::load_str(
+            let mut s = photon_scene::load_str_with(
                 DEFAULT_SCENE,
                 "<default scene: cornell-glass>",
                 Path::new("."),
-                defines,
+                &opts,
             )?;
             s.name = "default (cornell-glass)".into();
             Ok(s)
@@ -114,37 +156,17 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
-/// Bytes of memory available, from /proc/meminfo (None where unknown).
-fn available_memory() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
-
-/// Refuses work that would exceed the machine before starting it.
-fn check_limits(width: u32, height: u32, spp: u32, photons: usize) -> Result<()> {
-    const MAX_SIDE: u32 = 16384;
-    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
-        bail!("image size {width}x{height} is out of range: each side must be 1 to {MAX_SIDE}");
+/// Refuses work that would exceed the memory limit (see [`photon_core::render::budget`]) or
+/// the accepted ranges, before starting it: `scene` as it will be rendered, at `width × height`
+/// with `spp` samples.
+fn check_limits(scene: &Scene, width: u32, height: u32, spp: u32) -> Result<()> {
+    if width == 0 || height == 0 {
+        bail!("image size {width}x{height}: each side must be at least 1");
     }
     if spp == 0 || spp > 1 << 16 {
         bail!("spp {spp} is out of range: 1 to 65536");
     }
-    if photons > 100_000_000 {
-        bail!("{photons} photons requested: at most 100000000 (100 million) in all");
-    }
-    // Photon records, the balancing copy and the batch buffers, plus film accumulators.
-    let need = photons as u64 * 24 * 3 + width as u64 * height as u64 * 32;
-    if let Some(avail) = available_memory()
-        && need > avail
-    {
-        bail!(
-            "this render needs about {} MiB but only {} MiB are available; use fewer photons or a smaller image",
-            need >> 20,
-            avail >> 20
-        );
-    }
+    MemoryEstimate::of(&scene.settings, width, height).check(&guards().memory_limit)?;
     Ok(())
 }
 
@@ -188,6 +210,24 @@ fn ensure_parent(path: &Path) -> Result<PathBuf> {
         bail!("output directory {} does not exist", parent.display());
     }
     Ok(path.to_path_buf())
+}
+
+/// Refuses to write `output` over one of the command's `inputs` (the scene, a reference): an
+/// output is written atomically, so a mistyped name would silently replace the input whole.
+fn refuse_overwriting(output: &Path, inputs: &[Option<&Path>]) -> Result<()> {
+    let Ok(out) = output.canonicalize() else {
+        return Ok(()); // Not there yet: nothing to overwrite.
+    };
+    for input in inputs.iter().flatten() {
+        if input.canonicalize().is_ok_and(|i| i == out) {
+            bail!(
+                "output {} is the input {}: refusing to overwrite it (choose another output name)",
+                output.display(),
+                input.display()
+            );
+        }
+    }
+    Ok(())
 }
 
 /// `on` or `off` of the flag `flag`.

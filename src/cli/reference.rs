@@ -2,7 +2,8 @@
 
 use super::progress::Bars;
 use super::{
-    check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_size, thread_pool,
+    check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_size,
+    refuse_overwriting, thread_pool,
 };
 use anyhow::Result;
 use clap::Args;
@@ -55,8 +56,15 @@ pub fn run(a: ReferenceArgs) -> Result<()> {
     }
     check_image_ext(&a.output)?;
     ensure_parent(&a.output)?;
+    refuse_overwriting(&a.output, &[a.scene.as_deref()])?;
     let (w, h, spp) = (scene.film.width, scene.film.height, scene.spp);
-    check_limits(w, h, spp, 0)?;
+    // The path tracer stores no photons: only the image counts.
+    let mut no_photons = scene.clone();
+    (
+        no_photons.settings.global_photons,
+        no_photons.settings.caustic_photons,
+    ) = (0, 0);
+    check_limits(&no_photons, w, h, spp)?;
     let (pool, threads) = thread_pool(a.threads)?;
     let name = scene.name.clone();
     let delta_lights = scene.lights.len();

@@ -3,7 +3,8 @@
 use super::progress::Bars;
 use super::{
     check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_filter,
-    parse_gather, parse_normal_exclusion, parse_on_off, parse_radius, parse_size, thread_pool,
+    parse_gather, parse_normal_exclusion, parse_on_off, parse_radius, parse_size,
+    refuse_overwriting, thread_pool,
 };
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -164,13 +165,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
     apply_overrides(&mut scene, &a)?;
     check_image_ext(&a.output)?;
     ensure_parent(&a.output)?;
+    refuse_overwriting(&a.output, &[a.scene.as_deref()])?;
     let (w, h, spp) = (scene.film.width, scene.film.height, scene.spp);
-    check_limits(
-        w,
-        h,
-        spp,
-        scene.settings.global_photons + scene.settings.caustic_photons,
-    )?;
+    check_limits(&scene, w, h, spp)?;
     let (pool, threads) = thread_pool(a.threads)?;
     let mut settings = scene.settings.clone();
     let name = scene.name.clone();

@@ -317,6 +317,13 @@ fn read_curve(path: &Path) -> Result<Vec<(f64, f64)>> {
 /// Runs `photon sweep`.
 pub fn run(a: SweepArgs) -> Result<()> {
     let base = load_scene(a.scene.as_deref(), &a.define)?;
+    let inputs = [a.scene.as_deref(), Some(a.reference.as_path())];
+    for out in [Some(&a.output), a.plot.as_ref(), a.table.as_ref()]
+        .into_iter()
+        .flatten()
+    {
+        super::refuse_overwriting(out, &inputs)?;
+    }
     let reference = Image::read(&a.reference)?;
     if (reference.width, reference.height) != (base.film.width, base.film.height) {
         bail!(
@@ -509,6 +516,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 st.global_lookup_radius = r;
             }
         }
+        super::check_limits(&scene, base.film.width, base.film.height, spp)?;
         let t0 = Instant::now();
         let world = World::new(scene);
         if let Some(why) = photon_core::render::unsupported(&world) {
@@ -570,6 +578,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         scene.settings.global_photons = photons;
         scene.settings.sppm_passes = passes;
         scene.settings.sppm_alpha = a.alpha;
+        super::check_limits(&scene, base.film.width, base.film.height, 1)?;
         let world = World::new(scene);
         if let Some(why) = photon_core::render::unsupported(&world) {
             bail!("{why}");

@@ -5,7 +5,7 @@ use crate::browser::Browser;
 use crate::persist::Saved;
 use crate::view3d::View3d;
 use crate::view3d::gpu::Gpu3d;
-use crate::worker::{RenderJob, Update};
+use crate::worker::{JobOptions, RenderJob, ThreadCount, Update};
 use photon_core::World;
 use photon_core::image::Image;
 use photon_core::photon::{MapKind, PhotonMaps};
@@ -164,14 +164,17 @@ struct Stream {
     reused: bool,
     /// The settings it renders with.
     settings: Option<PhotonSettings>,
+    /// Why the job failed, if it did (refused, or a panic on its thread, caught).
+    failed: Option<String>,
 }
 
 /// A job's photon figures, world and maps, as its `Photons` update brought them.
 type MapsArrived = (RenderStats, Arc<World>, Arc<PhotonMaps>);
 
 impl Stream {
+    /// True once its job has ended: finished, cancelled or failed.
     fn finished(&self) -> bool {
-        self.job.is_none() && self.image.is_some()
+        self.job.is_none()
     }
 
     /// Takes the job's pending updates: keeps the newest image and the photon figures, ends
@@ -182,7 +185,21 @@ impl Stream {
         let Some(job) = &self.job else {
             return (None, false);
         };
-        while let Ok(u) = job.updates.try_recv() {
+        loop {
+            let u = match job.updates.try_recv() {
+                Ok(u) => u,
+                Err(std::sync::mpsc::TryRecvError::Empty) => break,
+                // The thread is gone without saying it finished: never wait for it.
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                    if !finished {
+                        self.failed.get_or_insert_with(|| {
+                            "the render thread ended without finishing".into()
+                        });
+                    }
+                    finished = true;
+                    break;
+                }
+            };
             match u {
                 Update::Photons {
                     stats,
@@ -206,7 +223,11 @@ impl Stream {
                     self.texture = None;
                     new_image = true;
                 }
+                Update::Failed(why) => self.failed = Some(why),
                 Update::Finished => finished = true,
+            }
+            if finished {
+                break;
             }
         }
         if finished {
@@ -262,6 +283,10 @@ pub struct PhotonApp {
     heatmap: bool,
     heat_texture: Option<egui::TextureHandle>,
     pub(crate) save_input: String,
+    /// This app's render threads still running.
+    threads: ThreadCount,
+    /// The next render panics on purpose ([`PhotonApp::inject_render_failure`]).
+    inject_failure: bool,
     status: Option<String>,
     browser: Option<(Browser, bool)>,
     /// Stepping through the algorithm.
@@ -341,6 +366,8 @@ impl PhotonApp {
             heatmap: false,
             heat_texture: None,
             save_input: "photon.png".into(),
+            threads: ThreadCount::default(),
+            inject_failure: false,
             status: None,
             browser: None,
             image_rect: None,
@@ -389,7 +416,23 @@ impl PhotonApp {
         self.error.as_deref()
     }
 
-    /// True once every running render has delivered all its passes.
+    /// Why the last render failed, if it did (the main image's, else the compared one's).
+    pub fn render_failure(&self) -> Option<&str> {
+        self.main.failed.as_deref().or(self.other.failed.as_deref())
+    }
+
+    /// Render threads of this app still running (cancelled ones end at their next pass).
+    pub fn render_threads_alive(&self) -> usize {
+        self.threads.alive()
+    }
+
+    /// For tests of the app's recovery: the next render's worker panics after its photon pass,
+    /// as a bug would; the app must catch it, say so and stay usable.
+    pub fn inject_render_failure(&mut self) {
+        self.inject_failure = true;
+    }
+
+    /// True once every running render has delivered all its passes (or failed).
     pub fn is_idle(&self) -> bool {
         self.started
             && self.main.finished()
@@ -773,7 +816,12 @@ impl PhotonApp {
             let ctx = ctx.clone();
             move || ctx.request_repaint()
         };
-        self.main.job = Some(RenderJob::start_with(scene, self.component, reuse, wake));
+        let opts = JobOptions {
+            reuse,
+            threads: self.threads.clone(),
+            inject_panic: std::mem::take(&mut self.inject_failure),
+        };
+        self.main.job = Some(RenderJob::start_job(scene, self.component, opts, wake));
         self.start_other(ctx);
     }
 
@@ -798,10 +846,15 @@ impl PhotonApp {
             ..Default::default()
         };
         let ctx = ctx.clone();
-        self.other.job = Some(RenderJob::start_with(
+        let opts = JobOptions {
+            reuse,
+            threads: self.threads.clone(),
+            inject_panic: false,
+        };
+        self.other.job = Some(RenderJob::start_job(
             scene,
             self.component,
-            reuse,
+            opts,
             move || ctx.request_repaint(),
         ));
     }
@@ -1215,6 +1268,16 @@ impl PhotonApp {
                 self.main.elapsed_s
             )),
         );
+        for f in [&self.main.failed, &self.other.failed]
+            .into_iter()
+            .flatten()
+        {
+            ui.colored_label(
+                egui::Color32::from_rgb(255, 140, 120),
+                format!("render failed: {f}"),
+            );
+            ui.label("the app keeps running: change a setting or press Render to try again");
+        }
         if let Some(st) = &self.main.stats {
             ui.label(format!(
                 "global map: {} photons ({} paths)",
@@ -1483,7 +1546,12 @@ impl PhotonApp {
             }
         });
         let Some(tex) = self.main.texture.clone() else {
-            ui.centered_and_justified(|ui| ui.label("rendering…"));
+            let note = match (&self.main.failed, &self.main.job) {
+                (Some(_), _) => "no image: the render failed (see the left panel)",
+                (None, Some(_)) => "rendering…",
+                (None, None) => "no image: press Render",
+            };
+            ui.centered_and_justified(|ui| ui.label(note));
             return;
         };
         if self.fit {

@@ -4,10 +4,11 @@ use photon_core::World;
 use photon_core::image::Image;
 use photon_core::observe::NoObserver;
 use photon_core::photon::PhotonMaps;
+use photon_core::render::budget::{MemoryEstimate, MemoryLimit};
 use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass_seeded, photon_pass};
 use photon_core::scene::{Component, Scene};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 /// What the worker reports.
@@ -35,8 +36,45 @@ pub enum Update {
         /// Seconds since the job started.
         elapsed_s: f64,
     },
-    /// The job ended (finished or cancelled).
+    /// The job could not run or broke off: why (a refused budget, or a panic on the worker
+    /// thread, caught). `Finished` follows.
+    Failed(String),
+    /// The job ended (finished, cancelled or failed).
     Finished,
+}
+
+/// Counts the render threads of one app that are still running: each job holds one count
+/// from its thread's start to its end, however it ends (the count is dropped on a panic too).
+#[derive(Clone, Debug, Default)]
+pub struct ThreadCount(Arc<AtomicUsize>);
+
+impl ThreadCount {
+    /// Render threads still running.
+    pub fn alive(&self) -> usize {
+        self.0.load(Ordering::SeqCst)
+    }
+}
+
+/// One running thread's share of a [`ThreadCount`], given back when dropped.
+struct Alive(Arc<AtomicUsize>);
+
+impl Drop for Alive {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// How a job is started: over earlier photon maps or not, counted where, and whether it must
+/// fail on purpose.
+#[derive(Default)]
+pub struct JobOptions {
+    /// Photon maps of an earlier job to reuse (see [`RenderJob::start_with`]).
+    pub reuse: Option<(Arc<World>, Arc<PhotonMaps>, RenderStats)>,
+    /// Where the job's thread is counted while it runs.
+    pub threads: ThreadCount,
+    /// For tests of the app's recovery: the worker panics right after its photon pass, as a bug
+    /// in the eye pass would.
+    pub inject_panic: bool,
 }
 
 /// A running render: cancel it, or read its updates.
@@ -64,15 +102,68 @@ impl RenderJob {
         reuse: Option<(Arc<World>, Arc<PhotonMaps>, RenderStats)>,
         wake: impl Fn() + Send + 'static,
     ) -> Self {
+        Self::start_job(
+            scene,
+            component,
+            JobOptions {
+                reuse,
+                ..Default::default()
+            },
+            wake,
+        )
+    }
+
+    /// [`RenderJob::start_with`] with every option. A panic on the worker thread is caught and
+    /// reported as [`Update::Failed`]; a render whose memory estimate exceeds the limit
+    /// (`photon_core::render::budget`) fails before it starts.
+    pub fn start_job(
+        scene: Scene,
+        component: Component,
+        opts: JobOptions,
+        wake: impl Fn() + Send + 'static,
+    ) -> Self {
         let cancel = Arc::new(AtomicBool::new(false));
         // Bounded: a slow UI slows the worker instead of piling up images.
         let (tx, rx) = sync_channel(4);
         let flag = cancel.clone();
+        let counter = opts.threads.0.clone();
+        counter.fetch_add(1, Ordering::SeqCst);
+        let alive = Alive(counter);
         // Detached: see `Drop`.
-        std::thread::Builder::new()
+        let spawned = std::thread::Builder::new()
             .name("photon-render".into())
-            .spawn(move || render(scene, component, reuse, &flag, &tx, &wake))
-            .expect("spawn the render thread");
+            .spawn(move || {
+                let _alive = alive;
+                let run = std::panic::AssertUnwindSafe(|| {
+                    render(
+                        scene,
+                        component,
+                        opts.reuse,
+                        opts.inject_panic,
+                        &flag,
+                        &tx,
+                        &wake,
+                    )
+                });
+                if let Err(payload) = std::panic::catch_unwind(run) {
+                    let _ = tx.send(Update::Failed(format!(
+                        "the render stopped with an internal error: {}",
+                        panic_message(payload.as_ref())
+                    )));
+                    let _ = tx.send(Update::Finished);
+                    wake();
+                }
+            });
+        if let Err(e) = spawned {
+            // No thread: say so through a channel of our own, so the UI shows it as a failure.
+            let (tx, rx) = sync_channel(2);
+            let _ = tx.send(Update::Failed(format!("cannot start a render thread: {e}")));
+            let _ = tx.send(Update::Finished);
+            return Self {
+                cancel,
+                updates: rx,
+            };
+        }
         Self {
             cancel,
             updates: rx,
@@ -93,10 +184,20 @@ impl Drop for RenderJob {
     }
 }
 
+/// The text of a panic's payload (what `panic!` was given), where it is text.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic without a message".into())
+}
+
 fn render(
     scene: Scene,
     component: Component,
     reuse: Option<(Arc<World>, Arc<PhotonMaps>, RenderStats)>,
+    inject_panic: bool,
     cancel: &AtomicBool,
     tx: &SyncSender<Update>,
     wake: &dyn Fn(),
@@ -104,6 +205,18 @@ fn render(
     let t0 = std::time::Instant::now();
     let total = scene.spp.max(1);
     let (w, h) = (scene.film.width, scene.film.height);
+    // Limits before work: the app's settings can ask for more than the scene file did.
+    let budget = MemoryLimit::from_env().and_then(|limit| {
+        MemoryEstimate::of(&scene.settings, w, h)
+            .check(&limit)
+            .map_err(|e| e.to_string())
+    });
+    if let Err(why) = budget {
+        let _ = tx.send(Update::Failed(why));
+        let _ = tx.send(Update::Finished);
+        wake();
+        return;
+    }
     let base_seed = scene.settings.seed;
     let reused = reuse.is_some();
     let (world, maps, mut stats) = match reuse {
@@ -140,6 +253,9 @@ fn render(
         return;
     }
     wake();
+    if inject_panic {
+        panic!("injected failure (a test of the app's recovery)");
+    }
     let opts = RenderOptions {
         width: w,
         height: h,

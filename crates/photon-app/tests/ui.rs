@@ -230,6 +230,74 @@ fn the_inspector_breaks_down_the_light_a_medium_scatters() {
     snapshot(&mut h, "inspector-media");
 }
 
+/// Waits until the app's render threads have all ended (cancelled ones at their next pass).
+fn wait_for_threads(h: &mut Harness<'_, PhotonApp>) {
+    let t0 = Instant::now();
+    while h.state().render_threads_alive() > 0 {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "{} render threads still running",
+            h.state().render_threads_alive()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+        h.step();
+    }
+}
+
+#[test]
+fn a_failing_render_is_reported_and_the_app_stays_usable() {
+    let mut h = harness();
+    wait(&mut h);
+    // A render whose worker panics, as a bug would: caught, reported, nothing left running.
+    h.state_mut().inject_render_failure();
+    h.get_by_label("Render").click();
+    wait(&mut h);
+    let why = h
+        .state()
+        .render_failure()
+        .expect("the failure is reported")
+        .to_string();
+    assert!(why.contains("injected failure"), "{why}");
+    h.get_by_label_contains("render failed: the render stopped with an internal error");
+    wait_for_threads(&mut h);
+    snapshot(&mut h, "render-failed");
+    // Still usable: the next render works.
+    h.get_by_label("Render").click();
+    wait(&mut h);
+    assert!(h.state().render_failure().is_none());
+    assert!(h.state().images().0.is_some());
+    // Cancelled mid-render (a long one): the job ends and its thread with it.
+    h.state_mut().scene_mut().unwrap().spp = 4096;
+    h.get_by_label("Render").click();
+    // One frame takes the click and starts the job; the next shows its Cancel button.
+    h.step();
+    h.step();
+    h.get_by_label("Cancel").click();
+    wait(&mut h);
+    wait_for_threads(&mut h);
+    assert!(h.state().render_threads_alive() == 0);
+    // A new scene opened while a render runs: the old job is dropped, the new one renders.
+    h.get_by_label("Render").click();
+    h.step();
+    h.step();
+    assert!(h.state().render_threads_alive() >= 1);
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.xml");
+    let field = h
+        .query_all_by_role(egui::accesskit::Role::TextInput)
+        .next()
+        .expect("the scene path field");
+    field.focus();
+    field.type_text(&path.display().to_string());
+    h.get_by_label("Open").click();
+    wait(&mut h);
+    wait_for_threads(&mut h);
+    assert_eq!(h.state().scene_path(), Some(path.as_path()));
+    assert!(h.state().render_failure().is_none());
+    let (img, _) = h.state().images();
+    assert!(img.expect("the new scene's image").mean() > 0.0);
+}
+
 /// The largest per-channel difference between the image and the one it is compared with.
 fn compared_max_diff(h: &Harness<'_, PhotonApp>) -> f32 {
     let (a, b) = h.state().images();
@@ -330,9 +398,10 @@ fn a_bad_scene_shows_its_location_and_the_app_keeps_working() {
     h.get_by_label("Open").click();
     h.run();
     let err = h.state().error().expect("an error is shown").to_string();
-    assert!(err.contains(&format!("{path}:2:3")), "{err}");
+    // At the radius's value.
+    assert!(err.contains(&format!("{path}:3:26")), "{err}");
     assert!(err.contains("radius must be > 0"), "{err}");
-    h.get_by_label_contains(&format!("{path}:2:3"));
+    h.get_by_label_contains(&format!("{path}:3:26"));
     // The default scene is still loaded and renders.
     assert_eq!(h.state().scene_path(), None);
     h.get_by_label("Render").click();

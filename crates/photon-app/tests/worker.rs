@@ -33,6 +33,7 @@ fn passes_stream_in_and_the_job_finishes() {
                 assert!(image.mean() > 0.0 && image.nonfinite_count() == 0);
                 passes.push(done);
             }
+            Update::Failed(why) => panic!("the job failed: {why}"),
             Update::Finished => {
                 finished = true;
                 break;
@@ -51,6 +52,7 @@ fn cancel_stops_early() {
     while let Ok(u) = job.updates.recv_timeout(Duration::from_secs(60)) {
         match u {
             Update::Image { .. } => images += 1,
+            Update::Failed(why) => panic!("the job failed: {why}"),
             Update::Finished => break,
             Update::Photons { .. } => {}
         }
@@ -70,6 +72,7 @@ fn an_estimate_only_change_reuses_the_photon_maps() {
                 stats, world, maps, ..
             } => prepared = Some((world, maps, stats)),
             Update::Image { image, .. } => image_k120 = Some(image),
+            Update::Failed(why) => panic!("the job failed: {why}"),
             Update::Finished => break,
         }
     }
@@ -96,6 +99,7 @@ fn an_estimate_only_change_reuses_the_photon_maps() {
                 assert_eq!(world.scene.settings.lookup_size, 10);
             }
             Update::Image { image, .. } => image_k10 = Some(image),
+            Update::Failed(why) => panic!("the job failed: {why}"),
             Update::Finished => break,
         }
     }
@@ -118,6 +122,7 @@ fn sppm_passes_stream_in_too() {
                 assert!(image.mean() > 0.0 && image.nonfinite_count() == 0);
                 passes.push(done);
             }
+            Update::Failed(why) => panic!("the job failed: {why}"),
             Update::Finished => break,
             Update::Photons { .. } => {}
         }

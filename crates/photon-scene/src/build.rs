@@ -1,24 +1,30 @@
 //! Stages 2 and 3: `$name` substitution, then building scene objects from nodes.
 
-use crate::LoadError;
 use crate::props::Props;
 use crate::shapes::build_shape;
 use crate::xml::{Node, Source};
+use crate::{ErrorKind, LoadError, LoadOptions};
 use glam::{DMat4, DVec3, Mat4, Vec3};
 use photon_core::bsdf::{Bsdf, BsdfKind};
 use photon_core::medium::Medium;
+use photon_core::render::budget::{MemoryEstimate, MemoryLimit, Overrun};
 use photon_core::scene::{
     Camera, Film, FilterKind, FovAxis, GatherShape, Light, PhotonSettings, PixelFilter, Scene,
 };
 use std::collections::HashMap;
 use std::path::Path;
 
-/// Largest image side accepted.
-pub const MAX_RESOLUTION: i64 = 16384;
+/// Largest image side accepted as a number; whether the image fits in memory is checked with
+/// everything else the render needs (`check_budget`).
+pub const MAX_RESOLUTION: i64 = 1 << 20;
 /// Largest samples per pixel accepted.
 pub const MAX_SPP: i64 = 1 << 16;
-/// Largest photon count accepted per map (10⁸ photons is 2.4 GB of records).
-pub const MAX_PHOTONS: i64 = 100_000_000;
+/// Largest photon count accepted as a number per map; whether the photons fit is checked with
+/// everything else (`check_budget`).
+pub const MAX_PHOTONS: i64 = 1 << 40;
+
+/// The longest attribute value `$name` substitution may produce.
+const MAX_ATTRIBUTE_LEN: usize = 1 << 20;
 
 /// Most final-gather rays per shading point accepted.
 pub const MAX_FINAL_GATHER: i64 = 4096;
@@ -32,6 +38,8 @@ const EMITTER_TYPES: &str = "area (inside a shape), point, spot";
 pub struct Ctx<'a> {
     pub src: &'a Source<'a>,
     pub base_dir: &'a Path,
+    /// Mesh files may lie outside `base_dir`'s tree (`--allow-outside-paths`).
+    pub allow_outside_paths: bool,
     pub bsdf_ids: HashMap<String, usize>,
     pub bsdfs: Vec<Bsdf>,
     pub default_bsdf: Option<usize>,
@@ -54,8 +62,8 @@ impl Ctx<'_> {
         (p - self.shift).as_vec3()
     }
 
-    pub fn err(&self, pos: usize, msg: impl Into<String>) -> LoadError {
-        self.src.error(pos, msg)
+    pub fn err(&self, pos: usize, kind: ErrorKind, msg: impl Into<String>) -> LoadError {
+        self.src.error(pos, kind, msg)
     }
 
     /// The `type` attribute of an object element.
@@ -63,6 +71,7 @@ impl Ctx<'_> {
         n.attr("type").map(|a| a.value.as_str()).ok_or_else(|| {
             self.err(
                 n.pos,
+                ErrorKind::Structure,
                 format!("<{}> needs a type attribute (allowed: {allowed})", n.tag),
             )
         })
@@ -79,6 +88,7 @@ impl Ctx<'_> {
             if !crate::props::PROPERTY_TAGS.contains(&c.tag.as_str()) {
                 return Err(self.err(
                     c.pos,
+                    ErrorKind::Structure,
                     format!(
                         "unexpected <{}> inside {what}; only properties belong here",
                         c.tag
@@ -124,6 +134,115 @@ pub fn defined_names<V>(names: &HashMap<String, V>) -> String {
     }
 }
 
+/// Refuses a scene whose render would not fit in memory (see
+/// [`photon_core::render::budget`]), pointing at the film or the photon count, whichever needs
+/// more.
+fn check_budget(
+    src: &Source,
+    root: &Node,
+    settings: &PhotonSettings,
+    film: &photon_core::scene::Film,
+    opts: &LoadOptions,
+) -> Result<(), LoadError> {
+    let limit = match opts.memory_limit {
+        Some(l) => l,
+        None => MemoryLimit::from_env().map_err(|e| src.error(0, ErrorKind::Limit, e))?,
+    };
+    let estimate = MemoryEstimate::of(settings, film.width, film.height);
+    let Err(e) = estimate.check(&limit) else {
+        return Ok(());
+    };
+    let child = |n: &'_ Node, tag: &str| n.children.iter().find(|c| c.tag == tag).map(|c| c.pos);
+    let sensor = root.children.iter().find(|c| c.tag == "sensor");
+    let film_pos = sensor
+        .and_then(|s| child(s, "film"))
+        .or(sensor.map(|s| s.pos));
+    let integrator = root.children.iter().find(|c| c.tag == "integrator");
+    let photons_pos = integrator.map(|n| {
+        n.children
+            .iter()
+            .find(|c| {
+                c.attr("name")
+                    .is_some_and(|a| a.value == "global_photons" || a.value == "caustic_photons")
+            })
+            .map_or(n.pos, |c| c.pos)
+    });
+    let photons_first = match e.reason {
+        Overrun::Photons => true,
+        Overrun::Pixels => false,
+        Overrun::Memory => estimate.photons >= estimate.image,
+    };
+    let pos = if photons_first {
+        photons_pos.or(film_pos)
+    } else {
+        film_pos.or(photons_pos)
+    };
+    Err(src.error(pos.unwrap_or(root.pos), ErrorKind::Limit, e.to_string()))
+}
+
+/// Expands the `$other` references in default `name`'s value, depth first; `path` holds the
+/// defaults being expanded, so a reference back into it is a cycle.
+fn expand_default(
+    src: &Source,
+    name: &str,
+    vars: &mut HashMap<String, String>,
+    at: &HashMap<String, usize>,
+    path: &mut Vec<String>,
+) -> Result<(), LoadError> {
+    let Some(&pos) = at.get(name) else {
+        return Ok(()); // An override: literal.
+    };
+    if !vars[name].contains('$') {
+        return Ok(());
+    }
+    if let Some(i) = path.iter().position(|p| p == name) {
+        let cycle: Vec<&str> = path[i..].iter().map(String::as_str).chain([name]).collect();
+        return Err(src.error(
+            pos,
+            ErrorKind::Cycle,
+            format!(
+                "<default> '{name}' refers to itself: {} (allowed: defaults that use other defaults without a circle)",
+                cycle.join(" → ")
+            ),
+        ));
+    }
+    path.push(name.to_string());
+    let value = vars[name].clone();
+    for r in references(&value) {
+        if vars.contains_key(r) {
+            expand_default(src, r, vars, at, path)?;
+        }
+    }
+    path.pop();
+    let mut node = Node {
+        tag: "default".into(),
+        attrs: vec![crate::xml::Attr {
+            name: "value".into(),
+            value,
+            pos,
+        }],
+        children: Vec::new(),
+        pos,
+    };
+    substitute(src, &mut node, vars)?;
+    vars.insert(name.to_string(), node.attrs.remove(0).value);
+    Ok(())
+}
+
+/// The `$name`s a value refers to.
+fn references(value: &str) -> Vec<&str> {
+    value
+        .split('$')
+        .skip(1)
+        .map(|t| {
+            let end = t
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .unwrap_or(t.len());
+            &t[..end]
+        })
+        .collect()
+}
+
 /// Replaces `$name` in every attribute value (defaults first-wins, overrides win over defaults).
 fn substitute(
     src: &Source,
@@ -144,11 +263,23 @@ fn substitute(
                 .unwrap_or(tail.len());
             let name = &tail[..end];
             match vars.get(name) {
+                // Defaults that use defaults can grow exponentially ("$b$b", b = "$c$c", …):
+                // stop before the text gets absurd, not after.
+                Some(v) if out.len() + v.len() > MAX_ATTRIBUTE_LEN => {
+                    return Err(src.error(
+                        a.pos,
+                        ErrorKind::Limit,
+                        format!(
+                            "substituting '${name}' makes this value longer than {MAX_ATTRIBUTE_LEN} characters"
+                        ),
+                    ));
+                }
                 Some(v) => out.push_str(v),
                 None => {
                     let known = defined_names(vars);
                     return Err(src.error(
                         a.pos,
+                        ErrorKind::Unresolved,
                         format!("'${name}' has no <default>; defined: {known}"),
                     ));
                 }
@@ -168,11 +299,13 @@ pub fn build_scene(
     src: &Source,
     mut root: Node,
     base_dir: &Path,
-    overrides: &[(String, String)],
+    opts: &LoadOptions,
 ) -> Result<Scene, LoadError> {
+    let overrides = &opts.overrides;
     if root.tag != "scene" {
         return Err(src.error(
             root.pos,
+            ErrorKind::Structure,
             format!(
                 "the root element must be <scene version=\"3.0.0\">, not <{}>",
                 root.tag
@@ -183,12 +316,14 @@ pub fn build_scene(
         None => {
             return Err(src.error(
                 root.pos,
+                ErrorKind::Structure,
                 "<scene> needs a version attribute (e.g. version=\"3.0.0\")",
             ));
         }
         Some(v) if !v.value.starts_with("3.") && !v.value.starts_with("2.") => {
             return Err(src.error(
                 v.pos,
+                ErrorKind::InvalidValue,
                 format!(
                     "scene version '{}' is not supported (allowed: 3.x)",
                     v.value
@@ -197,19 +332,35 @@ pub fn build_scene(
         }
         _ => {}
     }
-    // Stage 2: defaults.
+    // Stage 2: defaults. A default's value may itself use `$other` defaults (expanded here,
+    // with cycles refused); `-D` overrides are taken literally and win.
     let mut vars: HashMap<String, String> = HashMap::new();
+    let mut at: HashMap<String, usize> = HashMap::new();
     for c in &root.children {
         if c.tag == "default" {
             let (Some(n), Some(v)) = (c.attr("name"), c.attr("value")) else {
-                return Err(src.error(c.pos, "<default> needs name and value attributes"));
+                return Err(src.error(
+                    c.pos,
+                    ErrorKind::Structure,
+                    "<default> needs name and value attributes",
+                ));
             };
-            vars.entry(n.value.clone())
-                .or_insert_with(|| v.value.clone());
+            if !vars.contains_key(&n.value) {
+                vars.insert(n.value.clone(), v.value.clone());
+                at.insert(n.value.clone(), v.pos);
+            }
         }
     }
     for (k, v) in overrides {
         vars.insert(k.clone(), v.clone());
+        at.remove(k);
+    }
+    // In file order, so the same file always reports the same default of a cycle.
+    let mut names: Vec<String> = at.keys().cloned().collect();
+    names.sort_by_key(|n| at[n]);
+    for name in names {
+        let mut path = Vec::new();
+        expand_default(src, &name, &mut vars, &at, &mut path)?;
     }
     substitute(src, &mut root, &vars)?;
 
@@ -218,6 +369,7 @@ pub fn build_scene(
     let mut ctx = Ctx {
         src,
         base_dir,
+        allow_outside_paths: opts.allow_outside_paths,
         bsdf_ids: HashMap::new(),
         bsdfs: Vec::new(),
         default_bsdf: None,
@@ -229,12 +381,16 @@ pub fn build_scene(
         if c.tag == "medium" {
             let id = c.attr("id").ok_or_else(|| {
                 src.error(
-                    c.pos,
+                    c.pos, ErrorKind::Structure,
                     "a <medium> at scene level needs an id so shapes, the sensor and emitters can refer to it",
                 )
             })?;
             if ctx.medium_ids.contains_key(&id.value) {
-                return Err(src.error(id.pos, format!("id '{}' is defined twice", id.value)));
+                return Err(src.error(
+                    id.pos,
+                    ErrorKind::Duplicate,
+                    format!("id '{}' is defined twice", id.value),
+                ));
             }
             let m = ctx.add_medium(c)?;
             ctx.medium_ids.insert(id.value.clone(), m);
@@ -245,11 +401,16 @@ pub fn build_scene(
             let id = c.attr("id").ok_or_else(|| {
                 src.error(
                     c.pos,
+                    ErrorKind::Structure,
                     "a <bsdf> at scene level needs an id so shapes can refer to it",
                 )
             })?;
             if ctx.bsdf_ids.contains_key(&id.value) {
-                return Err(src.error(id.pos, format!("id '{}' is defined twice", id.value)));
+                return Err(src.error(
+                    id.pos,
+                    ErrorKind::Duplicate,
+                    format!("id '{}' is defined twice", id.value),
+                ));
             }
             let b = build_bsdf(&ctx, c)?;
             ctx.bsdfs.push(b);
@@ -266,14 +427,22 @@ pub fn build_scene(
             "default" | "bsdf" | "medium" => {}
             "integrator" => {
                 if integrator_seen {
-                    return Err(src.error(c.pos, "only one <integrator> is allowed"));
+                    return Err(src.error(
+                        c.pos,
+                        ErrorKind::Duplicate,
+                        "only one <integrator> is allowed",
+                    ));
                 }
                 integrator_seen = true;
                 settings = build_integrator(&ctx, c)?;
             }
             "sensor" => {
                 if sensor.is_some() {
-                    return Err(src.error(c.pos, "only one <sensor> is supported"));
+                    return Err(src.error(
+                        c.pos,
+                        ErrorKind::Duplicate,
+                        "only one <sensor> is supported",
+                    ));
                 }
                 sensor = Some(build_sensor(&mut ctx, c)?);
             }
@@ -282,14 +451,20 @@ pub fn build_scene(
             other => {
                 return Err(src.error(
                     c.pos,
+                    ErrorKind::Structure,
                     format!("unknown element <{other}> in <scene>; accepted: {SCENE_CHILDREN}"),
                 ));
             }
         }
     }
     let Some((camera, film, spp)) = sensor else {
-        return Err(src.error(root.pos, "the scene has no <sensor type=\"perspective\">"));
+        return Err(src.error(
+            root.pos,
+            ErrorKind::Structure,
+            "the scene has no <sensor type=\"perspective\">",
+        ));
     };
+    check_budget(src, &root, &settings, &film, opts)?;
     Ok(Scene {
         name: String::new(),
         camera,
@@ -343,6 +518,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             if c.tag != "bsdf" {
                 return Err(ctx.err(
                     c.pos,
+                    ErrorKind::Structure,
                     format!(
                         "unexpected <{}> in {what}; it wraps exactly one <bsdf>",
                         c.tag
@@ -353,6 +529,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         let [inner] = inner.as_slice() else {
             return Err(ctx.err(
                 n.pos,
+                ErrorKind::Structure,
                 format!("{what} wraps exactly one <bsdf>, found {}", inner.len()),
             ));
         };
@@ -360,6 +537,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         if b.is_specular() || b.is_null() {
             return Err(ctx.err(
                 inner.pos,
+                ErrorKind::Structure,
                 "twosided wraps diffuse or phong BSDFs (mirrors and glass are handled as they are)",
             ));
         }
@@ -379,6 +557,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         other => {
             return Err(ctx.err(
                 n.attr("type").map_or(n.pos, |a| a.pos),
+                ErrorKind::UnknownPlugin,
                 format!("unknown BSDF type '{other}'; accepted: {BSDF_TYPES}"),
             ));
         }
@@ -390,7 +569,8 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             let r = p.rgb_nonneg("reflectance", Vec3::splat(0.5))?;
             if r.max_element() > 1.0 {
                 return Err(ctx.err(
-                    n.pos,
+                    p.at("reflectance"),
+                    ErrorKind::InvalidValue,
                     format!("reflectance of {what} exceeds 1: the surface would create energy"),
                 ));
             }
@@ -399,8 +579,8 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         "conductor" => {
             match p.string("material")? {
                 Some((m, _)) if m == "none" => {}
-                Some((m, pos)) => return Err(ctx.err(pos, format!("conductor material '{m}' is not supported; accepted: none (a perfect mirror)"))),
-                None => return Err(ctx.err(n.pos, "a conductor needs <string name=\"material\" value=\"none\"/> (a perfect mirror; measured metals are not supported)")),
+                Some((m, pos)) => return Err(ctx.err(pos, ErrorKind::InvalidValue, format!("conductor material '{m}' is not supported; accepted: none (a perfect mirror)"))),
+                None => return Err(ctx.err(n.pos, ErrorKind::Structure, "a conductor needs <string name=\"material\" value=\"none\"/> (a perfect mirror; measured metals are not supported)")),
             }
             BsdfKind::Mirror
         }
@@ -415,10 +595,10 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             let ks = p.rgb_nonneg("specular_reflectance", Vec3::splat(0.2))?;
             let e = p.float("exponent", 30.0)?;
             if e < 0.0 {
-                return Err(ctx.err(n.pos, "phong exponent must be ≥ 0"));
+                return Err(ctx.err(n.pos, ErrorKind::InvalidValue, "phong exponent must be ≥ 0"));
             }
             if (kd + ks).max_element() > 1.0 + 1e-6 {
-                return Err(ctx.err(n.pos, format!("{what}: diffuse_reflectance + specular_reflectance exceeds 1 in some channel; energy-conserving Phong needs their sum ≤ 1")));
+                return Err(ctx.err(n.pos, ErrorKind::InvalidValue, format!("{what}: diffuse_reflectance + specular_reflectance exceeds 1 in some channel; energy-conserving Phong needs their sum ≤ 1")));
             }
             BsdfKind::Phong {
                 diffuse: kd,
@@ -448,7 +628,7 @@ fn ior(p: &Props, name: &str, default: f32) -> Result<f32, LoadError> {
             "bk7" => 1.5046,
             "acrylic glass" => 1.49,
             "diamond" => 2.419,
-            _ => return Err(p.src.error(pos, format!("unknown IOR name '{s}'; accepted: a number, vacuum, air, water, bk7, acrylic glass, diamond"))),
+            _ => return Err(p.src.error(pos, ErrorKind::InvalidValue, format!("unknown IOR name '{s}'; accepted: a number, vacuum, air, water, bk7, acrylic glass, diamond"))),
         }
     } else {
         p.float(name, default)?
@@ -456,6 +636,7 @@ fn ior(p: &Props, name: &str, default: f32) -> Result<f32, LoadError> {
     if !(1.0..=10.0).contains(&v) {
         return Err(p.src.error(
             p.node.pos,
+            ErrorKind::InvalidValue,
             format!("{name} = {v} is out of range (allowed: 1 to 10)"),
         ));
     }
@@ -504,19 +685,25 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                 Some((s, pos)) => GatherShape::parse(&s).ok_or_else(|| {
                     ctx.err(
                         pos,
+                        ErrorKind::InvalidValue,
                         format!("unknown gather '{s}'; accepted: {}", GatherShape::NAMES),
                     )
                 })?,
             };
             let alpha = p.float("sppm_alpha", d.sppm_alpha)?;
             if !(alpha > 0.0 && alpha < 1.0) {
-                return Err(ctx.err(n.pos, format!("sppm_alpha {alpha} must be in (0, 1)")));
+                return Err(ctx.err(
+                    p.at("sppm_alpha"),
+                    ErrorKind::InvalidValue,
+                    format!("sppm_alpha {alpha} must be in (0, 1)"),
+                ));
             }
             let filter = match p.string("filter")? {
                 None => d.filter,
                 Some((s, pos)) => FilterKind::parse(&s).ok_or_else(|| {
                     ctx.err(
                         pos,
+                        ErrorKind::InvalidValue,
                         format!("unknown filter '{s}'; accepted: {}", FilterKind::NAMES),
                     )
                 })?,
@@ -524,13 +711,21 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
             let radius = |name: &str, default: f32| -> Result<f32, LoadError> {
                 let r = p.float(name, default)?;
                 if r <= 0.0 {
-                    return Err(ctx.err(n.pos, format!("{name} must be > 0")));
+                    return Err(ctx.err(
+                        p.at(name),
+                        ErrorKind::InvalidValue,
+                        format!("{name} must be > 0"),
+                    ));
                 }
                 Ok(r)
             };
             let threshold = p.float("normal_threshold", d.normal_exclusion.unwrap_or(0.9))?;
             if !(-1.0..=1.0).contains(&threshold) {
-                return Err(ctx.err(n.pos, "normal_threshold is a cosine: allowed -1 to 1"));
+                return Err(ctx.err(
+                    p.at("normal_threshold"),
+                    ErrorKind::InvalidValue,
+                    "normal_threshold is a cosine: allowed -1 to 1",
+                ));
             }
             let s = PhotonSettings {
                 global_photons: p.int_in(
@@ -573,7 +768,8 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                     Some(v) if v > 0.0 && v.is_finite() => Some(v),
                     Some(v) => {
                         return Err(ctx.err(
-                            n.pos,
+                            p.at("volume_step"),
+                            ErrorKind::InvalidValue,
                             format!("volume_step {v} must be a finite number > 0"),
                         ));
                     }
@@ -599,6 +795,7 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
         }
         other => Err(ctx.err(
             n.attr("type").map_or(n.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
             format!("unknown integrator type '{other}'; accepted: photon_mapper, path"),
         )),
     }
@@ -610,6 +807,7 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadErro
     if ty != "perspective" {
         return Err(ctx.err(
             n.attr("type").map_or(n.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
             format!("unknown sensor type '{ty}'; accepted: perspective"),
         ));
     }
@@ -625,21 +823,21 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadErro
         match c.tag.as_str() {
             "film" => {
                 if seen_film {
-                    return Err(ctx.err(c.pos, "only one <film> per sensor"));
+                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, "only one <film> per sensor"));
                 }
                 seen_film = true;
                 film = build_film(ctx, c)?;
             }
             "sampler" => {
                 if seen_sampler {
-                    return Err(ctx.err(c.pos, "only one <sampler> per sensor"));
+                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, "only one <sampler> per sensor"));
                 }
                 seen_sampler = true;
                 ctx.check_attrs(c, &["type", "id", "name"])?;
                 let ty = ctx.type_of(c, "independent")?;
                 if ty != "independent" && ty != "stratified" {
                     return Err(ctx.err(
-                        c.attr("type").map_or(c.pos, |a| a.pos),
+                        c.attr("type").map_or(c.pos, |a| a.pos), ErrorKind::UnknownPlugin,
                         format!("unknown sampler type '{ty}'; accepted: independent, stratified"),
                     ));
                 }
@@ -657,7 +855,7 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadErro
             "ref" | "medium" => {}
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
             other => return Err(ctx.err(
-                c.pos,
+                c.pos, ErrorKind::Structure,
                 format!(
                     "unexpected <{other}> inside <sensor>; accepted: film, sampler, a medium (ref or nested) and properties"
                 ),
@@ -675,7 +873,8 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadErro
     let fov = fov_given.unwrap_or(46.793);
     if !(fov > 0.0 && fov < 180.0) {
         return Err(ctx.err(
-            n.pos,
+            p.at("fov"),
+            ErrorKind::InvalidValue,
             format!("fov {fov} is out of range (allowed: between 0 and 180 degrees)"),
         ));
     }
@@ -691,6 +890,7 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadErro
             _ => {
                 return Err(ctx.err(
                     pos,
+                    ErrorKind::InvalidValue,
                     format!("unknown fov_axis '{s}'; accepted: x, y, diagonal, smaller, larger"),
                 ));
             }
@@ -700,7 +900,11 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadErro
     let near_clip = p.float("near_clip", 0.01)?;
     let far_clip = p.float("far_clip", 10_000.0)?;
     if !(near_clip >= 0.0 && far_clip > near_clip) {
-        return Err(ctx.err(n.pos, "near_clip must be ≥ 0 and below far_clip"));
+        return Err(ctx.err(
+            p.at("near_clip"),
+            ErrorKind::InvalidValue,
+            "near_clip must be ≥ 0 and below far_clip",
+        ));
     }
     p.finish()?;
     let medium = crate::media::endpoint_medium(ctx, n, "<sensor>")?;
@@ -724,6 +928,7 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
     if ty != "hdrfilm" {
         return Err(ctx.err(
             n.attr("type").map_or(n.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
             format!("unknown film type '{ty}'; accepted: hdrfilm"),
         ));
     }
@@ -745,13 +950,18 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
                     "gaussian" => {
                         let s = p.float("stddev", 0.5)?;
                         if !(s > 0.0 && s <= 4.0) {
-                            return Err(ctx.err(c.pos, "gaussian stddev must be in (0, 4] pixels"));
+                            return Err(ctx.err(
+                                c.pos,
+                                ErrorKind::InvalidValue,
+                                "gaussian stddev must be in (0, 4] pixels",
+                            ));
                         }
                         PixelFilter::Gaussian { stddev: s }
                     }
                     other => {
                         return Err(ctx.err(
                             c.attr("type").map_or(c.pos, |a| a.pos),
+                            ErrorKind::UnknownPlugin,
                             format!("unknown rfilter type '{other}'; accepted: box, gaussian"),
                         ));
                     }
@@ -762,6 +972,7 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
             other => {
                 return Err(ctx.err(
                     c.pos,
+                    ErrorKind::Structure,
                     format!("unexpected <{other}> inside <film>; accepted: rfilter and properties"),
                 ));
             }
@@ -781,6 +992,7 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
     {
         return Err(ctx.err(
             pos,
+            ErrorKind::InvalidValue,
             format!("pixel_format '{f}' is not supported; accepted: rgb, rgba (written as rgb)"),
         ));
     }
@@ -790,6 +1002,7 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
     {
         return Err(ctx.err(
             pos,
+            ErrorKind::InvalidValue,
             format!("component_format '{f}' is not supported; accepted: float16, float32"),
         ));
     }
@@ -811,7 +1024,7 @@ fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError> {
             && !matches!(c.tag.as_str(), "ref" | "medium")
         {
             return Err(ctx.err(
-                c.pos,
+                c.pos, ErrorKind::Structure,
                 format!(
                     "unexpected <{}> inside {what}; accepted: properties and a medium (ref or nested)",
                     c.tag
@@ -830,6 +1043,7 @@ fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError> {
                 (Some(_), Some(_)) => {
                     return Err(ctx.err(
                         n.pos,
+                        ErrorKind::InvalidValue,
                         "a point emitter takes position or to_world, not both",
                     ));
                 }
@@ -856,13 +1070,15 @@ fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError> {
             let beam = p.float("beam_width", cutoff * 0.75)?;
             if !(cutoff > 0.0 && cutoff <= 90.0) {
                 return Err(ctx.err(
-                    n.pos,
+                    p.at("cutoff_angle"),
+                    ErrorKind::InvalidValue,
                     format!("cutoff_angle {cutoff} is out of range (allowed: (0, 90] degrees)"),
                 ));
             }
             if !(beam >= 0.0 && beam <= cutoff) {
                 return Err(ctx.err(
-                    n.pos,
+                    p.at("beam_width"),
+                    ErrorKind::InvalidValue,
                     format!("beam_width {beam} must be between 0 and cutoff_angle ({cutoff})"),
                 ));
             }
@@ -876,9 +1092,14 @@ fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError> {
                 medium,
             })
         }
-        "area" => Err(ctx.err(n.pos, "an area emitter must be placed inside a <shape>")),
+        "area" => Err(ctx.err(
+            n.pos,
+            ErrorKind::Structure,
+            "an area emitter must be placed inside a <shape>",
+        )),
         other => Err(ctx.err(
             n.attr("type").map_or(n.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
             format!("unknown emitter type '{other}'; accepted: {EMITTER_TYPES}"),
         )),
     }

@@ -1,10 +1,10 @@
 //! Media: `<medium type="homogeneous">` with its `<phase>`, and the references to media that
 //! shapes (`interior`, `exterior`), the sensor and point and spot emitters make.
 
-use crate::LoadError;
 use crate::build::Ctx;
 use crate::props::Props;
 use crate::xml::Node;
+use crate::{ErrorKind, LoadError};
 use glam::Vec3;
 use photon_core::medium::{Medium, Phase};
 
@@ -24,6 +24,7 @@ pub fn build_medium(ctx: &Ctx, n: &Node, name: String) -> Result<Medium, LoadErr
     if ty != "homogeneous" {
         return Err(ctx.err(
             n.attr("type").map_or(n.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
             format!("unknown medium type '{ty}'; accepted: {MEDIUM_TYPES}"),
         ));
     }
@@ -34,7 +35,11 @@ pub fn build_medium(ctx: &Ctx, n: &Node, name: String) -> Result<Medium, LoadErr
         match c.tag.as_str() {
             "phase" => {
                 if seen_phase {
-                    return Err(ctx.err(c.pos, format!("{what} has more than one <phase>")));
+                    return Err(ctx.err(
+                        c.pos,
+                        ErrorKind::Duplicate,
+                        format!("{what} has more than one <phase>"),
+                    ));
                 }
                 seen_phase = true;
                 phase = build_phase(ctx, c)?;
@@ -43,6 +48,7 @@ pub fn build_medium(ctx: &Ctx, n: &Node, name: String) -> Result<Medium, LoadErr
             other => {
                 return Err(ctx.err(
                     c.pos,
+                    ErrorKind::Structure,
                     format!("unexpected <{other}> inside {what}; accepted: phase and properties"),
                 ));
             }
@@ -66,6 +72,7 @@ pub fn build_medium(ctx: &Ctx, n: &Node, name: String) -> Result<Medium, LoadErr
         if has("sigma_t") || has("albedo") {
             return Err(ctx.err(
                 n.pos,
+                ErrorKind::InvalidValue,
                 format!("{what} takes sigma_t and albedo, or sigma_a and sigma_s, not both pairs"),
             ));
         }
@@ -87,6 +94,7 @@ pub fn build_medium(ctx: &Ctx, n: &Node, name: String) -> Result<Medium, LoadErr
                 .map_or(n.pos, |c| c.pos);
             return Err(ctx.err(
                 pos,
+                ErrorKind::InvalidValue,
                 format!(
                     "albedo of {what} exceeds 1 (allowed: 0 to 1): the medium would create energy"
                 ),
@@ -97,7 +105,8 @@ pub fn build_medium(ctx: &Ctx, n: &Node, name: String) -> Result<Medium, LoadErr
     let scale = p.float("scale", 1.0)?;
     if !(scale >= 0.0 && scale.is_finite()) {
         return Err(ctx.err(
-            n.pos,
+            p.at("scale"),
+            ErrorKind::InvalidValue,
             format!("scale of {what} must be a finite number ≥ 0, got {scale}"),
         ));
     }
@@ -106,7 +115,7 @@ pub fn build_medium(ctx: &Ctx, n: &Node, name: String) -> Result<Medium, LoadErr
     let sigma_t = sigma_t * scale;
     if !sigma_t.is_finite() || sigma_t.max_element() > MAX_SIGMA_T {
         return Err(ctx.err(
-            n.pos,
+            n.pos, ErrorKind::InvalidValue,
             format!("sigma_t × scale of {what} is {sigma_t}; allowed: at most {MAX_SIGMA_T:e} per unit length"),
         ));
     }
@@ -133,7 +142,8 @@ fn build_phase(ctx: &Ctx, n: &Node) -> Result<Phase, LoadError> {
             p.finish()?;
             if !(g > -1.0 && g < 1.0) {
                 return Err(ctx.err(
-                    n.pos,
+                    p.at("g"),
+                    ErrorKind::InvalidValue,
                     format!("g of <phase type=\"hg\"> is {g}; allowed: strictly between -1 and 1"),
                 ));
             }
@@ -141,6 +151,7 @@ fn build_phase(ctx: &Ctx, n: &Node) -> Result<Phase, LoadError> {
         }
         other => Err(ctx.err(
             n.attr("type").map_or(n.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
             format!("unknown phase function '{other}'; accepted: {PHASE_TYPES}"),
         )),
     }
@@ -151,10 +162,11 @@ pub fn medium_ref(ctx: &Ctx, r: &Node) -> Result<u32, LoadError> {
     ctx.check_attrs(r, &["id", "name"])?;
     let id = r
         .attr("id")
-        .ok_or_else(|| ctx.err(r.pos, "<ref> needs an id"))?;
+        .ok_or_else(|| ctx.err(r.pos, ErrorKind::Structure, "<ref> needs an id"))?;
     ctx.medium_ids.get(&id.value).copied().ok_or_else(|| {
         ctx.err(
             id.pos,
+            ErrorKind::Unresolved,
             format!(
                 "no medium with id '{}'; defined: {}",
                 id.value,
@@ -175,7 +187,11 @@ pub fn endpoint_medium(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Option<u32
             _ => continue,
         };
         if found.is_some() {
-            return Err(ctx.err(c.pos, format!("{what} may sit in one medium only")));
+            return Err(ctx.err(
+                c.pos,
+                ErrorKind::Duplicate,
+                format!("{what} may sit in one medium only"),
+            ));
         }
         found = Some(m);
     }

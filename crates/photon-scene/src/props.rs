@@ -1,8 +1,8 @@
 //! Typed reading of an object's properties, with every unused one reported as an error.
 
-use crate::LoadError;
 use crate::transform::parse_transform;
 use crate::xml::{Node, Source};
+use crate::{ErrorKind, LoadError};
 use glam::{DMat4, DVec3, Vec3};
 use std::cell::Cell;
 
@@ -63,8 +63,8 @@ impl<'a> Props<'a> {
         }
     }
 
-    fn err(&self, pos: usize, msg: String) -> LoadError {
-        self.src.error(pos, msg)
+    fn err(&self, pos: usize, kind: ErrorKind, msg: String) -> LoadError {
+        self.src.error(pos, kind, msg)
     }
 
     /// The property node named `name`, marked used; checks its tag is one of `tags`.
@@ -79,12 +79,14 @@ impl<'a> Props<'a> {
             if found.is_some() {
                 return Err(self.err(
                     c.pos,
+                    ErrorKind::Duplicate,
                     format!("property '{name}' of {} is given twice", self.what),
                 ));
             }
             if !tags.contains(&c.tag.as_str()) {
                 return Err(self.err(
                     c.pos,
+                    ErrorKind::WrongType,
                     format!(
                         "property '{name}' of {} must be {}, not <{}>",
                         self.what,
@@ -106,6 +108,7 @@ impl<'a> Props<'a> {
         n.attr("value").ok_or_else(|| {
             self.err(
                 n.pos,
+                ErrorKind::Structure,
                 format!(
                     "<{}> property '{}' needs a value attribute",
                     n.tag,
@@ -113,6 +116,19 @@ impl<'a> Props<'a> {
                 ),
             )
         })
+    }
+
+    /// Where property `name`'s value is written (its `value` attribute, else its element; the
+    /// object's own position if it is not given): what an error about its value points at.
+    pub fn at(&self, name: &str) -> usize {
+        self.node
+            .children
+            .iter()
+            .find(|c| {
+                PROPERTY_TAGS.contains(&c.tag.as_str())
+                    && c.attr("name").map(|a| a.value.as_str()) == Some(name)
+            })
+            .map_or(self.node.pos, |c| c.attr("value").map_or(c.pos, |a| a.pos))
     }
 
     /// The tag of property `name`, if present (without marking it used).
@@ -136,21 +152,23 @@ impl<'a> Props<'a> {
             return Ok(None);
         };
         let v = self.value_of(n)?;
-        v.value
-            .trim()
-            .parse::<f32>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .map(Some)
-            .ok_or_else(|| {
-                self.err(
-                    v.pos,
-                    format!(
-                        "'{name}' of {}: '{}' is not a finite number",
-                        self.what, v.value
-                    ),
-                )
-            })
+        match v.value.trim().parse::<f32>() {
+            Ok(x) if x.is_finite() => Ok(Some(x)),
+            // NaN, infinity, or a number too large for f32: a number, but not a usable one.
+            Ok(_) => Err(self.err(
+                v.pos,
+                ErrorKind::InvalidValue,
+                format!(
+                    "'{name}' of {}: '{}' is not a finite number",
+                    self.what, v.value
+                ),
+            )),
+            Err(_) => Err(self.err(
+                v.pos,
+                ErrorKind::WrongType,
+                format!("'{name}' of {}: '{}' is not a number", self.what, v.value),
+            )),
+        }
     }
 
     pub fn int(&self, name: &str, default: i64) -> Result<i64, LoadError> {
@@ -161,6 +179,7 @@ impl<'a> Props<'a> {
         v.value.trim().parse::<i64>().map_err(|_| {
             self.err(
                 v.pos,
+                ErrorKind::WrongType,
                 format!("'{name}' of {}: '{}' is not an integer", self.what, v.value),
             )
         })
@@ -175,6 +194,7 @@ impl<'a> Props<'a> {
                 .map_or(self.node.pos, |n| n.pos);
             return Err(self.err(
                 pos,
+                ErrorKind::InvalidValue,
                 format!("'{name}' of {} is {v}; allowed: {lo} to {hi}", self.what),
             ));
         }
@@ -191,6 +211,7 @@ impl<'a> Props<'a> {
             "false" => Ok(false),
             other => Err(self.err(
                 v.pos,
+                ErrorKind::WrongType,
                 format!(
                     "'{name}' of {}: '{other}' is not a boolean (allowed: true, false)",
                     self.what
@@ -216,7 +237,7 @@ impl<'a> Props<'a> {
         match parse_floats(&v.value).as_deref() {
             Some([g]) => Ok(Vec3::splat(*g)),
             Some([r, g, b]) => Ok(Vec3::new(*r, *g, *b)),
-            _ => Err(self.err(v.pos, format!("'{name}' of {}: '{}' is not a colour (allowed: three numbers \"r, g, b\" or one grey value)", self.what, v.value))),
+            _ => Err(self.err(v.pos, ErrorKind::WrongType, format!("'{name}' of {}: '{}' is not a colour (allowed: three numbers \"r, g, b\" or one grey value)", self.what, v.value))),
         }
     }
 
@@ -229,6 +250,7 @@ impl<'a> Props<'a> {
                 .map_or(self.node.pos, |n| n.pos);
             return Err(self.err(
                 pos,
+                ErrorKind::InvalidValue,
                 format!("'{name}' of {} must not be negative", self.what),
             ));
         }
@@ -263,6 +285,7 @@ impl<'a> Props<'a> {
                 };
                 return Err(self.err(
                     c.pos,
+                    ErrorKind::UnknownProperty,
                     format!(
                         "unused property '{name}' (<{}>) in {}; accepted: {accepted}",
                         c.tag, self.what
@@ -282,6 +305,7 @@ pub fn point_of(src: &Source, n: &Node) -> Result<DVec3, LoadError> {
             Some([s]) => Ok(DVec3::splat(*s)),
             _ => Err(src.error(
                 v.pos,
+                ErrorKind::WrongType,
                 format!("'{}' is not three numbers \"x, y, z\"", v.value),
             )),
         };
@@ -303,6 +327,7 @@ pub fn xyz_of(src: &Source, n: &Node, default: f64) -> Result<DVec3, LoadError> 
                 .ok_or_else(|| {
                     src.error(
                         a.pos,
+                        ErrorKind::InvalidValue,
                         format!(
                             "attribute {k}='{}' of <{}> is not a finite number",
                             a.value, n.tag
@@ -320,6 +345,7 @@ pub fn check_attrs(src: &Source, n: &Node, allowed: &[&str]) -> Result<(), LoadE
         if !allowed.contains(&a.name.as_str()) {
             return Err(src.error(
                 a.pos,
+                ErrorKind::UnknownProperty,
                 format!(
                     "unknown attribute '{}' of <{}>; accepted: {}",
                     a.name,

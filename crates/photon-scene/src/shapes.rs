@@ -1,11 +1,12 @@
 //! Shapes: rectangle, cube, disk, sphere and OBJ meshes, with their BSDF and area emitter.
 
-use crate::LoadError;
 use crate::build::{BSDF_TYPES, Ctx, build_bsdf};
 use crate::props::Props;
 use crate::xml::Node;
+use crate::{ErrorKind, LoadError};
 use glam::{DMat4, DVec3, Mat3, Mat4, Vec3};
 use photon_core::scene::{Shape, ShapeGeometry, TriMesh};
+use std::path::Path;
 
 const SHAPE_TYPES: &str = "rectangle, cube, disk, sphere, obj";
 /// Segments of the triangulated disk: its area is within 0.04% of the true disk's.
@@ -82,58 +83,118 @@ fn disk() -> TriMesh {
     m
 }
 
-fn load_obj(ctx: &Ctx, file: &str, pos: usize, face_normals: bool) -> Result<TriMesh, LoadError> {
+/// Mesh files larger than this are refused before they are read (a text OBJ of this size holds
+/// tens of millions of triangles).
+const MAX_MESH_FILE_BYTES: u64 = 2 << 30;
+
+/// Where a mesh file named in the scene lies: relative names resolve from the scene file's
+/// folder; unless the user allowed it, the file must lie inside that folder's tree (a handed-out
+/// scene must not read the rest of the student's files). Symbolic links are followed first.
+fn resolve_mesh_path(ctx: &Ctx, file: &str, pos: usize) -> Result<std::path::PathBuf, LoadError> {
     let path = ctx.base_dir.join(file);
-    let opts = tobj::LoadOptions {
-        triangulate: true,
-        single_index: true,
-        ..Default::default()
+    let outside = |root: &Path| {
+        ctx.err(
+            pos,
+            ErrorKind::OutsidePath,
+            format!(
+                "mesh file '{file}' lies outside the scene's folder ({}); a scene may only read files in its own folder tree unless you pass --allow-outside-paths",
+                root.display()
+            ),
+        )
     };
-    let (models, _) = tobj::load_obj(&path, &opts)
-        .map_err(|e| ctx.err(pos, format!("cannot load OBJ '{}': {e}", path.display())))?;
-    let mut m = TriMesh::default();
-    let mut normals = Vec::new();
-    let mut all_have_normals = true;
-    for model in &models {
-        let mesh = &model.mesh;
-        let base = m.positions.len() as u32;
-        let nv = mesh.positions.len() / 3;
-        for i in 0..nv {
-            let p = Vec3::new(
-                mesh.positions[3 * i],
-                mesh.positions[3 * i + 1],
-                mesh.positions[3 * i + 2],
-            );
-            if !p.is_finite() {
-                return Err(ctx.err(
-                    pos,
-                    format!(
-                        "OBJ '{file}' has a non-finite vertex (number {})",
-                        m.positions.len() + 1
-                    ),
-                ));
-            }
-            m.positions.push(p);
-        }
-        if mesh.normals.len() == mesh.positions.len() {
-            for i in 0..nv {
-                normals.push(Vec3::new(
-                    mesh.normals[3 * i],
-                    mesh.normals[3 * i + 1],
-                    mesh.normals[3 * i + 2],
-                ));
-            }
-        } else {
-            all_have_normals = false;
-            normals.extend(std::iter::repeat_n(Vec3::ZERO, nv));
-        }
-        for t in mesh.indices.chunks_exact(3) {
-            m.indices.push([base + t[0], base + t[1], base + t[2]]);
+    // First by the name alone, so a file that does not exist is refused as outside too (the
+    // answer must not tell a handed-out scene which of the student's files exist).
+    let root = ctx
+        .base_dir
+        .canonicalize()
+        .unwrap_or_else(|_| ctx.base_dir.to_path_buf());
+    let name = Path::new(file);
+    let by_name = if name.is_absolute() {
+        !name.starts_with(&root)
+    } else {
+        escapes(name)
+    };
+    if !ctx.allow_outside_paths && by_name {
+        return Err(outside(&root));
+    }
+    let real = path.canonicalize().map_err(|e| {
+        ctx.err(
+            pos,
+            ErrorKind::Io,
+            format!("cannot read mesh file '{}': {e}", path.display()),
+        )
+    })?;
+    if !ctx.allow_outside_paths {
+        // Then where it really is: a symbolic link inside may point outside.
+        if !real.starts_with(&root) {
+            return Err(outside(&root));
         }
     }
-    if m.indices.is_empty() {
-        return Err(ctx.err(pos, format!("OBJ '{file}' contains no faces")));
+    Ok(real)
+}
+
+/// True if the relative name `file` climbs above its starting folder (`../x`, `a/../../x`).
+fn escapes(file: &Path) -> bool {
+    use std::path::Component;
+    let mut depth = 0i32;
+    for c in file.components() {
+        match c {
+            Component::Prefix(_) | Component::RootDir => return true,
+            Component::CurDir => {}
+            Component::ParentDir => {
+                depth -= 1;
+                if depth < 0 {
+                    return true;
+                }
+            }
+            Component::Normal(_) => depth += 1,
+        }
     }
+    false
+}
+
+fn load_obj(ctx: &Ctx, file: &str, pos: usize, face_normals: bool) -> Result<TriMesh, LoadError> {
+    let path = resolve_mesh_path(ctx, file, pos)?;
+    let shown = path.display().to_string();
+    let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    if size > MAX_MESH_FILE_BYTES {
+        return Err(ctx.err(
+            pos,
+            ErrorKind::Limit,
+            format!(
+                "mesh file '{file}' is {}; at most {} is read",
+                photon_core::render::budget::bytes(size),
+                photon_core::render::budget::bytes(MAX_MESH_FILE_BYTES)
+            ),
+        ));
+    }
+    let bytes = std::fs::read(&path).map_err(|e| {
+        ctx.err(
+            pos,
+            ErrorKind::Io,
+            format!("cannot read mesh file '{shown}': {e}"),
+        )
+    })?;
+    let text = std::str::from_utf8(&bytes).map_err(|e| {
+        let before = &bytes[..e.valid_up_to()];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let col = before.len() - before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
+        LoadError {
+            file: shown.clone(),
+            line,
+            col,
+            kind: ErrorKind::Mesh,
+            message: "not a text OBJ file (bytes that are not UTF-8 text here; binary meshes such as PLY or serialized are not supported)".into(),
+        }
+    })?;
+    let obj = crate::obj::parse_obj(text, &shown)?;
+    let all_have_normals = obj.normals.is_some();
+    let mut normals = obj.normals.unwrap_or_default();
+    let mut m = TriMesh {
+        positions: obj.positions,
+        normals: None,
+        indices: obj.triangles,
+    };
     if !face_normals {
         if !all_have_normals {
             // As Mitsuba does for meshes without normals: area-weighted smooth vertex normals.
@@ -178,7 +239,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
                 Some("exterior") => &mut exterior,
                 _ => {
                     return Err(ctx.err(
-                        c.pos,
+                        c.pos, ErrorKind::Structure,
                         format!("a <medium> inside {what} needs name=\"interior\" or name=\"exterior\" (the side of the surface it fills)"),
                     ));
                 }
@@ -186,6 +247,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
             if slot.is_some() {
                 return Err(ctx.err(
                     c.pos,
+                    ErrorKind::Duplicate,
                     format!("{what} has more than one {} medium", side.unwrap_or("")),
                 ));
             }
@@ -199,13 +261,13 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
         match c.tag.as_str() {
             "bsdf" | "ref" => {
                 if bsdf.is_some() {
-                    return Err(ctx.err(c.pos, format!("{what} has more than one BSDF")));
+                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, format!("{what} has more than one BSDF")));
                 }
                 bsdf = Some(if c.tag == "ref" {
                     ctx.check_attrs(c, &["id", "name"])?;
-                    let id = c.attr("id").ok_or_else(|| ctx.err(c.pos, "<ref> needs an id"))?;
+                    let id = c.attr("id").ok_or_else(|| ctx.err(c.pos, ErrorKind::Structure, "<ref> needs an id"))?;
                     *ctx.bsdf_ids.get(&id.value).ok_or_else(|| {
-                        ctx.err(id.pos, format!("no BSDF with id '{}'; defined: {}", id.value, crate::build::defined_names(&ctx.bsdf_ids)))
+                        ctx.err(id.pos, ErrorKind::Unresolved, format!("no BSDF with id '{}'; defined: {}", id.value, crate::build::defined_names(&ctx.bsdf_ids)))
                     })?
                 } else {
                     let b = build_bsdf(ctx, c)?;
@@ -215,12 +277,12 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
             }
             "emitter" => {
                 if emission.is_some() {
-                    return Err(ctx.err(c.pos, format!("{what} has more than one emitter")));
+                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, format!("{what} has more than one emitter")));
                 }
                 ctx.check_attrs(c, &["type", "id", "name"])?;
                 let et = ctx.type_of(c, "area")?;
                 if et != "area" {
-                    return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), format!("a shape can only carry an area emitter, not '{et}'; put point and spot emitters at scene level")));
+                    return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), ErrorKind::Structure, format!("a shape can only carry an area emitter, not '{et}'; put point and spot emitters at scene level")));
                 }
                 ctx.only_properties(c, "<emitter type=\"area\">")?;
                 let p = Props::new(ctx.src, c, "<emitter type=\"area\">".into(), &["radiance"]);
@@ -229,7 +291,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
                 emission = Some(r);
             }
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
-            other => return Err(ctx.err(c.pos, format!("unexpected <{other}> inside {what}; accepted: bsdf, ref, emitter, medium and properties (BSDF types: {BSDF_TYPES})"))),
+            other => return Err(ctx.err(c.pos, ErrorKind::Structure, format!("unexpected <{other}> inside {what}; accepted: bsdf, ref, emitter, medium and properties (BSDF types: {BSDF_TYPES})"))),
         }
     }
     let accepted: &[&str] = match ty.as_str() {
@@ -239,6 +301,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
         other => {
             return Err(ctx.err(
                 n.attr("type").map_or(n.pos, |a| a.pos),
+                ErrorKind::UnknownPlugin,
                 format!("unknown shape type '{other}'; accepted: {SHAPE_TYPES}"),
             ));
         }
@@ -255,7 +318,11 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
             let center = p.point("center")?.unwrap_or(DVec3::ZERO);
             let radius = p.float("radius", 1.0)?;
             if radius <= 0.0 {
-                return Err(ctx.err(n.pos, format!("sphere radius must be > 0, got {radius}")));
+                return Err(ctx.err(
+                    p.at("radius"),
+                    ErrorKind::InvalidValue,
+                    format!("sphere radius must be > 0, got {radius}"),
+                ));
             }
             // Mitsuba: to_world · translate(center) · scale(radius); only similarities keep it a sphere.
             let m3 = Mat3::from_mat4(to_world);
@@ -264,7 +331,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
                 + m3.y_axis.dot(m3.z_axis).abs()
                 + m3.x_axis.dot(m3.z_axis).abs();
             if (a - b).abs() > 1e-4 * a || (a - c).abs() > 1e-4 * a || ortho > 1e-4 * a * a {
-                return Err(ctx.err(n.pos, "a sphere's to_world may only rotate, translate and scale uniformly (non-uniform scale or shear is not allowed, as in Mitsuba)"));
+                return Err(ctx.err(n.pos, ErrorKind::Transform, "a sphere's to_world may only rotate, translate and scale uniformly (non-uniform scale or shear is not allowed, as in Mitsuba)"));
             }
             ShapeGeometry::Sphere {
                 center: ctx.place_point(to_world_f64.transform_point3(center)),
@@ -276,6 +343,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
             let (file, pos) = p.string("filename")?.ok_or_else(|| {
                 ctx.err(
                     n.pos,
+                    ErrorKind::Structure,
                     "an obj shape needs <string name=\"filename\" value=\"...\"/>",
                 )
             })?;
@@ -294,7 +362,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
     };
     if ctx.bsdfs[bsdf].is_null() && emission.is_some() {
         return Err(ctx.err(
-            n.pos,
+            n.pos, ErrorKind::Structure,
             format!("{what} has a null BSDF and an area emitter; a medium boundary cannot emit (give it a diffuse BSDF)"),
         ));
     }

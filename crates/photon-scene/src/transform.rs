@@ -1,9 +1,9 @@
 //! `<transform>`: translate, scale, rotate, lookat and matrix, composed in Mitsuba's order (each
 //! child is applied after the ones before it).
 
-use crate::LoadError;
 use crate::props::{check_attrs, parse_doubles, point_of, xyz_of};
 use crate::xml::{Node, Source};
+use crate::{ErrorKind, LoadError};
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
 const CHILDREN: &str = "translate, scale, rotate, lookat, matrix";
@@ -51,15 +51,20 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
                         _ => {
                             return Err(src.error(
                                 a.pos,
+                                ErrorKind::WrongType,
                                 format!("rotate axis '{}' is not three numbers", a.value),
                             ));
                         }
                     },
                     None => xyz_of(src, c, 0.0)?,
                 };
-                let angle = c
-                    .attr("angle")
-                    .ok_or_else(|| src.error(c.pos, "<rotate> needs an angle (degrees)"))?;
+                let angle = c.attr("angle").ok_or_else(|| {
+                    src.error(
+                        c.pos,
+                        ErrorKind::Structure,
+                        "<rotate> needs an angle (degrees)",
+                    )
+                })?;
                 let deg: f64 = angle
                     .value
                     .trim()
@@ -69,6 +74,7 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
                     .ok_or_else(|| {
                         src.error(
                             angle.pos,
+                            ErrorKind::WrongType,
                             format!("rotate angle '{}' is not a number", angle.value),
                         )
                     })?;
@@ -76,6 +82,7 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
                 if axis == DVec3::ZERO {
                     return Err(src.error(
                         c.pos,
+                        ErrorKind::Transform,
                         "<rotate> needs a non-zero axis (x, y, z or axis=\"x, y, z\")",
                     ));
                 }
@@ -89,12 +96,13 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
                             Some([x, y, z]) => Ok(DVec3::new(*x, *y, *z)),
                             _ => Err(src.error(
                                 a.pos,
+                                ErrorKind::WrongType,
                                 format!("lookat {k} '{}' is not three numbers", a.value),
                             )),
                         },
-                        None => {
-                            default.ok_or_else(|| src.error(c.pos, format!("<lookat> needs '{k}'")))
-                        }
+                        None => default.ok_or_else(|| {
+                            src.error(c.pos, ErrorKind::Structure, format!("<lookat> needs '{k}'"))
+                        }),
                     }
                 };
                 let (o, t, u) = (
@@ -105,6 +113,7 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
                 look_at(o, t, u).ok_or_else(|| {
                     src.error(
                         c.pos,
+                        ErrorKind::Transform,
                         "<lookat>: origin equals target, or up is parallel to the view direction",
                     )
                 })?
@@ -112,7 +121,11 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
             "matrix" => {
                 check_attrs(src, c, &["value"])?;
                 let v = c.attr("value").ok_or_else(|| {
-                    src.error(c.pos, "<matrix> needs value=\"16 numbers, row by row\"")
+                    src.error(
+                        c.pos,
+                        ErrorKind::Structure,
+                        "<matrix> needs value=\"16 numbers, row by row\"",
+                    )
                 })?;
                 match parse_doubles(&v.value) {
                     Some(f) if f.len() == 16 => {
@@ -127,9 +140,23 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
                         ]);
                         DMat4::from_mat3(m3)
                     }
+                    // Numbers, but NaN or infinite: a degenerate transform, not a typo.
+                    None if v
+                        .value
+                        .split(|c: char| c == ',' || c.is_whitespace())
+                        .filter(|t| !t.is_empty())
+                        .all(|t| t.parse::<f64>().is_ok()) =>
+                    {
+                        return Err(src.error(
+                            v.pos,
+                            ErrorKind::Transform,
+                            "<matrix> has a NaN or infinite entry; a transform must be finite",
+                        ));
+                    }
                     _ => {
                         return Err(src.error(
                             v.pos,
+                            ErrorKind::WrongType,
                             "<matrix> value must be 16 (or 9) numbers, row by row",
                         ));
                     }
@@ -138,6 +165,7 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
             other => {
                 return Err(src.error(
                     c.pos,
+                    ErrorKind::Structure,
                     format!("unknown transform step <{other}>; accepted: {CHILDREN}"),
                 ));
             }
@@ -145,13 +173,18 @@ pub fn parse_transform(src: &Source, node: &Node) -> Result<DMat4, LoadError> {
         if !c.children.is_empty() {
             return Err(src.error(
                 c.children[0].pos,
+                ErrorKind::Structure,
                 format!("<{}> takes no child elements", c.tag),
             ));
         }
         m = step * m;
     }
     if !m.is_finite() || m.determinant().abs() < 1e-30 {
-        return Err(src.error(node.pos, "transform is singular or not finite"));
+        return Err(src.error(
+            node.pos,
+            ErrorKind::Transform,
+            "transform is singular or not finite",
+        ));
     }
     Ok(m)
 }

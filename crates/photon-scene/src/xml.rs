@@ -1,6 +1,6 @@
 //! Stage 1: XML to a tree of nodes that remember where they came from.
 
-use crate::LoadError;
+use crate::{ErrorKind, LoadError};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
 
@@ -34,7 +34,7 @@ pub struct Source<'a> {
 }
 
 impl Source<'_> {
-    pub fn error(&self, pos: usize, msg: impl Into<String>) -> LoadError {
+    pub fn error(&self, pos: usize, kind: ErrorKind, msg: impl Into<String>) -> LoadError {
         let pos = pos.min(self.text.len());
         let before = &self.text[..pos];
         let line = before.matches('\n').count() + 1;
@@ -43,6 +43,7 @@ impl Source<'_> {
             file: self.name.to_string(),
             line,
             col,
+            kind,
             message: msg.into(),
         }
     }
@@ -53,21 +54,31 @@ fn node_from(src: &Source, e: &BytesStart, start: usize, end: usize) -> Result<N
     let raw = &src.text[start..end.min(src.text.len())];
     let mut attrs = Vec::new();
     for a in e.attributes() {
-        let a =
-            a.map_err(|err| src.error(start, format!("malformed attribute in <{tag}>: {err}")))?;
+        let a = a.map_err(|err| {
+            src.error(
+                start,
+                ErrorKind::Syntax,
+                format!("malformed attribute in <{tag}>: {err}"),
+            )
+        })?;
         let name = a.key.as_ref().to_string();
         let value = a
             .normalized_value(quick_xml::XmlVersion::Implicit1_0)
             .map_err(|err| {
                 src.error(
                     start,
+                    ErrorKind::Syntax,
                     format!("bad value of attribute '{name}' in <{tag}>: {err}"),
                 )
             })?
             .into_owned();
         let pos = start + raw.find(&format!("{name}=")).unwrap_or(0);
         if attrs.iter().any(|x: &Attr| x.name == name) {
-            return Err(src.error(pos, format!("attribute '{name}' given twice in <{tag}>")));
+            return Err(src.error(
+                pos,
+                ErrorKind::Syntax,
+                format!("attribute '{name}' given twice in <{tag}>"),
+            ));
         }
         attrs.push(Attr { name, value, pos });
     }
@@ -90,6 +101,7 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
         let ev = reader.read_event().map_err(|e| {
             src.error(
                 reader.error_position() as usize,
+                ErrorKind::Syntax,
                 format!("XML syntax error: {e}"),
             )
         })?;
@@ -102,17 +114,33 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(node),
                     None if root.is_none() => root = Some(node),
-                    None => return Err(src.error(start, "more than one root element")),
+                    None => {
+                        return Err(src.error(
+                            start,
+                            ErrorKind::Syntax,
+                            "more than one root element",
+                        ));
+                    }
                 }
             }
             Event::End(_) => {
-                let node = stack
-                    .pop()
-                    .ok_or_else(|| src.error(start, "closing tag without an opening tag"))?;
+                let node = stack.pop().ok_or_else(|| {
+                    src.error(
+                        start,
+                        ErrorKind::Syntax,
+                        "closing tag without an opening tag",
+                    )
+                })?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(node),
                     None if root.is_none() => root = Some(node),
-                    None => return Err(src.error(start, "more than one root element")),
+                    None => {
+                        return Err(src.error(
+                            start,
+                            ErrorKind::Syntax,
+                            "more than one root element",
+                        ));
+                    }
                 }
             }
             Event::Text(t) => {
@@ -123,6 +151,7 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
                             + src.text[before..]
                                 .find(|c: char| !c.is_whitespace())
                                 .unwrap_or(0),
+                        ErrorKind::Syntax,
                         format!(
                             "unexpected text '{}': scene files hold only elements",
                             s.chars().take(20).collect::<String>()
@@ -130,16 +159,32 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
                     ));
                 }
             }
-            Event::CData(_) => return Err(src.error(start, "unexpected CDATA section")),
+            Event::CData(_) => {
+                return Err(src.error(start, ErrorKind::Syntax, "unexpected CDATA section"));
+            }
             Event::Eof => break,
             Event::Comment(_) | Event::Decl(_) | Event::PI(_) | Event::DocType(_) => {}
             Event::GeneralRef(_) => {
-                return Err(src.error(start, "unexpected entity reference outside an attribute"));
+                return Err(src.error(
+                    start,
+                    ErrorKind::Syntax,
+                    "unexpected entity reference outside an attribute",
+                ));
             }
         }
     }
     if let Some(open) = stack.last() {
-        return Err(src.error(open.pos, format!("<{}> is never closed", open.tag)));
+        return Err(src.error(
+            open.pos,
+            ErrorKind::Syntax,
+            format!("<{}> is never closed", open.tag),
+        ));
     }
-    root.ok_or_else(|| src.error(0, "empty document: expected <scene version=\"3.0.0\">"))
+    root.ok_or_else(|| {
+        src.error(
+            0,
+            ErrorKind::Syntax,
+            "empty document: expected <scene version=\"3.0.0\">",
+        )
+    })
 }

@@ -124,7 +124,7 @@ fn bad_values() {
         r#"<shape type="sphere"><float name="radius" value="big"/></shape>"#,
         3,
         43,
-        "'radius' of <shape type=\"sphere\">: 'big' is not a finite number",
+        "'radius' of <shape type=\"sphere\">: 'big' is not a number",
     );
     expect(
         r#"<shape type="sphere"><float name="radius" value="-1"/></shape>"#,
@@ -248,7 +248,7 @@ fn references_and_structure() {
         r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#,
         3,
         43,
-        "cannot load OBJ",
+        "cannot read mesh file",
     );
     expect(
         r#"<shape type="obj"/>"#,
@@ -329,10 +329,10 @@ fn whole_file_problems() {
         "unknown sensor type 'orthographic'; accepted: perspective",
     );
     expect_whole(
-        "<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"width\" value=\"100000\"/></film></sensor></scene>",
+        "<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"width\" value=\"2000000\"/></film></sensor></scene>",
         1,
         72,
-        "'width' of <film type=\"hdrfilm\"> is 100000; allowed: 1 to 16384",
+        "'width' of <film type=\"hdrfilm\"> is 2000000; allowed: 1 to 1048576",
     );
 }
 

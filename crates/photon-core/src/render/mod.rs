@@ -1,5 +1,6 @@
 //! Pass 2, the eye pass, and the whole render: photon maps, then camera rays shaded per pixel.
 
+pub mod budget;
 mod camera;
 mod film;
 pub mod inspect;

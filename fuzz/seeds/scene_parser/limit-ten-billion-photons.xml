@@ -1,0 +1,11 @@
+<scene version="3.0.0">
+    <sensor type="perspective">
+        <film type="hdrfilm">
+            <integer name="width" value="16"/>
+            <integer name="height" value="16"/>
+        </film>
+    </sensor>
+    <integrator type="photon_mapper">
+        <integer name="global_photons" value="10000000000"/>
+    </integrator>
+</scene>

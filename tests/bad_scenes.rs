@@ -1,0 +1,122 @@
+//! The bad-input corpus: every file under `tests/bad-scenes/` is a scene wrong in one way, and
+//! `tests/bad-scenes/expected.tsv` says how its error must read — the kind, `file:line:col`
+//! (of the scene, or of the mesh file the mistake is in) and words the message must contain.
+//! None may panic, and every one must be caught at load.
+//!
+//! `PRINT_ACTUAL=1 cargo test --test bad_scenes` prints each error as loaded, to write the table.
+
+use photon_core::render::budget::MemoryLimit;
+use photon_scene::{LoadOptions, load_file_with};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+fn dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad-scenes")
+}
+
+/// The table: scene file → (kind, location, message part).
+fn expected() -> BTreeMap<String, (String, String, String)> {
+    let text = std::fs::read_to_string(dir().join("expected.tsv")).unwrap();
+    text.lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map(|l| {
+            let f: Vec<&str> = l.split('\t').collect();
+            assert_eq!(
+                f.len(),
+                4,
+                "expected.tsv: four tab-separated fields in '{l}'"
+            );
+            (
+                f[0].to_string(),
+                (f[1].to_string(), f[2].to_string(), f[3].to_string()),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn every_bad_scene_is_refused_with_its_kind_and_location() {
+    let table = expected();
+    let mut files: Vec<String> = std::fs::read_dir(dir())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".xml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 40, "the corpus has {} files", files.len());
+    let print = std::env::var_os("PRINT_ACTUAL").is_some();
+    // A fixed limit, so the memory cases do not depend on this machine.
+    let opts = LoadOptions {
+        memory_limit: Some(MemoryLimit::user("8G").unwrap()),
+        ..Default::default()
+    };
+    let mut failures = Vec::new();
+    for name in &files {
+        let path = dir().join(name);
+        let result = std::panic::catch_unwind(|| load_file_with(&path, &opts));
+        let err = match result {
+            Err(_) => {
+                failures.push(format!("{name}: PANICKED"));
+                continue;
+            }
+            Ok(Ok(_)) => {
+                failures.push(format!("{name}: loaded without an error"));
+                continue;
+            }
+            Ok(Err(e)) => e,
+        };
+        // Locations relative to the corpus folder, so the table does not depend on the checkout.
+        let file = Path::new(&err.file);
+        let shown = file
+            .strip_prefix(dir())
+            .or_else(|_| file.strip_prefix(dir().canonicalize().unwrap()))
+            .map_or_else(|_| err.file.clone(), |p| p.display().to_string());
+        let at = format!("{shown}:{}:{}", err.line, err.col);
+        if print {
+            println!("{name}\t{}\t{at}\t{}", err.kind.name(), err.message);
+        }
+        let Some((kind, loc, words)) = table.get(name) else {
+            failures.push(format!("{name}: not in expected.tsv"));
+            continue;
+        };
+        if err.kind.name() != kind || &at != loc || !err.message.contains(words.as_str()) {
+            failures.push(format!(
+                "{name}: got {} at {at}: {}\n   wanted {kind} at {loc}: …{words}…",
+                err.kind.name(),
+                err.message
+            ));
+        }
+    }
+    for name in table.keys() {
+        if !files.contains(name) {
+            failures.push(format!(
+                "expected.tsv names {name}, which is not in the corpus"
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The same files through the `photon` command: a located message on stderr and a failing exit
+/// status, never a crash.
+#[test]
+fn the_command_reports_bad_scenes_without_crashing() {
+    for name in [
+        "syntax-unclosed-element.xml",
+        "mesh-nan-vertex.xml",
+        "limit-ten-billion-photons.xml",
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_photon"))
+            .args(["info"])
+            .arg(dir().join(name))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{name}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+        assert!(
+            stderr.contains(".xml:") || stderr.contains(".obj:"),
+            "{name}: {stderr}"
+        );
+    }
+}
