@@ -120,3 +120,22 @@ fn the_command_reports_bad_scenes_without_crashing() {
         );
     }
 }
+
+/// With `--json` a script gets the error's kind and location as one JSON object on stderr.
+#[test]
+fn json_errors_carry_the_kind_and_location() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_photon"))
+        .args(["info", "--json"])
+        .arg(dir().join("duplicate-id.xml"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let last = stderr.lines().last().unwrap();
+    let v: serde_json::Value = serde_json::from_str(last).expect("a JSON object");
+    let e = &v["error"];
+    assert_eq!(e["kind"], "duplicate");
+    assert_eq!((e["line"].as_u64(), e["col"].as_u64()), (Some(9), Some(26)));
+    assert!(e["file"].as_str().unwrap().ends_with("duplicate-id.xml"));
+    assert_eq!(e["message"], "id 'd' is defined twice");
+}

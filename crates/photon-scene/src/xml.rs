@@ -35,7 +35,11 @@ pub struct Source<'a> {
 
 impl Source<'_> {
     pub fn error(&self, pos: usize, kind: ErrorKind, msg: impl Into<String>) -> LoadError {
-        let pos = pos.min(self.text.len());
+        let mut pos = pos.min(self.text.len());
+        // A position from the XML reader may fall inside a multi-byte character.
+        while !self.text.is_char_boundary(pos) {
+            pos -= 1;
+        }
         let before = &self.text[..pos];
         let line = before.matches('\n').count() + 1;
         let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
@@ -90,6 +94,9 @@ fn node_from(src: &Source, e: &BytesStart, start: usize, end: usize) -> Result<N
     })
 }
 
+/// The deepest element nesting accepted.
+const MAX_DEPTH: usize = 64;
+
 /// Parses the whole document; returns the root element.
 pub fn parse(src: &Source) -> Result<Node, LoadError> {
     let mut reader = Reader::from_str(src.text);
@@ -108,7 +115,18 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
         let after = reader.buffer_position() as usize;
         let start = before + src.text[before..].find('<').unwrap_or(0);
         match ev {
-            Event::Start(e) => stack.push(node_from(src, &e, start, after)?),
+            Event::Start(e) => {
+                // Scene files nest a few levels; a deep pile is an attack or an accident, and
+                // every later stage walks the tree recursively.
+                if stack.len() >= MAX_DEPTH {
+                    return Err(src.error(
+                        start,
+                        ErrorKind::Limit,
+                        format!("elements nested deeper than {MAX_DEPTH} levels"),
+                    ));
+                }
+                stack.push(node_from(src, &e, start, after)?)
+            }
             Event::Empty(e) => {
                 let node = node_from(src, &e, start, after)?;
                 match stack.last_mut() {

@@ -129,7 +129,7 @@ fn bad_values() {
     expect(
         r#"<shape type="sphere"><float name="radius" value="-1"/></shape>"#,
         3,
-        1,
+        43,
         "sphere radius must be > 0",
     );
     expect(
@@ -141,7 +141,7 @@ fn bad_values() {
     expect(
         r#"<bsdf type="diffuse" id="a"><rgb name="reflectance" value="1.5, 0.5, 0.5"/></bsdf>"#,
         3,
-        1,
+        53,
         "reflectance of <bsdf type=\"diffuse\"> exceeds 1",
     );
     expect(
@@ -183,7 +183,7 @@ fn bad_values() {
     expect(
         r#"<emitter type="spot"><float name="cutoff_angle" value="120"/></emitter>"#,
         3,
-        1,
+        49,
         "cutoff_angle 120 is out of range",
     );
     expect(
@@ -398,7 +398,7 @@ fn media_errors() {
     expect(
         r#"<medium type="homogeneous" id="m"><phase type="hg"><float name="g" value="1"/></phase></medium>"#,
         3,
-        35,
+        68,
         "strictly between -1 and 1",
     );
     expect(

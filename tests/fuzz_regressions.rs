@@ -1,0 +1,61 @@
+//! The fuzz targets' inputs, run on stable as ordinary tests: every seed and every input that
+//! once crashed a target (`fuzz/regressions/`) must load or fail with a located error, never
+//! panic. The fuzzing itself runs with `cargo fuzz` (fuzz/README.md).
+
+use photon_core::render::budget::MemoryLimit;
+use std::path::{Path, PathBuf};
+
+fn files(dirs: &[&str]) -> Vec<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz");
+    let mut v: Vec<PathBuf> = dirs
+        .iter()
+        .filter_map(|d| std::fs::read_dir(root.join(d)).ok())
+        .flatten()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn scene_parser_inputs_load_or_fail_located() {
+    let inputs = files(&["seeds/scene_parser", "regressions/scene_parser"]);
+    assert!(inputs.len() >= 40, "{} inputs", inputs.len());
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/meshes");
+    let opts = photon_scene::LoadOptions {
+        memory_limit: Some(MemoryLimit::user("1G").unwrap()),
+        ..Default::default()
+    };
+    for p in inputs {
+        let bytes = std::fs::read(&p).unwrap();
+        let Ok(text) = std::str::from_utf8(&bytes) else {
+            continue;
+        };
+        let r = std::panic::catch_unwind(|| {
+            photon_scene::load_str_with(text, "fuzz.xml", &base, &opts).map(|_| ())
+        });
+        match r {
+            Err(_) => panic!("{} panics the scene parser", p.display()),
+            Ok(Err(e)) => assert!(e.line >= 1 || e.kind == photon_scene::ErrorKind::Io, "{e}"),
+            Ok(Ok(())) => {}
+        }
+    }
+}
+
+#[test]
+fn obj_loader_inputs_load_or_fail_located() {
+    for p in files(&["seeds/obj_loader", "regressions/obj_loader"]) {
+        let bytes = std::fs::read(&p).unwrap();
+        let Ok(text) = std::str::from_utf8(&bytes) else {
+            continue;
+        };
+        let r =
+            std::panic::catch_unwind(|| photon_scene::obj::parse_obj(text, "fuzz.obj").map(|_| ()));
+        match r {
+            Err(_) => panic!("{} panics the OBJ loader", p.display()),
+            Ok(Err(e)) => assert!(e.line >= 1 && e.col >= 1, "{e}"),
+            Ok(Ok(())) => {}
+        }
+    }
+}
