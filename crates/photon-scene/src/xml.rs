@@ -55,7 +55,9 @@ impl Source<'_> {
 
 fn node_from(src: &Source, e: &BytesStart, start: usize, end: usize) -> Result<Node, LoadError> {
     let tag = e.name().as_ref().to_string();
-    let raw = &src.text[start..end.min(src.text.len())];
+    // The reader's positions and ours (the `<` found after the previous event) agree for every
+    // well-formed tag; for anything else an empty slice only loses attribute columns.
+    let raw = src.text.get(start..end.min(src.text.len())).unwrap_or("");
     let mut attrs = Vec::new();
     for a in e.attributes() {
         let a = a.map_err(|err| {
@@ -113,7 +115,12 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
             )
         })?;
         let after = reader.buffer_position() as usize;
-        let start = before + src.text[before..].find('<').unwrap_or(0);
+        let start = before
+            + src
+                .text
+                .get(before..)
+                .and_then(|t| t.find('<'))
+                .unwrap_or(0);
         match ev {
             Event::Start(e) => {
                 // Scene files nest a few levels; a deep pile is an attack or an accident, and
@@ -166,8 +173,10 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
                 if !s.is_empty() {
                     return Err(src.error(
                         before
-                            + src.text[before..]
-                                .find(|c: char| !c.is_whitespace())
+                            + src
+                                .text
+                                .get(before..)
+                                .and_then(|t| t.find(|c: char| !c.is_whitespace()))
                                 .unwrap_or(0),
                         ErrorKind::Syntax,
                         format!(
