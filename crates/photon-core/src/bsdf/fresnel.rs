@@ -6,6 +6,7 @@
 /// Returns `(R, cos_t, eta_it)`: the reflectance, the (signed, opposite to `cos_i`) cosine of the
 /// refracted direction, and the ratio of indices transmitted/incident side. Total internal
 /// reflection gives `R = 1, cos_t = 0`.
+// ANCHOR: fresnel
 pub fn fresnel_dielectric(cos_i: f32, eta: f32) -> (f32, f32, f32) {
     let eta_it = if cos_i >= 0.0 { eta } else { 1.0 / eta };
     let eta_ti = 1.0 / eta_it;
@@ -20,6 +21,7 @@ pub fn fresnel_dielectric(cos_i: f32, eta: f32) -> (f32, f32, f32) {
     let r = 0.5 * (rs * rs + rp * rp);
     (r, if cos_i >= 0.0 { -ct } else { ct }, eta_it)
 }
+// ANCHOR_END: fresnel
 
 /// Fresnel transmittance from the amplitude transmission coefficients, independent of
 /// [`fresnel_dielectric`]'s `1 − R`: the test of `R + T = 1` compares the two.

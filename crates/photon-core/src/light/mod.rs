@@ -134,6 +134,7 @@ impl LightSource {
         }
     }
 
+    // ANCHOR: light_emit
     /// A photon leaving this light from five uniform numbers.
     pub fn emit(&self, u: [f32; 5]) -> Emission {
         let u1 = Vec2::new(u[1], u[2]);
@@ -176,6 +177,8 @@ impl LightSource {
             }
         }
     }
+
+    // ANCHOR_END: light_emit
 
     /// A direction from `p` toward this light from three uniform numbers, for a shadow ray.
     pub fn sample_direct(&self, p: Vec3, u: [f32; 3]) -> Option<DirectSample> {

@@ -22,6 +22,7 @@ pub struct EmittedPhoton {
 }
 
 /// Emits one photon: picks a light by power, then a point and a direction on it.
+// ANCHOR: emit
 pub fn emit(world: &World, rng: &mut Rng) -> Option<EmittedPhoton> {
     if world.lights.total_luminance() <= 0.0 {
         return None;
@@ -51,6 +52,7 @@ pub fn emit(world: &World, rng: &mut Rng) -> Option<EmittedPhoton> {
         power,
     })
 }
+// ANCHOR_END: emit
 
 /// Emits one caustic photon aimed at the mirrors and glass (Jensen's projection maps, with
 /// bounding spheres): a light is picked by power and a point on it as in [`emit`], then one

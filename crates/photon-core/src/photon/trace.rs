@@ -134,6 +134,7 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
         let frame = Frame::from_normal(hit.ns);
         let wo = frame.to_local(-ray.dir);
         let diffuse = !bsdf.is_specular();
+        // ANCHOR: store
         if diffuse && (front || bsdf.twosided) {
             let kind = path_kind(bounce, only_specular);
             if map == MapKind::Global || kind == PathKind::Caustic {
@@ -151,6 +152,7 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
                 );
             }
         }
+        // ANCHOR_END: store
         if diffuse && map == MapKind::Caustic {
             return;
         }
@@ -159,6 +161,7 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
             observe!(obs.bounce(path, hit.p, BounceEvent::BackFace));
             return;
         }
+        // ANCHOR: bounce
         let (sample, event) = if diffuse && bounce >= settings.rr_depth {
             // Russian roulette on the albedo: survivors carry power · albedo / P(survive).
             let (kd, ks, _) = bsdf.phong_parts();
@@ -224,6 +227,7 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
             };
             (s, ev)
         };
+        // ANCHOR_END: bounce
         observe!(obs.bounce(path, hit.p, event));
         let Some(s) = sample else { return };
         if !s.specular {

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Regenerates the book's chapter figures from scenes/ with the `photon` command (a release
+# build), each a small PNG beside the chapter that shows it. `book/figures.sh --all` also runs
+# the longer measurement scripts behind the accuracy, image-quality and media chapters
+# (tools/*_figures.sh: sweeps against the Mitsuba 3 references, minutes each).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+fig=book/src/figures
+photon() { cargo run --release --quiet -- "$@"; }
+
+# Chapter 1, the two passes: the default scene whole and as the sum of its components.
+for c in all direct specular caustic indirect; do
+    photon render scenes/cornell-glass.xml --size 192x192 --component "$c" -o "$fig/intro-$c.png" 2> /dev/null
+done
+
+# Chapter 3, emitting photons: what each kind of light sends straight to the surfaces (the
+# direct component): an area light (the Cornell box), a point and a spot light (phong).
+photon render scenes/cornell-box.xml --size 192x192 --component direct -o "$fig/emit-area.png" 2> /dev/null
+photon render scenes/phong.xml --size 192x192 --component direct -o "$fig/emit-point-spot.png" 2> /dev/null
+
+if [ "${1:-}" = "--all" ]; then
+    tools/accuracy_figures.sh
+    tools/quality_figures.sh
+    tools/media_figures.sh
+fi
+ls -la "$fig" | awk '$5 > 200000 { print "warning: " $9 " is over 200 KB"; bad = 1 } END { exit bad }'
