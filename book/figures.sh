@@ -18,6 +18,18 @@ done
 photon render scenes/cornell-box.xml --size 192x192 --component direct -o "$fig/emit-area.png" 2> /dev/null
 photon render scenes/phong.xml --size 192x192 --component direct -o "$fig/emit-point-spot.png" 2> /dev/null
 
+# Chapter 10, the eye pass: the Phong scene whole (direct light, glossy highlights traced, the
+# maps' estimates) and its glossy and indirect part alone.
+photon render scenes/phong.xml --size 192x192 -o "$fig/eye-phong.png" 2> /dev/null
+photon render scenes/phong.xml --size 192x192 --component indirect -o "$fig/eye-phong-indirect.png" 2> /dev/null
+
+# Chapter 7, the radiance estimate: the Cornell box's indirect light from k = 20, 120 and 800
+# photons per estimate (the radius cap lifted, so k alone sets the disc): noise against blur.
+for k in 20 120 800; do
+    photon render scenes/cornell-box.xml --size 192x192 --component indirect --k "$k" --radius 1 \
+        -o "$fig/estimate-k$k.png" 2> /dev/null
+done
+
 if [ "${1:-}" = "--all" ]; then
     tools/accuracy_figures.sh
     tools/quality_figures.sh

@@ -165,6 +165,7 @@ pub fn estimate_radiance<O: Observer>(
 /// `each(found, photon, weight)` for every gathered photon (weight 0 for one arriving from
 /// behind). [`estimate_radiance`] and [`explain_radiance`] share it, so the debugger's
 /// breakdown is the estimate's own arithmetic. Returns the value and r².
+// ANCHOR: radiance_estimate
 #[inline]
 fn radiance_of_gathered(
     map: &PhotonMap,
@@ -200,6 +201,7 @@ fn radiance_of_gathered(
     let value = sum * (map.power_scale / (filter::normalization(q.filter) * area));
     (value, r2)
 }
+// ANCHOR_END: radiance_estimate
 
 /// Angular sectors of the boundary correction.
 const SECTORS: usize = 32;

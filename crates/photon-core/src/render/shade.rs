@@ -425,6 +425,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
 
     /// Mirror and glass: follow the reflected and refracted rays.
     #[allow(clippy::too_many_arguments)]
+    // ANCHOR: shade_specular
     fn specular(
         &self,
         ray: &Ray,
@@ -468,6 +469,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             None => Rgb::ZERO,
         }
     }
+    // ANCHOR_END: shade_specular
 
     /// Diffuse and Phong: direct + caustic + indirect (+ the glossy lobe, traced).
     ///
@@ -476,6 +478,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
     /// would multiply at every bounce.
     // The recursion state travels with the ray, as in `trace_next`.
     #[allow(clippy::too_many_arguments)]
+    // ANCHOR: shade_diffuse
     fn diffuse(
         &self,
         ray: &Ray,
@@ -574,6 +577,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         }
         l
     }
+    // ANCHOR_END: shade_diffuse
 
     /// Final gathering (Jensen): the indirect light at a first diffuse hit from `final_gather`
     /// cosine-distributed rays, each reading the whole global map (direct, caustic and indirect
@@ -668,6 +672,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
 
     /// Direct light: one shadow ray per light, attenuated by the media it crosses (starting
     /// in `medium`, the one the shaded ray arrived through).
+    // ANCHOR: shade_direct
     pub(crate) fn direct(
         &self,
         hit: &Hit,
@@ -697,4 +702,5 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         }
         l
     }
+    // ANCHOR_END: shade_direct
 }
