@@ -63,6 +63,7 @@ impl GatherQuery {
     /// on the same flat surface carries exactly that code and is admitted without decoding its
     /// normal (the common case on walls). Only for thresholds the code's 1° quantisation cannot
     /// decide is the decoded normal always compared.
+    // ANCHOR: corner_fix
     #[inline]
     pub fn admit_coded(&self, ph: &Photon, code: [u8; 2]) -> Result<(), Rejection> {
         if let Some(c) = self.normal_cos {
@@ -75,6 +76,7 @@ impl GatherQuery {
         }
         Ok(())
     }
+    // ANCHOR_END: corner_fix
 }
 
 /// Gather: the k nearest admitted photons of the wanted kind(s) from the map's trees.

@@ -62,6 +62,7 @@ pub fn emit(world: &World, rng: &mut Rng) -> Option<EmittedPhoton> {
 /// stays unbiased for every path that meets a specular object first, which are the only paths a
 /// caustic map stores. Photons aimed behind an area light carry nothing and are not emitted
 /// (they still count as emitted, as with any photon that stores nothing).
+// ANCHOR: aim_caustics
 pub fn emit_toward_specular(world: &World, rng: &mut Rng) -> Option<EmittedPhoton> {
     let targets = &world.specular_bounds;
     if targets.is_empty() {
@@ -116,6 +117,7 @@ pub fn emit_toward_specular(world: &World, rng: &mut Rng) -> Option<EmittedPhoto
         power,
     })
 }
+// ANCHOR_END: aim_caustics
 
 /// A direction from `from` uniform in the cone of the sphere `(center, radius)`, or over all
 /// directions when `from` is inside it.

@@ -584,6 +584,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
     /// photons) where it lands. The map's blotches are then averaged over many estimates
     /// instead of seen directly. Light sources a gather ray reaches are not counted (shadow rays
     /// did), nor light that reaches them through mirrors and glass (the caustic map did).
+    // ANCHOR: final_gather
     fn final_gather(
         &self,
         hit: &Hit,
@@ -609,6 +610,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         }
         kd * (sum / m as f32)
     }
+    // ANCHOR_END: final_gather
 
     /// What one final-gather ray sees: the global map's estimate at the first diffuse surface
     /// it reaches, following one sampled branch through mirrors and glass.

@@ -181,6 +181,7 @@ pub fn render_sppm<O: Observer>(
                             m += 1;
                         });
                     }
+                    // ANCHOR: sppm_update
                     if m > 0 {
                         let m = m as f32;
                         let n_new = px.n + alpha * m;
@@ -194,6 +195,7 @@ pub fn render_sppm<O: Observer>(
                         px.r2 *= shrink;
                         px.n = n_new;
                     }
+                    // ANCHOR_END: sppm_update
                 });
             // The map is dropped here, before the next pass traces its own.
         }
