@@ -36,6 +36,7 @@ fn bounds_of(pts: &[Photon]) -> (Vec3, Vec3) {
 /// slice ends up in "in-order" layout (left subtree, median, right subtree), every subtree one
 /// contiguous run. Runs of at most [`BUCKET`] photons are left as they are: the search scans them.
 /// `base` is the index of `pts[0]` in the whole array (for the observer).
+// ANCHOR: balance
 fn balance_in_order<O: Observer>(pts: &mut [Photon], base: usize, obs: &O) {
     let n = pts.len();
     if n <= BUCKET {
@@ -62,6 +63,7 @@ fn balance_in_order<O: Observer>(pts: &mut [Photon], base: usize, obs: &O) {
         balance_in_order(right, base + m + 1, obs);
     }
 }
+// ANCHOR_END: balance
 
 impl KdTree {
     /// Balances `photons` into a kd-tree: median split on the axis of largest extent.

@@ -189,6 +189,7 @@ impl KdTree {
     /// The traversal both queries share: depth-first, near child first, far children on an
     /// explicit stack. `inside(id, index, d2, r2)` is called for every photon closer than the
     /// current radius and returns the new (never larger) squared radius.
+    // ANCHOR: locate
     fn search<O: Observer>(
         &self,
         p: Vec3,
@@ -270,6 +271,7 @@ impl KdTree {
             }
         }
     }
+    // ANCHOR_END: locate
 
     /// Calls `found(index, d2)` for every photon closer than `sqrt(r2)` to `p` (in tree order).
     pub fn locate_in_radius(&self, p: Vec3, r2: f32, mut found: impl FnMut(u32, f32)) {
