@@ -30,6 +30,11 @@ for k in 20 120 800; do
         -o "$fig/estimate-k$k.png" 2> /dev/null
 done
 
+# Chapter 15, hard cases: four of the suite's scenes as the photon mapper renders them.
+for h in cornell-transformed glass-tir thin-slab tiny-spot; do
+    photon render "scenes/hard/$h.xml" --size 160x160 -o "$fig/hard-$h.png" 2> /dev/null
+done
+
 if [ "${1:-}" = "--all" ]; then
     tools/accuracy_figures.sh
     tools/quality_figures.sh

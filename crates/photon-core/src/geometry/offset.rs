@@ -9,6 +9,7 @@ use glam::Vec3;
 /// the vertices and ray origins, as large as the scene), so there the offset is a fixed fraction
 /// of `scene_scale`, the largest coordinate magnitude of the scene: Wächter and Binder's
 /// constants are for scenes of size ~1, and a scene 10⁻³ wide needs them 10⁻³ as large.
+// ANCHOR: offset
 pub fn offset_ray_origin(p: Vec3, n: Vec3, scene_scale: f32) -> Vec3 {
     const ORIGIN: f32 = 1.0 / 32.0;
     const FLOAT_SCALE: f32 = 1.0 / 65536.0;
@@ -26,3 +27,4 @@ pub fn offset_ray_origin(p: Vec3, n: Vec3, scene_scale: f32) -> Vec3 {
     };
     Vec3::new(of(p.x, n.x), of(p.y, n.y), of(p.z, n.z))
 }
+// ANCHOR_END: offset
