@@ -17,6 +17,7 @@ use std::sync::OnceLock;
 
 use photon_scene::DEFAULT_SCENE;
 
+// ANCHOR: commands
 /// photon: an educational, step-by-step photon-mapping renderer.
 #[derive(Parser, Debug)]
 #[command(name = "photon", version, about, long_about = None)]
@@ -76,6 +77,8 @@ enum Command {
         demo: Option<PathBuf>,
     },
 }
+
+// ANCHOR_END: commands
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
