@@ -192,30 +192,31 @@ fn through_glass(light: &str) -> f64 {
     total / w.lights.sources[0].power().x as f64
 }
 
+/// A spot light of intensity 1 and a 1° cone from `origin` toward `target`.
+fn narrow_spot(origin: &str, target: &str) -> String {
+    format!(
+        r#"<emitter type="spot">
+        <transform name="to_world"><lookat origin="{origin}" target="{target}" up="0, 0, 1"/></transform>
+        <rgb name="intensity" value="1"/><float name="cutoff_angle" value="1"/><float name="beam_width" value="1"/>
+    </emitter>"#
+    )
+}
+
 #[test]
 fn glass_passes_what_fresnel_says_and_reflects_everything_past_the_critical_angle() {
     // From above at normal incidence: 1 − ((η − 1)/(η + 1))² = 0.96 passes into the glass.
-    let down = r#"<emitter type="spot">
-        <transform name="to_world"><lookat origin="0, 2, 0" target="0, 0, 0" up="0, 0, 1"/></transform>
-        <rgb name="intensity" value="1"/><float name="cutoff_angle" value="1"/><float name="beam_width" value="1"/>
-    </emitter>"#;
-    let passed = through_glass(down);
+    let down = narrow_spot("0, 2, 0", "0, 0, 0");
+    let passed = through_glass(&down);
     assert!((passed - 0.96).abs() < 0.004, "passed {passed}");
     // From inside the glass at 60° from the normal (critical angle asin(1/1.5) = 41.8°): total
     // internal reflection sends everything back down to the floor.
-    let steep = r#"<emitter type="spot">
-        <transform name="to_world"><lookat origin="0, 0.5, 0" target="0.866, 1, 0" up="0, 0, 1"/></transform>
-        <rgb name="intensity" value="1"/><float name="cutoff_angle" value="1"/><float name="beam_width" value="1"/>
-    </emitter>"#;
-    let back = through_glass(steep);
+    let steep = narrow_spot("0, 0.5, 0", "0.866, 1, 0");
+    let back = through_glass(&steep);
     assert!((back - 1.0).abs() < 0.004, "reflected back {back}");
     // At 20° inside, below the critical angle, only the Fresnel reflectance comes back (4.9 %
     // for unpolarised light at η = 1.5 from the dense side at 20°).
-    let shallow = r#"<emitter type="spot">
-        <transform name="to_world"><lookat origin="0, 0.5, 0" target="0.182, 1, 0" up="0, 0, 1"/></transform>
-        <rgb name="intensity" value="1"/><float name="cutoff_angle" value="1"/><float name="beam_width" value="1"/>
-    </emitter>"#;
-    let r = through_glass(shallow);
+    let shallow = narrow_spot("0, 0.5, 0", "0.182, 1, 0");
+    let r = through_glass(&shallow);
     let (ci, eta) = (20f64.to_radians().cos(), 1.5f64);
     let st = eta * 20f64.to_radians().sin();
     let ct = (1.0 - st * st).sqrt();
