@@ -33,15 +33,13 @@ fn elements() -> Vec<(&'static str, String)> {
         ),
         (
             r#"<film type="hdrfilm">"#,
-            format!(
-                "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><film type=\"hdrfilm\">@</film></sensor>\n</scene>\n"
-            ),
+            "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><film type=\"hdrfilm\">@</film></sensor>\n</scene>\n"
+                .to_string(),
         ),
         (
             r#"<rfilter type="gaussian">"#,
-            format!(
-                "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><film type=\"hdrfilm\"><rfilter type=\"gaussian\">@</rfilter></film></sensor>\n</scene>\n"
-            ),
+            "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><film type=\"hdrfilm\"><rfilter type=\"gaussian\">@</rfilter></film></sensor>\n</scene>\n"
+                .to_string(),
         ),
     ];
     for s in ["independent", "stratified"] {
