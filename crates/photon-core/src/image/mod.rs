@@ -169,11 +169,13 @@ pub fn srgb_decode(v: f32) -> f32 {
     }
 }
 
+// ANCHOR: rel_se
 /// One pixel's relMSE term: the mean over its channels of `(x − r)² / (r² + 0.01)`.
 pub fn rel_se(x: Rgb, r: Rgb) -> f32 {
     let d = x - r;
     (d * d / (r * r + Rgb::splat(0.01))).element_sum() / 3.0
 }
+// ANCHOR_END: rel_se
 
 /// The error heat-map colour of a per-pixel relative squared error, as display (sRGB) values:
 /// black at 10⁻⁴ and below, through red and yellow to white at 1 and above, on a log scale;
