@@ -110,6 +110,12 @@ pub fn run(cli: Cli) -> Result<()> {
 
 /// Opens the app; without a display it says what to do instead.
 fn view(scene: Option<PathBuf>, reference: Option<PathBuf>, demo: Option<PathBuf>) -> Result<()> {
+    let g = guards();
+    photon_app::set_load_options(photon_scene::LoadOptions {
+        overrides: Vec::new(),
+        allow_outside_paths: g.allow_outside_paths,
+        memory_limit: Some(g.memory_limit),
+    });
     photon_app::run(scene, reference, demo).map_err(|e| {
         anyhow::anyhow!("{e}\n(no display? `photon render -o out.png` renders without one)")
     })

@@ -139,6 +139,22 @@ impl Remedy {
     }
 }
 
+/// The guards the app loads and renders under (`photon --allow-outside-paths --memory-limit …
+/// view`), set once before the app starts.
+static LOAD_OPTIONS: std::sync::OnceLock<photon_scene::LoadOptions> = std::sync::OnceLock::new();
+
+/// Sets the guards every scene the app opens is loaded with (and the memory limit its renders
+/// are checked against); the first call wins. Without it, the defaults: mesh files only inside
+/// the scene's folder, half of physical memory (or `PHOTON_MEMORY_LIMIT`).
+pub fn set_load_options(opts: photon_scene::LoadOptions) {
+    let _ = LOAD_OPTIONS.set(opts);
+}
+
+/// The guards set by [`set_load_options`], or the defaults.
+pub(crate) fn load_options() -> photon_scene::LoadOptions {
+    LOAD_OPTIONS.get().cloned().unwrap_or_default()
+}
+
 /// Why final gathering and SPPM are greyed out for a scene with a medium.
 const NOT_WITH_MEDIA: &str = "not available with participating media yet: \
      final gathering and SPPM do not follow light through a medium (the command line refuses them)";
@@ -725,13 +741,14 @@ impl PhotonApp {
 
     /// Loads a scene file (or the default one); on error keeps the previous scene.
     fn load(&mut self, path: Option<&Path>) {
+        let opts = load_options();
         let loaded = match path {
-            Some(p) => photon_scene::load_file(p, &[]),
-            None => photon_scene::load_str(
+            Some(p) => photon_scene::load_file_with(p, &opts),
+            None => photon_scene::load_str_with(
                 photon_scene::DEFAULT_SCENE,
                 "<default scene: cornell-glass>",
                 Path::new("."),
-                &[],
+                &opts,
             )
             .map(|mut s| {
                 s.name = "default (cornell-glass)".into();

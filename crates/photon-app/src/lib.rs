@@ -16,7 +16,7 @@ pub mod stepper;
 pub mod view3d;
 pub mod worker;
 
-pub use app::{Compare, CompareView, PhotonApp, Remedy, heat_map};
+pub use app::{Compare, CompareView, PhotonApp, Remedy, heat_map, set_load_options};
 
 use std::path::PathBuf;
 

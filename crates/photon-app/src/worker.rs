@@ -206,7 +206,11 @@ fn render(
     let total = scene.spp.max(1);
     let (w, h) = (scene.film.width, scene.film.height);
     // Limits before work: the app's settings can ask for more than the scene file did.
-    let budget = MemoryLimit::from_env().and_then(|limit| {
+    let limit = match crate::app::load_options().memory_limit {
+        Some(l) => Ok(l),
+        None => MemoryLimit::from_env(),
+    };
+    let budget = limit.and_then(|limit| {
         MemoryEstimate::of(&scene.settings, w, h)
             .check(&limit)
             .map_err(|e| e.to_string())
