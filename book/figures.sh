@@ -13,6 +13,9 @@ for c in all direct specular caustic indirect; do
     photon render scenes/cornell-glass.xml --size 192x192 --component "$c" -o "$fig/intro-$c.png" 2> /dev/null
 done
 
+# Chapter 2, the scene format: the Cornell box as its file describes it.
+photon render scenes/cornell-box.xml --size 192x192 -o "$fig/scene-cornell-box.png" 2> /dev/null
+
 # Chapter 3, emitting photons: what each kind of light sends straight to the surfaces (the
 # direct component): an area light (the Cornell box), a point and a spot light (phong).
 photon render scenes/cornell-box.xml --size 192x192 --component direct -o "$fig/emit-area.png" 2> /dev/null

@@ -274,6 +274,7 @@ impl<'a> Props<'a> {
     }
 
     /// Errors on any property that nothing read.
+    // ANCHOR: finish
     pub fn finish(&self) -> Result<(), LoadError> {
         for (i, c) in self.node.children.iter().enumerate() {
             if !self.used[i].get() {
@@ -295,6 +296,7 @@ impl<'a> Props<'a> {
         }
         Ok(())
     }
+    // ANCHOR_END: finish
 }
 
 /// Reads a point from `x`/`y`/`z` attributes (missing ones are 0) or a `value` list.

@@ -343,6 +343,7 @@ pub(crate) fn sample_position(px: u32, py: u32, s: u32, spp: u32, rng: &mut Rng)
     (px as f32 + ox, py as f32 + oy)
 }
 
+// ANCHOR: two_passes
 /// Both passes: the photon maps, then the image.
 pub fn render<O: Observer>(
     world: &World,
@@ -355,6 +356,7 @@ pub fn render<O: Observer>(
     let image = eye_pass(world, &maps, opts, obs, progress, &mut stats);
     (image, stats)
 }
+// ANCHOR_END: two_passes
 
 /// Both passes with the media code compiled out: every medium is vacuum, shadow rays are plain
 /// occlusion tests and `null` boundaries ordinary (black) surfaces — the renderer as it was
