@@ -11,6 +11,7 @@ mod build;
 mod media;
 pub mod obj;
 mod props;
+pub use props::{PropertyRead, record_property_reads};
 mod shapes;
 mod transform;
 mod xml;

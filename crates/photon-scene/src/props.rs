@@ -18,6 +18,42 @@ pub const PROPERTY_TAGS: &[&str] = &[
     "transform",
 ];
 
+/// One property an object read while loading, with the default the loader's code gives it
+/// when the file does not: what the book's table of every element's properties is made from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PropertyRead {
+    /// The object, as messages name it: `<shape type="sphere">`.
+    pub object: String,
+    /// The property's name.
+    pub name: String,
+    /// The property tags it may be given as: `float`, `rgb`, …
+    pub tags: &'static str,
+    /// The default, as text; `None` where there is none (or it is derived from other values).
+    pub default: Option<String>,
+}
+
+thread_local! {
+    /// The reads being recorded on this thread, if any ([`record_property_reads`]).
+    static READS: std::cell::RefCell<Option<Vec<PropertyRead>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f` (a load) and returns what it returned and every property read on the way, in order.
+pub fn record_property_reads<T>(f: impl FnOnce() -> T) -> (T, Vec<PropertyRead>) {
+    READS.with(|r| *r.borrow_mut() = Some(Vec::new()));
+    let out = f();
+    let reads = READS.with(|r| r.borrow_mut().take()).unwrap_or_default();
+    (out, reads)
+}
+
+/// A colour default as the book writes it: one number for a grey.
+fn colour_text(c: Vec3) -> String {
+    if c.x == c.y && c.y == c.z {
+        format!("{}", c.x)
+    } else {
+        format!("{}, {}, {}", c.x, c.y, c.z)
+    }
+}
+
 /// The properties of one object element, read by name and type.
 pub struct Props<'a> {
     pub src: &'a Source<'a>,
@@ -131,6 +167,20 @@ impl<'a> Props<'a> {
             .map_or(self.node.pos, |c| c.attr("value").map_or(c.pos, |a| a.pos))
     }
 
+    /// Records a read while [`record_property_reads`] runs (nothing otherwise).
+    fn note(&self, name: &str, tags: &'static str, default: Option<String>) {
+        READS.with(|r| {
+            if let Some(v) = r.borrow_mut().as_mut() {
+                v.push(PropertyRead {
+                    object: self.what.clone(),
+                    name: name.to_string(),
+                    tags,
+                    default,
+                });
+            }
+        });
+    }
+
     /// The tag of property `name`, if present (without marking it used).
     pub fn tag_of(&self, name: &str) -> Option<&'a str> {
         self.node
@@ -144,10 +194,16 @@ impl<'a> Props<'a> {
     }
 
     pub fn float(&self, name: &str, default: f32) -> Result<f32, LoadError> {
-        Ok(self.float_opt(name)?.unwrap_or(default))
+        self.note(name, "float", Some(default.to_string()));
+        Ok(self.read_float(name)?.unwrap_or(default))
     }
 
     pub fn float_opt(&self, name: &str) -> Result<Option<f32>, LoadError> {
+        self.note(name, "float", None);
+        self.read_float(name)
+    }
+
+    fn read_float(&self, name: &str) -> Result<Option<f32>, LoadError> {
         let Some(n) = self.find(name, &["float", "integer"])? else {
             return Ok(None);
         };
@@ -172,6 +228,11 @@ impl<'a> Props<'a> {
     }
 
     pub fn int(&self, name: &str, default: i64) -> Result<i64, LoadError> {
+        self.note(name, "integer", Some(default.to_string()));
+        self.read_int(name, default)
+    }
+
+    fn read_int(&self, name: &str, default: i64) -> Result<i64, LoadError> {
         let Some(n) = self.find(name, &["integer"])? else {
             return Ok(default);
         };
@@ -187,7 +248,8 @@ impl<'a> Props<'a> {
 
     /// An integer within `lo..=hi`.
     pub fn int_in(&self, name: &str, default: i64, lo: i64, hi: i64) -> Result<i64, LoadError> {
-        let v = self.int(name, default)?;
+        self.note(name, "integer", Some(default.to_string()));
+        let v = self.read_int(name, default)?;
         if v < lo || v > hi {
             let pos = self
                 .find(name, &["integer"])?
@@ -202,6 +264,7 @@ impl<'a> Props<'a> {
     }
 
     pub fn boolean(&self, name: &str, default: bool) -> Result<bool, LoadError> {
+        self.note(name, "boolean", Some(default.to_string()));
         let Some(n) = self.find(name, &["boolean"])? else {
             return Ok(default);
         };
@@ -221,6 +284,7 @@ impl<'a> Props<'a> {
     }
 
     pub fn string(&self, name: &str) -> Result<Option<(String, usize)>, LoadError> {
+        self.note(name, "string", None);
         let Some(n) = self.find(name, &["string"])? else {
             return Ok(None);
         };
@@ -229,7 +293,7 @@ impl<'a> Props<'a> {
     }
 
     /// A colour: `<rgb value="r, g, b">` (or one number for grey), or a `<float>` grey.
-    pub fn rgb(&self, name: &str, default: Vec3) -> Result<Vec3, LoadError> {
+    fn read_rgb(&self, name: &str, default: Vec3) -> Result<Vec3, LoadError> {
         let Some(n) = self.find(name, &["rgb", "float"])? else {
             return Ok(default);
         };
@@ -243,7 +307,8 @@ impl<'a> Props<'a> {
 
     /// A non-negative colour.
     pub fn rgb_nonneg(&self, name: &str, default: Vec3) -> Result<Vec3, LoadError> {
-        let c = self.rgb(name, default)?;
+        self.note(name, "rgb", Some(colour_text(default)));
+        let c = self.read_rgb(name, default)?;
         if c.min_element() < 0.0 {
             let pos = self
                 .find(name, &["rgb", "float"])?
@@ -259,6 +324,7 @@ impl<'a> Props<'a> {
 
     /// A `<point>` or `<vector>`: `x`, `y`, `z` attributes or `value="x, y, z"`.
     pub fn point(&self, name: &str) -> Result<Option<DVec3>, LoadError> {
+        self.note(name, "point", None);
         let Some(n) = self.find(name, &["point", "vector"])? else {
             return Ok(None);
         };
@@ -267,6 +333,7 @@ impl<'a> Props<'a> {
 
     /// A `<transform name=...>`.
     pub fn transform(&self, name: &str) -> Result<Option<DMat4>, LoadError> {
+        self.note(name, "transform", None);
         let Some(n) = self.find(name, &["transform"])? else {
             return Ok(None);
         };
