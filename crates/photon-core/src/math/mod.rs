@@ -1,4 +1,5 @@
-//! Math the passes share: colours, orthonormal frames, random streams and sampling warps.
+//! Math the passes share: colours, orthonormal frames, random streams, low-discrepancy
+//! sequences and sampling warps.
 //!
 //! Every warp comes as a pair, `sample_x` and `x_pdf`, as in Nori, so a test can check that the
 //! density integrates to one and matches the histogram of the samples.
@@ -6,6 +7,7 @@
 mod frame;
 mod rng;
 mod sampling;
+pub mod sequence;
 
 pub use frame::Frame;
 pub use rng::Rng;

@@ -15,6 +15,12 @@ fn splitmix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// A 64-bit hash of two values (splitmix64 twice): the random digit permutations and scrambling
+/// seeds of the low-discrepancy sequences come from it.
+pub(crate) fn hash(a: u64, b: u64) -> u64 {
+    splitmix64(a ^ splitmix64(b))
+}
+
 impl Rng {
     /// The stream for work item `index` of a run seeded with `seed`; `domain` keeps the photon
     /// pass, the caustic pass and the eye pass apart even for equal indices.
