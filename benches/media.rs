@@ -57,91 +57,58 @@ fn bench(c: &mut Criterion) {
         assert!(a.data == b.data, "{name}: the two variants differ");
 
         let scene = name.trim_end_matches(".xml");
+        // The four runs measured, each both interleaved and by criterion.
+        let photons_with = || {
+            photon_pass(
+                &world,
+                &NoObserver,
+                &NoProgress,
+                &mut RenderStats::default(),
+            )
+        };
+        let photons_without = || {
+            media_free::photon_pass(
+                &world,
+                &NoObserver,
+                &NoProgress,
+                &mut RenderStats::default(),
+            )
+        };
+        let eye_with = || {
+            eye_pass(
+                &world,
+                &maps,
+                &opts,
+                &NoObserver,
+                &NoProgress,
+                &mut RenderStats::default(),
+            )
+        };
+        let eye_without = || {
+            let st = &mut RenderStats::default();
+            media_free::eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, st)
+        };
         interleaved(
             &format!("{scene}/photon_pass"),
-            || {
-                drop(photon_pass(
-                    &world,
-                    &NoObserver,
-                    &NoProgress,
-                    &mut RenderStats::default(),
-                ))
-            },
-            || {
-                drop(media_free::photon_pass(
-                    &world,
-                    &NoObserver,
-                    &NoProgress,
-                    &mut RenderStats::default(),
-                ))
-            },
+            || drop(photons_with()),
+            || drop(photons_without()),
         );
         interleaved(
             &format!("{scene}/eye_pass"),
-            || {
-                drop(eye_pass(
-                    &world,
-                    &maps,
-                    &opts,
-                    &NoObserver,
-                    &NoProgress,
-                    &mut RenderStats::default(),
-                ))
-            },
-            || {
-                drop(media_free::eye_pass(
-                    &world,
-                    &maps,
-                    &opts,
-                    &NoObserver,
-                    &NoProgress,
-                    &mut RenderStats::default(),
-                ))
-            },
+            || drop(eye_with()),
+            || drop(eye_without()),
         );
         g.bench_function(format!("{scene}/photon_pass/with-media-code"), |b| {
-            b.iter(|| {
-                photon_pass(
-                    &world,
-                    &NoObserver,
-                    &NoProgress,
-                    &mut RenderStats::default(),
-                )
-            })
+            b.iter(photons_with)
         });
         g.bench_function(format!("{scene}/photon_pass/media-compiled-out"), |b| {
-            b.iter(|| {
-                media_free::photon_pass(
-                    &world,
-                    &NoObserver,
-                    &NoProgress,
-                    &mut RenderStats::default(),
-                )
-            })
+            b.iter(photons_without)
         });
         g.bench_function(format!("{scene}/eye_pass/with-media-code"), |b| {
-            b.iter(|| {
-                eye_pass(
-                    &world,
-                    &maps,
-                    &opts,
-                    &NoObserver,
-                    &NoProgress,
-                    &mut RenderStats::default(),
-                )
-            })
+            b.iter(eye_with)
         });
         g.bench_function(format!("{scene}/eye_pass/media-compiled-out"), |b| {
-            b.iter(|| {
-                media_free::eye_pass(
-                    &world,
-                    &maps,
-                    &opts,
-                    &NoObserver,
-                    &NoProgress,
-                    &mut RenderStats::default(),
-                )
-            })
+            b.iter(eye_without)
         });
     }
     g.finish();

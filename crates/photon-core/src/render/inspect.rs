@@ -202,16 +202,16 @@ pub fn inspect_pixel(
             break;
         };
         let bsdf = world.bsdf(hit.shape);
-        let shape = world.scene.shapes[hit.shape as usize].name.clone();
+        let hit_report = |event| HitReport {
+            point: hit.p,
+            shape: world.scene.shapes[hit.shape as usize].name.clone(),
+            shape_index: hit.shape,
+            wo: -ray.dir,
+            material: material_name(&bsdf.kind),
+            event,
+        };
         if bsdf.is_null() {
-            report.hits.push(HitReport {
-                point: hit.p,
-                shape,
-                shape_index: hit.shape,
-                wo: -ray.dir,
-                material: material_name(&bsdf.kind),
-                event: "cross",
-            });
+            report.hits.push(hit_report("cross"));
             medium = world.medium_across(&hit, ray.dir);
             ray = hit.spawn(ray.dir);
             continue;
@@ -229,28 +229,16 @@ pub fn inspect_pixel(
         if let Some(local) = next_dir {
             let wi = frame.to_world(local);
             let refracted = wi.dot(hit.ng) * (-ray.dir).dot(hit.ng) < 0.0;
-            report.hits.push(HitReport {
-                point: hit.p,
-                shape,
-                shape_index: hit.shape,
-                wo: -ray.dir,
-                material: material_name(&bsdf.kind),
-                event: if refracted { "refract" } else { "reflect" },
-            });
+            report
+                .hits
+                .push(hit_report(if refracted { "refract" } else { "reflect" }));
             if refracted {
                 medium = world.medium_across(&hit, wi);
             }
             ray = hit.spawn(wi);
             continue;
         }
-        report.hits.push(HitReport {
-            point: hit.p,
-            shape,
-            shape_index: hit.shape,
-            wo: -ray.dir,
-            material: material_name(&bsdf.kind),
-            event: "shade",
-        });
+        report.hits.push(hit_report("shade"));
         report.surface_transmittance = eye_tr;
         let n = if (-ray.dir).dot(hit.ng) >= 0.0 {
             hit.ns
