@@ -38,9 +38,17 @@ for h in cornell-transformed glass-tir thin-slab tiny-spot; do
     photon render "scenes/hard/$h.xml" --size 160x160 -o "$fig/hard-$h.png" 2> /dev/null
 done
 
+# Better random numbers: the Cornell box's direct light at 4 samples per pixel with each
+# sampler (shadow rays and pixel positions; no photon map is read for it).
+for s in independent halton sobol; do
+    photon render scenes/cornell-box.xml --size 192x192 --component direct --spp 4 --sampler "$s" \
+        -o "$fig/sampling-direct-$s.png" 2> /dev/null
+done
+
 if [ "${1:-}" = "--all" ]; then
     tools/accuracy_figures.sh
     tools/quality_figures.sh
     tools/media_figures.sh
+    tools/sampler_figures.sh
 fi
 ls -la "$fig" | awk '$5 > 200000 { print "warning: " $9 " is over 200 KB"; bad = 1 } END { exit bad }'

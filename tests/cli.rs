@@ -293,9 +293,11 @@ fn bad_input_is_a_located_error_not_a_panic() {
 #[test]
 fn components_add_up_to_the_whole() {
     let d = tmp("components");
+    // 48 × 48: at 24 × 24 the few pixels that see the light through glass or the mirror make
+    // one seed's whole image 5 % off its parts, by noise alone.
     let common = [
         "--size",
-        "24x24",
+        "48x48",
         "--spp",
         "16",
         "--photons",

@@ -171,3 +171,60 @@ fn without_media_the_media_code_changes_nothing() {
     assert!(a.data == b.data, "the media-free build renders differently");
     assert!(a.mean() > 0.0);
 }
+
+/// Every sampler keeps the promise (the acceptance 3): independent, Halton and Sobol
+/// images are bit-identical for 1, 2 and 3 threads — on the default scene (caustic map, glass),
+/// with final gathering (its direction arrays), with SPPM (its passes continue one sequence) and
+/// in a medium — and the samplers do give different images (the flag takes effect).
+#[test]
+fn every_sampler_is_deterministic_across_thread_counts() {
+    let d = tmp("det-samplers");
+    let cases: [&[&str]; 4] = [
+        &[],
+        &["--final-gather", "8"],
+        &["--sppm", "3"],
+        &["scenes/smoke-cornell.xml"],
+    ];
+    for (i, extra) in cases.iter().enumerate() {
+        let mut by_sampler = Vec::new();
+        for sampler in ["independent", "halton", "sobol"] {
+            let run = |threads: &str| {
+                let out = d.join(format!("{i}-{sampler}-{threads}.exr"));
+                let mut a = vec!["render"];
+                a.extend_from_slice(extra);
+                a.extend([
+                    "-o",
+                    s(&out),
+                    "--size",
+                    "32x24",
+                    "--spp",
+                    "3",
+                    "--photons",
+                    "20000",
+                    "--caustic-photons",
+                    "10000",
+                    "--sampler",
+                    sampler,
+                    "--threads",
+                    threads,
+                ]);
+                photon_ok(&a);
+                std::fs::read(&out).unwrap()
+            };
+            let one = run("1");
+            assert!(
+                one == run("2"),
+                "{sampler} {extra:?}: 1 and 2 threads differ"
+            );
+            assert!(
+                one == run("3"),
+                "{sampler} {extra:?}: 1 and 3 threads differ"
+            );
+            by_sampler.push(one);
+        }
+        assert!(
+            by_sampler[0] != by_sampler[1] && by_sampler[1] != by_sampler[2],
+            "{extra:?}: the samplers gave the same image"
+        );
+    }
+}

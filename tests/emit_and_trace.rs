@@ -9,6 +9,7 @@ use photon_core::observe::NoObserver;
 use photon_core::photon::emit::emit;
 use photon_core::photon::{PathKind, PhotonMap};
 use photon_core::render::{NoProgress, RenderStats, photon_pass};
+use photon_core::sampler::{PassSampler, SamplerKind};
 use std::f32::consts::PI;
 use std::path::Path;
 
@@ -73,75 +74,87 @@ fn every_light_sends_out_its_power_in_its_own_distribution() {
         4.0 * std::f64::consts::PI * 10.0,
         std::f64::consts::PI * 3.0 * 4.0,
     );
-    let n = 2_000_000;
-    let mut rng = Rng::stream(5, 0, 0);
-    let mut sum = vec![0.0f64; powers.len()];
-    let mut count = vec![0usize; powers.len()];
-    let mut spot_in_beam = 0usize;
-    let mut spot_count = 0usize;
-    let mut area_cos = 0.0f64;
-    let mut area_count = 0usize;
-    for _ in 0..n {
-        let e = emit(&w, &mut rng).expect("every light emits");
-        sum[e.light] += e.power.x as f64;
-        count[e.light] += 1;
-        match w.lights.sources[e.light].kind_name() {
-            "spot" => {
-                let theta = e
-                    .dir
-                    .dot(-glam::Vec3::Y)
-                    .clamp(-1.0, 1.0)
-                    .acos()
-                    .to_degrees();
-                assert!(
-                    theta <= 20.0 + 1e-3,
-                    "a spot photon outside the cutoff: {theta}°"
-                );
-                spot_count += 1;
-                spot_in_beam += (theta <= 10.0) as usize;
+    // Every sampler: independent numbers (2 000 000 photons) and the sequences (400 000: they
+    // converge faster, the same bounds hold).
+    for kind in SamplerKind::ALL {
+        let n: usize = if kind == SamplerKind::Independent {
+            2_000_000
+        } else {
+            400_000
+        };
+        let pass = PassSampler::new(kind, 5, 0);
+        let mut sum = vec![0.0f64; powers.len()];
+        let mut count = vec![0usize; powers.len()];
+        let mut spot_in_beam = 0usize;
+        let mut spot_count = 0usize;
+        let mut area_cos = 0.0f64;
+        let mut area_count = 0usize;
+        for i in 0..n as u64 {
+            let mut sampler = pass.path(i, Rng::stream(5, 0, i));
+            let e = emit(&w, &mut sampler).expect("every light emits");
+            sum[e.light] += e.power.x as f64;
+            count[e.light] += 1;
+            match w.lights.sources[e.light].kind_name() {
+                "spot" => {
+                    let theta = e
+                        .dir
+                        .dot(-glam::Vec3::Y)
+                        .clamp(-1.0, 1.0)
+                        .acos()
+                        .to_degrees();
+                    assert!(
+                        theta <= 20.0 + 1e-3,
+                        "a spot photon outside the cutoff: {theta}°"
+                    );
+                    spot_count += 1;
+                    spot_in_beam += (theta <= 10.0) as usize;
+                }
+                "area" => {
+                    // The rectangle faces down (−y): cosine-distributed about its normal.
+                    let c = e.dir.dot(-glam::Vec3::Y);
+                    assert!(c > 0.0, "an area photon leaving backwards");
+                    area_cos += c as f64;
+                    area_count += 1;
+                }
+                _ => {}
             }
-            "area" => {
-                // The rectangle faces down (−y): cosine-distributed about its normal.
-                let c = e.dir.dot(-glam::Vec3::Y);
-                assert!(c > 0.0, "an area photon leaving backwards");
-                area_cos += c as f64;
-                area_count += 1;
-            }
-            _ => {}
         }
-    }
-    let names: Vec<&str> = w.lights.sources.iter().map(|l| l.kind_name()).collect();
-    for (i, name) in names.iter().enumerate() {
-        // Lights are picked in proportion to their power…
-        let share = count[i] as f64 / n as f64;
-        let p = w.lights.pick_probability(i) as f64;
+        let names: Vec<&str> = w.lights.sources.iter().map(|l| l.kind_name()).collect();
+        for (i, name) in names.iter().enumerate() {
+            // Lights are picked in proportion to their power…
+            let share = count[i] as f64 / n as f64;
+            let p = w.lights.pick_probability(i) as f64;
+            assert!(
+                (share - p).abs() < 4.0 * (p * (1.0 - p) / n as f64).sqrt(),
+                "{kind:?} {name}: picked {share}, P {p}"
+            );
+            // …and each photon carries its light's emission over the density it was drawn with:
+            // on average, times the pick probability, the light's power.
+            let sent = sum[i] / count[i] as f64 * p;
+            assert!(
+                (sent / powers[i] - 1.0).abs() < 0.005,
+                "{kind:?} {name}: sends {sent}, its power is {}",
+                powers[i]
+            );
+        }
+        let by = |k: &str| powers[names.iter().position(|n| *n == k).unwrap()];
+        assert!((by("point") / point - 1.0).abs() < 1e-4);
+        assert!((by("area") / area - 1.0).abs() < 1e-4);
+        // Directions inside the cutoff are uniform over its cone: the share inside the beam width
+        // is the solid-angle ratio (1 − cos 10°) / (1 − cos 20°).
+        let share = spot_in_beam as f64 / spot_count as f64;
+        let expected = (1.0 - 10f64.to_radians().cos()) / (1.0 - 20f64.to_radians().cos());
         assert!(
-            (share - p).abs() < 4.0 * (p * (1.0 - p) / n as f64).sqrt(),
-            "{name}: picked {share}, P {p}"
+            (share - expected).abs() < 0.01,
+            "{kind:?}: beam share {share} vs {expected}"
         );
-        // …and each photon carries its light's emission over the density it was drawn with:
-        // on average, times the pick probability, the light's power.
-        let sent = sum[i] / count[i] as f64 * p;
+        // Cosine-weighted: the mean cosine is 2/3.
+        let mean_cos = area_cos / area_count as f64;
         assert!(
-            (sent / powers[i] - 1.0).abs() < 0.005,
-            "{name}: sends {sent}, its power is {}",
-            powers[i]
+            (mean_cos - 2.0 / 3.0).abs() < 0.005,
+            "{kind:?}: mean cos {mean_cos}"
         );
     }
-    let by = |k: &str| powers[names.iter().position(|n| *n == k).unwrap()];
-    assert!((by("point") / point - 1.0).abs() < 1e-4);
-    assert!((by("area") / area - 1.0).abs() < 1e-4);
-    // Directions inside the cutoff are uniform over its cone: the share inside the beam width
-    // is the solid-angle ratio (1 − cos 10°) / (1 − cos 20°).
-    let share = spot_in_beam as f64 / spot_count as f64;
-    let expected = (1.0 - 10f64.to_radians().cos()) / (1.0 - 20f64.to_radians().cos());
-    assert!(
-        (share - expected).abs() < 0.01,
-        "beam share {share} vs {expected}"
-    );
-    // Cosine-weighted: the mean cosine is 2/3.
-    let mean_cos = area_cos / area_count as f64;
-    assert!((mean_cos - 2.0 / 3.0).abs() < 0.005, "mean cos {mean_cos}");
 }
 
 #[test]

@@ -375,7 +375,12 @@ fn tiny_spot_light_with_many_identical_photons() {
     // is the same spot widened to 2° at the same power: it lights the box almost the same way.
     let wide = [("cutoff", "2"), ("intensity", "2500")];
     // The directly lit disc is a pixel or two wide: 64 eye samples keep its noise out of the mean.
-    let (w_wide, pm_wide, _) = agrees_with_path_tracer_at("tiny-spot", &wide, 64, 512, 0.05, 0.05);
+    // The path tracer finds the disc's own bounce light only by chance (an eye path that hits
+    // the disc, then the spot): measured over seeds at 2048 samples its mean still varies by
+    // ±1.3 % (one σ), the photon map's by ±1.2 %, around a photon-map bias of about −3 %; the
+    // bound is that bias plus 2.5 σ of the two.
+    let (w_wide, pm_wide, _) =
+        agrees_with_path_tracer_at("tiny-spot", &wide, 64, 2048, 0.075, 0.05);
     let _ = pm_wide;
     // The tiny spot's own disc is far below a pixel and no eye sample finds it, so compare the
     // indirect light (the global map's work), which must be the same for both spots.

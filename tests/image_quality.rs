@@ -114,7 +114,12 @@ fn the_boundary_correction_removes_the_free_edge_darkening() {
             / rim.len() as f64
     };
     let mut st = RenderStats::default();
-    let pt = rim_mean(&path_trace(&world, &opts, 3, &NoProgress, &mut st));
+    // The reference at 256 samples: at 16 its rim mean wanders by more than the 1–3 % measured.
+    let pt_opts = RenderOptions {
+        spp: 256,
+        ..opts.clone()
+    };
+    let pt = rim_mean(&path_trace(&world, &pt_opts, 3, &NoProgress, &mut st));
     let pm = |boundary: bool| {
         let mut s = base.clone();
         s.settings.boundary_correction = boundary;

@@ -44,13 +44,15 @@ fn elements() -> Vec<(&'static str, String)> {
                 .to_string(),
         ),
     ];
-    for s in ["independent", "stratified"] {
+    for (s, label) in [
+        ("independent", r#"<sampler type="independent">"#),
+        ("stratified", r#"<sampler type="stratified">"#),
+        ("halton", r#"<sampler type="halton">"#),
+        ("sobol", r#"<sampler type="sobol">"#),
+        ("ldsampler", r#"<sampler type="ldsampler">"#),
+    ] {
         v.push((
-            if s == "independent" {
-                r#"<sampler type="independent">"#
-            } else {
-                r#"<sampler type="stratified">"#
-            },
+            label,
             format!("<scene version=\"3.0.0\">\n<sensor type=\"perspective\">{FILM}<sampler type=\"{s}\">@</sampler></sensor>\n</scene>\n"),
         ));
     }

@@ -23,9 +23,55 @@ pub struct CompareArgs {
     /// Write NVIDIA's FLIP error map (magma colours: black = no visible difference) as a PNG.
     #[arg(long, value_name = "OUT.png")]
     pub flip_map: Option<PathBuf>,
+    /// The same render with other seeds: splits the error into noise (the images' variance
+    /// about their mean) and bias (the mean's own error), both in relMSE's units.
+    #[arg(long, value_delimiter = ',', value_name = "IMAGE,...")]
+    pub repeats: Vec<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The error of a render split over several renders that differ only in their seed: relMSE =
+/// bias + noise in expectation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ErrorSplit {
+    /// Renders.
+    pub renders: usize,
+    /// Mean over pixels and channels of the renders' sample variance over (r² + 0.01): what a
+    /// single render's relMSE owes to noise.
+    pub noise: f64,
+    /// relMSE of the renders' mean, less the noise the mean keeps (noise / n): the squared bias.
+    pub bias: f64,
+}
+
+/// [`ErrorSplit`] of `renders` (at least two, all the reference's size) against `r` over the
+/// pixels `keep` selects.
+pub fn split_error(renders: &[Image], r: &Image, keep: impl Fn(usize) -> bool) -> ErrorSplit {
+    let n = renders.len();
+    assert!(n >= 2, "a split needs two renders or more");
+    let (mut noise, mut mean_err, mut pixels) = (0.0f64, 0.0f64, 0usize);
+    for (i, q) in r.data.iter().enumerate() {
+        if !keep(i) {
+            continue;
+        }
+        pixels += 1;
+        for c in 0..3 {
+            let xs = renders.iter().map(|img| img.data[i][c] as f64);
+            let mean = xs.clone().sum::<f64>() / n as f64;
+            let var = xs.map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+            let denom = (q[c] as f64).powi(2) + 0.01;
+            noise += var / denom;
+            mean_err += (mean - q[c] as f64).powi(2) / denom;
+        }
+    }
+    let count = (3 * pixels.max(1)) as f64;
+    let noise = noise / count;
+    ErrorSplit {
+        renders: n,
+        noise,
+        bias: mean_err / count - noise / n as f64,
+    }
 }
 
 /// The metrics of `photon compare`.
@@ -145,7 +191,36 @@ pub fn run(a: CompareArgs) -> Result<()> {
     ];
     for out in [&a.heatmap, &a.flip_map].into_iter().flatten() {
         super::refuse_overwriting(out, &inputs)?;
+        super::refuse_overwriting(
+            out,
+            &a.repeats
+                .iter()
+                .map(|p| Some(p.as_path()))
+                .collect::<Vec<_>>(),
+        )?;
     }
+    let split = if a.repeats.is_empty() {
+        None
+    } else {
+        let mut renders = vec![x.clone()];
+        for p in &a.repeats {
+            let img = Image::read(p)?;
+            if (img.width, img.height) != (x.width, x.height) {
+                bail!(
+                    "repeat {} is {}x{}, the image {}x{}: repeats must be the same size",
+                    p.display(),
+                    img.width,
+                    img.height,
+                    x.width,
+                    x.height
+                );
+            }
+            renders.push(img);
+        }
+        Some(split_error(&renders, &r, |i| {
+            mask.as_ref().is_none_or(|k| k[i])
+        }))
+    };
     let m = metrics(&x, &r, |i| mask.as_ref().is_none_or(|k| k[i]));
     if m.pixels == 0 {
         bail!("the mask selects no pixel");
@@ -181,6 +256,11 @@ pub fn run(a: CompareArgs) -> Result<()> {
                 "mean": x.mean(),
                 "reference_mean": r.mean(),
                 "heatmap": a.heatmap.as_ref().map(|p| p.display().to_string()),
+                "split": split.map(|e| json!({
+                    "renders": e.renders,
+                    "noise_relmse": e.noise,
+                    "bias_relmse": e.bias,
+                })),
             })
         );
     } else {
@@ -198,6 +278,51 @@ pub fn run(a: CompareArgs) -> Result<()> {
                 String::new()
             }
         );
+        if let Some(e) = split {
+            println!(
+                "over {} renders: noise {:.5} + bias {:.5} (relMSE units; one render's relMSE is about their sum)",
+                e.renders, e.noise, e.bias
+            );
+        }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use photon_core::math::Rng;
+
+    /// Renders that are the reference times (1 + b) plus noise of deviation σ split into
+    /// noise ≈ σ² / 1.01 and bias ≈ b² / 1.01 (the reference is 1, relMSE adds 0.01).
+    #[test]
+    fn the_split_recovers_a_known_noise_and_bias() {
+        let (w, h, n) = (100u32, 100u32, 4usize);
+        let (b, sigma) = (0.05f64, 0.1f64);
+        let mut r = Image::new(w, h);
+        r.data.iter_mut().for_each(|p| *p = glam::Vec3::ONE);
+        let mut rng = Rng::stream(1, 2, 3);
+        let mut gauss = || {
+            let (u, v) = (rng.next_f32().max(1e-7) as f64, rng.next_f32() as f64);
+            (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        };
+        let renders: Vec<Image> = (0..n)
+            .map(|_| {
+                let mut img = Image::new(w, h);
+                for p in &mut img.data {
+                    for c in 0..3 {
+                        p[c] = (1.0 + b + sigma * gauss()) as f32;
+                    }
+                }
+                img
+            })
+            .collect();
+        let e = split_error(&renders, &r, |_| true);
+        assert_eq!(e.renders, n);
+        assert!(
+            (e.noise / (sigma * sigma / 1.01) - 1.0).abs() < 0.03,
+            "{e:?}"
+        );
+        assert!((e.bias / (b * b / 1.01) - 1.0).abs() < 0.1, "{e:?}");
+    }
 }

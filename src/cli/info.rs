@@ -202,7 +202,7 @@ pub fn run(a: InfoArgs) -> Result<()> {
     let s = &sc.settings;
     let v = json!({
         "scene": sc.name,
-        "film": { "width": sc.film.width, "height": sc.film.height, "spp": sc.spp },
+        "film": { "width": sc.film.width, "height": sc.film.height, "spp": sc.spp, "sampler": s.sampler.name() },
         "shapes": sc.shapes.len(),
         "triangles": triangles,
         "spheres": spheres,
@@ -246,8 +246,11 @@ pub fn run(a: InfoArgs) -> Result<()> {
     }
     println!("scene        {}", sc.name);
     println!(
-        "film         {}x{}, {} spp",
-        sc.film.width, sc.film.height, sc.spp
+        "film         {}x{}, {} spp, {} sampler",
+        sc.film.width,
+        sc.film.height,
+        sc.spp,
+        s.sampler.name()
     );
     println!(
         "geometry     {} shapes: {triangles} triangles, {spheres} spheres",

@@ -13,6 +13,7 @@ use photon_core::observe::NoObserver;
 use photon_core::photon::MapKind;
 use photon_core::render::sppm::render_sppm;
 use photon_core::render::{RenderOptions, RenderStats, render};
+use photon_core::sampler::SamplerKind;
 use photon_core::scene::{Component, Scene};
 use serde_json::json;
 use std::path::PathBuf;
@@ -73,6 +74,10 @@ pub struct RenderArgs {
     /// Seed of every random stream.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Where the random numbers come from, overriding the sensor's `<sampler>`: independent,
+    /// halton or sobol (photon paths and pixel samples alike).
+    #[arg(long, value_name = "independent|halton|sobol")]
+    pub sampler: Option<String>,
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -137,6 +142,14 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
             bail!("--alpha {al} must be in (0, 1)");
         }
         s.sppm_alpha = al;
+    }
+    if let Some(name) = &a.sampler {
+        s.sampler = SamplerKind::parse(name).with_context(|| {
+            format!(
+                "--sampler {name}: unknown sampler; accepted: {}",
+                SamplerKind::NAMES
+            )
+        })?;
     }
     if let Some(seed) = a.seed {
         s.seed = seed;
@@ -317,6 +330,7 @@ fn report(
             "max_depth": s.max_depth,
             "rr_depth": s.rr_depth,
             "seed": s.seed,
+            "sampler": s.sampler.name(),
         },
     })
 }

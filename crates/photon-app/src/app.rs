@@ -11,6 +11,7 @@ use photon_core::image::Image;
 use photon_core::photon::{MapKind, PhotonMaps};
 use photon_core::render::RenderStats;
 use photon_core::render::inspect::{PixelInspection, inspect_pixel};
+use photon_core::sampler::SamplerKind;
 use photon_core::scene::{Component, FilterKind, GatherShape, PhotonSettings, Scene};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -46,11 +47,14 @@ pub enum Remedy {
     Sppm,
     /// The scene's radius ↔ the automatic one.
     AutoRadius,
+    /// Independent random numbers ↔ the Sobol sequence (the seed paper's "better generators
+    /// of random numbers"); from Halton it goes to independent.
+    LowDiscrepancy,
 }
 
 impl Remedy {
     /// Every remedy, in the menu's order.
-    pub const ALL: [Remedy; 7] = [
+    pub const ALL: [Remedy; 8] = [
         Remedy::FullCornerFix,
         Remedy::Filter,
         Remedy::Disc,
@@ -58,6 +62,7 @@ impl Remedy {
         Remedy::FinalGather,
         Remedy::Sppm,
         Remedy::AutoRadius,
+        Remedy::LowDiscrepancy,
     ];
 
     /// The remedy a demo's `compare KEY` names (see `demo::REMEDIES`).
@@ -70,6 +75,7 @@ impl Remedy {
             "final-gather" => Remedy::FinalGather,
             "sppm" => Remedy::Sppm,
             "auto-radius" => Remedy::AutoRadius,
+            "sobol" => Remedy::LowDiscrepancy,
             _ => return None,
         })
     }
@@ -84,6 +90,7 @@ impl Remedy {
             Remedy::FinalGather => "final gathering",
             Remedy::Sppm => "progressive (SPPM)",
             Remedy::AutoRadius => "automatic radius",
+            Remedy::LowDiscrepancy => "low-discrepancy sampler (Sobol)",
         }
     }
 
@@ -101,6 +108,7 @@ impl Remedy {
             Remedy::FinalGather => s.final_gather > 0,
             Remedy::Sppm => s.sppm_passes > 0,
             Remedy::AutoRadius => s.auto_radius,
+            Remedy::LowDiscrepancy => s.sampler != SamplerKind::Independent,
         }
     }
 
@@ -134,6 +142,13 @@ impl Remedy {
             Remedy::FinalGather => f.final_gather = if on { 0 } else { 16 },
             Remedy::Sppm => f.sppm_passes = if on { 0 } else { 16 },
             Remedy::AutoRadius => f.auto_radius = !on,
+            Remedy::LowDiscrepancy => {
+                f.sampler = if on {
+                    SamplerKind::Independent
+                } else {
+                    SamplerKind::Sobol
+                }
+            }
         }
         f
     }
@@ -309,6 +324,8 @@ pub struct PhotonApp {
     stepper: crate::stepper::ui::Stepper,
     /// The charts window.
     charts: crate::charts::Charts,
+    /// The sampler comparison window.
+    samplers: crate::samplers::SamplerPatterns,
     /// The teaching demo being presented, and its current slide.
     demo: Option<(crate::demo::Demo, usize)>,
     /// A slide to set up at the next frame.
@@ -390,6 +407,7 @@ impl PhotonApp {
             stepper: Default::default(),
             step_shown: None,
             charts: Default::default(),
+            samplers: Default::default(),
             demo: None,
             pending_slide: None,
             pending_pixel: None,
@@ -568,6 +586,9 @@ impl PhotonApp {
                                 st.caustic_photons = n.unwrap_or(st.caustic_photons)
                             }
                             "spp" => s.spp = n.map_or(s.spp, |n| n.clamp(1, 4096) as u32),
+                            "sampler" => {
+                                st.sampler = SamplerKind::parse(&value).unwrap_or(st.sampler)
+                            }
                             _ => {}
                         }
                         restart = true;
@@ -717,6 +738,16 @@ impl PhotonApp {
     /// The charts, to change.
     pub fn charts_mut(&mut self) -> &mut crate::charts::Charts {
         &mut self.charts
+    }
+
+    /// The sampler comparison window.
+    pub fn samplers(&self) -> &crate::samplers::SamplerPatterns {
+        &self.samplers
+    }
+
+    /// The sampler comparison window, to open or change.
+    pub fn samplers_mut(&mut self) -> &mut crate::samplers::SamplerPatterns {
+        &mut self.samplers
     }
 
     /// The stepper, to change.
@@ -1240,6 +1271,20 @@ impl PhotonApp {
                         .prefix("spp "),
                 )
                 .changed();
+            let st = &mut s.settings;
+            egui::ComboBox::from_label("sampler")
+                .selected_text(st.sampler.name())
+                .show_ui(ui, |ui| {
+                    for k in SamplerKind::ALL {
+                        restart |= ui.selectable_value(&mut st.sampler, k, k.name()).changed();
+                    }
+                })
+                .response
+                .on_hover_text(
+                    "where the random numbers of the photon paths and the pixel samples come \
+                     from: independent, or the low-discrepancy Halton and Sobol sequences \
+                     (the Sampler patterns… window compares them)",
+                );
         }
         egui::ComboBox::from_label("component")
             .selected_text(self.component.name())
@@ -1782,6 +1827,18 @@ impl PhotonApp {
                 .show(&ctx, |ui| self.charts.ui(ui));
             self.charts.open = open;
         }
+        if self.samplers.open {
+            let mut open = true;
+            let world = self.prepared.as_ref().map(|p| p.world.clone());
+            egui::Window::new("Sampler patterns")
+                .open(&mut open)
+                .default_width(640.0)
+                .default_height(620.0)
+                .default_pos([420.0, 40.0])
+                .vscroll(true)
+                .show(&ctx, |ui| self.samplers.ui(ui, world.as_deref()));
+            self.samplers.open = open;
+        }
         egui::Panel::bottom("view3d")
             .resizable(true)
             .default_size((avail * 0.58).max(200.0))
@@ -1794,6 +1851,10 @@ impl PhotonApp {
                     ui.toggle_value(&mut self.charts.open, "Charts…")
                         .on_hover_text(
                             "photon power, photons per bounce, gather radii, speed against error",
+                        );
+                    ui.toggle_value(&mut self.samplers.open, "Sampler patterns…")
+                        .on_hover_text(
+                            "the first photons each sampler emits from a light, side by side",
                         );
                 });
                 self.view3d.controls(ui);

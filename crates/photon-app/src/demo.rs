@@ -72,10 +72,9 @@ pub struct Demo {
 }
 
 /// The remedies `compare` accepts besides `corner-fix` (the app's before/after menu).
-pub const REMEDIES: &str =
-    "full-corner-fix, cone-filter, disc, boundary-correction, final-gather, sppm, auto-radius";
+pub const REMEDIES: &str = "full-corner-fix, cone-filter, disc, boundary-correction, final-gather, sppm, auto-radius, sobol";
 
-const SETTINGS: &str = "normal_exclusion, k, radius, filter, gather, boundary_correction, final_gather, photons, caustic_photons, spp";
+const SETTINGS: &str = "normal_exclusion, k, radius, filter, gather, boundary_correction, final_gather, photons, caustic_photons, spp, sampler";
 
 impl Demo {
     /// Reads a demo file.

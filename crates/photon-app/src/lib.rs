@@ -12,6 +12,7 @@ mod browser;
 pub mod charts;
 pub mod demo;
 pub mod persist;
+pub mod samplers;
 pub mod stepper;
 pub mod view3d;
 pub mod worker;

@@ -50,6 +50,7 @@ impl Saved {
             put("sppm_alpha", st.sppm_alpha.to_string());
             put("auto_radius", st.auto_radius.to_string());
             put("seed", st.seed.to_string());
+            put("sampler", st.sampler.name().to_string());
             put("spp", s.spp.to_string());
         }
         put("component", f.component.name().to_string());
@@ -152,6 +153,13 @@ impl Saved {
             }
             if let Some(v) = self.get("seed") {
                 st.seed = v;
+            }
+            if let Some(k) = self
+                .values
+                .get("sampler")
+                .and_then(|v| photon_core::sampler::SamplerKind::parse(v))
+            {
+                st.sampler = k;
             }
             if let Some(v) = self.get::<u32>("spp") {
                 scene.spp = v.clamp(1, 4096);

@@ -5,7 +5,7 @@ use photon_core::image::Image;
 use photon_core::observe::NoObserver;
 use photon_core::photon::PhotonMaps;
 use photon_core::render::budget::{MemoryEstimate, MemoryLimit};
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass_seeded, photon_pass};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass_samples, photon_pass};
 use photon_core::scene::{Component, Scene};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -305,14 +305,15 @@ fn render(
         if cancel.load(Ordering::Relaxed) {
             break;
         }
-        // Each pass is an independent one-sample image with its own eye-ray seed; the photon
-        // maps were traced with the scene's seed and stay the same.
-        let seed = base_seed.wrapping_add(1 + pass as u64);
-        let img = eye_pass_seeded(
+        // Each pass is one sample per pixel over the same photon maps: sample `pass` of every
+        // pixel's sequence (the independent sampler's pixel streams start from seed + 1 + pass,
+        // apart from the photon pass's).
+        let img = eye_pass_samples(
             &world,
             &maps,
             &opts,
-            seed,
+            base_seed.wrapping_add(1),
+            pass,
             &NoObserver,
             &NoProgress,
             &mut stats,

@@ -699,3 +699,43 @@ fn the_charts_count_the_maps_and_every_estimate() {
     h.run();
     h.get_by_label_contains(&format!("{}:2:", csv.display()));
 }
+
+/// The parameter panel's sampler menu re-traces the photons with the chosen sampler, and the
+/// sampler window draws each sampler's first photons on the light side by side, with the
+/// low-discrepancy ones measurably more even.
+#[test]
+fn the_sampler_menu_and_the_sampler_patterns_window() {
+    let mut h = harness();
+    wait(&mut h);
+    let before = h
+        .state()
+        .prepared()
+        .unwrap()
+        .1
+        .global
+        .as_ref()
+        .unwrap()
+        .emitted;
+    h.get_by_label("sampler").click();
+    h.run();
+    h.get_by_label("sobol").click();
+    wait(&mut h);
+    let (world, maps) = h.state().prepared().unwrap();
+    assert_eq!(
+        world.scene.settings.sampler,
+        photon_core::sampler::SamplerKind::Sobol
+    );
+    assert!(!h.state().reused_maps(), "a new sampler needs new photons");
+    assert_ne!(maps.global.as_ref().unwrap().emitted, before);
+    h.get_by_label("Sampler patterns…").click();
+    h.run();
+    let p = &h.state().samplers().patterns;
+    assert_eq!(p.len(), 3);
+    let d: Vec<f64> = p.iter().map(|p| p.discrepancy.unwrap()).collect();
+    assert!(d[1] < d[0] / 2.0 && d[2] < d[0] / 2.0, "{d:?}");
+    assert_eq!(
+        h.query_all_by_label_contains("star discrepancy 0.").count(),
+        3
+    );
+    snapshot(&mut h, "sampler_patterns");
+}

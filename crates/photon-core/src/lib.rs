@@ -40,6 +40,7 @@ pub mod observe;
 pub mod photon;
 pub mod reference;
 pub mod render;
+pub mod sampler;
 pub mod scene;
 pub mod world;
 

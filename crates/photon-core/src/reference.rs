@@ -13,7 +13,8 @@ use crate::geometry::{Ray, shadow_ray_from};
 use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng};
 use crate::medium::{FreeFlight, Medium};
-use crate::render::{Progress, RenderOptions, RenderStats, render_image};
+use crate::render::{PixelSamples, Progress, RenderOptions, RenderStats, render_image};
+use crate::sampler::SamplerKind;
 use crate::scene::PhotonSettings;
 use crate::world::World;
 use glam::Vec3;
@@ -115,8 +116,7 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
         if !bsdf.is_specular() {
             // Next-event estimation: one sample per light.
             for light in &world.lights.sources {
-                let u = [rng.next_f32(), rng.next_f32(), rng.next_f32()];
-                let Some(ds) = light.sample_direct(hit.p, u) else {
+                let Some(ds) = light.sample_direct(hit.p, rng.next_2d()) else {
                     continue;
                 };
                 let wi = frame.to_local(ds.wi);
@@ -187,8 +187,7 @@ pub(crate) fn scatter_nee(
 ) -> Rgb {
     let mut l = Rgb::ZERO;
     for light in &world.lights.sources {
-        let u = [rng.next_f32(), rng.next_f32(), rng.next_f32()];
-        let Some(ds) = light.sample_direct(p, u) else {
+        let Some(ds) = light.sample_direct(p, rng.next_2d()) else {
             continue;
         };
         // Light arrives travelling along −wi and leaves toward where `travel` came from.
@@ -215,7 +214,8 @@ pub(crate) fn scatter_nee(
 }
 
 /// Renders the reference image: `opts.spp` path-traced samples per pixel with eye seed `seed`,
-/// through the same image loop, film filter and NaN guard as the photon mapper.
+/// through the same image loop, film filter and NaN guard as the photon mapper. Always with
+/// independent numbers (a reference's many bounces would outrun any sequence's dimensions).
 pub fn path_trace(
     world: &World,
     opts: &RenderOptions,
@@ -223,13 +223,18 @@ pub fn path_trace(
     progress: &dyn Progress,
     stats: &mut RenderStats,
 ) -> Image {
+    let pixels = PixelSamples {
+        seed,
+        kind: SamplerKind::Independent,
+        first: 0,
+    };
     render_image(
         world,
         opts,
-        seed,
+        &pixels,
         progress,
         stats,
         || (),
-        |ray, rng, _| path_radiance(world, ray, rng),
+        |ray, sampler, _| path_radiance(world, ray, sampler.rng()),
     )
 }

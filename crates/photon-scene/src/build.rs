@@ -8,6 +8,7 @@ use glam::{DMat4, DVec3, Mat4, Vec3};
 use photon_core::bsdf::{Bsdf, BsdfKind};
 use photon_core::medium::Medium;
 use photon_core::render::budget::{MemoryEstimate, MemoryLimit, Overrun};
+use photon_core::sampler::SamplerKind;
 use photon_core::scene::{
     Camera, Film, FilterKind, FovAxis, GatherShape, Light, PhotonSettings, PixelFilter, Scene,
 };
@@ -457,13 +458,14 @@ pub fn build_scene(
             }
         }
     }
-    let Some((camera, film, spp)) = sensor else {
+    let Some((camera, film, spp, sampler)) = sensor else {
         return Err(src.error(
             root.pos,
             ErrorKind::Structure,
             "the scene has no <sensor type=\"perspective\">",
         ));
     };
+    settings.sampler = sampler;
     check_budget(src, &root, &settings, &film, opts)?;
     Ok(Scene {
         name: String::new(),
@@ -777,6 +779,8 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
                 max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?),
                 rr_depth: p.int_in("rr_depth", d.rr_depth as i64, 0, 100_000)? as u32,
                 seed: p.int_in("seed", 0, 0, i64::MAX)? as u64,
+                // The sensor's <sampler> sets it (see `build_sensor`).
+                sampler: d.sampler,
             };
             p.finish()?;
             Ok(s)
@@ -801,7 +805,7 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
     }
 }
 
-fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadError> {
+fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32, SamplerKind), LoadError> {
     ctx.check_attrs(n, &["type", "id", "name"])?;
     let ty = ctx.type_of(n, "perspective")?;
     if ty != "perspective" {
@@ -817,6 +821,7 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadErro
         filter: PixelFilter::Gaussian { stddev: 0.5 },
     };
     let mut spp = 4u32;
+    let mut sampler = SamplerKind::Independent;
     let mut seen_film = false;
     let mut seen_sampler = false;
     for c in &n.children {
@@ -835,12 +840,13 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadErro
                 seen_sampler = true;
                 ctx.check_attrs(c, &["type", "id", "name"])?;
                 let ty = ctx.type_of(c, "independent")?;
-                if ty != "independent" && ty != "stratified" {
+                let Some(kind) = SamplerKind::parse(ty) else {
                     return Err(ctx.err(
                         c.attr("type").map_or(c.pos, |a| a.pos), ErrorKind::UnknownPlugin,
-                        format!("unknown sampler type '{ty}'; accepted: independent, stratified"),
+                        format!("unknown sampler type '{ty}'; accepted: {}", SamplerKind::NAMES),
                     ));
-                }
+                };
+                sampler = kind;
                 ctx.only_properties(c, "<sampler>")?;
                 let p = Props::new(
                     ctx.src,
@@ -919,6 +925,7 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32), LoadErro
         },
         film,
         spp,
+        sampler,
     ))
 }
 

@@ -135,11 +135,9 @@ impl LightSource {
     }
 
     // ANCHOR: light_emit
-    /// A photon leaving this light from five uniform numbers.
-    pub fn emit(&self, u: [f32; 5]) -> Emission {
-        let u1 = Vec2::new(u[1], u[2]);
-        let u2 = Vec2::new(u[3], u[4]);
-        if let Some((origin, n, area, radiance)) = self.sample_area_point(u[0], u1) {
+    /// A photon leaving this light from two uniform pairs: where (`u1`) and which way (`u2`).
+    pub fn emit(&self, u1: Vec2, u2: Vec2) -> Emission {
+        if let Some((origin, n, area, radiance)) = self.sample_area_point(u1) {
             let dir = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u2));
             return Emission {
                 origin,
@@ -180,9 +178,8 @@ impl LightSource {
 
     // ANCHOR_END: light_emit
 
-    /// A direction from `p` toward this light from three uniform numbers, for a shadow ray.
-    pub fn sample_direct(&self, p: Vec3, u: [f32; 3]) -> Option<DirectSample> {
-        let u1 = Vec2::new(u[1], u[2]);
+    /// A direction from `p` toward this light from a uniform pair, for a shadow ray.
+    pub fn sample_direct(&self, p: Vec3, u1: Vec2) -> Option<DirectSample> {
         let area_sample = |y: Vec3, n: Vec3, radiance: Rgb, area: f32| {
             let d = y - p;
             let dist2 = d.length_squared();
@@ -203,7 +200,7 @@ impl LightSource {
                 light_normal: n,
             })
         };
-        if let Some((y, n, area, radiance)) = self.sample_area_point(u[0], u1) {
+        if let Some((y, n, area, radiance)) = self.sample_area_point(u1) {
             return area_sample(y, n, radiance, area);
         }
         match self {
@@ -251,7 +248,10 @@ impl LightSource {
 
     /// For area lights: a point uniform by area with its front normal, the total area and the
     /// radiance; `None` for point and spot lights. Photon emission and shadow rays share it.
-    fn sample_area_point(&self, u0: f32, u: Vec2) -> Option<(Vec3, Vec3, f32, Rgb)> {
+    /// A mesh's triangle is chosen by `u.x` (by area), which is then stretched back over
+    /// [0, 1): one pair places the point, so a stratified pair stays stratified over the
+    /// whole light (a separate number for the triangle would split the pattern at random).
+    fn sample_area_point(&self, u: Vec2) -> Option<(Vec3, Vec3, f32, Rgb)> {
         match self {
             Self::AreaMesh {
                 radiance,
@@ -260,8 +260,9 @@ impl LightSource {
                 area,
                 ..
             } => {
-                let [p0, e1, e2, n] = tris[pick_cdf(cdf, u0)];
-                let (b1, b2) = sample_uniform_triangle(u);
+                let (i, x) = pick_cdf_reuse(cdf, u.x);
+                let [p0, e1, e2, n] = tris[i];
+                let (b1, b2) = sample_uniform_triangle(Vec2::new(x, u.y));
                 Some((p0 + e1 * b1 + e2 * b2, n, *area, *radiance))
             }
             Self::AreaSphere {
@@ -285,9 +286,9 @@ impl LightSource {
     }
 
     /// A point on an area light uniform by area, with its normal, the light's area and
-    /// radiance, from three uniform numbers (`None` for point and spot lights).
-    pub fn sample_point(&self, u0: f32, u: Vec2) -> Option<(Vec3, Vec3, f32, Rgb)> {
-        self.sample_area_point(u0, u)
+    /// radiance, from a uniform pair (`None` for point and spot lights).
+    pub fn sample_point(&self, u: Vec2) -> Option<(Vec3, Vec3, f32, Rgb)> {
+        self.sample_area_point(u)
     }
 
     /// Where a point or spot light sits (`None` for area lights).
@@ -336,6 +337,21 @@ impl LightSource {
     pub fn is_delta(&self) -> bool {
         matches!(self, Self::Point { .. } | Self::Spot { .. })
     }
+}
+
+/// [`pick_cdf`], and `u` stretched over [0, 1) within the picked entry's share: uniform again,
+/// and independent of the pick, so the same number can place the sample within the entry.
+fn pick_cdf_reuse(cdf: &[f32], u: f32) -> (usize, f32) {
+    let i = pick_cdf(cdf, u);
+    let total = *cdf.last().unwrap_or(&0.0);
+    let lo = if i == 0 { 0.0 } else { cdf[i - 1] };
+    let width = cdf.get(i).copied().unwrap_or(total) - lo;
+    let x = if width > 0.0 {
+        (u * total - lo) / width
+    } else {
+        0.5
+    };
+    (i, x.clamp(0.0, 1.0 - f32::EPSILON / 2.0))
 }
 
 fn pick_cdf(cdf: &[f32], u: f32) -> usize {

@@ -11,6 +11,7 @@ pub mod sequence;
 
 pub use frame::Frame;
 pub use rng::Rng;
+pub(crate) use rng::hash;
 pub use sampling::*;
 
 /// Linear RGB radiance, power or reflectance.

@@ -2,11 +2,12 @@
 
 use crate::geometry::offset_ray_origin;
 use crate::math::{
-    Frame, Rgb, Rng, angle_between, sample_uniform_cone, sample_uniform_sphere, uniform_cone_pdf,
+    Frame, Rgb, angle_between, sample_uniform_cone, sample_uniform_sphere, uniform_cone_pdf,
     uniform_sphere_pdf,
 };
+use crate::sampler::{Sampler, dims};
 use crate::world::World;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// A photon at the moment it leaves its light.
 #[derive(Clone, Copy, Debug)]
@@ -21,21 +22,17 @@ pub struct EmittedPhoton {
     pub power: Rgb,
 }
 
-/// Emits one photon: picks a light by power, then a point and a direction on it.
+/// Emits one photon: picks a light by power, then a point and a direction on it (each from its
+/// own dimension of the sampler, [`dims`]).
 // ANCHOR: emit
-pub fn emit(world: &World, rng: &mut Rng) -> Option<EmittedPhoton> {
+pub fn emit(world: &World, sampler: &mut Sampler) -> Option<EmittedPhoton> {
     if world.lights.total_luminance() <= 0.0 {
         return None;
     }
-    let (light, p_light) = world.lights.pick(rng.next_f32());
-    let u = [
-        rng.next_f32(),
-        rng.next_f32(),
-        rng.next_f32(),
-        rng.next_f32(),
-        rng.next_f32(),
-    ];
-    let e = world.lights.sources[light].emit(u);
+    let (light, p_light) = world.lights.pick(sampler.get_1d(dims::LIGHT_PICK));
+    let point = sampler.get_2d(dims::LIGHT_POINT);
+    let direction = sampler.get_2d(dims::LIGHT_DIRECTION);
+    let e = world.lights.sources[light].emit(point, direction);
     let power = e.power / p_light;
     if !power.is_finite() || power.max_element() <= 0.0 {
         return None;
@@ -63,20 +60,20 @@ pub fn emit(world: &World, rng: &mut Rng) -> Option<EmittedPhoton> {
 /// caustic map stores. Photons aimed behind an area light carry nothing and are not emitted
 /// (they still count as emitted, as with any photon that stores nothing).
 // ANCHOR: aim_caustics
-pub fn emit_toward_specular(world: &World, rng: &mut Rng) -> Option<EmittedPhoton> {
+pub fn emit_toward_specular(world: &World, sampler: &mut Sampler) -> Option<EmittedPhoton> {
     let targets = &world.specular_bounds;
     if targets.is_empty() {
-        return emit(world, rng);
+        return emit(world, sampler);
     }
     if world.lights.total_luminance() <= 0.0 {
         return None;
     }
-    let (light, p_light) = world.lights.pick(rng.next_f32());
+    let (light, p_light) = world.lights.pick(sampler.get_1d(dims::LIGHT_PICK));
     let src = &world.lights.sources[light];
-    let (u0, u1) = (rng.next_f32(), rng.next_2d());
-    let pick = rng.next_f32();
-    let u2 = rng.next_2d();
-    let point = src.sample_point(u0, u1);
+    let u1 = sampler.get_2d(dims::LIGHT_POINT);
+    let pick = sampler.get_1d(dims::AIM_TARGET);
+    let u2 = sampler.get_2d(dims::LIGHT_DIRECTION);
+    let point = src.sample_point(u1);
     let origin = match point {
         Some((y, _, _, _)) => y,
         None => src.position().unwrap_or(Vec3::ZERO),
@@ -145,4 +142,106 @@ fn toward_pdf(from: Vec3, (center, radius): (Vec3, f32), dir: Vec3) -> f32 {
     } else {
         0.0
     }
+}
+
+/// Where a map's first photons leave one light, for the debugger's side-by-side view of the
+/// samplers: positions in the light's own unit square and directions on the unit disc.
+#[derive(Clone, Debug, Default)]
+pub struct EmissionPattern {
+    /// Each photon's start in the light's unit square: a mesh light's bounding rectangle in
+    /// its plane (two edges of its first triangle set the axes), a sphere's (φ / 2π,
+    /// (1 + cos θ) / 2) — both uniform for photons uniform by area. Empty for point and spot
+    /// lights, which emit from one point.
+    pub positions: Vec<Vec2>,
+    /// Each photon's direction projected onto the plane of the light's normal (a spot's axis;
+    /// a point light's z axis, upper half): the unit disc, which cosine-distributed directions
+    /// cover uniformly (Nusselt's analogue).
+    pub directions: Vec<Vec2>,
+    /// How many paths it took (other lights' photons are skipped).
+    pub paths: u64,
+}
+
+/// The first `n` photons the global map's paths send from light `light` with sampler `kind`
+/// and seed `seed` — exactly the photons the photon pass emits first (same paths, same
+/// numbers), projected for drawing ([`EmissionPattern`]).
+pub fn emission_pattern(
+    world: &World,
+    light: usize,
+    kind: crate::sampler::SamplerKind,
+    seed: u64,
+    n: usize,
+) -> EmissionPattern {
+    use crate::light::LightSource;
+    use crate::math::Rng;
+    let mut out = EmissionPattern::default();
+    let Some(src) = world.lights.sources.get(light) else {
+        return out;
+    };
+    let domain = super::map::MapKind::Global.domain();
+    let pass = crate::sampler::PassSampler::new(kind, seed, domain);
+    // The light's frame: its plane's axes and its normal.
+    let (origin, axes, normal) = match src {
+        LightSource::AreaMesh { tris, .. } => {
+            let [p0, e1, _, n] = tris[0];
+            let x = e1.normalize_or_zero();
+            (p0, [x, n.cross(x)], n)
+        }
+        LightSource::AreaSphere { center, .. } => (*center, [Vec3::X, Vec3::Y], Vec3::Z),
+        LightSource::Point { position, .. } => (*position, [Vec3::X, Vec3::Y], Vec3::Z),
+        LightSource::Spot {
+            position, frame, ..
+        } => (*position, [frame.s, frame.t], frame.n),
+    };
+    let mut starts = Vec::new();
+    let max_paths = (n as u64).saturating_mul(1000).max(1000);
+    while out.directions.len() < n && out.paths < max_paths {
+        let path = out.paths;
+        out.paths += 1;
+        let mut sampler = pass.path(path, Rng::stream(seed, domain, path));
+        let Some(e) = emit(world, &mut sampler) else {
+            continue;
+        };
+        if e.light != light {
+            continue;
+        }
+        let (x, y) = (axes[0], axes[1]);
+        let local = Vec3::new(e.dir.dot(x), e.dir.dot(y), e.dir.dot(normal));
+        if matches!(src, LightSource::Point { .. }) && local.z < 0.0 {
+            // A point light's lower half would land on the same disc: drawn only the upper.
+            starts.push(None);
+            continue;
+        }
+        out.directions.push(Vec2::new(local.x, local.y));
+        starts.push(Some(e.origin));
+    }
+    let starts: Vec<Vec3> = starts.into_iter().flatten().collect();
+    match src {
+        LightSource::AreaMesh { tris, .. } => {
+            let plane = |p: Vec3| Vec2::new((p - origin).dot(axes[0]), (p - origin).dot(axes[1]));
+            let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+            for &[p0, e1, e2, _] in tris {
+                for v in [p0, p0 + e1, p0 + e2] {
+                    lo = lo.min(plane(v));
+                    hi = hi.max(plane(v));
+                }
+            }
+            let size = (hi - lo).max(Vec2::splat(1e-12));
+            out.positions = starts
+                .iter()
+                .map(|&p| ((plane(p) - lo) / size).clamp(Vec2::ZERO, Vec2::ONE))
+                .collect();
+        }
+        LightSource::AreaSphere { .. } => {
+            out.positions = starts
+                .iter()
+                .map(|&p| {
+                    let d = (p - origin).normalize_or_zero();
+                    let phi = d.y.atan2(d.x).rem_euclid(std::f32::consts::TAU);
+                    Vec2::new(phi / std::f32::consts::TAU, (1.0 + d.z) / 2.0)
+                })
+                .collect();
+        }
+        LightSource::Point { .. } | LightSource::Spot { .. } => {}
+    }
+    out
 }

@@ -5,6 +5,7 @@ use super::trace::{trace, trace_with};
 use crate::kdtree::KdTree;
 use crate::math::Rng;
 use crate::observe::Observer;
+use crate::sampler::PassSampler;
 use crate::scene::PhotonSettings;
 use crate::world::World;
 use rayon::prelude::*;
@@ -26,7 +27,7 @@ pub enum MapKind {
 
 impl MapKind {
     /// The random-stream domain of this map's photon paths.
-    fn domain(self) -> u64 {
+    pub(crate) fn domain(self) -> u64 {
         match self {
             MapKind::Global | MapKind::Volume => 1,
             MapKind::Caustic | MapKind::VolumeCaustic => 2,
@@ -174,8 +175,8 @@ struct Batch {
 
 /// Traces photon paths for `kind` until `target` photons are stored, and balances them.
 ///
-/// Paths are numbered; path `i` always uses random stream `(seed, map, i)` and batches are
-/// concatenated in path order, so the map is the same for any number of threads. Tracing stops at
+/// Paths are numbered; path `i` always uses random stream `(seed, map, i)` and point `i` of the
+/// settings' sampler ([`crate::sampler`]), and batches are concatenated in path order, so the map is the same for any number of threads. Tracing stops at
 /// the path whose photons reach the target; the emitted count is that path's number + 1.
 pub fn build_map<O: Observer>(
     world: &World,
@@ -199,16 +200,19 @@ pub fn build_maps_of_pass<O: Observer>(
     obs: &O,
     progress: &(dyn Fn(usize) + Sync),
 ) -> (PhotonMap, Option<PhotonMap>) {
-    build_maps_of_pass_with::<O, true>(world, kind, target, settings, obs, progress)
+    build_maps_of_pass_with::<O, true>(world, kind, target, settings, 0, obs, progress)
 }
 
 /// [`build_maps_of_pass`] with the media code compiled in or out (see
-/// [`super::trace::trace_with`]).
+/// [`super::trace::trace_with`]), its paths numbered from `first_path` (SPPM's later passes
+/// continue the sampler's sequence where the earlier ones stopped).
+#[allow(clippy::too_many_arguments)]
 fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
     world: &World,
     kind: MapKind,
     target: usize,
     settings: &PhotonSettings,
+    first_path: u64,
     obs: &O,
     progress: &(dyn Fn(usize) + Sync),
 ) -> (PhotonMap, Option<PhotonMap>) {
@@ -220,6 +224,7 @@ fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
     let mut stored = 0usize;
     let mut next_batch = 0u64;
     let mut capped = false;
+    let pass = PassSampler::new(settings.sampler, settings.seed, kind.domain());
     while stored < target {
         if next_batch * BATCH >= max_paths {
             capped = true;
@@ -231,13 +236,15 @@ fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
                 let (mut photons, mut volume) = (Vec::new(), Vec::new());
                 let mut cumulative = Vec::with_capacity(BATCH as usize);
                 for path in b * BATCH..(b + 1) * BATCH {
-                    let mut rng = Rng::stream(settings.seed, kind.domain(), path);
+                    let path = first_path + path;
+                    let rng = Rng::stream(settings.seed, kind.domain(), path);
+                    let mut sampler = pass.path(path, rng);
                     trace_with::<O, MEDIA>(
                         world,
                         kind,
                         settings,
                         path,
-                        &mut rng,
+                        &mut sampler,
                         obs,
                         &mut photons,
                         &mut volume,
@@ -341,20 +348,38 @@ pub fn retrace_path<O: Observer>(
     path: u64,
     obs: &O,
 ) -> Vec<Photon> {
-    let mut rng = Rng::stream(settings.seed, kind.domain(), path);
-    let (mut out, mut volume) = (Vec::new(), Vec::new());
-    trace(
-        world,
-        kind,
-        settings,
-        path,
-        &mut rng,
-        obs,
-        &mut out,
-        &mut volume,
-    );
-    out.extend(volume);
-    out
+    retrace_paths(world, kind, settings, path..path + 1, obs)
+        .pop()
+        .unwrap_or_default()
+}
+
+/// [`retrace_path`] for every path of `paths`, setting the sampler up once.
+pub fn retrace_paths<O: Observer>(
+    world: &World,
+    kind: MapKind,
+    settings: &PhotonSettings,
+    paths: std::ops::Range<u64>,
+    obs: &O,
+) -> Vec<Vec<Photon>> {
+    let pass = PassSampler::new(settings.sampler, settings.seed, kind.domain());
+    paths
+        .map(|path| {
+            let mut sampler = pass.path(path, Rng::stream(settings.seed, kind.domain(), path));
+            let (mut out, mut volume) = (Vec::new(), Vec::new());
+            trace(
+                world,
+                kind,
+                settings,
+                path,
+                &mut sampler,
+                obs,
+                &mut out,
+                &mut volume,
+            );
+            out.extend(volume);
+            out
+        })
+        .collect()
 }
 
 /// Builds the maps the scene needs: the global map if any surface is diffuse, the caustic map if
@@ -365,7 +390,19 @@ pub fn build_photon_maps<O: Observer>(
     obs: &O,
     progress: &(dyn Fn(MapKind, usize) + Sync),
 ) -> PhotonMaps {
-    build_photon_maps_with::<O, true>(world, settings, obs, progress)
+    build_photon_maps_with::<O, true>(world, settings, 0, obs, progress)
+}
+
+/// [`build_photon_maps`] with the paths numbered from `first_path`: SPPM's passes continue one
+/// low-discrepancy sequence instead of restarting it.
+pub fn build_photon_maps_from<O: Observer>(
+    world: &World,
+    settings: &PhotonSettings,
+    first_path: u64,
+    obs: &O,
+    progress: &(dyn Fn(MapKind, usize) + Sync),
+) -> PhotonMaps {
+    build_photon_maps_with::<O, true>(world, settings, first_path, obs, progress)
 }
 
 /// [`build_photon_maps`] with the media code compiled in or out (see
@@ -373,6 +410,7 @@ pub fn build_photon_maps<O: Observer>(
 pub(crate) fn build_photon_maps_with<O: Observer, const MEDIA: bool>(
     world: &World,
     settings: &PhotonSettings,
+    first_path: u64,
     obs: &O,
     progress: &(dyn Fn(MapKind, usize) + Sync),
 ) -> PhotonMaps {
@@ -386,6 +424,7 @@ pub(crate) fn build_photon_maps_with<O: Observer, const MEDIA: bool>(
             MapKind::Global,
             settings.global_photons,
             settings,
+            first_path,
             obs,
             &|n| progress(MapKind::Global, n),
         );
@@ -398,6 +437,7 @@ pub(crate) fn build_photon_maps_with<O: Observer, const MEDIA: bool>(
             MapKind::Caustic,
             settings.caustic_photons,
             settings,
+            first_path,
             obs,
             &|n| progress(MapKind::Caustic, n),
         );

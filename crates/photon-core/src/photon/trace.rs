@@ -11,9 +11,10 @@ use super::map::MapKind;
 use super::record::{PathKind, Photon};
 use crate::bsdf::{BsdfKind, BsdfSample, Mode, fresnel_dielectric};
 use crate::geometry::Ray;
-use crate::math::{Frame, Rng, sample_cosine_hemisphere};
+use crate::math::{Frame, sample_cosine_hemisphere};
 use crate::medium::FreeFlight;
 use crate::observe::{BounceEvent, Decision, Observer};
+use crate::sampler::{Sampler, dims};
 use crate::scene::PhotonSettings;
 use crate::world::World;
 
@@ -33,12 +34,12 @@ pub fn trace<O: Observer>(
     map: MapKind,
     settings: &PhotonSettings,
     path: u64,
-    rng: &mut Rng,
+    sampler: &mut Sampler,
     obs: &O,
     out: &mut Vec<Photon>,
     out_volume: &mut Vec<Photon>,
 ) {
-    trace_with::<O, true>(world, map, settings, path, rng, obs, out, out_volume);
+    trace_with::<O, true>(world, map, settings, path, sampler, obs, out, out_volume);
 }
 
 /// [`trace`] with the media code compiled in (`MEDIA = true`) or out (`false`: every medium is
@@ -50,15 +51,15 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
     map: MapKind,
     settings: &PhotonSettings,
     path: u64,
-    rng: &mut Rng,
+    sampler: &mut Sampler,
     obs: &O,
     out: &mut Vec<Photon>,
     out_volume: &mut Vec<Photon>,
 ) {
     let start = if map == MapKind::Caustic && settings.aim_caustics {
-        emit_toward_specular(world, rng)
+        emit_toward_specular(world, sampler)
     } else {
-        emit(world, rng)
+        emit(world, sampler)
     };
     let Some(start) = start else {
         return;
@@ -71,12 +72,17 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
     let depth_limit = settings.depth_limit();
     let mut bounce = 0;
     let mut crossings = 0;
+    // Every stretch of flight reads its own block of the sampler's dimensions.
+    let mut segments = 0;
     loop {
+        let seg = dims::segment(segments);
+        segments += 1;
         let found = world.geometry.intersect(&ray);
         if let Some(m) = if MEDIA { world.medium(medium) } else { None } {
             let t_hit = found.map_or(f32::INFINITY, |h| h.t);
             // ANCHOR: free_flight
-            match m.sample_distance(t_hit, rng.next_f32(), rng.next_f32()) {
+            let flight = sampler.get_2d(seg + dims::FREE_FLIGHT);
+            match m.sample_distance(t_hit, flight.x, flight.y) {
                 FreeFlight::Scatter { t, weight } => {
                     power *= weight;
                     let p = ray.origin + ray.dir * t;
@@ -91,7 +97,7 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
                     }
                     // Russian roulette on the albedo, as at a diffuse surface.
                     let survive = m.albedo.element_sum() / 3.0;
-                    let u = rng.next_f32();
+                    let u = sampler.get_1d(seg + dims::CHOICE);
                     if u >= survive {
                         observe!(obs.bounce(path, p, BounceEvent::Absorb));
                         return;
@@ -99,7 +105,9 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
                     observe!(obs.bounce(path, p, BounceEvent::Scatter));
                     power *= m.albedo / survive;
                     only_specular = false;
-                    let dir = m.phase.sample(ray.dir, rng.next_2d());
+                    let dir = m
+                        .phase
+                        .sample(ray.dir, sampler.get_2d(seg + dims::DIRECTION));
                     ray = Ray::new(p, dir);
                     bounce += 1;
                     continue;
@@ -166,8 +174,8 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
             // Russian roulette on the albedo: survivors carry power · albedo / P(survive).
             let (kd, ks, _) = bsdf.phong_parts();
             let (pd, ps) = (kd.element_sum() / 3.0, ks.element_sum() / 3.0);
-            let u = rng.next_f32();
-            let uv = rng.next_2d();
+            let u = sampler.get_1d(seg + dims::CHOICE);
+            let uv = sampler.get_2d(seg + dims::DIRECTION);
             observe!(obs.decide(
                 path,
                 hit.p,
@@ -202,7 +210,8 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
                 (None, BounceEvent::Absorb)
             }
         } else {
-            let u = rng.next_2d();
+            // A glass surface's reflect-or-refract choice is the first of the two numbers.
+            let u = sampler.get_2d(seg + dims::DIRECTION);
             if let BsdfKind::Dielectric { eta } = bsdf.kind {
                 // The same reflectance the sampler compares `u.x` with.
                 observe!({

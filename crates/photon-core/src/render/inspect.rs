@@ -9,6 +9,7 @@ use crate::kdtree::NearestPhotons;
 use crate::math::{Frame, Rgb, Rng};
 use crate::observe::{CountingObserver, NoObserver};
 use crate::photon::{MapKind, PathKind, PhotonMap, PhotonMaps};
+use crate::sampler::Sampler;
 use crate::scene::{Component, FilterKind};
 use crate::world::World;
 use glam::Vec3;
@@ -175,7 +176,9 @@ pub fn inspect_pixel(
         settings: s,
         obs: &NoObserver,
     };
-    let mut rng = Rng::stream(s.seed, 4, py as u64 * width as u64 + px as u64);
+    // The inspector's own averages (64 shadow rays, 16 per march step) use independent numbers.
+    let mut sampler =
+        Sampler::independent(Rng::stream(s.seed, 4, py as u64 * width as u64 + px as u64));
     let mut medium = world.scene.camera.medium;
     let mut eye_tr = Rgb::ONE;
     for _ in 0..16 {
@@ -183,7 +186,7 @@ pub fn inspect_pixel(
         if let Some(m) = world.medium(medium) {
             let t_hit = found.map_or(f32::INFINITY, |h| h.t);
             let mut scratch = ShadeScratch::new(s.volume_lookup_size);
-            let steps = shader.march_steps(&ray, t_hit, m, medium, 16, &mut rng, &mut scratch);
+            let steps = shader.march_steps(&ray, t_hit, m, medium, 16, sampler.rng(), &mut scratch);
             let (length, _, step) = shader.march_layout(t_hit);
             let tr = m.transmittance(t_hit);
             report.media.push(MediumReport {
@@ -247,7 +250,8 @@ pub fn inspect_pixel(
         };
         let samples = 64;
         for _ in 0..samples {
-            report.direct += shader.direct(&hit, n, &frame, wo, medium, &mut rng) / samples as f32;
+            report.direct +=
+                shader.direct(&hit, n, &frame, wo, medium, 0, &mut sampler) / samples as f32;
         }
         let mut scratch = NearestPhotons::new(s.lookup_size);
         let mut estimate = |map: &PhotonMap, kind: Option<PathKind>, max_r: f32| {
@@ -355,12 +359,20 @@ pub fn pixel_components(
     ]
     .into_iter()
     .map(|c| {
-        let mut rng = Rng::stream(seed, 3, py as u64 * width as u64 + px as u64);
+        // The eye pass's own sampler for this pixel, so the numbers are the render's.
+        let pixels = super::PixelSamples {
+            seed,
+            kind: world.scene.settings.sampler,
+            first: 0,
+        };
+        let pass = pixels.pass();
+        let mut sampler = pixels.pixel(&pass, py as u64 * width as u64 + px as u64);
         scratch.hints = [0.0; 3];
         let mut sum = Rgb::ZERO;
         for s in 0..spp {
-            let (x, y) = super::sample_position(px, py, s, spp, &mut rng);
-            let l = shader.li(&camera.ray(x, y), 0, c, true, &mut rng, &mut scratch);
+            sampler.start_sample(s as u64);
+            let (x, y) = super::sample_position(px, py, s, spp, &mut sampler);
+            let l = shader.li(&camera.ray(x, y), 0, c, true, &mut sampler, &mut scratch);
             // The eye pass's guard: a NaN, infinite or negative sample counts as black.
             if l.is_finite() && l.min_element() >= 0.0 {
                 sum += l;

@@ -17,6 +17,7 @@ use crate::math::{Rgb, Rng};
 use crate::observe::Observer;
 use crate::photon::map::build_photon_maps_with;
 use crate::photon::{MapKind, PhotonMaps};
+use crate::sampler::{PassSampler, Sampler, SamplerKind, dims};
 use crate::scene::Component;
 use crate::world::World;
 use film::{TileFilm, resolve};
@@ -136,7 +137,7 @@ fn photon_pass_with<O: Observer, const MEDIA: bool>(
         };
     progress.begin("photons", total);
     let global_done = AtomicU64::new(0);
-    let maps = build_photon_maps_with::<O, MEDIA>(world, settings, obs, &|kind, n| {
+    let maps = build_photon_maps_with::<O, MEDIA>(world, settings, 0, obs, &|kind, n| {
         let base = if kind == MapKind::Caustic {
             global_done.load(Ordering::Relaxed)
         } else {
@@ -208,8 +209,7 @@ pub fn eye_pass<O: Observer>(
     )
 }
 
-/// [`eye_pass`] with the eye rays' seed given apart from the scene's (the app renders many
-/// independent passes over the same photon maps).
+/// [`eye_pass`] with the eye rays' seed given apart from the scene's.
 #[allow(clippy::too_many_arguments)]
 pub fn eye_pass_seeded<O: Observer>(
     world: &World,
@@ -220,7 +220,26 @@ pub fn eye_pass_seeded<O: Observer>(
     progress: &dyn Progress,
     stats: &mut RenderStats,
 ) -> Image {
-    eye_pass_with::<O, true>(world, maps, opts, seed, obs, progress, stats)
+    eye_pass_with::<O, true>(world, maps, opts, seed, 0, obs, progress, stats)
+}
+
+/// [`eye_pass_seeded`] rendering samples `first_sample .. first_sample + opts.spp` of every
+/// pixel: the app renders one sample per pixel at a time over the same photon maps, and with a
+/// low-discrepancy sampler those passes are successive points of each pixel's sequence (so
+/// their mean is the image one render of all the samples would give). The independent
+/// sampler's pixel streams start from `seed + first_sample`.
+#[allow(clippy::too_many_arguments)]
+pub fn eye_pass_samples<O: Observer>(
+    world: &World,
+    maps: &PhotonMaps,
+    opts: &RenderOptions,
+    seed: u64,
+    first_sample: u32,
+    obs: &O,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+) -> Image {
+    eye_pass_with::<O, true>(world, maps, opts, seed, first_sample, obs, progress, stats)
 }
 
 /// [`eye_pass_seeded`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]).
@@ -230,6 +249,7 @@ fn eye_pass_with<O: Observer, const MEDIA: bool>(
     maps: &PhotonMaps,
     opts: &RenderOptions,
     seed: u64,
+    first_sample: u32,
     obs: &O,
     progress: &dyn Progress,
     stats: &mut RenderStats,
@@ -252,31 +272,63 @@ fn eye_pass_with<O: Observer, const MEDIA: bool>(
         obs,
         irradiance: cache.as_ref(),
     };
+    let pixels = PixelSamples {
+        seed,
+        kind: settings.sampler,
+        first: first_sample,
+    };
     render_image(
         world,
         opts,
-        seed,
+        &pixels,
         progress,
         stats,
         || ShadeScratch::new(settings.lookup_size),
-        |ray, rng, scratch| shader.li(ray, 0, opts.component, true, rng, scratch),
+        |ray, sampler, scratch| shader.li(ray, 0, opts.component, true, sampler, scratch),
     )
 }
 
+/// Which samples of which sampler an image loop takes in every pixel.
+pub(crate) struct PixelSamples {
+    /// The seed of the pixels' streams and scrambling.
+    pub seed: u64,
+    /// The sampler.
+    pub kind: SamplerKind,
+    /// The first sample's number (the samples are `first .. first + spp`).
+    pub first: u32,
+}
+
+/// The eye pass's domain of random streams.
+const EYE_DOMAIN: u64 = 3;
+
+impl PixelSamples {
+    /// The sampler set up for the pass.
+    pub fn pass(&self) -> PassSampler {
+        PassSampler::new(self.kind, self.seed, EYE_DOMAIN)
+    }
+
+    /// Pixel `pixel`'s sampler: its independent stream is `(seed + first, 3, pixel)`.
+    pub fn pixel<'a>(&self, pass: &'a PassSampler, pixel: u64) -> Sampler<'a> {
+        let rng = Rng::stream(self.seed.wrapping_add(self.first as u64), EYE_DOMAIN, pixel);
+        pass.pixel(pixel, rng)
+    }
+}
+
 /// The image loop every integrator shares: tiles in parallel, `opts.spp` samples per pixel
-/// (each pixel its own random stream `(seed, 3, pixel)`, stratified when spp is a square), the
+/// (each pixel its own sampler, [`PixelSamples::pixel`]), the
 /// film's pixel filter, the NaN/Inf guard (counted in `stats.nan_count`), tiles merged in a
 /// fixed order — so a seed gives the same image for any number of threads. `scratch` makes each
 /// tile's working memory, `li` the radiance along one camera ray.
 pub(crate) fn render_image<S>(
     world: &World,
     opts: &RenderOptions,
-    seed: u64,
+    pixels: &PixelSamples,
     progress: &dyn Progress,
     stats: &mut RenderStats,
     scratch: impl Fn() -> S + Sync,
-    li: impl Fn(&crate::geometry::Ray, &mut Rng, &mut S) -> Rgb + Sync,
+    li: impl Fn(&crate::geometry::Ray, &mut Sampler, &mut S) -> Rgb + Sync,
 ) -> Image {
+    let pass = pixels.pass();
     let t0 = Instant::now();
     let (w, h) = (opts.width, opts.height);
     let camera = CameraRays::new(&world.scene.camera, w, h);
@@ -297,10 +349,11 @@ pub(crate) fn render_image<S>(
             let mut bad = 0;
             for py in y0..y1 {
                 for px in x0..x1 {
-                    let mut rng = Rng::stream(seed, 3, py as u64 * w as u64 + px as u64);
+                    let mut sampler = pixels.pixel(&pass, py as u64 * w as u64 + px as u64);
                     for s in 0..spp {
-                        let (x, y) = sample_position(px, py, s, spp, &mut rng);
-                        let l = li(&camera.ray(x, y), &mut rng, &mut scratch);
+                        sampler.start_sample((pixels.first + s) as u64);
+                        let (x, y) = sample_position(px, py, s, spp, &mut sampler);
+                        let l = li(&camera.ray(x, y), &mut sampler, &mut scratch);
                         // Guard: a NaN or infinity never reaches the image; it is counted instead.
                         if l.is_finite() && l.min_element() >= 0.0 {
                             film.splat(px, py, x, y, l);
@@ -327,12 +380,21 @@ pub(crate) fn render_image<S>(
     resolve(&sum, &weight, w, h)
 }
 
-/// Where sample `s` of `spp` in pixel `(px, py)` lies, drawing its jitter from `rng` (the pixel's
-/// eye-pass stream): stratified on a √spp × √spp grid when spp is a square, jittered otherwise.
-pub(crate) fn sample_position(px: u32, py: u32, s: u32, spp: u32, rng: &mut Rng) -> (f32, f32) {
+/// Where sample `s` of `spp` in pixel `(px, py)` lies. The independent sampler's jitter is
+/// stratified on a √spp × √spp grid when spp is a square (jittered otherwise); a
+/// low-discrepancy sampler's samples are spread evenly already and are taken as they are.
+pub(crate) fn sample_position(
+    px: u32,
+    py: u32,
+    s: u32,
+    spp: u32,
+    sampler: &mut Sampler,
+) -> (f32, f32) {
     let strata = (spp as f64).sqrt() as u32;
-    let j = rng.next_2d();
-    let (ox, oy) = if strata * strata == spp {
+    let j = sampler.get_2d(dims::PIXEL);
+    let (ox, oy) = if sampler.kind() != SamplerKind::Independent {
+        (j.x, j.y)
+    } else if strata * strata == spp {
         (
             ((s % strata) as f32 + j.x) / strata as f32,
             ((s / strata) as f32 + j.y) / strata as f32,
@@ -386,6 +448,6 @@ pub mod media_free {
         stats: &mut RenderStats,
     ) -> Image {
         let seed = world.scene.settings.seed;
-        eye_pass_with::<O, false>(world, maps, opts, seed, obs, progress, stats)
+        eye_pass_with::<O, false>(world, maps, opts, seed, 0, obs, progress, stats)
     }
 }

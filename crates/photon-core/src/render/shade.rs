@@ -14,6 +14,7 @@ use crate::medium::Medium;
 use crate::observe::Observer;
 use crate::photon::{PathKind, PhotonMaps};
 use crate::reference::scatter_nee;
+use crate::sampler::{Sampler, dims};
 use crate::scene::{Component, PhotonSettings};
 use crate::world::World;
 use glam::Vec3;
@@ -93,11 +94,11 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         depth: u32,
         want: Component,
         count_emission: bool,
-        rng: &mut Rng,
+        sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let medium = self.world.scene.camera.medium;
-        self.li_in(ray, medium, depth, want, count_emission, rng, scratch)
+        self.li_in(ray, medium, depth, want, count_emission, sampler, scratch)
     }
 
     /// [`Shader::li`] for a ray travelling through `medium`: what the medium scatters toward
@@ -111,14 +112,14 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         depth: u32,
         want: Component,
         count_emission: bool,
-        rng: &mut Rng,
+        sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let found = self.world.geometry.intersect(ray);
         let (in_scattered, tr) = match self.medium(medium) {
             Some(m) => {
                 let t_hit = found.map_or(f32::INFINITY, |h| h.t);
-                self.march(ray, t_hit, m, medium, want, rng, scratch)
+                self.march(ray, t_hit, m, medium, want, sampler.rng(), scratch)
             }
             None => (Rgb::ZERO, Rgb::ONE),
         };
@@ -139,7 +140,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                     depth,
                     want,
                     count_emission,
-                    rng,
+                    sampler,
                     scratch,
                 );
         }
@@ -152,7 +153,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 depth,
                 want,
                 count_emission,
-                rng,
+                sampler,
                 scratch,
             )
     }
@@ -168,7 +169,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         depth: u32,
         want: Component,
         count_emission: bool,
-        rng: &mut Rng,
+        sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let hit = *hit;
@@ -192,12 +193,22 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             if depth + 1 >= self.settings.depth_limit() {
                 return emitted;
             }
-            return emitted + self.specular(ray, &hit, medium, depth, sub, rng, scratch);
+            return emitted + self.specular(ray, &hit, medium, depth, sub, sampler, scratch);
         }
         if want == Component::Specular || (!front && !bsdf.twosided) {
             return emitted;
         }
-        emitted + self.diffuse(ray, &hit, medium, depth, want, count_emission, rng, scratch)
+        emitted
+            + self.diffuse(
+                ray,
+                &hit,
+                medium,
+                depth,
+                want,
+                count_emission,
+                sampler,
+                scratch,
+            )
     }
 
     /// The in-scattered light from `map`'s photons of kind `kind` along `ray` up to `t_end`, at
@@ -402,11 +413,19 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         depth: u32,
         want: Component,
         count_emission: bool,
-        rng: &mut Rng,
+        sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let next = hit.spawn(wi);
-        self.li_in(&next, medium, depth + 1, want, count_emission, rng, scratch)
+        self.li_in(
+            &next,
+            medium,
+            depth + 1,
+            want,
+            count_emission,
+            sampler,
+            scratch,
+        )
     }
 
     /// The medium a ray leaving `hit` along `wi` travels in, given that the ray arriving along
@@ -433,7 +452,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         medium: Option<u32>,
         depth: u32,
         want: Component,
-        rng: &mut Rng,
+        sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let bsdf = self.world.bsdf(hit.shape);
@@ -453,18 +472,23 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                         depth,
                         want,
                         true,
-                        rng,
+                        sampler,
                         scratch,
                     );
                 }
             }
             return l;
         }
-        match bsdf.sample(wo, rng.next_2d(), Mode::Radiance) {
+        let block = dims::eye_depth(depth, self.lights());
+        match bsdf.sample(
+            wo,
+            sampler.get_2d(block + dims::specular(self.lights())),
+            Mode::Radiance,
+        ) {
             Some(s) => {
                 let wi = frame.to_world(s.wi);
                 let next = self.medium_after(hit, ray.dir, wi, medium);
-                s.weight * self.trace_next(hit, wi, next, depth, want, true, rng, scratch)
+                s.weight * self.trace_next(hit, wi, next, depth, want, true, sampler, scratch)
             }
             None => Rgb::ZERO,
         }
@@ -487,7 +511,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         depth: u32,
         want: Component,
         first: bool,
-        rng: &mut Rng,
+        sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let bsdf = self.world.bsdf(hit.shape);
@@ -503,7 +527,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         let wants = |c: Component| want == Component::All || want == c;
         let mut l = Rgb::ZERO;
         if wants(Component::Direct) {
-            l += self.direct(hit, n, &frame, wo, medium, rng);
+            l += self.direct(hit, n, &frame, wo, medium, depth, sampler);
         }
         let s = self.settings;
         let query = |kind, max_r: f32| GatherQuery {
@@ -547,7 +571,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             // Final gathering ignores media (its gather rays would need marching too); the
             // renderer refuses the combination (`unsupported`), so this only guards.
             if s.final_gather > 0 && first && depth + 1 < s.depth_limit() && !self.world.has_media {
-                l += self.final_gather(hit, n, depth, rng, scratch);
+                l += self.final_gather(hit, n, depth, sampler, scratch);
             } else if let Some(map) = &self.maps.global {
                 // Without a caustic map (no specular surface), caustic-kind photons cannot exist.
                 l += estimate_radiance(
@@ -560,7 +584,12 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 );
             }
             if depth + 1 < s.depth_limit()
-                && let Some(g) = bsdf.sample_glossy(wo, rng.next_2d())
+                && let Some(g) = bsdf.sample_glossy(
+                    wo,
+                    sampler.get_2d(
+                        dims::eye_depth(depth, self.lights()) + dims::glossy(self.lights()),
+                    ),
+                )
             {
                 l += g.weight
                     * self.trace_next(
@@ -570,7 +599,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                         depth,
                         Component::All,
                         false,
-                        rng,
+                        sampler,
                         scratch,
                     );
             }
@@ -590,7 +619,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         hit: &Hit,
         n: Vec3,
         depth: u32,
-        rng: &mut Rng,
+        sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let kd = self.world.bsdf(hit.shape).diffuse_reflectance();
@@ -603,10 +632,12 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         let frame = Frame::from_normal(n);
         let m = self.settings.final_gather;
         let mut sum = Rgb::ZERO;
-        for _ in 0..m {
+        let d = dims::eye_depth(depth, self.lights()) + dims::gather(self.lights());
+        for j in 0..m {
             // Cosine-distributed: f cos θ / pdf = (kd / π) cos θ / (cos θ / π) = kd.
-            let wi = frame.to_world(sample_cosine_hemisphere(rng.next_2d()));
-            sum += self.gathered(map, hit.spawn(wi), depth + 1, rng, scratch);
+            let u = sampler.get_2d_array(d, j, m);
+            let wi = frame.to_world(sample_cosine_hemisphere(u));
+            sum += self.gathered(map, hit.spawn(wi), depth + 1, sampler, scratch);
         }
         kd * (sum / m as f32)
     }
@@ -619,7 +650,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         map: &crate::photon::PhotonMap,
         mut ray: Ray,
         mut depth: u32,
-        rng: &mut Rng,
+        sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
         let s = self.settings;
@@ -636,7 +667,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 if depth >= s.depth_limit() {
                     return Rgb::ZERO;
                 }
-                let Some(smp) = bsdf.sample(wo, rng.next_2d(), Mode::Radiance) else {
+                // Past the first bounce of a gather ray: the independent stream (see the sampler).
+                let Some(smp) = bsdf.sample(wo, sampler.rng().next_2d(), Mode::Radiance) else {
                     return Rgb::ZERO;
                 };
                 throughput *= smp.weight;
@@ -672,9 +704,16 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         }
     }
 
-    /// Direct light: one shadow ray per light, attenuated by the media it crosses (starting
-    /// in `medium`, the one the shaded ray arrived through).
+    /// The number of lights, which sizes the sampler's blocks of dimensions ([`dims`]).
+    #[inline]
+    fn lights(&self) -> u32 {
+        self.world.lights.sources.len() as u32
+    }
+
+    /// Direct light at eye depth `depth`: one shadow ray per light, attenuated by the media it
+    /// crosses (starting in `medium`, the one the shaded ray arrived through).
     // ANCHOR: shade_direct
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn direct(
         &self,
         hit: &Hit,
@@ -682,12 +721,14 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         frame: &Frame,
         wo: Vec3,
         medium: Option<u32>,
-        rng: &mut Rng,
+        depth: u32,
+        sampler: &mut Sampler,
     ) -> Rgb {
         let bsdf = self.world.bsdf(hit.shape);
         let mut l = Rgb::ZERO;
-        for light in &self.world.lights.sources {
-            let u = [rng.next_f32(), rng.next_f32(), rng.next_f32()];
+        let block = dims::eye_depth(depth, self.lights());
+        for (i, light) in self.world.lights.sources.iter().enumerate() {
+            let u = sampler.get_2d(block + dims::shadow(i as u32));
             let Some(ds) = light.sample_direct(hit.p, u) else {
                 continue;
             };

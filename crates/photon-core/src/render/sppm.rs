@@ -17,12 +17,17 @@ use crate::geometry::Ray;
 use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng};
 use crate::observe::Observer;
-use crate::photon::{MapKind, PathKind, PhotonMaps, build_photon_maps};
+use crate::photon::map::build_photon_maps_from;
+use crate::photon::{MapKind, PathKind, PhotonMaps};
+use crate::sampler::{PassSampler, Sampler, SamplerKind, dims};
 use crate::world::World;
 use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::PI;
 use std::time::Instant;
+
+/// The random-stream domain of SPPM's eye rays (pass `p` uses `SPPM_EYE_DOMAIN + p`).
+const SPPM_EYE_DOMAIN: u64 = 0x5_9900;
 
 /// What a pixel keeps between passes.
 #[derive(Clone, Copy, Debug)]
@@ -108,6 +113,8 @@ pub fn render_sppm<O: Observer>(
         irradiance: None,
     };
     let mut image = Image::new(w, h);
+    // Pass `p`'s eye ray in a pixel is sample `p` of the pixel's sequence.
+    let eye_sampler = PassSampler::new(s.sampler, s.seed, SPPM_EYE_DOMAIN);
     progress.begin("sppm passes", passes as u64);
     for pass in 0..passes {
         // Eye pass: one jittered ray per pixel, its own random stream per (pass, pixel).
@@ -117,10 +124,13 @@ pub fn render_sppm<O: Observer>(
             .zip(visible.par_iter_mut())
             .enumerate()
             .map(|(i, (px, vp))| {
-                let mut rng = Rng::stream(s.seed, 0x5_9900 + pass as u64, i as u64);
+                let rng = Rng::stream(s.seed, SPPM_EYE_DOMAIN + pass as u64, i as u64);
+                let mut sampler = eye_sampler.pixel(i as u64, rng);
+                sampler.start_sample(pass as u64);
                 let (x, y) = ((i as u32 % w) as f32, (i as u32 / w) as f32);
-                let ray = camera.ray(x + rng.next_f32(), y + rng.next_f32());
-                let (l, point) = trace_eye(world, &shader, ray, &mut rng);
+                let u = sampler.get_2d(dims::PIXEL);
+                let ray = camera.ray(x + u.x, y + u.y);
+                let (l, point) = trace_eye(world, &shader, ray, &mut sampler);
                 *vp = point;
                 // The NaN guard of every integrator: a non-finite sample is dropped and counted.
                 if l.is_finite() {
@@ -137,12 +147,19 @@ pub fn render_sppm<O: Observer>(
         // Photon pass: a fresh global map (direct photons are skipped below: shadow rays at
         // the visible points already counted that light).
         let mut ps = s.clone();
-        ps.seed = s
-            .seed
-            .wrapping_mul(0x9e37_79b9_7f4a_7c15)
-            .wrapping_add(pass as u64 + 1);
         ps.caustic_photons = 0;
-        let maps = build_photon_maps(world, &ps, obs, &|_, _| {});
+        // Independent numbers: a fresh seed per pass. A low-discrepancy sequence: the same
+        // seed, and this pass's paths continue the sequence after the earlier passes' paths.
+        let first_path = if s.sampler == SamplerKind::Independent {
+            ps.seed = s
+                .seed
+                .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+                .wrapping_add(pass as u64 + 1);
+            0
+        } else {
+            out.photons_emitted
+        };
+        let maps = build_photon_maps_from(world, &ps, first_path, obs, &|_, _| {});
         let t1 = Instant::now();
         if let Some(map) = &maps.global {
             stats.emit_s += map.trace_s;
@@ -230,12 +247,13 @@ fn trace_eye<O: Observer>(
     world: &World,
     shader: &Shader<'_, O>,
     mut ray: Ray,
-    rng: &mut Rng,
+    sampler: &mut Sampler,
 ) -> (Rgb, Option<VisiblePoint>) {
     let s = &world.scene.settings;
     let mut beta = Rgb::ONE;
     let mut l = Rgb::ZERO;
-    for _ in 0..s.depth_limit() {
+    let lights = world.lights.sources.len() as u32;
+    for depth in 0..s.depth_limit() {
         let Some(hit) = world.geometry.intersect(&ray) else {
             return (l, None);
         };
@@ -250,7 +268,8 @@ fn trace_eye<O: Observer>(
         let frame = Frame::from_normal(hit.ns);
         let wo = frame.to_local(-ray.dir);
         if bsdf.is_specular() {
-            let Some(smp) = bsdf.sample(wo, rng.next_2d(), Mode::Radiance) else {
+            let u = sampler.get_2d(dims::eye_depth(depth, lights) + dims::specular(lights));
+            let Some(smp) = bsdf.sample(wo, u, Mode::Radiance) else {
                 return (l, None);
             };
             beta *= smp.weight;
@@ -261,7 +280,7 @@ fn trace_eye<O: Observer>(
             return (l, None);
         }
         let n = if front { hit.ns } else { -hit.ns };
-        l += beta * shader.direct(&hit, n, &frame, wo, None, rng);
+        l += beta * shader.direct(&hit, n, &frame, wo, None, depth, sampler);
         return (
             l,
             Some(VisiblePoint {

@@ -229,6 +229,9 @@ pub struct PhotonSettings {
     pub rr_depth: u32,
     /// Seed of every random stream.
     pub seed: u64,
+    /// Where the random numbers come from: the sensor's `<sampler type="…">` (not an
+    /// integrator property), for the photon paths as well as the pixels.
+    pub sampler: crate::sampler::SamplerKind,
 }
 
 impl Default for PhotonSettings {
@@ -254,6 +257,7 @@ impl Default for PhotonSettings {
             max_depth: None,
             rr_depth: 0,
             seed: 0,
+            sampler: crate::sampler::SamplerKind::Independent,
         }
     }
 }
@@ -289,5 +293,6 @@ impl PhotonSettings {
             && self.max_depth == other.max_depth
             && self.rr_depth == other.rr_depth
             && self.seed == other.seed
+            && self.sampler == other.sampler
     }
 }

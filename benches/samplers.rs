@@ -1,0 +1,111 @@
+//! What a low-discrepancy sampler costs: the photon pass and the eye pass of the Cornell box
+//! and the glass Cornell box with each sampler, beside the independent sampler, in one run.
+//! The quoted figure is the median of per-round ratios sampler / independent over rounds that
+//! alternate the two (a shared machine drifts over the minutes criterion's own runs take);
+//! criterion times each run too. One thread, as in benches/media.rs: on two cores,
+//! multi-threaded timings wander more than the differences measured.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use photon_core::World;
+use photon_core::observe::NoObserver;
+use photon_core::photon::PhotonMaps;
+use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass, photon_pass};
+use photon_core::sampler::SamplerKind;
+use photon_core::scene::Component;
+use std::path::Path;
+
+fn world(name: &str, kind: SamplerKind) -> World {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut scene = photon_scene::load_file(&root.join("scenes").join(name), &[]).unwrap();
+    scene.settings.global_photons = 100_000;
+    scene.settings.caustic_photons = 20_000;
+    scene.settings.sampler = kind;
+    World::new(scene)
+}
+
+fn bench(c: &mut Criterion) {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build_global()
+        .expect("the benchmark sets up rayon's pool first");
+    let opts = RenderOptions {
+        width: 128,
+        height: 128,
+        spp: 4,
+        component: Component::All,
+    };
+    let mut g = c.benchmark_group("samplers");
+    g.sample_size(10);
+    for name in ["cornell-box.xml", "cornell-glass.xml"] {
+        let scene = name.trim_end_matches(".xml");
+        let worlds: Vec<(SamplerKind, World, PhotonMaps)> = SamplerKind::ALL
+            .into_iter()
+            .map(|k| {
+                let w = world(name, k);
+                let maps = photon_pass(&w, &NoObserver, &NoProgress, &mut RenderStats::default());
+                (k, w, maps)
+            })
+            .collect();
+        let photons = |w: &World| {
+            drop(photon_pass(
+                w,
+                &NoObserver,
+                &NoProgress,
+                &mut RenderStats::default(),
+            ))
+        };
+        let eye = |w: &World, maps: &PhotonMaps| {
+            let st = &mut RenderStats::default();
+            drop(eye_pass(w, maps, &opts, &NoObserver, &NoProgress, st))
+        };
+        let (_, base, base_maps) = &worlds[0];
+        for (kind, w, maps) in &worlds[1..] {
+            let k = kind.name();
+            interleaved(
+                &format!("{scene}/photon_pass/{k}"),
+                || photons(w),
+                || photons(base),
+            );
+            interleaved(
+                &format!("{scene}/eye_pass/{k}"),
+                || eye(w, maps),
+                || eye(base, base_maps),
+            );
+        }
+        for (kind, w, maps) in &worlds {
+            let k = kind.name();
+            g.bench_function(format!("{scene}/photon_pass/{k}"), |b| {
+                b.iter(|| photons(w))
+            });
+            g.bench_function(format!("{scene}/eye_pass/{k}"), |b| b.iter(|| eye(w, maps)));
+        }
+    }
+    g.finish();
+}
+
+/// Times `a` and `b` alternately and prints the median ratio a / b and the middle half's range.
+fn interleaved(name: &str, mut a: impl FnMut(), mut b: impl FnMut()) {
+    let time = |f: &mut dyn FnMut()| {
+        let t = std::time::Instant::now();
+        f();
+        t.elapsed().as_secs_f64()
+    };
+    // `cargo test --benches` runs every benchmark once without `--bench`: one round there.
+    let rounds = if std::env::args().any(|a| a == "--bench") {
+        11
+    } else {
+        1
+    };
+    let mut ratios: Vec<f64> = (0..rounds).map(|_| time(&mut a) / time(&mut b)).collect();
+    ratios.sort_by(f64::total_cmp);
+    let at = |q: usize| ratios[q * (rounds - 1) / 4];
+    println!(
+        "samplers/{name}: / independent = {:.3} (middle half {:.3}..{:.3})",
+        at(2),
+        at(1),
+        at(3)
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
