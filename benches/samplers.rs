@@ -96,7 +96,18 @@ fn interleaved(name: &str, mut a: impl FnMut(), mut b: impl FnMut()) {
     } else {
         1
     };
-    let mut ratios: Vec<f64> = (0..rounds).map(|_| time(&mut a) / time(&mut b)).collect();
+    // Alternate which runs first, so neither always finds the caches warm.
+    let mut ratios: Vec<f64> = (0..rounds)
+        .map(|r| {
+            if r % 2 == 0 {
+                let ta = time(&mut a);
+                ta / time(&mut b)
+            } else {
+                let tb = time(&mut b);
+                time(&mut a) / tb
+            }
+        })
+        .collect();
     ratios.sort_by(f64::total_cmp);
     let at = |q: usize| ratios[q * (rounds - 1) / 4];
     println!(

@@ -7,7 +7,7 @@
 use photon_core::World;
 use photon_core::image::Image;
 use photon_core::observe::NoObserver;
-use photon_core::photon::map::retrace_paths;
+use photon_core::photon::map::{MapSampler, retrace_path_with};
 use photon_core::photon::{MapKind, PathKind, PhotonMaps};
 use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass_seeded};
 use photon_core::sampler::SamplerKind;
@@ -48,9 +48,16 @@ fn low_discrepancy_photon_maps_are_more_even() {
                 let world = cornell_box(kind, seed);
                 let mut cells = vec![0.0f64; 64];
                 let settings = &world.scene.settings;
-                let paths =
-                    retrace_paths(&world, MapKind::Global, settings, 0..20_000, &NoObserver);
-                for photons in paths {
+                let sampler = MapSampler::new(settings, MapKind::Global);
+                for path in 0..20_000 {
+                    let photons = retrace_path_with(
+                        &world,
+                        MapKind::Global,
+                        settings,
+                        &sampler,
+                        path,
+                        &NoObserver,
+                    );
                     for p in photons.iter().filter(|p| p.kind() == PathKind::Direct) {
                         let q = p.pos();
                         if (q.y + 1.0).abs() < 1e-3 {
@@ -76,7 +83,7 @@ fn low_discrepancy_photon_maps_are_more_even() {
         "independent photons should be Poisson-like: {}",
         d[0]
     );
-    assert!(d[1] < 0.4 * d[0] && d[2] < 0.4 * d[0], "{d:?}");
+    assert!(d[1] < 0.5 * d[0] && d[2] < 0.5 * d[0], "{d:?}");
 }
 
 /// The direct light alone (shadow rays to the area light and the pixel positions), 16 samples

@@ -41,7 +41,9 @@ pub struct ErrorSplit {
     /// Mean over pixels and channels of the renders' sample variance over (r² + 0.01): what a
     /// single render's relMSE owes to noise.
     pub noise: f64,
-    /// relMSE of the renders' mean, less the noise the mean keeps (noise / n): the squared bias.
+    /// relMSE of the renders' mean, less the noise the mean keeps (noise / n): an unbiased
+    /// estimate of the squared bias (so it can come out slightly negative when the bias is
+    /// lost in the noise).
     pub bias: f64,
 }
 
@@ -56,21 +58,24 @@ pub fn split_error(renders: &[Image], r: &Image, keep: impl Fn(usize) -> bool) -
             continue;
         }
         pixels += 1;
+        let mean = renders.iter().map(|img| img.data[i]).sum::<glam::Vec3>() / n as f32;
+        mean_err += rel_se(mean, *q) as f64;
         for c in 0..3 {
-            let xs = renders.iter().map(|img| img.data[i][c] as f64);
-            let mean = xs.clone().sum::<f64>() / n as f64;
-            let var = xs.map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
-            let denom = (q[c] as f64).powi(2) + 0.01;
-            noise += var / denom;
-            mean_err += (mean - q[c] as f64).powi(2) / denom;
+            let var = renders
+                .iter()
+                .map(|img| (img.data[i][c] as f64 - mean[c] as f64).powi(2))
+                .sum::<f64>()
+                / (n - 1) as f64;
+            // The same weight as `rel_se`'s, per channel.
+            noise += var / ((q[c] as f64).powi(2) + 0.01) / 3.0;
         }
     }
-    let count = (3 * pixels.max(1)) as f64;
-    let noise = noise / count;
+    let pixels = pixels.max(1) as f64;
+    let noise = noise / pixels;
     ErrorSplit {
         renders: n,
         noise,
-        bias: mean_err / count - noise / n as f64,
+        bias: mean_err / pixels - noise / n as f64,
     }
 }
 

@@ -33,8 +33,10 @@ pub struct SamplerPatterns {
     pub count: usize,
     /// The light shown.
     pub light: usize,
-    /// What the patterns were computed for: (world, count, light, seed).
-    made_for: Option<(usize, usize, usize, u64)>,
+    /// What the patterns were computed for: the scene's name, its lights' number and power, the
+    /// seed, the count and the light (not the world itself: an estimate-only change makes a
+    /// new world over the same photons).
+    made_for: Option<(String, usize, [u32; 3], u64, usize, usize)>,
     /// The patterns, one per sampler in [`SamplerKind::ALL`] order.
     pub patterns: Vec<Pattern>,
 }
@@ -73,12 +75,14 @@ impl SamplerPatterns {
             self.light = 0;
         }
         let key = (
-            world as *const World as usize,
+            world.scene.name.clone(),
+            lights,
+            world.lights.total_power.to_array().map(f32::to_bits),
+            world.scene.settings.seed,
             self.count,
             self.light,
-            world.scene.settings.seed,
         );
-        if self.made_for != Some(key) {
+        if self.made_for.as_ref() != Some(&key) {
             self.patterns = if lights == 0 {
                 Vec::new()
             } else {

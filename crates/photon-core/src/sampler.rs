@@ -1,8 +1,8 @@
 //! Samplers: where every random number of both passes comes from, and which dimension of a
 //! point set each decision reads.
 //!
-//! A photon path or a pixel sample is a point in a many-dimensional unit cube: its first
-//! coordinate picks the light, two more the point on it, and so on. The **independent**
+//! A photon path or a pixel sample is a point in a many-dimensional unit cube: its first two
+//! coordinates place the photon on a light, two more choose its direction, and so on. The **independent**
 //! sampler draws every coordinate from the path's or pixel's own PCG stream, in the order the
 //! decisions are made (the renderer's first and default sampler).
 //! **Halton** (digit-scrambled) and **Sobol** (Owen-scrambled) take coordinate `d` of point `i`
@@ -16,13 +16,12 @@
 //!
 //! | dimensions | decision |
 //! |---|---|
-//! | 0–1 | the point on the light ([`dims::LIGHT_POINT`]; a mesh light's triangle by the first) |
-//! | 2–3 | the direction it leaves in ([`dims::LIGHT_DIRECTION`]) |
-//! | 4 | which light ([`dims::LIGHT_PICK`]) |
-//! | 5 | which specular object a caustic photon aims at ([`dims::AIM_TARGET`]) |
-//! | 6 + 5s | segment `s`: Russian roulette on the albedo (and the Phong lobe) |
-//! | 6 + 5s + 1–2 | segment `s`: the scattered direction (glass: the first number chooses reflection or refraction) |
-//! | 6 + 5s + 3–4 | segment `s`: free flight in a medium (colour channel, distance) |
+//! | 0–1 | the point on the light ([`dims::LIGHT_POINT`]): the first number also picks the light (by power) and a mesh light's triangle (by area), stretched back over [0, 1) after each pick; a point or spot light's direction |
+//! | 2–3 | an area light's direction ([`dims::LIGHT_DIRECTION`]) |
+//! | 4 | which specular object a caustic photon aims at ([`dims::AIM_TARGET`]) |
+//! | 5 + 5s | segment `s`: Russian roulette on the albedo (and the Phong lobe) |
+//! | 5 + 5s + 1–2 | segment `s`: the scattered direction (glass: the first number chooses reflection or refraction) |
+//! | 5 + 5s + 3–4 | segment `s`: free flight in a medium (colour channel, distance) |
 //!
 //! A segment is one stretch of flight and what ends it (a bounce, or crossing a medium's
 //! boundary): segment `s` never reuses a number of an earlier one.
@@ -30,6 +29,11 @@
 //! **Pixel samples** — point `j` is sample `j` of the pixel; each pixel has its own
 //! randomisation of the sequence (a Cranley–Patterson shift of Halton, its own Owen scrambling
 //! of Sobol), so neighbouring pixels are uncorrelated while each pixel's samples are even.
+//! A pixel's decisions are coordinates of one point, not separate 2D sets (the "padding" of
+//! pbrt-v4's PaddedSobolSampler): Sobol's dimensions 2 and 3 alone are a net only from 16
+//! points on, but together with the pixel position the 4D points are spread well, and on the
+//! Cornell box's direct light padding measured noisier (relative variance 0.0103 against
+//! 0.0068 at 4 spp, 0.00087 against 0.00069 at 16).
 //!
 //! | dimensions | decision |
 //! |---|---|
@@ -114,12 +118,10 @@ pub mod dims {
     pub const LIGHT_POINT: u32 = 0;
     /// Photon path: the emitted direction (2D).
     pub const LIGHT_DIRECTION: u32 = 2;
-    /// Photon path: the light chosen by power.
-    pub const LIGHT_PICK: u32 = 4;
     /// Photon path: the specular object a caustic photon aims at.
-    pub const AIM_TARGET: u32 = 5;
+    pub const AIM_TARGET: u32 = 4;
     /// Photon path: the first dimension of segment 0.
-    const SEGMENTS: u32 = 6;
+    const SEGMENTS: u32 = 5;
     /// Photon path: dimensions per segment.
     const PER_SEGMENT: u32 = 5;
     /// Within a segment: Russian roulette on the albedo (and the Phong lobe).
@@ -132,7 +134,11 @@ pub mod dims {
     /// The first dimension of photon-path segment `s`.
     #[inline]
     pub fn segment(s: u32) -> u32 {
-        SEGMENTS.saturating_add(s.saturating_mul(PER_SEGMENT))
+        // Clamped well below u32::MAX, so the offsets added within a block cannot overflow
+        // (such a block is long past the sequences' dimensions anyway).
+        SEGMENTS
+            .saturating_add(s.saturating_mul(PER_SEGMENT))
+            .min(u32::MAX / 2)
     }
 
     /// Pixel sample: the position in the pixel (2D).
@@ -143,18 +149,19 @@ pub mod dims {
     pub fn eye_depth(depth: u32, lights: u32) -> u32 {
         let size = 6u32.saturating_add(lights.saturating_mul(2));
         2u32.saturating_add(depth.saturating_mul(size))
+            .min(u32::MAX / 4)
     }
 
     /// Within an eye-depth block: light `l`'s shadow-ray sample (2D).
     #[inline]
     pub fn shadow(l: u32) -> u32 {
-        l.saturating_mul(2)
+        l.saturating_mul(2).min(u32::MAX / 4)
     }
 
     /// Within an eye-depth block: final gathering's direction array (2D).
     #[inline]
     pub fn gather(lights: u32) -> u32 {
-        lights.saturating_mul(2)
+        lights.saturating_mul(2).min(u32::MAX / 4)
     }
 
     /// Within an eye-depth block: the Phong lobe's direction (2D).
@@ -211,23 +218,20 @@ impl PassSampler {
         }
     }
 
-    /// The kind.
-    pub fn kind(&self) -> SamplerKind {
-        self.kind
-    }
-
     /// The sampler of photon path `path`, with `rng` its independent stream: point `path` of
     /// the one sequence the whole pass shares.
     pub fn path(&self, path: u64, rng: Rng) -> Sampler<'_> {
+        // Both sequences repeat after 2³² points (Sobol's index is 32-bit, Halton keeps 32 bits'
+        // worth of digits): each further 2³² paths get a fresh randomisation on top.
+        let lap = path >> 32;
         Sampler {
             pass: self,
-            // Sobol indices are 32-bit: paths beyond 2³² use a fresh scrambling.
-            seeds: if path >> 32 == 0 {
+            seeds: if lap == 0 {
                 self.seeds
             } else {
-                scrambles(self.key ^ hash(path >> 32, 7))
+                scrambles(self.key ^ hash(lap, 7))
             },
-            shift: false,
+            shift: lap != 0,
             index: path,
             rng,
         }
@@ -256,7 +260,8 @@ pub struct Sampler<'a> {
     pass: &'a PassSampler,
     /// The scrambling: the pass's for photon paths, the pixel's own for pixels.
     seeds: Scrambles,
-    /// Whether Halton coordinates are Cranley–Patterson shifted by the key (pixels).
+    /// Whether Halton coordinates are Cranley–Patterson shifted by the seeds (pixels, and paths
+    /// past the first 2³²).
     shift: bool,
     /// The point of the sequence.
     index: u64,
@@ -265,8 +270,8 @@ pub struct Sampler<'a> {
 }
 
 impl Sampler<'static> {
-    /// An independent sampler over the stream `rng`: what tests, the reference path tracer
-    /// and the inspector's own averages use.
+    /// An independent sampler over the stream `rng`, for code that needs a sampler but no
+    /// sequence: tests, and the pixel inspector's own averages.
     pub fn independent(rng: Rng) -> Self {
         Sampler {
             pass: &INDEPENDENT,
@@ -289,29 +294,31 @@ impl Sampler<'_> {
         self.index = index;
     }
 
-    /// The point this sampler is at.
-    pub fn index(&self) -> u64 {
-        self.index
+    /// Whether dimensions `d .. d + n` come from the sequence (not the independent stream).
+    #[inline]
+    fn in_sequence(&self, d: u32, n: u32) -> bool {
+        self.pass.kind != SamplerKind::Independent && d.saturating_add(n) <= DIMENSIONS
     }
 
     // ANCHOR: coordinate
-    /// Coordinate `d` of point `index` from the sequence (`d` below [`DIMENSIONS`]).
+    /// Coordinate `d` of point `index` of the sequence (`d` below [`DIMENSIONS`]).
     #[inline]
     fn coordinate(&self, index: u64, d: u32) -> f32 {
+        let seed = self.seeds[d as usize];
         match self.pass.kind {
             SamplerKind::Independent => unreachable!("the independent sampler has no sequence"),
             SamplerKind::Halton => {
                 let tables = self.pass.halton.as_ref().expect("built with the pass");
                 let x = tables.value(index, d as usize);
                 if self.shift {
-                    let s = (self.seeds[d as usize] >> 8) as f32 * (1.0 / (1u32 << 24) as f32);
-                    let y = x + s;
+                    // Cranley–Patterson: the whole point set shifted, modulo 1.
+                    let y = x + (seed >> 8) as f32 * (1.0 / (1u32 << 24) as f32);
                     if y >= 1.0 { y - 1.0 } else { y }
                 } else {
                     x
                 }
             }
-            SamplerKind::Sobol => sobol_scrambled(index as u32, d as usize, self.seeds[d as usize]),
+            SamplerKind::Sobol => sobol_scrambled(index as u32, d as usize, seed),
         }
     }
     // ANCHOR_END: coordinate
@@ -319,35 +326,38 @@ impl Sampler<'_> {
     /// The number of dimension `d`.
     #[inline]
     pub fn get_1d(&mut self, d: u32) -> f32 {
-        if self.pass.kind == SamplerKind::Independent || d >= DIMENSIONS {
-            self.rng.next_f32()
-        } else {
+        if self.in_sequence(d, 1) {
             self.coordinate(self.index, d)
+        } else {
+            self.rng.next_f32()
         }
     }
 
-    /// The numbers of dimensions `d` and `d + 1`.
+    /// The numbers of dimensions `d` and `d + 1`: two coordinates of the one many-dimensional
+    /// point, so decisions are even together (a photon's position with its direction, a
+    /// pixel sample's position with its shadow ray), not only each on its own.
     #[inline]
     pub fn get_2d(&mut self, d: u32) -> Vec2 {
-        if self.pass.kind == SamplerKind::Independent || d.saturating_add(1) >= DIMENSIONS {
-            self.rng.next_2d()
-        } else {
+        if self.in_sequence(d, 2) {
             Vec2::new(
                 self.coordinate(self.index, d),
                 self.coordinate(self.index, d + 1),
             )
+        } else {
+            self.rng.next_2d()
         }
     }
 
     /// Entry `j` of an array of `m` 2D samples in dimensions `d` and `d + 1`: point
-    /// `index · m + j`, so over a pixel's samples the arrays make one even set of `spp · m`.
+    /// `index · m + j`, so over a pixel's samples the arrays make one even set of `spp · m`
+    /// (Sobol's index is 32-bit: past 2³² entries the pattern repeats).
     #[inline]
     pub fn get_2d_array(&mut self, d: u32, j: u32, m: u32) -> Vec2 {
-        if self.pass.kind == SamplerKind::Independent || d.saturating_add(1) >= DIMENSIONS {
-            self.rng.next_2d()
-        } else {
+        if self.in_sequence(d, 2) {
             let i = self.index.wrapping_mul(m as u64).wrapping_add(j as u64);
             Vec2::new(self.coordinate(i, d), self.coordinate(i, d + 1))
+        } else {
+            self.rng.next_2d()
         }
     }
 

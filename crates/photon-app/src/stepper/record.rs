@@ -2,7 +2,7 @@
 //! levels of one kd-tree build, one pixel's k-nearest search and estimate, and its components.
 //!
 //! Everything is recorded through photon-core's observer hooks or computed by photon-core's own
-//! functions (`retrace_path`, `KdTree::balance`, `gather`, `explain_radiance`,
+//! functions (`retrace_path_with`, `KdTree::balance`, `gather`, `explain_radiance`,
 //! `classify_gather`, `pixel_components`); nothing here re-implements a step.
 
 use glam::Vec3;
@@ -13,7 +13,7 @@ use photon_core::estimate::{
 use photon_core::kdtree::{KdCell, KdTree, NearestPhotons};
 use photon_core::math::Rgb;
 use photon_core::observe::{BounceEvent, Decision, Observer, Rejection};
-use photon_core::photon::map::retrace_path;
+use photon_core::photon::map::{MapSampler, retrace_path_with};
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMaps};
 use photon_core::render::inspect::{PixelInspection, pixel_components};
 use photon_core::scene::Component;
@@ -96,8 +96,23 @@ impl Observer for PathRecorder {
 
 /// Re-traces path `path` of map `map` with the core's tracer and returns what it reported.
 pub fn record_path(world: &World, map: MapKind, path: u64) -> Vec<PathEvent> {
+    record_path_with(
+        world,
+        map,
+        &MapSampler::new(&world.scene.settings, map),
+        path,
+    )
+}
+
+/// [`record_path`] with the map's sampler set up once for many paths.
+pub fn record_path_with(
+    world: &World,
+    map: MapKind,
+    sampler: &MapSampler,
+    path: u64,
+) -> Vec<PathEvent> {
     let rec = PathRecorder::default();
-    retrace_path(world, map, &world.scene.settings, path, &rec);
+    retrace_path_with(world, map, &world.scene.settings, sampler, path, &rec);
     rec.0.into_inner().unwrap()
 }
 
@@ -329,8 +344,9 @@ impl Recording {
     ) -> Self {
         let mut rec = Recording::default();
         if maps.global.is_some() {
+            let sampler = MapSampler::new(&world.scene.settings, MapKind::Global);
             rec.paths = (0..paths.min(MAX_PATHS) as u64)
-                .map(|p| record_path(world, MapKind::Global, p))
+                .map(|p| record_path_with(world, MapKind::Global, &sampler, p))
                 .collect();
         }
         let global = maps.global.as_ref();

@@ -2,7 +2,7 @@
 //! in it — photons, the first photon paths, kd-tree cells and the selected pixel's gather sphere.
 //!
 //! This half builds vertex layers on the CPU from photon-core's data (nothing here re-implements
-//! an algorithm: paths are re-traced with the core's own `retrace_path`, cells come from
+//! an algorithm: paths are re-traced with the core's own `retrace_path_with`, cells come from
 //! `KdTree::cells`, sphere verdicts from `classify_gather`); [`gpu`] draws them.
 
 pub mod gpu;
@@ -14,7 +14,7 @@ use photon_core::estimate::{GatherSphere, Verdict};
 use photon_core::kdtree::KdTree;
 use photon_core::math::Rgb;
 use photon_core::observe::{BounceEvent, Observer};
-use photon_core::photon::map::retrace_path;
+use photon_core::photon::map::{MapSampler, retrace_path_with};
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMaps};
 use photon_core::render::CameraRays;
 use photon_core::scene::{Light, ShapeGeometry};
@@ -719,9 +719,11 @@ impl View3d {
         let mut v = Vec::new();
         let far = self.scene_size * 0.3;
         let mark = self.scene_size * 0.004;
+        let settings = &world.scene.settings;
+        let sampler = MapSampler::new(settings, self.paths_map);
         for path in 0..self.paths_shown as u64 {
             let rec = PathRecorder::default();
-            retrace_path(world, self.paths_map, &world.scene.settings, path, &rec);
+            retrace_path_with(world, self.paths_map, settings, &sampler, path, &rec);
             let events = rec.0.into_inner().unwrap();
             let mut last: Option<Vec3> = None;
             for (p, event, stored) in events {

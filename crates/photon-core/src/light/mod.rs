@@ -340,18 +340,19 @@ impl LightSource {
 }
 
 /// [`pick_cdf`], and `u` stretched over [0, 1) within the picked entry's share: uniform again,
-/// and independent of the pick, so the same number can place the sample within the entry.
+/// and independent of the pick, so the same number can go on to place the sample (in f64, so
+/// the stretch loses no more of the number's 24 bits than the entry's share takes).
 fn pick_cdf_reuse(cdf: &[f32], u: f32) -> (usize, f32) {
     let i = pick_cdf(cdf, u);
-    let total = *cdf.last().unwrap_or(&0.0);
-    let lo = if i == 0 { 0.0 } else { cdf[i - 1] };
-    let width = cdf.get(i).copied().unwrap_or(total) - lo;
+    let total = *cdf.last().unwrap_or(&0.0) as f64;
+    let lo = if i == 0 { 0.0 } else { cdf[i - 1] as f64 };
+    let width = cdf.get(i).map_or(total, |&c| c as f64) - lo;
     let x = if width > 0.0 {
-        (u * total - lo) / width
+        (u as f64 * total - lo) / width
     } else {
         0.5
     };
-    (i, x.clamp(0.0, 1.0 - f32::EPSILON / 2.0))
+    (i, (x as f32).clamp(0.0, 1.0 - f32::EPSILON / 2.0))
 }
 
 fn pick_cdf(cdf: &[f32], u: f32) -> usize {
@@ -512,6 +513,14 @@ impl Lights {
     pub fn pick(&self, u: f32) -> (usize, f32) {
         let i = pick_cdf(&self.cdf, u);
         (i, self.pick_probability(i))
+    }
+
+    /// [`Lights::pick`], and `u` stretched back over [0, 1) within the light's share: a photon
+    /// places itself on its light with the same number, so an even set of numbers stays even
+    /// on every light.
+    pub fn pick_reuse(&self, u: f32) -> (usize, f32, f32) {
+        let (i, x) = pick_cdf_reuse(&self.cdf, u);
+        (i, self.pick_probability(i), x)
     }
 }
 

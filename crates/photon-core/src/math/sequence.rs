@@ -180,7 +180,8 @@ fn halton_digits(base: u32) -> usize {
 /// Coordinate `d` of the digit-scrambled Halton point `index` for `seed`: the radical inverse in
 /// base `PRIMES[d]`, each digit mapped by a permutation of the digits drawn from `seed`, the
 /// dimension and the digit's position (so the point set stays a Halton set, only reordered
-/// within each digit). Samplers use the same numbers from [`HaltonTables`], computed once.
+/// within each digit). The definition: it builds the dimension's tables on every call, so
+/// samplers use the same numbers from [`HaltonTables`], computed once.
 pub fn halton(index: u64, d: usize, seed: u64) -> f32 {
     HaltonDimension::new(d % HALTON_DIMENSIONS, seed).value(index)
 }
@@ -352,7 +353,9 @@ mod tests {
     }
 
     /// Every Sobol dimension is a (0, 1)-sequence: its first 2^k points fill every interval of
-    /// width 2^-k once (a wrong row of direction numbers would break it).
+    /// width 2^-k once. (That holds for any odd initial numbers, so it checks the recurrence,
+    /// not the rows: those were compared with new-joe-kuo-6.21201 itself.) And dimensions 2
+    /// and 3, as Joe and Kuo chose them, are a (0, 4, 2)-net from 16 points on.
     #[test]
     fn every_sobol_dimension_is_stratified() {
         let n = 1usize << 10;
@@ -362,6 +365,19 @@ mod tests {
                 cells[(sobol(i, d, 5) * n as f32) as usize] += 1;
             }
             assert!(cells.iter().all(|&c| c == 1), "dimension {d}");
+        }
+        for kx in 0..=4u32 {
+            let ky = 4 - kx;
+            let mut cells = [0u32; 16];
+            for i in 0..16u32 {
+                let (x, y) = (sobol(i, 2, 5), sobol(i, 3, 5));
+                cells[(((x * (1 << kx) as f32) as usize) << ky)
+                    | (y * (1 << ky) as f32) as usize] += 1;
+            }
+            assert!(
+                cells.iter().all(|&c| c == 1),
+                "dimensions 2 and 3, {kx}×{ky} boxes"
+            );
         }
     }
 

@@ -1,5 +1,6 @@
 //! Emit: where a photon starts, chosen among the lights in proportion to their power.
 
+use super::map::{MapKind, MapSampler};
 use crate::geometry::offset_ray_origin;
 use crate::math::{
     Frame, Rgb, angle_between, sample_uniform_cone, sample_uniform_sphere, uniform_cone_pdf,
@@ -18,19 +19,23 @@ pub struct EmittedPhoton {
     pub origin: Vec3,
     /// Direction of flight.
     pub dir: Vec3,
+    /// The light's surface normal where it left (zero for point and spot lights).
+    pub normal: Vec3,
     /// Its power, before the map's `1 / emitted` scale: `Φ_light / P(light)` over the density.
     pub power: Rgb,
 }
 
-/// Emits one photon: picks a light by power, then a point and a direction on it (each from its
-/// own dimension of the sampler, [`dims`]).
+/// Emits one photon: picks a light by power, then a point and a direction on it (from the
+/// sampler's dimensions for them, [`dims`]; the light is chosen by the point's first number,
+/// which then places the point on the light).
 // ANCHOR: emit
 pub fn emit(world: &World, sampler: &mut Sampler) -> Option<EmittedPhoton> {
     if world.lights.total_luminance() <= 0.0 {
         return None;
     }
-    let (light, p_light) = world.lights.pick(sampler.get_1d(dims::LIGHT_PICK));
-    let point = sampler.get_2d(dims::LIGHT_POINT);
+    let mut point = sampler.get_2d(dims::LIGHT_POINT);
+    let (light, p_light, x) = world.lights.pick_reuse(point.x);
+    point.x = x;
     let direction = sampler.get_2d(dims::LIGHT_DIRECTION);
     let e = world.lights.sources[light].emit(point, direction);
     let power = e.power / p_light;
@@ -46,6 +51,7 @@ pub fn emit(world: &World, sampler: &mut Sampler) -> Option<EmittedPhoton> {
         light,
         origin,
         dir: e.dir,
+        normal: e.normal,
         power,
     })
 }
@@ -68,9 +74,10 @@ pub fn emit_toward_specular(world: &World, sampler: &mut Sampler) -> Option<Emit
     if world.lights.total_luminance() <= 0.0 {
         return None;
     }
-    let (light, p_light) = world.lights.pick(sampler.get_1d(dims::LIGHT_PICK));
+    let mut u1 = sampler.get_2d(dims::LIGHT_POINT);
+    let (light, p_light, x) = world.lights.pick_reuse(u1.x);
+    u1.x = x;
     let src = &world.lights.sources[light];
-    let u1 = sampler.get_2d(dims::LIGHT_POINT);
     let pick = sampler.get_1d(dims::AIM_TARGET);
     let u2 = sampler.get_2d(dims::LIGHT_DIRECTION);
     let point = src.sample_point(u1);
@@ -111,6 +118,7 @@ pub fn emit_toward_specular(world: &World, sampler: &mut Sampler) -> Option<Emit
         light,
         origin,
         dir,
+        normal,
         power,
     })
 }
@@ -149,21 +157,23 @@ fn toward_pdf(from: Vec3, (center, radius): (Vec3, f32), dir: Vec3) -> f32 {
 #[derive(Clone, Debug, Default)]
 pub struct EmissionPattern {
     /// Each photon's start in the light's unit square: a mesh light's bounding rectangle in
-    /// its plane (two edges of its first triangle set the axes), a sphere's (φ / 2π,
-    /// (1 + cos θ) / 2) — both uniform for photons uniform by area. Empty for point and spot
-    /// lights, which emit from one point.
+    /// the plane of its first triangle (whose first edge sets the axes), a sphere's
+    /// (φ / 2π, (1 + cos θ) / 2) — both uniform for photons uniform by area. Empty for point
+    /// and spot lights, which emit from one point.
     pub positions: Vec<Vec2>,
-    /// Each photon's direction projected onto the plane of the light's normal (a spot's axis;
-    /// a point light's z axis, upper half): the unit disc, which cosine-distributed directions
-    /// cover uniformly (Nusselt's analogue).
+    /// Each photon's direction projected onto the plane of the surface it left (a spot's
+    /// axis; a point light's z axis, upper half only): the unit disc, which cosine-distributed
+    /// directions cover uniformly (Nusselt's analogue).
     pub directions: Vec<Vec2>,
-    /// How many paths it took (other lights' photons are skipped).
+    /// How many paths it took (other lights' photons, and a point light's lower half, are
+    /// skipped).
     pub paths: u64,
 }
 
 /// The first `n` photons the global map's paths send from light `light` with sampler `kind`
 /// and seed `seed` — exactly the photons the photon pass emits first (same paths, same
-/// numbers), projected for drawing ([`EmissionPattern`]).
+/// numbers, [`MapSampler`]), projected for drawing ([`EmissionPattern`]). Gives up after
+/// 200 paths per photon asked for (a light with a tiny share of the power).
 pub fn emission_pattern(
     world: &World,
     light: usize,
@@ -172,55 +182,44 @@ pub fn emission_pattern(
     n: usize,
 ) -> EmissionPattern {
     use crate::light::LightSource;
-    use crate::math::Rng;
     let mut out = EmissionPattern::default();
     let Some(src) = world.lights.sources.get(light) else {
         return out;
     };
-    let domain = super::map::MapKind::Global.domain();
-    let pass = crate::sampler::PassSampler::new(kind, seed, domain);
-    // The light's frame: its plane's axes and its normal.
-    let (origin, axes, normal) = match src {
-        LightSource::AreaMesh { tris, .. } => {
-            let [p0, e1, _, n] = tris[0];
-            let x = e1.normalize_or_zero();
-            (p0, [x, n.cross(x)], n)
-        }
-        LightSource::AreaSphere { center, .. } => (*center, [Vec3::X, Vec3::Y], Vec3::Z),
-        LightSource::Point { position, .. } => (*position, [Vec3::X, Vec3::Y], Vec3::Z),
-        LightSource::Spot {
-            position, frame, ..
-        } => (*position, [frame.s, frame.t], frame.n),
-    };
+    let sampler = MapSampler::of(kind, seed, MapKind::Global);
     let mut starts = Vec::new();
-    let max_paths = (n as u64).saturating_mul(1000).max(1000);
+    let max_paths = (n as u64).saturating_mul(200).max(1000);
     while out.directions.len() < n && out.paths < max_paths {
         let path = out.paths;
         out.paths += 1;
-        let mut sampler = pass.path(path, Rng::stream(seed, domain, path));
-        let Some(e) = emit(world, &mut sampler) else {
+        let Some(e) = emit(world, &mut sampler.path(path)) else {
             continue;
         };
         if e.light != light {
             continue;
         }
-        let (x, y) = (axes[0], axes[1]);
-        let local = Vec3::new(e.dir.dot(x), e.dir.dot(y), e.dir.dot(normal));
-        if matches!(src, LightSource::Point { .. }) && local.z < 0.0 {
-            // A point light's lower half would land on the same disc: drawn only the upper.
-            starts.push(None);
+        let frame = match src {
+            LightSource::Spot { frame, .. } => *frame,
+            _ if e.normal != Vec3::ZERO => Frame::from_normal(e.normal),
+            _ => Frame::from_normal(Vec3::Z),
+        };
+        let local = frame.to_local(e.dir);
+        if local.z < 0.0 {
+            // A point light's lower half would land on the same disc.
             continue;
         }
         out.directions.push(Vec2::new(local.x, local.y));
-        starts.push(Some(e.origin));
+        starts.push(e.origin);
     }
-    let starts: Vec<Vec3> = starts.into_iter().flatten().collect();
     match src {
         LightSource::AreaMesh { tris, .. } => {
-            let plane = |p: Vec3| Vec2::new((p - origin).dot(axes[0]), (p - origin).dot(axes[1]));
+            let [p0, e1, _, n] = tris[0];
+            let x = e1.normalize_or_zero();
+            let y = n.cross(x);
+            let plane = |p: Vec3| Vec2::new((p - p0).dot(x), (p - p0).dot(y));
             let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-            for &[p0, e1, e2, _] in tris {
-                for v in [p0, p0 + e1, p0 + e2] {
+            for &[q0, f1, f2, _] in tris {
+                for v in [q0, q0 + f1, q0 + f2] {
                     lo = lo.min(plane(v));
                     hi = hi.max(plane(v));
                 }
@@ -231,11 +230,11 @@ pub fn emission_pattern(
                 .map(|&p| ((plane(p) - lo) / size).clamp(Vec2::ZERO, Vec2::ONE))
                 .collect();
         }
-        LightSource::AreaSphere { .. } => {
+        LightSource::AreaSphere { center, .. } => {
             out.positions = starts
                 .iter()
                 .map(|&p| {
-                    let d = (p - origin).normalize_or_zero();
+                    let d = (p - *center).normalize_or_zero();
                     let phi = d.y.atan2(d.x).rem_euclid(std::f32::consts::TAU);
                     Vec2::new(phi / std::f32::consts::TAU, (1.0 + d.z) / 2.0)
                 })

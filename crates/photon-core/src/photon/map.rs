@@ -5,7 +5,7 @@ use super::trace::{trace, trace_with};
 use crate::kdtree::KdTree;
 use crate::math::Rng;
 use crate::observe::Observer;
-use crate::sampler::PassSampler;
+use crate::sampler::{PassSampler, Sampler};
 use crate::scene::PhotonSettings;
 use crate::world::World;
 use rayon::prelude::*;
@@ -224,7 +224,7 @@ fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
     let mut stored = 0usize;
     let mut next_batch = 0u64;
     let mut capped = false;
-    let pass = PassSampler::new(settings.sampler, settings.seed, kind.domain());
+    let sampler = MapSampler::new(settings, kind);
     while stored < target {
         if next_batch * BATCH >= max_paths {
             capped = true;
@@ -237,14 +237,13 @@ fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
                 let mut cumulative = Vec::with_capacity(BATCH as usize);
                 for path in b * BATCH..(b + 1) * BATCH {
                     let path = first_path + path;
-                    let rng = Rng::stream(settings.seed, kind.domain(), path);
-                    let mut sampler = pass.path(path, rng);
+                    let mut numbers = sampler.path(path);
                     trace_with::<O, MEDIA>(
                         world,
                         kind,
                         settings,
                         path,
-                        &mut sampler,
+                        &mut numbers,
                         obs,
                         &mut photons,
                         &mut volume,
@@ -338,9 +337,43 @@ fn balanced<O: Observer>(kind: MapKind, photons: Vec<Photon>, emitted: u64, obs:
     }
 }
 
+/// The random numbers of one map's photon paths: the settings' sampler set up for the map
+/// (path `i` reads point `i` of it, its independent stream is `(seed, map, i)`). The photon
+/// pass, the debugger's re-traced paths and its emission patterns all draw through it, so they
+/// see the same photons.
+pub struct MapSampler {
+    pass: PassSampler,
+    seed: u64,
+    domain: u64,
+}
+
+impl MapSampler {
+    /// The sampler of `kind`'s paths under `settings`' sampler and seed.
+    pub fn new(settings: &PhotonSettings, kind: MapKind) -> Self {
+        Self::of(settings.sampler, settings.seed, kind)
+    }
+
+    /// The sampler of `kind`'s paths for sampler `sampler` and seed `seed`.
+    pub fn of(sampler: crate::sampler::SamplerKind, seed: u64, kind: MapKind) -> Self {
+        let domain = kind.domain();
+        Self {
+            pass: PassSampler::new(sampler, seed, domain),
+            seed,
+            domain,
+        }
+    }
+
+    /// Path `path`'s numbers.
+    pub fn path(&self, path: u64) -> Sampler<'_> {
+        self.pass
+            .path(path, Rng::stream(self.seed, self.domain, path))
+    }
+}
+
 /// Traces path number `path` of map `kind` again, exactly as [`build_map`] traced it (same random
-/// stream), returning the photons it stored: the debugger draws the first paths this way
-/// without observing the whole photon pass.
+/// numbers), returning the photons it stored: the debugger draws the first paths this way
+/// without observing the whole photon pass. Re-tracing many paths, set the sampler up once and
+/// use [`retrace_path_with`].
 pub fn retrace_path<O: Observer>(
     world: &World,
     kind: MapKind,
@@ -348,38 +381,39 @@ pub fn retrace_path<O: Observer>(
     path: u64,
     obs: &O,
 ) -> Vec<Photon> {
-    retrace_paths(world, kind, settings, path..path + 1, obs)
-        .pop()
-        .unwrap_or_default()
+    retrace_path_with(
+        world,
+        kind,
+        settings,
+        &MapSampler::new(settings, kind),
+        path,
+        obs,
+    )
 }
 
-/// [`retrace_path`] for every path of `paths`, setting the sampler up once.
-pub fn retrace_paths<O: Observer>(
+/// [`retrace_path`] with the map's sampler already set up.
+pub fn retrace_path_with<O: Observer>(
     world: &World,
     kind: MapKind,
     settings: &PhotonSettings,
-    paths: std::ops::Range<u64>,
+    sampler: &MapSampler,
+    path: u64,
     obs: &O,
-) -> Vec<Vec<Photon>> {
-    let pass = PassSampler::new(settings.sampler, settings.seed, kind.domain());
-    paths
-        .map(|path| {
-            let mut sampler = pass.path(path, Rng::stream(settings.seed, kind.domain(), path));
-            let (mut out, mut volume) = (Vec::new(), Vec::new());
-            trace(
-                world,
-                kind,
-                settings,
-                path,
-                &mut sampler,
-                obs,
-                &mut out,
-                &mut volume,
-            );
-            out.extend(volume);
-            out
-        })
-        .collect()
+) -> Vec<Photon> {
+    let mut numbers = sampler.path(path);
+    let (mut out, mut volume) = (Vec::new(), Vec::new());
+    trace(
+        world,
+        kind,
+        settings,
+        path,
+        &mut numbers,
+        obs,
+        &mut out,
+        &mut volume,
+    );
+    out.extend(volume);
+    out
 }
 
 /// Builds the maps the scene needs: the global map if any surface is diffuse, the caustic map if

@@ -350,6 +350,13 @@ pub fn pixel_components(
     };
     let spp = spp.max(1);
     let mut scratch = ShadeScratch::new(world.scene.settings.lookup_size);
+    // The eye pass's own sampler for this pixel, so the numbers are the render's.
+    let pixels = super::PixelSamples {
+        seed,
+        kind: world.scene.settings.sampler,
+        first: 0,
+    };
+    let pass = pixels.pass();
     [
         Component::All,
         Component::Direct,
@@ -359,13 +366,6 @@ pub fn pixel_components(
     ]
     .into_iter()
     .map(|c| {
-        // The eye pass's own sampler for this pixel, so the numbers are the render's.
-        let pixels = super::PixelSamples {
-            seed,
-            kind: world.scene.settings.sampler,
-            first: 0,
-        };
-        let pass = pixels.pass();
         let mut sampler = pixels.pixel(&pass, py as u64 * width as u64 + px as u64);
         scratch.hints = [0.0; 3];
         let mut sum = Rgb::ZERO;

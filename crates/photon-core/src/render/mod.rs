@@ -225,9 +225,10 @@ pub fn eye_pass_seeded<O: Observer>(
 
 /// [`eye_pass_seeded`] rendering samples `first_sample .. first_sample + opts.spp` of every
 /// pixel: the app renders one sample per pixel at a time over the same photon maps, and with a
-/// low-discrepancy sampler those passes are successive points of each pixel's sequence (so
-/// their mean is the image one render of all the samples would give). The independent
-/// sampler's pixel streams start from `seed + first_sample`.
+/// low-discrepancy sampler those passes are successive points of each pixel's sequence, as the
+/// samples of one render would be (not an independent one-sample image each). The numbers past
+/// the sequences' dimensions, and the independent sampler's, come from pixel streams that
+/// start from `seed + first_sample`.
 #[allow(clippy::too_many_arguments)]
 pub fn eye_pass_samples<O: Observer>(
     world: &World,
