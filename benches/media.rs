@@ -14,6 +14,9 @@
 //! Besides timing, each run checks that both variants render the same image bit for bit, so
 //! the comparison is between two ways of doing the same work.
 
+mod common;
+
+use common::interleaved;
 use criterion::{Criterion, criterion_group, criterion_main};
 use photon_core::World;
 use photon_core::observe::NoObserver;
@@ -89,12 +92,16 @@ fn bench(c: &mut Criterion) {
             media_free::eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, st)
         };
         interleaved(
-            &format!("{scene}/photon_pass"),
+            &format!("media/{scene}/photon_pass"),
+            "with-media-code / media-compiled-out",
+            15,
             || drop(photons_with()),
             || drop(photons_without()),
         );
         interleaved(
-            &format!("{scene}/eye_pass"),
+            &format!("media/{scene}/eye_pass"),
+            "with-media-code / media-compiled-out",
+            15,
             || drop(eye_with()),
             || drop(eye_without()),
         );
@@ -112,33 +119,6 @@ fn bench(c: &mut Criterion) {
         });
     }
     g.finish();
-}
-
-/// Times `with` and `without` alternately and prints the median ratio with-media-code /
-/// media-compiled-out and the range of the middle half of the rounds.
-fn interleaved(name: &str, mut with: impl FnMut(), mut without: impl FnMut()) {
-    let time = |f: &mut dyn FnMut()| {
-        let t = std::time::Instant::now();
-        f();
-        t.elapsed().as_secs_f64()
-    };
-    // `cargo test --benches` runs every benchmark once without `--bench`: one round there.
-    let rounds = if std::env::args().any(|a| a == "--bench") {
-        15
-    } else {
-        1
-    };
-    let mut ratios: Vec<f64> = (0..rounds)
-        .map(|_| time(&mut with) / time(&mut without))
-        .collect();
-    ratios.sort_by(f64::total_cmp);
-    let at = |q: usize| ratios[q * (rounds - 1) / 4];
-    println!(
-        "media/{name}: with-media-code / media-compiled-out = {:.3} (middle half {:.3}..{:.3})",
-        at(2),
-        at(1),
-        at(3)
-    );
 }
 
 criterion_group!(benches, bench);

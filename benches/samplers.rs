@@ -5,6 +5,9 @@
 //! criterion times each run too. One thread, as in benches/media.rs: on two cores,
 //! multi-threaded timings wander more than the differences measured.
 
+mod common;
+
+use common::interleaved;
 use criterion::{Criterion, criterion_group, criterion_main};
 use photon_core::World;
 use photon_core::observe::NoObserver;
@@ -62,12 +65,16 @@ fn bench(c: &mut Criterion) {
         for (kind, w, maps) in &worlds[1..] {
             let k = kind.name();
             interleaved(
-                &format!("{scene}/photon_pass/{k}"),
+                &format!("samplers/{scene}/photon_pass/{k}"),
+                "/ independent",
+                11,
                 || photons(w),
                 || photons(base),
             );
             interleaved(
-                &format!("{scene}/eye_pass/{k}"),
+                &format!("samplers/{scene}/eye_pass/{k}"),
+                "/ independent",
+                11,
                 || eye(w, maps),
                 || eye(base, base_maps),
             );
@@ -81,41 +88,6 @@ fn bench(c: &mut Criterion) {
         }
     }
     g.finish();
-}
-
-/// Times `a` and `b` alternately and prints the median ratio a / b and the middle half's range.
-fn interleaved(name: &str, mut a: impl FnMut(), mut b: impl FnMut()) {
-    let time = |f: &mut dyn FnMut()| {
-        let t = std::time::Instant::now();
-        f();
-        t.elapsed().as_secs_f64()
-    };
-    // `cargo test --benches` runs every benchmark once without `--bench`: one round there.
-    let rounds = if std::env::args().any(|a| a == "--bench") {
-        11
-    } else {
-        1
-    };
-    // Alternate which runs first, so neither always finds the caches warm.
-    let mut ratios: Vec<f64> = (0..rounds)
-        .map(|r| {
-            if r % 2 == 0 {
-                let ta = time(&mut a);
-                ta / time(&mut b)
-            } else {
-                let tb = time(&mut b);
-                time(&mut a) / tb
-            }
-        })
-        .collect();
-    ratios.sort_by(f64::total_cmp);
-    let at = |q: usize| ratios[q * (rounds - 1) / 4];
-    println!(
-        "samplers/{name}: / independent = {:.3} (middle half {:.3}..{:.3})",
-        at(2),
-        at(1),
-        at(3)
-    );
 }
 
 criterion_group!(benches, bench);
