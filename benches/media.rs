@@ -16,38 +16,21 @@
 
 mod common;
 
-use common::interleaved;
+use common::{OPTS, interleaved, one_thread, scene};
 use criterion::{Criterion, criterion_group, criterion_main};
 use photon_core::World;
 use photon_core::observe::NoObserver;
-use photon_core::render::{
-    NoProgress, RenderOptions, RenderStats, eye_pass, media_free, photon_pass,
-};
-use photon_core::scene::Component;
-use std::path::Path;
+use photon_core::render::{NoProgress, RenderStats, eye_pass, media_free, photon_pass};
 
 fn world(name: &str) -> World {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut scene = photon_scene::load_file(&root.join("scenes").join(name), &[]).unwrap();
-    scene.settings.global_photons = 100_000;
-    scene.settings.caustic_photons = 20_000;
-    let world = World::new(scene);
+    let world = World::new(scene(name));
     assert!(!world.has_media && !world.has_null, "{name} has media");
     world
 }
 
 fn bench(c: &mut Criterion) {
-    // Before anything touches rayon's global pool.
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build_global()
-        .expect("the benchmark sets up rayon's pool first");
-    let opts = RenderOptions {
-        width: 128,
-        height: 128,
-        spp: 4,
-        component: Component::All,
-    };
+    one_thread();
+    let opts = OPTS;
     let mut g = c.benchmark_group("media");
     g.sample_size(20);
     for name in ["cornell-box.xml", "cornell-glass.xml"] {

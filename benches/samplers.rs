@@ -7,36 +7,23 @@
 
 mod common;
 
-use common::interleaved;
+use common::{OPTS, interleaved, one_thread, scene};
 use criterion::{Criterion, criterion_group, criterion_main};
 use photon_core::World;
 use photon_core::observe::NoObserver;
 use photon_core::photon::PhotonMaps;
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass, photon_pass};
+use photon_core::render::{NoProgress, RenderStats, eye_pass, photon_pass};
 use photon_core::sampler::SamplerKind;
-use photon_core::scene::Component;
-use std::path::Path;
 
 fn world(name: &str, kind: SamplerKind) -> World {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut scene = photon_scene::load_file(&root.join("scenes").join(name), &[]).unwrap();
-    scene.settings.global_photons = 100_000;
-    scene.settings.caustic_photons = 20_000;
+    let mut scene = scene(name);
     scene.settings.sampler = kind;
     World::new(scene)
 }
 
 fn bench(c: &mut Criterion) {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build_global()
-        .expect("the benchmark sets up rayon's pool first");
-    let opts = RenderOptions {
-        width: 128,
-        height: 128,
-        spp: 4,
-        component: Component::All,
-    };
+    one_thread();
+    let opts = OPTS;
     let mut g = c.benchmark_group("samplers");
     g.sample_size(10);
     for name in ["cornell-box.xml", "cornell-glass.xml"] {

@@ -1,4 +1,35 @@
-//! What the side-by-side benchmarks share.
+//! What the side-by-side benchmarks share: their scenes, their image, one thread, and timing
+//! two runs against each other.
+
+use photon_core::render::RenderOptions;
+use photon_core::scene::{Component, Scene};
+use std::path::Path;
+
+/// `scenes/NAME` with the benchmarks' photon counts: 100 000 global, 20 000 caustic.
+pub fn scene(name: &str) -> Scene {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut scene = photon_scene::load_file(&root.join("scenes").join(name), &[]).unwrap();
+    scene.settings.global_photons = 100_000;
+    scene.settings.caustic_photons = 20_000;
+    scene
+}
+
+/// The eye pass's image: 128², 4 samples per pixel, every component.
+pub const OPTS: RenderOptions = RenderOptions {
+    width: 128,
+    height: 128,
+    spp: 4,
+    component: Component::All,
+};
+
+/// Runs everything in one thread: on a two-core machine multi-threaded timings wander by more
+/// than the differences measured. Call before anything touches rayon's global pool.
+pub fn one_thread() {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build_global()
+        .expect("the benchmark sets up rayon's pool first");
+}
 
 /// Times `a` and `b` alternately for `rounds` rounds (one under `cargo test --benches`, which
 /// runs every benchmark once without `--bench`), alternating which runs first so neither
