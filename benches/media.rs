@@ -1,6 +1,6 @@
 //! No cost when absent: on scenes without participating media, the photon and eye passes as
 //! shipped (media code compiled in, skipped at run time) beside the same passes with the media
-//! code compiled out ([`photon_core::render::media_free`], the renderer as it was before
+//! code compiled out ([`photon_core::integrator::photon_mapper::media_free`], the renderer as it was before
 //! media). The two are measured side by side in one run; their ratio is the price of media
 //! support for a scene that has none.
 //!
@@ -19,8 +19,9 @@ mod common;
 use common::{OPTS, interleaved, one_thread, scene};
 use criterion::{Criterion, criterion_group, criterion_main};
 use photon_core::World;
+use photon_core::integrator::photon_mapper::{eye_pass, media_free, photon_pass};
 use photon_core::observe::NoObserver;
-use photon_core::render::{NoProgress, RenderStats, eye_pass, media_free, photon_pass};
+use photon_core::render::{NoProgress, RenderStats};
 
 fn world(name: &str) -> World {
     let world = World::new(scene(name));

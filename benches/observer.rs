@@ -8,8 +8,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use photon_core::World;
+use photon_core::integrator::photon_mapper::{eye_pass, photon_pass};
 use photon_core::observe::{CountingObserver, NoObserver, Observer};
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass, photon_pass};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats};
 use photon_core::scene::Component;
 use std::path::Path;
 

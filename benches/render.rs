@@ -1,11 +1,13 @@
-//! The speed check: cornell-glass at 512×512, 4 spp, 200k global + 50k caustic photons,
+//! The speed check: cornell-glass at 512×512, 4 spp, 200k global + 50k caustic photons,
 //! on the machine's cores. Phases are measured separately (photon pass, kd-tree balance, eye pass)
 //! and together.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use photon_core::World;
+use photon_core::integrator::photon_mapper::{eye_pass, photon_pass};
+use photon_core::integrator::{Integrator, for_scene};
 use photon_core::observe::NoObserver;
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass, photon_pass, render};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats};
 use photon_core::scene::Component;
 use std::path::Path;
 
@@ -27,8 +29,10 @@ fn bench(c: &mut Criterion) {
     };
     let mut g = c.benchmark_group("render");
     g.sample_size(10);
+    // The whole render as `photon render` runs it: through the integrator the scene asks for.
+    let integrator = for_scene(&world, &opts).expect("the scene renders");
     g.bench_function("cornell-glass-512-4spp/total", |b| {
-        b.iter(|| render(&world, &opts, &NoObserver, &NoProgress))
+        b.iter(|| integrator.render(&world, &opts, &NoObserver, &NoProgress))
     });
     g.bench_function("cornell-glass-512-4spp/photon_pass", |b| {
         b.iter(|| {

@@ -10,9 +10,10 @@ mod common;
 use common::{OPTS, interleaved, one_thread, scene};
 use criterion::{Criterion, criterion_group, criterion_main};
 use photon_core::World;
+use photon_core::integrator::photon_mapper::{eye_pass, photon_pass};
 use photon_core::observe::NoObserver;
 use photon_core::photon::PhotonMaps;
-use photon_core::render::{NoProgress, RenderStats, eye_pass, photon_pass};
+use photon_core::render::{NoProgress, RenderStats};
 use photon_core::sampler::SamplerKind;
 
 fn world(name: &str, kind: SamplerKind) -> World {

@@ -1,7 +1,8 @@
 //! `photon` with no arguments opens the app window on the default scene: run under Xvfb (a
 //! virtual X display) with software rendering, it must start, render and stay up without a
-//! panic. `.ci/run` installs Xvfb and Mesa's software Vulkan; without `xvfb-run` the test says
-//! so and passes (the UI itself is tested headless in crates/photon-app/tests/ui.rs).
+//! panic. `.ci/run` installs Xvfb and Mesa's software Vulkan, so in CI (`CI` set) a missing
+//! `xvfb-run` fails the test; elsewhere the test says so and passes (the UI itself is tested
+//! headless in crates/photon-app/tests/ui.rs).
 
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -9,6 +10,10 @@ use std::time::{Duration, Instant};
 #[test]
 fn the_app_opens_on_the_default_scene_under_xvfb() {
     if Command::new("xvfb-run").arg("--help").output().is_err() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "xvfb-run is not installed, and CI must run the window test (.ci/run installs it)"
+        );
         eprintln!("xvfb-run not installed: skipping the window test");
         return;
     }

@@ -49,6 +49,8 @@ fn every_scene_matches_its_reference_within_its_tolerance() {
             sc["mean_ratio"].as_f64().unwrap()
         );
         assert_eq!(sc["pass"], true, "{sc}");
+        // None of them asks for SPPM.
+        assert_eq!(sc["integrator"], "photon_mapper", "{sc}");
     }
     assert_eq!(v["failed"], 0);
     let x = std::fs::read_to_string(&junit).unwrap();
@@ -119,4 +121,45 @@ fn a_bad_tolerance_file_is_a_located_error() {
         s(&d),
     ]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("--calibrate"));
+}
+
+#[test]
+fn check_renders_a_scene_with_the_integrator_it_asks_for() {
+    // The Cornell box asking for SPPM: `photon check` renders it with SPPM, as `photon render`
+    // would, and says so.
+    let d = tmp("check-sppm");
+    let text = std::fs::read_to_string("scenes/cornell-box.xml")
+        .unwrap()
+        .replace(
+            r#"<integer name="lookup_size" value="120"/>"#,
+            r#"<integer name="lookup_size" value="120"/><integer name="sppm_passes" value="2"/>"#,
+        );
+    assert!(text.contains("sppm_passes"));
+    std::fs::write(d.join("box.xml"), text).unwrap();
+    std::fs::write(
+        d.join("box.check"),
+        "relmse = 100\nmean_ratio = 1\nspp = 1\nres = 16\n",
+    )
+    .unwrap();
+    photon_ok(&[
+        "reference",
+        s(&d.join("box.xml")),
+        "-o",
+        s(&d.join("box.exr")),
+        "-D",
+        "res=16",
+        "--spp",
+        "4",
+    ]);
+    let v = photon_json(&[
+        "check",
+        s(&d.join("box.xml")),
+        "--references",
+        s(&d),
+        "--out",
+        s(&d.join("out")),
+    ]);
+    let sc = &v["scenes"][0];
+    assert_eq!(sc["integrator"], "sppm", "{sc}");
+    assert_eq!(sc["pass"], true, "{sc}");
 }

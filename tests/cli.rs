@@ -143,9 +143,9 @@ fn render_takes_the_image_quality_settings() {
     );
     assert_eq!(v["nan_count"], 0);
     for (flag, bad, says) in [
-        ("--radius", "big", "allowed auto or a positive number"),
+        ("--radius", "big", "allowed: auto, or more than 0"),
         ("--gather", "cube", "allowed: sphere, disc"),
-        ("--final-gather", "5000", "0 (off) to 4096"),
+        ("--final-gather", "5000", "allowed: 0 to 4096"),
     ] {
         let mut a = base.to_vec();
         a.extend([flag, bad]);

@@ -148,10 +148,9 @@ fn media_scenes_are_deterministic() {
 #[test]
 fn without_media_the_media_code_changes_nothing() {
     use photon_core::World;
+    use photon_core::integrator::photon_mapper::{eye_pass, media_free, photon_pass};
     use photon_core::observe::NoObserver;
-    use photon_core::render::{
-        NoProgress, RenderOptions, RenderStats, eye_pass, media_free, photon_pass,
-    };
+    use photon_core::render::{NoProgress, RenderOptions, RenderStats};
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let defines = [("photons".to_string(), "20000".to_string())];
     let scene = photon_scene::load_file(&root.join("scenes/cornell-glass.xml"), &defines).unwrap();
@@ -172,7 +171,7 @@ fn without_media_the_media_code_changes_nothing() {
     assert!(a.mean() > 0.0);
 }
 
-/// Every sampler keeps the promise (the acceptance 3): independent, Halton and Sobol
+/// Every sampler keeps the promise: independent, Halton and Sobol
 /// images are bit-identical for 1, 2 and 3 threads — on the default scene (caustic map, glass),
 /// with final gathering (its direction arrays), with SPPM (its passes continue one sequence) and
 /// in a medium — and the samplers do give different images (the flag takes effect).

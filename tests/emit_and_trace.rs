@@ -4,11 +4,12 @@
 //! the critical angle. (The book's chapters "Emitting photons" and "Tracing photons".)
 
 use photon_core::World;
+use photon_core::integrator::photon_mapper::photon_pass;
 use photon_core::math::Rng;
 use photon_core::observe::NoObserver;
 use photon_core::photon::emit::emit;
 use photon_core::photon::{PathKind, PhotonMap};
-use photon_core::render::{NoProgress, RenderStats, photon_pass};
+use photon_core::render::{NoProgress, RenderStats};
 use photon_core::sampler::{PassSampler, SamplerKind};
 use std::f32::consts::PI;
 use std::path::Path;

@@ -5,15 +5,20 @@
 use photon_core::render::budget::MemoryLimit;
 use std::path::{Path, PathBuf};
 
+/// The files in each of `dirs` (under fuzz/), sorted; every folder must exist and hold at
+/// least one input, so a lost or emptied folder fails instead of testing nothing.
 fn files(dirs: &[&str]) -> Vec<PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz");
-    let mut v: Vec<PathBuf> = dirs
-        .iter()
-        .filter_map(|d| std::fs::read_dir(root.join(d)).ok())
-        .flatten()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file())
-        .collect();
+    let mut v = Vec::new();
+    for d in dirs {
+        let found: Vec<PathBuf> = std::fs::read_dir(root.join(d))
+            .unwrap_or_else(|e| panic!("fuzz/{d}: {e}"))
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.is_file())
+            .collect();
+        assert!(!found.is_empty(), "fuzz/{d} holds no input");
+        v.extend(found);
+    }
     v.sort();
     v
 }
@@ -45,7 +50,7 @@ fn scene_parser_inputs_load_or_fail_located() {
 
 #[test]
 fn obj_loader_inputs_load_or_fail_located() {
-    for p in files(&["seeds/obj_loader", "regressions/obj_loader"]) {
+    for p in files(&["seeds/obj_loader"]) {
         let bytes = std::fs::read(&p).unwrap();
         let Ok(text) = std::str::from_utf8(&bytes) else {
             continue;
@@ -57,5 +62,19 @@ fn obj_loader_inputs_load_or_fail_located() {
             Ok(Err(e)) => assert!(e.line >= 1 && e.col >= 1, "{e}"),
             Ok(Ok(())) => {}
         }
+    }
+}
+
+/// Every folder of inputs under fuzz/regressions/ is one a test above runs: a crash kept for a
+/// target these tests do not read would never be checked.
+#[test]
+fn every_regression_folder_is_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions");
+    for e in std::fs::read_dir(&root).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        assert!(
+            ["scene_parser"].contains(&name.as_str()),
+            "fuzz/regressions/{name} is run by no test in tests/fuzz_regressions.rs"
+        );
     }
 }

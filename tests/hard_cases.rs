@@ -6,8 +6,8 @@
 //! there are some, and agreement with the path tracer within the bias the test states. The
 //! path tracer is our reference because tests/path_tracer.rs checks it against Mitsuba 3.
 //!
-//! Agreement is judged on two numbers, each with the bound measured for its scene (the
-//! closing note of the issue lists the measured values): the ratio of mean luminance (photon
+//! Agreement is judged on two numbers, each with the bound measured for its scene (each test
+//! prints its values): the ratio of mean luminance (photon
 //! mapping's bias is mostly a blur, which keeps the mean) and the relMSE of the two images
 //! after averaging 4 × 4 pixel blocks, which keeps the shape of the light but removes most of
 //! both images' noise.
@@ -16,11 +16,12 @@ use glam::Vec3;
 use photon_core::World;
 use photon_core::geometry::{Geometry, Ray, offset_ray_origin};
 use photon_core::image::{Image, rel_mse};
+use photon_core::integrator::path_tracer::path_trace;
+use photon_core::integrator::photon_mapper::{eye_pass, photon_pass, render};
 use photon_core::math::{Frame, Rng, sample_cosine_hemisphere};
 use photon_core::observe::NoObserver;
 use photon_core::photon::PhotonMaps;
-use photon_core::reference::path_trace;
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass, photon_pass, render};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats};
 use photon_core::scene::Component;
 use std::path::PathBuf;
 
@@ -497,10 +498,19 @@ fn lookup_radius_far_too_large() {
     agrees_with_path_tracer("radius-huge", &[], 256, 0.05, 0.02);
 }
 
-/// Every scene in scenes/hard/ has a test here.
+/// Every scene in scenes/hard/ has a test here: its name is a string in this file's code — not
+/// in a comment, and not in this test.
 #[test]
 fn every_hard_scene_is_tested() {
     let me = include_str!("hard_cases.rs");
+    let mine = me
+        .find("fn every_hard_scene_is_tested")
+        .expect("this test is in the file");
+    let code: String = me[..mine]
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/hard");
     let mut n = 0;
     for e in std::fs::read_dir(dir).unwrap() {
@@ -510,7 +520,7 @@ fn every_hard_scene_is_tested() {
         }
         let stem = p.file_stem().unwrap().to_str().unwrap().to_string();
         assert!(
-            me.contains(&format!("\"{stem}\"")),
+            code.contains(&format!("\"{stem}\"")),
             "scenes/hard/{stem}.xml has no test in tests/hard_cases.rs"
         );
         n += 1;

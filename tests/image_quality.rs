@@ -2,9 +2,10 @@
 //! fewer paths, and without a caustic map the global map's caustic photons still carry it.
 
 use photon_core::World;
+use photon_core::integrator::photon_mapper::{photon_pass, render};
 use photon_core::observe::NoObserver;
 use photon_core::photon::{PathKind, PhotonMap};
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, photon_pass, render};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats};
 use photon_core::scene::Component;
 use std::path::PathBuf;
 
@@ -78,7 +79,7 @@ fn without_a_caustic_map_the_global_map_carries_the_caustics() {
 #[test]
 fn the_boundary_correction_removes_the_free_edge_darkening() {
     use photon_core::geometry::Ray;
-    use photon_core::reference::path_trace;
+    use photon_core::integrator::path_tracer::path_trace;
     use photon_core::render::CameraRays;
     let path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/scenes/floating-plate.xml");
@@ -179,7 +180,8 @@ fn the_full_corner_fix_halves_the_corner_error() {
         let mut s = base.clone();
         s.settings.lookup_size = 800;
         s.settings.filter = filter;
-        s.settings.normal_exclusion = fix;
+        s.settings.normal_exclusion = fix.is_some();
+        s.settings.normal_threshold = fix.unwrap_or(0.9);
         s.settings.boundary_correction = boundary;
         let (img, st) = render(&World::new(s), &opts, &NoObserver, &NoProgress);
         assert_eq!(st.nan_count, 0);

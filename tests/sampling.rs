@@ -6,10 +6,11 @@
 
 use photon_core::World;
 use photon_core::image::Image;
+use photon_core::integrator::photon_mapper::eye_pass_seeded;
 use photon_core::observe::NoObserver;
 use photon_core::photon::map::{MapSampler, retrace_path_with};
 use photon_core::photon::{MapKind, PathKind, PhotonMaps};
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass_seeded};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats};
 use photon_core::sampler::SamplerKind;
 use photon_core::scene::Component;
 use std::path::Path;

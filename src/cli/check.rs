@@ -18,12 +18,13 @@
 use super::compare::{Metrics, metrics};
 use super::load_scene;
 use super::progress::Bars;
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use photon_core::World;
 use photon_core::image::{Image, error_heat_map};
+use photon_core::integrator::{Integrator, Rendered, for_scene};
 use photon_core::observe::NoObserver;
-use photon_core::render::{RenderOptions, render};
+use photon_core::render::RenderOptions;
 use photon_core::scene::Component;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -164,7 +165,7 @@ fn render_scene(
     res: Option<u32>,
     seed: Option<u64>,
     bars: &Bars,
-) -> Result<(Image, f64)> {
+) -> Result<(Image, f64, &'static str)> {
     let defines: Vec<(String, String)> = res
         .map(|r| ("res".to_string(), r.to_string()))
         .into_iter()
@@ -184,18 +185,20 @@ fn render_scene(
     };
     let t0 = Instant::now();
     let world = World::new(scene);
-    if let Some(why) = photon_core::render::unsupported(&world) {
-        bail!("{}: {why}", file.display());
-    }
-    let (img, stats) = render(&world, &opts, &NoObserver, bars);
+    let integrator = for_scene(&world, &opts).map_err(|e| anyhow!("{}: {e}", file.display()))?;
+    let Rendered {
+        image: img, stats, ..
+    } = integrator.render(&world, &opts, &NoObserver, bars);
     if stats.nan_count > 0 {
         bail!("{}: {} NaN/Inf samples", file.display(), stats.nan_count);
     }
-    Ok((img, t0.elapsed().as_secs_f64()))
+    Ok((img, t0.elapsed().as_secs_f64(), integrator.name()))
 }
 
 struct Row {
     scene: String,
+    /// The integrator that rendered it.
+    integrator: &'static str,
     seconds: f64,
     metrics: Option<Metrics>,
     tolerance: Option<Tolerance>,
@@ -227,6 +230,7 @@ pub fn run(a: CheckArgs) -> Result<()> {
             .into_owned();
         let mut row = Row {
             scene: stem.clone(),
+            integrator: "",
             seconds: 0.0,
             metrics: None,
             tolerance: None,
@@ -237,8 +241,9 @@ pub fn run(a: CheckArgs) -> Result<()> {
             let ref_name = tol.reference.clone().unwrap_or(format!("{stem}.exr"));
             let reference = Image::read(&a.references.join(&ref_name))?;
             row.tolerance = Some(tol.clone());
-            let (img, secs) = render_scene(file, tol.spp, tol.res, None, &bars)?;
+            let (img, secs, integrator) = render_scene(file, tol.spp, tol.res, None, &bars)?;
             row.seconds = secs;
+            row.integrator = integrator;
             if (img.width, img.height) != (reference.width, reference.height) {
                 bail!(
                     "render is {}x{}, the reference {ref_name} {}x{}",
@@ -313,6 +318,7 @@ pub fn run(a: CheckArgs) -> Result<()> {
             .map(|r| {
                 json!({
                     "scene": r.scene,
+                    "integrator": r.integrator,
                     "seconds": r.seconds,
                     "relmse": r.metrics.as_ref().map(|m| m.relmse),
                     "mean_ratio": r.metrics.as_ref().map(|m| m.mean_ratio()),
@@ -374,7 +380,7 @@ fn calibrate(files: &[PathBuf], references: &Path, n: u32, bars: &Bars) -> Resul
         let res = old.as_ref().and_then(|t| t.res);
         let (mut rel, mut dev) = (Vec::new(), Vec::new());
         for seed in 0..n as u64 {
-            let (img, _) = render_scene(file, spp, res, Some(1000 + seed), bars)?;
+            let (img, _, _) = render_scene(file, spp, res, Some(1000 + seed), bars)?;
             let m = metrics(&img, &reference, |_| true);
             rel.push(m.relmse);
             dev.push((m.mean_ratio() - 1.0).abs());

@@ -312,7 +312,7 @@ pub fn run(a: InfoArgs) -> Result<()> {
         world.global_radius(),
         if s.auto_radius { " (auto)" } else { "" },
         s.filter.name(),
-        s.normal_exclusion
+        s.normal_cos()
             .map_or("off".to_string(), |c| format!("cos ≥ {c}")),
         s.gather.name(),
         if s.boundary_correction {

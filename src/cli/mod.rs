@@ -6,6 +6,7 @@ mod info;
 mod progress;
 mod reference;
 mod render;
+mod settings;
 mod sweep;
 
 use anyhow::{Context, Result, bail};
@@ -64,7 +65,7 @@ enum Command {
     /// Render-test mode: render scenes, compare with references under each scene's tolerance.
     Check(check::CheckArgs),
     /// Speed against error: render over a grid of settings, CSV and a log-log plot.
-    Sweep(sweep::SweepArgs),
+    Sweep(Box<sweep::SweepArgs>),
     /// Open the visual debugger on a scene (the default scene if none is given).
     View {
         /// Scene file.
@@ -97,7 +98,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Reference(a)) => reference::run(a),
         Some(Command::Check(a)) => check::run(a),
-        Some(Command::Sweep(a)) => sweep::run(a),
+        Some(Command::Sweep(a)) => sweep::run(*a),
         Some(Command::View {
             scene,
             reference,
@@ -239,51 +240,46 @@ fn refuse_overwriting(output: &Path, inputs: &[Option<&Path>]) -> Result<()> {
     Ok(())
 }
 
-/// `on` or `off` of the flag `flag`.
+/// The settings after applying the flag `flag` with `v` to the defaults: how the helpers below
+/// read one sweep value with the settings schema's checks and messages.
+fn parse_flag(flag: &str, v: &str) -> Result<photon_core::scene::PhotonSettings> {
+    let mut s = photon_core::scene::PhotonSettings::default();
+    photon_core::scene::schema::apply_flag(&mut s, flag, v)
+        .map_err(|e| anyhow::anyhow!("--{flag} {e}"))?;
+    Ok(s)
+}
+
+/// `on` or `off` of the boolean setting flag `flag`.
 fn parse_on_off(flag: &str, v: &str) -> Result<bool> {
-    match v {
-        "on" => Ok(true),
-        "off" => Ok(false),
-        _ => anyhow::bail!("{flag} '{v}': allowed on, off"),
+    use photon_core::scene::schema::{Value, by_flag};
+    let name = flag.trim_start_matches('-');
+    let setting = by_flag(name).with_context(|| format!("--{name} is not a setting"))?;
+    match setting
+        .parse(v)
+        .map_err(|e| anyhow::anyhow!("--{name} {e}"))?
+    {
+        Value::Bool(b) => Ok(b),
+        _ => bail!("--{name} is not an on/off setting"),
     }
 }
 
-/// `--normal-exclusion on|off|COS`: the corner fix's threshold (on = 0.9), or none.
+/// `--normal-exclusion on|off|COS`: the corner fix's threshold, or none.
 fn parse_normal_exclusion(v: &str) -> Result<Option<f32>> {
-    match v {
-        "on" => Ok(Some(0.9)),
-        "off" => Ok(None),
-        c => match c.parse::<f32>() {
-            Ok(x) if (-1.0..=1.0).contains(&x) => Ok(Some(x)),
-            _ => anyhow::bail!(
-                "--normal-exclusion '{c}': allowed on, off, or a cosine between -1 and 1"
-            ),
-        },
-    }
+    Ok(parse_flag("normal-exclusion", v)?.normal_cos())
 }
 
 /// `--gather sphere|disc`.
 fn parse_gather(v: &str) -> Result<photon_core::scene::GatherShape> {
-    use photon_core::scene::GatherShape;
-    GatherShape::parse(v).ok_or_else(|| {
-        anyhow::anyhow!("--gather '{v}' is unknown; allowed: {}", GatherShape::NAMES)
-    })
+    Ok(parse_flag("gather", v)?.gather)
 }
 
 /// `--filter none|cone|gaussian`.
 fn parse_filter(v: &str) -> Result<photon_core::scene::FilterKind> {
-    use photon_core::scene::FilterKind;
-    FilterKind::parse(v)
-        .ok_or_else(|| anyhow::anyhow!("--filter '{v}' is unknown; allowed: {}", FilterKind::NAMES))
+    Ok(parse_flag("filter", v)?.filter)
 }
 
 /// `--radius auto|R`: `None` for auto, else the radius.
 fn parse_radius(v: &str) -> Result<Option<f32>> {
-    match v {
-        "auto" => Ok(None),
-        r => match r.parse::<f32>() {
-            Ok(x) if x > 0.0 && x.is_finite() => Ok(Some(x)),
-            _ => anyhow::bail!("--radius '{r}': allowed auto or a positive number"),
-        },
-    }
+    let s = parse_flag("radius", v)?;
+    Ok((!s.auto_radius).then_some(s.global_lookup_radius))
 }

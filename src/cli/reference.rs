@@ -8,8 +8,9 @@ use super::{
 use anyhow::Result;
 use clap::Args;
 use photon_core::World;
-use photon_core::reference::path_trace;
-use photon_core::render::{RenderOptions, RenderStats};
+use photon_core::integrator::{Integrator, PathTracer, Rendered};
+use photon_core::observe::NoObserver;
+use photon_core::render::RenderOptions;
 use photon_core::scene::Component;
 use serde_json::json;
 use std::path::PathBuf;
@@ -75,11 +76,11 @@ pub fn run(a: ReferenceArgs) -> Result<()> {
         component: Component::All,
     };
     let bars = Bars::new(a.json);
-    let mut stats = RenderStats::default();
-    let image = pool.install(|| {
-        let world = World::new(scene);
-        path_trace(&world, &opts, a.seed, &bars, &mut stats)
-    });
+    let world = pool.install(|| World::new(scene));
+    let integrator = PathTracer { seed: a.seed };
+    integrator.check(&world, &opts)?;
+    let Rendered { image, stats, .. } =
+        pool.install(|| integrator.render(&world, &opts, &NoObserver, &bars));
     image.write(&a.output)?;
     let total_s = t0.elapsed().as_secs_f64();
     if a.json {

@@ -1,19 +1,18 @@
 //! `photon render`.
 
 use super::progress::Bars;
+use super::settings::SettingFlags;
 use super::{
-    check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_filter,
-    parse_gather, parse_normal_exclusion, parse_on_off, parse_radius, parse_size,
+    check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_size,
     refuse_overwriting, thread_pool,
 };
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
 use photon_core::World;
+use photon_core::integrator::{Integrator, Rendered, for_scene};
 use photon_core::observe::NoObserver;
 use photon_core::photon::MapKind;
-use photon_core::render::sppm::render_sppm;
-use photon_core::render::{RenderOptions, RenderStats, render};
-use photon_core::sampler::SamplerKind;
+use photon_core::render::{RenderOptions, RenderStats};
 use photon_core::scene::{Component, Scene};
 use serde_json::json;
 use std::path::PathBuf;
@@ -33,51 +32,9 @@ pub struct RenderArgs {
     /// Samples per pixel, overriding the sampler's.
     #[arg(long)]
     pub spp: Option<u32>,
-    /// Photons to store in the global map.
-    #[arg(long)]
-    pub photons: Option<usize>,
-    /// Photons to store in the caustic map.
-    #[arg(long)]
-    pub caustic_photons: Option<usize>,
-    /// k: photons per radiance estimate.
-    #[arg(long)]
-    pub k: Option<usize>,
-    /// Largest gather radius of the global map (scene units), or `auto`: twice the radius
-    /// that holds k photons on average over the scene's diffuse area.
-    #[arg(long, value_name = "auto|R")]
-    pub radius: Option<String>,
-    /// Density filter: none, cone or gaussian.
-    #[arg(long)]
-    pub filter: Option<String>,
-    /// The corner fix: on, off, or a cosine threshold (on = 0.9).
-    #[arg(long, value_name = "on|off|COS")]
-    pub normal_exclusion: Option<String>,
-    /// The gather region: sphere, or disc (flattened along the normal to 1/5 of its radius).
-    #[arg(long, value_name = "sphere|disc")]
-    pub gather: Option<String>,
-    /// Boundary correction: divide by the part of the gather disc the photons found cover.
-    #[arg(long, value_name = "on|off")]
-    pub boundary_correction: Option<String>,
-    /// Final gathering: hemisphere rays per first diffuse hit (0 = off).
-    #[arg(long, value_name = "N")]
-    pub final_gather: Option<u32>,
-    /// Stochastic progressive photon mapping: this many passes, each tracing `--photons`
-    /// photons (0 = ordinary photon mapping).
-    #[arg(long, value_name = "PASSES")]
-    pub sppm: Option<u32>,
-    /// SPPM's α in (0, 1): the share of each pass's photons a pixel keeps (radius reduction).
-    #[arg(long, value_name = "A")]
-    pub alpha: Option<f32>,
     /// Render one component: all, direct, caustic, indirect or specular.
     #[arg(long, default_value = "all")]
     pub component: String,
-    /// Seed of every random stream.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Where the random numbers come from, overriding the sensor's `<sampler>`: independent,
-    /// halton or sobol (photon paths and pixel samples alike).
-    #[arg(long, value_name = "independent|halton|sobol")]
-    pub sampler: Option<String>,
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -87,73 +44,14 @@ pub struct RenderArgs {
     /// Override a scene `<default>`: -D name=value.
     #[arg(short = 'D', value_parser = parse_define, value_name = "NAME=VALUE")]
     pub define: Vec<(String, String)>,
+    /// The photon settings, overriding the scene's (one flag per setting of the schema).
+    #[command(flatten)]
+    pub settings: SettingFlags,
 }
 
 /// Applies the command-line overrides to the scene's settings.
 pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
-    let s = &mut scene.settings;
-    if let Some(n) = a.photons {
-        s.global_photons = n;
-    }
-    if let Some(n) = a.caustic_photons {
-        s.caustic_photons = n;
-    }
-    if let Some(k) = a.k {
-        if k == 0 || k > 10_000 {
-            bail!("--k {k} is out of range: 1 to 10000");
-        }
-        s.lookup_size = k;
-    }
-    if let Some(r) = &a.radius {
-        match parse_radius(r)? {
-            None => s.auto_radius = true,
-            Some(v) => {
-                s.global_lookup_radius = v;
-                s.auto_radius = false;
-            }
-        }
-    }
-    if let Some(g) = &a.gather {
-        s.gather = parse_gather(g)?;
-    }
-    if let Some(b) = &a.boundary_correction {
-        s.boundary_correction = parse_on_off("--boundary-correction", b)?;
-    }
-    if let Some(n) = a.final_gather {
-        if n > 4096 {
-            bail!("--final-gather {n} is out of range: 0 (off) to 4096");
-        }
-        s.final_gather = n;
-    }
-    if let Some(f) = &a.filter {
-        s.filter = parse_filter(f)?;
-    }
-    if let Some(ne) = &a.normal_exclusion {
-        s.normal_exclusion = parse_normal_exclusion(ne)?;
-    }
-    if let Some(n) = a.sppm {
-        if n > 100_000 {
-            bail!("--sppm {n} is out of range: 0 (off) to 100000 passes");
-        }
-        s.sppm_passes = n;
-    }
-    if let Some(al) = a.alpha {
-        if !(al > 0.0 && al < 1.0) {
-            bail!("--alpha {al} must be in (0, 1)");
-        }
-        s.sppm_alpha = al;
-    }
-    if let Some(name) = &a.sampler {
-        s.sampler = SamplerKind::parse(name).with_context(|| {
-            format!(
-                "--sampler {name}: unknown sampler; accepted: {}",
-                SamplerKind::NAMES
-            )
-        })?;
-    }
-    if let Some(seed) = a.seed {
-        s.seed = seed;
-    }
+    a.settings.apply(&mut scene.settings)?;
     if let Some((w, h)) = a.size {
         scene.film.width = w;
         scene.film.height = h;
@@ -191,25 +89,12 @@ pub fn run(a: RenderArgs) -> Result<()> {
         component,
     };
     let bars = Bars::new(a.json);
-    if settings.sppm_passes > 0 && component != Component::All {
-        bail!("--sppm renders the whole image only: leave --component at all");
-    }
     let world = pool.install(|| World::new(scene));
-    if let Some(why) = photon_core::render::unsupported(&world) {
-        bail!("{why}");
-    }
-    let (image, stats, sppm) = pool.install(|| {
-        // Report the radius the render used (the derived one with `--radius auto`).
-        settings.global_lookup_radius = world.global_radius();
-        if settings.sppm_passes > 0 {
-            let mut st = RenderStats::default();
-            let (img, sp) = render_sppm(&world, &opts, &NoObserver, &bars, &mut st, |_, _| true);
-            (img, st, Some(sp))
-        } else {
-            let (img, st) = render(&world, &opts, &NoObserver, &bars);
-            (img, st, None)
-        }
-    });
+    let integrator = for_scene(&world, &opts)?;
+    // Report the radius the render used (the derived one with `--radius auto`).
+    settings.global_lookup_radius = world.global_radius();
+    let Rendered { image, stats, sppm } =
+        pool.install(|| integrator.render(&world, &opts, &NoObserver, &bars));
     image.write(&a.output)?;
     let total_s = t0.elapsed().as_secs_f64();
     if a.json {
@@ -315,22 +200,23 @@ fn report(
         "bytes_per_photon": std::mem::size_of::<photon_core::photon::Photon>(),
         "nan_count": st.nan_count,
         "photons_rejected_nonfinite": st.photons_rejected,
-        "settings": {
-            "global_photons": s.global_photons,
-            "caustic_photons": s.caustic_photons,
-            "lookup_size": s.lookup_size,
-            "global_lookup_radius": short(s.global_lookup_radius),
-            "caustic_lookup_radius": short(s.caustic_lookup_radius),
-            "filter": s.filter.name(),
-            "normal_exclusion": s.normal_exclusion.map(short),
-            "auto_radius": s.auto_radius,
-            "gather": s.gather.name(),
-            "boundary_correction": s.boundary_correction,
-            "final_gather": s.final_gather,
-            "max_depth": s.max_depth,
-            "rr_depth": s.rr_depth,
-            "seed": s.seed,
-            "sampler": s.sampler.name(),
-        },
+        "settings": settings_json(s),
     })
+}
+
+/// Every photon setting of the schema as it was rendered, by its scene-file name.
+fn settings_json(s: &photon_core::scene::PhotonSettings) -> serde_json::Value {
+    use photon_core::scene::schema::{self, Value};
+    let mut m = serde_json::Map::new();
+    for setting in schema::SETTINGS {
+        let v = match setting.get(s) {
+            Value::Int(i) => json!(i),
+            Value::Float(x) => json!(short(x as f32)),
+            Value::Bool(b) => json!(b),
+            Value::Choice(c) => json!(c),
+            Value::Auto => json!(schema::AUTO),
+        };
+        m.insert(setting.name.to_string(), v);
+    }
+    serde_json::Value::Object(m)
 }

@@ -11,8 +11,9 @@ use eframe::egui_wgpu;
 use photon_app::view3d::View3d;
 use photon_app::view3d::gpu::Gpu3d;
 use photon_core::World;
+use photon_core::integrator::photon_mapper::photon_pass;
 use photon_core::observe::NoObserver;
-use photon_core::render::{NoProgress, RenderStats, photon_pass};
+use photon_core::render::{NoProgress, RenderStats};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -70,31 +71,17 @@ fn bench(c: &mut Criterion) {
     // once per pixel or map change), and a frame with the search step's overlay drawn.
     let world = view_world.clone();
     let maps = view_maps.clone();
-    let ins = photon_core::render::inspect::inspect_pixel(&world, &maps, 256, 256, 100, 90);
-    g.bench_function("stepper_record_1e6", |b| {
-        b.iter(|| {
-            photon_app::stepper::record::Recording::new(
-                &world,
-                &maps,
-                3,
-                6,
-                Some(&ins),
-                (256, 256),
-                1,
-                1,
-            )
-        })
-    });
-    let rec = photon_app::stepper::record::Recording::new(
+    let ins = photon_core::render::inspect::inspect_pixel(
         &world,
         &maps,
-        3,
-        6,
-        Some(&ins),
         (256, 256),
-        1,
-        1,
+        (100, 90),
+        &photon_core::render::inspect::EyeSamples::render(&world, 1),
     );
+    g.bench_function("stepper_record_1e6", |b| {
+        b.iter(|| photon_app::stepper::record::Recording::new(&world, &maps, 3, 6, Some(&ins)))
+    });
+    let rec = photon_app::stepper::record::Recording::new(&world, &maps, 3, 6, Some(&ins));
     let timeline = photon_app::stepper::Timeline::new(rec);
     let mut stepper = photon_app::stepper::ui::Stepper::default();
     stepper.timeline = Some(timeline);

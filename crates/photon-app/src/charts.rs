@@ -3,10 +3,11 @@
 
 use egui_plot::{Bar, BarChart, Legend, Line, Plot, PlotPoints, Points};
 use photon_core::World;
+use photon_core::integrator::photon_mapper::eye_pass_seeded;
 use photon_core::math::{Rgb, luminance};
 use photon_core::observe::Observer;
 use photon_core::photon::{MapKind, PhotonMap, PhotonMaps};
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass_seeded};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats};
 use photon_core::scene::Component;
 use std::path::Path;
 use std::sync::Arc;

@@ -17,15 +17,15 @@
 
 use crate::stepper::Phase;
 use crate::view3d::PhotonColor;
+use photon_core::scene::{PhotonSettings, schema};
 use std::path::{Path, PathBuf};
 
 /// What a slide does to the app.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Action {
-    /// A photon setting: `normal_exclusion on|off|COS`, `k N`, `radius R|auto`,
-    /// `filter none|cone|gaussian`, `gather sphere|disc`, `boundary_correction on|off`,
-    /// `final_gather N`,
-    /// `photons N`, `caustic_photons N`, `spp N`.
+    /// A photon setting by its flag name (`normal_exclusion on|off|COS`, `k N`,
+    /// `radius R|auto`, …: every flag of the settings schema), or `spp N`; checked by the
+    /// schema when the demo is read.
     Set(String, String),
     /// The comparison: false off, true before/after the corner fix.
     CompareCornerFix(bool),
@@ -74,7 +74,34 @@ pub struct Demo {
 /// The remedies `compare` accepts besides `corner-fix` (the app's before/after menu).
 pub const REMEDIES: &str = "full-corner-fix, cone-filter, disc, boundary-correction, final-gather, sppm, auto-radius, sobol";
 
-const SETTINGS: &str = "normal_exclusion, k, radius, filter, gather, boundary_correction, final_gather, photons, caustic_photons, spp, sampler";
+/// The names `set` accepts: every flag of the settings schema (with `_` for `-`), and `spp`.
+fn settings() -> String {
+    let mut names: Vec<String> = schema::flagged()
+        .filter_map(|s| s.flag)
+        .map(|f| f.replace('-', "_"))
+        .collect();
+    names.push("spp".into());
+    names.join(", ")
+}
+
+/// Checks `set name value` against the schema (and `spp` against its range).
+fn check_set(name: &str, value: &str) -> Result<(), String> {
+    if name == "spp" {
+        return match value.parse::<u32>() {
+            Ok(n) if (schema::SPP.0..=schema::SPP.1).contains(&n) => Ok(()),
+            _ => Err(format!(
+                "spp '{value}' is not allowed (allowed: {} to {})",
+                schema::SPP.0,
+                schema::SPP.1
+            )),
+        };
+    }
+    if schema::by_flag(name).is_none() || name.contains('-') {
+        return Err(format!("unknown setting '{name}'; allowed: {}", settings()));
+    }
+    schema::apply_flag(&mut PhotonSettings::default(), name, value)
+        .map_err(|why| format!("{name} {why}"))
+}
 
 impl Demo {
     /// Reads a demo file.
@@ -142,15 +169,10 @@ impl Demo {
                     let [name, value] = words[..] else {
                         return Err(at(
                             arg_col,
-                            format!("set needs a name and a value ({SETTINGS})"),
+                            format!("set needs a name and a value ({})", settings()),
                         ));
                     };
-                    if !SETTINGS.split(", ").any(|s| s == name) {
-                        return Err(at(
-                            arg_col,
-                            format!("unknown setting '{name}'; allowed: {SETTINGS}"),
-                        ));
-                    }
+                    check_set(name, value).map_err(|why| at(arg_col, why))?;
                     Action::Set(name.into(), value.into())
                 }
                 "compare" => {
@@ -270,6 +292,34 @@ impl Demo {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn set_takes_every_schema_setting_and_refuses_values_out_of_range() {
+        let d = PhotonSettings::default();
+        for s in schema::flagged() {
+            let name = s.flag.unwrap().replace('-', "_");
+            let text = format!(
+                "scene a.xml\nslide s\nset {name} {}\n",
+                schema::flag_text(&d, s)
+            );
+            let demo = Demo::parse(&text, "d.demo", Path::new(".")).unwrap();
+            assert!(matches!(&demo.slides[0].actions[0], Action::Set(n, _) if *n == name));
+        }
+        for (set, says) in [
+            ("k 0", "allowed: 1 to 10000"),
+            ("final_gather 5000", "allowed: 0 to 4096"),
+            ("normal_exclusion 2", "a normal_threshold of -1 to 1"),
+            ("spp 0", "allowed: 1 to 65536"),
+            ("filter box", "allowed: none, cone, gaussian"),
+        ] {
+            let text = format!("scene a.xml\nslide s\nset {set}\n");
+            let e = Demo::parse(&text, "d.demo", Path::new(".")).unwrap_err();
+            assert!(
+                e.starts_with("d.demo:3:5:") && e.contains(says),
+                "{set}: {e}"
+            );
+        }
+    }
 
     #[test]
     fn demos_parse_and_errors_are_located() {

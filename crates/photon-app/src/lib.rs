@@ -10,6 +10,7 @@
 mod app;
 mod browser;
 pub mod charts;
+pub mod controls;
 pub mod demo;
 pub mod persist;
 pub mod samplers;

@@ -5,7 +5,7 @@
 
 use crate::app::PhotonApp;
 use crate::view3d::PhotonColor;
-use photon_core::scene::{Component, FilterKind};
+use photon_core::scene::{Component, schema};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -29,28 +29,10 @@ impl Saved {
         };
         let f = app;
         if let Some(s) = &f.scene {
-            let st = &s.settings;
-            put("global_photons", st.global_photons.to_string());
-            put("caustic_photons", st.caustic_photons.to_string());
-            put("lookup_size", st.lookup_size.to_string());
-            put("global_lookup_radius", st.global_lookup_radius.to_string());
-            put(
-                "caustic_lookup_radius",
-                st.caustic_lookup_radius.to_string(),
-            );
-            put("filter", st.filter.name().to_string());
-            put(
-                "normal_exclusion",
-                st.normal_exclusion.map_or("off".into(), |c| c.to_string()),
-            );
-            put("gather", st.gather.name().to_string());
-            put("final_gather", st.final_gather.to_string());
-            put("boundary_correction", st.boundary_correction.to_string());
-            put("sppm_passes", st.sppm_passes.to_string());
-            put("sppm_alpha", st.sppm_alpha.to_string());
-            put("auto_radius", st.auto_radius.to_string());
-            put("seed", st.seed.to_string());
-            put("sampler", st.sampler.name().to_string());
+            // Every photon setting, by its scene-file name, as the schema writes it.
+            for setting in schema::SETTINGS {
+                put(setting.name, setting.text(&s.settings));
+            }
             put("spp", s.spp.to_string());
         }
         put("component", f.component.name().to_string());
@@ -70,7 +52,7 @@ impl Saved {
         }
     }
 
-    /// Reads what [`Saved::to_string`] wrote.
+    /// Reads what its `Display` (`to_string`) wrote.
     pub fn parse(text: &str) -> Self {
         let mut s = Saved::default();
         for line in text.lines() {
@@ -90,79 +72,34 @@ impl Saved {
     }
 
     /// Restores these settings into `app`. Photon settings apply only to the scene they were
-    /// saved with; the view settings always do.
-    pub(crate) fn apply(&self, app: &mut PhotonApp) {
+    /// saved with; the view settings always do. Returns the saved photon settings the schema
+    /// refused (not restored), each with the reason.
+    pub(crate) fn apply(&self, app: &mut PhotonApp) -> Vec<String> {
+        let mut refused = Vec::new();
         let same_scene = app.scene_path() == self.scene.as_deref();
         let f = app;
         if same_scene && let Some(scene) = &mut f.scene {
-            let st = &mut scene.settings;
-            if let Some(v) = self.get("global_photons") {
-                st.global_photons = v;
-            }
-            if let Some(v) = self.get("caustic_photons") {
-                st.caustic_photons = v;
-            }
-            if let Some(v) = self.get::<usize>("lookup_size") {
-                st.lookup_size = v.max(1);
-            }
-            if let Some(v) = self.get::<f32>("global_lookup_radius").filter(|v| *v > 0.0) {
-                st.global_lookup_radius = v;
-            }
-            if let Some(v) = self
-                .get::<f32>("caustic_lookup_radius")
-                .filter(|v| *v > 0.0)
-            {
-                st.caustic_lookup_radius = v;
-            }
-            if let Some(v) = self.values.get("filter").and_then(|v| FilterKind::parse(v)) {
-                st.filter = v;
-            }
-            match self.values.get("normal_exclusion").map(String::as_str) {
-                Some("off") => st.normal_exclusion = None,
-                Some(v) => {
-                    if let Ok(c) = v.parse::<f32>() {
-                        st.normal_exclusion = Some(c.clamp(0.0, 1.0));
-                    }
+            for setting in schema::SETTINGS {
+                let Some(text) = self.values.get(setting.name) else {
+                    continue;
+                };
+                // A value the schema refuses (an old or hand-edited file) is not restored, and
+                // the app says so; it never stops the app, and nothing is clamped.
+                if let Err(why) = setting
+                    .parse(text)
+                    .and_then(|v| setting.set(&mut scene.settings, v))
+                {
+                    refused.push(format!("{} {why}", setting.name));
                 }
+            }
+            match self.get::<u32>("spp") {
+                Some(v) if (schema::SPP.0..=schema::SPP.1).contains(&v) => scene.spp = v,
+                Some(v) => refused.push(format!(
+                    "spp {v} is not allowed (allowed: {} to {})",
+                    schema::SPP.0,
+                    schema::SPP.1
+                )),
                 None => {}
-            }
-            if let Some(v) = self
-                .values
-                .get("gather")
-                .and_then(|v| photon_core::scene::GatherShape::parse(v))
-            {
-                st.gather = v;
-            }
-            if let Some(v) = self.get::<u32>("final_gather") {
-                st.final_gather = v.min(1024);
-            }
-            if let Some(v) = self.get::<u32>("sppm_passes") {
-                st.sppm_passes = v.min(100_000);
-            }
-            if let Some(v) = self
-                .get::<f32>("sppm_alpha")
-                .filter(|a| *a > 0.0 && *a < 1.0)
-            {
-                st.sppm_alpha = v;
-            }
-            if let Some(v) = self.get::<bool>("boundary_correction") {
-                st.boundary_correction = v;
-            }
-            if let Some(v) = self.get::<bool>("auto_radius") {
-                st.auto_radius = v;
-            }
-            if let Some(v) = self.get("seed") {
-                st.seed = v;
-            }
-            if let Some(k) = self
-                .values
-                .get("sampler")
-                .and_then(|v| photon_core::sampler::SamplerKind::parse(v))
-            {
-                st.sampler = k;
-            }
-            if let Some(v) = self.get::<u32>("spp") {
-                scene.spp = v.clamp(1, 4096);
             }
         }
         if let Some(c) = self
@@ -203,6 +140,7 @@ impl Saved {
         if let Some(v) = self.get("show_sphere") {
             v3.show_sphere = v;
         }
+        refused
     }
 }
 

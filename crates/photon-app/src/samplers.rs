@@ -10,7 +10,7 @@ use photon_core::photon::emit::{EmissionPattern, emission_pattern};
 use photon_core::sampler::SamplerKind;
 
 /// Photons the star discrepancy is measured over (it costs O(n³)).
-const DISCREPANCY_POINTS: usize = 256;
+pub const DISCREPANCY_POINTS: usize = 256;
 
 /// One sampler's pattern.
 #[derive(Clone, Debug)]

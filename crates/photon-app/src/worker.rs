@@ -2,11 +2,13 @@
 
 use photon_core::World;
 use photon_core::image::Image;
+use photon_core::integrator::photon_mapper::{eye_pass_samples, photon_pass};
+use photon_core::integrator::{Integrator, SceneIntegrator, SppmStats, for_scene};
 use photon_core::observe::NoObserver;
 use photon_core::photon::PhotonMaps;
 use photon_core::render::budget::{MemoryEstimate, MemoryLimit};
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass_samples, photon_pass};
-use photon_core::scene::{Component, Scene};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats};
+use photon_core::scene::{Component, PhotonSettings, Scene};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
@@ -36,6 +38,9 @@ pub enum Update {
         /// Seconds since the job started.
         elapsed_s: f64,
     },
+    /// A progressive (SPPM) render's final state, every pixel's, after its last pass: what the
+    /// pixel inspector reads. Sent before `Finished`.
+    Sppm(Arc<SppmStats>),
     /// The job could not run or broke off: why (a refused budget, or a panic on the worker
     /// thread, caught). `Finished` follows.
     Failed(String),
@@ -193,6 +198,75 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "a panic without a message".into())
 }
 
+/// The eye seed of the app's passes: apart from the photon pass's (the scene's seed), so the
+/// independent sampler's pixel streams do not repeat the photons' numbers.
+pub fn eye_seed(settings: &PhotonSettings) -> u64 {
+    settings.seed.wrapping_add(1)
+}
+
+/// Where a job's updates go: the channel and the UI's wake-up call.
+struct Reply<'a> {
+    tx: &'a SyncSender<Update>,
+    wake: &'a dyn Fn(),
+}
+
+impl Reply<'_> {
+    /// Sends `u` and wakes the UI; false if the app has gone (the job should stop).
+    fn send(&self, u: Update) -> bool {
+        let sent = self.tx.send(u).is_ok();
+        (self.wake)();
+        sent
+    }
+
+    /// The job fails with `why` and ends.
+    fn fail(&self, why: String) {
+        let _ = self.tx.send(Update::Failed(why));
+        self.finish();
+    }
+
+    /// The job ends.
+    fn finish(&self) {
+        let _ = self.tx.send(Update::Finished);
+        (self.wake)();
+    }
+}
+
+/// The render's memory, checked against the app's limit before any work.
+fn check_budget(scene: &Scene) -> Result<(), String> {
+    // The app's settings can ask for more than the scene file did.
+    let limit = match crate::app::load_options().memory_limit {
+        Some(l) => Ok(l),
+        None => MemoryLimit::from_env(),
+    }?;
+    MemoryEstimate::of(&scene.settings, scene.film.width, scene.film.height)
+        .check(&limit)
+        .map_err(|e| e.to_string())
+}
+
+/// The world to render `scene` in, and the earlier job's maps and figures if they are reused
+/// (same geometry and lights: copied rather than rebuilding the BVH).
+fn prepare(
+    scene: Scene,
+    reuse: Option<(Arc<World>, Arc<PhotonMaps>, RenderStats)>,
+) -> (Arc<World>, Option<(Arc<PhotonMaps>, RenderStats)>) {
+    match reuse {
+        Some((old, maps, stats)) => {
+            debug_assert!(old.scene.settings.same_photon_pass(&scene.settings));
+            let world = World {
+                scene,
+                geometry: old.geometry.clone(),
+                lights: old.lights.clone(),
+                specular_bounds: old.specular_bounds.clone(),
+                diffuse_area: old.diffuse_area,
+                has_media: old.has_media,
+                has_null: old.has_null,
+            };
+            (Arc::new(world), Some((maps, stats)))
+        }
+        None => (Arc::new(World::new(scene)), None),
+    }
+}
+
 fn render(
     scene: Scene,
     component: Component,
@@ -203,103 +277,61 @@ fn render(
     wake: &dyn Fn(),
 ) {
     let t0 = std::time::Instant::now();
-    let total = scene.spp.max(1);
+    let reply = Reply { tx, wake };
+    if let Err(why) = check_budget(&scene) {
+        return reply.fail(why);
+    }
     let (w, h) = (scene.film.width, scene.film.height);
-    // Limits before work: the app's settings can ask for more than the scene file did.
-    let limit = match crate::app::load_options().memory_limit {
-        Some(l) => Ok(l),
-        None => MemoryLimit::from_env(),
-    };
-    let budget = limit.and_then(|limit| {
-        MemoryEstimate::of(&scene.settings, w, h)
-            .check(&limit)
-            .map_err(|e| e.to_string())
-    });
-    if let Err(why) = budget {
-        let _ = tx.send(Update::Failed(why));
-        let _ = tx.send(Update::Finished);
-        wake();
-        return;
-    }
-    let base_seed = scene.settings.seed;
-    let reused = reuse.is_some();
-    let (world, maps, mut stats) = match reuse {
-        Some((old, maps, stats)) => {
-            debug_assert!(old.scene.settings.same_photon_pass(&scene.settings));
-            // Same geometry and lights: copy them rather than rebuild the BVH.
-            let world = World {
-                scene,
-                geometry: old.geometry.clone(),
-                lights: old.lights.clone(),
-                specular_bounds: old.specular_bounds.clone(),
-                diffuse_area: old.diffuse_area,
-                has_media: old.has_media,
-                has_null: old.has_null,
-            };
-            (Arc::new(world), maps, stats)
-        }
-        None => {
-            let world = Arc::new(World::new(scene));
-            let mut stats = RenderStats::default();
-            let maps = Arc::new(photon_pass(&world, &NoObserver, &NoProgress, &mut stats));
-            (world, maps, stats)
-        }
-    };
-    if tx
-        .send(Update::Photons {
-            stats: stats.clone(),
-            world: world.clone(),
-            maps: maps.clone(),
-            reused,
-        })
-        .is_err()
-    {
-        return;
-    }
-    wake();
-    if inject_panic {
-        panic!("injected failure (a test of the app's recovery)");
-    }
+    let (world, earlier) = prepare(scene, reuse);
     let opts = RenderOptions {
         width: w,
         height: h,
         spp: 1,
         component,
     };
-    // SPPM does not follow light through media (`photon_core::render::unsupported`): a scene
-    // with a medium renders by ordinary photon mapping instead of wrongly.
-    if world.scene.settings.sppm_passes > 0 && !world.has_media {
-        // Progressive photon mapping: its own passes (eye pass, fresh photons, radius update),
-        // each shown as it ends; the maps above are only for the 3D view and the inspector.
-        let passes = world.scene.settings.sppm_passes;
-        let mut st = stats.clone();
-        let _ = photon_core::render::sppm::render_sppm(
-            &world,
-            &RenderOptions {
-                spp: 1,
-                ..opts.clone()
-            },
-            &NoObserver,
-            &NoProgress,
-            &mut st,
-            |pass, img| {
-                if cancel.load(Ordering::Relaxed) {
-                    return false;
-                }
-                let sent = tx.send(Update::Image {
-                    image: img.clone(),
-                    done: pass,
-                    total: passes,
-                    elapsed_s: t0.elapsed().as_secs_f64(),
-                });
-                wake();
-                sent.is_ok()
-            },
-        );
-        let _ = tx.send(Update::Finished);
-        wake();
+    // What the command line refuses, the app refuses, with the same reason.
+    let integrator = match for_scene(&world, &opts) {
+        Ok(i) => i,
+        Err(why) => return reply.fail(why.to_string()),
+    };
+    let reused = earlier.is_some();
+    let (maps, mut stats) = earlier.unwrap_or_else(|| {
+        let mut stats = RenderStats::default();
+        let maps = Arc::new(photon_pass(&world, &NoObserver, &NoProgress, &mut stats));
+        (maps, stats)
+    });
+    let photons = Update::Photons {
+        stats: stats.clone(),
+        world: world.clone(),
+        maps: maps.clone(),
+        reused,
+    };
+    if !reply.send(photons) {
         return;
     }
+    if inject_panic {
+        panic!("injected failure (a test of the app's recovery)");
+    }
+    let elapsed = || t0.elapsed().as_secs_f64();
+    if let SceneIntegrator::Sppm(sppm) = integrator {
+        // Progressive photon mapping: its own passes (eye pass, fresh photons, radius update),
+        // each shown as it ends; the maps above are only for the 3D view and the inspector.
+        let total = world.scene.settings.sppm_passes;
+        let done = sppm.render_passes(&world, &opts, &NoObserver, &NoProgress, &mut |pass, img| {
+            !cancel.load(Ordering::Relaxed)
+                && reply.send(Update::Image {
+                    image: img.clone(),
+                    done: pass,
+                    total,
+                    elapsed_s: elapsed(),
+                })
+        });
+        if let Some(state) = done.sppm {
+            let _ = tx.send(Update::Sppm(Arc::new(state)));
+        }
+        return reply.finish();
+    }
+    let total = world.scene.spp.max(1);
     let mut sum = Image::new(w, h);
     for pass in 0..total {
         if cancel.load(Ordering::Relaxed) {
@@ -312,7 +344,7 @@ fn render(
             &world,
             &maps,
             &opts,
-            base_seed.wrapping_add(1),
+            eye_seed(&world.scene.settings),
             pass,
             &NoObserver,
             &NoProgress,
@@ -327,19 +359,15 @@ fn render(
             height: h,
             data: sum.data.iter().map(|c| *c / n).collect(),
         };
-        if tx
-            .send(Update::Image {
-                image: mean,
-                done: pass + 1,
-                total,
-                elapsed_s: t0.elapsed().as_secs_f64(),
-            })
-            .is_err()
-        {
+        let image = Update::Image {
+            image: mean,
+            done: pass + 1,
+            total,
+            elapsed_s: elapsed(),
+        };
+        if !reply.send(image) {
             return;
         }
-        wake();
     }
-    let _ = tx.send(Update::Finished);
-    wake();
+    reply.finish();
 }

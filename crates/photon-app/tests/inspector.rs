@@ -1,10 +1,13 @@
-//! The pixel inspector reports the core's own estimate for the pixel, with its breakdown.
+//! The pixel inspector reports the core's own estimate for the pixel, with its breakdown (that
+//! its value and components equal the render's for every scene and mode is checked in
+//! tests/inspector_agrees.rs).
 
 use photon_core::World;
+use photon_core::integrator::photon_mapper::photon_pass;
 use photon_core::observe::NoObserver;
 use photon_core::photon::MapKind;
-use photon_core::render::inspect::inspect_pixel;
-use photon_core::render::{NoProgress, RenderStats, photon_pass};
+use photon_core::render::inspect::{EyeSamples, inspect_pixel};
+use photon_core::render::{NoProgress, RenderStats};
 use std::path::Path;
 
 #[test]
@@ -22,7 +25,8 @@ fn inspector_breaks_down_the_estimate_at_a_pixel() {
         &mut RenderStats::default(),
     );
     // The back wall, left of the mirror sphere's reflection: one diffuse hit.
-    let ins = inspect_pixel(&world, &maps, 64, 64, 20, 20);
+    let samples = EyeSamples::render(&world, 4);
+    let ins = inspect_pixel(&world, &maps, (64, 64), (20, 20), &samples);
     assert_eq!(ins.hits.len(), 1, "{:?}", ins.hits);
     assert_eq!(
         (ins.hits[0].shape.as_str(), ins.hits[0].event),
@@ -38,11 +42,14 @@ fn inspector_breaks_down_the_estimate_at_a_pixel() {
     assert!(
         indirect.visited >= indirect.candidates && indirect.candidates >= indirect.found as u64
     );
-    // The scene uses the cone filter and the corner fix: the estimate is the "both" variant.
-    assert_eq!(indirect.value, indirect.variants[3]);
+    // The scene uses the cone filter and the corner fix: the estimate is the "both" variant
+    // (to rounding: the render's search started from the previous pixel's radius, so the same
+    // photons came in another order).
+    let d = (indirect.value - indirect.variants[3]).abs().max_element();
+    assert!(d <= 1e-6 * indirect.value.max_element(), "{d}");
     assert!(indirect.variants[0] != indirect.variants[3]);
     // Through the glass sphere: refractions first, then the shaded surface.
-    let through = inspect_pixel(&world, &maps, 64, 64, 45, 43);
+    let through = inspect_pixel(&world, &maps, (64, 64), (45, 43), &samples);
     assert!(
         through.hits.iter().any(|h| h.event == "refract"),
         "{:?}",
@@ -62,12 +69,10 @@ fn scene(name: &str, defines: &[(&str, &str)]) -> World {
     World::new(photon_scene::load_file(&path, &d).unwrap())
 }
 
-/// Through haze the inspector marches the pixel's ray as the eye pass does; its breakdown (the
-/// media's single and multiple scattering and volume caustics, and the shaded surface behind
-/// them, attenuated) adds up to the pixel the renderer computes.
+/// Through haze the inspector shows the render's own march along the pixel's ray: its steps,
+/// with single and multiple scattering and volume caustics, and the shaded surface behind them.
 #[test]
 fn inspector_breaks_down_the_light_scattered_along_the_ray() {
-    use photon_core::render::inspect::pixel_components;
     // The second pixel looks through the volume caustic under the glass sphere.
     for (name, pixel, photons, caustic) in [
         ("smoke-cornell.xml", (20, 24), "200000", false),
@@ -80,9 +85,14 @@ fn inspector_breaks_down_the_light_scattered_along_the_ray() {
             &NoProgress,
             &mut RenderStats::default(),
         );
-        let ins = inspect_pixel(&world, &maps, 64, 64, pixel.0, pixel.1);
+        let ins = inspect_pixel(
+            &world,
+            &maps,
+            (64, 64),
+            pixel,
+            &EyeSamples::render(&world, 4),
+        );
         assert!(!ins.media.is_empty(), "{name}: no medium on the ray");
-        let mut total = photon_core::math::Rgb::ZERO;
         for seg in &ins.media {
             let n = seg.steps.len();
             assert!(n > 1 && (seg.step * n as f32 - seg.length).abs() < 1e-3 * seg.length);
@@ -92,7 +102,6 @@ fn inspector_breaks_down_the_light_scattered_along_the_ray() {
                     .windows(2)
                     .all(|w| w[1].transmittance.x <= w[0].transmittance.x)
             );
-            total += seg.at_camera();
         }
         let sum = |f: fn(&photon_core::render::inspect::MediumReport) -> photon_core::math::Rgb| {
             ins.media.iter().map(|s| f(s).element_sum()).sum::<f32>()
@@ -107,18 +116,10 @@ fn inspector_breaks_down_the_light_scattered_along_the_ray() {
             caustic,
             "{name}"
         );
-        let surface: photon_core::math::Rgb = ins.direct
-            + ins
-                .estimates
-                .iter()
-                .map(|e| e.value)
-                .sum::<photon_core::math::Rgb>();
-        total += ins.surface_transmittance * surface;
-        let all = pixel_components(&world, &maps, 64, 64, pixel, 256, 1)[0].1;
-        let ratio = total.element_sum() / all.element_sum();
+        assert_eq!(ins.hits.last().map(|h| h.event), Some("shade"), "{name}");
         assert!(
-            (ratio - 1.0).abs() < 0.05,
-            "{name}: breakdown/pixel {ratio}"
+            ins.surface_transmittance.x < 1.0,
+            "{name}: the haze attenuates"
         );
     }
 }

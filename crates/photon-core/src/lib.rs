@@ -12,6 +12,7 @@
 //! | estimate radiance | [`estimate`] |
 //! | filter (cone, Gaussian) | [`estimate::filter`] |
 //! | gather at a pixel and shade | [`render::shade`] |
+//! | render an image (photon mapper, SPPM, path tracer) | [`integrator`] |
 //!
 //! No UI, GPU or XML dependency: the scene loader (`photon-scene`), the app and the `photon`
 //! binary depend on this crate, never the reverse. Every pass takes an [`observe::Observer`].
@@ -32,13 +33,13 @@ pub mod bsdf;
 pub mod estimate;
 pub mod geometry;
 pub mod image;
+pub mod integrator;
 pub mod kdtree;
 pub mod light;
 pub mod math;
 pub mod medium;
 pub mod observe;
 pub mod photon;
-pub mod reference;
 pub mod render;
 pub mod sampler;
 pub mod scene;

@@ -4,11 +4,12 @@ use glam::{Mat4, Vec3};
 use photon_core::World;
 use photon_core::bsdf::Bsdf;
 use photon_core::estimate::{GatherQuery, estimate_flux_density};
+use photon_core::integrator::photon_mapper::render;
 use photon_core::kdtree::{KdTree, NearestPhotons};
 use photon_core::math::{Rgb, Rng};
 use photon_core::observe::NoObserver;
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMap, map::MapPart};
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, render};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats};
 use photon_core::scene::{
     Camera, Component, Film, FilterKind, FovAxis, GatherShape, Light, PhotonSettings, PixelFilter,
     Scene, Shape, ShapeGeometry,
@@ -67,7 +68,7 @@ fn furnace_scene(rho: f32, intensity: f32) -> Scene {
 /// it keeps does not grow with them.
 #[test]
 fn sppm_furnace_converges_to_one_with_flat_memory() {
-    use photon_core::render::sppm::render_sppm;
+    use photon_core::integrator::sppm::render_sppm;
     let mut scene = furnace_scene(0.5, std::f32::consts::PI);
     scene.settings.global_photons = 20_000;
     scene.settings.sppm_passes = 16;
@@ -314,7 +315,13 @@ fn path_tracer_furnace_with_a_point_light() {
             component: Component::All,
         };
         let mut stats = photon_core::render::RenderStats::default();
-        let img = photon_core::reference::path_trace(&world, &opts, 3, &NoProgress, &mut stats);
+        let img = photon_core::integrator::path_tracer::path_trace(
+            &world,
+            &opts,
+            3,
+            &NoProgress,
+            &mut stats,
+        );
         assert_eq!(stats.nan_count, 0);
         let m = img.mean();
         assert!(
@@ -340,7 +347,8 @@ fn path_tracer_emissive_furnace_counts_light_once() {
         component: Component::All,
     };
     let mut stats = photon_core::render::RenderStats::default();
-    let img = photon_core::reference::path_trace(&world, &opts, 5, &NoProgress, &mut stats);
+    let img =
+        photon_core::integrator::path_tracer::path_trace(&world, &opts, 5, &NoProgress, &mut stats);
     let m = img.mean();
     assert!((m / 2.0 - 1.0).abs() < 0.02, "mean {m}, expected 2");
 }
@@ -380,12 +388,14 @@ fn a_non_absorbing_medium_keeps_the_furnace_at_its_radiance() {
         component: Component::All,
     };
     let mut st = RenderStats::default();
-    let pt = photon_core::reference::path_trace(&world, &opts, 5, &NoProgress, &mut st).mean();
+    let pt =
+        photon_core::integrator::path_tracer::path_trace(&world, &opts, 5, &NoProgress, &mut st)
+            .mean();
     let (img, st) = render(&world, &opts, &NoObserver, &NoProgress);
     assert_eq!(st.nan_count, 0);
     let pm = img.mean();
     // The photon pass: surface power per emitted path against the light's power / (1 − ρ).
-    let maps = photon_core::render::photon_pass(
+    let maps = photon_core::integrator::photon_mapper::photon_pass(
         &world,
         &NoObserver,
         &NoProgress,

@@ -3,10 +3,11 @@
 use glam::{Mat4, Vec3};
 use photon_core::World;
 use photon_core::bsdf::{Bsdf, BsdfKind};
+use photon_core::integrator::photon_mapper::{eye_pass, photon_pass};
 use photon_core::math::Rgb;
 use photon_core::observe::{CountingObserver, NoObserver};
 use photon_core::photon::LEAF_AXIS;
-use photon_core::render::{NoProgress, RenderOptions, RenderStats, eye_pass, photon_pass};
+use photon_core::render::{NoProgress, RenderOptions, RenderStats};
 use photon_core::scene::*;
 
 fn scene() -> Scene {
@@ -72,7 +73,8 @@ fn scene() -> Scene {
             global_photons: 20_000,
             caustic_photons: 5_000,
             lookup_size: 30,
-            normal_exclusion: Some(0.9999),
+            normal_exclusion: true,
+            normal_threshold: 0.9999,
             ..PhotonSettings::default()
         },
         origin: glam::DVec3::ZERO,

@@ -10,7 +10,7 @@ use photon_core::medium::Medium;
 use photon_core::render::budget::{MemoryEstimate, MemoryLimit, Overrun};
 use photon_core::sampler::SamplerKind;
 use photon_core::scene::{
-    Camera, Film, FilterKind, FovAxis, GatherShape, Light, PhotonSettings, PixelFilter, Scene,
+    Camera, Film, FovAxis, Light, PhotonSettings, PixelFilter, Scene, schema,
 };
 use std::collections::HashMap;
 use std::path::Path;
@@ -18,19 +18,9 @@ use std::path::Path;
 /// Largest image side accepted as a number; whether the image fits in memory is checked with
 /// everything else the render needs (`check_budget`).
 pub const MAX_RESOLUTION: i64 = 1 << 20;
-/// Largest samples per pixel accepted.
-pub const MAX_SPP: i64 = 1 << 16;
-/// Largest photon count accepted as a number per map; whether the photons fit is checked with
-/// everything else (`check_budget`).
-pub const MAX_PHOTONS: i64 = 1 << 40;
 
 /// The longest attribute value `$name` substitution may produce.
 const MAX_ATTRIBUTE_LEN: usize = 1 << 20;
-
-/// Most final-gather rays per shading point accepted.
-pub const MAX_FINAL_GATHER: i64 = 4096;
-/// Most progressive passes accepted.
-pub const MAX_SPPM_PASSES: i64 = 100_000;
 
 const SCENE_CHILDREN: &str = "default, integrator, sensor, bsdf, medium, shape, emitter";
 pub const BSDF_TYPES: &str = "diffuse, conductor, dielectric, twosided, phong, null";
@@ -654,134 +644,27 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
     let depth = |v: i64| if v < 0 { None } else { Some(v as u32) };
     match ty {
         "photon_mapper" => {
-            let p = Props::new(
-                ctx.src,
-                n,
-                what,
-                &[
-                    "global_photons",
-                    "caustic_photons",
-                    "lookup_size",
-                    "global_lookup_radius",
-                    "caustic_lookup_radius",
-                    "filter",
-                    "normal_exclusion",
-                    "normal_threshold",
-                    "gather",
-                    "boundary_correction",
-                    "final_gather",
-                    "auto_radius",
-                    "aim_caustics",
-                    "sppm_passes",
-                    "sppm_alpha",
-                    "volume_lookup_size",
-                    "volume_lookup_radius",
-                    "volume_step",
-                    "max_depth",
-                    "rr_depth",
-                    "seed",
-                ],
-            );
-            let gather = match p.string("gather")? {
-                None => d.gather,
-                Some((s, pos)) => GatherShape::parse(&s).ok_or_else(|| {
+            // Every property, its type, range and default come from the settings schema.
+            let names: Vec<&str> = schema::SETTINGS
+                .iter()
+                .filter(|s| s.source == schema::Source::Integrator)
+                .map(|s| s.name)
+                .collect();
+            let p = Props::new(ctx.src, n, what, &names);
+            let mut s = d;
+            for setting in schema::SETTINGS
+                .iter()
+                .filter(|s| s.source == schema::Source::Integrator)
+            {
+                let value = read_setting(&p, setting)?;
+                setting.set(&mut s, value).map_err(|why| {
                     ctx.err(
-                        pos,
+                        p.at(setting.name),
                         ErrorKind::InvalidValue,
-                        format!("unknown gather '{s}'; accepted: {}", GatherShape::NAMES),
+                        format!("'{}' of {}: {why}", setting.name, p.what),
                     )
-                })?,
-            };
-            let alpha = p.float("sppm_alpha", d.sppm_alpha)?;
-            if !(alpha > 0.0 && alpha < 1.0) {
-                return Err(ctx.err(
-                    p.at("sppm_alpha"),
-                    ErrorKind::InvalidValue,
-                    format!("sppm_alpha {alpha} must be in (0, 1)"),
-                ));
+                })?;
             }
-            let filter = match p.string("filter")? {
-                None => d.filter,
-                Some((s, pos)) => FilterKind::parse(&s).ok_or_else(|| {
-                    ctx.err(
-                        pos,
-                        ErrorKind::InvalidValue,
-                        format!("unknown filter '{s}'; accepted: {}", FilterKind::NAMES),
-                    )
-                })?,
-            };
-            let radius = |name: &str, default: f32| -> Result<f32, LoadError> {
-                let r = p.float(name, default)?;
-                if r <= 0.0 {
-                    return Err(ctx.err(
-                        p.at(name),
-                        ErrorKind::InvalidValue,
-                        format!("{name} must be > 0"),
-                    ));
-                }
-                Ok(r)
-            };
-            let threshold = p.float("normal_threshold", d.normal_exclusion.unwrap_or(0.9))?;
-            if !(-1.0..=1.0).contains(&threshold) {
-                return Err(ctx.err(
-                    p.at("normal_threshold"),
-                    ErrorKind::InvalidValue,
-                    "normal_threshold is a cosine: allowed -1 to 1",
-                ));
-            }
-            let s = PhotonSettings {
-                global_photons: p.int_in(
-                    "global_photons",
-                    d.global_photons as i64,
-                    0,
-                    MAX_PHOTONS,
-                )? as usize,
-                caustic_photons: p.int_in(
-                    "caustic_photons",
-                    d.caustic_photons as i64,
-                    0,
-                    MAX_PHOTONS,
-                )? as usize,
-                lookup_size: p.int_in("lookup_size", d.lookup_size as i64, 1, 10_000)? as usize,
-                global_lookup_radius: radius("global_lookup_radius", d.global_lookup_radius)?,
-                caustic_lookup_radius: radius("caustic_lookup_radius", d.caustic_lookup_radius)?,
-                filter,
-                normal_exclusion: if p.boolean("normal_exclusion", true)? {
-                    Some(threshold)
-                } else {
-                    None
-                },
-                gather,
-                boundary_correction: p.boolean("boundary_correction", false)?,
-                final_gather: p.int_in("final_gather", 0, 0, MAX_FINAL_GATHER)? as u32,
-                auto_radius: p.boolean("auto_radius", false)?,
-                aim_caustics: p.boolean("aim_caustics", true)?,
-                sppm_passes: p.int_in("sppm_passes", 0, 0, MAX_SPPM_PASSES)? as u32,
-                sppm_alpha: alpha,
-                volume_lookup_size: p.int_in(
-                    "volume_lookup_size",
-                    d.volume_lookup_size as i64,
-                    1,
-                    10_000,
-                )? as usize,
-                volume_lookup_radius: radius("volume_lookup_radius", d.volume_lookup_radius)?,
-                volume_step: match p.float_opt("volume_step")? {
-                    None => None,
-                    Some(v) if v > 0.0 && v.is_finite() => Some(v),
-                    Some(v) => {
-                        return Err(ctx.err(
-                            p.at("volume_step"),
-                            ErrorKind::InvalidValue,
-                            format!("volume_step {v} must be a finite number > 0"),
-                        ));
-                    }
-                },
-                max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?),
-                rr_depth: p.int_in("rr_depth", d.rr_depth as i64, 0, 100_000)? as u32,
-                seed: p.int_in("seed", 0, 0, i64::MAX)? as u64,
-                // The sensor's <sampler> sets it (see `build_sensor`).
-                sampler: d.sampler,
-            };
             p.finish()?;
             Ok(s)
         }
@@ -803,6 +686,51 @@ fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
             format!("unknown integrator type '{other}'; accepted: photon_mapper, path"),
         )),
     }
+}
+
+/// Reads `setting` from `p` with the reader its type needs; the default is the schema's.
+fn read_setting(p: &Props, setting: &schema::Setting) -> Result<schema::Value, LoadError> {
+    use schema::{Kind, Value};
+    let name = setting.name;
+    let default = setting.default_value();
+    Ok(match setting.kind {
+        Kind::Int { min, max } => {
+            let d = match default {
+                Value::Int(i) => i,
+                _ => 0,
+            };
+            Value::Int(p.int_in(name, d, min, max)?)
+        }
+        Kind::Float { .. } => {
+            if setting.auto == schema::Auto::Word && p.tag_of(name) == Some("string") {
+                let (word, pos) = p.string(name)?.unwrap_or_default();
+                setting.parse(&word).map_err(|why| {
+                    p.src.error(
+                        pos,
+                        ErrorKind::InvalidValue,
+                        format!("'{name}' of {}: {why}", p.what),
+                    )
+                })?
+            } else {
+                match default {
+                    Value::Float(d) => Value::Float(p.float(name, d as f32)? as f64),
+                    // No number to default to (`auto`): given or not.
+                    d => p.float_opt(name)?.map_or(d, |x| Value::Float(x as f64)),
+                }
+            }
+        }
+        Kind::Bool => Value::Bool(p.boolean(name, default == Value::Bool(true))?),
+        Kind::Choice(_) => match p.string(name)? {
+            None => default,
+            Some((word, pos)) => setting.parse(&word).map_err(|why| {
+                p.src.error(
+                    pos,
+                    ErrorKind::InvalidValue,
+                    format!("'{name}' of {}: {why}", p.what),
+                )
+            })?,
+        },
+    })
 }
 
 fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32, SamplerKind), LoadError> {
@@ -854,7 +782,12 @@ fn build_sensor(ctx: &mut Ctx, n: &Node) -> Result<(Camera, Film, u32, SamplerKi
                     format!("<sampler type=\"{ty}\">"),
                     &["sample_count", "seed"],
                 );
-                spp = p.int_in("sample_count", 4, 1, MAX_SPP)? as u32;
+                spp = p.int_in(
+                    "sample_count",
+                    4,
+                    schema::SPP.0 as i64,
+                    schema::SPP.1 as i64,
+                )? as u32;
                 let _ = p.int("seed", 0)?;
                 p.finish()?;
             }

@@ -2,7 +2,7 @@
 //! [`photon_core::scene::Scene`].
 //!
 //! Loading runs in stages, as in Mitsuba 3: the XML is parsed into nodes that keep their source
-//! offsets ([`xml`]), `<default>` values are substituted for `$name`, then objects are built,
+//! offsets (`xml.rs`), `<default>` values are substituted for `$name`, then objects are built,
 //! each reading typed properties with defaults and rejecting any it did not use. Every error
 //! names `file:line:col`, what was wrong and what is allowed. The format is documented in
 //! `book/src/scene-format.md`, one table per element type.

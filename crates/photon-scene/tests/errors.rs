@@ -84,13 +84,13 @@ fn unknown_things() {
         "<integrator type=\"photon_mapper\">\n<string name=\"filter\" value=\"box\"/>\n</integrator>",
         4,
         23,
-        "unknown filter 'box'; accepted: none, cone, gaussian",
+        "'filter' of <integrator type=\"photon_mapper\">: 'box' is unknown (allowed: none, cone, gaussian)",
     );
     expect(
         "<integrator type=\"photon_mapper\">\n<string name=\"gather\" value=\"cube\"/>\n</integrator>",
         4,
         23,
-        "unknown gather 'cube'; accepted: sphere, disc",
+        "'gather' of <integrator type=\"photon_mapper\">: 'cube' is unknown (allowed: sphere, disc)",
     );
 }
 
@@ -113,7 +113,8 @@ fn image_quality_settings_load() {
     let bad = text.replace("0.7", "1.5");
     let err = load_str(&bad, "bad.xml", Path::new("."), &[]).unwrap_err();
     assert!(
-        err.to_string().contains("sppm_alpha 1.5 must be in (0, 1)"),
+        err.to_string()
+            .contains("'sppm_alpha' of <integrator type=\"photon_mapper\">: 1.5 is not allowed (allowed: between 0 and 1, both excluded)"),
         "{err}"
     );
 }

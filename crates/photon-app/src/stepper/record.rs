@@ -3,19 +3,21 @@
 //!
 //! Everything is recorded through photon-core's observer hooks or computed by photon-core's own
 //! functions (`retrace_path_with`, `KdTree::balance`, `gather`, `explain_radiance`,
-//! `classify_gather`, `pixel_components`); nothing here re-implements a step.
+//! `classify_gather`, the pixel inspector's recording of the render); nothing here
+//! re-implements a step.
 
 use glam::Vec3;
 use photon_core::World;
 use photon_core::estimate::{
-    EstimateBreakdown, GatherQuery, GatherSphere, classify_gather, explain_radiance, gather,
+    EstimateBreakdown, GatherQuery, GatherSphere, classify_gather, explain_radiance,
+    gather_with_hint,
 };
 use photon_core::kdtree::{KdCell, KdTree, NearestPhotons};
 use photon_core::math::Rgb;
 use photon_core::observe::{BounceEvent, Decision, Observer, Rejection};
 use photon_core::photon::map::{MapSampler, retrace_path_with};
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMaps};
-use photon_core::render::inspect::{PixelInspection, pixel_components};
+use photon_core::render::inspect::PixelInspection;
 use photon_core::scene::Component;
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -329,18 +331,15 @@ pub struct Recording {
 }
 
 impl Recording {
-    /// Records `paths` photon paths, `depth` kd-tree levels and, for `inspection`'s pixel of a
-    /// `size` image, the search, estimate and components (with `spp` samples, eye seed `seed`).
-    #[allow(clippy::too_many_arguments)]
+    /// Records `paths` photon paths, `depth` kd-tree levels and, for `inspection`'s pixel,
+    /// the render's own global-map search at its shaded point (replayed node by node), its
+    /// estimate and the pixel's components as the inspector recorded them from the render.
     pub fn new(
         world: &World,
         maps: &PhotonMaps,
         paths: usize,
         depth: u32,
         inspection: Option<&PixelInspection>,
-        size: (u32, u32),
-        spp: u32,
-        seed: u64,
     ) -> Self {
         let mut rec = Recording::default();
         if maps.global.is_some() {
@@ -359,24 +358,17 @@ impl Recording {
         }
         if let (Some(ins), Some(map)) = (inspection, global)
             && let Some(hit) = ins.hits.last().filter(|h| h.event == "shade")
-            && let Some(est) = ins.estimates.iter().find(|e| e.map == MapKind::Global)
+            && let Some(est) = ins
+                .estimates
+                .iter()
+                .find(|e| e.map == MapKind::Global && e.query.kind == Some(PathKind::Indirect))
         {
-            let s = &world.scene.settings;
-            let q = GatherQuery {
-                p: hit.point,
-                n: est.sphere.normal,
-                wo: hit.wo,
-                k: s.lookup_size,
-                max_d2: world.global_radius().powi(2),
-                kind: Some(PathKind::Indirect),
-                normal_cos: s.normal_exclusion,
-                filter: s.filter,
-                shape: s.gather,
-                boundary: s.boundary_correction,
-            };
+            // The query the render itself gathered for.
+            let q = est.query;
             let recorder = QueryRecorder::default();
             let mut scratch = NearestPhotons::new(q.k);
-            gather(map, &q, &recorder, &mut scratch);
+            // From the radius the render's search started from, as the render searched.
+            gather_with_hint(map, &q, &recorder, &mut scratch, &mut est.hint.clone());
             let events = recorder.0.into_inner().unwrap();
             let found = scratch.sorted().iter().map(|n| (n.index, n.d2)).collect();
             let mut positions = HashMap::new();
@@ -388,7 +380,7 @@ impl Recording {
             let estimate = explain_radiance(map, world.bsdf(hit.shape_index), &q);
             let r2 = estimate.r2;
             let sphere = classify_gather(map, &q, (r2 * 2.25).min(q.max_d2));
-            let components = pixel_components(world, maps, size.0, size.1, ins.pixel, spp, seed);
+            let components = ins.components.clone();
             rec.pixel = Some(PixelRecording {
                 pixel: ins.pixel,
                 query: q,

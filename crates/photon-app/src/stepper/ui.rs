@@ -74,7 +74,6 @@ impl Stepper {
         world: &Arc<World>,
         maps: &Arc<PhotonMaps>,
         inspection: Option<&PixelInspection>,
-        size: (u32, u32),
     ) {
         let key = (Arc::as_ptr(maps) as usize, inspection.map(|i| i.pixel));
         if self.made_for == Some(key) {
@@ -82,11 +81,7 @@ impl Stepper {
         }
         self.made_for = Some(key);
         let phase = self.current().map(|s| s.phase);
-        let spp = world.scene.spp;
-        let seed = world.scene.settings.seed.wrapping_add(1);
-        let rec = Recording::new(
-            world, maps, self.paths, self.depth, inspection, size, spp, seed,
-        );
+        let rec = Recording::new(world, maps, self.paths, self.depth, inspection);
         let t = Timeline::new(rec);
         // Stay in the same phase when only the pixel changed.
         self.index = phase.and_then(|p| t.first_of(p)).unwrap_or(0);

@@ -41,18 +41,7 @@ impl IrradianceCache {
                 |scratch, j| {
                     let ph = map.photon((j * EVERY) as u32);
                     let (p, normal) = (ph.pos(), ph.normal());
-                    let q = GatherQuery {
-                        p,
-                        n: normal,
-                        wo: normal,
-                        k: s.lookup_size,
-                        max_d2: radius * radius,
-                        kind: None,
-                        normal_cos: s.normal_exclusion,
-                        filter: s.filter,
-                        shape: s.gather,
-                        boundary: s.boundary_correction,
-                    };
+                    let q = GatherQuery::with_settings(s, p, normal, normal, None, radius);
                     let e = estimate_flux_density(map, &q, &NoObserver, scratch);
                     Photon::new(p, e, normal, normal, PathKind::Indirect, 0)
                 },

@@ -45,6 +45,31 @@ pub struct GatherQuery {
 }
 
 impl GatherQuery {
+    /// The query at `p` (normal `n` toward the viewer, `wo` toward the viewer) for photons of
+    /// `kind` within `max_r`, with `settings`' k, corner fix, filter, gather shape and boundary
+    /// correction: how every radiance estimate of the eye pass asks.
+    pub fn with_settings(
+        settings: &crate::scene::PhotonSettings,
+        p: Vec3,
+        n: Vec3,
+        wo: Vec3,
+        kind: Option<PathKind>,
+        max_r: f32,
+    ) -> Self {
+        Self {
+            p,
+            n,
+            wo,
+            k: settings.lookup_size,
+            max_d2: max_r * max_r,
+            kind,
+            normal_cos: settings.normal_cos(),
+            filter: settings.filter,
+            shape: settings.gather,
+            boundary: settings.boundary_correction,
+        }
+    }
+
     /// The distance metric's flattening for [`crate::kdtree::KdTree::locate_nearest_more`].
     #[inline]
     pub fn stretch(&self) -> Option<(Vec3, f32)> {
@@ -153,6 +178,7 @@ pub fn estimate_radiance<O: Observer>(
     scratch: &mut NearestPhotons,
     hint: &mut f32,
 ) -> Rgb {
+    observe!(obs.gather_query(map.kind, q, *hint));
     gather_with_hint(map, q, obs, scratch, hint);
     if scratch.is_empty() {
         observe!(obs.estimate(map.kind, q.p, q.max_d2, 0, Rgb::ZERO));

@@ -87,7 +87,8 @@ pub fn beam_estimate(
 }
 
 /// [`beam_estimate`] photon by photon: `each(t_p, contribution)` for every photon within `r`
-/// of the segment, `t_p` its distance along it (the pixel inspector bins them by march step).
+/// of the segment, `t_p` its distance along it (the eye pass reports each to its observer; the
+/// pixel inspector bins them by march step).
 #[allow(clippy::too_many_arguments)]
 pub fn beam_contributions(
     map: &PhotonMap,

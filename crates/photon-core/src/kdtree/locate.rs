@@ -15,7 +15,8 @@ use glam::Vec3;
 pub struct Nearest {
     /// Squared distance to the query point.
     pub d2: f32,
-    /// Index into [`KdTree::photons`].
+    /// The photon's index in the tree ([`KdTree::photon`]), counted map-wide with its part's
+    /// offset.
     pub index: u32,
 }
 

@@ -429,7 +429,7 @@ mod tests {
         }
     }
 
-    /// The acceptance 2: in 2D, Sobol and Halton point sets have a lower star
+    /// In 2D, Sobol and Halton point sets have a lower star
     /// discrepancy than independent random points of the same count — computed, not assumed.
     #[test]
     fn low_discrepancy_sets_have_lower_star_discrepancy_than_random_ones() {

@@ -64,6 +64,69 @@ pub enum Rejection {
     Normal,
 }
 
+/// Why the eye pass follows a camera path into a part of it whose radiance counts some weight
+/// times toward the part it branches from ([`Observer::eye_enter`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EyeStep {
+    /// A mirror's or glass's reflection.
+    Reflect,
+    /// Glass's refraction.
+    Refract,
+    /// A Phong surface's glossy lobe.
+    Glossy,
+    /// The surface beyond a stretch of medium, or a medium boundary crossed: the weight is the
+    /// transmittance to it.
+    Transmit,
+    /// One final-gather ray from the shaded point: the weight is the diffuse reflectance over
+    /// the number of rays.
+    GatherRay,
+}
+
+/// What the eye pass does where its ray meets a surface ([`Observer::eye_hit`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EyeEvent {
+    /// A mirror or glass: the reflected and refracted rays are followed.
+    Specular,
+    /// A diffuse or Phong surface: direct light and the photon maps are read there.
+    Shade,
+    /// A medium boundary (a `null` surface): the ray goes on into the medium beyond.
+    Cross,
+    /// The back of a one-sided surface: black.
+    BackFace,
+}
+
+/// A part of the radiance the eye pass adds ([`Observer::eye_term`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EyeTerm {
+    /// A light source seen along the ray.
+    Emitted,
+    /// Direct light at a surface, by shadow rays to every light.
+    Direct,
+    /// The caustic map's estimate (or, without a caustic map, the global map's caustic photons).
+    Caustic,
+    /// The global map's estimate of the indirect light, read where the ray landed.
+    Indirect,
+    /// What one final-gather ray read of the global map where it landed (times its throughput
+    /// through mirrors and glass).
+    Gathered,
+    /// Single scattering toward the eye at distance `t` along the ray in a medium (times the
+    /// transmittance back to the ray's start and the step's length).
+    Single {
+        /// Distance along the ray.
+        t: f32,
+    },
+    /// Multiple scattering (the volume map) at distance `t`, likewise.
+    Multiple {
+        /// Distance along the ray.
+        t: f32,
+    },
+    /// One volume-caustic photon of the beam estimate, `t` along the ray.
+    VolumeCaustic {
+        /// Distance along the ray.
+        t: f32,
+    },
+}
+
 /// Hooks for every step of both passes; all default to nothing.
 pub trait Observer: Sync {
     /// False lets passes skip even preparing the arguments of hook calls.
@@ -94,6 +157,37 @@ pub trait Observer: Sync {
     /// A radiance estimate from map `map` at `point` used `count` photons in radius² `r2` and
     /// gave `value`.
     fn estimate(&self, _map: MapKind, _point: Vec3, _r2: f32, _count: usize, _value: Rgb) {}
+    /// A radiance estimate from map `map` is about to gather for `query`, its search starting
+    /// from the squared radius `hint` ([`crate::estimate::gather_with_hint`]; 0 for none). The
+    /// [`Observer::estimate`] that follows reports its result.
+    fn gather_query(&self, _map: MapKind, _query: &crate::estimate::GatherQuery, _hint: f32) {}
+
+    /// The eye pass starts camera sample `sample` of pixel `pixel` (`y · width + x`).
+    fn eye_sample(&self, _pixel: u64, _sample: u32) {}
+    /// The eye pass follows the camera path into a part whose radiance counts `weight` times
+    /// toward the part it branches from, because of `step`; [`Observer::eye_leave`] ends it.
+    fn eye_enter(&self, _step: EyeStep, _weight: Rgb) {}
+    /// The part of the camera path entered last ends.
+    fn eye_leave(&self) {}
+    /// The eye ray of the current part met shape `shape` at `point`, arriving from `wo`, and
+    /// `event` happens there.
+    fn eye_hit(&self, _shape: u32, _point: Vec3, _wo: Vec3, _event: EyeEvent) {}
+    /// The eye ray of the current part runs through medium `medium` from `origin` along `dir`,
+    /// marched to `t_end` in `steps` steps, with transmittance `transmittance` to the surface
+    /// that ends it (zero if none does).
+    fn eye_medium(
+        &self,
+        _medium: u32,
+        _origin: Vec3,
+        _dir: Vec3,
+        _t_end: f32,
+        _steps: u32,
+        _transmittance: Rgb,
+    ) {
+    }
+    /// The current part of the camera path adds `value` of kind `term` (before the weights of
+    /// the parts it lies in).
+    fn eye_term(&self, _term: EyeTerm, _value: Rgb) {}
 }
 
 /// The observer of headless runs: nothing, compiled away.

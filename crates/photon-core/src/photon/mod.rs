@@ -1,5 +1,5 @@
-//! Pass 1, photon tracing: [`emit`] photons from the lights, [`trace`] them through the scene,
-//! [`store`](map::PhotonStore) them at diffuse surfaces, and build the [`map::PhotonMap`]s.
+//! Pass 1, photon tracing: [`emit`] photons from the lights, [`trace`] them through the scene
+//! and store them at diffuse surfaces, and build the [`map::PhotonMap`]s.
 
 pub mod emit;
 pub mod map;

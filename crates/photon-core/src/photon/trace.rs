@@ -10,7 +10,7 @@ use super::emit::{emit, emit_toward_specular};
 use super::map::MapKind;
 use super::record::{PathKind, Photon};
 use crate::bsdf::{BsdfKind, BsdfSample, Mode, fresnel_dielectric};
-use crate::geometry::Ray;
+use crate::geometry::{Hit, Ray};
 use crate::math::{Frame, sample_cosine_hemisphere};
 use crate::medium::FreeFlight;
 use crate::observe::{BounceEvent, Decision, Observer};
@@ -65,96 +65,202 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
         return;
     };
     observe!(obs.emit(path, start.light, start.origin, start.dir, start.power));
-    let mut power = start.power;
-    let mut ray = Ray::new(start.origin, start.dir);
-    let mut medium = world.lights.media.get(start.light).copied().flatten();
-    let mut only_specular = true;
-    let depth_limit = settings.depth_limit();
-    let mut bounce = 0;
-    let mut crossings = 0;
-    // Every stretch of flight reads its own block of the sampler's dimensions.
-    let mut segments = 0;
+    let mut photon: PhotonPath<O, MEDIA> = PhotonPath {
+        world,
+        map,
+        settings,
+        path,
+        obs,
+        power: start.power,
+        ray: Ray::new(start.origin, start.dir),
+        medium: world.lights.media.get(start.light).copied().flatten(),
+        only_specular: true,
+        bounce: 0,
+        crossings: 0,
+        segments: 0,
+    };
+    // ANCHOR: trace_loop
     loop {
-        let seg = dims::segment(segments);
-        segments += 1;
-        let found = world.geometry.intersect(&ray);
-        if let Some(m) = if MEDIA { world.medium(medium) } else { None } {
-            let t_hit = found.map_or(f32::INFINITY, |h| h.t);
-            // ANCHOR: free_flight
-            let flight = sampler.get_2d(seg + dims::FREE_FLIGHT);
-            match m.sample_distance(t_hit, flight.x, flight.y) {
-                FreeFlight::Scatter { t, weight } => {
-                    power *= weight;
-                    let p = ray.origin + ray.dir * t;
-                    let kind = path_kind(bounce, only_specular);
-                    if map == MapKind::Global || kind == PathKind::Caustic {
-                        store(
-                            path, map, p, power, -ray.dir, -ray.dir, kind, bounce, obs, out_volume,
-                        );
-                    }
-                    if map == MapKind::Caustic || bounce == depth_limit {
-                        return;
-                    }
-                    // Russian roulette on the albedo, as at a diffuse surface.
-                    let survive = m.albedo.element_sum() / 3.0;
-                    let u = sampler.get_1d(seg + dims::CHOICE);
-                    if u >= survive {
-                        observe!(obs.bounce(path, p, BounceEvent::Absorb));
-                        return;
-                    }
-                    observe!(obs.bounce(path, p, BounceEvent::Scatter));
-                    power *= m.albedo / survive;
-                    only_specular = false;
-                    let dir = m
-                        .phase
-                        .sample(ray.dir, sampler.get_2d(seg + dims::DIRECTION));
-                    ray = Ray::new(p, dir);
-                    bounce += 1;
-                    continue;
-                }
-                FreeFlight::Pass { weight } => power *= weight,
-            }
-            // ANCHOR_END: free_flight
-            if !power.is_finite() || power.max_element() <= 0.0 {
-                return;
-            }
+        // Every stretch of flight reads its own block of the sampler's dimensions.
+        let seg = dims::segment(photon.segments);
+        photon.segments += 1;
+        let found = world.geometry.intersect(&photon.ray);
+        match photon.fly(
+            found.map_or(f32::INFINITY, |h| h.t),
+            seg,
+            sampler,
+            out_volume,
+        ) {
+            Flight::Collided => continue,
+            Flight::Ended => return,
+            Flight::Reached => {}
         }
         let Some(hit) = found else {
-            observe!(obs.bounce(path, ray.origin + ray.dir, BounceEvent::Escape));
+            observe!(obs.bounce(
+                path,
+                photon.ray.origin + photon.ray.dir,
+                BounceEvent::Escape
+            ));
             return;
         };
-        if bounce == depth_limit {
+        if photon.bounce == settings.depth_limit() {
             observe!(obs.bounce(path, hit.p, BounceEvent::MaxDepth));
             return;
         }
-        let bsdf = world.bsdf(hit.shape);
-        if MEDIA && bsdf.is_null() {
-            // A medium boundary: straight on, into the medium beyond.
-            medium = world.medium_across(&hit, ray.dir);
-            crossings += 1;
-            if crossings > 4 * PhotonSettings::SAFETY_DEPTH {
-                return;
-            }
-            ray = hit.spawn(ray.dir);
-            continue;
+        match photon.cross(&hit) {
+            Some(true) => continue,
+            Some(false) => return,
+            None => {}
         }
-        let front = ray.dir.dot(hit.ng) < 0.0;
-        let frame = Frame::from_normal(hit.ns);
-        let wo = frame.to_local(-ray.dir);
+        if !photon.store_at(&hit, out) {
+            return;
+        }
+        let Some(s) = photon.bounce(&hit, seg, sampler) else {
+            return;
+        };
+        if !photon.follow(&hit, s) {
+            return;
+        }
+    }
+    // ANCHOR_END: trace_loop
+}
+
+/// What a stretch of flight through a medium ended in.
+enum Flight {
+    /// The photon collided in the medium and scattered: the path goes on from there.
+    Collided,
+    /// The path ended (stored for good, absorbed, or out of power).
+    Ended,
+    /// It reached the surface ahead (or flew through vacuum).
+    Reached,
+}
+
+/// One photon on its way: where it is, what it carries and how it got there.
+struct PhotonPath<'a, O: Observer, const MEDIA: bool> {
+    world: &'a World,
+    map: MapKind,
+    settings: &'a PhotonSettings,
+    path: u64,
+    obs: &'a O,
+    power: crate::math::Rgb,
+    ray: Ray,
+    /// The medium the photon travels in.
+    medium: Option<u32>,
+    /// True while every bounce so far was specular (a caustic path).
+    only_specular: bool,
+    bounce: u32,
+    crossings: u32,
+    segments: u32,
+}
+
+impl<O: Observer, const MEDIA: bool> PhotonPath<'_, O, MEDIA> {
+    /// Free flight through the medium the photon is in, toward a surface `t_hit` away: a
+    /// collision stores it in the volume map and Russian roulette on the medium's albedo decides
+    /// whether it scatters (by the phase function) or is absorbed.
+    fn fly(
+        &mut self,
+        t_hit: f32,
+        seg: u32,
+        sampler: &mut Sampler,
+        out_volume: &mut Vec<Photon>,
+    ) -> Flight {
+        let Some(m) = (if MEDIA {
+            self.world.medium(self.medium)
+        } else {
+            None
+        }) else {
+            return Flight::Reached;
+        };
+        let (obs, path, map) = (self.obs, self.path, self.map);
+        // ANCHOR: free_flight
+        let flight = sampler.get_2d(seg + dims::FREE_FLIGHT);
+        match m.sample_distance(t_hit, flight.x, flight.y) {
+            FreeFlight::Scatter { t, weight } => {
+                self.power *= weight;
+                let p = self.ray.origin + self.ray.dir * t;
+                let kind = path_kind(self.bounce, self.only_specular);
+                if map == MapKind::Global || kind == PathKind::Caustic {
+                    let d = -self.ray.dir;
+                    store(
+                        path,
+                        map,
+                        p,
+                        self.power,
+                        d,
+                        d,
+                        kind,
+                        self.bounce,
+                        obs,
+                        out_volume,
+                    );
+                }
+                if map == MapKind::Caustic || self.bounce == self.settings.depth_limit() {
+                    return Flight::Ended;
+                }
+                // Russian roulette on the albedo, as at a diffuse surface.
+                let survive = m.albedo.element_sum() / 3.0;
+                let u = sampler.get_1d(seg + dims::CHOICE);
+                if u >= survive {
+                    observe!(obs.bounce(path, p, BounceEvent::Absorb));
+                    return Flight::Ended;
+                }
+                observe!(obs.bounce(path, p, BounceEvent::Scatter));
+                self.power *= m.albedo / survive;
+                self.only_specular = false;
+                let dir = m
+                    .phase
+                    .sample(self.ray.dir, sampler.get_2d(seg + dims::DIRECTION));
+                self.ray = Ray::new(p, dir);
+                self.bounce += 1;
+                return Flight::Collided;
+            }
+            FreeFlight::Pass { weight } => self.power *= weight,
+        }
+        // ANCHOR_END: free_flight
+        if !self.power.is_finite() || self.power.max_element() <= 0.0 {
+            return Flight::Ended;
+        }
+        Flight::Reached
+    }
+
+    /// At a `null` medium boundary: straight on into the medium beyond (`Some(true)`), or the
+    /// path ends after too many crossings (`Some(false)`); `None` for any other surface.
+    fn cross(&mut self, hit: &Hit) -> Option<bool> {
+        if !(MEDIA && self.world.bsdf(hit.shape).is_null()) {
+            return None;
+        }
+        self.medium = self.world.medium_across(hit, self.ray.dir);
+        self.crossings += 1;
+        if self.crossings > 4 * PhotonSettings::SAFETY_DEPTH {
+            return Some(false);
+        }
+        self.ray = hit.spawn(self.ray.dir);
+        Some(true)
+    }
+
+    /// Stores the photon at a diffuse surface it hit from the front (or a two-sided one's
+    /// back); false if the path ends there: a caustic photon at its first diffuse surface, or
+    /// any photon at the black back of a one-sided surface.
+    fn store_at(&mut self, hit: &Hit, out: &mut Vec<Photon>) -> bool {
+        let (obs, path, map) = (self.obs, self.path, self.map);
+        let bsdf = self.world.bsdf(hit.shape);
+        let front = self.ray.dir.dot(hit.ng) < 0.0;
         let diffuse = !bsdf.is_specular();
         // ANCHOR: store
         if diffuse && (front || bsdf.twosided) {
-            let kind = path_kind(bounce, only_specular);
+            let kind = path_kind(self.bounce, self.only_specular);
             if map == MapKind::Global || kind == PathKind::Caustic {
+                let normal = if front { hit.ns } else { -hit.ns };
+                let (power, incoming) = (self.power, -self.ray.dir);
                 store(
                     path,
                     map,
                     hit.p,
                     power,
-                    -ray.dir,
-                    if front { hit.ns } else { -hit.ns },
+                    incoming,
+                    normal,
                     kind,
-                    bounce,
+                    self.bounce,
                     obs,
                     out,
                 );
@@ -162,13 +268,25 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
         }
         // ANCHOR_END: store
         if diffuse && map == MapKind::Caustic {
-            return;
+            return false;
         }
         if diffuse && !front && !bsdf.twosided {
             // The back of a one-sided surface is black, as in Mitsuba: the photon is absorbed.
             observe!(obs.bounce(path, hit.p, BounceEvent::BackFace));
-            return;
+            return false;
         }
+        true
+    }
+
+    /// The photon's next direction at `hit` and its weight: Russian roulette at a diffuse or
+    /// Phong surface, Fresnel's choice at glass, reflection at a mirror; `None` if absorbed.
+    fn bounce(&mut self, hit: &Hit, seg: u32, sampler: &mut Sampler) -> Option<BsdfSample> {
+        let (obs, path, settings) = (self.obs, self.path, self.settings);
+        let bsdf = self.world.bsdf(hit.shape);
+        let frame = Frame::from_normal(hit.ns);
+        let wo = frame.to_local(-self.ray.dir);
+        let diffuse = !bsdf.is_specular();
+        let bounce = self.bounce;
         // ANCHOR: bounce
         let (sample, event) = if diffuse && bounce >= settings.rr_depth {
             // Russian roulette on the albedo: survivors carry power · albedo / P(survive).
@@ -238,20 +356,26 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
         };
         // ANCHOR_END: bounce
         observe!(obs.bounce(path, hit.p, event));
-        let Some(s) = sample else { return };
+        sample
+    }
+
+    /// Goes on along the sampled direction with the power scaled by its weight; false if the
+    /// photon has no usable power left.
+    fn follow(&mut self, hit: &Hit, s: BsdfSample) -> bool {
         if !s.specular {
-            only_specular = false;
+            self.only_specular = false;
         }
-        power *= s.weight;
-        if !power.is_finite() || power.max_element() <= 0.0 {
-            return;
+        self.power *= s.weight;
+        if !self.power.is_finite() || self.power.max_element() <= 0.0 {
+            return false;
         }
-        let wi = frame.to_world(s.wi);
+        let wi = Frame::from_normal(hit.ns).to_world(s.wi);
         if MEDIA && s.transmitted {
-            medium = world.medium_across(&hit, wi);
+            self.medium = self.world.medium_across(hit, wi);
         }
-        ray = hit.spawn(wi);
-        bounce += 1;
+        self.ray = hit.spawn(wi);
+        self.bounce += 1;
+        true
     }
 }
 

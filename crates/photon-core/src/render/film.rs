@@ -61,6 +61,35 @@ impl TileFilm {
         }
     }
 
+    /// The weight the film gives sample `(x, y)` of pixel `(px, py)` in pixel `(qx, qy)`:
+    /// exactly what [`TileFilm::splat`] adds to that pixel's weight (0 beyond the filter).
+    pub fn splat_weight(&self, px: u32, py: u32, x: f32, y: f32, qx: u32, qy: u32) -> f32 {
+        let r = self.reach;
+        let (dx, dy) = (qx as i32 - px as i32, qy as i32 - py as i32);
+        if dx.abs() > r || dy.abs() > r {
+            return 0.0;
+        }
+        let wy = self.filter.eval_1d(y - (qy as f32 + 0.5));
+        if wy <= 0.0 {
+            return 0.0;
+        }
+        let w = wy * self.filter.eval_1d(x - (qx as f32 + 0.5));
+        if w <= 0.0 { 0.0 } else { w }
+    }
+
+    /// Whether this tile's region, margin included, holds pixel `(x, y)`: only such tiles add
+    /// to it when merged.
+    pub fn reaches(&self, x: u32, y: u32) -> bool {
+        let (x, y) = (x as i32, y as i32);
+        x >= self.x0 && y >= self.y0 && x < self.x0 + self.w as i32 && y < self.y0 + self.h as i32
+    }
+
+    /// The accumulated sum and weight of pixel `(x, y)`, which [`TileFilm::reaches`].
+    pub fn at(&self, x: u32, y: u32) -> (Rgb, f32) {
+        let i = (y as i32 - self.y0) as usize * self.w + (x as i32 - self.x0) as usize;
+        (self.sum[i], self.weight[i])
+    }
+
     /// Adds this tile into the image-wide accumulators (pixels outside the image are dropped).
     pub fn merge_into(&self, sum: &mut [Rgb], weight: &mut [f32], width: u32, height: u32) {
         for ty in 0..self.h {
@@ -87,11 +116,20 @@ pub fn resolve(sum: &[Rgb], weight: &[f32], width: u32, height: u32) -> Image {
     let data = sum
         .iter()
         .zip(weight)
-        .map(|(s, &w)| if w > 0.0 { *s / w } else { Rgb::ZERO })
+        .map(|(s, &w)| resolve_one(*s, w))
         .collect();
     Image {
         width,
         height,
         data,
+    }
+}
+
+/// One pixel's value from its accumulated sum and weight (black where no sample reached it).
+pub fn resolve_one(sum: Rgb, weight: f32) -> Rgb {
+    if weight > 0.0 {
+        sum / weight
+    } else {
+        Rgb::ZERO
     }
 }

@@ -1,28 +1,27 @@
-//! Pass 2, the eye pass, and the whole render: photon maps, then camera rays shaded per pixel.
+//! What every integrator's image shares: the camera rays, the image loop over tiles (pixel
+//! samplers, the film's pixel filter, the NaN guard), progress, options and figures; and the
+//! photon mapper's eye side — shading ([`shade`]), the pixel inspector ([`inspect`]), the
+//! memory budget and the corner mask.
 
 pub mod budget;
 mod camera;
-mod film;
+pub(crate) mod film;
+mod final_gather;
 pub mod inspect;
+mod march;
 pub mod mask;
 pub mod shade;
-pub mod sppm;
 
 pub use camera::CameraRays;
 
-use crate::estimate::irradiance::IrradianceCache;
-
 use crate::image::Image;
 use crate::math::{Rgb, Rng};
-use crate::observe::Observer;
-use crate::photon::map::build_photon_maps_with;
-use crate::photon::{MapKind, PhotonMaps};
+use crate::photon::MapKind;
 use crate::sampler::{PassSampler, Sampler, SamplerKind, dims};
 use crate::scene::Component;
 use crate::world::World;
 use film::{TileFilm, resolve};
 use rayon::prelude::*;
-use shade::{ShadeScratch, Shader};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -87,208 +86,6 @@ pub struct RenderStats {
     pub capped: Vec<MapKind>,
 }
 
-/// Why the photon mapper cannot render `world` with its settings, if it cannot: final
-/// gathering and progressive photon mapping do not follow light through participating media
-/// (their gather rays and visible points would need ray marching too), so with a medium they
-/// are refused rather than rendered wrong.
-pub fn unsupported(world: &World) -> Option<String> {
-    let s = &world.scene.settings;
-    if !world.has_media {
-        return None;
-    }
-    if s.final_gather > 0 {
-        return Some(format!(
-            "final gathering (final_gather {}) does not follow light through participating media yet; this scene has a medium: use final_gather 0",
-            s.final_gather
-        ));
-    }
-    if s.sppm_passes > 0 {
-        return Some(format!(
-            "progressive photon mapping (sppm_passes {}) does not follow light through participating media yet; this scene has a medium: use sppm_passes 0",
-            s.sppm_passes
-        ));
-    }
-    None
-}
-
-/// Pass 1: builds the photon maps the scene needs, filling the timing fields of `stats`.
-pub fn photon_pass<O: Observer>(
-    world: &World,
-    obs: &O,
-    progress: &dyn Progress,
-    stats: &mut RenderStats,
-) -> PhotonMaps {
-    photon_pass_with::<O, true>(world, obs, progress, stats)
-}
-
-/// [`photon_pass`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]).
-fn photon_pass_with<O: Observer, const MEDIA: bool>(
-    world: &World,
-    obs: &O,
-    progress: &dyn Progress,
-    stats: &mut RenderStats,
-) -> PhotonMaps {
-    let settings = &world.scene.settings;
-    let total = settings.global_photons as u64
-        + if world.has_specular() {
-            settings.caustic_photons as u64
-        } else {
-            0
-        };
-    progress.begin("photons", total);
-    let global_done = AtomicU64::new(0);
-    let maps = build_photon_maps_with::<O, MEDIA>(world, settings, 0, obs, &|kind, n| {
-        let base = if kind == MapKind::Caustic {
-            global_done.load(Ordering::Relaxed)
-        } else {
-            0
-        };
-        if kind == MapKind::Global {
-            global_done.store(n as u64, Ordering::Relaxed);
-        }
-        progress.set(base + n as u64);
-    });
-    progress.end();
-    for map in [
-        &maps.global,
-        &maps.caustic,
-        &maps.volume,
-        &maps.volume_caustic,
-    ]
-    .into_iter()
-    .flatten()
-    {
-        stats.emit_s += map.trace_s;
-        stats.build_s += map.build_s;
-        stats.built.push(map.kind);
-        stats.photons_rejected += map.rejected_nonfinite();
-        if map.hit_emission_cap {
-            stats.capped.push(map.kind);
-        }
-        match map.kind {
-            MapKind::Global => {
-                stats.global_stored = map.len();
-                stats.global_emitted = map.emitted;
-            }
-            MapKind::Caustic => {
-                stats.caustic_stored = map.len();
-                stats.caustic_emitted = map.emitted;
-            }
-            // Traced with the surface map of their pass: its time and paths, counted once.
-            MapKind::Volume | MapKind::VolumeCaustic => {
-                stats.emit_s -= map.trace_s;
-                if map.kind == MapKind::Volume {
-                    stats.volume_stored = map.len();
-                } else {
-                    stats.volume_caustic_stored = map.len();
-                }
-            }
-        }
-    }
-    maps
-}
-
-/// Pass 2: renders the image from the maps. Deterministic: pixel `i` always uses random stream
-/// `(seed, eye, i)` and tiles are merged in order.
-pub fn eye_pass<O: Observer>(
-    world: &World,
-    maps: &PhotonMaps,
-    opts: &RenderOptions,
-    obs: &O,
-    progress: &dyn Progress,
-    stats: &mut RenderStats,
-) -> Image {
-    eye_pass_seeded(
-        world,
-        maps,
-        opts,
-        world.scene.settings.seed,
-        obs,
-        progress,
-        stats,
-    )
-}
-
-/// [`eye_pass`] with the eye rays' seed given apart from the scene's.
-#[allow(clippy::too_many_arguments)]
-pub fn eye_pass_seeded<O: Observer>(
-    world: &World,
-    maps: &PhotonMaps,
-    opts: &RenderOptions,
-    seed: u64,
-    obs: &O,
-    progress: &dyn Progress,
-    stats: &mut RenderStats,
-) -> Image {
-    eye_pass_with::<O, true>(world, maps, opts, seed, 0, obs, progress, stats)
-}
-
-/// [`eye_pass_seeded`] rendering samples `first_sample .. first_sample + opts.spp` of every
-/// pixel: the app renders one sample per pixel at a time over the same photon maps, and with a
-/// low-discrepancy sampler those passes are successive points of each pixel's sequence, as the
-/// samples of one render would be (not an independent one-sample image each). The numbers past
-/// the sequences' dimensions, and the independent sampler's, come from pixel streams that
-/// start from `seed + first_sample`.
-#[allow(clippy::too_many_arguments)]
-pub fn eye_pass_samples<O: Observer>(
-    world: &World,
-    maps: &PhotonMaps,
-    opts: &RenderOptions,
-    seed: u64,
-    first_sample: u32,
-    obs: &O,
-    progress: &dyn Progress,
-    stats: &mut RenderStats,
-) -> Image {
-    eye_pass_with::<O, true>(world, maps, opts, seed, first_sample, obs, progress, stats)
-}
-
-/// [`eye_pass_seeded`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]).
-#[allow(clippy::too_many_arguments)]
-fn eye_pass_with<O: Observer, const MEDIA: bool>(
-    world: &World,
-    maps: &PhotonMaps,
-    opts: &RenderOptions,
-    seed: u64,
-    first_sample: u32,
-    obs: &O,
-    progress: &dyn Progress,
-    stats: &mut RenderStats,
-) -> Image {
-    let settings = &world.scene.settings;
-    // Final gathering reads precomputed irradiance; building it is part of the eye pass's
-    // preparation (it depends on k, radius and filter, which the app changes without new maps).
-    let t_cache = Instant::now();
-    let cache = match &maps.global {
-        Some(g) if settings.final_gather > 0 => {
-            Some(IrradianceCache::build(g, settings, world.global_radius()))
-        }
-        _ => None,
-    };
-    stats.build_s += t_cache.elapsed().as_secs_f64();
-    let shader: Shader<O, MEDIA> = Shader {
-        world,
-        maps,
-        settings,
-        obs,
-        irradiance: cache.as_ref(),
-    };
-    let pixels = PixelSamples {
-        seed,
-        kind: settings.sampler,
-        first: first_sample,
-    };
-    render_image(
-        world,
-        opts,
-        &pixels,
-        progress,
-        stats,
-        || ShadeScratch::new(settings.lookup_size),
-        |ray, sampler, scratch| shader.li(ray, 0, opts.component, true, sampler, scratch),
-    )
-}
-
 /// Which samples of which sampler an image loop takes in every pixel.
 pub(crate) struct PixelSamples {
     /// The seed of the pixels' streams and scrambling.
@@ -334,9 +131,7 @@ pub(crate) fn render_image<S>(
     let (w, h) = (opts.width, opts.height);
     let camera = CameraRays::new(&world.scene.camera, w, h);
     let filter = world.scene.film.filter;
-    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE))
-        .flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
-        .collect();
+    let tiles = tile_corners(w, h);
     let nan = AtomicU64::new(0);
     let done = AtomicU64::new(0);
     progress.begin("render", tiles.len() as u64);
@@ -347,24 +142,17 @@ pub(crate) fn render_image<S>(
             let (x1, y1) = ((x0 + TILE).min(w), (y0 + TILE).min(h));
             let mut film = TileFilm::new(x0, y0, x1, y1, filter);
             let mut scratch = scratch();
-            let mut bad = 0;
-            for py in y0..y1 {
-                for px in x0..x1 {
-                    let mut sampler = pixels.pixel(&pass, py as u64 * w as u64 + px as u64);
-                    for s in 0..spp {
-                        sampler.start_sample((pixels.first + s) as u64);
-                        let (x, y) = sample_position(px, py, s, spp, &mut sampler);
-                        let l = li(&camera.ray(x, y), &mut sampler, &mut scratch);
-                        // Guard: a NaN or infinity never reaches the image; it is counted instead.
-                        if l.is_finite() && l.min_element() >= 0.0 {
-                            film.splat(px, py, x, y, l);
-                        } else {
-                            bad += 1;
-                            film.splat(px, py, x, y, Rgb::ZERO);
-                        }
-                    }
-                }
-            }
+            let bad = tile_samples(
+                &camera,
+                pixels,
+                &pass,
+                w,
+                (x0, y0, x1, y1),
+                spp,
+                &mut scratch,
+                |_, ray, sampler, scratch| li(ray, sampler, scratch),
+                |px, py, _, x, y, l| film.splat(px, py, x, y, l),
+            );
             nan.fetch_add(bad, Ordering::Relaxed);
             progress.set(done.fetch_add(1, Ordering::Relaxed) + 1);
             film
@@ -379,6 +167,53 @@ pub(crate) fn render_image<S>(
     stats.nan_count += nan.load(Ordering::Relaxed);
     stats.render_s = t0.elapsed().as_secs_f64();
     resolve(&sum, &weight, w, h)
+}
+
+/// The tiles of a `width × height` image, as `(x0, y0)` corners in the order their films are
+/// merged (row by row).
+pub(crate) fn tile_corners(width: u32, height: u32) -> Vec<(u32, u32)> {
+    (0..height.div_ceil(TILE))
+        .flat_map(|ty| (0..width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
+        .collect()
+}
+
+/// The samples of one tile, pixel by pixel in scan order, `spp` each: the pixel's sampler
+/// ([`PixelSamples::pixel`]), the sample's position in the pixel, `li(pixel, ray, sampler,
+/// scratch)` the radiance along its camera ray, and `each(px, py, s, x, y, l)` with that radiance
+/// after the NaN guard (a NaN, infinite or negative sample becomes black). Returns how many the
+/// guard dropped. The image loop and the pixel inspector both render through it, so the
+/// inspector replays a tile exactly as the render did.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn tile_samples<S>(
+    camera: &CameraRays,
+    pixels: &PixelSamples,
+    pass: &PassSampler,
+    width: u32,
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    spp: u32,
+    scratch: &mut S,
+    mut li: impl FnMut((u32, u32, u32), &crate::geometry::Ray, &mut Sampler, &mut S) -> Rgb,
+    mut each: impl FnMut(u32, u32, u32, f32, f32, Rgb),
+) -> u64 {
+    let mut bad = 0;
+    for py in y0..y1 {
+        for px in x0..x1 {
+            let mut sampler = pixels.pixel(pass, py as u64 * width as u64 + px as u64);
+            for s in 0..spp {
+                sampler.start_sample((pixels.first + s) as u64);
+                let (x, y) = sample_position(px, py, s, spp, &mut sampler);
+                let l = li((px, py, s), &camera.ray(x, y), &mut sampler, scratch);
+                // Guard: a NaN or infinity never reaches the image; it is counted instead.
+                if l.is_finite() && l.min_element() >= 0.0 {
+                    each(px, py, s, x, y, l);
+                } else {
+                    bad += 1;
+                    each(px, py, s, x, y, Rgb::ZERO);
+                }
+            }
+        }
+    }
+    bad
 }
 
 /// Where sample `s` of `spp` in pixel `(px, py)` lies. The independent sampler's jitter is
@@ -404,51 +239,4 @@ pub(crate) fn sample_position(
         (j.x, j.y)
     };
     (px as f32 + ox, py as f32 + oy)
-}
-
-// ANCHOR: two_passes
-/// Both passes: the photon maps, then the image.
-pub fn render<O: Observer>(
-    world: &World,
-    opts: &RenderOptions,
-    obs: &O,
-    progress: &dyn Progress,
-) -> (Image, RenderStats) {
-    let mut stats = RenderStats::default();
-    let maps = photon_pass(world, obs, progress, &mut stats);
-    let image = eye_pass(world, &maps, opts, obs, progress, &mut stats);
-    (image, stats)
-}
-// ANCHOR_END: two_passes
-
-/// Both passes with the media code compiled out: every medium is vacuum, shadow rays are plain
-/// occlusion tests and `null` boundaries ordinary (black) surfaces — the renderer as it was
-/// before participating media. Nothing renders with it; `benches/media.rs` runs it beside
-/// [`photon_pass`] and [`eye_pass`] on scenes without media to show that supporting media costs
-/// those scenes nothing.
-pub mod media_free {
-    use super::*;
-
-    /// [`super::photon_pass`] without the media code.
-    pub fn photon_pass<O: Observer>(
-        world: &World,
-        obs: &O,
-        progress: &dyn Progress,
-        stats: &mut RenderStats,
-    ) -> PhotonMaps {
-        photon_pass_with::<O, false>(world, obs, progress, stats)
-    }
-
-    /// [`super::eye_pass`] without the media code.
-    pub fn eye_pass<O: Observer>(
-        world: &World,
-        maps: &PhotonMaps,
-        opts: &RenderOptions,
-        obs: &O,
-        progress: &dyn Progress,
-        stats: &mut RenderStats,
-    ) -> Image {
-        let seed = world.scene.settings.seed;
-        eye_pass_with::<O, false>(world, maps, opts, seed, 0, obs, progress, stats)
-    }
 }

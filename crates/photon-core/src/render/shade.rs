@@ -1,19 +1,18 @@
 //! Shade: the eye pass at one surface point — Whitted recursion through mirrors and glass, and
 //! at diffuse and Phong surfaces the sum of direct light (shadow rays), the caustic-map estimate
-//! and the global-map estimate of indirect light (direct visualisation of the global map).
+//! and the global-map estimate of indirect light (read directly, or by final gathering:
+//! `final_gather.rs`); through media, ray marching (`march.rs`). Every term it adds
+//! is told to the observer, which is how the pixel inspector sees the render's own paths.
 
-use super::inspect::MarchStep;
 use crate::bsdf::{BsdfKind, Mode, dielectric_split};
 use crate::estimate::irradiance::IrradianceCache;
-use crate::estimate::volume::{beam_contributions, beam_estimate, estimate_volume};
 use crate::estimate::{GatherQuery, estimate_radiance};
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::NearestPhotons;
-use crate::math::{Frame, Rgb, Rng, sample_cosine_hemisphere};
+use crate::math::{Frame, Rgb};
 use crate::medium::Medium;
-use crate::observe::Observer;
+use crate::observe::{EyeEvent, EyeStep, EyeTerm, Observer};
 use crate::photon::{PathKind, PhotonMaps};
-use crate::reference::scatter_nee;
 use crate::sampler::{Sampler, dims};
 use crate::scene::{Component, PhotonSettings};
 use crate::world::World;
@@ -23,13 +22,10 @@ use glam::Vec3;
 /// deeper, one of them is chosen with the Fresnel probability.
 const SPLIT_DEPTH: u32 = 2;
 
-/// Ray-marching steps per volume-map reading (see [`Shader::march`]).
-const MAP_STRIDE: u32 = 4;
-
 /// What the eye pass needs at every shading point.
 ///
 /// `MEDIA = false` compiles the media code out (every medium is vacuum, shadow rays are plain
-/// occlusion tests): [`crate::render::media_free`] renders that way only to measure what media
+/// occlusion tests): [`crate::integrator::photon_mapper::media_free`] renders that way only to measure what media
 /// support costs scenes without media.
 pub struct Shader<'a, O: Observer, const MEDIA: bool = true> {
     /// The scene.
@@ -131,21 +127,28 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         }
         let shape = &self.world.scene.shapes[hit.shape as usize];
         let bsdf = self.world.bsdf(hit.shape);
-        if MEDIA && bsdf.is_null() {
-            let beyond = self.world.medium_across(&hit, ray.dir);
-            return in_scattered
-                + tr * self.li_in(
-                    &hit.spawn(ray.dir),
-                    beyond,
-                    depth,
-                    want,
-                    count_emission,
-                    sampler,
-                    scratch,
-                );
+        // Past a stretch of medium, what lies beyond counts times its transmittance.
+        let through = self.medium(medium).is_some();
+        if through {
+            observe!(self.obs.eye_enter(EyeStep::Transmit, tr));
         }
-        in_scattered
-            + tr * self.surface(
+        let beyond = if MEDIA && bsdf.is_null() {
+            observe!(
+                self.obs
+                    .eye_hit(hit.shape, hit.p, -ray.dir, EyeEvent::Cross)
+            );
+            let next = self.world.medium_across(&hit, ray.dir);
+            self.li_in(
+                &hit.spawn(ray.dir),
+                next,
+                depth,
+                want,
+                count_emission,
+                sampler,
+                scratch,
+            )
+        } else {
+            self.surface(
                 ray,
                 &hit,
                 shape,
@@ -156,6 +159,11 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 sampler,
                 scratch,
             )
+        };
+        if through {
+            observe!(self.obs.eye_leave());
+        }
+        in_scattered + tr * beyond
     }
 
     /// The radiance leaving the surface point `hit` toward the ray's origin.
@@ -185,6 +193,19 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             }
             _ => Rgb::ZERO,
         };
+        if O::ENABLED {
+            let event = if bsdf.is_specular() {
+                EyeEvent::Specular
+            } else if !front && !bsdf.twosided {
+                EyeEvent::BackFace
+            } else {
+                EyeEvent::Shade
+            };
+            observe!(self.obs.eye_hit(hit.shape, hit.p, -ray.dir, event));
+            if emitted != Rgb::ZERO {
+                observe!(self.obs.eye_term(EyeTerm::Emitted, emitted));
+            }
+        }
         if bsdf.is_specular() {
             let sub = match want {
                 Component::All | Component::Specular => Component::All,
@@ -209,197 +230,6 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 sampler,
                 scratch,
             )
-    }
-
-    /// The in-scattered light from `map`'s photons of kind `kind` along `ray` up to `t_end`, at
-    /// `n` stratified points (one jittered offset), each times the transmittance from the origin.
-    #[allow(clippy::too_many_arguments)]
-    fn march_map(
-        &self,
-        ray: &Ray,
-        t_end: f32,
-        m: &Medium,
-        map: Option<&crate::photon::PhotonMap>,
-        kind: PathKind,
-        n: u32,
-        rng: &mut Rng,
-        scratch: &mut ShadeScratch,
-    ) -> Rgb {
-        let Some(map) = map.filter(|map| map.part(kind).is_some()) else {
-            return Rgb::ZERO;
-        };
-        let s = self.settings;
-        let dt = t_end / n as f32;
-        let offset = rng.next_f32();
-        let mut l = Rgb::ZERO;
-        for i in 0..n {
-            let t = (i as f32 + offset) * dt;
-            let x = ray.origin + ray.dir * t;
-            let source = estimate_volume(
-                map,
-                kind,
-                m,
-                x,
-                -ray.dir,
-                s.volume_lookup_size,
-                s.volume_lookup_radius,
-                self.obs,
-                &mut scratch.nearest,
-                &mut scratch.hints[2],
-            );
-            l += m.transmittance(t) * source * dt;
-        }
-        l
-    }
-
-    /// Ray marching through medium `m` (index `medium`) along `ray` up to the surface at
-    /// `t_hit`: at stratified points (one jittered offset, steps of `volume_step`) the light
-    /// scattered toward the origin — single scattering from shadow rays to every light, through
-    /// the media on the way, and multiple scattering and volume caustics from the volume maps —
-    /// times the transmittance from the origin, summed over the steps. Returns that and the
-    /// transmittance to `t_hit`.
-    #[allow(clippy::too_many_arguments)]
-    fn march(
-        &self,
-        ray: &Ray,
-        t_hit: f32,
-        m: &Medium,
-        medium: Option<u32>,
-        want: Component,
-        rng: &mut Rng,
-        scratch: &mut ShadeScratch,
-    ) -> (Rgb, Rgb) {
-        let s = self.settings;
-        let (t_end, n, dt) = self.march_layout(t_hit);
-        let offset = rng.next_f32();
-        let wants = |c: Component| want == Component::All || want == c;
-        let sigma_s = m.sigma_s();
-        let mut l = Rgb::ZERO;
-        if wants(Component::Direct) {
-            for i in 0..n {
-                let t = (i as f32 + offset) * dt;
-                let x = ray.origin + ray.dir * t;
-                let single = sigma_s * scatter_nee(self.world, m, medium, x, ray.dir, false, rng);
-                l += m.transmittance(t) * single * dt;
-            }
-        }
-        if !(wants(Component::Indirect) || wants(Component::Caustic)) {
-            return (l, m.transmittance(t_hit));
-        }
-        // Multiple scattering changes slowly along a ray (it is what is left after at least one
-        // scattering): read every MAP_STRIDE steps. Volume caustics are as sharp as their lens
-        // makes them: a marched ray would mostly step over a thin focused cone, so they are
-        // gathered along the whole segment at once (the beam estimate), with the caustic radius.
-        if wants(Component::Indirect) {
-            l += self.march_map(
-                ray,
-                t_end,
-                m,
-                self.maps.volume.as_ref(),
-                PathKind::Indirect,
-                n.div_ceil(MAP_STRIDE),
-                rng,
-                scratch,
-            );
-        }
-        if wants(Component::Caustic) {
-            let (map, r) = match &self.maps.volume_caustic {
-                Some(map) => (Some(map), s.caustic_lookup_radius),
-                None => (self.maps.volume.as_ref(), s.volume_lookup_radius),
-            };
-            if let Some(map) = map {
-                l += beam_estimate(map, PathKind::Caustic, m, ray.origin, ray.dir, t_end, r);
-            }
-        }
-        (l, m.transmittance(t_hit))
-    }
-
-    /// Where ray marching toward a surface at `t_hit` ends, in how many steps of what length:
-    /// steps of `volume_step` (auto: 1/12 of the scene's size), at most 256.
-    pub(crate) fn march_layout(&self, t_hit: f32) -> (f32, u32, f32) {
-        let size = self.world.geometry.scene_scale().max(1e-6);
-        // A ray that leaves the scene in a medium: nothing beyond twice the scene's size lights it.
-        let t_end = t_hit.min(4.0 * size);
-        let step = self.settings.volume_step.unwrap_or(size / 12.0);
-        let n = ((t_end / step).ceil() as u32).clamp(1, 256);
-        (t_end, n, t_end / n as f32)
-    }
-
-    /// [`Shader::march`] step by step, for the pixel inspector: the same steps, each read at its
-    /// midpoint; single scattering averaged over `samples` shadow-ray samples per step, multiple
-    /// scattering read at every step (the render reads it every `MAP_STRIDE`-th, jittered), and
-    /// each volume-caustic photon of the beam estimate given to the step it projects into. Every
-    /// value is what the step adds toward the ray's origin (times the transmittance from the
-    /// origin and the step's length), so the steps sum to what `march` estimates.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn march_steps(
-        &self,
-        ray: &Ray,
-        t_hit: f32,
-        m: &Medium,
-        medium: Option<u32>,
-        samples: u32,
-        rng: &mut Rng,
-        scratch: &mut ShadeScratch,
-    ) -> Vec<MarchStep> {
-        let s = self.settings;
-        let (t_end, n, dt) = self.march_layout(t_hit);
-        let sigma_s = m.sigma_s();
-        let samples = samples.max(1);
-        let mut steps: Vec<MarchStep> = (0..n)
-            .map(|i| {
-                let t = (i as f32 + 0.5) * dt;
-                let x = ray.origin + ray.dir * t;
-                let tr = m.transmittance(t);
-                let mut single = Rgb::ZERO;
-                for _ in 0..samples {
-                    single += scatter_nee(self.world, m, medium, x, ray.dir, false, rng);
-                }
-                let multiple = match &self.maps.volume {
-                    Some(map) => estimate_volume(
-                        map,
-                        PathKind::Indirect,
-                        m,
-                        x,
-                        -ray.dir,
-                        s.volume_lookup_size,
-                        s.volume_lookup_radius,
-                        self.obs,
-                        &mut scratch.nearest,
-                        &mut scratch.hints[2],
-                    ),
-                    None => Rgb::ZERO,
-                };
-                MarchStep {
-                    t,
-                    point: x,
-                    transmittance: tr,
-                    single: tr * sigma_s * single / samples as f32 * dt,
-                    multiple: tr * multiple * dt,
-                    caustic: Rgb::ZERO,
-                }
-            })
-            .collect();
-        let (map, r) = match &self.maps.volume_caustic {
-            Some(map) => (Some(map), s.caustic_lookup_radius),
-            None => (self.maps.volume.as_ref(), s.volume_lookup_radius),
-        };
-        if let Some(map) = map {
-            let dir = ray.dir;
-            beam_contributions(
-                map,
-                PathKind::Caustic,
-                m,
-                ray.origin,
-                dir,
-                t_end,
-                r,
-                |t, l| {
-                    steps[((t / dt) as usize).min(n as usize - 1)].caustic += l;
-                },
-            );
-        }
-        steps
     }
 
     // The recursion state (depth, component, emission flag) travels with the ray; bundling it
@@ -464,6 +294,12 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             let mut l = Rgb::ZERO;
             for (wi, w) in dielectric_split(wo, eta) {
                 if w > 0.0 && wi != Vec3::ZERO {
+                    let step = if wi.z * wo.z < 0.0 {
+                        EyeStep::Refract
+                    } else {
+                        EyeStep::Reflect
+                    };
+                    observe!(self.obs.eye_enter(step, Rgb::splat(w)));
                     let wi = frame.to_world(wi);
                     l += w * self.trace_next(
                         hit,
@@ -475,6 +311,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                         sampler,
                         scratch,
                     );
+                    observe!(self.obs.eye_leave());
                 }
             }
             return l;
@@ -488,7 +325,16 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             Some(s) => {
                 let wi = frame.to_world(s.wi);
                 let next = self.medium_after(hit, ray.dir, wi, medium);
-                s.weight * self.trace_next(hit, wi, next, depth, want, true, sampler, scratch)
+                let step = if s.transmitted {
+                    EyeStep::Refract
+                } else {
+                    EyeStep::Reflect
+                };
+                observe!(self.obs.eye_enter(step, s.weight));
+                let l =
+                    s.weight * self.trace_next(hit, wi, next, depth, want, true, sampler, scratch);
+                observe!(self.obs.eye_leave());
+                l
             }
             None => Rgb::ZERO,
         }
@@ -527,24 +373,16 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         let wants = |c: Component| want == Component::All || want == c;
         let mut l = Rgb::ZERO;
         if wants(Component::Direct) {
-            l += self.direct(hit, n, &frame, wo, medium, depth, sampler);
+            let d = self.direct(hit, n, &frame, wo, medium, depth, sampler);
+            observe!(self.obs.eye_term(EyeTerm::Direct, d));
+            l += d;
         }
         let s = self.settings;
-        let query = |kind, max_r: f32| GatherQuery {
-            p: hit.p,
-            n,
-            wo: wo_world,
-            k: s.lookup_size,
-            max_d2: max_r * max_r,
-            kind,
-            normal_cos: s.normal_exclusion,
-            filter: s.filter,
-            shape: s.gather,
-            boundary: s.boundary_correction,
-        };
+        let query =
+            |kind, max_r: f32| GatherQuery::with_settings(s, hit.p, n, wo_world, kind, max_r);
         if wants(Component::Caustic) {
             if let Some(map) = &self.maps.caustic {
-                l += estimate_radiance(
+                let c = estimate_radiance(
                     map,
                     bsdf,
                     &query(None, s.caustic_lookup_radius),
@@ -552,12 +390,14 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                     &mut scratch.nearest,
                     &mut scratch.hints[0],
                 );
+                observe!(self.obs.eye_term(EyeTerm::Caustic, c));
+                l += c;
             } else if let Some(map) = &self.maps.global
                 && map.part(PathKind::Caustic).is_some()
             {
                 // No caustic map (none asked for): the global map's own caustic photons, with
                 // its k and radius — blurrier, but the light is not lost.
-                l += estimate_radiance(
+                let c = estimate_radiance(
                     map,
                     bsdf,
                     &query(Some(PathKind::Caustic), self.world.global_radius()),
@@ -565,6 +405,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                     &mut scratch.nearest,
                     &mut scratch.hints[0],
                 );
+                observe!(self.obs.eye_term(EyeTerm::Caustic, c));
+                l += c;
             }
         }
         if wants(Component::Indirect) {
@@ -574,7 +416,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 l += self.final_gather(hit, n, depth, sampler, scratch);
             } else if let Some(map) = &self.maps.global {
                 // Without a caustic map (no specular surface), caustic-kind photons cannot exist.
-                l += estimate_radiance(
+                let v = estimate_radiance(
                     map,
                     bsdf,
                     &query(Some(PathKind::Indirect), self.world.global_radius()),
@@ -582,6 +424,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                     &mut scratch.nearest,
                     &mut scratch.hints[1],
                 );
+                observe!(self.obs.eye_term(EyeTerm::Indirect, v));
+                l += v;
             }
             if depth + 1 < s.depth_limit()
                 && let Some(g) = bsdf.sample_glossy(
@@ -591,6 +435,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                     ),
                 )
             {
+                observe!(self.obs.eye_enter(EyeStep::Glossy, g.weight));
                 l += g.weight
                     * self.trace_next(
                         hit,
@@ -602,111 +447,16 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                         sampler,
                         scratch,
                     );
+                observe!(self.obs.eye_leave());
             }
         }
         l
     }
     // ANCHOR_END: shade_diffuse
 
-    /// Final gathering (Jensen): the indirect light at a first diffuse hit from `final_gather`
-    /// cosine-distributed rays, each reading the whole global map (direct, caustic and indirect
-    /// photons) where it lands. The map's blotches are then averaged over many estimates
-    /// instead of seen directly. Light sources a gather ray reaches are not counted (shadow rays
-    /// did), nor light that reaches them through mirrors and glass (the caustic map did).
-    // ANCHOR: final_gather
-    fn final_gather(
-        &self,
-        hit: &Hit,
-        n: Vec3,
-        depth: u32,
-        sampler: &mut Sampler,
-        scratch: &mut ShadeScratch,
-    ) -> Rgb {
-        let kd = self.world.bsdf(hit.shape).diffuse_reflectance();
-        let Some(map) = &self.maps.global else {
-            return Rgb::ZERO;
-        };
-        if kd == Rgb::ZERO {
-            return Rgb::ZERO;
-        }
-        let frame = Frame::from_normal(n);
-        let m = self.settings.final_gather;
-        let mut sum = Rgb::ZERO;
-        let d = dims::eye_depth(depth, self.lights()) + dims::gather(self.lights());
-        for j in 0..m {
-            // Cosine-distributed: f cos θ / pdf = (kd / π) cos θ / (cos θ / π) = kd.
-            let u = sampler.get_2d_array(d, j, m);
-            let wi = frame.to_world(sample_cosine_hemisphere(u));
-            sum += self.gathered(map, hit.spawn(wi), depth + 1, sampler, scratch);
-        }
-        kd * (sum / m as f32)
-    }
-    // ANCHOR_END: final_gather
-
-    /// What one final-gather ray sees: the global map's estimate at the first diffuse surface
-    /// it reaches, following one sampled branch through mirrors and glass.
-    fn gathered(
-        &self,
-        map: &crate::photon::PhotonMap,
-        mut ray: Ray,
-        mut depth: u32,
-        sampler: &mut Sampler,
-        scratch: &mut ShadeScratch,
-    ) -> Rgb {
-        let s = self.settings;
-        let mut throughput = Rgb::ONE;
-        loop {
-            let Some(hit) = self.world.geometry.intersect(&ray) else {
-                return Rgb::ZERO;
-            };
-            let bsdf = self.world.bsdf(hit.shape);
-            let frame = Frame::from_normal(hit.ns);
-            let wo = frame.to_local(-ray.dir);
-            if bsdf.is_specular() {
-                depth += 1;
-                if depth >= s.depth_limit() {
-                    return Rgb::ZERO;
-                }
-                // Past the first bounce of a gather ray: the independent stream (see the sampler).
-                let Some(smp) = bsdf.sample(wo, sampler.rng().next_2d(), Mode::Radiance) else {
-                    return Rgb::ZERO;
-                };
-                throughput *= smp.weight;
-                ray = hit.spawn(frame.to_world(smp.wi));
-                continue;
-            }
-            let front = ray.dir.dot(hit.ng) < 0.0;
-            if !front && !bsdf.twosided {
-                return Rgb::ZERO;
-            }
-            let n = if front { hit.ns } else { -hit.ns };
-            let q = GatherQuery {
-                p: hit.p,
-                n,
-                wo: -ray.dir,
-                k: s.lookup_size,
-                max_d2: self.world.global_radius().powi(2),
-                kind: None,
-                normal_cos: s.normal_exclusion,
-                filter: s.filter,
-                shape: s.gather,
-                boundary: s.boundary_correction,
-            };
-            if let Some(cache) = self.irradiance
-                && let Some(e) = cache.lookup(hit.p, n, q.max_d2, &mut scratch.nearest)
-            {
-                let f = bsdf.eval_diffuse(Frame::from_normal(n).to_local(q.wo), Vec3::Z);
-                return throughput * f * e;
-            }
-            // Gather rays scatter, so the previous estimate's radius is no guess for this one.
-            let l = estimate_radiance(map, bsdf, &q, self.obs, &mut scratch.nearest, &mut 0.0);
-            return throughput * l;
-        }
-    }
-
     /// The number of lights, which sizes the sampler's blocks of dimensions ([`dims`]).
     #[inline]
-    fn lights(&self) -> u32 {
+    pub(super) fn lights(&self) -> u32 {
         self.world.lights.sources.len() as u32
     }
 

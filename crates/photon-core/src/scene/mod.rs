@@ -1,8 +1,9 @@
 //! The scene model the loader fills: shapes, materials, lights, camera, film and photon settings.
 //!
-//! Plain data, no acceleration structures: [`crate::render::Renderer`] builds what a scene needs
-//! from it (the BVH, the light sampler, the photon maps), and only that.
+//! Plain data, no acceleration structures: [`crate::World`] builds what a scene needs from it
+//! (the BVH, the light sampler) and the photon pass the photon maps it needs, and only those.
 
+pub mod schema;
 mod settings;
 
 pub use settings::{Component, FilterKind, GatherShape, PhotonSettings, PixelFilter};

@@ -157,31 +157,9 @@ impl Component {
     }
 }
 
-/// The photon mapper's settings: the properties of `<integrator type="photon_mapper">`.
-///
-/// | property | type | default | meaning |
-/// |---|---|---|---|
-/// | `global_photons` | integer | 400000 | photons to store in the global map (with a medium: and the volume map) |
-/// | `caustic_photons` | integer | 100000 | photons to store in the caustic map (with a medium: and the volume caustic map) |
-/// | `lookup_size` | integer | 120 | k, photons per radiance estimate |
-/// | `global_lookup_radius` | float | 0.25 | largest gather radius in the global map (scene units) |
-/// | `caustic_lookup_radius` | float | 0.05 | largest gather radius in the caustic map |
-/// | `filter` | string | `none` | `none`, `cone` or `gaussian` |
-/// | `normal_exclusion` | boolean | true | skip photons whose stored normal disagrees |
-/// | `gather` | string | `sphere` | `sphere` or `disc` (the sphere flattened along the normal) |
-/// | `boundary_correction` | boolean | false | divide by the part of the disc the photons found cover |
-/// | `final_gather` | integer | 0 | hemisphere rays per first diffuse hit (0: read the global map directly) |
-/// | `auto_radius` | boolean | false | set `global_lookup_radius` from the scene's area and photon count |
-/// | `aim_caustics` | boolean | true | emit caustic photons toward the mirrors and glass only |
-/// | `sppm_passes` | integer | 0 | stochastic progressive photon mapping passes (0: off) |
-/// | `sppm_alpha` | float | 0.667 | SPPM's radius reduction α |
-/// | `normal_threshold` | float | 0.9 | least cosine between stored and query normal |
-/// | `volume_lookup_size` | integer | 60 | k of the volume radiance estimate (media only) |
-/// | `volume_lookup_radius` | float | 0.25 | largest gather radius in the volume maps |
-/// | `volume_step` | float | auto | ray-marching step through media (auto: 1/24 of the scene's size, at most 256 steps a ray) |
-/// | `max_depth` | integer | -1 | longest path (bounces), -1 for unbounded |
-/// | `rr_depth` | integer | 0 | bounces before Russian roulette starts |
-/// | `seed` | integer | 0 | seed of every random stream |
+/// The photon mapper's settings: the properties of `<integrator type="photon_mapper">` and the
+/// sensor's sampler. Their names, ranges, defaults and documentation are declared once, in
+/// [`super::schema::SETTINGS`]; read and write them through it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PhotonSettings {
     /// Photons to store in the global map.
@@ -196,9 +174,11 @@ pub struct PhotonSettings {
     pub caustic_lookup_radius: f32,
     /// The density-estimation filter.
     pub filter: FilterKind,
-    /// `Some(cos)`: exclude photons whose stored normal has a cosine below `cos` with the query
-    /// normal (the seed paper's corner fix); `None`: keep them.
-    pub normal_exclusion: Option<f32>,
+    /// The corner fix: exclude photons whose stored normal has a cosine below
+    /// `normal_threshold` with the query normal.
+    pub normal_exclusion: bool,
+    /// The corner fix's least cosine between a photon's stored normal and the query normal.
+    pub normal_threshold: f32,
     /// The gather region's shape.
     pub gather: GatherShape,
     /// Boundary correction: divide by the part of the gather disc the photons found cover
@@ -243,7 +223,8 @@ impl Default for PhotonSettings {
             global_lookup_radius: 0.25,
             caustic_lookup_radius: 0.05,
             filter: FilterKind::None,
-            normal_exclusion: Some(0.9),
+            normal_exclusion: true,
+            normal_threshold: 0.9,
             gather: GatherShape::Sphere,
             boundary_correction: false,
             final_gather: 0,
@@ -285,14 +266,15 @@ impl PhotonSettings {
     }
 
     /// True if `other` traces the same photon maps: they differ at most in estimate-only
-    /// settings (k, radii, filter, corner fix), so a changed estimate needs no new photon pass.
+    /// settings (k, radii, filter, corner fix), so a changed estimate needs no new photon pass
+    /// ([`super::schema::same_photon_pass`]).
     pub fn same_photon_pass(&self, other: &PhotonSettings) -> bool {
-        self.global_photons == other.global_photons
-            && self.caustic_photons == other.caustic_photons
-            && self.aim_caustics == other.aim_caustics
-            && self.max_depth == other.max_depth
-            && self.rr_depth == other.rr_depth
-            && self.seed == other.seed
-            && self.sampler == other.sampler
+        super::schema::same_photon_pass(self, other)
+    }
+
+    /// The corner fix as the estimate applies it: the least cosine between a photon's stored
+    /// normal and the query normal, or `None` with the fix off.
+    pub fn normal_cos(&self) -> Option<f32> {
+        self.normal_exclusion.then_some(self.normal_threshold)
     }
 }

@@ -11,7 +11,7 @@
 //! τ / (passes · π R²)` converges to the right answer as passes grow (MSE ∝ passes^−2/3 at
 //! α = 2/3), with memory that does not grow: each pass's photon map is dropped before the next.
 
-use super::{Progress, RenderOptions, RenderStats, shade::Shader};
+use super::{Integrator, Rendered};
 use crate::bsdf::Mode;
 use crate::geometry::Ray;
 use crate::image::Image;
@@ -19,7 +19,10 @@ use crate::math::{Frame, Rgb, Rng};
 use crate::observe::Observer;
 use crate::photon::map::build_photon_maps_from;
 use crate::photon::{MapKind, PathKind, PhotonMaps};
+use crate::render::shade::Shader;
+use crate::render::{CameraRays, Progress, RenderOptions, RenderStats};
 use crate::sampler::{PassSampler, Sampler, SamplerKind, dims};
+use crate::scene::Component;
 use crate::world::World;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -28,6 +31,49 @@ use std::time::Instant;
 
 /// The random-stream domain of SPPM's eye rays (pass `p` uses `SPPM_EYE_DOMAIN + p`).
 const SPPM_EYE_DOMAIN: u64 = 0x5_9900;
+
+/// Stochastic progressive photon mapping with the scene's settings: `sppm_passes` passes of
+/// `global_photons` photons each, radii shrinking by `sppm_alpha`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sppm;
+
+impl Integrator for Sppm {
+    fn name(&self) -> &'static str {
+        "sppm"
+    }
+
+    fn unsupported(&self, world: &World, opts: &RenderOptions) -> Option<String> {
+        let passes = world.scene.settings.sppm_passes;
+        if world.has_media {
+            // Its visible points and photon gathers would need ray marching through media.
+            return Some(format!(
+                "progressive photon mapping (sppm_passes {passes}) does not follow light through participating media yet; this scene has a medium: use sppm_passes 0"
+            ));
+        }
+        (opts.component != Component::All).then(|| {
+            format!(
+                "progressive photon mapping (sppm_passes {passes}) renders the whole image only: use component all, or sppm_passes 0 to render one component"
+            )
+        })
+    }
+
+    fn render_passes<O: Observer>(
+        &self,
+        world: &World,
+        opts: &RenderOptions,
+        obs: &O,
+        progress: &dyn Progress,
+        each_pass: &mut dyn FnMut(u32, &Image) -> bool,
+    ) -> Rendered {
+        let mut stats = RenderStats::default();
+        let (image, sppm) = render_sppm(world, opts, obs, progress, &mut stats, each_pass);
+        Rendered {
+            image,
+            stats,
+            sppm: Some(sppm),
+        }
+    }
+}
 
 /// What a pixel keeps between passes.
 #[derive(Clone, Copy, Debug)]
@@ -41,6 +87,24 @@ pub struct PixelStats {
     /// Sum over passes of the light seen directly or through specular surfaces plus direct
     /// light at the visible point.
     pub direct: Rgb,
+}
+
+impl PixelStats {
+    /// The pixel's estimate after `passes` passes: `direct / passes + τ / (passes · π R²)`.
+    pub fn value(&self, passes: f32) -> Rgb {
+        self.direct / passes + self.tau / (passes * PI * self.r2)
+    }
+
+    /// The part of [`PixelStats::value`] the eye paths saw themselves: light sources seen
+    /// directly and through mirrors and glass, and direct light at the visible points.
+    pub fn eye_part(&self, passes: f32) -> Rgb {
+        self.direct / passes
+    }
+
+    /// The part of [`PixelStats::value`] the photons brought (caustic and indirect light).
+    pub fn photon_part(&self, passes: f32) -> Rgb {
+        self.tau / (passes * PI * self.r2)
+    }
 }
 
 /// This pass's visible point of a pixel.
@@ -69,6 +133,8 @@ pub struct SppmStats {
     pub max_pass_map_bytes: usize,
     /// Mean radius over pixels with a visible point after each pass.
     pub mean_radius: Vec<f32>,
+    /// Every pixel's state after the last pass, row by row (what the pixel inspector reads).
+    pub pixels: Vec<PixelStats>,
 }
 
 /// Renders `passes` SPPM passes of `world.scene.settings.global_photons` stored photons each,
@@ -103,7 +169,7 @@ pub fn render_sppm<O: Observer>(
             * (std::mem::size_of::<PixelStats>() + std::mem::size_of::<Option<VisiblePoint>>()),
         ..Default::default()
     };
-    let camera = super::CameraRays::new(&world.scene.camera, w, h);
+    let camera = CameraRays::new(&world.scene.camera, w, h);
     let no_maps = PhotonMaps::default();
     let shader: Shader<O> = Shader {
         world,
@@ -188,8 +254,7 @@ pub fn render_sppm<O: Observer>(
                             // Light from behind the surface, or stored on another surface
                             // (corner fix), is not this point's light.
                             if !ph.arrives_from_front(v.n)
-                                || s.normal_exclusion
-                                    .is_some_and(|c| !ph.normal_agrees(v.n, c))
+                                || s.normal_cos().is_some_and(|c| !ph.normal_agrees(v.n, c))
                             {
                                 return;
                             }
@@ -219,7 +284,7 @@ pub fn render_sppm<O: Observer>(
         stats.render_s += t1.elapsed().as_secs_f64();
         let done = (pass + 1) as f32;
         for (p, px) in image.data.iter_mut().zip(&pixels) {
-            *p = px.direct / done + px.tau / (done * PI * px.r2);
+            *p = px.value(done);
         }
         let (sum, cnt) = pixels
             .iter()
@@ -238,6 +303,7 @@ pub fn render_sppm<O: Observer>(
     progress.end();
     stats.built = vec![MapKind::Global];
     stats.global_emitted = out.photons_emitted;
+    out.pixels = pixels;
     (image, out)
 }
 

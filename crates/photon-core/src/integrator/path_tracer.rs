@@ -1,4 +1,4 @@
-//! Reference: an unbiased path tracer over the same scene, lights and BSDFs as the photon
+//! The path tracer: an unbiased reference over the same scene, lights and BSDFs as the photon
 //! mapper — what `photon reference` renders and the photon mapper's error is measured against.
 //!
 //! At every non-delta surface it takes one shadow-ray sample per light (next-event estimation)
@@ -8,16 +8,57 @@
 //! Delta lights are reached only by shadow rays, delta BSDFs (mirror, glass) only by sampling.
 //! Russian roulette on the path throughput ends long paths without bias.
 
+use super::{Integrator, Rendered};
 use crate::bsdf::Mode;
 use crate::geometry::{Ray, shadow_ray_from};
 use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng};
 use crate::medium::{FreeFlight, Medium};
+use crate::observe::Observer;
 use crate::render::{PixelSamples, Progress, RenderOptions, RenderStats, render_image};
 use crate::sampler::SamplerKind;
+use crate::scene::Component;
 use crate::scene::PhotonSettings;
 use crate::world::World;
 use glam::Vec3;
+
+/// The reference path tracer, its camera paths seeded by `seed` (apart from the scene's seed,
+/// so a reference's noise is independent of the photon mapper's).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PathTracer {
+    /// Seed of the camera paths' random streams.
+    pub seed: u64,
+}
+
+impl Integrator for PathTracer {
+    fn name(&self) -> &'static str {
+        "path"
+    }
+
+    fn unsupported(&self, _world: &World, opts: &RenderOptions) -> Option<String> {
+        // Its paths do not tell the photon mapper's components apart.
+        (opts.component != Component::All)
+            .then(|| "the path tracer renders the whole image only: use component all".to_string())
+    }
+
+    fn render_passes<O: Observer>(
+        &self,
+        world: &World,
+        opts: &RenderOptions,
+        _obs: &O,
+        progress: &dyn Progress,
+        each_pass: &mut dyn FnMut(u32, &Image) -> bool,
+    ) -> Rendered {
+        let mut stats = RenderStats::default();
+        let image = path_trace(world, opts, self.seed, progress, &mut stats);
+        each_pass(1, &image);
+        Rendered {
+            image,
+            stats,
+            sppm: None,
+        }
+    }
+}
 
 /// Bounces before Russian roulette may end a path.
 const RR_START: u32 = 3;

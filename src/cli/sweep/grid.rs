@@ -1,0 +1,206 @@
+//! The sweep's grid: one axis per swept setting (the scene's own value where a flag was not
+//! given), and every combination of them as a [`RunSpec`], photons outermost — the order of the
+//! CSV's rows. Each value is read with the settings schema's checks.
+
+use super::SweepArgs;
+use crate::cli::{parse_filter, parse_gather, parse_normal_exclusion, parse_on_off, parse_radius};
+use anyhow::Result;
+use photon_core::scene::{FilterKind, GatherShape, Scene};
+
+/// A gather-radius choice of the sweep.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum RadiusChoice {
+    /// The scene's own setting.
+    Scene,
+    /// `--radius auto`.
+    Auto,
+    /// A given radius.
+    Fixed(f32),
+}
+
+/// The caustic map of one run: its photon count (`None`: a quarter of the global count),
+/// whether its photons are aimed, and how the run's label names the choice ("" when the sweep
+/// does not vary it).
+#[derive(Clone, Debug)]
+pub(super) struct Caustic {
+    pub count: Option<usize>,
+    pub aim: bool,
+    pub label: String,
+}
+
+/// One run of the grid: a value for every axis.
+#[derive(Clone, Debug)]
+pub(super) struct RunSpec {
+    pub photons: usize,
+    pub caustic: Caustic,
+    pub k: usize,
+    pub filter: FilterKind,
+    pub fix: Option<f32>,
+    pub gather: GatherShape,
+    pub boundary: bool,
+    pub final_gather: u32,
+    pub radius: RadiusChoice,
+    pub spp: u32,
+}
+
+impl RunSpec {
+    /// The caustic photon count it renders with.
+    pub fn caustic_photons(&self) -> usize {
+        self.caustic.count.unwrap_or(self.photons / 4)
+    }
+
+    /// `base` with this run's settings (SPPM off: the grid's rows are the photon mapper's).
+    pub fn scene(&self, base: &Scene) -> Scene {
+        let mut scene = base.clone();
+        let st = &mut scene.settings;
+        st.global_photons = self.photons;
+        st.caustic_photons = self.caustic_photons();
+        st.aim_caustics = self.caustic.aim;
+        st.lookup_size = self.k;
+        st.filter = self.filter;
+        st.normal_exclusion = self.fix.is_some();
+        if let Some(c) = self.fix {
+            st.normal_threshold = c;
+        }
+        st.gather = self.gather;
+        st.boundary_correction = self.boundary;
+        st.final_gather = self.final_gather;
+        match self.radius {
+            RadiusChoice::Scene => {}
+            RadiusChoice::Auto => st.auto_radius = true,
+            RadiusChoice::Fixed(r) => {
+                st.auto_radius = false;
+                st.global_lookup_radius = r;
+            }
+        }
+        scene
+    }
+}
+
+/// One axis: the scene's own `default` when the flag was not given, else every value parsed.
+fn axis<T>(values: &[String], default: T, parse: impl Fn(&str) -> Result<T>) -> Result<Vec<T>> {
+    if values.is_empty() {
+        return Ok(vec![default]);
+    }
+    values.iter().map(|v| parse(v)).collect()
+}
+
+/// Every axis of a sweep.
+pub(super) struct Grid {
+    photons: Vec<usize>,
+    caustics: Vec<Caustic>,
+    k: Vec<usize>,
+    filters: Vec<FilterKind>,
+    fixes: Vec<Option<f32>>,
+    gathers: Vec<GatherShape>,
+    boundaries: Vec<bool>,
+    final_gathers: Vec<u32>,
+    radii: Vec<RadiusChoice>,
+    spp: Vec<u32>,
+}
+
+impl Grid {
+    /// The axes `a` asks for over scene `base`.
+    pub fn new(a: &SweepArgs, base: &Scene) -> Result<Self> {
+        let s = &base.settings;
+        let aims = axis(&a.aim_caustics, s.aim_caustics, |v| {
+            parse_on_off("--aim-caustics", v)
+        })?;
+        let counts: Vec<Option<usize>> = if a.caustic_photons.is_empty() {
+            vec![None]
+        } else {
+            a.caustic_photons.iter().map(|c| Some(*c)).collect()
+        };
+        let mut caustics = Vec::new();
+        for c in &counts {
+            for &aim in &aims {
+                let mut label = String::new();
+                if let Some(c) = c {
+                    label += &format!("caustic {c}, ");
+                }
+                if !a.aim_caustics.is_empty() {
+                    label += if aim { "aimed, " } else { "not aimed, " };
+                }
+                caustics.push(Caustic {
+                    count: *c,
+                    aim,
+                    label,
+                });
+            }
+        }
+        Ok(Self {
+            photons: a.photons.clone(),
+            caustics,
+            k: a.k.clone(),
+            filters: axis(&a.filter, s.filter, parse_filter)?,
+            fixes: axis(&a.normal_exclusion, s.normal_cos(), parse_normal_exclusion)?,
+            gathers: axis(&a.gather, s.gather, parse_gather)?,
+            boundaries: axis(&a.boundary_correction, s.boundary_correction, |v| {
+                parse_on_off("--boundary-correction", v)
+            })?,
+            final_gathers: if a.final_gather.is_empty() {
+                vec![s.final_gather]
+            } else {
+                a.final_gather.clone()
+            },
+            radii: axis(&a.radius, RadiusChoice::Scene, |v| {
+                Ok(match parse_radius(v)? {
+                    None => RadiusChoice::Auto,
+                    Some(r) => RadiusChoice::Fixed(r),
+                })
+            })?,
+            spp: a.spp.clone(),
+        })
+    }
+
+    /// How many runs the grid holds.
+    pub fn len(&self) -> usize {
+        self.photons.len()
+            * self.caustics.len()
+            * self.k.len()
+            * self.filters.len()
+            * self.fixes.len()
+            * self.gathers.len()
+            * self.boundaries.len()
+            * self.final_gathers.len()
+            * self.radii.len()
+            * self.spp.len()
+    }
+
+    /// Every combination, photons outermost and samples per pixel innermost.
+    pub fn specs(&self) -> impl Iterator<Item = RunSpec> + '_ {
+        (0..self.len()).map(|i| self.spec(i))
+    }
+
+    /// Run `i`: its index read digit by digit, innermost axis first, as a number whose digits
+    /// count through each axis in turn.
+    fn spec(&self, mut i: usize) -> RunSpec {
+        let mut digit = |n: usize| {
+            let d = i % n;
+            i /= n;
+            d
+        };
+        let spp = self.spp[digit(self.spp.len())];
+        let radius = self.radii[digit(self.radii.len())];
+        let final_gather = self.final_gathers[digit(self.final_gathers.len())];
+        let boundary = self.boundaries[digit(self.boundaries.len())];
+        let gather = self.gathers[digit(self.gathers.len())];
+        let fix = self.fixes[digit(self.fixes.len())];
+        let filter = self.filters[digit(self.filters.len())];
+        let k = self.k[digit(self.k.len())];
+        let caustic = self.caustics[digit(self.caustics.len())].clone();
+        let photons = self.photons[digit(self.photons.len())];
+        RunSpec {
+            photons,
+            caustic,
+            k,
+            filter,
+            fix,
+            gather,
+            boundary,
+            final_gather,
+            radius,
+            spp,
+        }
+    }
+}
