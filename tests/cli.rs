@@ -410,7 +410,7 @@ fn compare_reports_metrics_masks_and_writes_a_heat_map() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("is 2x1 but the reference") && err.contains("1x1"),
+        err.contains("the reference") && err.contains("is 1x1, the image 2x1"),
         "{err}"
     );
 }

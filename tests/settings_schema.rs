@@ -58,14 +58,15 @@ fn edges(kind: Kind) -> (Vec<String>, Vec<String>) {
             max,
             max_open,
         } => {
-            let span = max - min;
-            let inside_lo = if min_open { min + span * 1e-3 } else { min };
-            let inside_hi = if max_open { max - span * 1e-3 } else { max };
-            let outside_lo = if min_open { min } else { min - span * 1e-3 };
-            let outside_hi = if max_open { max } else { max + span * 1e-3 };
+            // Inside: the ends a control offers; outside: just past each end (the end itself
+            // where it is excluded).
+            let (lo, hi) = kind.closed_range().unwrap();
+            let step = (max - min) * 1e-3;
+            let below = if min_open { min } else { min - step };
+            let above = if max_open { max } else { max + step };
             (
-                vec![inside_lo.to_string(), inside_hi.to_string()],
-                vec![outside_lo.to_string(), outside_hi.to_string()],
+                vec![lo.to_string(), hi.to_string()],
+                vec![below.to_string(), above.to_string()],
             )
         }
         Kind::Bool => (vec!["true".into(), "false".into()], vec!["yes".into()]),

@@ -212,6 +212,101 @@ fn xml_escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// Renders one scene and compares it with its reference under its tolerance: its row of the
+/// table (a failure says why, and writes the render and its error map to `a.out`).
+fn check_scene(file: &Path, a: &CheckArgs, bars: &Bars) -> Row {
+    let stem = file
+        .file_stem()
+        .unwrap_or_default()
+        .to_string_lossy()
+        .into_owned();
+    let mut row = Row {
+        scene: stem.clone(),
+        integrator: "",
+        seconds: 0.0,
+        metrics: None,
+        tolerance: None,
+        failure: None,
+    };
+    let result = (|| -> Result<()> {
+        let tol = read_tolerance(&file.with_extension("check"))?;
+        let ref_name = tol.reference.clone().unwrap_or(format!("{stem}.exr"));
+        let reference = Image::read(&a.references.join(&ref_name))?;
+        row.tolerance = Some(tol.clone());
+        let (img, secs, integrator) = render_scene(file, tol.spp, tol.res, None, bars)?;
+        row.seconds = secs;
+        row.integrator = integrator;
+        if (img.width, img.height) != (reference.width, reference.height) {
+            bail!(
+                "render is {}x{}, the reference {ref_name} {}x{}",
+                img.width,
+                img.height,
+                reference.width,
+                reference.height
+            );
+        }
+        let m = metrics(&img, &reference, |_| true);
+        let ratio = m.mean_ratio();
+        let mut why = Vec::new();
+        if m.relmse > tol.relmse {
+            why.push(format!("relMSE {:.5} > {:.5}", m.relmse, tol.relmse));
+        }
+        if (ratio - 1.0).abs() > tol.mean_ratio {
+            why.push(format!(
+                "mean ratio {ratio:.4} off by more than {}",
+                tol.mean_ratio
+            ));
+        }
+        if !why.is_empty() {
+            let render_out = a.out.join(format!("{stem}.exr"));
+            let heat_out = a.out.join(format!("{stem}.error.png"));
+            img.write(&render_out)?;
+            error_heat_map(&img, &reference).write(&heat_out)?;
+            why.push(format!(
+                "render {}, error map {}",
+                render_out.display(),
+                heat_out.display()
+            ));
+            row.failure = Some(why.join("; "));
+        }
+        row.metrics = Some(m);
+        Ok(())
+    })();
+    if let Err(e) = result {
+        row.failure = Some(format!("{e:#}"));
+    }
+    row
+}
+
+/// The results as JUnit XML (for CI dashboards), written atomically.
+fn write_junit(path: &Path, rows: &[Row], failed: usize) -> Result<()> {
+    let mut x = format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"photon check\" tests=\"{}\" failures=\"{failed}\">\n",
+        rows.len()
+    );
+    for r in rows {
+        x += &format!(
+            "  <testcase classname=\"photon.check\" name=\"{}\" time=\"{:.3}\"",
+            xml_escape(&r.scene),
+            r.seconds
+        );
+        match &r.failure {
+            Some(f) => {
+                x += &format!(
+                    ">\n    <failure message=\"{}\"/>\n  </testcase>\n",
+                    xml_escape(f)
+                )
+            }
+            None => x += "/>\n",
+        }
+    }
+    x += "</testsuite>\n";
+    let tmp = path.with_extension("xml.tmp");
+    std::fs::write(&tmp, x).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
 /// Runs `photon check`.
 pub fn run(a: CheckArgs) -> Result<()> {
     let files = scene_files(&a.scenes)?;
@@ -221,96 +316,10 @@ pub fn run(a: CheckArgs) -> Result<()> {
     }
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create the output folder {}", a.out.display()))?;
-    let mut rows = Vec::new();
-    for file in &files {
-        let stem = file
-            .file_stem()
-            .unwrap_or_default()
-            .to_string_lossy()
-            .into_owned();
-        let mut row = Row {
-            scene: stem.clone(),
-            integrator: "",
-            seconds: 0.0,
-            metrics: None,
-            tolerance: None,
-            failure: None,
-        };
-        let result = (|| -> Result<()> {
-            let tol = read_tolerance(&file.with_extension("check"))?;
-            let ref_name = tol.reference.clone().unwrap_or(format!("{stem}.exr"));
-            let reference = Image::read(&a.references.join(&ref_name))?;
-            row.tolerance = Some(tol.clone());
-            let (img, secs, integrator) = render_scene(file, tol.spp, tol.res, None, &bars)?;
-            row.seconds = secs;
-            row.integrator = integrator;
-            if (img.width, img.height) != (reference.width, reference.height) {
-                bail!(
-                    "render is {}x{}, the reference {ref_name} {}x{}",
-                    img.width,
-                    img.height,
-                    reference.width,
-                    reference.height
-                );
-            }
-            let m = metrics(&img, &reference, |_| true);
-            let ratio = m.mean_ratio();
-            let mut why = Vec::new();
-            if m.relmse > tol.relmse {
-                why.push(format!("relMSE {:.5} > {:.5}", m.relmse, tol.relmse));
-            }
-            if (ratio - 1.0).abs() > tol.mean_ratio {
-                why.push(format!(
-                    "mean ratio {ratio:.4} off by more than {}",
-                    tol.mean_ratio
-                ));
-            }
-            if !why.is_empty() {
-                let render_out = a.out.join(format!("{stem}.exr"));
-                let heat_out = a.out.join(format!("{stem}.error.png"));
-                img.write(&render_out)?;
-                error_heat_map(&img, &reference).write(&heat_out)?;
-                why.push(format!(
-                    "render {}, error map {}",
-                    render_out.display(),
-                    heat_out.display()
-                ));
-                row.failure = Some(why.join("; "));
-            }
-            row.metrics = Some(m);
-            Ok(())
-        })();
-        if let Err(e) = result {
-            row.failure = Some(format!("{e:#}"));
-        }
-        rows.push(row);
-    }
+    let rows: Vec<Row> = files.iter().map(|f| check_scene(f, &a, &bars)).collect();
     let failed = rows.iter().filter(|r| r.failure.is_some()).count();
     if let Some(path) = &a.junit {
-        let mut x = format!(
-            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"photon check\" tests=\"{}\" failures=\"{failed}\">\n",
-            rows.len()
-        );
-        for r in &rows {
-            x += &format!(
-                "  <testcase classname=\"photon.check\" name=\"{}\" time=\"{:.3}\"",
-                xml_escape(&r.scene),
-                r.seconds
-            );
-            match &r.failure {
-                Some(f) => {
-                    x += &format!(
-                        ">\n    <failure message=\"{}\"/>\n  </testcase>\n",
-                        xml_escape(f)
-                    )
-                }
-                None => x += "/>\n",
-            }
-        }
-        x += "</testsuite>\n";
-        let tmp = path.with_extension("xml.tmp");
-        std::fs::write(&tmp, x).with_context(|| format!("cannot write {}", tmp.display()))?;
-        std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+        write_junit(path, &rows, failed)?;
     }
     if a.json {
         let v: Vec<_> = rows

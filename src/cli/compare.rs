@@ -5,7 +5,7 @@ use clap::Args;
 use photon_core::image::{Image, error_heat_map, rel_se, srgb_decode};
 use photon_core::math::luminance;
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `photon compare`.
 #[derive(Args, Debug)]
@@ -152,41 +152,46 @@ pub fn flip(x: &Image, r: &Image, keep: impl Fn(usize) -> bool) -> (f64, nv_flip
     (sum / n.max(1) as f64, map)
 }
 
+/// Reads the image at `path` (`what`, in errors), which must be the size of `like`.
+fn read_same_size(path: &Path, what: &str, like: &Image) -> Result<Image> {
+    let img = Image::read(path)?;
+    if (img.width, img.height) != (like.width, like.height) {
+        bail!(
+            "{what} {} is {}x{}, the image {}x{}: compare images of the same size",
+            path.display(),
+            img.width,
+            img.height,
+            like.width,
+            like.height
+        );
+    }
+    Ok(img)
+}
+
+/// Writes FLIP's error map, coloured with its magma scale, as an image the size of `like`.
+fn write_flip_map(map: &nv_flip::FlipImageFloat, like: &Image, out: &Path) -> Result<()> {
+    let rgb = map.apply_color_lut(&nv_flip::magma_lut()).to_vec();
+    let mut img = Image::new(like.width, like.height);
+    for (p, c) in img.data.iter_mut().zip(rgb.chunks_exact(3)) {
+        *p = glam::Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) / 255.0;
+        *p = p.map(srgb_decode);
+    }
+    img.write(out)?;
+    Ok(())
+}
+
 /// Runs `photon compare`.
 pub fn run(a: CompareArgs) -> Result<()> {
     let x = Image::read(&a.image)?;
-    let r = Image::read(&a.reference)?;
-    if (x.width, x.height) != (r.width, r.height) {
-        bail!(
-            "{} is {}x{} but the reference {} is {}x{}: compare images of the same size",
-            a.image.display(),
-            x.width,
-            x.height,
-            a.reference.display(),
-            r.width,
-            r.height
-        );
-    }
+    let r = read_same_size(&a.reference, "the reference", &x)?;
     let mask = match &a.mask {
-        Some(p) => {
-            let m = Image::read(p)?;
-            if (m.width, m.height) != (x.width, x.height) {
-                bail!(
-                    "mask {} is {}x{}, the images {}x{}: it must be the same size",
-                    p.display(),
-                    m.width,
-                    m.height,
-                    x.width,
-                    x.height
-                );
-            }
-            Some(
-                m.data
-                    .iter()
-                    .map(|c| luminance(*c) > 0.5)
-                    .collect::<Vec<bool>>(),
-            )
-        }
+        Some(p) => Some(
+            read_same_size(p, "the mask", &x)?
+                .data
+                .iter()
+                .map(|c| luminance(*c) > 0.5)
+                .collect::<Vec<bool>>(),
+        ),
         None => None,
     };
     let inputs = [
@@ -209,18 +214,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     } else {
         let mut renders = vec![x.clone()];
         for p in &a.repeats {
-            let img = Image::read(p)?;
-            if (img.width, img.height) != (x.width, x.height) {
-                bail!(
-                    "repeat {} is {}x{}, the image {}x{}: repeats must be the same size",
-                    p.display(),
-                    img.width,
-                    img.height,
-                    x.width,
-                    x.height
-                );
-            }
-            renders.push(img);
+            renders.push(read_same_size(p, "a repeat", &x)?);
         }
         Some(split_error(&renders, &r, |i| {
             mask.as_ref().is_none_or(|k| k[i])
@@ -235,13 +229,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     }
     let (flip_mean, flip_map) = flip(&x, &r, |i| mask.as_ref().is_none_or(|k| k[i]));
     if let Some(out) = &a.flip_map {
-        let rgb = flip_map.apply_color_lut(&nv_flip::magma_lut()).to_vec();
-        let mut img = Image::new(x.width, x.height);
-        for (p, c) in img.data.iter_mut().zip(rgb.chunks_exact(3)) {
-            *p = glam::Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) / 255.0;
-            *p = p.map(srgb_decode);
-        }
-        img.write(out)?;
+        write_flip_map(&flip_map, &x, out)?;
     }
     let ratio = m.mean_ratio();
     if a.json {

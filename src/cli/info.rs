@@ -144,217 +144,314 @@ fn light_samplers(world: &World) -> Vec<(String, &'static str, String)> {
 pub fn run(a: InfoArgs) -> Result<()> {
     let scene = load_scene(a.scene.as_deref(), &a.define)?;
     let world = World::new(scene);
-    let sc = &world.scene;
-    let (mut triangles, mut spheres) = (0usize, 0usize);
-    for s in &sc.shapes {
-        match &s.geometry {
-            ShapeGeometry::Mesh(m) => triangles += m.indices.len(),
-            ShapeGeometry::Sphere { .. } => spheres += 1,
+    let f = Facts::of(&world);
+    if a.json {
+        println!("{}", f.json(&world));
+    } else {
+        f.print(&world);
+    }
+    Ok(())
+}
+
+/// What `photon info` says of a scene, computed once for the text and the JSON.
+struct Facts<'a> {
+    triangles: usize,
+    spheres: usize,
+    bsdfs: BTreeMap<&'static str, usize>,
+    lights: BTreeMap<&'a str, usize>,
+    lit: bool,
+    global: bool,
+    specular: bool,
+    caustic: bool,
+    caustic_why: String,
+    delta_through_glass: bool,
+    bytes: usize,
+    estimate: photon_core::render::budget::MemoryEstimate,
+    limit: photon_core::render::budget::MemoryLimit,
+    samplers: Vec<(String, &'static str, String)>,
+    shift: glam::DVec3,
+    recentred: bool,
+    /// The integrator that would render it, or why none can.
+    integrator: Result<&'static str, String>,
+}
+
+impl<'a> Facts<'a> {
+    fn of(world: &'a World) -> Self {
+        let sc = &world.scene;
+        let (mut triangles, mut spheres) = (0usize, 0usize);
+        for s in &sc.shapes {
+            match &s.geometry {
+                ShapeGeometry::Mesh(m) => triangles += m.indices.len(),
+                ShapeGeometry::Sphere { .. } => spheres += 1,
+            }
+        }
+        let mut bsdfs: BTreeMap<&str, usize> = BTreeMap::new();
+        for s in &sc.shapes {
+            let b = &sc.bsdfs[s.bsdf];
+            let name = match b.kind {
+                BsdfKind::Diffuse { .. } => "diffuse",
+                BsdfKind::Mirror => "mirror",
+                BsdfKind::Dielectric { .. } => "dielectric",
+                BsdfKind::Null => "null (medium boundary)",
+                BsdfKind::Phong { .. } => "phong",
+            };
+            *bsdfs.entry(name).or_default() += 1;
+        }
+        let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
+        for l in &world.lights.sources {
+            *lights.entry(l.kind_name()).or_default() += 1;
+        }
+        let lit = world.lights.total_luminance() > 0.0;
+        let global = lit && world.has_diffuse() && sc.settings.global_photons > 0;
+        let specular = world.has_specular();
+        let caustic = global && specular && sc.settings.caustic_photons > 0;
+        let caustic_why = if !specular {
+            "no mirror or glass surface: no L S+ D paths".to_string()
+        } else if !caustic {
+            "specular surfaces present, but no photons requested or nothing to store them"
+                .to_string()
+        } else {
+            "mirror or glass surfaces present: L S+ D paths".to_string()
+        };
+        let delta_through_glass = specular && world.lights.sources.iter().any(|l| l.is_delta());
+        let photons = if global {
+            sc.settings.global_photons
+        } else {
+            0
+        } + if caustic {
+            sc.settings.caustic_photons
+        } else {
+            0
+        };
+        let bytes = photons * std::mem::size_of::<photon_core::photon::Photon>();
+        let estimate = photon_core::render::budget::MemoryEstimate::of(
+            &sc.settings,
+            sc.film.width,
+            sc.film.height,
+        );
+        let limit = super::guards().memory_limit;
+        let samplers = light_samplers(world);
+        let shift = sc.origin;
+        let recentred = shift.length_squared() > 0.0;
+        let opts = photon_core::render::RenderOptions {
+            width: sc.film.width,
+            height: sc.film.height,
+            spp: sc.spp,
+            component: photon_core::scene::Component::All,
+        };
+        let integrator = photon_core::integrator::for_scene(world, &opts)
+            .map(|i| photon_core::integrator::Integrator::name(&i))
+            .map_err(|e| e.to_string());
+        Self {
+            triangles,
+            spheres,
+            bsdfs,
+            lights,
+            lit,
+            global,
+            specular,
+            caustic,
+            caustic_why,
+            delta_through_glass,
+            bytes,
+            estimate,
+            limit,
+            samplers,
+            shift,
+            recentred,
+            integrator,
         }
     }
-    let mut bsdfs: BTreeMap<&str, usize> = BTreeMap::new();
-    for s in &sc.shapes {
-        let b = &sc.bsdfs[s.bsdf];
-        let name = match b.kind {
-            BsdfKind::Diffuse { .. } => "diffuse",
-            BsdfKind::Mirror => "mirror",
-            BsdfKind::Dielectric { .. } => "dielectric",
-            BsdfKind::Null => "null (medium boundary)",
-            BsdfKind::Phong { .. } => "phong",
-        };
-        *bsdfs.entry(name).or_default() += 1;
+
+    /// The facts as one JSON object.
+    fn json(&self, world: &World) -> serde_json::Value {
+        let sc = &world.scene;
+        let s = &sc.settings;
+        json!({
+            "scene": sc.name,
+            "integrator": self.integrator.as_ref().ok(),
+            "refused": self.integrator.as_ref().err(),
+            "film": { "width": sc.film.width, "height": sc.film.height, "spp": sc.spp, "sampler": s.sampler.name() },
+            "shapes": sc.shapes.len(),
+            "triangles": self.triangles,
+            "spheres": self.spheres,
+            "bsdfs": self.bsdfs,
+            "lights": self.lights,
+            "total_light_power_w": world.lights.total_power.to_array(),
+            "specular_paths": self.specular,
+            "maps": {
+                "global": { "build": self.global, "photons": if self.global { s.global_photons } else { 0 } },
+                "caustic": { "build": self.caustic, "photons": if self.caustic { s.caustic_photons } else { 0 }, "why": self.caustic_why },
+            },
+            "light_sampling": {
+                "photons": LIGHT_PICK,
+                "shadow_rays": SHADOW_RAYS,
+                "lights": self.samplers.iter().map(|(name, kind, how)| json!({"name": name, "kind": kind, "sampler": how})).collect::<Vec<_>>(),
+            },
+            "features": {
+                "direct_light": self.lit,
+                "specular_paths": self.specular,
+                "global_map": self.global,
+                "caustic_map": self.caustic,
+                "media": world.has_media,
+                "volume_data": media_lines(world).join("; "),
+                "gather": s.gather.name(),
+                "boundary_correction": s.boundary_correction,
+                "final_gather": s.final_gather,
+                "sppm_passes": s.sppm_passes,
+                "global_lookup_radius": world.global_radius(),
+                "auto_radius": s.auto_radius,
+            },
+            "recentred_by": if self.recentred { Some(self.shift.to_array()) } else { None },
+            "photon_memory_bytes": self.bytes,
+            "render_memory_estimate_bytes": self.estimate.total(),
+            "memory_limit_bytes": self.limit.bytes,
+            "bytes_per_photon": std::mem::size_of::<photon_core::photon::Photon>(),
+            "notes": if self.delta_through_glass { vec!["point/spot light with self.specular surfaces: a path-traced reference cannot show its caustics"] } else { vec![] },
+        })
     }
-    let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
-    for l in &world.lights.sources {
-        *lights.entry(l.kind_name()).or_default() += 1;
-    }
-    let lit = world.lights.total_luminance() > 0.0;
-    let global = lit && world.has_diffuse() && sc.settings.global_photons > 0;
-    let specular = world.has_specular();
-    let caustic = global && specular && sc.settings.caustic_photons > 0;
-    let caustic_why = if !specular {
-        "no mirror or glass surface: no L S+ D paths".to_string()
-    } else if !caustic {
-        "specular surfaces present, but no photons requested or nothing to store them".to_string()
-    } else {
-        "mirror or glass surfaces present: L S+ D paths".to_string()
-    };
-    let delta_through_glass = specular && world.lights.sources.iter().any(|l| l.is_delta());
-    let photons = if global {
-        sc.settings.global_photons
-    } else {
-        0
-    } + if caustic {
-        sc.settings.caustic_photons
-    } else {
-        0
-    };
-    let bytes = photons * std::mem::size_of::<photon_core::photon::Photon>();
-    let estimate = photon_core::render::budget::MemoryEstimate::of(
-        &sc.settings,
-        sc.film.width,
-        sc.film.height,
-    );
-    let limit = super::guards().memory_limit;
-    let samplers = light_samplers(&world);
-    let shift = sc.origin;
-    let recentred = shift.length_squared() > 0.0;
-    let s = &sc.settings;
-    let v = json!({
-        "scene": sc.name,
-        "film": { "width": sc.film.width, "height": sc.film.height, "spp": sc.spp, "sampler": s.sampler.name() },
-        "shapes": sc.shapes.len(),
-        "triangles": triangles,
-        "spheres": spheres,
-        "bsdfs": bsdfs,
-        "lights": lights,
-        "total_light_power_w": world.lights.total_power.to_array(),
-        "specular_paths": specular,
-        "maps": {
-            "global": { "build": global, "photons": if global { s.global_photons } else { 0 } },
-            "caustic": { "build": caustic, "photons": if caustic { s.caustic_photons } else { 0 }, "why": caustic_why },
-        },
-        "light_sampling": {
-            "photons": LIGHT_PICK,
-            "shadow_rays": SHADOW_RAYS,
-            "lights": samplers.iter().map(|(name, kind, how)| json!({"name": name, "kind": kind, "sampler": how})).collect::<Vec<_>>(),
-        },
-        "features": {
-            "direct_light": lit,
-            "specular_paths": specular,
-            "global_map": global,
-            "caustic_map": caustic,
-            "media": world.has_media,
-            "volume_data": media_lines(&world).join("; "),
-            "gather": s.gather.name(),
-            "boundary_correction": s.boundary_correction,
-            "final_gather": s.final_gather,
-            "sppm_passes": s.sppm_passes,
-            "global_lookup_radius": world.global_radius(),
-            "auto_radius": s.auto_radius,
-        },
-        "recentred_by": if recentred { Some(shift.to_array()) } else { None },
-        "photon_memory_bytes": bytes,
-        "render_memory_estimate_bytes": estimate.total(),
-        "memory_limit_bytes": limit.bytes,
-        "bytes_per_photon": std::mem::size_of::<photon_core::photon::Photon>(),
-        "notes": if delta_through_glass { vec!["point/spot light with specular surfaces: a path-traced reference cannot show its caustics"] } else { vec![] },
-    });
-    if a.json {
-        println!("{v}");
-        return Ok(());
-    }
-    println!("scene        {}", sc.name);
-    println!(
-        "film         {}x{}, {} spp, {} sampler",
-        sc.film.width,
-        sc.film.height,
-        sc.spp,
-        s.sampler.name()
-    );
-    println!(
-        "geometry     {} shapes: {triangles} triangles, {spheres} spheres",
-        sc.shapes.len()
-    );
-    println!(
-        "bsdfs        {}",
-        bsdfs
-            .iter()
-            .map(|(k, n)| format!("{n} {k}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    println!(
-        "lights       {}",
-        if lights.is_empty() {
-            "none (the image will be black)".into()
-        } else {
-            lights
+
+    /// The facts as text, a line each.
+    fn print(&self, world: &World) {
+        let sc = &world.scene;
+        let s = &sc.settings;
+        let Facts {
+            triangles,
+            spheres,
+            bsdfs,
+            lights,
+            global,
+            specular,
+            caustic,
+            caustic_why,
+            samplers,
+            ..
+        } = self;
+        let (global, specular, caustic) = (*global, *specular, *caustic);
+        println!("scene        {}", sc.name);
+        println!(
+            "film         {}x{}, {} spp, {} sampler",
+            sc.film.width,
+            sc.film.height,
+            sc.spp,
+            s.sampler.name()
+        );
+        println!(
+            "geometry     {} shapes: {triangles} triangles, {spheres} spheres",
+            sc.shapes.len()
+        );
+        println!(
+            "bsdfs        {}",
+            bsdfs
                 .iter()
                 .map(|(k, n)| format!("{n} {k}"))
                 .collect::<Vec<_>>()
                 .join(", ")
+        );
+        println!(
+            "lights       {}",
+            if lights.is_empty() {
+                "none (the image will be black)".into()
+            } else {
+                lights
+                    .iter()
+                    .map(|(k, n)| format!("{n} {k}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        );
+        if !lights.is_empty() {
+            println!("  sampling   photons: {LIGHT_PICK}; shadow rays: {SHADOW_RAYS}");
+            for (name, kind, how) in samplers {
+                println!("  {kind:<9}  {name}: {how}");
+            }
         }
-    );
-    if !lights.is_empty() {
-        println!("  sampling   photons: {LIGHT_PICK}; shadow rays: {SHADOW_RAYS}");
-        for (name, kind, how) in &samplers {
-            println!("  {kind:<9}  {name}: {how}");
-        }
+        println!(
+            "specular     {}",
+            if specular {
+                "yes: mirror/glass paths present"
+            } else {
+                "no"
+            }
+        );
+        println!(
+            "global map   {}",
+            if global {
+                format!("built, {} photons", s.global_photons)
+            } else {
+                "not built (nothing diffuse is lit)".into()
+            }
+        );
+        println!(
+            "caustic map  {} ({caustic_why})",
+            if caustic {
+                format!("built, {} photons", s.caustic_photons)
+            } else {
+                "not built".into()
+            }
+        );
+        self.print_rendering(world);
     }
-    println!(
-        "specular     {}",
-        if specular {
-            "yes: mirror/glass paths present"
+
+    /// The text's second half: how the scene will be rendered, and what it needs.
+    fn print_rendering(&self, world: &World) {
+        let sc = &world.scene;
+        let s = &sc.settings;
+        let (estimate, limit) = (&self.estimate, &self.limit);
+        println!(
+            "estimate     k {}, radius {:.4}{}, filter {}, corner fix {}, {} gather{}{}",
+            s.lookup_size,
+            world.global_radius(),
+            if s.auto_radius { " (auto)" } else { "" },
+            s.filter.name(),
+            s.normal_cos()
+                .map_or("off".to_string(), |c| format!("cos ≥ {c}")),
+            s.gather.name(),
+            if s.boundary_correction {
+                ", boundary correction"
+            } else {
+                ""
+            },
+            match (s.final_gather, s.sppm_passes) {
+                (_, p) if p > 0 =>
+                    format!(", progressive: {p} SPPM passes (α {:.3})", s.sppm_alpha),
+                (0, _) => String::new(),
+                (n, _) => format!(", final gathering with {n} rays"),
+            }
+        );
+        if world.has_media {
+            for (i, line) in media_lines(world).iter().enumerate() {
+                println!(
+                    "{}{line}",
+                    if i == 0 {
+                        "media        "
+                    } else {
+                        "             "
+                    }
+                );
+            }
         } else {
-            "no"
+            println!("media        none: {NO_MEDIA}");
         }
-    );
-    println!(
-        "global map   {}",
-        if global {
-            format!("built, {} photons", s.global_photons)
-        } else {
-            "not built (nothing diffuse is lit)".into()
-        }
-    );
-    println!(
-        "caustic map  {} ({caustic_why})",
-        if caustic {
-            format!("built, {} photons", s.caustic_photons)
-        } else {
-            "not built".into()
-        }
-    );
-    println!(
-        "estimate     k {}, radius {:.4}{}, filter {}, corner fix {}, {} gather{}{}",
-        s.lookup_size,
-        world.global_radius(),
-        if s.auto_radius { " (auto)" } else { "" },
-        s.filter.name(),
-        s.normal_cos()
-            .map_or("off".to_string(), |c| format!("cos ≥ {c}")),
-        s.gather.name(),
-        if s.boundary_correction {
-            ", boundary correction"
-        } else {
-            ""
-        },
-        match (s.final_gather, s.sppm_passes) {
-            (_, p) if p > 0 => format!(", progressive: {p} SPPM passes (α {:.3})", s.sppm_alpha),
-            (0, _) => String::new(),
-            (n, _) => format!(", final gathering with {n} rays"),
-        }
-    );
-    if world.has_media {
-        for (i, line) in media_lines(&world).iter().enumerate() {
+        if self.recentred {
             println!(
-                "{}{line}",
-                if i == 0 {
-                    "media        "
-                } else {
-                    "             "
-                }
+                "origin       moved by ({:.6}, {:.6}, {:.6}): the camera is far from the file's origin, so coordinates are taken relative to it (f32 keeps its precision there)",
+                self.shift.x, self.shift.y, self.shift.z
             );
         }
-    } else {
-        println!("media        none: {NO_MEDIA}");
-    }
-    if recentred {
         println!(
-            "origin       moved by ({:.6}, {:.6}, {:.6}): the camera is far from the file's origin, so coordinates are taken relative to it (f32 keeps its precision there)",
-            shift.x, shift.y, shift.z
+            "memory       {:.1} MiB of photons ({} bytes each, kd-tree included); the render needs {estimate} at its peak, limit {limit}",
+            self.bytes as f64 / (1 << 20) as f64,
+            std::mem::size_of::<photon_core::photon::Photon>()
         );
+        if self.delta_through_glass {
+            println!(
+                "note         point/spot light with specular surfaces: a path-traced reference cannot show its caustics"
+            );
+        }
+        match &self.integrator {
+            Ok(name) => println!("integrator   {name}"),
+            Err(why) => println!("integrator   refused: {why}"),
+        }
     }
-    println!(
-        "memory       {:.1} MiB of photons ({} bytes each, kd-tree included); the render needs {estimate} at its peak, limit {limit}",
-        bytes as f64 / (1 << 20) as f64,
-        std::mem::size_of::<photon_core::photon::Photon>()
-    );
-    if delta_through_glass {
-        println!(
-            "note         point/spot light with specular surfaces: a path-traced reference cannot show its caustics"
-        );
-    }
-    Ok(())
 }

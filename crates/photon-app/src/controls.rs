@@ -3,33 +3,12 @@
 //! the setting's doc line, and it writes through the schema.
 
 use photon_core::scene::PhotonSettings;
-use photon_core::scene::schema::{self, Kind, Setting, Value};
-
-/// The closed range a control offers for `kind`: an open end is moved inward by a thousandth
-/// of the range (at most 0.001), so the control never reaches a value the schema refuses.
-pub fn closed_range(kind: Kind) -> Option<(f64, f64)> {
-    match kind {
-        Kind::Int { min, max } => Some((min as f64, max as f64)),
-        Kind::Float {
-            min,
-            min_open,
-            max,
-            max_open,
-        } => {
-            let margin = 1e-3 * (max - min).min(1.0);
-            Some((
-                if min_open { min + margin } else { min },
-                if max_open { max - margin } else { max },
-            ))
-        }
-        _ => None,
-    }
-}
+use photon_core::scene::schema::{self, Setting, Value};
 
 /// The setting `name` of the schema, and the closed range its control offers.
 fn numeric(name: &str) -> Option<(&'static Setting, f64, f64)> {
     let s = schema::setting(name)?;
-    let (lo, hi) = closed_range(s.kind)?;
+    let (lo, hi) = s.kind.closed_range()?;
     Some((s, lo, hi))
 }
 
@@ -114,11 +93,12 @@ pub fn spp(ui: &mut egui::Ui, spp: &mut u32) -> egui::Response {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use photon_core::scene::schema::Kind;
 
     #[test]
     fn every_numeric_control_spans_exactly_what_the_schema_allows() {
         for s in schema::SETTINGS {
-            let Some((lo, hi)) = closed_range(s.kind) else {
+            let Some((lo, hi)) = s.kind.closed_range() else {
                 continue;
             };
             let value = |x: f64| match s.kind {

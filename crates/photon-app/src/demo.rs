@@ -176,31 +176,10 @@ impl Demo {
                     Action::Set(name.into(), value.into())
                 }
                 "compare" => {
-                    let what = |w: &str| -> Option<Action> {
-                        match w {
-                            "corner-fix" => Some(Action::CompareCornerFix(true)),
-                            r if REMEDIES.split(", ").any(|k| k == r) => {
-                                Some(Action::CompareRemedy(r.into()))
-                            }
-                            _ => None,
-                        }
-                    };
-                    match words[..] {
-                        ["off"] => Action::CompareCornerFix(false),
-                        [w] if what(w).is_some() => what(w).unwrap(),
-                        [w, how @ ("split" | "side-by-side")] if what(w).is_some() => {
-                            slide.actions.push(what(w).unwrap());
-                            Action::SideBySide(how == "side-by-side")
-                        }
-                        _ => {
-                            return Err(at(
-                                arg_col,
-                                format!(
-                                    "compare is off, corner-fix or one of {REMEDIES}, then optionally split or side-by-side; got '{rest}'"
-                                ),
-                            ));
-                        }
-                    }
+                    let mut actions = compare(&words, rest).map_err(|e| at(arg_col, e))?;
+                    let last = actions.pop().expect("compare gives at least one action");
+                    slide.actions.extend(actions);
+                    last
                 }
                 "pixel" => {
                     let (x, y) = (num(words.first(), "x y")?, num(words.get(1), "x y")?);
@@ -221,53 +200,8 @@ impl Demo {
                     }
                     Action::Camera([v[0], v[1], v[2], v[3], v[4], v[5]])
                 }
-                "step" => {
-                    if rest == "off" {
-                        Action::Step(None)
-                    } else {
-                        let p = Phase::ALL
-                            .into_iter()
-                            .find(|p| p.name() == rest)
-                            .ok_or_else(|| {
-                                let names: Vec<&str> =
-                                    Phase::ALL.iter().map(|p| p.name()).collect();
-                                at(
-                                    arg_col,
-                                    format!(
-                                        "unknown phase '{rest}'; allowed: off, {}",
-                                        names.join(", ")
-                                    ),
-                                )
-                            })?;
-                        Action::Step(Some(p))
-                    }
-                }
-                "overlay" => match words.first().copied() {
-                    Some("kd_depth") => {
-                        Action::KdDepth(num(words.get(1), "a depth")?.min(12) as u32)
-                    }
-                    Some("paths") => Action::Paths(num(words.get(1), "a count")? as usize),
-                    Some("photons") => Action::Photons(num(words.get(1), "a count")? as usize),
-                    Some("colour") => match words.get(1).copied() {
-                        Some("power") => Action::Colour(PhotonColor::Power),
-                        Some("map") => Action::Colour(PhotonColor::Map),
-                        Some("bounce") => Action::Colour(PhotonColor::Bounce),
-                        _ => {
-                            return Err(at(
-                                arg_col,
-                                "overlay colour is power, map or bounce".into(),
-                            ));
-                        }
-                    },
-                    _ => {
-                        return Err(at(
-                            arg_col,
-                            format!(
-                                "overlay is kd_depth N, paths N, photons N or colour C, got '{rest}'"
-                            ),
-                        ));
-                    }
-                },
+                "step" => step(rest).map_err(|e| at(arg_col, e))?,
+                "overlay" => overlay(&words, rest).map_err(|e| at(arg_col, e))?,
                 _ => {
                     return Err(at(
                         indent,
@@ -287,6 +221,68 @@ impl Demo {
         }
         Ok(Demo { scene, slides })
     }
+}
+
+/// `compare off|corner-fix|REMEDY [split|side-by-side]`: the comparison, then how it is shown.
+fn compare(words: &[&str], rest: &str) -> Result<Vec<Action>, String> {
+    let what = |w: &str| -> Option<Action> {
+        match w {
+            "corner-fix" => Some(Action::CompareCornerFix(true)),
+            r if REMEDIES.split(", ").any(|k| k == r) => Some(Action::CompareRemedy(r.into())),
+            _ => None,
+        }
+    };
+    match words {
+        ["off"] => Ok(vec![Action::CompareCornerFix(false)]),
+        [w] if let Some(a) = what(w) => Ok(vec![a]),
+        [w, how @ ("split" | "side-by-side")] if let Some(a) = what(w) => {
+            Ok(vec![a, Action::SideBySide(*how == "side-by-side")])
+        }
+        _ => Err(format!(
+            "compare is off, corner-fix or one of {REMEDIES}, then optionally split or side-by-side; got '{rest}'"
+        )),
+    }
+}
+
+/// `step off|PHASE`: the stepper closed, or open at a phase.
+fn step(rest: &str) -> Result<Action, String> {
+    if rest == "off" {
+        return Ok(Action::Step(None));
+    }
+    let p = Phase::ALL
+        .into_iter()
+        .find(|p| p.name() == rest)
+        .ok_or_else(|| {
+            let names: Vec<&str> = Phase::ALL.iter().map(|p| p.name()).collect();
+            format!("unknown phase '{rest}'; allowed: off, {}", names.join(", "))
+        })?;
+    Ok(Action::Step(Some(p)))
+}
+
+/// `overlay kd_depth N | paths N | photons N | colour power|map|bounce`: what the 3D view draws.
+fn overlay(words: &[&str], rest: &str) -> Result<Action, String> {
+    let num = |what: &str| -> Result<u64, String> {
+        words
+            .get(1)
+            .and_then(|w| w.parse::<u64>().ok())
+            .ok_or_else(|| format!("overlay needs {what}, got '{rest}'"))
+    };
+    Ok(match words.first().copied() {
+        Some("kd_depth") => Action::KdDepth(num("a depth")?.min(12) as u32),
+        Some("paths") => Action::Paths(num("a count")? as usize),
+        Some("photons") => Action::Photons(num("a count")? as usize),
+        Some("colour") => match words.get(1).copied() {
+            Some("power") => Action::Colour(PhotonColor::Power),
+            Some("map") => Action::Colour(PhotonColor::Map),
+            Some("bounce") => Action::Colour(PhotonColor::Bounce),
+            _ => return Err("overlay colour is power, map or bounce".into()),
+        },
+        _ => {
+            return Err(format!(
+                "overlay is kd_depth N, paths N, photons N or colour C, got '{rest}'"
+            ));
+        }
+    })
 }
 
 #[cfg(test)]

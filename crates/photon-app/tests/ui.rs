@@ -13,6 +13,9 @@ use photon_core::estimate::{GatherQuery, Verdict, gather};
 use photon_core::kdtree::NearestPhotons;
 use photon_core::observe::NoObserver;
 use photon_core::photon::{MapKind, PathKind};
+
+mod common;
+use common::{click_at, wait};
 use std::time::{Duration, Instant};
 
 const SIZE: [f32; 2] = [1280.0, 800.0];
@@ -33,43 +36,6 @@ fn harness() -> Harness<'static, PhotonApp> {
         .with_size(SIZE)
         .renderer(WgpuTestRenderer::from_render_state(rs))
         .build_ui_state(|ui, app: &mut PhotonApp| app.show(ui), app)
-}
-
-/// Steps the UI until every render has finished.
-fn wait(h: &mut Harness<'_, PhotonApp>) {
-    let t0 = Instant::now();
-    h.step();
-    // A click's effect (a demo slide, a restart) may only start a render a frame or two
-    // later, after the first idle check: run the frames and look again until it stays idle.
-    loop {
-        while !h.state().is_idle() {
-            assert!(
-                t0.elapsed() < Duration::from_secs(300),
-                "render did not finish"
-            );
-            std::thread::sleep(Duration::from_millis(20));
-            h.step();
-        }
-        h.run();
-        if h.state().is_idle() {
-            break;
-        }
-    }
-}
-
-fn click_at(h: &mut Harness<'_, PhotonApp>, pos: egui::Pos2) {
-    h.hover_at(pos);
-    h.step();
-    for pressed in [true, false] {
-        h.event(egui::Event::PointerButton {
-            pos,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: egui::Modifiers::NONE,
-        });
-        h.step();
-    }
-    h.run();
 }
 
 /// Masks what changes from run to run (timings) before a snapshot.

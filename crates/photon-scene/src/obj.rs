@@ -26,22 +26,13 @@ const MAX_ELEMENTS: usize = u32::MAX as usize - 1;
 
 /// Parses OBJ text; `file` names it in errors.
 pub fn parse_obj(text: &str, file: &str) -> Result<ObjMesh, LoadError> {
-    let mut positions: Vec<Vec3> = Vec::new();
-    let mut normals: Vec<Vec3> = Vec::new();
-    let mut mesh = ObjMesh::default();
-    let mut mesh_normals: Vec<Vec3> = Vec::new();
-    let mut all_have_normals = true;
-    let mut vertex_of: HashMap<(u32, u32), u32> = HashMap::new();
-    let mut corners: Vec<u32> = Vec::new();
+    let mut r = ObjReader::default();
     // Lines may continue with a trailing backslash; columns stay those of the physical line.
     for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
-        let err = |col: usize, kind: ErrorKind, msg: String| LoadError {
-            file: file.to_string(),
-            line,
-            col,
-            kind,
-            message: msg,
+        let at = Line {
+            file,
+            line: i + 1,
+            end: raw.len() + 1,
         };
         let content = raw.split('#').next().unwrap_or("");
         let mut words = tokens(content);
@@ -49,125 +40,15 @@ pub fn parse_obj(text: &str, file: &str) -> Result<ObjMesh, LoadError> {
             continue;
         };
         match keyword {
-            "v" | "vn" => {
-                let mut xyz = [0.0f32; 3];
-                for (k, c) in xyz.iter_mut().enumerate() {
-                    let Some((col, w)) = words.next() else {
-                        return Err(err(
-                            raw.len() + 1,
-                            ErrorKind::Mesh,
-                            format!("'{keyword}' needs three numbers, found {k}"),
-                        ));
-                    };
-                    *c = match w.parse::<f32>() {
-                        Ok(v) if v.is_finite() => v,
-                        Ok(_) => {
-                            return Err(err(
-                                col,
-                                ErrorKind::Mesh,
-                                format!("'{w}' is not a finite number (a NaN or infinite vertex)"),
-                            ));
-                        }
-                        Err(_) => {
-                            return Err(err(
-                                col,
-                                ErrorKind::Mesh,
-                                format!("'{w}' is not a number"),
-                            ));
-                        }
-                    };
-                }
-                // A fourth number (w, or a vertex colour's start) is allowed and ignored.
-                let v = Vec3::from(xyz);
-                let list = if keyword == "v" {
-                    &mut positions
-                } else {
-                    &mut normals
-                };
-                if list.len() >= MAX_ELEMENTS {
-                    return Err(err(
-                        1,
-                        ErrorKind::Limit,
-                        "more than 2³² − 2 vertices".into(),
-                    ));
-                }
-                list.push(v);
-            }
-            "f" => {
-                corners.clear();
-                for (col, w) in words.by_ref() {
-                    let mut parts = w.split('/');
-                    let v = parts.next().unwrap_or("");
-                    let _vt = parts.next();
-                    let vn = parts.next().filter(|s| !s.is_empty());
-                    if parts.next().is_some() {
-                        return Err(err(
-                            col,
-                            ErrorKind::Mesh,
-                            format!(
-                                "face corner '{w}' has more than three parts (allowed: v, v/vt, v//vn, v/vt/vn)"
-                            ),
-                        ));
-                    }
-                    let vi = index(v, positions.len()).map_err(|m| {
-                        err(col, ErrorKind::Mesh, format!("face corner '{w}': {m}"))
-                    })?;
-                    let ni = match vn {
-                        Some(n) => Some(index(n, normals.len()).map_err(|m| {
-                            err(
-                                col,
-                                ErrorKind::Mesh,
-                                format!("face corner '{w}' normal: {m}"),
-                            )
-                        })?),
-                        None => None,
-                    };
-                    all_have_normals &= ni.is_some();
-                    let key = (vi, ni.map_or(u32::MAX, |n| n));
-                    let next = mesh.positions.len() as u32;
-                    let id = *vertex_of.entry(key).or_insert(next);
-                    if id == next {
-                        if mesh.positions.len() >= MAX_ELEMENTS {
-                            return Err(err(
-                                col,
-                                ErrorKind::Limit,
-                                "more than 2³² − 2 vertices".into(),
-                            ));
-                        }
-                        mesh.positions.push(positions[vi as usize]);
-                        mesh_normals.push(ni.map_or(Vec3::ZERO, |n| normals[n as usize]));
-                    }
-                    corners.push(id);
-                }
-                if corners.len() < 3 {
-                    return Err(err(
-                        1,
-                        ErrorKind::Mesh,
-                        format!(
-                            "a face needs at least three corners, found {}",
-                            corners.len()
-                        ),
-                    ));
-                }
-                for k in 1..corners.len() - 1 {
-                    if mesh.triangles.len() >= MAX_ELEMENTS {
-                        return Err(err(
-                            1,
-                            ErrorKind::Limit,
-                            "more than 2³² − 2 triangles".into(),
-                        ));
-                    }
-                    mesh.triangles
-                        .push([corners[0], corners[k], corners[k + 1]]);
-                }
-            }
+            "v" | "vn" => r.vertex(keyword, &mut words, &at)?,
+            "f" => r.face(&mut words, &at)?,
             // Read past: texture coordinates, parameter-space vertices, grouping, materials,
             // smoothing, and lines, points and curves (nothing a surface renderer draws).
             "vt" | "vp" | "o" | "g" | "s" | "mtllib" | "usemtl" | "l" | "p" | "cstype" | "deg"
             | "curv" | "curv2" | "surf" | "parm" | "trim" | "hole" | "end" | "mg" | "lod"
             | "bevel" | "c_interp" | "d_interp" | "shadow_obj" | "trace_obj" => {}
             other => {
-                return Err(err(
+                return Err(at.err(
                     content.find(other).map_or(1, |c| c + 1),
                     ErrorKind::Mesh,
                     format!(
@@ -178,6 +59,7 @@ pub fn parse_obj(text: &str, file: &str) -> Result<ObjMesh, LoadError> {
             }
         }
     }
+    let mut mesh = r.mesh;
     if mesh.triangles.is_empty() {
         return Err(LoadError {
             file: file.to_string(),
@@ -187,10 +69,174 @@ pub fn parse_obj(text: &str, file: &str) -> Result<ObjMesh, LoadError> {
             message: "the mesh has no faces".into(),
         });
     }
-    if all_have_normals {
-        mesh.normals = Some(mesh_normals);
+    if r.all_have_normals {
+        mesh.normals = Some(r.mesh_normals);
     }
     Ok(mesh)
+}
+
+/// The line being read, for errors: the file, its number, and the column past its end.
+struct Line<'a> {
+    file: &'a str,
+    line: usize,
+    end: usize,
+}
+
+impl Line<'_> {
+    /// An error at column `col` of this line.
+    fn err(&self, col: usize, kind: ErrorKind, message: String) -> LoadError {
+        LoadError {
+            file: self.file.to_string(),
+            line: self.line,
+            col,
+            kind,
+            message,
+        }
+    }
+}
+
+/// What the reader has seen so far.
+struct ObjReader {
+    /// The file's `v` and `vn` lists.
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    /// The mesh: one vertex per distinct (position, normal) pair the faces use.
+    mesh: ObjMesh,
+    mesh_normals: Vec<Vec3>,
+    /// True while every face corner has a normal.
+    all_have_normals: bool,
+    vertex_of: HashMap<(u32, u32), u32>,
+    /// The current face's corners (reused).
+    corners: Vec<u32>,
+}
+
+impl Default for ObjReader {
+    fn default() -> Self {
+        Self {
+            positions: Vec::new(),
+            normals: Vec::new(),
+            mesh: ObjMesh::default(),
+            mesh_normals: Vec::new(),
+            all_have_normals: true,
+            vertex_of: HashMap::new(),
+            corners: Vec::new(),
+        }
+    }
+}
+
+impl ObjReader {
+    /// A `v` (position) or `vn` (normal) line: three finite numbers.
+    fn vertex<'w>(
+        &mut self,
+        keyword: &str,
+        words: &mut impl Iterator<Item = (usize, &'w str)>,
+        at: &Line,
+    ) -> Result<(), LoadError> {
+        let mut xyz = [0.0f32; 3];
+        for (k, c) in xyz.iter_mut().enumerate() {
+            let Some((col, w)) = words.next() else {
+                return Err(at.err(
+                    at.end,
+                    ErrorKind::Mesh,
+                    format!("'{keyword}' needs three numbers, found {k}"),
+                ));
+            };
+            *c = match w.parse::<f32>() {
+                Ok(v) if v.is_finite() => v,
+                Ok(_) => {
+                    return Err(at.err(
+                        col,
+                        ErrorKind::Mesh,
+                        format!("'{w}' is not a finite number (a NaN or infinite vertex)"),
+                    ));
+                }
+                Err(_) => {
+                    return Err(at.err(col, ErrorKind::Mesh, format!("'{w}' is not a number")));
+                }
+            };
+        }
+        // A fourth number (w, or a vertex colour's start) is allowed and ignored.
+        let v = Vec3::from(xyz);
+        let list = if keyword == "v" {
+            &mut self.positions
+        } else {
+            &mut self.normals
+        };
+        if list.len() >= MAX_ELEMENTS {
+            return Err(at.err(1, ErrorKind::Limit, "more than 2³² − 2 vertices".into()));
+        }
+        list.push(v);
+        Ok(())
+    }
+
+    /// An `f` line: three or more corners (`v`, `v/vt`, `v//vn`, `v/vt/vn`, indices from 1 or
+    /// negative from the end), fanned into triangles.
+    fn face<'w>(
+        &mut self,
+        words: &mut impl Iterator<Item = (usize, &'w str)>,
+        at: &Line,
+    ) -> Result<(), LoadError> {
+        self.corners.clear();
+        for (col, w) in words {
+            let mut parts = w.split('/');
+            let v = parts.next().unwrap_or("");
+            let _vt = parts.next();
+            let vn = parts.next().filter(|s| !s.is_empty());
+            if parts.next().is_some() {
+                return Err(at.err(
+                    col,
+                    ErrorKind::Mesh,
+                    format!(
+                        "face corner '{w}' has more than three parts (allowed: v, v/vt, v//vn, v/vt/vn)"
+                    ),
+                ));
+            }
+            let vi = index(v, self.positions.len())
+                .map_err(|m| at.err(col, ErrorKind::Mesh, format!("face corner '{w}': {m}")))?;
+            let ni = match vn {
+                Some(n) => Some(index(n, self.normals.len()).map_err(|m| {
+                    at.err(
+                        col,
+                        ErrorKind::Mesh,
+                        format!("face corner '{w}' normal: {m}"),
+                    )
+                })?),
+                None => None,
+            };
+            self.all_have_normals &= ni.is_some();
+            let key = (vi, ni.map_or(u32::MAX, |n| n));
+            let next = self.mesh.positions.len() as u32;
+            let id = *self.vertex_of.entry(key).or_insert(next);
+            if id == next {
+                if self.mesh.positions.len() >= MAX_ELEMENTS {
+                    return Err(at.err(col, ErrorKind::Limit, "more than 2³² − 2 vertices".into()));
+                }
+                self.mesh.positions.push(self.positions[vi as usize]);
+                self.mesh_normals
+                    .push(ni.map_or(Vec3::ZERO, |n| self.normals[n as usize]));
+            }
+            self.corners.push(id);
+        }
+        if self.corners.len() < 3 {
+            return Err(at.err(
+                1,
+                ErrorKind::Mesh,
+                format!(
+                    "a face needs at least three corners, found {}",
+                    self.corners.len()
+                ),
+            ));
+        }
+        for k in 1..self.corners.len() - 1 {
+            if self.mesh.triangles.len() >= MAX_ELEMENTS {
+                return Err(at.err(1, ErrorKind::Limit, "more than 2³² − 2 triangles".into()));
+            }
+            self.mesh
+                .triangles
+                .push([self.corners[0], self.corners[k], self.corners[k + 1]]);
+        }
+        Ok(())
+    }
 }
 
 /// The whitespace-separated words of a line, each with its 1-based column.

@@ -222,7 +222,58 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
     let name = n
         .attr("id")
         .map_or_else(|| format!("{ty}_{index}"), |a| a.value.clone());
-    // Nested objects: at most one BSDF (inline or <ref>) and one area emitter.
+    let Nested {
+        bsdf,
+        emission,
+        interior,
+        exterior,
+    } = nested(ctx, n, &what)?;
+    let accepted: &[&str] = match ty.as_str() {
+        "rectangle" | "cube" | "disk" => &["to_world", "flip_normals"],
+        "sphere" => &["center", "radius", "to_world", "flip_normals"],
+        "obj" => &["filename", "to_world", "flip_normals", "face_normals"],
+        other => {
+            return Err(ctx.err(
+                n.attr("type").map_or(n.pos, |a| a.pos),
+                ErrorKind::UnknownPlugin,
+                format!("unknown shape type '{other}'; accepted: {SHAPE_TYPES}"),
+            ));
+        }
+    };
+    let p = Props::new(ctx.src, n, what.clone(), accepted);
+    let geometry = geometry(ctx, n, &p, &ty)?;
+    p.finish()?;
+    let bsdf = match bsdf {
+        Some(b) => b,
+        None => ctx.default_bsdf(),
+    };
+    if ctx.bsdfs[bsdf].is_null() && emission.is_some() {
+        return Err(ctx.err(
+            n.pos, ErrorKind::Structure,
+            format!("{what} has a null BSDF and an area emitter; a medium boundary cannot emit (give it a diffuse BSDF)"),
+        ));
+    }
+    Ok(Shape {
+        name,
+        geometry,
+        bsdf,
+        emission,
+        interior,
+        exterior,
+    })
+}
+
+/// What a `<shape>` holds inside: at most one BSDF (inline or `<ref>`), one area emitter and a
+/// medium on each side.
+struct Nested {
+    bsdf: Option<usize>,
+    emission: Option<Vec3>,
+    interior: Option<u32>,
+    exterior: Option<u32>,
+}
+
+/// Reads the objects nested in shape `n` (named `what` in errors).
+fn nested(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Nested, LoadError> {
     let mut bsdf = None;
     let mut emission = None;
     let (mut interior, mut exterior) = (None, None);
@@ -294,23 +345,20 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
             other => return Err(ctx.err(c.pos, ErrorKind::Structure, format!("unexpected <{other}> inside {what}; accepted: bsdf, ref, emitter, medium and properties (BSDF types: {BSDF_TYPES})"))),
         }
     }
-    let accepted: &[&str] = match ty.as_str() {
-        "rectangle" | "cube" | "disk" => &["to_world", "flip_normals"],
-        "sphere" => &["center", "radius", "to_world", "flip_normals"],
-        "obj" => &["filename", "to_world", "flip_normals", "face_normals"],
-        other => {
-            return Err(ctx.err(
-                n.attr("type").map_or(n.pos, |a| a.pos),
-                ErrorKind::UnknownPlugin,
-                format!("unknown shape type '{other}'; accepted: {SHAPE_TYPES}"),
-            ));
-        }
-    };
-    let p = Props::new(ctx.src, n, what.clone(), accepted);
+    Ok(Nested {
+        bsdf,
+        emission,
+        interior,
+        exterior,
+    })
+}
+
+/// The shape's geometry of type `ty`, placed by its `to_world` (read from `p`).
+fn geometry(ctx: &Ctx, n: &Node, p: &Props, ty: &str) -> Result<ShapeGeometry, LoadError> {
     let to_world_f64 = p.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
     let to_world = ctx.place(to_world_f64);
     let flip = p.boolean("flip_normals", false)?;
-    let geometry = match ty.as_str() {
+    Ok(match ty {
         "rectangle" => ShapeGeometry::Mesh(transform_mesh(rectangle(), to_world, flip)),
         "cube" => ShapeGeometry::Mesh(transform_mesh(cube(), to_world, flip)),
         "disk" => ShapeGeometry::Mesh(transform_mesh(disk(), to_world, flip)),
@@ -354,24 +402,5 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
                 flip,
             ))
         }
-    };
-    p.finish()?;
-    let bsdf = match bsdf {
-        Some(b) => b,
-        None => ctx.default_bsdf(),
-    };
-    if ctx.bsdfs[bsdf].is_null() && emission.is_some() {
-        return Err(ctx.err(
-            n.pos, ErrorKind::Structure,
-            format!("{what} has a null BSDF and an area emitter; a medium boundary cannot emit (give it a diffuse BSDF)"),
-        ));
-    }
-    Ok(Shape {
-        name,
-        geometry,
-        bsdf,
-        emission,
-        interior,
-        exterior,
     })
 }

@@ -26,24 +26,15 @@ pub(super) fn plot(
     other_label: &str,
     target: f64,
 ) -> Result<()> {
-    let all: Vec<(f64, f64)> = series
+    let points = series
         .iter()
         .flat_map(|(_, v)| v.iter())
         .chain(sppm_pts)
         .chain(path_pts)
-        .chain(other.unwrap_or(&[]))
-        .copied()
-        .filter(|(t, e)| *t > 0.0 && *e > 0.0)
-        .collect();
-    if all.is_empty() {
+        .chain(other.unwrap_or(&[]));
+    let Some(((tmin, tmax), (emin, emax))) = extent(points) else {
         bail!("nothing to plot");
-    }
-    let (tmin, tmax) = all
-        .iter()
-        .fold((f64::MAX, 0.0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));
-    let (emin, emax) = all
-        .iter()
-        .fold((f64::MAX, 0.0f64), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    };
     let tmp = path.with_extension("svg.tmp");
     {
         let root = SVGBackend::new(&tmp, (760, 520)).into_drawing_area();
@@ -137,4 +128,23 @@ pub(super) fn plot(
     }
     std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
     Ok(())
+}
+
+/// The ranges of time and error over the points with both positive (a log axis can show
+/// those only); `None` if there is none.
+fn extent<'a>(points: impl Iterator<Item = &'a (f64, f64)>) -> Option<((f64, f64), (f64, f64))> {
+    let all: Vec<(f64, f64)> = points
+        .copied()
+        .filter(|(t, e)| *t > 0.0 && *e > 0.0)
+        .collect();
+    if all.is_empty() {
+        return None;
+    }
+    let t = all
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    let e = all
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    Some((t, e))
 }

@@ -45,6 +45,33 @@ pub(super) struct Run {
 }
 
 impl Run {
+    /// A run of an integrator other than the photon mapper, at `spp` (or pass) `spp`: the
+    /// photon mapper's columns blank, its figures zero until set.
+    fn other(integrator: &'static str, spp: u32) -> Self {
+        Self {
+            integrator,
+            photons: 0,
+            caustic_photons: 0,
+            caustic: String::new(),
+            k: 0,
+            filter: "-".into(),
+            fix: "-".into(),
+            gather: "-".into(),
+            boundary: false,
+            final_gather: 0,
+            radius: "-".into(),
+            spp,
+            emit_s: 0.0,
+            build_s: 0.0,
+            render_s: 0.0,
+            total_s: 0.0,
+            rel_mse: 0.0,
+            corner_rel_mse: f64::NAN,
+            mae: 0.0,
+            mean_ratio: 0.0,
+        }
+    }
+
     /// The settings other than photons and spp: runs that share it form one curve.
     pub(super) fn series(&self) -> String {
         format!(
@@ -245,26 +272,16 @@ impl Sweep<'_> {
                     eprintln!("SPPM pass {pass}: {total_s:.2} s, relMSE {rel:.5}");
                 }
                 Run {
-                    integrator: "sppm",
                     photons: photons * pass as usize,
-                    caustic_photons: 0,
-                    caustic: String::new(),
-                    k: 0,
-                    filter: "-".into(),
                     fix: fix.clone(),
-                    gather: "-".into(),
-                    boundary: false,
-                    final_gather: 0,
                     radius: format!("{radius}"),
-                    spp: pass,
-                    emit_s: 0.0,
-                    build_s: 0.0,
                     render_s: total_s,
                     total_s,
                     rel_mse: rel,
                     corner_rel_mse: corner,
                     mae,
                     mean_ratio: ratio,
+                    ..Run::other("sppm", pass)
                 }
             })
             .collect();
@@ -293,26 +310,13 @@ impl Sweep<'_> {
         let total_s = t0.elapsed().as_secs_f64();
         let m = metrics(&img, self.reference, |_| true);
         Ok(Run {
-            integrator: "path",
-            photons: 0,
-            caustic_photons: 0,
-            caustic: String::new(),
-            k: 0,
-            filter: "-".into(),
-            fix: "-".into(),
-            gather: "-".into(),
-            boundary: false,
-            final_gather: 0,
-            radius: "-".into(),
-            spp,
-            emit_s: 0.0,
-            build_s: 0.0,
             render_s: st.render_s,
             total_s,
             rel_mse: m.relmse,
             corner_rel_mse: self.mask.error(&img, self.reference),
             mae: m.mae,
             mean_ratio: m.mean_ratio(),
+            ..Run::other("path", spp)
         })
     }
 }

@@ -4,6 +4,7 @@
 //! [`record`] records (through the core's observer) what the steps show; [`Timeline`] turns the
 //! recording into steps; the app draws the current step in the 3D view and the step panel.
 
+mod overlay;
 pub mod record;
 pub mod ui;
 
@@ -248,80 +249,8 @@ fn path_steps(p: usize, events: &[PathEvent], steps: &mut Vec<Step>) {
                     rgb(*power)
                 ),
             ),
-            PathEvent::Decide { decision, .. } => (
-                Phase::Trace,
-                match *decision {
-                    Decision::Roulette { diffuse, glossy, u } => {
-                        if u < diffuse {
-                            format!(
-                                "Russian roulette: u = {u:.3} < P(bounce) = {diffuse:.3} (the mean \
-                                 albedo), so the photon survives; its power is scaled by albedo / P, \
-                                 which keeps the estimate unbiased."
-                            )
-                        } else if u < diffuse + glossy {
-                            format!(
-                                "Russian roulette: {diffuse:.3} ≤ u = {u:.3} < {:.3}: a glossy bounce.",
-                                diffuse + glossy
-                            )
-                        } else {
-                            format!(
-                                "Russian roulette: u = {u:.3} ≥ P(bounce) = {:.3}: the photon is \
-                                 absorbed. Survivors carry the power absorbed ones lose.",
-                                diffuse + glossy
-                            )
-                        }
-                    }
-                    Decision::Fresnel {
-                        reflectance,
-                        u,
-                        total_internal,
-                    } => {
-                        if total_internal {
-                            "Glass, from inside at a grazing angle: total internal reflection — no \
-                             refracted direction exists, the photon is reflected."
-                                .to_string()
-                        } else if u < reflectance {
-                            format!(
-                                "Glass: Fresnel reflectance F = {reflectance:.3} at this angle; \
-                                 u = {u:.3} < F, so the photon is reflected."
-                            )
-                        } else {
-                            format!(
-                                "Glass: Fresnel reflectance F = {reflectance:.3} at this angle; \
-                                 u = {u:.3} ≥ F, so the photon is refracted (Snell's law)."
-                            )
-                        }
-                    }
-                },
-            ),
-            PathEvent::Bounce { point, event } => (
-                Phase::Trace,
-                match event {
-                    BounceEvent::Diffuse => {
-                        format!(
-                            "At {} it bounces diffusely (cosine-distributed).",
-                            v3(*point)
-                        )
-                    }
-                    BounceEvent::Reflect => format!("At {} it is reflected.", v3(*point)),
-                    BounceEvent::Refract => format!("At {} it is refracted.", v3(*point)),
-                    BounceEvent::Scatter => format!(
-                        "At {} it collides with the medium and scatters (phase function).",
-                        v3(*point)
-                    ),
-                    BounceEvent::Absorb => {
-                        format!("At {} the path ends: absorbed.", v3(*point))
-                    }
-                    BounceEvent::Escape => "It leaves the scene.".to_string(),
-                    BounceEvent::BackFace => {
-                        format!(
-                            "At {} it hits the black back of a one-sided surface.",
-                            v3(*point)
-                        )
-                    }
-                    BounceEvent::MaxDepth => "The path reached the depth limit.".to_string(),
-                },
-            ),
+            PathEvent::Decide { decision, .. } => (Phase::Trace, decision_text(decision)),
+            PathEvent::Bounce { point, event } => (Phase::Trace, bounce_text(*point, *event)),
             PathEvent::Store { map, photon } => (
                 Phase::Store,
                 format!(
@@ -349,6 +278,82 @@ fn path_steps(p: usize, events: &[PathEvent], steps: &mut Vec<Step>) {
             shown: Shown::Path { path: p, event: i },
             text,
         });
+    }
+}
+
+/// What a random choice on a photon path means, in words.
+fn decision_text(decision: &Decision) -> String {
+    match *decision {
+        Decision::Roulette { diffuse, glossy, u } => {
+            if u < diffuse {
+                format!(
+                    "Russian roulette: u = {u:.3} < P(bounce) = {diffuse:.3} (the mean \
+                     albedo), so the photon survives; its power is scaled by albedo / P, \
+                     which keeps the estimate unbiased."
+                )
+            } else if u < diffuse + glossy {
+                format!(
+                    "Russian roulette: {diffuse:.3} ≤ u = {u:.3} < {:.3}: a glossy bounce.",
+                    diffuse + glossy
+                )
+            } else {
+                format!(
+                    "Russian roulette: u = {u:.3} ≥ P(bounce) = {:.3}: the photon is \
+                     absorbed. Survivors carry the power absorbed ones lose.",
+                    diffuse + glossy
+                )
+            }
+        }
+        Decision::Fresnel {
+            reflectance,
+            u,
+            total_internal,
+        } => {
+            if total_internal {
+                "Glass, from inside at a grazing angle: total internal reflection — no \
+                 refracted direction exists, the photon is reflected."
+                    .to_string()
+            } else if u < reflectance {
+                format!(
+                    "Glass: Fresnel reflectance F = {reflectance:.3} at this angle; \
+                     u = {u:.3} < F, so the photon is reflected."
+                )
+            } else {
+                format!(
+                    "Glass: Fresnel reflectance F = {reflectance:.3} at this angle; \
+                     u = {u:.3} ≥ F, so the photon is refracted (Snell's law)."
+                )
+            }
+        }
+    }
+}
+
+/// What happened to a photon at `point`, in words.
+fn bounce_text(point: Vec3, event: BounceEvent) -> String {
+    match event {
+        BounceEvent::Diffuse => {
+            format!(
+                "At {} it bounces diffusely (cosine-distributed).",
+                v3(point)
+            )
+        }
+        BounceEvent::Reflect => format!("At {} it is reflected.", v3(point)),
+        BounceEvent::Refract => format!("At {} it is refracted.", v3(point)),
+        BounceEvent::Scatter => format!(
+            "At {} it collides with the medium and scatters (phase function).",
+            v3(point)
+        ),
+        BounceEvent::Absorb => {
+            format!("At {} the path ends: absorbed.", v3(point))
+        }
+        BounceEvent::Escape => "It leaves the scene.".to_string(),
+        BounceEvent::BackFace => {
+            format!(
+                "At {} it hits the black back of a one-sided surface.",
+                v3(point)
+            )
+        }
+        BounceEvent::MaxDepth => "The path reached the depth limit.".to_string(),
     }
 }
 

@@ -1,13 +1,11 @@
 //! The stepper's controls, its explanation panel and what the current step draws in 3D.
 
-use super::record::{PathEvent, QueryEvent, Recording};
+use super::record::{QueryEvent, Recording};
 use super::{Phase, Shown, Step, Timeline};
-use crate::view3d::gpu::FlatVertex;
-use crate::view3d::{cross, line, palette, sphere_circles, split_plane};
+use crate::view3d::palette;
 use glam::Vec3;
 use photon_core::World;
 use photon_core::kdtree::{KdCell, KdTree};
-use photon_core::observe::BounceEvent;
 use photon_core::photon::{PathKind, PhotonMaps};
 use photon_core::render::inspect::PixelInspection;
 use std::sync::Arc;
@@ -32,9 +30,9 @@ pub struct Stepper {
     /// What the recording was made for (maps, pixel): re-recorded when either changes.
     made_for: Option<(usize, Option<(u32, u32)>)>,
     world: Option<Arc<World>>,
-    maps: Option<Arc<PhotonMaps>>,
-    camera_eye: Vec3,
-    eye_path: Vec<Vec3>,
+    pub(super) maps: Option<Arc<PhotonMaps>>,
+    pub(super) camera_eye: Vec3,
+    pub(super) eye_path: Vec<Vec3>,
     /// Bumped at every new recording.
     pub generation: u64,
 }
@@ -60,12 +58,8 @@ impl Default for Stepper {
     }
 }
 
-fn box_lines(out: &mut Vec<FlatVertex>, (lo, hi): (Vec3, Vec3), color: [u8; 4]) {
-    crate::view3d::box_lines(out, lo, hi, color);
-}
-
-const DIM: [u8; 4] = [110, 110, 120, 255];
-const BRIGHT: [u8; 4] = [255, 255, 255, 255];
+pub(super) const DIM: [u8; 4] = [110, 110, 120, 255];
+pub(super) const BRIGHT: [u8; 4] = [255, 255, 255, 255];
 
 impl Stepper {
     /// Records again if the photon maps or the selected pixel changed since the last recording.
@@ -119,7 +113,7 @@ impl Stepper {
     }
 
     /// The tree the build recording is of.
-    fn tree(&self) -> Option<&KdTree> {
+    pub(super) fn tree(&self) -> Option<&KdTree> {
         self.maps
             .as_ref()?
             .global
@@ -181,211 +175,6 @@ impl Stepper {
         (cands, r2)
     }
 
-    /// What the current step draws in the 3D view.
-    pub fn overlay(&self, scene_size: f32) -> Vec<FlatVertex> {
-        let mut v = Vec::new();
-        let (Some(t), Some(step)) = (&self.timeline, self.current()) else {
-            return v;
-        };
-        let rec = &t.recording;
-        let mark = scene_size * 0.006;
-        match step.shown {
-            Shown::Path { path, event } => {
-                for (p, events) in rec.paths.iter().enumerate().take(path + 1) {
-                    let upto = if p == path { event + 1 } else { events.len() };
-                    let color_of = |e: BounceEvent| {
-                        if p == path { palette::event(e) } else { DIM }
-                    };
-                    let mut last: Option<Vec3> = None;
-                    for (i, e) in events.iter().take(upto).enumerate() {
-                        let current = p == path && i == event;
-                        match e {
-                            PathEvent::Emit { origin, dir, .. } => {
-                                if current {
-                                    cross(&mut v, *origin, mark * 2.0, palette::STORE);
-                                    line(
-                                        &mut v,
-                                        *origin,
-                                        *origin + *dir * scene_size * 0.08,
-                                        BRIGHT,
-                                    );
-                                }
-                                last = Some(*origin);
-                            }
-                            PathEvent::Decide { point, .. } => {
-                                if let Some(a) = last
-                                    && a != *point
-                                {
-                                    line(&mut v, a, *point, if p == path { BRIGHT } else { DIM });
-                                }
-                                if current {
-                                    cross(&mut v, *point, mark * 2.0, BRIGHT);
-                                }
-                                last = Some(*point);
-                            }
-                            PathEvent::Store { photon, .. } => {
-                                let at = photon.pos();
-                                if let Some(a) = last
-                                    && a != at
-                                {
-                                    line(&mut v, a, at, if p == path { BRIGHT } else { DIM });
-                                }
-                                cross(&mut v, at, mark, palette::STORE);
-                                if p == path {
-                                    line(
-                                        &mut v,
-                                        at,
-                                        at + photon.normal() * scene_size * 0.05,
-                                        palette::STORE,
-                                    );
-                                }
-                                last = Some(at);
-                            }
-                            PathEvent::Bounce { point, event: ev } => {
-                                let to = if *ev == BounceEvent::Escape {
-                                    let a = last.unwrap_or(*point);
-                                    a + (*point - a).normalize_or_zero() * scene_size * 0.3
-                                } else {
-                                    *point
-                                };
-                                if let Some(a) = last
-                                    && a != to
-                                {
-                                    line(&mut v, a, to, color_of(*ev));
-                                }
-                                if current {
-                                    cross(&mut v, to, mark * 2.0, palette::event(*ev));
-                                }
-                                last = Some(to);
-                            }
-                        }
-                    }
-                }
-            }
-            Shown::Splits { count } => {
-                if let Some(b) = &rec.build {
-                    box_lines(&mut v, b.bounds, DIM);
-                    let cells = b.cells(count);
-                    for c in &cells {
-                        split_plane(&mut v, c, palette::level(c.depth));
-                    }
-                    if let Some(s) = count.checked_sub(1).and_then(|i| b.splits.get(i))
-                        && let Some(c) = cells
-                            .iter()
-                            .find(|c| c.split.is_some_and(|(_, _, m)| m == s.node))
-                        && s.depth < super::SPLIT_BY_SPLIT
-                    {
-                        box_lines(&mut v, c.bounds, BRIGHT);
-                        cross(&mut v, s.median, mark * 2.0, BRIGHT);
-                    }
-                }
-            }
-            Shown::Search { count } => {
-                if let Some(px) = &rec.pixel {
-                    let (cands, r2) = self.candidates();
-                    let q = &px.query;
-                    cross(&mut v, q.p, mark * 2.0, BRIGHT);
-                    sphere_circles(&mut v, q.p, q.n, r2.sqrt(), BRIGHT);
-                    let offset = self
-                        .maps
-                        .as_ref()
-                        .and_then(|m| m.global.as_ref())
-                        .and_then(|m| m.part(PathKind::Indirect))
-                        .map_or(0, |p| p.offset as usize);
-                    let small = r2.sqrt() * 0.03;
-                    let mut accepted = std::collections::HashSet::new();
-                    for (n, _) in &cands {
-                        accepted.insert(*n);
-                    }
-                    for (i, e) in px.events[..count.min(px.events.len())].iter().enumerate() {
-                        let current = i + 1 == count || i + 2 == count;
-                        match *e {
-                            QueryEvent::Visit { node, .. } => {
-                                if let Some(p) = px.positions.get(&node) {
-                                    let c = if accepted.contains(&node) {
-                                        palette::verdict(photon_core::estimate::Verdict::Used)
-                                    } else {
-                                        DIM
-                                    };
-                                    cross(
-                                        &mut v,
-                                        *p,
-                                        if current { small * 3.0 } else { small },
-                                        if current { BRIGHT } else { c },
-                                    );
-                                }
-                            }
-                            QueryEvent::Reject { node, .. } => {
-                                if let Some(p) = px.positions.get(&node) {
-                                    cross(
-                                        &mut v,
-                                        *p,
-                                        small,
-                                        palette::verdict(
-                                            photon_core::estimate::Verdict::NormalDisagrees,
-                                        ),
-                                    );
-                                }
-                            }
-                            QueryEvent::Prune { node, len, .. } => {
-                                if let Some(tree) = self.tree()
-                                    && node >= offset
-                                    && let Some(c) =
-                                        tree.cell_of((node - offset, node - offset + len))
-                                {
-                                    let col = if current { BRIGHT } else { [150, 60, 60, 255] };
-                                    box_lines(&mut v, c.bounds, col);
-                                }
-                            }
-                            QueryEvent::Accept { .. } => {}
-                        }
-                    }
-                }
-            }
-            Shown::Verdicts | Shown::Terms { .. } => {
-                if let Some(px) = &rec.pixel {
-                    let e = &px.estimate;
-                    let r = e.r2.sqrt();
-                    sphere_circles(&mut v, px.query.p, px.query.n, r, BRIGHT);
-                    let small = r * 0.04;
-                    if let Shown::Terms { count } = step.shown {
-                        let positions = self.maps.as_ref().and_then(|m| m.global.as_ref());
-                        for (i, t) in e.terms.iter().enumerate().take(count) {
-                            if let Some(map) = positions {
-                                let p = map.photon(t.index).pos();
-                                let g = (60.0 + 195.0 * t.weight.clamp(0.0, 1.0)) as u8;
-                                let c = if i + 1 == count {
-                                    BRIGHT
-                                } else {
-                                    [40, g, 60, 255]
-                                };
-                                cross(
-                                    &mut v,
-                                    p,
-                                    if i + 1 == count { small * 2.0 } else { small },
-                                    c,
-                                );
-                            }
-                        }
-                    } else {
-                        for p in &px.sphere.photons {
-                            cross(&mut v, p.position, small, palette::verdict(p.verdict));
-                        }
-                    }
-                }
-            }
-            Shown::Component { .. } => {
-                let mut a = self.camera_eye;
-                for p in &self.eye_path {
-                    line(&mut v, a, *p, BRIGHT);
-                    cross(&mut v, *p, mark, BRIGHT);
-                    a = *p;
-                }
-            }
-        }
-        v
-    }
-
     /// Advances playback by `dt` seconds; true if the step changed.
     pub fn tick(&mut self, dt: f32) -> bool {
         if !self.playing || self.is_empty() {
@@ -403,6 +192,55 @@ impl Stepper {
             self.playing = false;
         }
         self.index != before
+    }
+
+    /// What the current step says: its phase, its explanation, and for the build the photon
+    /// arrays, for the search its candidates.
+    fn step_text(&self, ui: &mut egui::Ui, step: &Step, n: usize) {
+        let Some(t) = &self.timeline else {
+            return;
+        };
+        ui.strong(format!(
+            "{} — step {} of {}",
+            step.phase.name(),
+            self.index + 1,
+            n
+        ));
+        ui.label(&step.text);
+        ui.small(format!("more: {}", step.phase.chapter()));
+        if let Shown::Splits { count } = step.shown
+            && let Some(b) = &t.recording.build
+        {
+            array_strip(ui, b, count);
+        }
+        if step.phase == Phase::Locate {
+            let (c, r2) = self.candidates();
+            let near: Vec<String> = c
+                .iter()
+                .take(8)
+                .map(|(_, d2)| format!("{:.4}", d2.sqrt()))
+                .collect();
+            let kth = t
+                .recording
+                .pixel
+                .as_ref()
+                .and_then(|p| c.get(p.query.k.saturating_sub(1)))
+                .map_or(String::new(), |(_, d2)| {
+                    format!(", k-th nearest {:.4}", d2.sqrt())
+                });
+            ui.label(format!(
+                "candidates: {} (nearest: {}{}); search radius {:.4}{kth}",
+                c.len(),
+                near.join(", "),
+                if c.len() > 8 { ", …" } else { "" },
+                r2.sqrt()
+            ));
+            ui.small(
+                "The search keeps up to 2k candidates and cuts them back to the k nearest when \
+                 the buffer fills, so its radius can be a little larger than the k-th distance \
+                 until the end.",
+            );
+        }
     }
 
     /// The stepper window's contents; true if the step changed.
@@ -480,47 +318,7 @@ impl Stepper {
         }
         if let Some(step) = t.steps.get(self.index) {
             ui.separator();
-            ui.strong(format!(
-                "{} — step {} of {}",
-                step.phase.name(),
-                self.index + 1,
-                n
-            ));
-            ui.label(&step.text);
-            ui.small(format!("more: {}", step.phase.chapter()));
-            if let Shown::Splits { count } = step.shown
-                && let Some(b) = &t.recording.build
-            {
-                array_strip(ui, b, count);
-            }
-            if step.phase == Phase::Locate {
-                let (c, r2) = self.candidates();
-                let near: Vec<String> = c
-                    .iter()
-                    .take(8)
-                    .map(|(_, d2)| format!("{:.4}", d2.sqrt()))
-                    .collect();
-                let kth = t
-                    .recording
-                    .pixel
-                    .as_ref()
-                    .and_then(|p| c.get(p.query.k.saturating_sub(1)))
-                    .map_or(String::new(), |(_, d2)| {
-                        format!(", k-th nearest {:.4}", d2.sqrt())
-                    });
-                ui.label(format!(
-                    "candidates: {} (nearest: {}{}); search radius {:.4}{kth}",
-                    c.len(),
-                    near.join(", "),
-                    if c.len() > 8 { ", …" } else { "" },
-                    r2.sqrt()
-                ));
-                ui.small(
-                    "The search keeps up to 2k candidates and cuts them back to the k nearest when \
-                     the buffer fills, so its radius can be a little larger than the k-th distance \
-                     until the end.",
-                );
-            }
+            self.step_text(ui, step, n);
         }
         ui.separator();
         ui.horizontal_wrapped(|ui| {

@@ -5,21 +5,26 @@
 //! an algorithm: paths are re-traced with the core's own `retrace_path_with`, cells come from
 //! `KdTree::cells`, sphere verdicts from `classify_gather`); [`gpu`] draws them.
 
+mod controls;
+pub use controls::swatch;
+mod draw;
+mod fixtures;
 pub mod gpu;
 
+use draw::rgb_bytes;
+pub(crate) use draw::{box_lines, cross, line, sphere_circles, split_plane};
+
+use crate::stepper::record::{PathEvent, record_path_with};
 use glam::{Mat4, Vec3};
-use gpu::{FlatVertex, Frame3d, FrameParams, Layer, LayerKind, MeshVertex, PhotonVertex};
+use gpu::{FlatVertex, Frame3d, FrameParams, Layer, LayerKind, PhotonVertex};
 use photon_core::World;
 use photon_core::estimate::{GatherSphere, Verdict};
 use photon_core::kdtree::KdTree;
-use photon_core::math::Rgb;
-use photon_core::observe::{BounceEvent, Observer};
-use photon_core::photon::map::{MapSampler, retrace_path_with};
+use photon_core::observe::BounceEvent;
+use photon_core::photon::map::MapSampler;
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMaps};
-use photon_core::render::CameraRays;
-use photon_core::scene::{Light, ShapeGeometry};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, Mutex};
 
 /// How photons are coloured.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,89 +48,7 @@ impl PhotonColor {
     }
 }
 
-/// Colours of the path events, the verdicts and the kd-tree levels (also the legend's).
-pub mod palette {
-    use photon_core::estimate::Verdict;
-    use photon_core::observe::BounceEvent;
-    use photon_core::photon::{MapKind, PathKind};
-
-    /// A path segment's colour: the event at its end.
-    pub fn event(e: BounceEvent) -> [u8; 4] {
-        match e {
-            BounceEvent::Reflect => [90, 150, 255, 255],
-            BounceEvent::Refract => [0, 230, 230, 255],
-            BounceEvent::Diffuse => [110, 230, 90, 255],
-            BounceEvent::Scatter => [250, 170, 60, 255],
-            BounceEvent::Absorb => [240, 70, 50, 255],
-            BounceEvent::Escape => [140, 140, 140, 255],
-            BounceEvent::BackFace | BounceEvent::MaxDepth => [90, 90, 90, 255],
-        }
-    }
-
-    /// Where a path stored a photon.
-    pub const STORE: [u8; 4] = [255, 230, 60, 255];
-
-    /// A gather-sphere photon's colour.
-    pub fn verdict(v: Verdict) -> [u8; 4] {
-        match v {
-            Verdict::Used => [60, 235, 90, 255],
-            Verdict::WrongSide => [255, 160, 30, 255],
-            Verdict::NormalDisagrees => [255, 40, 40, 255],
-            Verdict::OtherKind => [125, 95, 175, 255],
-            Verdict::OutsideRadius => [150, 150, 150, 255],
-        }
-    }
-
-    /// A photon's colour by path kind.
-    pub fn kind(k: PathKind) -> [u8; 4] {
-        match k {
-            PathKind::Direct => [255, 240, 180, 255],
-            PathKind::Indirect => [110, 170, 255, 255],
-            PathKind::Caustic => [255, 80, 200, 255],
-        }
-    }
-
-    /// A volume photon's colour in the by-map view, whatever its path kind: orange, apart from
-    /// every surface kind (a volume caustic photon a deeper orange).
-    pub fn volume(map: MapKind) -> [u8; 4] {
-        if map == MapKind::VolumeCaustic {
-            [255, 120, 40, 255]
-        } else {
-            [250, 170, 60, 255]
-        }
-    }
-
-    /// A photon's colour by bounce count (8 and more share the last).
-    pub fn bounce(b: u32) -> [u8; 4] {
-        const P: [[u8; 4]; 8] = [
-            [255, 255, 255, 255],
-            [255, 220, 60, 255],
-            [255, 140, 40, 255],
-            [240, 60, 60, 255],
-            [220, 60, 200, 255],
-            [130, 80, 255, 255],
-            [60, 140, 255, 255],
-            [60, 220, 220, 255],
-        ];
-        P[(b as usize).min(7)]
-    }
-
-    /// kd-tree split planes by depth (away from the path colours, so both read at once).
-    pub fn level(d: u32) -> [u8; 4] {
-        const P: [[u8; 4]; 6] = [
-            [255, 90, 255, 255],
-            [255, 165, 40, 255],
-            [245, 245, 120, 255],
-            [120, 255, 215, 255],
-            [190, 150, 255, 255],
-            [255, 130, 165, 255],
-        ];
-        P[d as usize % 6]
-    }
-
-    /// The highlighted kd-tree cell.
-    pub const SELECTED: [u8; 4] = [255, 255, 255, 255];
-}
+pub mod palette;
 
 fn generation() -> u64 {
     static NEXT: AtomicU64 = AtomicU64::new(1);
@@ -151,117 +74,6 @@ pub(crate) fn srgb_byte(v: f32) -> u8 {
         1.055 * v.powf(1.0 / 2.4) - 0.055
     };
     (s * 255.0 + 0.5) as u8
-}
-
-fn rgb_bytes(c: Rgb) -> [u8; 4] {
-    [srgb_byte(c.x), srgb_byte(c.y), srgb_byte(c.z), 255]
-}
-
-/// Appends segment a–b.
-pub(crate) fn line(out: &mut Vec<FlatVertex>, a: Vec3, b: Vec3, color: [u8; 4]) {
-    out.push(FlatVertex {
-        pos: a.to_array(),
-        color,
-    });
-    out.push(FlatVertex {
-        pos: b.to_array(),
-        color,
-    });
-}
-
-/// Appends a three-axis cross of half-size `s` at `p`.
-pub(crate) fn cross(out: &mut Vec<FlatVertex>, p: Vec3, s: f32, color: [u8; 4]) {
-    for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
-        line(out, p - axis * s, p + axis * s, color);
-    }
-}
-
-/// Appends a circle of radius `r` around `c` in the plane of `u`, `v`.
-pub(crate) fn circle(out: &mut Vec<FlatVertex>, c: Vec3, u: Vec3, v: Vec3, r: f32, color: [u8; 4]) {
-    let n = 48;
-    for i in 0..n {
-        let a = i as f32 / n as f32 * std::f32::consts::TAU;
-        let b = (i + 1) as f32 / n as f32 * std::f32::consts::TAU;
-        line(
-            out,
-            c + (u * a.cos() + v * a.sin()) * r,
-            c + (u * b.cos() + v * b.sin()) * r,
-            color,
-        );
-    }
-}
-
-/// Appends a sphere of radius `r` around `c` as three great circles, one in the plane
-/// perpendicular to `n`.
-pub(crate) fn sphere_circles(out: &mut Vec<FlatVertex>, c: Vec3, n: Vec3, r: f32, color: [u8; 4]) {
-    let f = photon_core::math::Frame::from_normal(n);
-    for (u, v) in [(f.s, f.t), (f.s, f.n), (f.t, f.n)] {
-        circle(out, c, u, v, r, color);
-    }
-}
-
-/// Appends the split plane of kd-tree cell `cell` (if it has one), clipped to the cell: a
-/// rectangle.
-pub(crate) fn split_plane(
-    out: &mut Vec<FlatVertex>,
-    cell: &photon_core::kdtree::KdCell,
-    color: [u8; 4],
-) {
-    let Some((axis, value, _)) = cell.split else {
-        return;
-    };
-    let (lo, hi) = cell.bounds;
-    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
-    let corner = |sa: f32, sb: f32| {
-        let mut p = Vec3::ZERO;
-        p[axis] = value;
-        p[a] = sa;
-        p[b] = sb;
-        p
-    };
-    let q = [
-        corner(lo[a], lo[b]),
-        corner(hi[a], lo[b]),
-        corner(hi[a], hi[b]),
-        corner(lo[a], hi[b]),
-    ];
-    for i in 0..4 {
-        line(out, q[i], q[(i + 1) % 4], color);
-    }
-}
-
-/// Appends the twelve edges of the box `lo`–`hi`.
-pub(crate) fn box_lines(out: &mut Vec<FlatVertex>, lo: Vec3, hi: Vec3, color: [u8; 4]) {
-    let corner = |i: usize| {
-        Vec3::new(
-            if i & 1 == 0 { lo.x } else { hi.x },
-            if i & 2 == 0 { lo.y } else { hi.y },
-            if i & 4 == 0 { lo.z } else { hi.z },
-        )
-    };
-    for i in 0..8 {
-        for bit in [1, 2, 4] {
-            if i & bit == 0 {
-                line(out, corner(i), corner(i | bit), color);
-            }
-        }
-    }
-}
-
-/// A photon path as the core's observer reported it.
-#[derive(Debug, Default)]
-struct PathRecorder(Mutex<Vec<(Vec3, Option<BounceEvent>, bool)>>);
-
-impl Observer for PathRecorder {
-    fn emit(&self, _: u64, _: usize, origin: Vec3, _: Vec3, _: Rgb) {
-        self.0.lock().unwrap().push((origin, None, false));
-    }
-    fn bounce(&self, _: u64, point: Vec3, event: BounceEvent) {
-        self.0.lock().unwrap().push((point, Some(event), false));
-    }
-    fn store(&self, _: u64, _: MapKind, photon: &Photon) {
-        self.0.lock().unwrap().push((photon.pos(), None, true));
-    }
 }
 
 fn kind_name(k: PathKind) -> &'static str {
@@ -373,139 +185,11 @@ impl View3d {
     pub fn set_world(&mut self, world: Arc<World>) {
         let scene = &world.scene;
         let (lo, hi) = world.geometry.bounds;
-        let mut mesh = Vec::new();
-        let mut wire = Vec::new();
-        for shape in &scene.shapes {
-            let albedo = scene.bsdfs[shape.bsdf].diffuse_reflectance();
-            // A medium's null boundary is no surface: not drawn as one (it would hide what is
-            // inside); its edges show in the wireframe, in the volume photons' orange.
-            let boundary = scene.bsdfs[shape.bsdf].is_null();
-            let color = if boundary {
-                palette::volume(photon_core::photon::MapKind::Volume)
-            } else if shape.emission.is_some() {
-                [255, 250, 200, 255]
-            } else if albedo.max_element() > 0.0 {
-                rgb_bytes(albedo)
-            } else {
-                // Mirrors and glass: a pale blue-grey so they read as "specular".
-                [170, 190, 215, 255]
-            };
-            let mut tri = |a: Vec3, b: Vec3, c: Vec3, na: Vec3, nb: Vec3, nc: Vec3| {
-                for (p, n) in [(a, na), (b, nb), (c, nc)] {
-                    if boundary {
-                        break;
-                    }
-                    mesh.push(MeshVertex {
-                        pos: p.to_array(),
-                        normal: n.to_array(),
-                        color,
-                    });
-                }
-                let wc = [
-                    color[0] / 2 + 100,
-                    color[1] / 2 + 100,
-                    color[2] / 2 + 100,
-                    255,
-                ];
-                line(&mut wire, a, b, wc);
-                line(&mut wire, b, c, wc);
-                line(&mut wire, c, a, wc);
-            };
-            match &shape.geometry {
-                ShapeGeometry::Mesh(m) => {
-                    for (t, idx) in m.indices.iter().enumerate() {
-                        let [a, b, c] = idx.map(|i| m.positions[i as usize]);
-                        let ng = (b - a).cross(c - a).normalize_or_zero();
-                        let [na, nb, nc] = match &m.normals {
-                            Some(ns) => idx.map(|i| ns[i as usize]),
-                            None => [ng; 3],
-                        };
-                        let _ = t;
-                        tri(a, b, c, na, nb, nc);
-                    }
-                }
-                ShapeGeometry::Sphere {
-                    center,
-                    radius,
-                    flip_normals,
-                } => {
-                    let (rings, segs) = (16, 32);
-                    let s = if *flip_normals { -1.0 } else { 1.0 };
-                    let at = |i: u32, j: u32| {
-                        let th = i as f32 / rings as f32 * std::f32::consts::PI;
-                        let ph = j as f32 / segs as f32 * std::f32::consts::TAU;
-                        Vec3::new(th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin())
-                    };
-                    for i in 0..rings {
-                        for j in 0..segs {
-                            let (a, b, c, d) =
-                                (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-                            let p = |v: Vec3| *center + v * *radius;
-                            tri(p(a), p(b), p(c), a * s, b * s, c * s);
-                            tri(p(a), p(c), p(d), a * s, c * s, d * s);
-                        }
-                    }
-                }
-            }
-        }
+        let (mesh, wire) = fixtures::surfaces(scene);
         let size = (hi - lo).length().max(1e-3);
         self.scene_size = size;
-        // Lights and the camera: yellow stars for point lights, cones for spots, the frustum.
-        let mut fix = Vec::new();
-        let yellow = [255, 220, 60, 255];
-        for l in &scene.lights {
-            match l {
-                Light::Point { position, .. } => cross(&mut fix, *position, size * 0.03, yellow),
-                Light::Spot {
-                    to_world, cutoff, ..
-                } => {
-                    let o = to_world.transform_point3(Vec3::ZERO);
-                    let z = to_world.transform_vector3(Vec3::Z).normalize();
-                    let x = to_world.transform_vector3(Vec3::X).normalize();
-                    let y = z.cross(x).normalize();
-                    let len = size * 0.15;
-                    let r = len * cutoff.tan();
-                    cross(&mut fix, o, size * 0.02, yellow);
-                    for k in 0..8 {
-                        let a = k as f32 / 8.0 * std::f32::consts::TAU;
-                        line(
-                            &mut fix,
-                            o,
-                            o + z * len + (x * a.cos() + y * a.sin()) * r,
-                            yellow,
-                        );
-                    }
-                    circle(&mut fix, o + z * len, x, y, r, yellow);
-                }
-            }
-        }
-        let (w, h) = (scene.film.width, scene.film.height);
-        let rays = CameraRays::new(&scene.camera, w, h);
+        let (fix, up) = fixtures::lights_and_camera(scene, size);
         let eye = scene.camera.to_world.transform_point3(Vec3::ZERO);
-        let reach = size * 0.25;
-        let corners: Vec<Vec3> = [
-            (0.0, 0.0),
-            (w as f32, 0.0),
-            (w as f32, h as f32),
-            (0.0, h as f32),
-        ]
-        .iter()
-        .map(|&(x, y)| {
-            let r = rays.ray(x, y);
-            r.origin + r.dir * reach
-        })
-        .collect();
-        let cam = [230, 230, 230, 255];
-        for i in 0..4 {
-            line(&mut fix, eye, corners[i], cam);
-            line(&mut fix, corners[i], corners[(i + 1) % 4], cam);
-        }
-        // The image's top edge gets a marker, so which way is up is visible.
-        let top = (corners[0] + corners[1]) * 0.5;
-        let fwd = rays.ray(w as f32 * 0.5, h as f32 * 0.5).dir;
-        let up = scene.camera.to_world.transform_vector3(Vec3::Y).normalize();
-        line(&mut fix, top, top + up * reach * 0.15 + fwd * 0.0, cam);
-
         self.up = up;
         self.target = (lo + hi) * 0.5;
         let to_eye = eye - self.target;
@@ -722,9 +406,15 @@ impl View3d {
         let settings = &world.scene.settings;
         let sampler = MapSampler::new(settings, self.paths_map);
         for path in 0..self.paths_shown as u64 {
-            let rec = PathRecorder::default();
-            retrace_path_with(world, self.paths_map, settings, &sampler, path, &rec);
-            let events = rec.0.into_inner().unwrap();
+            // The stepper's recording of the core's re-traced path: one recorder for both.
+            let events = record_path_with(world, self.paths_map, &sampler, path)
+                .into_iter()
+                .filter_map(|e| match e {
+                    PathEvent::Emit { origin, .. } => Some((origin, None, false)),
+                    PathEvent::Bounce { point, event } => Some((point, Some(event), false)),
+                    PathEvent::Store { photon, .. } => Some((photon.pos(), None, true)),
+                    PathEvent::Decide { .. } => None,
+                });
             let mut last: Option<Vec3> = None;
             for (p, event, stored) in events {
                 if stored {
@@ -797,148 +487,6 @@ impl View3d {
         }
         self.kd_planes_per_level = per_level;
         self.kd = Some(layer("kd", LayerKind::Lines, &v));
-    }
-
-    /// The controls above the view.
-    pub fn controls(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
-            ui.checkbox(&mut self.wireframe, "wireframe");
-            ui.checkbox(&mut self.show_photons, "photons");
-            egui::ComboBox::from_label("colour")
-                .selected_text(self.photon_color.name())
-                .show_ui(ui, |ui| {
-                    for c in [PhotonColor::Power, PhotonColor::Map, PhotonColor::Bounce] {
-                        ui.selectable_value(&mut self.photon_color, c, c.name());
-                    }
-                });
-            // Only with photons: a slider over 0..=0 would clamp the saved count away.
-            if self.photon_total > 0 {
-                ui.add(
-                    egui::Slider::new(&mut self.photons_shown, 0..=self.photon_total)
-                        .logarithmic(true)
-                        .text("shown"),
-                );
-            }
-            if ui
-                .button("home")
-                .on_hover_text("reset the orbit camera")
-                .clicked()
-            {
-                (self.target, self.yaw, self.pitch, self.distance) = self.home;
-            }
-            if ui
-                .button("copy camera")
-                .on_hover_text("copy this view as a `camera` line for a teaching demo file")
-                .clicked()
-            {
-                ui.ctx().copy_text(self.camera_line());
-            }
-        });
-        ui.horizontal_wrapped(|ui| {
-            ui.add(
-                egui::DragValue::new(&mut self.paths_shown)
-                    .range(0..=5000)
-                    .prefix("paths "),
-            );
-            egui::ComboBox::from_label("map's")
-                .selected_text(self.paths_map.name())
-                .show_ui(ui, |ui| {
-                    for m in [MapKind::Global, MapKind::Caustic] {
-                        ui.selectable_value(&mut self.paths_map, m, m.name());
-                    }
-                });
-            ui.add(egui::Slider::new(&mut self.kd_depth, 0..=12).text("kd depth"))
-                .on_hover_text(
-                    "split planes of the kd-tree down to this depth, one colour per level",
-                );
-            if !self.trees.is_empty() {
-                let label = self.trees[self.kd_tree.min(self.trees.len() - 1)]
-                    .label
-                    .clone();
-                egui::ComboBox::from_label("tree")
-                    .selected_text(label)
-                    .show_ui(ui, |ui| {
-                        for (i, t) in self.trees.iter().enumerate() {
-                            ui.selectable_value(&mut self.kd_tree, i, t.label.clone());
-                        }
-                    });
-            }
-            ui.checkbox(&mut self.show_sphere, "gather sphere");
-            if self.sphere.is_some()
-                && ui
-                    .button("focus sphere")
-                    .on_hover_text("orbit around the gather sphere, close up")
-                    .clicked()
-            {
-                self.focus_sphere();
-            }
-        });
-        let c = |[r, g, b, _]: [u8; 4]| egui::Color32::from_rgb(r, g, b);
-        ui.horizontal_wrapped(|ui| {
-            if self.show_photons {
-                match self.photon_color {
-                    PhotonColor::Power => {
-                        ui.label("photons: colour and brightness of their power");
-                    }
-                    PhotonColor::Map => {
-                        for k in [PathKind::Direct, PathKind::Indirect, PathKind::Caustic] {
-                            swatch(ui, c(palette::kind(k)));
-                            ui.label(kind_name(k));
-                        }
-                    }
-                    PhotonColor::Bounce => {
-                        ui.label("bounces:");
-                        for b in 0..8 {
-                            swatch(ui, c(palette::bounce(b)));
-                            ui.label(if b == 7 {
-                                "7+".to_string()
-                            } else {
-                                b.to_string()
-                            });
-                        }
-                    }
-                }
-            }
-            if self.paths_shown > 0 {
-                ui.separator();
-                ui.label("paths:");
-                for (e, name) in [
-                    (BounceEvent::Reflect, "reflect"),
-                    (BounceEvent::Refract, "refract"),
-                    (BounceEvent::Diffuse, "diffuse"),
-                    (BounceEvent::Absorb, "absorbed (roulette)"),
-                    (BounceEvent::Escape, "escape"),
-                ] {
-                    swatch(ui, c(palette::event(e)));
-                    ui.label(name);
-                }
-                swatch(ui, c(palette::STORE));
-                ui.label("stored");
-            }
-        });
-        if !self.kd_planes_per_level.is_empty() {
-            let counts: Vec<String> = self
-                .kd_planes_per_level
-                .iter()
-                .map(|c| c.to_string())
-                .collect();
-            ui.label(format!(
-                "kd-tree cells: {} levels ({} split planes)",
-                self.kd_planes_per_level.len(),
-                counts.join(" + ")
-            ));
-        }
-        if let Some(s) = &self.sphere
-            && self.show_sphere
-        {
-            ui.horizontal_wrapped(|ui| {
-                for v in Verdict::ALL {
-                    let [r, g, b, _] = palette::verdict(v);
-                    swatch(ui, egui::Color32::from_rgb(r, g, b));
-                    ui.label(format!("{} {}", v.name(), s.count(v)));
-                }
-            });
-        }
     }
 
     /// The layers to draw now and the frame parameters, for a view of `size` pixels.
@@ -1027,12 +575,6 @@ impl View3d {
                 },
             ));
     }
-}
-
-/// A small filled square of `color`, for legends.
-pub fn swatch(ui: &mut egui::Ui, color: egui::Color32) {
-    let (r, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
-    ui.painter().rect_filled(r, 1.0, color);
 }
 
 /// A stride coprime to `n` near `n` × the golden ratio's fraction: stepping by it visits every

@@ -155,30 +155,7 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
         let frame = Frame::from_normal(hit.ns);
         let wo = frame.to_local(-ray.dir);
         if !bsdf.is_specular() {
-            // Next-event estimation: one sample per light.
-            for light in &world.lights.sources {
-                let Some(ds) = light.sample_direct(hit.p, rng.next_2d()) else {
-                    continue;
-                };
-                let wi = frame.to_local(ds.wi);
-                let f = bsdf.eval(wo, wi);
-                if f == Rgb::ZERO {
-                    continue;
-                }
-                let tr = world.transmittance(&hit.shadow_ray_to(ds.point, ds.light_normal), medium);
-                if tr == Rgb::ZERO {
-                    continue;
-                }
-                let w = if light.is_delta() {
-                    1.0
-                } else {
-                    let cos_l = -ds.wi.dot(ds.light_normal);
-                    let area = light.area().unwrap_or(0.0);
-                    let pdf_light = ds.dist * ds.dist / (cos_l.max(1e-12) * area);
-                    power_heuristic(pdf_light, bsdf.pdf(wo, wi))
-                };
-                l += beta * f * ds.value * tr * (wi.z.abs() * w);
-            }
+            next_event(world, &hit, &frame, wo, medium, beta, rng, &mut l);
         }
         let Some(s) = bsdf.sample(wo, rng.next_2d(), Mode::Radiance) else {
             break;
@@ -197,6 +174,46 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
         ray = hit.spawn(wi);
     }
     l
+}
+
+/// Next-event estimation at the non-delta surface `hit` (shading frame `frame`, `wo` toward
+/// the viewer, in `medium`): one shadow-ray sample per light, through the media on the way,
+/// weighted against BSDF sampling by MIS for area lights; each added to `l` times `beta`.
+#[allow(clippy::too_many_arguments)]
+fn next_event(
+    world: &World,
+    hit: &crate::geometry::Hit,
+    frame: &Frame,
+    wo: Vec3,
+    medium: Option<u32>,
+    beta: Rgb,
+    rng: &mut Rng,
+    l: &mut Rgb,
+) {
+    let bsdf = world.bsdf(hit.shape);
+    for light in &world.lights.sources {
+        let Some(ds) = light.sample_direct(hit.p, rng.next_2d()) else {
+            continue;
+        };
+        let wi = frame.to_local(ds.wi);
+        let f = bsdf.eval(wo, wi);
+        if f == Rgb::ZERO {
+            continue;
+        }
+        let tr = world.transmittance(&hit.shadow_ray_to(ds.point, ds.light_normal), medium);
+        if tr == Rgb::ZERO {
+            continue;
+        }
+        let w = if light.is_delta() {
+            1.0
+        } else {
+            let cos_l = -ds.wi.dot(ds.light_normal);
+            let area = light.area().unwrap_or(0.0);
+            let pdf_light = ds.dist * ds.dist / (cos_l.max(1e-12) * area);
+            power_heuristic(pdf_light, bsdf.pdf(wo, wi))
+        };
+        *l += beta * f * ds.value * tr * (wi.z.abs() * w);
+    }
 }
 
 /// Russian roulette past [`RR_START`] bounces on the throughput (which it rescales); false

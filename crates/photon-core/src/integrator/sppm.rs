@@ -18,7 +18,7 @@ use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng};
 use crate::observe::Observer;
 use crate::photon::map::build_photon_maps_from;
-use crate::photon::{MapKind, PathKind, PhotonMaps};
+use crate::photon::{MapKind, PathKind, PhotonMap, PhotonMaps};
 use crate::render::shade::Shader;
 use crate::render::{CameraRays, Progress, RenderOptions, RenderStats};
 use crate::sampler::{PassSampler, Sampler, SamplerKind, dims};
@@ -151,7 +151,6 @@ pub fn render_sppm<O: Observer>(
 ) -> (Image, SppmStats) {
     let s = &world.scene.settings;
     let passes = s.sppm_passes.max(1);
-    let alpha = s.sppm_alpha;
     let (w, h) = (opts.width, opts.height);
     let r0 = world.global_radius();
     let mut pixels = vec![
@@ -169,131 +168,47 @@ pub fn render_sppm<O: Observer>(
             * (std::mem::size_of::<PixelStats>() + std::mem::size_of::<Option<VisiblePoint>>()),
         ..Default::default()
     };
-    let camera = CameraRays::new(&world.scene.camera, w, h);
     let no_maps = PhotonMaps::default();
-    let shader: Shader<O> = Shader {
+    let eye = EyePass {
         world,
-        maps: &no_maps,
-        settings: s,
-        obs,
-        irradiance: None,
+        camera: CameraRays::new(&world.scene.camera, w, h),
+        shader: Shader {
+            world,
+            maps: &no_maps,
+            settings: s,
+            obs,
+            irradiance: None,
+        },
+        // Pass `p`'s eye ray in a pixel is sample `p` of the pixel's sequence.
+        sampler: PassSampler::new(s.sampler, s.seed, SPPM_EYE_DOMAIN),
+        width: w,
     };
     let mut image = Image::new(w, h);
-    // Pass `p`'s eye ray in a pixel is sample `p` of the pixel's sequence.
-    let eye_sampler = PassSampler::new(s.sampler, s.seed, SPPM_EYE_DOMAIN);
     progress.begin("sppm passes", passes as u64);
     for pass in 0..passes {
-        // Eye pass: one jittered ray per pixel, its own random stream per (pass, pixel).
         let t0 = Instant::now();
-        let dropped: u64 = pixels
-            .par_iter_mut()
-            .zip(visible.par_iter_mut())
-            .enumerate()
-            .map(|(i, (px, vp))| {
-                let rng = Rng::stream(s.seed, SPPM_EYE_DOMAIN + pass as u64, i as u64);
-                let mut sampler = eye_sampler.pixel(i as u64, rng);
-                sampler.start_sample(pass as u64);
-                let (x, y) = ((i as u32 % w) as f32, (i as u32 / w) as f32);
-                let u = sampler.get_2d(dims::PIXEL);
-                let ray = camera.ray(x + u.x, y + u.y);
-                let (l, point) = trace_eye(world, &shader, ray, &mut sampler);
-                *vp = point;
-                // The NaN guard of every integrator: a non-finite sample is dropped and counted.
-                if l.is_finite() {
-                    px.direct += l;
-                    0
-                } else {
-                    1
-                }
-            })
-            .sum();
-        stats.nan_count += dropped;
+        stats.nan_count += eye.visible_points(pass, &mut pixels, &mut visible);
         stats.render_s += t0.elapsed().as_secs_f64();
-
-        // Photon pass: a fresh global map (direct photons are skipped below: shadow rays at
-        // the visible points already counted that light).
-        let mut ps = s.clone();
-        ps.caustic_photons = 0;
-        // Independent numbers: a fresh seed per pass. A low-discrepancy sequence: the same
-        // seed, and this pass's paths continue the sequence after the earlier passes' paths.
-        let first_path = if s.sampler == SamplerKind::Independent {
-            ps.seed = s
-                .seed
-                .wrapping_mul(0x9e37_79b9_7f4a_7c15)
-                .wrapping_add(pass as u64 + 1);
-            0
-        } else {
-            out.photons_emitted
-        };
-        let maps = build_photon_maps_from(world, &ps, first_path, obs, &|_, _| {});
+        // A fresh global map (its direct photons are skipped: shadow rays at the visible points
+        // already counted that light); it is dropped before the next pass traces its own.
+        let maps = pass_photons(world, pass, out.photons_emitted, obs);
         let t1 = Instant::now();
         if let Some(map) = &maps.global {
             stats.emit_s += map.trace_s;
             stats.build_s += map.build_s;
             out.photons_emitted += map.emitted;
             out.max_pass_map_bytes = out.max_pass_map_bytes.max(map.bytes());
-            let scale = map.power_scale;
             pixels
                 .par_iter_mut()
                 .zip(visible.par_iter())
-                .for_each(|(px, vp)| {
-                    let Some(v) = vp else {
-                        return;
-                    };
-                    let bsdf = world.bsdf(v.shape);
-                    let frame = Frame::from_normal(v.n);
-                    let wo = frame.to_local(v.wo);
-                    let mut phi = Rgb::ZERO;
-                    let mut m = 0u32;
-                    for part in &map.parts {
-                        if part.kind == PathKind::Direct {
-                            continue;
-                        }
-                        part.tree.locate_in_radius(v.p, px.r2, |j, _| {
-                            let ph = part.tree.photon(j as usize);
-                            // Light from behind the surface, or stored on another surface
-                            // (corner fix), is not this point's light.
-                            if !ph.arrives_from_front(v.n)
-                                || s.normal_cos().is_some_and(|c| !ph.normal_agrees(v.n, c))
-                            {
-                                return;
-                            }
-                            let f = bsdf.eval(wo, frame.to_local(ph.incoming()));
-                            phi += f * ph.power();
-                            m += 1;
-                        });
-                    }
-                    // ANCHOR: sppm_update
-                    if m > 0 {
-                        let m = m as f32;
-                        let n_new = px.n + alpha * m;
-                        let shrink = n_new / (px.n + m);
-                        let add = v.beta * phi * scale;
-                        if add.is_finite() {
-                            px.tau = (px.tau + add) * shrink;
-                        } else {
-                            px.tau *= shrink;
-                        }
-                        px.r2 *= shrink;
-                        px.n = n_new;
-                    }
-                    // ANCHOR_END: sppm_update
-                });
-            // The map is dropped here, before the next pass traces its own.
+                .for_each(|(px, vp)| gather_and_shrink(world, map, px, vp));
         }
         stats.render_s += t1.elapsed().as_secs_f64();
         let done = (pass + 1) as f32;
         for (p, px) in image.data.iter_mut().zip(&pixels) {
             *p = px.value(done);
         }
-        let (sum, cnt) = pixels
-            .iter()
-            .zip(&visible)
-            .filter(|(_, v)| v.is_some())
-            .fold((0.0f64, 0usize), |(a, c), (px, _)| {
-                (a + px.r2.sqrt() as f64, c + 1)
-            });
-        out.mean_radius.push((sum / cnt.max(1) as f64) as f32);
+        out.mean_radius.push(mean_radius(&pixels, &visible));
         out.passes = pass + 1;
         progress.set(pass as u64 + 1);
         if !each_pass(pass + 1, &image) {
@@ -305,6 +220,137 @@ pub fn render_sppm<O: Observer>(
     stats.global_emitted = out.photons_emitted;
     out.pixels = pixels;
     (image, out)
+}
+
+/// What every pass's eye rays share.
+struct EyePass<'a, O: Observer> {
+    world: &'a World,
+    camera: CameraRays,
+    shader: Shader<'a, O>,
+    sampler: PassSampler,
+    width: u32,
+}
+
+impl<O: Observer> EyePass<'_, O> {
+    /// Pass `pass`'s eye pass: one jittered ray per pixel, its own random stream per (pass,
+    /// pixel), adding the light it sees to the pixel's direct sum and keeping its visible point.
+    /// Returns how many samples the NaN guard dropped.
+    fn visible_points(
+        &self,
+        pass: u32,
+        pixels: &mut [PixelStats],
+        visible: &mut [Option<VisiblePoint>],
+    ) -> u64 {
+        let s = &self.world.scene.settings;
+        let w = self.width;
+        pixels
+            .par_iter_mut()
+            .zip(visible.par_iter_mut())
+            .enumerate()
+            .map(|(i, (px, vp))| {
+                let rng = Rng::stream(s.seed, SPPM_EYE_DOMAIN + pass as u64, i as u64);
+                let mut sampler = self.sampler.pixel(i as u64, rng);
+                sampler.start_sample(pass as u64);
+                let (x, y) = ((i as u32 % w) as f32, (i as u32 / w) as f32);
+                let u = sampler.get_2d(dims::PIXEL);
+                let ray = self.camera.ray(x + u.x, y + u.y);
+                let (l, point) = trace_eye(self.world, &self.shader, ray, &mut sampler);
+                *vp = point;
+                // The NaN guard of every integrator: a non-finite sample is dropped and counted.
+                if l.is_finite() {
+                    px.direct += l;
+                    0
+                } else {
+                    1
+                }
+            })
+            .sum()
+    }
+}
+
+/// Pass `pass`'s photon map: global photons only. With independent numbers a fresh seed per
+/// pass; with a low-discrepancy sequence the same seed, this pass's paths continuing the
+/// sequence after the `emitted` paths of the earlier passes.
+fn pass_photons<O: Observer>(world: &World, pass: u32, emitted: u64, obs: &O) -> PhotonMaps {
+    let s = &world.scene.settings;
+    let mut ps = s.clone();
+    ps.caustic_photons = 0;
+    let first_path = if s.sampler == SamplerKind::Independent {
+        ps.seed = s
+            .seed
+            .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+            .wrapping_add(pass as u64 + 1);
+        0
+    } else {
+        emitted
+    };
+    build_photon_maps_from(world, &ps, first_path, obs, &|_, _| {})
+}
+
+/// One pixel's photon gather at its visible point `vp` in this pass's `map`, and the update of
+/// its count, radius and flux.
+fn gather_and_shrink(
+    world: &World,
+    map: &PhotonMap,
+    px: &mut PixelStats,
+    vp: &Option<VisiblePoint>,
+) {
+    let s = &world.scene.settings;
+    let alpha = s.sppm_alpha;
+    let scale = map.power_scale;
+    let Some(v) = vp else {
+        return;
+    };
+    let bsdf = world.bsdf(v.shape);
+    let frame = Frame::from_normal(v.n);
+    let wo = frame.to_local(v.wo);
+    let mut phi = Rgb::ZERO;
+    let mut m = 0u32;
+    for part in &map.parts {
+        if part.kind == PathKind::Direct {
+            continue;
+        }
+        part.tree.locate_in_radius(v.p, px.r2, |j, _| {
+            let ph = part.tree.photon(j as usize);
+            // Light from behind the surface, or stored on another surface
+            // (corner fix), is not this point's light.
+            if !ph.arrives_from_front(v.n)
+                || s.normal_cos().is_some_and(|c| !ph.normal_agrees(v.n, c))
+            {
+                return;
+            }
+            let f = bsdf.eval(wo, frame.to_local(ph.incoming()));
+            phi += f * ph.power();
+            m += 1;
+        });
+    }
+    // ANCHOR: sppm_update
+    if m > 0 {
+        let m = m as f32;
+        let n_new = px.n + alpha * m;
+        let shrink = n_new / (px.n + m);
+        let add = v.beta * phi * scale;
+        if add.is_finite() {
+            px.tau = (px.tau + add) * shrink;
+        } else {
+            px.tau *= shrink;
+        }
+        px.r2 *= shrink;
+        px.n = n_new;
+    }
+    // ANCHOR_END: sppm_update
+}
+
+/// The mean radius over the pixels with a visible point.
+fn mean_radius(pixels: &[PixelStats], visible: &[Option<VisiblePoint>]) -> f32 {
+    let (sum, cnt) = pixels
+        .iter()
+        .zip(visible)
+        .filter(|(_, v)| v.is_some())
+        .fold((0.0f64, 0usize), |(a, c), (px, _)| {
+            (a + px.r2.sqrt() as f64, c + 1)
+        });
+    (sum / cnt.max(1) as f64) as f32
 }
 
 /// One eye path of a pass: the light it sees directly and through mirrors and glass plus the

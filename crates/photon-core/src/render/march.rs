@@ -147,7 +147,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
     }
 
     /// Where ray marching toward a surface at `t_hit` ends, in how many steps of what length:
-    /// steps of `volume_step` (auto: 1/12 of the scene's size), at most 256.
+    /// steps of `volume_step` (auto: 1/12 of the scene's largest coordinate, about 1/24 of its
+    /// size), at most 256.
     fn march_layout(&self, t_hit: f32) -> (f32, u32, f32) {
         let size = self.world.geometry.scene_scale().max(1e-6);
         // A ray that leaves the scene in a medium: nothing beyond twice the scene's size lights it.

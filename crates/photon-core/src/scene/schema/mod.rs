@@ -61,6 +61,30 @@ pub enum Kind {
     Choice(&'static [&'static str]),
 }
 
+impl Kind {
+    /// The closed range a control offers for a numeric kind: an open end moved inward by a
+    /// thousandth of the range (at most 0.001), so a control never reaches a value the schema
+    /// refuses; `None` for booleans and choices.
+    pub fn closed_range(self) -> Option<(f64, f64)> {
+        match self {
+            Kind::Int { min, max } => Some((min as f64, max as f64)),
+            Kind::Float {
+                min,
+                min_open,
+                max,
+                max_open,
+            } => {
+                let margin = 1e-3 * (max - min).min(1.0);
+                Some((
+                    if min_open { min + margin } else { min },
+                    if max_open { max - margin } else { max },
+                ))
+            }
+            _ => None,
+        }
+    }
+}
+
 /// A setting's value.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Value {

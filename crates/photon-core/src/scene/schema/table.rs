@@ -317,7 +317,7 @@ pub static SETTINGS: &[Setting] = &[
         auto: Auto::Word,
         number_sets: None,
         unit: "scene units",
-        doc: "the ray-marching step along eye rays in media (auto: 1/12 of the scene's size; at most 256 steps a ray)",
+        doc: "the ray-marching step along eye rays in media (auto: 1/12 of the scene's largest coordinate, about 1/24 of its size; at most 256 steps a ray)",
         pass: Pass::Estimate,
         source: Source::Integrator,
         get: |s| {

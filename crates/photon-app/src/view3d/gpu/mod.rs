@@ -5,10 +5,15 @@
 //! depth target in `prepare` and blitted in `paint`. The same [`Gpu3d::encode`] renders
 //! offscreen for the frame-time benchmark and tests.
 
+mod pipelines;
+mod splat;
+
 use bytemuck::{Pod, Zeroable};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::wgpu;
 use glam::{Mat4, Vec3};
+use pipelines::{blit_pipeline, layer_pipeline};
+use splat::Splat;
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -125,153 +130,6 @@ struct Target {
     composite_group: Option<wgpu::BindGroup>,
 }
 
-#[repr(C)]
-#[derive(Clone, Copy, Pod, Zeroable)]
-struct SplatParams {
-    width: u32,
-    height: u32,
-    count: u32,
-    row: u32,
-}
-
-/// The photon splat: two compute pipelines and the composite that draws their result.
-struct Splat {
-    params: wgpu::Buffer,
-    layout: wgpu::BindGroupLayout,
-    read_layout: wgpu::BindGroupLayout,
-    depth: wgpu::ComputePipeline,
-    color: wgpu::ComputePipeline,
-    composite: wgpu::RenderPipeline,
-}
-
-fn storage_entry(
-    binding: u32,
-    read_only: bool,
-    vis: wgpu::ShaderStages,
-) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: vis,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-fn uniform_entry(binding: u32, vis: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: vis,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-impl Splat {
-    fn new(
-        device: &wgpu::Device,
-        module: &wgpu::ShaderModule,
-        uniform_layout: &wgpu::BindGroupLayout,
-    ) -> Self {
-        let cs = wgpu::ShaderStages::COMPUTE;
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("photon splat"),
-            entries: &[
-                storage_entry(0, true, cs),
-                storage_entry(1, false, cs),
-                storage_entry(2, false, cs),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: cs,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                uniform_entry(4, cs),
-            ],
-        });
-        let fs = wgpu::ShaderStages::FRAGMENT;
-        let read_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("photon splat composite"),
-            entries: &[storage_entry(0, true, fs), uniform_entry(1, fs)],
-        });
-        let compute_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("photon splat"),
-            bind_group_layouts: &[Some(uniform_layout), Some(&layout)],
-            immediate_size: 0,
-        });
-        let compute = |entry: &str| {
-            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(entry),
-                layout: Some(&compute_layout),
-                module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        };
-        let composite_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("photon splat composite"),
-            bind_group_layouts: &[Some(uniform_layout), Some(&read_layout)],
-            immediate_size: 0,
-        });
-        let composite = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("photon splat composite"),
-            layout: Some(&composite_layout),
-            vertex: wgpu::VertexState {
-                module,
-                entry_point: Some("vs_blit"),
-                buffers: &[],
-                compilation_options: Default::default(),
-            },
-            primitive: Default::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::Always),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module,
-                entry_point: Some("fs_splat"),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-                compilation_options: Default::default(),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        Self {
-            params: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("photon splat params"),
-                size: std::mem::size_of::<SplatParams>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
-            depth: compute("cs_splat_depth"),
-            color: compute("cs_splat_color"),
-            layout,
-            read_layout,
-            composite,
-        }
-    }
-}
-
 /// The GPU resources of the 3D view, kept in egui's callback resources.
 pub struct Gpu3d {
     uniforms: wgpu::Buffer,
@@ -323,86 +181,7 @@ impl Gpu3d {
             bind_group_layouts: &[Some(&uniform_layout)],
             immediate_size: 0,
         });
-        let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Unorm8x4];
-        let flat_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Unorm8x4];
-        let pipeline = |kind: LayerKind| {
-            let (vs, fs, stride, attrs, topology, depth_test): (
-                &str,
-                &str,
-                usize,
-                &[wgpu::VertexAttribute],
-                wgpu::PrimitiveTopology,
-                bool,
-            ) = match kind {
-                LayerKind::Mesh => (
-                    "vs_mesh",
-                    "fs_mesh",
-                    std::mem::size_of::<MeshVertex>(),
-                    &mesh_attrs,
-                    wgpu::PrimitiveTopology::TriangleList,
-                    true,
-                ),
-                LayerKind::Lines | LayerKind::LinesOnTop => (
-                    "vs_flat",
-                    "fs_flat",
-                    std::mem::size_of::<FlatVertex>(),
-                    &flat_attrs,
-                    wgpu::PrimitiveTopology::LineList,
-                    kind == LayerKind::Lines,
-                ),
-                LayerKind::PointsOnTop => (
-                    "vs_flat",
-                    "fs_flat",
-                    std::mem::size_of::<FlatVertex>(),
-                    &flat_attrs,
-                    wgpu::PrimitiveTopology::PointList,
-                    false,
-                ),
-                LayerKind::Photons => unreachable!("photons are splatted by compute"),
-            };
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("photon 3d layer"),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some(vs),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: stride as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: attrs,
-                    })],
-                    compilation_options: Default::default(),
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology,
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(depth_test),
-                    depth_compare: Some(if depth_test {
-                        wgpu::CompareFunction::LessEqual
-                    } else {
-                        wgpu::CompareFunction::Always
-                    }),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(fs),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOR_FORMAT,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                    compilation_options: Default::default(),
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
+        let pipeline = |kind| layer_pipeline(device, &layout, &module, kind);
         let pipelines = [
             LayerKind::Mesh,
             LayerKind::Lines,
@@ -412,53 +191,7 @@ impl Gpu3d {
         .into_iter()
         .map(|k| (k, pipeline(k)))
         .collect();
-        let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("photon 3d blit"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
-        let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("photon 3d blit"),
-            bind_group_layouts: &[Some(&blit_layout)],
-            immediate_size: 0,
-        });
-        let blit = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("photon 3d blit"),
-            layout: Some(&blit_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_blit"),
-                buffers: &[],
-                compilation_options: Default::default(),
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some(if output_format.is_srgb() {
-                    "fs_blit_linear"
-                } else {
-                    "fs_blit_gamma"
-                }),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: output_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-                compilation_options: Default::default(),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let (blit, blit_layout) = blit_pipeline(device, &module, output_format);
         // Downlevel devices (old GL) may lack compute shaders or storage buffers: the view then
         // works without photons rather than failing to start.
         let limits = device.limits();
@@ -563,23 +296,8 @@ impl Gpu3d {
         });
     }
 
-    /// Uploads what changed and records the frame into the offscreen target of `size` pixels.
-    pub fn encode(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        size: [u32; 2],
-        params: &FrameParams,
-        layers: &[Layer],
-    ) {
-        self.ensure_target(device, size);
-        let u = Uniforms {
-            view_proj: params.view_proj.to_cols_array_2d(),
-            eye: params.eye.extend(params.pull).to_array(),
-            mode: [params.photon_mode, params.cull_back as u32, 0, 0],
-        };
-        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
+    /// Uploads every layer whose vertices changed since its last upload.
+    fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, layers: &[Layer]) {
         for l in layers {
             let fresh = self
                 .buffers
@@ -605,6 +323,26 @@ impl Gpu3d {
                 );
             }
         }
+    }
+
+    /// Uploads what changed and records the frame into the offscreen target of `size` pixels.
+    pub fn encode(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        size: [u32; 2],
+        params: &FrameParams,
+        layers: &[Layer],
+    ) {
+        self.ensure_target(device, size);
+        let u = Uniforms {
+            view_proj: params.view_proj.to_cols_array_2d(),
+            eye: params.eye.extend(params.pull).to_array(),
+            mode: [params.photon_mode, params.cull_back as u32, 0, 0],
+        };
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
+        self.upload(device, queue, layers);
         let target = self.target.as_ref().expect("target was just made");
         let [r, g, b, a] = params.background.map(|c| c as f64 / 255.0);
         let draw = |pass: &mut wgpu::RenderPass<'_>, kinds: &[LayerKind]| {
@@ -653,54 +391,15 @@ impl Gpu3d {
             .find_map(|l| self.buffers.get(l.name).map(|b| (l.count, &b.buffer)));
         let photons = photons.zip(self.splat.as_ref());
         if let Some(((count, buffer), splat)) = photons {
-            encoder.clear_buffer(&target.nearest, 0, None);
-            encoder.clear_buffer(&target.colors, 0, None);
-            let groups = count.div_ceil(64);
-            let gx = groups.min(65_535);
-            let gy = groups.div_ceil(gx);
-            let sp = SplatParams {
-                width: target.size[0],
-                height: target.size[1],
+            splat.dispatch(
+                device,
+                queue,
+                encoder,
+                target,
+                &self.uniform_group,
                 count,
-                row: gx * 64,
-            };
-            queue.write_buffer(&splat.params, 0, bytemuck::bytes_of(&sp));
-            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("photon splat"),
-                layout: &splat.layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: buffer.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: target.nearest.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: target.colors.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: wgpu::BindingResource::TextureView(&target.depth_view),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 4,
-                        resource: splat.params.as_entire_binding(),
-                    },
-                ],
-            });
-            for pipeline in [&splat.depth, &splat.color] {
-                let mut cp = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("photon splat"),
-                    timestamp_writes: None,
-                });
-                cp.set_pipeline(pipeline);
-                cp.set_bind_group(0, &self.uniform_group, &[]);
-                cp.set_bind_group(1, &group, &[]);
-                cp.dispatch_workgroups(gx, gy, 1);
-            }
+                buffer,
+            );
         }
         // Pass 2: the photons over the surfaces, then lines and points.
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {

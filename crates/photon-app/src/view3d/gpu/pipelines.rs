@@ -1,0 +1,148 @@
+//! The 3D view's render pipelines: one per kind of layer, and the blit into egui's framebuffer.
+
+use super::{COLOR_FORMAT, DEPTH_FORMAT, FlatVertex, LayerKind, MeshVertex};
+use eframe::wgpu;
+
+/// The render pipeline that draws layers of `kind` (not photons: they are splatted by compute).
+pub(super) fn layer_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    kind: LayerKind,
+) -> wgpu::RenderPipeline {
+    let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Unorm8x4];
+    let flat_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Unorm8x4];
+    let (vs, fs, stride, attrs, topology, depth_test): (
+        &str,
+        &str,
+        usize,
+        &[wgpu::VertexAttribute],
+        wgpu::PrimitiveTopology,
+        bool,
+    ) = match kind {
+        LayerKind::Mesh => (
+            "vs_mesh",
+            "fs_mesh",
+            std::mem::size_of::<MeshVertex>(),
+            &mesh_attrs,
+            wgpu::PrimitiveTopology::TriangleList,
+            true,
+        ),
+        LayerKind::Lines | LayerKind::LinesOnTop => (
+            "vs_flat",
+            "fs_flat",
+            std::mem::size_of::<FlatVertex>(),
+            &flat_attrs,
+            wgpu::PrimitiveTopology::LineList,
+            kind == LayerKind::Lines,
+        ),
+        LayerKind::PointsOnTop => (
+            "vs_flat",
+            "fs_flat",
+            std::mem::size_of::<FlatVertex>(),
+            &flat_attrs,
+            wgpu::PrimitiveTopology::PointList,
+            false,
+        ),
+        LayerKind::Photons => unreachable!("photons are splatted by compute"),
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("photon 3d layer"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(vs),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: stride as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: attrs,
+            })],
+            compilation_options: Default::default(),
+        },
+        primitive: wgpu::PrimitiveState {
+            topology,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(depth_test),
+            depth_compare: Some(if depth_test {
+                wgpu::CompareFunction::LessEqual
+            } else {
+                wgpu::CompareFunction::Always
+            }),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fs),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: COLOR_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+            compilation_options: Default::default(),
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// The pipeline that copies the view's colour target into egui's framebuffer of
+/// `output_format` (gamma-encoding it when the framebuffer does not), and its bind group layout.
+pub(super) fn blit_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    output_format: wgpu::TextureFormat,
+) -> (wgpu::RenderPipeline, wgpu::BindGroupLayout) {
+    let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("photon 3d blit"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        }],
+    });
+    let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("photon 3d blit"),
+        bind_group_layouts: &[Some(&blit_layout)],
+        immediate_size: 0,
+    });
+    let blit = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("photon 3d blit"),
+        layout: Some(&blit_pipeline_layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_blit"),
+            buffers: &[],
+            compilation_options: Default::default(),
+        },
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(if output_format.is_srgb() {
+                "fs_blit_linear"
+            } else {
+                "fs_blit_gamma"
+            }),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: output_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+            compilation_options: Default::default(),
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    (blit, blit_layout)
+}

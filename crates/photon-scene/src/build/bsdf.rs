@@ -1,0 +1,138 @@
+//! `<bsdf>`: diffuse, conductor (a mirror), dielectric, twosided, phong and null.
+
+use super::*;
+
+pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
+    ctx.check_attrs(n, &["type", "id", "name"])?;
+    let ty = ctx.type_of(n, BSDF_TYPES)?;
+    let what = format!("<bsdf type=\"{ty}\">");
+    if ty == "twosided" {
+        let inner: Vec<&Node> = n.children.iter().filter(|c| c.tag == "bsdf").collect();
+        for c in &n.children {
+            if c.tag != "bsdf" {
+                return Err(ctx.err(
+                    c.pos,
+                    ErrorKind::Structure,
+                    format!(
+                        "unexpected <{}> in {what}; it wraps exactly one <bsdf>",
+                        c.tag
+                    ),
+                ));
+            }
+        }
+        let [inner] = inner.as_slice() else {
+            return Err(ctx.err(
+                n.pos,
+                ErrorKind::Structure,
+                format!("{what} wraps exactly one <bsdf>, found {}", inner.len()),
+            ));
+        };
+        let mut b = build_bsdf(ctx, inner)?;
+        if b.is_specular() || b.is_null() {
+            return Err(ctx.err(
+                inner.pos,
+                ErrorKind::Structure,
+                "twosided wraps diffuse or phong BSDFs (mirrors and glass are handled as they are)",
+            ));
+        }
+        b.twosided = true;
+        return Ok(b);
+    }
+    ctx.only_properties(n, &what)?;
+    let (accepted, kind): (&[&str], _) = match ty {
+        "diffuse" => (&["reflectance"], None),
+        "conductor" => (&["material"], None),
+        "dielectric" => (&["int_ior", "ext_ior"], None),
+        "null" => (&[], None),
+        "phong" => (
+            &["diffuse_reflectance", "specular_reflectance", "exponent"],
+            None,
+        ),
+        other => {
+            return Err(ctx.err(
+                n.attr("type").map_or(n.pos, |a| a.pos),
+                ErrorKind::UnknownPlugin,
+                format!("unknown BSDF type '{other}'; accepted: {BSDF_TYPES}"),
+            ));
+        }
+    };
+    let _: Option<()> = kind;
+    let p = Props::new(ctx.src, n, what.clone(), accepted);
+    let kind = match ty {
+        "diffuse" => {
+            let r = p.rgb_nonneg("reflectance", Vec3::splat(0.5))?;
+            if r.max_element() > 1.0 {
+                return Err(ctx.err(
+                    p.at("reflectance"),
+                    ErrorKind::InvalidValue,
+                    format!("reflectance of {what} exceeds 1: the surface would create energy"),
+                ));
+            }
+            BsdfKind::Diffuse { reflectance: r }
+        }
+        "conductor" => {
+            match p.string("material")? {
+                Some((m, _)) if m == "none" => {}
+                Some((m, pos)) => return Err(ctx.err(pos, ErrorKind::InvalidValue, format!("conductor material '{m}' is not supported; accepted: none (a perfect mirror)"))),
+                None => return Err(ctx.err(n.pos, ErrorKind::Structure, "a conductor needs <string name=\"material\" value=\"none\"/> (a perfect mirror; measured metals are not supported)")),
+            }
+            BsdfKind::Mirror
+        }
+        "null" => BsdfKind::Null,
+        "dielectric" => {
+            let int = ior(&p, "int_ior", 1.5046)?;
+            let ext = ior(&p, "ext_ior", 1.000277)?;
+            BsdfKind::Dielectric { eta: int / ext }
+        }
+        _ => {
+            let kd = p.rgb_nonneg("diffuse_reflectance", Vec3::splat(0.5))?;
+            let ks = p.rgb_nonneg("specular_reflectance", Vec3::splat(0.2))?;
+            let e = p.float("exponent", 30.0)?;
+            if e < 0.0 {
+                return Err(ctx.err(n.pos, ErrorKind::InvalidValue, "phong exponent must be ≥ 0"));
+            }
+            if (kd + ks).max_element() > 1.0 + 1e-6 {
+                return Err(ctx.err(n.pos, ErrorKind::InvalidValue, format!("{what}: diffuse_reflectance + specular_reflectance exceeds 1 in some channel; energy-conserving Phong needs their sum ≤ 1")));
+            }
+            BsdfKind::Phong {
+                diffuse: kd,
+                specular: ks,
+                exponent: e,
+            }
+        }
+    };
+    p.finish()?;
+    Ok(Bsdf {
+        kind,
+        twosided: false,
+    })
+}
+
+fn ior(p: &Props, name: &str, default: f32) -> Result<f32, LoadError> {
+    let named = if p.tag_of(name) == Some("string") {
+        p.string(name)?
+    } else {
+        None
+    };
+    let v = if let Some((s, pos)) = named {
+        match s.as_str() {
+            "vacuum" => 1.0,
+            "air" => 1.000277,
+            "water" => 1.3330,
+            "bk7" => 1.5046,
+            "acrylic glass" => 1.49,
+            "diamond" => 2.419,
+            _ => return Err(p.src.error(pos, ErrorKind::InvalidValue, format!("unknown IOR name '{s}'; accepted: a number, vacuum, air, water, bk7, acrylic glass, diamond"))),
+        }
+    } else {
+        p.float(name, default)?
+    };
+    if !(1.0..=10.0).contains(&v) {
+        return Err(p.src.error(
+            p.node.pos,
+            ErrorKind::InvalidValue,
+            format!("{name} = {v} is out of range (allowed: 1 to 10)"),
+        ));
+    }
+    Ok(v)
+}

@@ -1,0 +1,386 @@
+//! Stages 2 and 3: `$name` substitution, then building scene objects from nodes, one file per
+//! plugin kind as in Mitsuba 3:
+//!
+//! | element | file |
+//! |---|---|
+//! | `<default>` substitution | `defaults.rs` |
+//! | `<integrator>` | `integrator.rs` |
+//! | `<sensor>`, `<film>`, `<rfilter>`, `<sampler>` | `sensor.rs` |
+//! | `<bsdf>` | `bsdf.rs` |
+//! | `<emitter>` (point, spot) | `emitter.rs` |
+//! | `<shape>` | `../shapes.rs` |
+//! | `<medium>`, `<phase>` | `../media.rs` |
+
+mod bsdf;
+mod defaults;
+mod emitter;
+mod integrator;
+mod sensor;
+
+pub use bsdf::build_bsdf;
+use defaults::apply_defaults;
+use emitter::build_emitter;
+use integrator::build_integrator;
+use sensor::build_sensor;
+
+use crate::props::Props;
+use crate::shapes::build_shape;
+use crate::xml::{Node, Source};
+use crate::{ErrorKind, LoadError, LoadOptions};
+use glam::{DMat4, DVec3, Mat4, Vec3};
+use photon_core::bsdf::{Bsdf, BsdfKind};
+use photon_core::medium::Medium;
+use photon_core::render::budget::{MemoryEstimate, MemoryLimit, Overrun};
+use photon_core::sampler::SamplerKind;
+use photon_core::scene::{
+    Camera, Film, FovAxis, Light, PhotonSettings, PixelFilter, Scene, schema,
+};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Largest image side accepted as a number; whether the image fits in memory is checked with
+/// everything else the render needs (`check_budget`).
+pub const MAX_RESOLUTION: i64 = 1 << 20;
+
+/// The longest attribute value `$name` substitution may produce.
+const MAX_ATTRIBUTE_LEN: usize = 1 << 20;
+
+const SCENE_CHILDREN: &str = "default, integrator, sensor, bsdf, medium, shape, emitter";
+pub const BSDF_TYPES: &str = "diffuse, conductor, dielectric, twosided, phong, null";
+const EMITTER_TYPES: &str = "area (inside a shape), point, spot";
+
+pub struct Ctx<'a> {
+    pub src: &'a Source<'a>,
+    pub base_dir: &'a Path,
+    /// Mesh files may lie outside `base_dir`'s tree (`--allow-outside-paths`).
+    pub allow_outside_paths: bool,
+    pub bsdf_ids: HashMap<String, usize>,
+    pub bsdfs: Vec<Bsdf>,
+    pub default_bsdf: Option<usize>,
+    /// Media by id (scene-level ones; nested ones get generated names).
+    pub medium_ids: HashMap<String, u32>,
+    /// Every medium, in the order built.
+    pub media: Vec<Medium>,
+    /// Subtracted from every position before it is rounded to f32 (see [`recentre_shift`]).
+    pub shift: DVec3,
+}
+
+impl Ctx<'_> {
+    /// A transform composed in f64, moved by `-shift` and only then rounded to f32.
+    pub fn place(&self, m: DMat4) -> Mat4 {
+        (DMat4::from_translation(-self.shift) * m).as_mat4()
+    }
+
+    /// A world position in f64, moved by `-shift` and rounded to f32.
+    pub fn place_point(&self, p: DVec3) -> Vec3 {
+        (p - self.shift).as_vec3()
+    }
+
+    pub fn err(&self, pos: usize, kind: ErrorKind, msg: impl Into<String>) -> LoadError {
+        self.src.error(pos, kind, msg)
+    }
+
+    /// The `type` attribute of an object element.
+    pub fn type_of<'n>(&self, n: &'n Node, allowed: &str) -> Result<&'n str, LoadError> {
+        n.attr("type").map(|a| a.value.as_str()).ok_or_else(|| {
+            self.err(
+                n.pos,
+                ErrorKind::Structure,
+                format!("<{}> needs a type attribute (allowed: {allowed})", n.tag),
+            )
+        })
+    }
+
+    /// Rejects attributes other than `allowed` on an object element.
+    pub fn check_attrs(&self, n: &Node, allowed: &[&str]) -> Result<(), LoadError> {
+        crate::props::check_attrs(self.src, n, allowed)
+    }
+
+    /// Rejects any child element that is not a property (for objects without nested objects).
+    pub fn only_properties(&self, n: &Node, what: &str) -> Result<(), LoadError> {
+        for c in &n.children {
+            if !crate::props::PROPERTY_TAGS.contains(&c.tag.as_str()) {
+                return Err(self.err(
+                    c.pos,
+                    ErrorKind::Structure,
+                    format!(
+                        "unexpected <{}> inside {what}; only properties belong here",
+                        c.tag
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Builds a nested `<medium>` and returns its index.
+    pub fn add_medium(&mut self, n: &Node) -> Result<u32, LoadError> {
+        let name = n.attr("id").map_or_else(
+            || format!("medium_{}", self.media.len()),
+            |a| a.value.clone(),
+        );
+        let m = crate::media::build_medium(self, n, name)?;
+        self.media.push(m);
+        Ok(self.media.len() as u32 - 1)
+    }
+
+    /// The index of Mitsuba's default BSDF (diffuse 0.5), created on first use.
+    pub fn default_bsdf(&mut self) -> usize {
+        if let Some(i) = self.default_bsdf {
+            return i;
+        }
+        self.bsdfs.push(Bsdf::diffuse(Vec3::splat(0.5)));
+        let i = self.bsdfs.len() - 1;
+        self.default_bsdf = Some(i);
+        i
+    }
+}
+
+/// The names a map defines, sorted and comma-separated ("none" if empty): what an error about
+/// an unknown `$name` or `<ref id>` lists as allowed.
+pub fn defined_names<V>(names: &HashMap<String, V>) -> String {
+    let mut known: Vec<&str> = names.keys().map(String::as_str).collect();
+    known.sort_unstable();
+    if known.is_empty() {
+        "none".to_string()
+    } else {
+        known.join(", ")
+    }
+}
+
+/// Refuses a scene whose render would not fit in memory (see
+/// [`photon_core::render::budget`]), pointing at the film or the photon count, whichever needs
+/// more.
+fn check_budget(
+    src: &Source,
+    root: &Node,
+    settings: &PhotonSettings,
+    film: &photon_core::scene::Film,
+    opts: &LoadOptions,
+) -> Result<(), LoadError> {
+    let limit = match opts.memory_limit {
+        Some(l) => l,
+        None => MemoryLimit::from_env().map_err(|e| src.error(0, ErrorKind::Limit, e))?,
+    };
+    let estimate = MemoryEstimate::of(settings, film.width, film.height);
+    let Err(e) = estimate.check(&limit) else {
+        return Ok(());
+    };
+    let child = |n: &'_ Node, tag: &str| n.children.iter().find(|c| c.tag == tag).map(|c| c.pos);
+    let sensor = root.children.iter().find(|c| c.tag == "sensor");
+    let film_pos = sensor
+        .and_then(|s| child(s, "film"))
+        .or(sensor.map(|s| s.pos));
+    let integrator = root.children.iter().find(|c| c.tag == "integrator");
+    let photons_pos = integrator.map(|n| {
+        n.children
+            .iter()
+            .find(|c| {
+                c.attr("name")
+                    .is_some_and(|a| a.value == "global_photons" || a.value == "caustic_photons")
+            })
+            .map_or(n.pos, |c| c.pos)
+    });
+    let photons_first = match e.reason {
+        Overrun::Photons => true,
+        Overrun::Pixels => false,
+        Overrun::Memory => estimate.photons >= estimate.image,
+    };
+    let pos = if photons_first {
+        photons_pos.or(film_pos)
+    } else {
+        film_pos.or(photons_pos)
+    };
+    Err(src.error(pos.unwrap_or(root.pos), ErrorKind::Limit, e.to_string()))
+}
+
+/// The root must be `<scene version="3.x">` (2.x is read as well).
+fn check_root(src: &Source, root: &Node) -> Result<(), LoadError> {
+    if root.tag != "scene" {
+        return Err(src.error(
+            root.pos,
+            ErrorKind::Structure,
+            format!(
+                "the root element must be <scene version=\"3.0.0\">, not <{}>",
+                root.tag
+            ),
+        ));
+    }
+    match root.attr("version") {
+        None => {
+            return Err(src.error(
+                root.pos,
+                ErrorKind::Structure,
+                "<scene> needs a version attribute (e.g. version=\"3.0.0\")",
+            ));
+        }
+        Some(v) if !v.value.starts_with("3.") && !v.value.starts_with("2.") => {
+            return Err(src.error(
+                v.pos,
+                ErrorKind::InvalidValue,
+                format!(
+                    "scene version '{}' is not supported (allowed: 3.x)",
+                    v.value
+                ),
+            ));
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The `id` of a scene-level object `c` that needs one (`missing` says why), refused if
+/// `taken` already has it.
+fn scene_id<V>(
+    ctx: &Ctx,
+    c: &Node,
+    missing: &str,
+    taken: &HashMap<String, V>,
+) -> Result<String, LoadError> {
+    let id = c
+        .attr("id")
+        .ok_or_else(|| ctx.src.error(c.pos, ErrorKind::Structure, missing))?;
+    if taken.contains_key(&id.value) {
+        return Err(ctx.src.error(
+            id.pos,
+            ErrorKind::Duplicate,
+            format!("id '{}' is defined twice", id.value),
+        ));
+    }
+    Ok(id.value.clone())
+}
+
+pub fn build_scene(
+    src: &Source,
+    mut root: Node,
+    base_dir: &Path,
+    opts: &LoadOptions,
+) -> Result<Scene, LoadError> {
+    check_root(src, &root)?;
+    apply_defaults(src, &mut root, &opts.overrides)?;
+    // Stage 3: objects.
+    let shift = recentre_shift(src, &root);
+    let mut ctx = Ctx {
+        src,
+        base_dir,
+        allow_outside_paths: opts.allow_outside_paths,
+        bsdf_ids: HashMap::new(),
+        bsdfs: Vec::new(),
+        default_bsdf: None,
+        medium_ids: HashMap::new(),
+        media: Vec::new(),
+        shift,
+    };
+    // Media and BSDFs with ids first, so shapes may refer to ones defined later.
+    for c in root.children.iter().filter(|c| c.tag == "medium") {
+        let id = scene_id(
+            &ctx,
+            c,
+            "a <medium> at scene level needs an id so shapes, the sensor and emitters can refer to it",
+            &ctx.medium_ids,
+        )?;
+        let m = ctx.add_medium(c)?;
+        ctx.medium_ids.insert(id, m);
+    }
+    for c in root.children.iter().filter(|c| c.tag == "bsdf") {
+        let id = scene_id(
+            &ctx,
+            c,
+            "a <bsdf> at scene level needs an id so shapes can refer to it",
+            &ctx.bsdf_ids,
+        )?;
+        let b = build_bsdf(&ctx, c)?;
+        ctx.bsdfs.push(b);
+        ctx.bsdf_ids.insert(id, ctx.bsdfs.len() - 1);
+    }
+    let mut settings = PhotonSettings::default();
+    let mut integrator_seen = false;
+    let mut sensor = None;
+    let mut shapes = Vec::new();
+    let mut lights = Vec::new();
+    for c in &root.children {
+        match c.tag.as_str() {
+            "default" | "bsdf" | "medium" => {}
+            "integrator" => {
+                if integrator_seen {
+                    return Err(src.error(
+                        c.pos,
+                        ErrorKind::Duplicate,
+                        "only one <integrator> is allowed",
+                    ));
+                }
+                integrator_seen = true;
+                settings = build_integrator(&ctx, c)?;
+            }
+            "sensor" => {
+                if sensor.is_some() {
+                    return Err(src.error(
+                        c.pos,
+                        ErrorKind::Duplicate,
+                        "only one <sensor> is supported",
+                    ));
+                }
+                sensor = Some(build_sensor(&mut ctx, c)?);
+            }
+            "shape" => shapes.push(build_shape(&mut ctx, c, shapes.len())?),
+            "emitter" => lights.push(build_emitter(&mut ctx, c)?),
+            other => {
+                return Err(src.error(
+                    c.pos,
+                    ErrorKind::Structure,
+                    format!("unknown element <{other}> in <scene>; accepted: {SCENE_CHILDREN}"),
+                ));
+            }
+        }
+    }
+    let Some((camera, film, spp, sampler)) = sensor else {
+        return Err(src.error(
+            root.pos,
+            ErrorKind::Structure,
+            "the scene has no <sensor type=\"perspective\">",
+        ));
+    };
+    settings.sampler = sampler;
+    check_budget(src, &root, &settings, &film, opts)?;
+    Ok(Scene {
+        name: String::new(),
+        camera,
+        film,
+        spp,
+        shapes,
+        bsdfs: ctx.bsdfs,
+        lights,
+        media: ctx.media,
+        settings,
+        origin: shift,
+    })
+}
+
+/// Scenes whose camera lies within this distance of the origin (per axis) keep the file's
+/// coordinates exactly, so what the inspector shows is what the file says.
+const RECENTRE_BEYOND: f64 = 1024.0;
+
+/// How far to move the whole scene before rounding it to f32: the camera's position, when it lies
+/// more than 1024 units from the origin. f32 has 24 bits, so at 10⁵ its spacing is ~0.008 and a
+/// light 0.01 below a ceiling would land on it; composing every transform in f64 and subtracting
+/// the camera's position first gives what the camera sees the precision it has near the origin
+/// (camera-relative coordinates, as game engines do for large worlds).
+/// Errors in the sensor are reported later, where it is built; here they mean no shift.
+fn recentre_shift(src: &Source, root: &Node) -> DVec3 {
+    let Some(sensor) = root.children.iter().find(|c| c.tag == "sensor") else {
+        return DVec3::ZERO;
+    };
+    let to_world = sensor
+        .children
+        .iter()
+        .find(|c| c.tag == "transform" && c.attr("name").is_some_and(|a| a.value == "to_world"));
+    let Some(Ok(m)) = to_world.map(|t| crate::transform::parse_transform(src, t)) else {
+        return DVec3::ZERO;
+    };
+    let origin = m.transform_point3(DVec3::ZERO);
+    if origin.abs().max_element() > RECENTRE_BEYOND {
+        origin
+    } else {
+        DVec3::ZERO
+    }
+}

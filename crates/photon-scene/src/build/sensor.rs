@@ -1,0 +1,237 @@
+//! `<sensor type="perspective">`: the camera, its `<film>` and pixel filter, and its `<sampler>`.
+
+use super::*;
+
+pub(super) fn build_sensor(
+    ctx: &mut Ctx,
+    n: &Node,
+) -> Result<(Camera, Film, u32, SamplerKind), LoadError> {
+    ctx.check_attrs(n, &["type", "id", "name"])?;
+    let ty = ctx.type_of(n, "perspective")?;
+    if ty != "perspective" {
+        return Err(ctx.err(
+            n.attr("type").map_or(n.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
+            format!("unknown sensor type '{ty}'; accepted: perspective"),
+        ));
+    }
+    let mut film = Film {
+        width: 768,
+        height: 576,
+        filter: PixelFilter::Gaussian { stddev: 0.5 },
+    };
+    let mut spp = 4u32;
+    let mut sampler = SamplerKind::Independent;
+    let mut seen_film = false;
+    let mut seen_sampler = false;
+    for c in &n.children {
+        match c.tag.as_str() {
+            "film" => {
+                if seen_film {
+                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, "only one <film> per sensor"));
+                }
+                seen_film = true;
+                film = build_film(ctx, c)?;
+            }
+            "sampler" => {
+                if seen_sampler {
+                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, "only one <sampler> per sensor"));
+                }
+                seen_sampler = true;
+                (spp, sampler) = build_sampler(ctx, c)?;
+            }
+            "ref" | "medium" => {}
+            t if crate::props::PROPERTY_TAGS.contains(&t) => {}
+            other => return Err(ctx.err(
+                c.pos, ErrorKind::Structure,
+                format!(
+                    "unexpected <{other}> inside <sensor>; accepted: film, sampler, a medium (ref or nested) and properties"
+                ),
+            )),
+        }
+    }
+    let p = Props::new(
+        ctx.src,
+        n,
+        "<sensor type=\"perspective\">".into(),
+        &["fov", "fov_axis", "to_world", "near_clip", "far_clip"],
+    );
+    // Without fov, Mitsuba derives it from a 50 mm lens on a 36×24 mm film: diagonal 2·atan(43.27/100).
+    let fov_given = p.float_opt("fov")?;
+    let fov = fov_given.unwrap_or(46.793);
+    if !(fov > 0.0 && fov < 180.0) {
+        return Err(ctx.err(
+            p.at("fov"),
+            ErrorKind::InvalidValue,
+            format!("fov {fov} is out of range (allowed: between 0 and 180 degrees)"),
+        ));
+    }
+    let fov_axis = match p.string("fov_axis")? {
+        None if fov_given.is_none() => FovAxis::Diagonal,
+        None => FovAxis::X,
+        Some((s, pos)) => match s.as_str() {
+            "x" => FovAxis::X,
+            "y" => FovAxis::Y,
+            "diagonal" => FovAxis::Diagonal,
+            "smaller" => FovAxis::Smaller,
+            "larger" => FovAxis::Larger,
+            _ => {
+                return Err(ctx.err(
+                    pos,
+                    ErrorKind::InvalidValue,
+                    format!("unknown fov_axis '{s}'; accepted: x, y, diagonal, smaller, larger"),
+                ));
+            }
+        },
+    };
+    let to_world = ctx.place(p.transform("to_world")?.unwrap_or(DMat4::IDENTITY));
+    let near_clip = p.float("near_clip", 0.01)?;
+    let far_clip = p.float("far_clip", 10_000.0)?;
+    if !(near_clip >= 0.0 && far_clip > near_clip) {
+        return Err(ctx.err(
+            p.at("near_clip"),
+            ErrorKind::InvalidValue,
+            "near_clip must be ≥ 0 and below far_clip",
+        ));
+    }
+    p.finish()?;
+    let medium = crate::media::endpoint_medium(ctx, n, "<sensor>")?;
+    Ok((
+        Camera {
+            to_world,
+            fov_deg: fov,
+            fov_axis,
+            near_clip,
+            far_clip,
+            medium,
+        },
+        film,
+        spp,
+        sampler,
+    ))
+}
+
+/// `<sampler>`: its kind (Mitsuba's own read as ours, see [`SamplerKind::parse`]) and its
+/// `sample_count`, the samples per pixel.
+fn build_sampler(ctx: &Ctx, c: &Node) -> Result<(u32, SamplerKind), LoadError> {
+    ctx.check_attrs(c, &["type", "id", "name"])?;
+    let ty = ctx.type_of(c, "independent")?;
+    let Some(kind) = SamplerKind::parse(ty) else {
+        return Err(ctx.err(
+            c.attr("type").map_or(c.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
+            format!(
+                "unknown sampler type '{ty}'; accepted: {}",
+                SamplerKind::NAMES
+            ),
+        ));
+    };
+    ctx.only_properties(c, "<sampler>")?;
+    let p = Props::new(
+        ctx.src,
+        c,
+        format!("<sampler type=\"{ty}\">"),
+        &["sample_count", "seed"],
+    );
+    let spp = p.int_in(
+        "sample_count",
+        4,
+        schema::SPP.0 as i64,
+        schema::SPP.1 as i64,
+    )? as u32;
+    let _ = p.int("seed", 0)?;
+    p.finish()?;
+    Ok((spp, kind))
+}
+
+fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
+    ctx.check_attrs(n, &["type", "id", "name"])?;
+    let ty = ctx.type_of(n, "hdrfilm")?;
+    if ty != "hdrfilm" {
+        return Err(ctx.err(
+            n.attr("type").map_or(n.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
+            format!("unknown film type '{ty}'; accepted: hdrfilm"),
+        ));
+    }
+    let mut filter = PixelFilter::Gaussian { stddev: 0.5 };
+    for c in &n.children {
+        match c.tag.as_str() {
+            "rfilter" => {
+                ctx.check_attrs(c, &["type", "id", "name"])?;
+                ctx.only_properties(c, "<rfilter>")?;
+                let ty = ctx.type_of(c, "box, gaussian")?;
+                let p = Props::new(
+                    ctx.src,
+                    c,
+                    format!("<rfilter type=\"{ty}\">"),
+                    if ty == "gaussian" { &["stddev"] } else { &[] },
+                );
+                filter = match ty {
+                    "box" => PixelFilter::Box,
+                    "gaussian" => {
+                        let s = p.float("stddev", 0.5)?;
+                        if !(s > 0.0 && s <= 4.0) {
+                            return Err(ctx.err(
+                                c.pos,
+                                ErrorKind::InvalidValue,
+                                "gaussian stddev must be in (0, 4] pixels",
+                            ));
+                        }
+                        PixelFilter::Gaussian { stddev: s }
+                    }
+                    other => {
+                        return Err(ctx.err(
+                            c.attr("type").map_or(c.pos, |a| a.pos),
+                            ErrorKind::UnknownPlugin,
+                            format!("unknown rfilter type '{other}'; accepted: box, gaussian"),
+                        ));
+                    }
+                };
+                p.finish()?;
+            }
+            t if crate::props::PROPERTY_TAGS.contains(&t) => {}
+            other => {
+                return Err(ctx.err(
+                    c.pos,
+                    ErrorKind::Structure,
+                    format!("unexpected <{other}> inside <film>; accepted: rfilter and properties"),
+                ));
+            }
+        }
+    }
+    let p = Props::new(
+        ctx.src,
+        n,
+        "<film type=\"hdrfilm\">".into(),
+        &["width", "height", "pixel_format", "component_format"],
+    );
+    let width = p.int_in("width", 768, 1, MAX_RESOLUTION)? as u32;
+    let height = p.int_in("height", 576, 1, MAX_RESOLUTION)? as u32;
+    if let Some((f, pos)) = p.string("pixel_format")?
+        && f != "rgb"
+        && f != "rgba"
+    {
+        return Err(ctx.err(
+            pos,
+            ErrorKind::InvalidValue,
+            format!("pixel_format '{f}' is not supported; accepted: rgb, rgba (written as rgb)"),
+        ));
+    }
+    if let Some((f, pos)) = p.string("component_format")?
+        && f != "float32"
+        && f != "float16"
+    {
+        return Err(ctx.err(
+            pos,
+            ErrorKind::InvalidValue,
+            format!("component_format '{f}' is not supported; accepted: float16, float32"),
+        ));
+    }
+    p.finish()?;
+    Ok(Film {
+        width,
+        height,
+        filter,
+    })
+}
