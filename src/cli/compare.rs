@@ -2,7 +2,7 @@
 
 use anyhow::{Result, bail};
 use clap::Args;
-use photon_core::image::{Image, error_heat_map, rel_se, srgb_decode};
+use photon_core::image::{Image, error_heat_map, rel_denominator, rel_se, srgb_decode};
 use photon_core::math::luminance;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -67,7 +67,7 @@ pub fn split_error(renders: &[Image], r: &Image, keep: impl Fn(usize) -> bool) -
                 .sum::<f64>()
                 / (n - 1) as f64;
             // The same weight as `rel_se`'s, per channel.
-            noise += var / ((q[c] as f64).powi(2) + 0.01) / 3.0;
+            noise += var / rel_denominator(q[c] as f64) / 3.0;
         }
     }
     let pixels = pixels.max(1) as f64;

@@ -169,11 +169,22 @@ pub fn srgb_decode(v: f32) -> f32 {
     }
 }
 
+/// What relMSE adds to the reference's square before dividing by it: the error where the
+/// reference is black still counts, and stays finite (as in Mitsuba's and pbrt's relMSE).
+pub const REL_EPSILON: f64 = 0.01;
+
+/// The denominator of a relMSE term for reference value `r`: `r² + ε` ([`REL_EPSILON`]). Every
+/// relMSE in photon (an image's, a pixel's, noise and bias apart) divides by it.
+#[inline]
+pub fn rel_denominator(r: f64) -> f64 {
+    r * r + REL_EPSILON
+}
+
 // ANCHOR: rel_se
 /// One pixel's relMSE term: the mean over its channels of `(x − r)² / (r² + 0.01)`.
 pub fn rel_se(x: Rgb, r: Rgb) -> f32 {
     let d = x - r;
-    (d * d / (r * r + Rgb::splat(0.01))).element_sum() / 3.0
+    (d * d / (r * r + Rgb::splat(REL_EPSILON as f32))).element_sum() / 3.0
 }
 // ANCHOR_END: rel_se
 
@@ -215,7 +226,7 @@ pub fn rel_mse(x: &Image, r: &Image) -> Result<f64, ImageError> {
     for (a, b) in x.data.iter().zip(&r.data) {
         for c in 0..3 {
             let (a, b) = (a[c] as f64, b[c] as f64);
-            s += (a - b) * (a - b) / (b * b + 0.01);
+            s += (a - b) * (a - b) / rel_denominator(b);
         }
     }
     Ok(s / (3 * x.data.len()).max(1) as f64)
