@@ -36,18 +36,8 @@ fn csv(runs: &[Run], mask: &Mask) -> String {
     };
     for r in runs {
         csv += &format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.6},{},{:.6},{:.5}\n",
-            r.integrator,
-            r.photons,
-            r.caustic_photons,
-            r.k,
-            r.filter,
-            r.fix,
-            r.gather,
-            r.boundary,
-            r.final_gather,
-            r.radius,
-            r.spp,
+            "{},{:.4},{:.4},{:.4},{:.4},{:.6},{},{:.6},{:.5}\n",
+            settings_cells(r, false).join(","),
             r.emit_s,
             r.build_s,
             r.render_s,
@@ -77,18 +67,8 @@ fn table(runs: &[Run], mask: &Mask) -> String {
     }
     for r in runs {
         md += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |",
-            r.integrator,
-            r.photons,
-            r.caustic_photons,
-            r.k,
-            r.filter,
-            r.fix,
-            r.gather,
-            if r.boundary { "on" } else { "off" },
-            r.final_gather,
-            r.radius,
-            r.spp,
+            "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |",
+            settings_cells(r, true).join(" | "),
             r.emit_s,
             r.build_s,
             r.render_s,
@@ -207,4 +187,27 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
     let tmp = path.with_extension("tmp");
     std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
     std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// A run's settings, one cell each in the CSV's and the table's order; boundary correction as
+/// `on`/`off` with `on_off` (the table), else `true`/`false` (the CSV).
+fn settings_cells(r: &Run, on_off: bool) -> Vec<String> {
+    let boundary = match (on_off, r.boundary) {
+        (true, true) => "on".to_string(),
+        (true, false) => "off".to_string(),
+        (false, b) => b.to_string(),
+    };
+    vec![
+        r.integrator.to_string(),
+        r.photons.to_string(),
+        r.caustic_photons.to_string(),
+        r.k.to_string(),
+        r.filter.clone(),
+        r.fix.clone(),
+        r.gather.clone(),
+        boundary,
+        r.final_gather.to_string(),
+        r.radius.clone(),
+        r.spp.to_string(),
+    ]
 }

@@ -4,7 +4,7 @@
 
 use super::SweepArgs;
 use super::grid::{RadiusChoice, RunSpec};
-use crate::cli::compare::metrics;
+use crate::cli::compare::{Metrics, metrics};
 use crate::cli::progress::Bars;
 use anyhow::{Result, bail};
 use photon_core::World;
@@ -12,8 +12,8 @@ use photon_core::image::Image;
 use photon_core::integrator::{Integrator, PathTracer, PhotonMapper, Rendered, Sppm};
 use photon_core::math::{Rgb, luminance};
 use photon_core::observe::NoObserver;
-use photon_core::render::RenderOptions;
 use photon_core::render::mask::corner_mask;
+use photon_core::render::{RenderOptions, RenderStats};
 use photon_core::scene::{Component, Scene};
 use std::time::Instant;
 
@@ -184,6 +184,23 @@ impl Sweep<'_> {
         }
     }
 
+    /// Renders `world` with `integrator` at `spp` (refused as the integrator refuses it) and
+    /// measures it: the image, its figures, the seconds since `t0` and its error.
+    fn measure(
+        &self,
+        t0: Instant,
+        integrator: &impl Integrator,
+        world: &World,
+        spp: u32,
+    ) -> Result<(Image, RenderStats, f64, Metrics)> {
+        let opts = self.opts(spp);
+        integrator.check(world, &opts)?;
+        let Rendered { image, stats, .. } = integrator.render(world, &opts, &NoObserver, self.bars);
+        let total_s = t0.elapsed().as_secs_f64();
+        let m = metrics(&image, self.reference, |_| true);
+        Ok((image, stats, total_s, m))
+    }
+
     /// One run of the grid, by the photon mapper (SPPM is its own series).
     pub fn photon(&self, spec: &RunSpec) -> Result<Run> {
         let scene = spec.scene(self.base);
@@ -191,16 +208,8 @@ impl Sweep<'_> {
         crate::cli::check_limits(&scene, w, h, spec.spp)?;
         let t0 = Instant::now();
         let world = World::new(scene);
-        let opts = self.opts(spec.spp);
-        PhotonMapper.check(&world, &opts)?;
         let radius_used = world.global_radius();
-        let Rendered {
-            image: img,
-            stats: st,
-            ..
-        } = PhotonMapper.render(&world, &opts, &NoObserver, self.bars);
-        let total_s = t0.elapsed().as_secs_f64();
-        let m = metrics(&img, self.reference, |_| true);
+        let (img, st, total_s, m) = self.measure(t0, &PhotonMapper, &world, spec.spp)?;
         Ok(Run {
             integrator: "photon",
             photons: spec.photons,
@@ -299,16 +308,7 @@ impl Sweep<'_> {
     pub fn path(&self, spp: u32) -> Result<Run> {
         let t0 = Instant::now();
         let world = World::new(self.base.clone());
-        let pt = PathTracer { seed: 1 };
-        let opts = self.opts(spp);
-        pt.check(&world, &opts)?;
-        let Rendered {
-            image: img,
-            stats: st,
-            ..
-        } = pt.render(&world, &opts, &NoObserver, self.bars);
-        let total_s = t0.elapsed().as_secs_f64();
-        let m = metrics(&img, self.reference, |_| true);
+        let (img, st, total_s, m) = self.measure(t0, &PathTracer { seed: 1 }, &world, spp)?;
         Ok(Run {
             render_s: st.render_s,
             total_s,
