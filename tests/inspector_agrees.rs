@@ -111,14 +111,18 @@ fn the_inspector_equals_the_render_for_every_scene_and_mode() {
     };
     let mut worst = (0.0f64, String::new());
     let mut checked = 0;
-    for name in [
-        "cornell-box",
-        "cornell-glass",
-        "corner",
-        "phong",
-        "smoke-cornell",
-        "volume-caustic",
-    ] {
+    // Every scene in scenes/, by name.
+    let mut names: Vec<String> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes"))
+            .unwrap()
+            .filter_map(|e| {
+                let p = e.unwrap().path();
+                (p.extension()? == "xml").then(|| p.file_stem()?.to_str().map(String::from))?
+            })
+            .collect();
+    names.sort();
+    assert!(names.len() >= 6, "{names:?}");
+    for name in &names {
         let base = scene(name);
         for (mode, change) in modes(base.has_media()) {
             let mut sc = base.clone();

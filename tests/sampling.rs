@@ -6,7 +6,7 @@
 
 use photon_core::World;
 use photon_core::image::Image;
-use photon_core::integrator::photon_mapper::eye_pass_seeded;
+use photon_core::integrator::photon_mapper::eye_pass_samples;
 use photon_core::observe::NoObserver;
 use photon_core::photon::map::{MapSampler, retrace_path_with};
 use photon_core::photon::{MapKind, PathKind, PhotonMaps};
@@ -107,7 +107,7 @@ fn low_discrepancy_pixels_have_less_noisy_soft_shadows() {
         let images: Vec<Image> = (0..6u64)
             .map(|seed| {
                 let st = &mut RenderStats::default();
-                eye_pass_seeded(&world, &maps, &opts, seed, &NoObserver, &NoProgress, st)
+                eye_pass_samples(&world, &maps, &opts, seed, 0, &NoObserver, &NoProgress, st)
             })
             .collect();
         let n = images.len() as f64;

@@ -3,7 +3,7 @@
 
 use egui_plot::{Bar, BarChart, Legend, Line, Plot, PlotPoints, Points};
 use photon_core::World;
-use photon_core::integrator::photon_mapper::eye_pass_seeded;
+use photon_core::integrator::photon_mapper::eye_pass_samples;
 use photon_core::math::{Rgb, luminance};
 use photon_core::observe::Observer;
 use photon_core::photon::{MapKind, PhotonMap, PhotonMaps};
@@ -109,11 +109,12 @@ pub fn radius_histograms(
         spp: 1,
         component: Component::All,
     };
-    let _ = eye_pass_seeded(
+    let _ = eye_pass_samples(
         world,
         maps,
         &opts,
         s.seed.wrapping_add(1),
+        0,
         &obs,
         &NoProgress,
         &mut RenderStats::default(),

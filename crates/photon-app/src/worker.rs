@@ -3,7 +3,7 @@
 use photon_core::World;
 use photon_core::image::Image;
 use photon_core::integrator::photon_mapper::{eye_pass_samples, photon_pass};
-use photon_core::integrator::{Integrator, SceneIntegrator, SppmStats, for_scene};
+use photon_core::integrator::{Integrator, Job, SceneIntegrator, SppmStats, for_scene};
 use photon_core::observe::NoObserver;
 use photon_core::photon::PhotonMaps;
 use photon_core::render::budget::{MemoryEstimate, MemoryLimit};
@@ -317,7 +317,13 @@ fn render(
         // Progressive photon mapping: its own passes (eye pass, fresh photons, radius update),
         // each shown as it ends; the maps above are only for the 3D view and the inspector.
         let total = world.scene.settings.sppm_passes;
-        let done = sppm.render_passes(&world, &opts, &NoObserver, &NoProgress, &mut |pass, img| {
+        let job = Job {
+            world: &world,
+            opts: &opts,
+            obs: &NoObserver,
+            progress: &NoProgress,
+        };
+        let done = sppm.render_passes(&job, &mut |pass, img| {
             !cancel.load(Ordering::Relaxed)
                 && reply.send(Update::Image {
                     image: img.clone(),

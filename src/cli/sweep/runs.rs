@@ -4,12 +4,12 @@
 
 use super::SweepArgs;
 use super::grid::{RadiusChoice, RunSpec};
-use crate::cli::compare::{Metrics, metrics};
+use crate::cli::compare::metrics;
 use crate::cli::progress::Bars;
 use anyhow::{Result, bail};
 use photon_core::World;
 use photon_core::image::Image;
-use photon_core::integrator::{Integrator, PathTracer, PhotonMapper, Rendered, Sppm};
+use photon_core::integrator::{Integrator, Job, PathTracer, PhotonMapper, Rendered, Sppm};
 use photon_core::math::{Rgb, luminance};
 use photon_core::observe::NoObserver;
 use photon_core::render::mask::corner_mask;
@@ -185,20 +185,30 @@ impl Sweep<'_> {
     }
 
     /// Renders `world` with `integrator` at `spp` (refused as the integrator refuses it) and
-    /// measures it: the image, its figures, the seconds since `t0` and its error.
+    /// measures it: its figures, and a run of it with the time since `t0` and the errors filled
+    /// in (whole image and mask), the other columns blank.
     fn measure(
         &self,
         t0: Instant,
         integrator: &impl Integrator,
         world: &World,
         spp: u32,
-    ) -> Result<(Image, RenderStats, f64, Metrics)> {
+    ) -> Result<(RenderStats, Run)> {
         let opts = self.opts(spp);
         integrator.check(world, &opts)?;
         let Rendered { image, stats, .. } = integrator.render(world, &opts, &NoObserver, self.bars);
         let total_s = t0.elapsed().as_secs_f64();
         let m = metrics(&image, self.reference, |_| true);
-        Ok((image, stats, total_s, m))
+        let run = Run {
+            render_s: stats.render_s,
+            total_s,
+            rel_mse: m.relmse,
+            corner_rel_mse: self.mask.error(&image, self.reference),
+            mae: m.mae,
+            mean_ratio: m.mean_ratio(),
+            ..Run::other(integrator.name(), spp)
+        };
+        Ok((stats, run))
     }
 
     /// One run of the grid, by the photon mapper (SPPM is its own series).
@@ -209,7 +219,7 @@ impl Sweep<'_> {
         let t0 = Instant::now();
         let world = World::new(scene);
         let radius_used = world.global_radius();
-        let (img, st, total_s, m) = self.measure(t0, &PhotonMapper, &world, spec.spp)?;
+        let (st, measured) = self.measure(t0, &PhotonMapper, &world, spec.spp)?;
         Ok(Run {
             integrator: "photon",
             photons: spec.photons,
@@ -228,12 +238,7 @@ impl Sweep<'_> {
             spp: spec.spp,
             emit_s: st.emit_s,
             build_s: st.build_s,
-            render_s: st.render_s,
-            total_s,
-            rel_mse: m.relmse,
-            corner_rel_mse: self.mask.error(&img, self.reference),
-            mae: m.mae,
-            mean_ratio: m.mean_ratio(),
+            ..measured
         })
     }
 
@@ -257,18 +262,23 @@ impl Sweep<'_> {
         let t0 = Instant::now();
         let mut measuring = 0.0f64;
         let mut rows = Vec::new();
-        let rendered =
-            Sppm.render_passes(&world, &opts, &NoObserver, self.bars, &mut |pass, img| {
-                if pass.is_power_of_two() || pass == passes {
-                    let tm = Instant::now();
-                    let m = metrics(img, self.reference, |_| true);
-                    let corner = self.mask.error(img, self.reference);
-                    let t = t0.elapsed().as_secs_f64() - measuring;
-                    rows.push((pass, t, m.relmse, corner, m.mae, m.mean_ratio()));
-                    measuring += tm.elapsed().as_secs_f64();
-                }
-                true
-            });
+        let job = Job {
+            world: &world,
+            opts: &opts,
+            obs: &NoObserver,
+            progress: self.bars,
+        };
+        let rendered = Sppm.render_passes(&job, &mut |pass, img| {
+            if pass.is_power_of_two() || pass == passes {
+                let tm = Instant::now();
+                let m = metrics(img, self.reference, |_| true);
+                let corner = self.mask.error(img, self.reference);
+                let t = t0.elapsed().as_secs_f64() - measuring;
+                rows.push((pass, t, m.relmse, corner, m.mae, m.mean_ratio()));
+                measuring += tm.elapsed().as_secs_f64();
+            }
+            true
+        });
         let fix = self
             .base
             .settings
@@ -308,15 +318,7 @@ impl Sweep<'_> {
     pub fn path(&self, spp: u32) -> Result<Run> {
         let t0 = Instant::now();
         let world = World::new(self.base.clone());
-        let (img, st, total_s, m) = self.measure(t0, &PathTracer { seed: 1 }, &world, spp)?;
-        Ok(Run {
-            render_s: st.render_s,
-            total_s,
-            rel_mse: m.relmse,
-            corner_rel_mse: self.mask.error(&img, self.reference),
-            mae: m.mae,
-            mean_ratio: m.mean_ratio(),
-            ..Run::other("path", spp)
-        })
+        let (_, run) = self.measure(t0, &PathTracer { seed: 1 }, &world, spp)?;
+        Ok(run)
     }
 }

@@ -36,26 +36,39 @@ pub struct Rendered {
     pub sppm: Option<SppmStats>,
 }
 
+/// What one render is of: the world, as `opts` ask, watched by `obs`, reporting to `progress`.
+pub struct Job<'a, O: Observer> {
+    /// The scene, ready for tracing.
+    pub world: &'a World,
+    /// Image size, samples and component.
+    pub opts: &'a RenderOptions,
+    /// The observer of every step.
+    pub obs: &'a O,
+    /// Where progress goes.
+    pub progress: &'a dyn Progress,
+}
+
+/// Called after each progressive pass with the passes done and the image so far; false stops.
+pub type EachPass<'a> = &'a mut dyn FnMut(u32, &Image) -> bool;
+
 /// An integrator: renders a [`World`] as [`RenderOptions`] ask.
 pub trait Integrator: Sync {
     /// The name reports and errors give it.
-    fn name(&self) -> &'static str;
+    const NAME: &'static str;
+
+    /// The name reports and errors give it ([`Integrator::NAME`]).
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
 
     /// Why this integrator cannot render `world` as `opts` ask, if it cannot. Checked by
     /// [`for_scene`] and [`Integrator::check`] before any work starts.
     fn unsupported(&self, world: &World, opts: &RenderOptions) -> Option<String>;
 
-    /// Renders the image, calling `each_pass(passes_done, image)` after every progressive pass
-    /// (once, at the end, for an integrator that renders in one pass); `each_pass` returning
-    /// false stops the render after that pass.
-    fn render_passes<O: Observer>(
-        &self,
-        world: &World,
-        opts: &RenderOptions,
-        obs: &O,
-        progress: &dyn Progress,
-        each_pass: &mut dyn FnMut(u32, &Image) -> bool,
-    ) -> Rendered;
+    /// Renders `job`'s image, calling `each_pass` after every progressive pass (once, at the
+    /// end, for an integrator that renders in one pass); `each_pass` returning false stops the
+    /// render after that pass.
+    fn render_passes<O: Observer>(&self, job: &Job<'_, O>, each_pass: EachPass<'_>) -> Rendered;
 
     /// Renders the whole image.
     fn render<O: Observer>(
@@ -65,7 +78,13 @@ pub trait Integrator: Sync {
         obs: &O,
         progress: &dyn Progress,
     ) -> Rendered {
-        self.render_passes(world, opts, obs, progress, &mut |_, _| true)
+        let job = Job {
+            world,
+            opts,
+            obs,
+            progress,
+        };
+        self.render_passes(&job, &mut |_, _| true)
     }
 
     /// `Ok` if this integrator can render `world` as `opts` ask, else the reason.
@@ -120,6 +139,9 @@ pub fn for_scene(world: &World, opts: &RenderOptions) -> Result<SceneIntegrator,
 }
 
 impl Integrator for SceneIntegrator {
+    // Which one renders is chosen per scene: `name` says.
+    const NAME: &'static str = "photon mapping";
+
     fn name(&self) -> &'static str {
         match self {
             Self::PhotonMapper(i) => i.name(),
@@ -134,17 +156,10 @@ impl Integrator for SceneIntegrator {
         }
     }
 
-    fn render_passes<O: Observer>(
-        &self,
-        world: &World,
-        opts: &RenderOptions,
-        obs: &O,
-        progress: &dyn Progress,
-        each_pass: &mut dyn FnMut(u32, &Image) -> bool,
-    ) -> Rendered {
+    fn render_passes<O: Observer>(&self, job: &Job<'_, O>, each_pass: EachPass<'_>) -> Rendered {
         match self {
-            Self::PhotonMapper(i) => i.render_passes(world, opts, obs, progress, each_pass),
-            Self::Sppm(i) => i.render_passes(world, opts, obs, progress, each_pass),
+            Self::PhotonMapper(i) => i.render_passes(job, each_pass),
+            Self::Sppm(i) => i.render_passes(job, each_pass),
         }
     }
 }

@@ -8,7 +8,7 @@
 //! Delta lights are reached only by shadow rays, delta BSDFs (mirror, glass) only by sampling.
 //! Russian roulette on the path throughput ends long paths without bias.
 
-use super::{Integrator, Rendered};
+use super::{EachPass, Integrator, Job, Rendered};
 use crate::bsdf::Mode;
 use crate::geometry::{Ray, shadow_ray_from};
 use crate::image::Image;
@@ -31,9 +31,7 @@ pub struct PathTracer {
 }
 
 impl Integrator for PathTracer {
-    fn name(&self) -> &'static str {
-        "path"
-    }
+    const NAME: &'static str = "path";
 
     fn unsupported(&self, _world: &World, opts: &RenderOptions) -> Option<String> {
         // Its paths do not tell the photon mapper's components apart.
@@ -41,16 +39,9 @@ impl Integrator for PathTracer {
             .then(|| "the path tracer renders the whole image only: use component all".to_string())
     }
 
-    fn render_passes<O: Observer>(
-        &self,
-        world: &World,
-        opts: &RenderOptions,
-        _obs: &O,
-        progress: &dyn Progress,
-        each_pass: &mut dyn FnMut(u32, &Image) -> bool,
-    ) -> Rendered {
+    fn render_passes<O: Observer>(&self, job: &Job<'_, O>, each_pass: EachPass<'_>) -> Rendered {
         let mut stats = RenderStats::default();
-        let image = path_trace(world, opts, self.seed, progress, &mut stats);
+        let image = path_trace(job.world, job.opts, self.seed, job.progress, &mut stats);
         each_pass(1, &image);
         Rendered {
             image,

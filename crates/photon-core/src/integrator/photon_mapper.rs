@@ -2,7 +2,7 @@
 //! photon maps, pass 2 renders the image from camera rays, shading each visible point from the
 //! maps ([`crate::render::shade`]).
 
-use super::{Integrator, Rendered};
+use super::{EachPass, Integrator, Job, Rendered};
 use crate::estimate::irradiance::IrradianceCache;
 use crate::image::Image;
 use crate::observe::Observer;
@@ -21,9 +21,7 @@ use std::time::Instant;
 pub struct PhotonMapper;
 
 impl Integrator for PhotonMapper {
-    fn name(&self) -> &'static str {
-        "photon_mapper"
-    }
+    const NAME: &'static str = "photon_mapper";
 
     fn unsupported(&self, world: &World, _opts: &RenderOptions) -> Option<String> {
         let s = &world.scene.settings;
@@ -36,15 +34,8 @@ impl Integrator for PhotonMapper {
         })
     }
 
-    fn render_passes<O: Observer>(
-        &self,
-        world: &World,
-        opts: &RenderOptions,
-        obs: &O,
-        progress: &dyn Progress,
-        each_pass: &mut dyn FnMut(u32, &Image) -> bool,
-    ) -> Rendered {
-        let (image, stats) = render(world, opts, obs, progress);
+    fn render_passes<O: Observer>(&self, job: &Job<'_, O>, each_pass: EachPass<'_>) -> Rendered {
+        let (image, stats) = render(job.world, job.opts, job.obs, job.progress);
         each_pass(1, &image);
         Rendered {
             image,
@@ -141,33 +132,12 @@ pub fn eye_pass<O: Observer>(
     progress: &dyn Progress,
     stats: &mut RenderStats,
 ) -> Image {
-    eye_pass_seeded(
-        world,
-        maps,
-        opts,
-        world.scene.settings.seed,
-        obs,
-        progress,
-        stats,
-    )
-}
-
-/// [`eye_pass`] with the eye rays' seed given apart from the scene's.
-#[allow(clippy::too_many_arguments)]
-pub fn eye_pass_seeded<O: Observer>(
-    world: &World,
-    maps: &PhotonMaps,
-    opts: &RenderOptions,
-    seed: u64,
-    obs: &O,
-    progress: &dyn Progress,
-    stats: &mut RenderStats,
-) -> Image {
+    let seed = world.scene.settings.seed;
     eye_pass_with::<O, true>(world, maps, opts, seed, 0, obs, progress, stats)
 }
 
-/// [`eye_pass_seeded`] rendering samples `first_sample .. first_sample + opts.spp` of every
-/// pixel: the app renders one sample per pixel at a time over the same photon maps, and with a
+/// [`eye_pass`] with the eye rays' seed given apart from the scene's, rendering samples
+/// `first_sample .. first_sample + opts.spp` of every pixel (`0 ..` for one whole render): the app renders one sample per pixel at a time over the same photon maps, and with a
 /// low-discrepancy sampler those passes are successive points of each pixel's sequence, as the
 /// samples of one render would be (not an independent one-sample image each). The numbers past
 /// the sequences' dimensions, and the independent sampler's, come from pixel streams that
@@ -199,7 +169,7 @@ pub(crate) fn irradiance_cache(world: &World, maps: &PhotonMaps) -> Option<Irrad
     }
 }
 
-/// [`eye_pass_seeded`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]).
+/// [`eye_pass_samples`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]).
 #[allow(clippy::too_many_arguments)]
 fn eye_pass_with<O: Observer, const MEDIA: bool>(
     world: &World,

@@ -11,7 +11,7 @@
 //! τ / (passes · π R²)` converges to the right answer as passes grow (MSE ∝ passes^−2/3 at
 //! α = 2/3), with memory that does not grow: each pass's photon map is dropped before the next.
 
-use super::{Integrator, Rendered};
+use super::{EachPass, Integrator, Job, Rendered};
 use crate::bsdf::Mode;
 use crate::geometry::Ray;
 use crate::image::Image;
@@ -38,9 +38,7 @@ const SPPM_EYE_DOMAIN: u64 = 0x5_9900;
 pub struct Sppm;
 
 impl Integrator for Sppm {
-    fn name(&self) -> &'static str {
-        "sppm"
-    }
+    const NAME: &'static str = "sppm";
 
     fn unsupported(&self, world: &World, opts: &RenderOptions) -> Option<String> {
         let passes = world.scene.settings.sppm_passes;
@@ -57,16 +55,16 @@ impl Integrator for Sppm {
         })
     }
 
-    fn render_passes<O: Observer>(
-        &self,
-        world: &World,
-        opts: &RenderOptions,
-        obs: &O,
-        progress: &dyn Progress,
-        each_pass: &mut dyn FnMut(u32, &Image) -> bool,
-    ) -> Rendered {
+    fn render_passes<O: Observer>(&self, job: &Job<'_, O>, each_pass: EachPass<'_>) -> Rendered {
         let mut stats = RenderStats::default();
-        let (image, sppm) = render_sppm(world, opts, obs, progress, &mut stats, each_pass);
+        let (image, sppm) = render_sppm(
+            job.world,
+            job.opts,
+            job.obs,
+            job.progress,
+            &mut stats,
+            each_pass,
+        );
         Rendered {
             image,
             stats,
