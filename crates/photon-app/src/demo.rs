@@ -176,10 +176,14 @@ impl Demo {
                     Action::Set(name.into(), value.into())
                 }
                 "compare" => {
-                    let mut actions = compare(&words, rest).map_err(|e| at(arg_col, e))?;
-                    let last = actions.pop().expect("compare gives at least one action");
-                    slide.actions.extend(actions);
-                    last
+                    let (comparison, view) = compare(&words, rest).map_err(|e| at(arg_col, e))?;
+                    match view {
+                        Some(v) => {
+                            slide.actions.push(comparison);
+                            v
+                        }
+                        None => comparison,
+                    }
                 }
                 "pixel" => {
                     let (x, y) = (num(words.first(), "x y")?, num(words.get(1), "x y")?);
@@ -223,8 +227,9 @@ impl Demo {
     }
 }
 
-/// `compare off|corner-fix|REMEDY [split|side-by-side]`: the comparison, then how it is shown.
-fn compare(words: &[&str], rest: &str) -> Result<Vec<Action>, String> {
+/// `compare off|corner-fix|REMEDY [split|side-by-side]`: the comparison, and how it is shown
+/// if the line says.
+fn compare(words: &[&str], rest: &str) -> Result<(Action, Option<Action>), String> {
     let what = |w: &str| -> Option<Action> {
         match w {
             "corner-fix" => Some(Action::CompareCornerFix(true)),
@@ -233,10 +238,10 @@ fn compare(words: &[&str], rest: &str) -> Result<Vec<Action>, String> {
         }
     };
     match words {
-        ["off"] => Ok(vec![Action::CompareCornerFix(false)]),
-        [w] if let Some(a) = what(w) => Ok(vec![a]),
+        ["off"] => Ok((Action::CompareCornerFix(false), None)),
+        [w] if let Some(a) = what(w) => Ok((a, None)),
         [w, how @ ("split" | "side-by-side")] if let Some(a) = what(w) => {
-            Ok(vec![a, Action::SideBySide(*how == "side-by-side")])
+            Ok((a, Some(Action::SideBySide(*how == "side-by-side"))))
         }
         _ => Err(format!(
             "compare is off, corner-fix or one of {REMEDIES}, then optionally split or side-by-side; got '{rest}'"
