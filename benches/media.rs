@@ -38,9 +38,9 @@ fn bench(c: &mut Criterion) {
         let world = world(name);
         let stats = &mut RenderStats::default();
         let maps = photon_pass(&world, &NoObserver, &NoProgress, stats);
-        let free_maps = media_free::photon_pass(&world, &NoObserver, &NoProgress, stats);
+        let free_maps = media_free::photon_pass(&world);
         let a = eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, stats);
-        let b = media_free::eye_pass(&world, &free_maps, &opts, &NoObserver, &NoProgress, stats);
+        let b = media_free::eye_pass(&world, &free_maps, &opts);
         assert!(a.data == b.data, "{name}: the two variants differ");
 
         let scene = name.trim_end_matches(".xml");
@@ -53,14 +53,7 @@ fn bench(c: &mut Criterion) {
                 &mut RenderStats::default(),
             )
         };
-        let photons_without = || {
-            media_free::photon_pass(
-                &world,
-                &NoObserver,
-                &NoProgress,
-                &mut RenderStats::default(),
-            )
-        };
+        let photons_without = || media_free::photon_pass(&world);
         let eye_with = || {
             eye_pass(
                 &world,
@@ -71,10 +64,7 @@ fn bench(c: &mut Criterion) {
                 &mut RenderStats::default(),
             )
         };
-        let eye_without = || {
-            let st = &mut RenderStats::default();
-            media_free::eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, st)
-        };
+        let eye_without = || media_free::eye_pass(&world, &maps, &opts);
         interleaved(
             &format!("media/{scene}/photon_pass"),
             "with-media-code / media-compiled-out",

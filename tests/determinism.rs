@@ -164,9 +164,9 @@ fn without_media_the_media_code_changes_nothing() {
     };
     let st = &mut RenderStats::default();
     let maps = photon_pass(&world, &NoObserver, &NoProgress, st);
-    let free = media_free::photon_pass(&world, &NoObserver, &NoProgress, st);
+    let free = media_free::photon_pass(&world);
     let a = eye_pass(&world, &maps, &opts, &NoObserver, &NoProgress, st);
-    let b = media_free::eye_pass(&world, &free, &opts, &NoObserver, &NoProgress, st);
+    let b = media_free::eye_pass(&world, &free, &opts);
     assert!(a.data == b.data, "the media-free build renders differently");
     assert!(a.mean() > 0.0);
 }

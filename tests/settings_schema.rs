@@ -52,18 +52,13 @@ fn edges(kind: Kind) -> (Vec<String>, Vec<String>) {
             }
             (ok, bad)
         }
-        Kind::Float {
-            min,
-            min_open,
-            max,
-            max_open,
-        } => {
-            // Inside: the ends a control offers; outside: just past each end (the end itself
-            // where it is excluded).
+        Kind::Float { min, max, .. } => {
+            // Inside: the ends a control offers; outside: just past each end, or the end itself
+            // where it is excluded (the control's end then lies inside it).
             let (lo, hi) = kind.closed_range().unwrap();
             let step = (max - min) * 1e-3;
-            let below = if min_open { min } else { min - step };
-            let above = if max_open { max } else { max + step };
+            let below = if lo > min { min } else { min - step };
+            let above = if hi < max { max } else { max + step };
             (
                 vec![lo.to_string(), hi.to_string()],
                 vec![below.to_string(), above.to_string()],

@@ -20,17 +20,15 @@ impl SettingFlags {
     }
 }
 
-/// The help line of a setting's flag: its doc line, unit and range.
-fn help(s: &Setting) -> String {
+/// The help line of a setting's flag: its doc line, what it allows, its unit and `default`
+/// (also the sweep axes' help, with their own defaults).
+pub(crate) fn help(s: &Setting, default: &str) -> String {
     let unit = if s.unit.is_empty() {
         String::new()
     } else {
         format!(", {}", s.unit)
     };
-    format!("{} [{}{unit}; default {}]", s.doc, s.allowed(), {
-        let d = PhotonSettings::default();
-        schema::flag_text(&d, s)
-    })
+    format!("{} [{}{unit}; default {default}]", s.doc, s.flag_allowed())
 }
 
 impl Args for SettingFlags {
@@ -42,7 +40,7 @@ impl Args for SettingFlags {
                     .long(flag)
                     // clap keeps names as `&'static str`; a few bytes per flag, once.
                     .value_name(&*Box::leak(s.value_name().into_boxed_str()))
-                    .help(help(s))
+                    .help(help(s, &schema::flag_text(&PhotonSettings::default(), s)))
                     // `--max-depth -1` and the like are values, not flags.
                     .allow_negative_numbers(true)
                     .help_heading("Photon settings"),

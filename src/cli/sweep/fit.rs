@@ -78,46 +78,14 @@ pub(super) fn photon_convergence(runs: &[Run]) -> Option<(f64, u32, usize)> {
     loglog_slope(&pts).map(|s| (s, spp, pts.len()))
 }
 
-/// Reads (total_s, rel_mse) pairs from a CSV with those columns.
+/// Reads (seconds, relMSE) pairs from a sweep CSV, as the app's charts window reads it: one
+/// reader, so a file the one accepts the other does too, with the same `file:line:col` errors.
 pub(super) fn read_curve(path: &Path) -> Result<Vec<(f64, f64)>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines
-        .next()
-        .with_context(|| format!("{}:1:1: empty file", path.display()))?;
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    let find = |name: &str| {
-        cols.iter().position(|c| *c == name).with_context(|| {
-            format!(
-                "{}:1:1: no '{name}' column (the header needs total_s and rel_mse)",
-                path.display()
-            )
-        })
-    };
-    let (ti, ei) = (find("total_s")?, find("rel_mse")?);
-    let mut out = Vec::new();
-    for (i, line) in lines {
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        let get = |c: usize| -> Result<f64> {
-            cells
-                .get(c)
-                .and_then(|v| v.parse::<f64>().ok())
-                .with_context(|| {
-                    format!(
-                        "{}:{}: column {} is not a number",
-                        path.display(),
-                        i + 1,
-                        cols[c]
-                    )
-                })
-        };
-        out.push((get(ti)?, get(ei)?));
-    }
-    Ok(out)
+    let sweep = photon_app::charts::parse_sweep(&text, &path.display().to_string())
+        .map_err(anyhow::Error::msg)?;
+    Ok(sweep.seconds.into_iter().zip(sweep.error).collect())
 }
 
 #[cfg(test)]

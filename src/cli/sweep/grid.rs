@@ -3,9 +3,8 @@
 //! CSV's rows. Each value is read with the settings schema's checks.
 
 use super::SweepArgs;
-use crate::cli::{parse_filter, parse_gather, parse_normal_exclusion, parse_on_off, parse_radius};
 use anyhow::Result;
-use photon_core::scene::{FilterKind, GatherShape, Scene};
+use photon_core::scene::{FilterKind, GatherShape, PhotonSettings, Scene};
 
 /// A gather-radius choice of the sweep.
 #[derive(Clone, Copy, Debug)]
@@ -77,14 +76,6 @@ impl RunSpec {
     }
 }
 
-/// One axis: the scene's own `default` when the flag was not given, else every value parsed.
-fn axis<T>(values: &[String], default: T, parse: impl Fn(&str) -> Result<T>) -> Result<Vec<T>> {
-    if values.is_empty() {
-        return Ok(vec![default]);
-    }
-    values.iter().map(|v| parse(v)).collect()
-}
-
 /// Every axis of a sweep.
 pub(super) struct Grid {
     photons: Vec<usize>,
@@ -102,15 +93,10 @@ pub(super) struct Grid {
 impl Grid {
     /// The axes `a` asks for over scene `base`.
     pub fn new(a: &SweepArgs, base: &Scene) -> Result<Self> {
-        let s = &base.settings;
-        let aims = axis(&a.aim_caustics, s.aim_caustics, |v| {
-            parse_on_off("--aim-caustics", v)
-        })?;
-        let counts: Vec<Option<usize>> = if a.caustic_photons.is_empty() {
-            vec![None]
-        } else {
-            a.caustic_photons.iter().map(|c| Some(*c)).collect()
-        };
+        let (s, axes) = (&base.settings, &a.axes);
+        let aims = axes.axis("aim-caustics", s, s.aim_caustics, |v| v.aim_caustics)?;
+        let counts = axes.axis("caustic-photons", s, None, |v| Some(v.caustic_photons))?;
+        let aims_vary = !axes.values("aim-caustics").is_empty();
         let mut caustics = Vec::new();
         for c in &counts {
             for &aim in &aims {
@@ -118,7 +104,7 @@ impl Grid {
                 if let Some(c) = c {
                     label += &format!("caustic {c}, ");
                 }
-                if !a.aim_caustics.is_empty() {
+                if aims_vary {
                     label += if aim { "aimed, " } else { "not aimed, " };
                 }
                 caustics.push(Caustic {
@@ -128,29 +114,29 @@ impl Grid {
                 });
             }
         }
+        let radius = |v: &PhotonSettings| match v.auto_radius {
+            true => RadiusChoice::Auto,
+            false => RadiusChoice::Fixed(v.global_lookup_radius),
+        };
         Ok(Self {
-            photons: a.photons.clone(),
+            photons: axes.axis("photons", s, s.global_photons, |v| v.global_photons)?,
             caustics,
-            k: a.k.clone(),
-            filters: axis(&a.filter, s.filter, parse_filter)?,
-            fixes: axis(&a.normal_exclusion, s.normal_cos(), parse_normal_exclusion)?,
-            gathers: axis(&a.gather, s.gather, parse_gather)?,
-            boundaries: axis(&a.boundary_correction, s.boundary_correction, |v| {
-                parse_on_off("--boundary-correction", v)
+            k: axes.axis("k", s, s.lookup_size, |v| v.lookup_size)?,
+            filters: axes.axis("filter", s, s.filter, |v| v.filter)?,
+            fixes: axes.axis("normal-exclusion", s, s.normal_cos(), |v| v.normal_cos())?,
+            gathers: axes.axis("gather", s, s.gather, |v| v.gather)?,
+            boundaries: axes.axis("boundary-correction", s, s.boundary_correction, |v| {
+                v.boundary_correction
             })?,
-            final_gathers: if a.final_gather.is_empty() {
-                vec![s.final_gather]
-            } else {
-                a.final_gather.clone()
-            },
-            radii: axis(&a.radius, RadiusChoice::Scene, |v| {
-                Ok(match parse_radius(v)? {
-                    None => RadiusChoice::Auto,
-                    Some(r) => RadiusChoice::Fixed(r),
-                })
-            })?,
+            final_gathers: axes.axis("final-gather", s, s.final_gather, |v| v.final_gather)?,
+            radii: axes.axis("radius", s, RadiusChoice::Scene, radius)?,
             spp: a.spp.clone(),
         })
+    }
+
+    /// The first photon count of the series (the one SPPM traces per pass).
+    pub fn first_photons(&self) -> usize {
+        self.photons[0]
     }
 
     /// How many runs the grid holds.

@@ -4,12 +4,14 @@
 //!
 //! | step | file |
 //! |---|---|
+//! | the swept settings' flags, made from the settings schema | `axes.rs` |
 //! | the grid of settings, one run spec per combination | `grid.rs` |
 //! | rendering and measuring each run (photon mapper, SPPM, path tracer), the masks | `runs.rs` |
 //! | the CSV, the table and the summary | `report.rs` |
 //! | the log-log plot | `plot.rs` |
 //! | time to a target error, convergence slopes | `fit.rs` |
 
+mod axes;
 mod fit;
 mod grid;
 mod plot;
@@ -43,38 +45,10 @@ pub struct SweepArgs {
     /// The results as a Markdown table too (for the book).
     #[arg(long, value_name = "TABLE.md")]
     pub table: Option<PathBuf>,
-    /// Global photon counts (the caustic map gets a quarter as many).
-    #[arg(long, value_delimiter = ',', default_values_t = vec![25_000, 50_000, 100_000, 200_000, 400_000])]
-    pub photons: Vec<usize>,
-    /// k values.
-    #[arg(long, value_delimiter = ',', default_values_t = vec![120])]
-    pub k: Vec<usize>,
-    /// Filters (none, cone, gaussian); default the scene's.
-    #[arg(long, value_delimiter = ',')]
-    pub filter: Vec<String>,
-    /// Corner fix settings (on, off, or a cosine threshold); default the scene's.
-    #[arg(long, value_delimiter = ',')]
-    pub normal_exclusion: Vec<String>,
-    /// Caustic photon counts (0: no caustic map, the global map's caustic photons are used);
-    /// default a quarter of each global count.
-    #[arg(long, value_delimiter = ',')]
-    pub caustic_photons: Vec<usize>,
-    /// Caustic photons aimed at the mirrors and glass (on) or emitted everywhere (off);
-    /// default the scene's.
-    #[arg(long, value_delimiter = ',')]
-    pub aim_caustics: Vec<String>,
-    /// Gather shapes (sphere, disc); default the scene's.
-    #[arg(long, value_delimiter = ',')]
-    pub gather: Vec<String>,
-    /// Boundary correction settings (on, off); default the scene's.
-    #[arg(long, value_delimiter = ',')]
-    pub boundary_correction: Vec<String>,
-    /// Final-gather ray counts (0 = off); default the scene's.
-    #[arg(long, value_delimiter = ',')]
-    pub final_gather: Vec<u32>,
-    /// Global gather radii (auto or a number); default the scene's.
-    #[arg(long, value_delimiter = ',')]
-    pub radius: Vec<String>,
+    /// The settings swept, every combination of their values (the scene's own value where a
+    /// flag is not given).
+    #[command(flatten)]
+    pub axes: axes::Axes,
     /// Also measure every run's error only on the pixels within DIST of a concave edge (the
     /// corner problem's pixels); the mask is written beside the CSV as NAME.corners.png.
     #[arg(long, value_name = "DIST")]
@@ -115,31 +89,7 @@ pub struct SweepArgs {
 /// Refuses any axis value the settings schema does not allow (with the range), before any work.
 fn check_axes(a: &SweepArgs) -> Result<()> {
     use photon_core::scene::schema::{Value, setting};
-    let ints: [(&str, &str, Vec<i64>); 4] = [
-        (
-            "photons",
-            "global_photons",
-            a.photons.iter().map(|&v| v as i64).collect(),
-        ),
-        (
-            "caustic-photons",
-            "caustic_photons",
-            a.caustic_photons.iter().map(|&v| v as i64).collect(),
-        ),
-        ("k", "lookup_size", a.k.iter().map(|&v| v as i64).collect()),
-        (
-            "final-gather",
-            "final_gather",
-            a.final_gather.iter().map(|&v| v as i64).collect(),
-        ),
-    ];
-    for (flag, name, values) in ints {
-        let s = setting(name).with_context(|| format!("no setting {name}"))?;
-        for v in values {
-            s.check(Value::Int(v))
-                .map_err(|e| anyhow::anyhow!("--{flag} {e}"))?;
-        }
-    }
+    a.axes.check()?;
     let (lo, hi) = photon_core::scene::schema::SPP;
     for &spp in a.spp.iter().chain(&a.path_tracer_spp) {
         if !(lo..=hi).contains(&spp) {
@@ -213,7 +163,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         runs.push(r);
     }
     if let Some(passes) = a.sppm {
-        runs.extend(sweep.sppm(a.photons[0], passes, a.alpha, a.json)?);
+        runs.extend(sweep.sppm(grid.first_photons(), passes, a.alpha, a.json)?);
     }
     for &spp in &a.path_tracer_spp {
         let r = sweep.path(spp)?;

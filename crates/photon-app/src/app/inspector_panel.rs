@@ -124,22 +124,15 @@ fn medium_breakdown(
         c(seg.transmittance),
         c(seg.eye_transmittance)
     ));
-    ui.label(format!(
-        "  single scattering (shadow rays)  {}",
-        c(seg.single())
-    ));
-    ui.label(format!(
-        "  multiple scattering (volume map) {}",
-        c(seg.multiple())
-    ));
-    ui.label(format!(
-        "  volume caustics (beam estimate)  {}",
-        c(seg.caustic())
-    ));
-    ui.label(format!(
-        "  reaching the camera              {}",
-        c(seg.at_camera())
-    ));
+    let parts = [
+        ("single scattering (shadow rays) ", seg.single()),
+        ("multiple scattering (volume map)", seg.multiple()),
+        ("volume caustics (beam estimate) ", seg.caustic()),
+        ("reaching the camera             ", seg.at_camera()),
+    ];
+    for (name, value) in parts {
+        ui.label(format!("  {name} {}", c(value)));
+    }
     // Per unit length, so the curves do not depend on the step length.
     let curve = |f: fn(&photon_core::render::inspect::MarchStep) -> glam::Vec3| {
         PlotPoints::from(

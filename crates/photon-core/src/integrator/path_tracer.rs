@@ -16,7 +16,7 @@ use crate::math::{Frame, Rgb, Rng};
 use crate::medium::{FreeFlight, Medium};
 use crate::observe::Observer;
 use crate::render::{PixelSamples, Progress, RenderOptions, RenderStats, render_image};
-use crate::sampler::SamplerKind;
+use crate::sampler::{Sampler, SamplerKind};
 use crate::scene::Component;
 use crate::scene::PhotonSettings;
 use crate::world::World;
@@ -277,13 +277,8 @@ pub fn path_trace(
         kind: SamplerKind::Independent,
         first: 0,
     };
-    render_image(
-        world,
-        opts,
-        &pixels,
-        progress,
-        stats,
-        || (),
-        |ray, sampler, _| path_radiance(world, ray, sampler.rng()),
-    )
+    // No scratch: a path carries its state on the stack.
+    let radiance =
+        |ray: &Ray, sampler: &mut Sampler, _: &mut ()| path_radiance(world, ray, sampler.rng());
+    render_image(world, opts, &pixels, progress, stats, || (), radiance)
 }

@@ -133,7 +133,7 @@ pub fn eye_pass<O: Observer>(
     stats: &mut RenderStats,
 ) -> Image {
     let seed = world.scene.settings.seed;
-    eye_pass_with::<O, true>(world, maps, opts, seed, 0, obs, progress, stats)
+    eye_pass_with::<O, true>(world, maps, opts, (seed, 0), obs, progress, stats)
 }
 
 /// [`eye_pass`] with the eye rays' seed given apart from the scene's, rendering samples
@@ -153,7 +153,8 @@ pub fn eye_pass_samples<O: Observer>(
     progress: &dyn Progress,
     stats: &mut RenderStats,
 ) -> Image {
-    eye_pass_with::<O, true>(world, maps, opts, seed, first_sample, obs, progress, stats)
+    let samples = (seed, first_sample);
+    eye_pass_with::<O, true>(world, maps, opts, samples, obs, progress, stats)
 }
 
 /// Final gathering's precomputed irradiance, when the settings ask for final gathering. Building
@@ -169,14 +170,13 @@ pub(crate) fn irradiance_cache(world: &World, maps: &PhotonMaps) -> Option<Irrad
     }
 }
 
-/// [`eye_pass_samples`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]).
-#[allow(clippy::too_many_arguments)]
+/// [`eye_pass_samples`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]);
+/// `samples` is the eye rays' seed and the first sample to render.
 fn eye_pass_with<O: Observer, const MEDIA: bool>(
     world: &World,
     maps: &PhotonMaps,
     opts: &RenderOptions,
-    seed: u64,
-    first_sample: u32,
+    (seed, first_sample): (u64, u32),
     obs: &O,
     progress: &dyn Progress,
     stats: &mut RenderStats,
@@ -230,27 +230,27 @@ pub fn render<O: Observer>(
 /// those scenes nothing.
 pub mod media_free {
     use super::*;
+    use crate::observe::NoObserver;
+    use crate::render::NoProgress;
 
-    /// [`super::photon_pass`] without the media code.
-    pub fn photon_pass<O: Observer>(
-        world: &World,
-        obs: &O,
-        progress: &dyn Progress,
-        stats: &mut RenderStats,
-    ) -> PhotonMaps {
-        photon_pass_with::<O, false>(world, obs, progress, stats)
+    /// [`super::photon_pass`] without the media code, unobserved (all a benchmark needs).
+    pub fn photon_pass(world: &World) -> PhotonMaps {
+        let stats = &mut RenderStats::default();
+        photon_pass_with::<NoObserver, false>(world, &NoObserver, &NoProgress, stats)
     }
 
-    /// [`super::eye_pass`] without the media code.
-    pub fn eye_pass<O: Observer>(
-        world: &World,
-        maps: &PhotonMaps,
-        opts: &RenderOptions,
-        obs: &O,
-        progress: &dyn Progress,
-        stats: &mut RenderStats,
-    ) -> Image {
+    /// [`super::eye_pass`] without the media code, unobserved, with the scene's seed.
+    pub fn eye_pass(world: &World, maps: &PhotonMaps, opts: &RenderOptions) -> Image {
+        let stats = &mut RenderStats::default();
         let seed = world.scene.settings.seed;
-        eye_pass_with::<O, false>(world, maps, opts, seed, 0, obs, progress, stats)
+        eye_pass_with::<NoObserver, false>(
+            world,
+            maps,
+            opts,
+            (seed, 0),
+            &NoObserver,
+            &NoProgress,
+            stats,
+        )
     }
 }

@@ -115,34 +115,67 @@ pub(super) fn blit_pipeline(
         bind_group_layouts: &[Some(&blit_layout)],
         immediate_size: 0,
     });
-    let blit = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("photon 3d blit"),
-        layout: Some(&blit_pipeline_layout),
-        vertex: wgpu::VertexState {
-            module,
-            entry_point: Some("vs_blit"),
-            buffers: &[],
-            compilation_options: Default::default(),
-        },
-        primitive: Default::default(),
-        depth_stencil: None,
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some(if output_format.is_srgb() {
-                "fs_blit_linear"
-            } else {
-                "fs_blit_gamma"
-            }),
-            targets: &[Some(wgpu::ColorTargetState {
-                format: output_format,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-            compilation_options: Default::default(),
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
+    let fs = if output_format.is_srgb() {
+        "fs_blit_linear"
+    } else {
+        "fs_blit_gamma"
+    };
+    let blit = FullScreen {
+        label: "photon 3d blit",
+        fragment: fs,
+        format: output_format,
+        depth: None,
+    }
+    .pipeline(device, &blit_pipeline_layout, module);
     (blit, blit_layout)
+}
+
+/// A pipeline that draws one full-screen triangle (`vs_blit`) with the fragment shader
+/// `fragment` into a target of `format`: the blit into egui's framebuffer and the photon
+/// splat's composite differ only in these fields.
+pub(super) struct FullScreen {
+    /// The pipeline's debug label.
+    pub(super) label: &'static str,
+    /// The fragment shader's entry point.
+    pub(super) fragment: &'static str,
+    /// The colour target's format.
+    pub(super) format: wgpu::TextureFormat,
+    /// The depth attachment's state, if the pass has one.
+    pub(super) depth: Option<wgpu::DepthStencilState>,
+}
+
+impl FullScreen {
+    /// The pipeline, with `layout`'s bindings and the shaders of `module`.
+    pub(super) fn pipeline(
+        self,
+        device: &wgpu::Device,
+        layout: &wgpu::PipelineLayout,
+        module: &wgpu::ShaderModule,
+    ) -> wgpu::RenderPipeline {
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(self.label),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module,
+                entry_point: Some("vs_blit"),
+                buffers: &[],
+                compilation_options: Default::default(),
+            },
+            primitive: Default::default(),
+            depth_stencil: self.depth,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module,
+                entry_point: Some(self.fragment),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: self.format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+                compilation_options: Default::default(),
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
 }

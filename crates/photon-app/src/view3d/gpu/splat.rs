@@ -1,6 +1,7 @@
 //! The photon splat: compute passes that keep, per pixel, the nearest photon in front of the
 //! surfaces and then its colour, and the composite that draws the result.
 
+use super::pipelines::FullScreen;
 use super::{COLOR_FORMAT, DEPTH_FORMAT, Target};
 use bytemuck::{Pod, Zeroable};
 use eframe::wgpu;
@@ -105,37 +106,19 @@ impl Splat {
             bind_group_layouts: &[Some(uniform_layout), Some(&read_layout)],
             immediate_size: 0,
         });
-        let composite = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("photon splat composite"),
-            layout: Some(&composite_layout),
-            vertex: wgpu::VertexState {
-                module,
-                entry_point: Some("vs_blit"),
-                buffers: &[],
-                compilation_options: Default::default(),
-            },
-            primitive: Default::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
+        let composite = FullScreen {
+            label: "photon splat composite",
+            fragment: "fs_splat",
+            format: COLOR_FORMAT,
+            depth: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 depth_write_enabled: Some(false),
                 depth_compare: Some(wgpu::CompareFunction::Always),
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module,
-                entry_point: Some("fs_splat"),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-                compilation_options: Default::default(),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        }
+        .pipeline(device, &composite_layout, module);
         Self {
             params: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("photon splat params"),

@@ -169,6 +169,67 @@ fn bound(x: f64) -> String {
 }
 
 impl Setting {
+    /// A setting of the integrator's with no flag, no unit and no `auto`, reading and writing
+    /// `s` through `get` and `put`; the builders below add the rest, so each entry of
+    /// [`SETTINGS`] states only what sets it apart.
+    pub(super) const fn new(
+        name: &'static str,
+        kind: Kind,
+        pass: Pass,
+        get: fn(&PhotonSettings) -> Value,
+        put: fn(&mut PhotonSettings, Value),
+    ) -> Setting {
+        Setting {
+            name,
+            flag: None,
+            kind,
+            auto: Auto::No,
+            number_sets: None,
+            unit: "",
+            doc: "",
+            pass,
+            source: Source::Integrator,
+            get,
+            put,
+        }
+    }
+
+    /// With the command-line flag `flag`.
+    pub(super) const fn flag(self, flag: &'static str) -> Setting {
+        Setting {
+            flag: Some(flag),
+            ..self
+        }
+    }
+
+    /// With `auto` allowed as `auto` says.
+    pub(super) const fn auto(self, auto: Auto) -> Setting {
+        Setting { auto, ..self }
+    }
+
+    /// With its flag's number setting `other` (see [`Setting::number_sets`]).
+    pub(super) const fn number_sets(self, other: &'static str) -> Setting {
+        Setting {
+            number_sets: Some(other),
+            ..self
+        }
+    }
+
+    /// With the unit `unit`.
+    pub(super) const fn unit(self, unit: &'static str) -> Setting {
+        Setting { unit, ..self }
+    }
+
+    /// Set in a scene file where `source` says.
+    pub(super) const fn source(self, source: Source) -> Setting {
+        Setting { source, ..self }
+    }
+
+    /// With its one line of documentation.
+    pub(super) const fn doc(self, doc: &'static str) -> Setting {
+        Setting { doc, ..self }
+    }
+
     /// The setting's value in `s`.
     pub fn get(&self, s: &PhotonSettings) -> Value {
         (self.get)(s)
