@@ -151,14 +151,8 @@ fn check_renders_a_scene_with_the_integrator_it_asks_for() {
         "--spp",
         "4",
     ]);
-    let v = photon_json(&[
-        "check",
-        s(&d.join("box.xml")),
-        "--references",
-        s(&d),
-        "--out",
-        s(&d.join("out")),
-    ]);
+    let (scene, out) = (d.join("box.xml"), d.join("out"));
+    let v = photon_json(&["check", s(&scene), "--references", s(&d), "--out", s(&out)]);
     let sc = &v["scenes"][0];
     assert_eq!(sc["integrator"], "sppm", "{sc}");
     assert_eq!(sc["pass"], true, "{sc}");

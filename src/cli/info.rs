@@ -374,22 +374,14 @@ impl<'a> Facts<'a> {
                 "no"
             }
         );
-        println!(
-            "global map   {}",
-            if global {
-                format!("built, {} photons", s.global_photons)
-            } else {
-                "not built (nothing diffuse is lit)".into()
-            }
-        );
-        println!(
-            "caustic map  {} ({caustic_why})",
-            if caustic {
-                format!("built, {} photons", s.caustic_photons)
-            } else {
-                "not built".into()
-            }
-        );
+        let built = |yes: bool, photons: usize, no: &str| match yes {
+            true => format!("built, {photons} photons"),
+            false => format!("not built{no}"),
+        };
+        let global_map = built(global, s.global_photons, " (nothing diffuse is lit)");
+        println!("global map   {global_map}");
+        let caustic_map = built(caustic, s.caustic_photons, "");
+        println!("caustic map  {caustic_map} ({caustic_why})");
         self.print_rendering(world);
     }
 

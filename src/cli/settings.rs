@@ -2,7 +2,7 @@
 //! ([`photon_core::scene::schema`]): one `--flag VALUE` per setting that has a flag, its help the
 //! schema's doc line, its values checked by the schema (the range in the error, never clamped).
 
-use clap::{Arg, ArgMatches, Args, Command, FromArgMatches};
+use clap::{Arg, ArgMatches, Command};
 use photon_core::scene::PhotonSettings;
 use photon_core::scene::schema::{self, Setting};
 
@@ -31,60 +31,95 @@ pub(crate) fn help(s: &Setting, default: &str) -> String {
     format!("{} [{}{unit}; default {default}]", s.doc, s.flag_allowed())
 }
 
-impl Args for SettingFlags {
-    fn augment_args(cmd: Command) -> Command {
+/// A setting's flag as a command-line argument under `heading`, its value name from the
+/// schema and its help `help`.
+pub(crate) fn setting_arg(
+    s: &Setting,
+    flag: &'static str,
+    help: String,
+    heading: &'static str,
+) -> Arg {
+    Arg::new(flag)
+        .long(flag)
+        // clap keeps names as `&'static str`; a few bytes per flag, once.
+        .value_name(&*Box::leak(s.value_name().into_boxed_str()))
+        .help(help)
+        // `--max-depth -1` and the like are values, not flags.
+        .allow_negative_numbers(true)
+        .help_heading(heading)
+}
+
+/// Implements clap's [`Args`] and [`FromArgMatches`] for a group of flags made at run time
+/// from the schema, through the type's own `augment(Command) -> Command` and
+/// `read(&ArgMatches) -> Self`.
+macro_rules! schema_flags {
+    ($t:ty) => {
+        impl clap::Args for $t {
+            fn augment_args(cmd: clap::Command) -> clap::Command {
+                <$t>::augment(cmd)
+            }
+            fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+                <$t>::augment(cmd)
+            }
+        }
+
+        impl clap::FromArgMatches for $t {
+            fn from_arg_matches(m: &clap::ArgMatches) -> Result<Self, clap::Error> {
+                Ok(<$t>::read(m))
+            }
+            fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+                *self = <$t>::read(m);
+                Ok(())
+            }
+        }
+    };
+}
+pub(crate) use schema_flags;
+
+impl SettingFlags {
+    /// Adds one flag per flagged setting to `cmd`.
+    fn augment(cmd: Command) -> Command {
         schema::flagged().fold(cmd, |cmd, s| {
             let flag = s.flag.unwrap_or_default();
-            cmd.arg(
-                Arg::new(flag)
-                    .long(flag)
-                    // clap keeps names as `&'static str`; a few bytes per flag, once.
-                    .value_name(&*Box::leak(s.value_name().into_boxed_str()))
-                    .help(help(s, &schema::flag_text(&PhotonSettings::default(), s)))
-                    // `--max-depth -1` and the like are values, not flags.
-                    .allow_negative_numbers(true)
-                    .help_heading("Photon settings"),
-            )
+            let help = help(s, &schema::flag_text(&PhotonSettings::default(), s));
+            cmd.arg(setting_arg(s, flag, help, "Photon settings"))
         })
     }
 
-    fn augment_args_for_update(cmd: Command) -> Command {
-        Self::augment_args(cmd)
-    }
-}
-
-impl FromArgMatches for SettingFlags {
-    fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
-        Ok(Self(
+    /// The flags given in `m`.
+    fn read(m: &ArgMatches) -> Self {
+        Self(
             schema::flagged()
                 .filter_map(|s| {
                     let flag = s.flag?;
                     m.get_one::<String>(flag).map(|v| (flag, v.clone()))
                 })
                 .collect(),
-        ))
+        )
     }
+}
 
-    fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
-        *self = Self::from_arg_matches(m)?;
-        Ok(())
-    }
+schema_flags!(SettingFlags);
+
+/// The long flags of subcommand `sub` listed under `heading` in its help (for tests).
+#[cfg(test)]
+pub(crate) fn flags_under(sub: &str, heading: &str) -> Vec<String> {
+    use clap::CommandFactory;
+    let cmd = crate::cli::Cli::command();
+    let sub = cmd.find_subcommand(sub).unwrap();
+    sub.get_arguments()
+        .filter(|a| a.get_help_heading() == Some(heading))
+        .filter_map(|a| a.get_long().map(str::to_string))
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
 
     #[test]
     fn render_takes_exactly_the_schemas_flags() {
-        let cmd = crate::cli::Cli::command();
-        let render = cmd.find_subcommand("render").unwrap();
-        let flags: Vec<&str> = render
-            .get_arguments()
-            .filter(|a| a.get_help_heading() == Some("Photon settings"))
-            .filter_map(|a| a.get_long())
-            .collect();
+        let flags = flags_under("render", "Photon settings");
         let schema: Vec<&str> = schema::flagged().filter_map(|s| s.flag).collect();
         assert_eq!(flags, schema);
         // The flags the command line had before the schema are all still there.
@@ -103,7 +138,7 @@ mod tests {
             "seed",
             "sampler",
         ] {
-            assert!(flags.contains(&f), "--{f} is missing");
+            assert!(flags.iter().any(|g| g == f), "--{f} is missing");
         }
     }
 

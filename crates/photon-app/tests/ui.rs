@@ -15,8 +15,7 @@ use photon_core::observe::NoObserver;
 use photon_core::photon::{MapKind, PathKind};
 
 mod common;
-use common::{click_at, wait};
-use std::time::{Duration, Instant};
+use common::{click_at, step_until, wait};
 
 const SIZE: [f32; 2] = [1280.0, 800.0];
 
@@ -202,16 +201,9 @@ fn the_inspector_breaks_down_the_light_a_medium_scatters() {
 
 /// Waits until the app's render threads have all ended (cancelled ones at their next pass).
 fn wait_for_threads(h: &mut Harness<'_, PhotonApp>) {
-    let t0 = Instant::now();
-    while h.state().render_threads_alive() > 0 {
-        assert!(
-            t0.elapsed() < Duration::from_secs(60),
-            "{} render threads still running",
-            h.state().render_threads_alive()
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        h.step();
-    }
+    step_until(h, 60, "render threads still running", |app| {
+        app.render_threads_alive() == 0
+    });
 }
 
 #[test]
@@ -636,15 +628,9 @@ fn the_charts_count_the_maps_and_every_estimate() {
     wait(&mut h);
     h.get_by_label("Charts…").click();
     h.run();
-    let t0 = Instant::now();
-    while h.state().charts().radius().is_none() {
-        assert!(
-            t0.elapsed() < Duration::from_secs(120),
-            "no radius histogram"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        h.step();
-    }
+    step_until(&mut h, 120, "no radius histogram", |app| {
+        app.charts().radius().is_some()
+    });
     h.run();
     // Every pixel's global estimate at its first diffuse hit is one count; glass and mirror
     // paths add more, pixels that see no surface none.

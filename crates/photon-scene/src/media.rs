@@ -19,39 +19,22 @@ const MAX_SIGMA_T: f32 = 1e6;
 /// `sigma_a` and `sigma_s` (Mitsuba 0.6's; Mitsuba 3 rejects them), times `scale`, with an
 /// optional `<phase>` (isotropic by default).
 pub fn build_medium(ctx: &Ctx, n: &Node, name: String) -> Result<Medium, LoadError> {
-    ctx.check_attrs(n, &["type", "id", "name"])?;
-    let ty = ctx.type_of(n, MEDIUM_TYPES)?;
-    if ty != "homogeneous" {
-        return Err(ctx.err(
-            n.attr("type").map_or(n.pos, |a| a.pos),
-            ErrorKind::UnknownPlugin,
-            format!("unknown medium type '{ty}'; accepted: {MEDIUM_TYPES}"),
-        ));
-    }
+    ctx.only_type(n, "medium", MEDIUM_TYPES)?;
     let what = "<medium type=\"homogeneous\">".to_string();
     let mut phase = Phase::Isotropic;
     let mut seen_phase = false;
     for c in &n.children {
         match c.tag.as_str() {
             "phase" => {
-                if seen_phase {
-                    return Err(ctx.err(
-                        c.pos,
-                        ErrorKind::Duplicate,
-                        format!("{what} has more than one <phase>"),
-                    ));
-                }
-                seen_phase = true;
+                ctx.once(
+                    &mut seen_phase,
+                    c,
+                    format!("{what} has more than one <phase>"),
+                )?;
                 phase = build_phase(ctx, c)?;
             }
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
-            other => {
-                return Err(ctx.err(
-                    c.pos,
-                    ErrorKind::Structure,
-                    format!("unexpected <{other}> inside {what}; accepted: phase and properties"),
-                ));
-            }
+            _ => return Err(ctx.unexpected(c, &what, "phase and properties")),
         }
     }
     let p = Props::new(

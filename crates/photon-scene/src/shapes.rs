@@ -232,26 +232,16 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
         "rectangle" | "cube" | "disk" => &["to_world", "flip_normals"],
         "sphere" => &["center", "radius", "to_world", "flip_normals"],
         "obj" => &["filename", "to_world", "flip_normals", "face_normals"],
-        other => {
-            return Err(ctx.err(
-                n.attr("type").map_or(n.pos, |a| a.pos),
-                ErrorKind::UnknownPlugin,
-                format!("unknown shape type '{other}'; accepted: {SHAPE_TYPES}"),
-            ));
-        }
+        other => return Err(ctx.unknown_type(n, "shape", other, SHAPE_TYPES)),
     };
     let p = Props::new(ctx.src, n, what.clone(), accepted);
     let geometry = geometry(ctx, n, &p, &ty)?;
     p.finish()?;
-    let bsdf = match bsdf {
-        Some(b) => b,
-        None => ctx.default_bsdf(),
-    };
+    let bsdf = bsdf.unwrap_or_else(|| ctx.default_bsdf());
     if ctx.bsdfs[bsdf].is_null() && emission.is_some() {
-        return Err(ctx.err(
-            n.pos, ErrorKind::Structure,
-            format!("{what} has a null BSDF and an area emitter; a medium boundary cannot emit (give it a diffuse BSDF)"),
-        ));
+        let why = "a medium boundary cannot emit (give it a diffuse BSDF)";
+        let msg = format!("{what} has a null BSDF and an area emitter; {why}");
+        return Err(ctx.err(n.pos, ErrorKind::Structure, msg));
     }
     Ok(Shape {
         name,
@@ -312,13 +302,27 @@ fn nested(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Nested, LoadError> {
         match c.tag.as_str() {
             "bsdf" | "ref" => {
                 if bsdf.is_some() {
-                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, format!("{what} has more than one BSDF")));
+                    return Err(ctx.err(
+                        c.pos,
+                        ErrorKind::Duplicate,
+                        format!("{what} has more than one BSDF"),
+                    ));
                 }
                 bsdf = Some(if c.tag == "ref" {
                     ctx.check_attrs(c, &["id", "name"])?;
-                    let id = c.attr("id").ok_or_else(|| ctx.err(c.pos, ErrorKind::Structure, "<ref> needs an id"))?;
+                    let id = c
+                        .attr("id")
+                        .ok_or_else(|| ctx.err(c.pos, ErrorKind::Structure, "<ref> needs an id"))?;
                     *ctx.bsdf_ids.get(&id.value).ok_or_else(|| {
-                        ctx.err(id.pos, ErrorKind::Unresolved, format!("no BSDF with id '{}'; defined: {}", id.value, crate::build::defined_names(&ctx.bsdf_ids)))
+                        ctx.err(
+                            id.pos,
+                            ErrorKind::Unresolved,
+                            format!(
+                                "no BSDF with id '{}'; defined: {}",
+                                id.value,
+                                crate::build::defined_names(&ctx.bsdf_ids)
+                            ),
+                        )
                     })?
                 } else {
                     let b = build_bsdf(ctx, c)?;
@@ -328,7 +332,11 @@ fn nested(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Nested, LoadError> {
             }
             "emitter" => {
                 if emission.is_some() {
-                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, format!("{what} has more than one emitter")));
+                    return Err(ctx.err(
+                        c.pos,
+                        ErrorKind::Duplicate,
+                        format!("{what} has more than one emitter"),
+                    ));
                 }
                 ctx.check_attrs(c, &["type", "id", "name"])?;
                 let et = ctx.type_of(c, "area")?;
@@ -342,7 +350,11 @@ fn nested(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Nested, LoadError> {
                 emission = Some(r);
             }
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
-            other => return Err(ctx.err(c.pos, ErrorKind::Structure, format!("unexpected <{other}> inside {what}; accepted: bsdf, ref, emitter, medium and properties (BSDF types: {BSDF_TYPES})"))),
+            _ => {
+                let accepted =
+                    format!("bsdf, ref, emitter, medium and properties (BSDF types: {BSDF_TYPES})");
+                return Err(ctx.unexpected(c, what, &accepted));
+            }
         }
     }
     Ok(Nested {

@@ -2,9 +2,9 @@
 //! values those of the settings schema ([`photon_core::scene::schema`]), so a sweep accepts
 //! exactly what `photon render` accepts for the same flag.
 
-use crate::cli::settings::help;
+use crate::cli::settings::{help, schema_flags, setting_arg};
 use anyhow::Result;
-use clap::{Arg, ArgAction, ArgMatches, Args, Command, FromArgMatches};
+use clap::{ArgAction, ArgMatches, Command};
 use photon_core::scene::PhotonSettings;
 use photon_core::scene::schema::{self, by_flag};
 
@@ -79,8 +79,9 @@ impl Axes {
     }
 }
 
-impl Args for Axes {
-    fn augment_args(cmd: Command) -> Command {
+impl Axes {
+    /// Adds one comma-separated flag per axis to `cmd`.
+    fn augment(cmd: Command) -> Command {
         AXES.iter().fold(cmd, |cmd, &flag| {
             let s = by_flag(flag).expect("every sweep axis is a setting of the schema");
             let default = match (flag, default_values(flag)) {
@@ -88,65 +89,33 @@ impl Args for Axes {
                 (_, []) => "the scene's".to_string(),
                 (_, d) => d.join(","),
             };
-            cmd.arg(
-                Arg::new(flag)
-                    .long(flag)
-                    .value_delimiter(',')
-                    .action(ArgAction::Append)
-                    // clap keeps names as `&'static str`; a few bytes per flag, once.
-                    .value_name(&*Box::leak(s.value_name().into_boxed_str()))
-                    .help(format!("comma-separated: {}", help(s, &default)))
-                    .allow_negative_numbers(true)
-                    .help_heading("Sweep axes"),
-            )
+            let help = format!("comma-separated: {}", help(s, &default));
+            let arg = setting_arg(s, flag, help, "Sweep axes");
+            cmd.arg(arg.value_delimiter(',').action(ArgAction::Append))
         })
     }
 
-    fn augment_args_for_update(cmd: Command) -> Command {
-        Self::augment_args(cmd)
+    /// The values given in `m`, or each axis's defaults.
+    fn read(m: &ArgMatches) -> Self {
+        let values = |flag: &'static str| -> Vec<String> {
+            match m.get_many::<String>(flag) {
+                Some(given) => given.cloned().collect(),
+                None => default_values(flag).iter().map(|v| v.to_string()).collect(),
+            }
+        };
+        Self(AXES.iter().map(|&flag| (flag, values(flag))).collect())
     }
 }
 
-impl FromArgMatches for Axes {
-    fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
-        Ok(Self(
-            AXES.iter()
-                .map(|&flag| {
-                    let given: Vec<String> = m
-                        .get_many::<String>(flag)
-                        .map(|v| v.cloned().collect())
-                        .unwrap_or_default();
-                    let values = if given.is_empty() {
-                        default_values(flag).iter().map(|v| v.to_string()).collect()
-                    } else {
-                        given
-                    };
-                    (flag, values)
-                })
-                .collect(),
-        ))
-    }
-
-    fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
-        *self = Self::from_arg_matches(m)?;
-        Ok(())
-    }
-}
+schema_flags!(Axes);
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
 
     #[test]
     fn every_axis_is_a_schema_flag_and_the_sweep_offers_them_all() {
-        let cmd = crate::cli::Cli::command();
-        let sweep = cmd.find_subcommand("sweep").unwrap();
-        let offered: Vec<&str> = sweep
-            .get_arguments()
-            .filter(|a| a.get_help_heading() == Some("Sweep axes"))
-            .filter_map(|a| a.get_long())
-            .collect();
+        let offered = crate::cli::settings::flags_under("sweep", "Sweep axes");
         assert_eq!(offered, AXES);
         for flag in AXES {
             assert!(by_flag(flag).is_some(), "--{flag} is not a setting's flag");

@@ -101,22 +101,23 @@ pub(super) fn plot(
             chart.draw_series(v.into_iter().map(|p| Circle::new(p, 3, color.filled())))?;
             Ok(())
         };
-        if !sppm_pts.is_empty() {
-            curve(
+        let curves = [
+            (
                 sppm_pts,
                 RGBColor(30, 30, 30),
                 "progressive photon mapping (SPPM, by pass)",
-            )?;
-        }
-        if !path_pts.is_empty() {
-            curve(
+            ),
+            (
                 path_pts,
                 RGBColor(220, 120, 30),
                 "path tracing (photon reference)",
-            )?;
-        }
-        if let Some(o) = other {
-            curve(o, RGBColor(200, 40, 60), other_label)?;
+            ),
+            (other.unwrap_or(&[]), RGBColor(200, 40, 60), other_label),
+        ];
+        for (pts, color, name) in curves {
+            if !pts.is_empty() {
+                curve(pts, color, name)?;
+            }
         }
         chart
             .configure_series_labels()

@@ -35,15 +35,12 @@ fn csv(runs: &[Run], mask: &Mask) -> String {
         }
     };
     for r in runs {
+        let times = r.times().map(|t| format!("{t:.4}")).join(",");
+        let masked = opt(r.corner_rel_mse);
         csv += &format!(
-            "{},{:.4},{:.4},{:.4},{:.4},{:.6},{},{:.6},{:.5}\n",
+            "{},{times},{:.6},{masked},{:.6},{:.5}\n",
             settings_cells(r, false).join(","),
-            r.emit_s,
-            r.build_s,
-            r.render_s,
-            r.total_s,
             r.rel_mse,
-            opt(r.corner_rel_mse),
             r.mae,
             r.mean_ratio
         );
@@ -66,15 +63,9 @@ fn table(runs: &[Run], mask: &Mask) -> String {
         md += "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     }
     for r in runs {
-        md += &format!(
-            "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.5} |",
-            settings_cells(r, true).join(" | "),
-            r.emit_s,
-            r.build_s,
-            r.render_s,
-            r.total_s,
-            r.rel_mse
-        );
+        let times = r.times().map(|t| format!("{t:.2}")).join(" | ");
+        let cells = settings_cells(r, true).join(" | ");
+        md += &format!("| {cells} | {times} | {:.5} |", r.rel_mse);
         md += &if corners {
             format!(" {:.5} |\n", r.corner_rel_mse)
         } else {

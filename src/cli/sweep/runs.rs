@@ -72,6 +72,11 @@ impl Run {
         }
     }
 
+    /// Its phases' seconds: photon pass, kd-tree, render, and all together.
+    pub(super) fn times(&self) -> [f64; 4] {
+        [self.emit_s, self.build_s, self.render_s, self.total_s]
+    }
+
     /// The settings other than photons and spp: runs that share it form one curve.
     pub(super) fn series(&self) -> String {
         format!(

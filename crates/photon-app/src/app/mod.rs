@@ -463,24 +463,14 @@ impl PhotonApp {
                     .update(&p.world, &p.maps, (img.width, img.height), &ctx);
             }
             let mut open = true;
-            egui::Window::new("Charts")
-                .open(&mut open)
-                .default_width(420.0)
-                .default_height(600.0)
-                .default_pos([560.0, 40.0])
-                .vscroll(true)
+            tool_window("Charts", &mut open, [420.0, 600.0], [560.0, 40.0])
                 .show(&ctx, |ui| self.charts.ui(ui));
             self.charts.open = open;
         }
         if self.samplers.open {
             let mut open = true;
             let world = self.prepared.as_ref().map(|p| p.world.clone());
-            egui::Window::new("Sampler patterns")
-                .open(&mut open)
-                .default_width(640.0)
-                .default_height(620.0)
-                .default_pos([420.0, 40.0])
-                .vscroll(true)
+            tool_window("Sampler patterns", &mut open, [640.0, 620.0], [420.0, 40.0])
                 .show(&ctx, |ui| self.samplers.ui(ui, world.as_deref()));
             self.samplers.open = open;
         }
@@ -573,4 +563,20 @@ impl eframe::App for PhotonApp {
     fn auto_save_interval(&self) -> std::time::Duration {
         std::time::Duration::from_secs(2)
     }
+}
+
+/// A tool window (charts, sampler patterns) titled `title`, closed through `open`, first
+/// shown `size` points large at `pos`, its contents scrolling.
+fn tool_window<'a>(
+    title: &str,
+    open: &'a mut bool,
+    size: [f32; 2],
+    pos: [f32; 2],
+) -> egui::Window<'a> {
+    egui::Window::new(title)
+        .open(open)
+        .default_width(size[0])
+        .default_height(size[1])
+        .default_pos(pos)
+        .vscroll(true)
 }

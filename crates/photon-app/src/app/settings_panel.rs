@@ -324,13 +324,10 @@ impl PhotonApp {
     /// The reference image: load one, and the render's relMSE against it with its heat map.
     fn reference_section(&mut self, ui: &mut egui::Ui) {
         ui.strong("reference");
-        ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut self.reference_input).desired_width(150.0))
-                .on_hover_text("an EXR reference image (e.g. rendered by Mitsuba 3)");
-            if ui.button("Load").clicked() {
-                self.load_reference();
-            }
-        });
+        let hover = "an EXR reference image (e.g. rendered by Mitsuba 3)";
+        if path_and_button(ui, &mut self.reference_input, 150.0, hover, "Load") {
+            self.load_reference();
+        }
         if let Some(e) = &self.reference_error {
             ui.colored_label(egui::Color32::from_rgb(255, 140, 120), e);
         }
@@ -352,13 +349,10 @@ impl PhotonApp {
     /// Saving the image and screenshots.
     fn save_section(&mut self, ui: &mut egui::Ui) {
         ui.strong("save");
-        ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut self.save_input).desired_width(120.0))
-                .on_hover_text(".png (as shown, exposure applied) or .exr (linear)");
-            if ui.button("Save image").clicked() {
-                self.save_image();
-            }
-        });
+        let hover = ".png (as shown, exposure applied) or .exr (linear)";
+        if path_and_button(ui, &mut self.save_input, 120.0, hover, "Save image") {
+            self.save_image();
+        }
         if ui.button("Screenshot").clicked() {
             let ctx = ui.ctx().clone();
             self.screenshot(&ctx);
@@ -367,4 +361,21 @@ impl PhotonApp {
             ui.label(s);
         }
     }
+}
+
+/// A file-path field `width` points wide with `hover` as its tooltip, and a button `label`
+/// beside it; true when the button is clicked.
+fn path_and_button(
+    ui: &mut egui::Ui,
+    path: &mut String,
+    width: f32,
+    hover: &str,
+    label: &str,
+) -> bool {
+    ui.horizontal(|ui| {
+        ui.add(egui::TextEdit::singleline(path).desired_width(width))
+            .on_hover_text(hover);
+        ui.button(label).clicked()
+    })
+    .inner
 }

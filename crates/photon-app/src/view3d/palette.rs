@@ -22,12 +22,13 @@ pub const STORE: [u8; 4] = [255, 230, 60, 255];
 
 /// A gather-sphere photon's colour.
 pub fn verdict(v: Verdict) -> [u8; 4] {
+    use Verdict::*;
     match v {
-        Verdict::Used => [60, 235, 90, 255],
-        Verdict::WrongSide => [255, 160, 30, 255],
-        Verdict::NormalDisagrees => [255, 40, 40, 255],
-        Verdict::OtherKind => [125, 95, 175, 255],
-        Verdict::OutsideRadius => [150, 150, 150, 255],
+        Used => [60, 235, 90, 255],
+        WrongSide => [255, 160, 30, 255],
+        NormalDisagrees => [255, 40, 40, 255],
+        OtherKind => [125, 95, 175, 255],
+        OutsideRadius => [150, 150, 150, 255],
     }
 }
 
@@ -50,30 +51,23 @@ pub fn volume(map: MapKind) -> [u8; 4] {
     }
 }
 
-/// A photon's colour by bounce count (8 and more share the last).
+/// A photon's colour by bounce count (8 and more share the last): white for direct light,
+/// then yellow through red and violet to blue and cyan.
+#[rustfmt::skip]
 pub fn bounce(b: u32) -> [u8; 4] {
     const P: [[u8; 4]; 8] = [
-        [255, 255, 255, 255],
-        [255, 220, 60, 255],
-        [255, 140, 40, 255],
-        [240, 60, 60, 255],
-        [220, 60, 200, 255],
-        [130, 80, 255, 255],
-        [60, 140, 255, 255],
-        [60, 220, 220, 255],
+        [255, 255, 255, 255], [255, 220, 60, 255], [255, 140, 40, 255], [240, 60, 60, 255],
+        [220, 60, 200, 255], [130, 80, 255, 255], [60, 140, 255, 255], [60, 220, 220, 255],
     ];
     P[(b as usize).min(7)]
 }
 
 /// kd-tree split planes by depth (away from the path colours, so both read at once).
+#[rustfmt::skip]
 pub fn level(d: u32) -> [u8; 4] {
     const P: [[u8; 4]; 6] = [
-        [255, 90, 255, 255],
-        [255, 165, 40, 255],
-        [245, 245, 120, 255],
-        [120, 255, 215, 255],
-        [190, 150, 255, 255],
-        [255, 130, 165, 255],
+        [255, 90, 255, 255], [255, 165, 40, 255], [245, 245, 120, 255],
+        [120, 255, 215, 255], [190, 150, 255, 255], [255, 130, 165, 255],
     ];
     P[d as usize % 6]
 }

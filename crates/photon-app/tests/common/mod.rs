@@ -7,23 +7,31 @@ use std::time::{Duration, Instant};
 
 /// Steps the UI until every render has finished.
 pub fn wait(h: &mut Harness<'_, PhotonApp>) {
-    let t0 = Instant::now();
     h.step();
     // A click's effect (a demo slide, a restart) may only start a render a frame or two
     // later, after the first idle check: run the frames and look again until it stays idle.
     loop {
-        while !h.state().is_idle() {
-            assert!(
-                t0.elapsed() < Duration::from_secs(300),
-                "render did not finish"
-            );
-            std::thread::sleep(Duration::from_millis(20));
-            h.step();
-        }
+        step_until(h, 300, "render did not finish", |app| app.is_idle());
         h.run();
         if h.state().is_idle() {
             break;
         }
+    }
+}
+
+/// Steps the UI every 20 ms until `done` holds for the app, failing with `what` after
+/// `seconds`.
+pub fn step_until(
+    h: &mut Harness<'_, PhotonApp>,
+    seconds: u64,
+    what: &str,
+    done: impl Fn(&PhotonApp) -> bool,
+) {
+    let t0 = Instant::now();
+    while !done(h.state()) {
+        assert!(t0.elapsed() < Duration::from_secs(seconds), "{what}");
+        std::thread::sleep(Duration::from_millis(20));
+        h.step();
     }
 }
 

@@ -123,14 +123,14 @@ struct VisiblePoint {
 pub struct SppmStats {
     /// Passes run.
     pub passes: u32,
+    /// Mean radius over pixels with a visible point after each pass.
+    pub mean_radius: Vec<f32>,
     /// Photon paths emitted over all passes.
     pub photons_emitted: u64,
     /// Bytes of per-pixel state (constant over passes).
     pub pixel_state_bytes: usize,
     /// The largest photon map of a pass, in bytes (one at a time is alive).
     pub max_pass_map_bytes: usize,
-    /// Mean radius over pixels with a visible point after each pass.
-    pub mean_radius: Vec<f32>,
     /// Every pixel's state after the last pass, row by row (what the pixel inspector reads).
     pub pixels: Vec<PixelStats>,
 }

@@ -8,17 +8,8 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
     let what = format!("<bsdf type=\"{ty}\">");
     if ty == "twosided" {
         let inner: Vec<&Node> = n.children.iter().filter(|c| c.tag == "bsdf").collect();
-        for c in &n.children {
-            if c.tag != "bsdf" {
-                return Err(ctx.err(
-                    c.pos,
-                    ErrorKind::Structure,
-                    format!(
-                        "unexpected <{}> in {what}; it wraps exactly one <bsdf>",
-                        c.tag
-                    ),
-                ));
-            }
+        if let Some(c) = n.children.iter().find(|c| c.tag != "bsdf") {
+            return Err(ctx.unexpected(c, &what, "exactly one <bsdf>"));
         }
         let [inner] = inner.as_slice() else {
             return Err(ctx.err(
@@ -48,13 +39,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             &["diffuse_reflectance", "specular_reflectance", "exponent"],
             None,
         ),
-        other => {
-            return Err(ctx.err(
-                n.attr("type").map_or(n.pos, |a| a.pos),
-                ErrorKind::UnknownPlugin,
-                format!("unknown BSDF type '{other}'; accepted: {BSDF_TYPES}"),
-            ));
-        }
+        other => return Err(ctx.unknown_type(n, "BSDF", other, BSDF_TYPES)),
     };
     let _: Option<()> = kind;
     let p = Props::new(ctx.src, n, what.clone(), accepted);

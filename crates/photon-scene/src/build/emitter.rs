@@ -7,19 +7,8 @@ pub(super) fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError>
     let ty = ctx.type_of(n, EMITTER_TYPES)?.to_string();
     let ty = ty.as_str();
     let what = format!("<emitter type=\"{ty}\">");
-    for c in &n.children {
-        if !crate::props::PROPERTY_TAGS.contains(&c.tag.as_str())
-            && !matches!(c.tag.as_str(), "ref" | "medium")
-        {
-            return Err(ctx.err(
-                c.pos, ErrorKind::Structure,
-                format!(
-                    "unexpected <{}> inside {what}; accepted: properties and a medium (ref or nested)",
-                    c.tag
-                ),
-            ));
-        }
-    }
+    let accepted = "properties and a medium (ref or nested)";
+    ctx.only_children(n, &what, &["ref", "medium"], accepted)?;
     let medium = crate::media::endpoint_medium(ctx, n, &what)?;
     match ty {
         "point" => {
@@ -85,10 +74,6 @@ pub(super) fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError>
             ErrorKind::Structure,
             "an area emitter must be placed inside a <shape>",
         )),
-        other => Err(ctx.err(
-            n.attr("type").map_or(n.pos, |a| a.pos),
-            ErrorKind::UnknownPlugin,
-            format!("unknown emitter type '{other}'; accepted: {EMITTER_TYPES}"),
-        )),
+        other => Err(ctx.unknown_type(n, "emitter", other, EMITTER_TYPES)),
     }
 }

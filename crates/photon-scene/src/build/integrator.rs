@@ -48,11 +48,7 @@ pub(super) fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, Lo
             p.finish()?;
             Ok(s)
         }
-        other => Err(ctx.err(
-            n.attr("type").map_or(n.pos, |a| a.pos),
-            ErrorKind::UnknownPlugin,
-            format!("unknown integrator type '{other}'; accepted: photon_mapper, path"),
-        )),
+        other => Err(ctx.unknown_type(n, "integrator", other, "photon_mapper, path")),
     }
 }
 

@@ -80,6 +80,54 @@ impl Ctx<'_> {
         self.src.error(pos, kind, msg)
     }
 
+    /// The error for an object element `n` of an unknown type `ty`: `what` names the kind of
+    /// object (`sensor`, `medium`), `accepted` the types allowed.
+    pub fn unknown_type(&self, n: &Node, what: &str, ty: &str, accepted: &str) -> LoadError {
+        self.err(
+            n.attr("type").map_or(n.pos, |a| a.pos),
+            ErrorKind::UnknownPlugin,
+            format!("unknown {what} type '{ty}'; accepted: {accepted}"),
+        )
+    }
+
+    /// The error for a child element `c` that does not belong inside `inside`; `accepted`
+    /// says what does.
+    pub fn unexpected(&self, c: &Node, inside: &str, accepted: &str) -> LoadError {
+        self.err(
+            c.pos,
+            ErrorKind::Structure,
+            format!(
+                "unexpected <{}> inside {inside}; accepted: {accepted}",
+                c.tag
+            ),
+        )
+    }
+
+    /// The type of the object element `n` (its attributes checked) when it is the one type
+    /// `only` this loader knows for a `what`; else why not.
+    pub fn only_type<'n>(&self, n: &'n Node, what: &str, only: &str) -> Result<&'n str, LoadError> {
+        self.check_attrs(n, &["type", "id", "name"])?;
+        let ty = self.type_of(n, only)?;
+        if ty != only {
+            return Err(self.unknown_type(n, what, ty, only));
+        }
+        Ok(ty)
+    }
+
+    /// Marks the one child `c` allowed of its kind as seen; `duplicate` is the error if one
+    /// was seen before.
+    pub fn once(
+        &self,
+        seen: &mut bool,
+        c: &Node,
+        duplicate: impl Into<String>,
+    ) -> Result<(), LoadError> {
+        if std::mem::replace(seen, true) {
+            return Err(self.err(c.pos, ErrorKind::Duplicate, duplicate));
+        }
+        Ok(())
+    }
+
     /// The `type` attribute of an object element.
     pub fn type_of<'n>(&self, n: &'n Node, allowed: &str) -> Result<&'n str, LoadError> {
         n.attr("type").map(|a| a.value.as_str()).ok_or_else(|| {
@@ -98,19 +146,23 @@ impl Ctx<'_> {
 
     /// Rejects any child element that is not a property (for objects without nested objects).
     pub fn only_properties(&self, n: &Node, what: &str) -> Result<(), LoadError> {
-        for c in &n.children {
-            if !crate::props::PROPERTY_TAGS.contains(&c.tag.as_str()) {
-                return Err(self.err(
-                    c.pos,
-                    ErrorKind::Structure,
-                    format!(
-                        "unexpected <{}> inside {what}; only properties belong here",
-                        c.tag
-                    ),
-                ));
-            }
+        self.only_children(n, what, &[], "properties")
+    }
+
+    /// Rejects any child element that is neither a property nor tagged one of `also`;
+    /// `accepted` says what is allowed, in words.
+    pub fn only_children(
+        &self,
+        n: &Node,
+        what: &str,
+        also: &[&str],
+        accepted: &str,
+    ) -> Result<(), LoadError> {
+        let tag_ok = |t: &str| crate::props::PROPERTY_TAGS.contains(&t) || also.contains(&t);
+        match n.children.iter().find(|c| !tag_ok(&c.tag)) {
+            Some(c) => Err(self.unexpected(c, what, accepted)),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// Builds a nested `<medium>` and returns its index.
@@ -231,6 +283,12 @@ fn check_root(src: &Source, root: &Node) -> Result<(), LoadError> {
 
 /// The `id` of a scene-level object `c` that needs one (`missing` says why), refused if
 /// `taken` already has it.
+/// Why a scene-level `<medium>` needs an id.
+const MEDIUM_NEEDS_ID: &str =
+    "a <medium> at scene level needs an id so shapes, the sensor and emitters can refer to it";
+/// Why a scene-level `<bsdf>` needs an id.
+const BSDF_NEEDS_ID: &str = "a <bsdf> at scene level needs an id so shapes can refer to it";
+
 fn scene_id<V>(
     ctx: &Ctx,
     c: &Node,
@@ -272,29 +330,24 @@ pub fn build_scene(
         shift,
     };
     // Media and BSDFs with ids first, so shapes may refer to ones defined later.
-    for c in root.children.iter().filter(|c| c.tag == "medium") {
-        let id = scene_id(
-            &ctx,
-            c,
-            "a <medium> at scene level needs an id so shapes, the sensor and emitters can refer to it",
-            &ctx.medium_ids,
-        )?;
-        let m = ctx.add_medium(c)?;
-        ctx.medium_ids.insert(id, m);
-    }
-    for c in root.children.iter().filter(|c| c.tag == "bsdf") {
-        let id = scene_id(
-            &ctx,
-            c,
-            "a <bsdf> at scene level needs an id so shapes can refer to it",
-            &ctx.bsdf_ids,
-        )?;
-        let b = build_bsdf(&ctx, c)?;
-        ctx.bsdfs.push(b);
-        ctx.bsdf_ids.insert(id, ctx.bsdfs.len() - 1);
+    for c in &root.children {
+        let (missing, is_medium) = match c.tag.as_str() {
+            "medium" => (MEDIUM_NEEDS_ID, true),
+            "bsdf" => (BSDF_NEEDS_ID, false),
+            _ => continue,
+        };
+        if is_medium {
+            let id = scene_id(&ctx, c, missing, &ctx.medium_ids)?;
+            let m = ctx.add_medium(c)?;
+            ctx.medium_ids.insert(id, m);
+        } else {
+            let id = scene_id(&ctx, c, missing, &ctx.bsdf_ids)?;
+            ctx.bsdfs.push(build_bsdf(&ctx, c)?);
+            ctx.bsdf_ids.insert(id, ctx.bsdfs.len() - 1);
+        }
     }
     let mut settings = PhotonSettings::default();
-    let mut integrator_seen = false;
+    let (mut integrator_seen, mut sensor_seen) = (false, false);
     let mut sensor = None;
     let mut shapes = Vec::new();
     let mut lights = Vec::new();
@@ -302,24 +355,11 @@ pub fn build_scene(
         match c.tag.as_str() {
             "default" | "bsdf" | "medium" => {}
             "integrator" => {
-                if integrator_seen {
-                    return Err(src.error(
-                        c.pos,
-                        ErrorKind::Duplicate,
-                        "only one <integrator> is allowed",
-                    ));
-                }
-                integrator_seen = true;
+                ctx.once(&mut integrator_seen, c, "only one <integrator> is allowed")?;
                 settings = build_integrator(&ctx, c)?;
             }
             "sensor" => {
-                if sensor.is_some() {
-                    return Err(src.error(
-                        c.pos,
-                        ErrorKind::Duplicate,
-                        "only one <sensor> is supported",
-                    ));
-                }
+                ctx.once(&mut sensor_seen, c, "only one <sensor> is supported")?;
                 sensor = Some(build_sensor(&mut ctx, c)?);
             }
             "shape" => shapes.push(build_shape(&mut ctx, c, shapes.len())?),

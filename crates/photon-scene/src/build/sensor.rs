@@ -6,15 +6,7 @@ pub(super) fn build_sensor(
     ctx: &mut Ctx,
     n: &Node,
 ) -> Result<(Camera, Film, u32, SamplerKind), LoadError> {
-    ctx.check_attrs(n, &["type", "id", "name"])?;
-    let ty = ctx.type_of(n, "perspective")?;
-    if ty != "perspective" {
-        return Err(ctx.err(
-            n.attr("type").map_or(n.pos, |a| a.pos),
-            ErrorKind::UnknownPlugin,
-            format!("unknown sensor type '{ty}'; accepted: perspective"),
-        ));
-    }
+    ctx.only_type(n, "sensor", "perspective")?;
     let mut film = Film {
         width: 768,
         height: 576,
@@ -27,27 +19,22 @@ pub(super) fn build_sensor(
     for c in &n.children {
         match c.tag.as_str() {
             "film" => {
-                if seen_film {
-                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, "only one <film> per sensor"));
-                }
-                seen_film = true;
+                ctx.once(&mut seen_film, c, "only one <film> per sensor")?;
                 film = build_film(ctx, c)?;
             }
             "sampler" => {
-                if seen_sampler {
-                    return Err(ctx.err(c.pos, ErrorKind::Duplicate, "only one <sampler> per sensor"));
-                }
-                seen_sampler = true;
+                ctx.once(&mut seen_sampler, c, "only one <sampler> per sensor")?;
                 (spp, sampler) = build_sampler(ctx, c)?;
             }
             "ref" | "medium" => {}
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
-            other => return Err(ctx.err(
-                c.pos, ErrorKind::Structure,
-                format!(
-                    "unexpected <{other}> inside <sensor>; accepted: film, sampler, a medium (ref or nested) and properties"
-                ),
-            )),
+            _ => {
+                return Err(ctx.unexpected(
+                    c,
+                    "<sensor>",
+                    "film, sampler, a medium (ref or nested) and properties",
+                ));
+            }
         }
     }
     let p = Props::new(
@@ -117,14 +104,7 @@ fn build_sampler(ctx: &Ctx, c: &Node) -> Result<(u32, SamplerKind), LoadError> {
     ctx.check_attrs(c, &["type", "id", "name"])?;
     let ty = ctx.type_of(c, "independent")?;
     let Some(kind) = SamplerKind::parse(ty) else {
-        return Err(ctx.err(
-            c.attr("type").map_or(c.pos, |a| a.pos),
-            ErrorKind::UnknownPlugin,
-            format!(
-                "unknown sampler type '{ty}'; accepted: {}",
-                SamplerKind::NAMES
-            ),
-        ));
+        return Err(ctx.unknown_type(c, "sampler", ty, SamplerKind::NAMES));
     };
     ctx.only_properties(c, "<sampler>")?;
     let p = Props::new(
@@ -145,15 +125,7 @@ fn build_sampler(ctx: &Ctx, c: &Node) -> Result<(u32, SamplerKind), LoadError> {
 }
 
 fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
-    ctx.check_attrs(n, &["type", "id", "name"])?;
-    let ty = ctx.type_of(n, "hdrfilm")?;
-    if ty != "hdrfilm" {
-        return Err(ctx.err(
-            n.attr("type").map_or(n.pos, |a| a.pos),
-            ErrorKind::UnknownPlugin,
-            format!("unknown film type '{ty}'; accepted: hdrfilm"),
-        ));
-    }
+    ctx.only_type(n, "film", "hdrfilm")?;
     let mut filter = PixelFilter::Gaussian { stddev: 0.5 };
     for c in &n.children {
         match c.tag.as_str() {
@@ -180,24 +152,12 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
                         }
                         PixelFilter::Gaussian { stddev: s }
                     }
-                    other => {
-                        return Err(ctx.err(
-                            c.attr("type").map_or(c.pos, |a| a.pos),
-                            ErrorKind::UnknownPlugin,
-                            format!("unknown rfilter type '{other}'; accepted: box, gaussian"),
-                        ));
-                    }
+                    other => return Err(ctx.unknown_type(c, "rfilter", other, "box, gaussian")),
                 };
                 p.finish()?;
             }
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
-            other => {
-                return Err(ctx.err(
-                    c.pos,
-                    ErrorKind::Structure,
-                    format!("unexpected <{other}> inside <film>; accepted: rfilter and properties"),
-                ));
-            }
+            _ => return Err(ctx.unexpected(c, "<film>", "rfilter and properties")),
         }
     }
     let p = Props::new(
@@ -208,25 +168,23 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
     );
     let width = p.int_in("width", 768, 1, MAX_RESOLUTION)? as u32;
     let height = p.int_in("height", 576, 1, MAX_RESOLUTION)? as u32;
-    if let Some((f, pos)) = p.string("pixel_format")?
-        && f != "rgb"
-        && f != "rgba"
-    {
-        return Err(ctx.err(
-            pos,
-            ErrorKind::InvalidValue,
-            format!("pixel_format '{f}' is not supported; accepted: rgb, rgba (written as rgb)"),
-        ));
-    }
-    if let Some((f, pos)) = p.string("component_format")?
-        && f != "float32"
-        && f != "float16"
-    {
-        return Err(ctx.err(
-            pos,
-            ErrorKind::InvalidValue,
-            format!("component_format '{f}' is not supported; accepted: float16, float32"),
-        ));
+    // Mitsuba's output formats: we always write RGB float (EXR) or sRGB (PNG), so any of
+    // these is fine, and an unknown one is a mistake worth naming.
+    let formats: [(&str, &[&str], &str); 2] = [
+        ("pixel_format", &["rgb", "rgba"], " (written as rgb)"),
+        ("component_format", &["float16", "float32"], ""),
+    ];
+    for (name, accepted, note) in formats {
+        if let Some((f, pos)) = p.string(name)?
+            && !accepted.iter().any(|a| *a == f)
+        {
+            let accepted = accepted.join(", ");
+            return Err(ctx.err(
+                pos,
+                ErrorKind::InvalidValue,
+                format!("{name} '{f}' is not supported; accepted: {accepted}{note}"),
+            ));
+        }
     }
     p.finish()?;
     Ok(Film {

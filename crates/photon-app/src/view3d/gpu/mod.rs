@@ -130,6 +130,48 @@ struct Target {
     composite_group: Option<wgpu::BindGroup>,
 }
 
+impl Target {
+    /// A render pass into this target whose colour starts as `color` says: `Clear` for the
+    /// first pass of a frame, which also clears the depth and keeps it for the photon splat;
+    /// `Load` for a later one, which reads the depth and need not keep it.
+    fn pass<'e>(
+        &self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        label: &str,
+        color: wgpu::LoadOp<wgpu::Color>,
+    ) -> wgpu::RenderPass<'e> {
+        let first = matches!(color, wgpu::LoadOp::Clear(_));
+        let depth_ops = if first {
+            (wgpu::LoadOp::Clear(1.0), wgpu::StoreOp::Store)
+        } else {
+            (wgpu::LoadOp::Load, wgpu::StoreOp::Discard)
+        };
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.color_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: color,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: depth_ops.0,
+                    store: depth_ops.1,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+}
+
 /// The GPU resources of the 3D view, kept in egui's callback resources.
 pub struct Gpu3d {
     uniforms: wgpu::Buffer,
@@ -359,29 +401,8 @@ impl Gpu3d {
         };
         // Pass 1: the surfaces, keeping their depth for the photon splat.
         {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("photon 3d surfaces"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &target.color_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &target.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let clear = wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a });
+            let mut pass = target.pass(encoder, "photon 3d surfaces", clear);
             draw(&mut pass, &[LayerKind::Mesh]);
         }
         // The photons: nearest per pixel in front of the surfaces, then its colour.
@@ -402,29 +423,7 @@ impl Gpu3d {
             );
         }
         // Pass 2: the photons over the surfaces, then lines and points.
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("photon 3d overlays"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &target.color_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &target.depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = target.pass(encoder, "photon 3d overlays", wgpu::LoadOp::Load);
         if let (Some((_, splat)), Some(group)) = (photons, &target.composite_group) {
             pass.set_pipeline(&splat.composite);
             pass.set_bind_group(0, &self.uniform_group, &[]);

@@ -12,40 +12,21 @@ pub(super) fn layer_pipeline(
 ) -> wgpu::RenderPipeline {
     let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Unorm8x4];
     let flat_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Unorm8x4];
-    let (vs, fs, stride, attrs, topology, depth_test): (
-        &str,
-        &str,
-        usize,
-        &[wgpu::VertexAttribute],
-        wgpu::PrimitiveTopology,
-        bool,
-    ) = match kind {
-        LayerKind::Mesh => (
-            "vs_mesh",
-            "fs_mesh",
-            std::mem::size_of::<MeshVertex>(),
-            &mesh_attrs,
-            wgpu::PrimitiveTopology::TriangleList,
-            true,
-        ),
-        LayerKind::Lines | LayerKind::LinesOnTop => (
-            "vs_flat",
-            "fs_flat",
-            std::mem::size_of::<FlatVertex>(),
-            &flat_attrs,
-            wgpu::PrimitiveTopology::LineList,
-            kind == LayerKind::Lines,
-        ),
-        LayerKind::PointsOnTop => (
-            "vs_flat",
-            "fs_flat",
-            std::mem::size_of::<FlatVertex>(),
-            &flat_attrs,
-            wgpu::PrimitiveTopology::PointList,
-            false,
-        ),
+    // Meshes carry normals; lines and points only positions and colours.
+    let (vs, fs, stride, attrs): (&str, &str, usize, &[wgpu::VertexAttribute]) =
+        if kind == LayerKind::Mesh {
+            ("vs_mesh", "fs_mesh", size_of::<MeshVertex>(), &mesh_attrs)
+        } else {
+            ("vs_flat", "fs_flat", size_of::<FlatVertex>(), &flat_attrs)
+        };
+    let topology = match kind {
+        LayerKind::Mesh => wgpu::PrimitiveTopology::TriangleList,
+        LayerKind::Lines | LayerKind::LinesOnTop => wgpu::PrimitiveTopology::LineList,
+        LayerKind::PointsOnTop => wgpu::PrimitiveTopology::PointList,
         LayerKind::Photons => unreachable!("photons are splatted by compute"),
     };
+    // Layers "on top" (the selected path, the gather's photons) ignore the depth buffer.
+    let depth_test = matches!(kind, LayerKind::Mesh | LayerKind::Lines);
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("photon 3d layer"),
         layout: Some(layout),

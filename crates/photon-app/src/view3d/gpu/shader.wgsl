@@ -113,27 +113,31 @@ fn splat_target(i: u32) -> vec2<u32> {
     return vec2<u32>(py * sp.width + px, 0xffffffffu - bitcast<u32>(ndc.z));
 }
 
-@compute @workgroup_size(64)
-fn cs_splat_depth(@builtin(global_invocation_id) id: vec3<u32>) {
+// The photon a thread splats (the dispatch is a grid of rows) and splat_target's answer for
+// it; key 0 past the last photon too.
+fn thread_target(id: vec3<u32>) -> vec3<u32> {
     let i = id.y * sp.row + id.x;
     if (i >= sp.count) {
-        return;
+        return vec3<u32>(0u, 0u, 0u);
     }
-    let t = splat_target(i);
+    return vec3<u32>(splat_target(i), i);
+}
+
+// Pass 1: the nearest depth key per pixel.
+@compute @workgroup_size(64)
+fn cs_splat_depth(@builtin(global_invocation_id) id: vec3<u32>) {
+    let t = thread_target(id);
     if (t.y != 0u) {
         atomicMax(&nearest[t.x], t.y);
     }
 }
 
+// Pass 2: the colour of the photon that won its pixel (in the colouring the mode picks).
 @compute @workgroup_size(64)
 fn cs_splat_color(@builtin(global_invocation_id) id: vec3<u32>) {
-    let i = id.y * sp.row + id.x;
-    if (i >= sp.count) {
-        return;
-    }
-    let t = splat_target(i);
+    let t = thread_target(id);
     if (t.y != 0u && atomicLoad(&nearest[t.x]) == t.y) {
-        colors[t.x] = photons[i * 7u + 3u + min(u.mode.x, 2u)];
+        colors[t.x] = photons[t.z * 7u + 3u + min(u.mode.x, 2u)];
     }
 }
 

@@ -13,14 +13,13 @@ use std::sync::Mutex;
 #[derive(Clone, Debug)]
 pub(super) struct Gathered {
     pub(super) map: MapKind,
+    /// Photons visited, taken as candidates and rejected by the query.
+    pub(super) counts: [u64; 3],
     pub(super) query: GatherQuery,
     pub(super) hint: f32,
     pub(super) found: usize,
     pub(super) r2: f32,
     pub(super) value: Rgb,
-    pub(super) visited: u64,
-    pub(super) candidates: u64,
-    pub(super) rejected: u64,
 }
 
 /// A stretch of medium the eye pass marched.
@@ -62,6 +61,22 @@ pub(super) struct Recording {
     pub(super) pending: Option<(MapKind, GatherQuery, f32, [u64; 3])>,
 }
 
+impl Recording {
+    /// The part being traced now (the root between parts).
+    fn top(&mut self) -> &mut Part {
+        let i = *self.stack.last().unwrap_or(&0);
+        &mut self.parts[i]
+    }
+
+    /// Counts one photon of the gather under way as visited (0), a candidate (1) or
+    /// rejected (2).
+    fn count(&mut self, which: usize) {
+        if let Some(p) = &mut self.pending {
+            p.3[which] += 1;
+        }
+    }
+}
+
 /// The observer the inspector traces with: it records every camera path's parts and terms.
 #[derive(Default)]
 pub(super) struct EyeRecorder(Mutex<Recording>);
@@ -97,60 +112,40 @@ impl EyeRecorder {
 
 impl Observer for EyeRecorder {
     fn visit(&self, _: usize, _: f32) {
-        self.with(|r| {
-            if let Some(p) = &mut r.pending {
-                p.3[0] += 1;
-            }
-        });
+        self.with(|r| r.count(0));
     }
     fn accept(&self, _: usize, _: f32, _: f32) {
-        self.with(|r| {
-            if let Some(p) = &mut r.pending {
-                p.3[1] += 1;
-            }
-        });
+        self.with(|r| r.count(1));
     }
     fn reject(&self, _: usize, _: Rejection) {
-        self.with(|r| {
-            if let Some(p) = &mut r.pending {
-                p.3[2] += 1;
-            }
-        });
+        self.with(|r| r.count(2));
     }
     fn gather_query(&self, map: MapKind, q: &GatherQuery, hint: f32) {
         self.with(|r| r.pending = Some((map, *q, hint, [0; 3])));
     }
     fn estimate(&self, map: MapKind, _: Vec3, r2: f32, count: usize, value: Rgb) {
-        self.with(|r| {
-            let Some((m, query, hint, [visited, candidates, rejected])) = r.pending.take() else {
-                return;
-            };
-            let top = *r.stack.last().unwrap_or(&0);
-            if m == map {
-                r.parts[top].gathers.push(Gathered {
-                    map,
-                    query,
-                    hint,
-                    found: count,
-                    r2,
-                    value,
-                    visited,
-                    candidates,
-                    rejected,
-                });
-            }
+        self.with(|r| match r.pending.take() {
+            Some((m, query, hint, counts)) if m == map => r.top().gathers.push(Gathered {
+                map,
+                counts,
+                query,
+                hint,
+                found: count,
+                r2,
+                value,
+            }),
+            _ => {}
         });
     }
     fn eye_enter(&self, step: EyeStep, weight: Rgb) {
         self.with(|r| {
-            let top = *r.stack.last().unwrap_or(&0);
             let id = r.parts.len();
+            r.top().children.push(id);
             r.parts.push(Part {
                 step: Some(step),
                 weight,
                 ..Default::default()
             });
-            r.parts[top].children.push(id);
             r.stack.push(id);
         });
     }
@@ -162,39 +157,24 @@ impl Observer for EyeRecorder {
         });
     }
     fn eye_hit(&self, shape: u32, point: Vec3, wo: Vec3, event: EyeEvent) {
-        self.with(|r| {
-            let top = *r.stack.last().unwrap_or(&0);
-            r.parts[top].hits.push((shape, point, wo, event));
-        });
+        self.with(|r| r.top().hits.push((shape, point, wo, event)));
     }
-    fn eye_medium(
-        &self,
-        medium: u32,
-        origin: Vec3,
-        dir: Vec3,
-        t_end: f32,
-        steps: u32,
-        transmittance: Rgb,
-    ) {
+    fn eye_medium(&self, medium: u32, o: Vec3, dir: Vec3, t_end: f32, steps: u32, tr: Rgb) {
         self.with(|r| {
-            let top = *r.stack.last().unwrap_or(&0);
-            let after_hits = r.parts[top].hits.len();
-            r.parts[top].media.push(Marched {
-                after_hits,
+            let top = r.top();
+            top.media.push(Marched {
+                after_hits: top.hits.len(),
                 medium,
-                origin,
+                origin: o,
                 dir,
                 t_end,
                 steps,
-                transmittance,
+                transmittance: tr,
             });
         });
     }
     fn eye_term(&self, term: EyeTerm, value: Rgb) {
-        self.with(|r| {
-            let top = *r.stack.last().unwrap_or(&0);
-            r.parts[top].terms.push((term, value));
-        });
+        self.with(|r| r.top().terms.push((term, value)));
     }
 }
 

@@ -180,9 +180,9 @@ fn estimate_report(world: &World, map: &PhotonMap, shape: u32, g: &Gathered) -> 
         hint: g.hint,
         found: g.found,
         radius: g.r2.sqrt(),
-        candidates: g.candidates,
-        rejected_normal: g.rejected,
-        visited: g.visited,
+        candidates: g.counts[1],
+        rejected_normal: g.counts[2],
+        visited: g.counts[0],
         value: g.value,
         variants,
     }
