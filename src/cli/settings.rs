@@ -49,7 +49,7 @@ pub(crate) fn setting_arg(
         .help_heading(heading)
 }
 
-/// Implements clap's [`Args`] and [`FromArgMatches`] for a group of flags made at run time
+/// Implements clap's [`clap::Args`] and [`clap::FromArgMatches`] for a group of flags made at run time
 /// from the schema, through the type's own `augment(Command) -> Command` and
 /// `read(&ArgMatches) -> Self`.
 macro_rules! schema_flags {

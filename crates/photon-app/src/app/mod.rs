@@ -14,6 +14,7 @@
 //! | presenting a teaching demo | `slides.rs` |
 //! | images as textures, heat maps | `textures.rs` |
 
+mod commands;
 mod files;
 mod image_panel;
 mod inspector_panel;
@@ -136,18 +137,8 @@ pub struct PhotonApp {
     samplers: crate::samplers::SamplerPatterns,
     /// The teaching demo being presented, and its current slide.
     demo: Option<(crate::demo::Demo, usize)>,
-    /// A slide to set up at the next frame.
-    pending_slide: Option<usize>,
-    /// A pixel to inspect once its render's photon maps are there.
-    pending_pixel: Option<(u32, u32)>,
-    /// Focus the 3D view on the gather sphere (true) or go home (false) after that.
-    pending_focus: Option<bool>,
-    /// A saved camera to set once the scene is in the 3D view.
-    pending_camera: Option<(glam::Vec3, f32, f32, f32)>,
-    /// A stepper phase to jump to once recorded.
-    pending_step: Option<crate::stepper::Phase>,
-    /// Full screen to switch to at the next frame.
-    want_fullscreen: Option<bool>,
+    /// Deferred work: slides to set up, pixels to inspect once rendered, … (see [`commands`]).
+    commands: Vec<commands::Command>,
     /// The (recording, step) the 3D overlay shows.
     step_shown: Option<(u64, usize)>,
     /// Where the (main) image was drawn last frame, and its zoom: pixel (x, y) is at
@@ -217,12 +208,7 @@ impl PhotonApp {
             charts: Default::default(),
             samplers: Default::default(),
             demo: None,
-            pending_slide: None,
-            pending_pixel: None,
-            pending_focus: None,
-            pending_step: None,
-            pending_camera: None,
-            want_fullscreen: None,
+            commands: Vec::new(),
         };
         // A scene on the command line wins over the one of the last run.
         let scene = scene.or_else(|| saved.as_ref().and_then(|s| s.scene.clone()));
@@ -396,14 +382,9 @@ impl PhotonApp {
     /// Draws the whole UI into `ui` (the eframe app and the UI tests both call this).
     pub fn show(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        if let Some(i) = self.pending_slide.take() {
-            self.apply_slide(i, &ctx);
-        }
+        self.run_commands(&ctx);
         if !self.started {
             self.start(&ctx);
-        }
-        if let Some(f) = self.want_fullscreen.take() {
-            ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(f));
         }
         // A file dropped on the window: a scene (.xml) is opened, an image becomes the reference.
         let dropped: Option<PathBuf> = ctx.input(|i| {
@@ -441,7 +422,7 @@ impl PhotonApp {
             }
         }
         self.poll(&ctx);
-        self.apply_pending();
+        self.run_commands(&ctx);
         self.demo_bar(ui);
         egui::Panel::left("settings")
             .default_size(270.0)

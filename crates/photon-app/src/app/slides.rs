@@ -1,6 +1,7 @@
 //! Presenting a teaching demo: its slides, each setting the app up (settings, comparison,
 //! pixel, camera, stepper phase), and the bar that moves between them.
 
+use super::commands::Command;
 use super::*;
 
 impl PhotonApp {
@@ -15,8 +16,8 @@ impl PhotonApp {
                 }
                 self.path_input = scene.display().to_string();
                 self.demo = Some((d, 0));
-                self.pending_slide = Some(0);
-                self.want_fullscreen = Some(true);
+                self.queue(Command::Slide(0));
+                self.queue(Command::Fullscreen(true));
                 self.started = false;
             }
             Err(e) => self.error = Some(e),
@@ -99,15 +100,19 @@ impl PhotonApp {
                     };
                     self.fit = true;
                 }
-                Action::Pixel(x, y) => self.pending_pixel = Some((x, y)),
-                Action::FocusSphere(on) => self.pending_focus = Some(on),
+                Action::Pixel(x, y) => self.queue(Command::Inspect(x, y)),
+                Action::FocusSphere(on) => self.queue(Command::Focus(on)),
                 Action::Camera([x, y, z, yaw, pitch, d]) => {
-                    self.pending_focus = None;
-                    self.pending_camera = Some((glam::Vec3::new(x, y, z), yaw, pitch, d));
+                    // A saved camera wins over focusing on the sphere.
+                    self.unqueue(|c| matches!(c, Command::Focus(_)));
+                    self.queue(Command::Orbit(glam::Vec3::new(x, y, z), yaw, pitch, d));
                 }
                 Action::Step(p) => {
                     self.stepper.open = p.is_some();
-                    self.pending_step = p;
+                    self.unqueue(|c| matches!(c, Command::Step(_)));
+                    if let Some(p) = p {
+                        self.queue(Command::Step(p));
+                    }
                 }
                 Action::KdDepth(d) => self.view3d.kd_depth = d,
                 Action::Paths(n) => self.view3d.paths_shown = n,
@@ -168,43 +173,9 @@ impl PhotonApp {
         }
         if end || esc {
             self.demo = None;
-            self.want_fullscreen = Some(false);
-        } else if go.is_some() {
-            self.pending_slide = go;
-        }
-    }
-
-    /// Applies what a slide left pending once the render it needs is there.
-    pub(super) fn apply_pending(&mut self) {
-        if let Some((x, y)) = self.pending_pixel
-            && self.prepared.is_some()
-            && self.main.image.is_some()
-        {
-            self.pending_pixel = None;
-            self.inspect(x, y);
-        }
-        if self.pending_pixel.is_none()
-            && let Some(on) = self.pending_focus
-        {
-            self.pending_focus = None;
-            if on {
-                self.view3d.focus_sphere();
-            } else {
-                self.view3d.home();
-            }
-        }
-        // Only once this render's photon maps are in the 3D view (new maps reframe it).
-        if self.main.stats.is_some()
-            && let Some((t, yaw, pitch, d)) = self.pending_camera.take()
-        {
-            self.view3d.set_orbit(t, yaw, pitch, d);
-        }
-        if let Some(p) = self.pending_step
-            && let Some(i) = self.stepper.timeline.as_ref().and_then(|t| t.first_of(p))
-            && self.pending_pixel.is_none()
-        {
-            self.pending_step = None;
-            self.stepper.go(i);
+            self.queue(Command::Fullscreen(false));
+        } else if let Some(i) = go {
+            self.queue(Command::Slide(i));
         }
     }
 }

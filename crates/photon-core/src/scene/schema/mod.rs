@@ -195,7 +195,7 @@ impl Setting {
     }
 
     /// With the command-line flag `flag`.
-    pub(super) const fn flag(self, flag: &'static str) -> Setting {
+    pub(super) const fn with_flag(self, flag: &'static str) -> Setting {
         Setting {
             flag: Some(flag),
             ..self
@@ -203,12 +203,12 @@ impl Setting {
     }
 
     /// With `auto` allowed as `auto` says.
-    pub(super) const fn auto(self, auto: Auto) -> Setting {
+    pub(super) const fn with_auto(self, auto: Auto) -> Setting {
         Setting { auto, ..self }
     }
 
     /// With its flag's number setting `other` (see [`Setting::number_sets`]).
-    pub(super) const fn number_sets(self, other: &'static str) -> Setting {
+    pub(super) const fn with_number_sets(self, other: &'static str) -> Setting {
         Setting {
             number_sets: Some(other),
             ..self
@@ -216,17 +216,17 @@ impl Setting {
     }
 
     /// With the unit `unit`.
-    pub(super) const fn unit(self, unit: &'static str) -> Setting {
+    pub(super) const fn with_unit(self, unit: &'static str) -> Setting {
         Setting { unit, ..self }
     }
 
     /// Set in a scene file where `source` says.
-    pub(super) const fn source(self, source: Source) -> Setting {
+    pub(super) const fn with_source(self, source: Source) -> Setting {
         Setting { source, ..self }
     }
 
     /// With its one line of documentation.
-    pub(super) const fn doc(self, doc: &'static str) -> Setting {
+    pub(super) const fn with_doc(self, doc: &'static str) -> Setting {
         Setting { doc, ..self }
     }
 
