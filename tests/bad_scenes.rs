@@ -79,6 +79,13 @@ fn every_bad_scene_is_refused_with_its_kind_and_location() {
             failures.push(format!("{name}: not in expected.tsv"));
             continue;
         };
+        // Each file is wrong in one way: one error, nothing that follows from it.
+        if !err.also.is_empty() {
+            failures.push(format!(
+                "{name}: {} errors, one wanted:\n{err}",
+                err.also.len() + 1
+            ));
+        }
         if err.kind.name() != kind || &at != loc || !err.message.contains(words.as_str()) {
             failures.push(format!(
                 "{name}: got {} at {at}: {}\n   wanted {kind} at {loc}: …{words}…",
@@ -138,4 +145,44 @@ fn json_errors_carry_the_kind_and_location() {
     assert_eq!((e["line"].as_u64(), e["col"].as_u64()), (Some(9), Some(26)));
     assert!(e["file"].as_str().unwrap().ends_with("duplicate-id.xml"));
     assert_eq!(e["message"], "id 'd' is defined twice");
+}
+
+/// A file with five independent mistakes: one load locates all five, in the file's order
+/// (the BSDFs with ids are built first, as shapes may use them before they are defined), and
+/// `--json` lists them.
+#[test]
+fn one_load_reports_every_independent_mistake() {
+    let path = dir().join("multi/five-mistakes.xml");
+    let err = load_file_with(&path, &LoadOptions::default()).unwrap_err();
+    let found: Vec<(usize, usize, &str)> =
+        err.all().map(|e| (e.line, e.col, e.kind.name())).collect();
+    assert_eq!(
+        found,
+        [
+            (11, 9, "unknown-property"),
+            (6, 35, "wrong-type"),
+            (14, 30, "invalid-value"),
+            (17, 12, "unknown-plugin"),
+            (18, 14, "unknown-plugin"),
+        ],
+        "{err}"
+    );
+    let shown = err.to_string();
+    assert_eq!(shown.lines().count(), 6, "five lines and a count: {shown}");
+    assert!(shown.ends_with("5 errors"), "{shown}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_photon"))
+        .args(["info", "--json"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let json: serde_json::Value = stderr
+        .lines()
+        .find_map(|l| serde_json::from_str(l).ok())
+        .unwrap_or_else(|| panic!("no JSON in {stderr}"));
+    let errors = json["error"]["errors"].as_array().unwrap();
+    assert_eq!(errors.len(), 5, "{json}");
+    assert_eq!(errors[4]["line"], 18);
+    assert_eq!(json["error"]["line"], 11);
 }

@@ -100,7 +100,9 @@ impl ErrorKind {
 }
 
 /// A scene file error with its location (`file:line:col: message`; just `file: message` when
-/// the file could not be read at all, line and column 0).
+/// the file could not be read at all, line and column 0), and the file's other errors: a load
+/// goes on past a broken object to report every independent mistake at once, up to
+/// [`MAX_ERRORS`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadError {
     /// The file (as given): the scene, or the mesh file the error is in.
@@ -113,10 +115,45 @@ pub struct LoadError {
     pub kind: ErrorKind,
     /// What was wrong, and what is allowed.
     pub message: String,
+    /// The errors found after this one, in the order of the file.
+    pub also: Vec<LoadError>,
 }
 
-impl std::fmt::Display for LoadError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+/// The most errors one load reports; past them it stops, saying there are more.
+pub const MAX_ERRORS: usize = 20;
+
+impl LoadError {
+    /// One error at `line`:`col` of `file` (1-based; 0 and 0 when the file could not be read).
+    pub fn at(file: &str, (line, col): (usize, usize), kind: ErrorKind, message: String) -> Self {
+        LoadError {
+            file: file.to_string(),
+            line,
+            col,
+            kind,
+            message,
+            also: Vec::new(),
+        }
+    }
+
+    /// This error and the ones found after it, in order.
+    pub fn all(&self) -> impl Iterator<Item = &LoadError> {
+        std::iter::once(self).chain(self.also.iter())
+    }
+
+    /// The errors of `errors` as one: the first, with the rest as [`LoadError::also`];
+    /// `None` for none.
+    pub fn join(errors: Vec<LoadError>) -> Option<LoadError> {
+        let mut errors = errors.into_iter().flat_map(|mut e| {
+            let also = std::mem::take(&mut e.also);
+            std::iter::once(e).chain(also)
+        });
+        let mut first = errors.next()?;
+        first.also = errors.collect();
+        Some(first)
+    }
+
+    /// The message line of this error alone.
+    fn line(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         if self.line == 0 {
             write!(f, "{}: {}", self.file, self.message)
         } else {
@@ -125,6 +162,25 @@ impl std::fmt::Display for LoadError {
                 "{}:{}:{}: {}",
                 self.file, self.line, self.col, self.message
             )
+        }
+    }
+}
+
+/// One line an error; with more than one, a last line that counts them.
+impl std::fmt::Display for LoadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.line(f)?;
+        for e in &self.also {
+            writeln!(f)?;
+            e.line(f)?;
+        }
+        match self.also.len() + 1 {
+            1 => Ok(()),
+            n if n >= MAX_ERRORS => write!(
+                f,
+                "\n{n} errors shown, the first {MAX_ERRORS} (the file may have more)"
+            ),
+            n => write!(f, "\n{n} errors"),
         }
     }
 }
@@ -167,6 +223,7 @@ pub fn load_file_with(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadErro
         col: 0,
         kind: ErrorKind::Io,
         message,
+        also: Vec::new(),
     };
     let meta = std::fs::metadata(path).map_err(|e| io(format!("cannot read scene file: {e}")))?;
     if meta.is_dir() {

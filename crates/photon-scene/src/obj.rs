@@ -61,13 +61,8 @@ pub fn parse_obj(text: &str, file: &str) -> Result<ObjMesh, LoadError> {
     }
     let mut mesh = r.mesh;
     if mesh.triangles.is_empty() {
-        return Err(LoadError {
-            file: file.to_string(),
-            line: 1,
-            col: 1,
-            kind: ErrorKind::Mesh,
-            message: "the mesh has no faces".into(),
-        });
+        let message = "the mesh has no faces".to_string();
+        return Err(LoadError::at(file, (1, 1), ErrorKind::Mesh, message));
     }
     if r.all_have_normals {
         mesh.normals = Some(r.mesh_normals);
@@ -85,13 +80,7 @@ struct Line<'a> {
 impl Line<'_> {
     /// An error at column `col` of this line.
     fn err(&self, col: usize, kind: ErrorKind, message: String) -> LoadError {
-        LoadError {
-            file: self.file.to_string(),
-            line: self.line,
-            col,
-            kind,
-            message,
-        }
+        LoadError::at(self.file, (self.line, col), kind, message)
     }
 }
 

@@ -343,25 +343,30 @@ impl<'a> Props<'a> {
     /// Errors on any property that nothing read.
     // ANCHOR: finish
     pub fn finish(&self) -> Result<(), LoadError> {
-        for (i, c) in self.node.children.iter().enumerate() {
-            if !self.used[i].get() {
-                let name = c.attr("name").map_or("", |a| a.value.as_str());
-                let accepted = if self.accepted.is_empty() {
-                    "none".to_string()
-                } else {
-                    self.accepted.join(", ")
-                };
-                return Err(self.err(
-                    c.pos,
-                    ErrorKind::UnknownProperty,
-                    format!(
-                        "unused property '{name}' (<{}>) in {}; accepted: {accepted}",
-                        c.tag, self.what
-                    ),
-                ));
-            }
-        }
-        Ok(())
+        let accepted = if self.accepted.is_empty() {
+            "none".to_string()
+        } else {
+            self.accepted.join(", ")
+        };
+        // Every unused property, not just the first: each is its own mistake.
+        let unused = self
+            .node
+            .children
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !self.used[*i].get());
+        let errors = unused.map(|(_, c)| {
+            let name = c.attr("name").map_or("", |a| a.value.as_str());
+            self.err(
+                c.pos,
+                ErrorKind::UnknownProperty,
+                format!(
+                    "unused property '{name}' (<{}>) in {}; accepted: {accepted}",
+                    c.tag, self.what
+                ),
+            )
+        });
+        LoadError::join(errors.collect()).map_or(Ok(()), Err)
     }
     // ANCHOR_END: finish
 }

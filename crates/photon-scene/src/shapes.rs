@@ -179,13 +179,8 @@ fn load_obj(ctx: &Ctx, file: &str, pos: usize, face_normals: bool) -> Result<Tri
         let before = &bytes[..e.valid_up_to()];
         let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
         let col = before.len() - before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
-        LoadError {
-            file: shown.clone(),
-            line,
-            col,
-            kind: ErrorKind::Mesh,
-            message: "not a text OBJ file (bytes that are not UTF-8 text here; binary meshes such as PLY or serialized are not supported)".into(),
-        }
+        let message = "not a text OBJ file (bytes that are not UTF-8 text here; binary meshes such as PLY or serialized are not supported)";
+        LoadError::at(&shown, (line, col), ErrorKind::Mesh, message.into())
     })?;
     let obj = crate::obj::parse_obj(text, &shown)?;
     let all_have_normals = obj.normals.is_some();

@@ -49,6 +49,7 @@ impl Source<'_> {
             col,
             kind,
             message: msg.into(),
+            also: Vec::new(),
         }
     }
 }

@@ -63,6 +63,9 @@ pub struct Ctx<'a> {
     pub media: Vec<Medium>,
     /// Subtracted from every position before it is rounded to f32 (see [`recentre_shift`]).
     pub shift: DVec3,
+    /// The errors found so far: an object that fails is reported here and left out, and
+    /// loading goes on with the next, so one run reports every independent mistake.
+    pub errors: std::cell::RefCell<Vec<LoadError>>,
 }
 
 impl Ctx<'_> {
@@ -74,6 +77,25 @@ impl Ctx<'_> {
     /// A world position in f64, moved by `-shift` and rounded to f32.
     pub fn place_point(&self, p: DVec3) -> Vec3 {
         (p - self.shift).as_vec3()
+    }
+
+    /// `r`'s value, or `None` with its error kept for the report.
+    pub fn keep<T>(&self, r: Result<T, LoadError>) -> Option<T> {
+        match r {
+            Ok(v) => Some(v),
+            Err(e) => {
+                let mut errors = self.errors.borrow_mut();
+                if errors.len() < crate::MAX_ERRORS {
+                    errors.push(e);
+                }
+                None
+            }
+        }
+    }
+
+    /// True once [`crate::MAX_ERRORS`] errors are kept: loading stops there.
+    pub fn full(&self) -> bool {
+        self.errors.borrow().len() >= crate::MAX_ERRORS
     }
 
     pub fn err(&self, pos: usize, kind: ErrorKind, msg: impl Into<String>) -> LoadError {
@@ -174,6 +196,18 @@ impl Ctx<'_> {
         let m = crate::media::build_medium(self, n, name)?;
         self.media.push(m);
         Ok(self.media.len() as u32 - 1)
+    }
+
+    /// A vacuum standing in for the scene-level medium `id` that failed to build, so what
+    /// refers to it reports nothing more (the load fails anyway).
+    pub fn stand_in_medium(&mut self, id: &str) -> u32 {
+        self.media.push(Medium {
+            name: id.to_string(),
+            sigma_t: Vec3::ZERO,
+            albedo: Vec3::ZERO,
+            phase: photon_core::medium::Phase::Isotropic,
+        });
+        self.media.len() as u32 - 1
     }
 
     /// The index of Mitsuba's default BSDF (diffuse 0.5), created on first use.
@@ -283,6 +317,12 @@ fn check_root(src: &Source, root: &Node) -> Result<(), LoadError> {
 
 /// The `id` of a scene-level object `c` that needs one (`missing` says why), refused if
 /// `taken` already has it.
+/// What stands in for a scene-level BSDF that failed to build, so the shapes that use it
+/// report nothing more (the load fails anyway).
+fn stand_in_bsdf() -> Bsdf {
+    Bsdf::diffuse(Vec3::splat(0.5))
+}
+
 /// Why a scene-level `<medium>` needs an id.
 const MEDIUM_NEEDS_ID: &str =
     "a <medium> at scene level needs an id so shapes, the sensor and emitters can refer to it";
@@ -328,8 +368,10 @@ pub fn build_scene(
         medium_ids: HashMap::new(),
         media: Vec::new(),
         shift,
+        errors: Default::default(),
     };
-    // Media and BSDFs with ids first, so shapes may refer to ones defined later.
+    // Media and BSDFs with ids first, so shapes may refer to ones defined later. One that fails
+    // still takes its id (with a stand-in), so the shapes that use it report nothing more.
     for c in &root.children {
         let (missing, is_medium) = match c.tag.as_str() {
             "medium" => (MEDIUM_NEEDS_ID, true),
@@ -337,12 +379,18 @@ pub fn build_scene(
             _ => continue,
         };
         if is_medium {
-            let id = scene_id(&ctx, c, missing, &ctx.medium_ids)?;
-            let m = ctx.add_medium(c)?;
+            let Some(id) = ctx.keep(scene_id(&ctx, c, missing, &ctx.medium_ids)) else {
+                continue;
+            };
+            let m = ctx.add_medium(c);
+            let m = ctx.keep(m).unwrap_or_else(|| ctx.stand_in_medium(&id));
             ctx.medium_ids.insert(id, m);
         } else {
-            let id = scene_id(&ctx, c, missing, &ctx.bsdf_ids)?;
-            ctx.bsdfs.push(build_bsdf(&ctx, c)?);
+            let Some(id) = ctx.keep(scene_id(&ctx, c, missing, &ctx.bsdf_ids)) else {
+                continue;
+            };
+            let b = ctx.keep(build_bsdf(&ctx, c));
+            ctx.bsdfs.push(b.unwrap_or_else(stand_in_bsdf));
             ctx.bsdf_ids.insert(id, ctx.bsdfs.len() - 1);
         }
     }
@@ -352,27 +400,45 @@ pub fn build_scene(
     let mut shapes = Vec::new();
     let mut lights = Vec::new();
     for c in &root.children {
+        if ctx.full() {
+            break;
+        }
         match c.tag.as_str() {
             "default" | "bsdf" | "medium" => {}
             "integrator" => {
-                ctx.once(&mut integrator_seen, c, "only one <integrator> is allowed")?;
-                settings = build_integrator(&ctx, c)?;
+                let once = ctx.once(&mut integrator_seen, c, "only one <integrator> is allowed");
+                if let Some(s) = ctx.keep(once.and_then(|()| build_integrator(&ctx, c))) {
+                    settings = s;
+                }
             }
             "sensor" => {
-                ctx.once(&mut sensor_seen, c, "only one <sensor> is supported")?;
-                sensor = Some(build_sensor(&mut ctx, c)?);
+                let once = ctx.once(&mut sensor_seen, c, "only one <sensor> is supported");
+                if ctx.keep(once).is_some() {
+                    let built = build_sensor(&mut ctx, c);
+                    sensor = ctx.keep(built).or(sensor);
+                }
             }
-            "shape" => shapes.push(build_shape(&mut ctx, c, shapes.len())?),
-            "emitter" => lights.push(build_emitter(&mut ctx, c)?),
+            "shape" => {
+                let built = build_shape(&mut ctx, c, shapes.len());
+                shapes.extend(ctx.keep(built));
+            }
+            "emitter" => {
+                let built = build_emitter(&mut ctx, c);
+                lights.extend(ctx.keep(built));
+            }
             other => {
-                return Err(src.error(
+                ctx.keep::<()>(Err(src.error(
                     c.pos,
                     ErrorKind::Structure,
                     format!("unknown element <{other}> in <scene>; accepted: {SCENE_CHILDREN}"),
-                ));
+                )));
             }
         }
     }
+    if let Some(e) = LoadError::join(ctx.errors.take()) {
+        return Err(e);
+    }
+    // A sensor that failed was reported above; here only a scene without one.
     let Some((camera, film, spp, sampler)) = sensor else {
         return Err(src.error(
             root.pos,
