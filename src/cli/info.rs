@@ -307,6 +307,7 @@ impl<'a> Facts<'a> {
             "render_memory_estimate_bytes": self.estimate.total(),
             "memory_limit_bytes": self.limit.bytes,
             "bytes_per_photon": std::mem::size_of::<photon_core::photon::Photon>(),
+            "unmodelled": sc.unmodelled,
             "notes": if self.delta_through_glass { vec!["point/spot light with self.specular surfaces: a path-traced reference cannot show its caustics"] } else { vec![] },
         })
     }
@@ -445,5 +446,15 @@ impl<'a> Facts<'a> {
             Ok(name) => println!("integrator   {name}"),
             Err(why) => println!("integrator   refused: {why}"),
         }
+        print_unmodelled(&sc.unmodelled);
+    }
+}
+
+/// The file's properties and elements read but not modelled, a line each, with what is used
+/// instead (`photon render` prints them too).
+pub fn print_unmodelled(lines: &[String]) {
+    for (i, line) in lines.iter().enumerate() {
+        let head = if i == 0 { "read, not modelled" } else { "" };
+        println!("{head:<18} {line}");
     }
 }

@@ -91,6 +91,11 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let bars = Bars::new(a.json);
     let world = pool.install(|| World::new(scene));
     let integrator = for_scene(&world, &opts)?;
+    if !a.json {
+        for line in &world.scene.unmodelled {
+            eprintln!("note: read, not modelled: {line}");
+        }
+    }
     // Report the radius the render used (the derived one with `--radius auto`).
     settings.global_lookup_radius = world.global_radius();
     let Rendered { image, stats, sppm } =
@@ -99,6 +104,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let total_s = t0.elapsed().as_secs_f64();
     if a.json {
         let mut v = report(&name, &a, &opts, &settings, &stats, threads, total_s);
+        v["unmodelled"] = json!(world.scene.unmodelled);
         if let Some(sp) = &sppm {
             v["sppm"] = json!({
                 "passes": sp.passes,

@@ -61,6 +61,7 @@ fn furnace_scene(rho: f32, intensity: f32) -> Scene {
             ..PhotonSettings::default()
         },
         origin: glam::DVec3::ZERO,
+        unmodelled: Vec::new(),
     }
 }
 

@@ -78,6 +78,7 @@ fn scene() -> Scene {
             ..PhotonSettings::default()
         },
         origin: glam::DVec3::ZERO,
+        unmodelled: Vec::new(),
     }
 }
 

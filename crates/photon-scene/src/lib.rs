@@ -8,11 +8,13 @@
 //! `book/src/scene-format.md`, one table per element type.
 
 mod build;
+mod cie;
 mod media;
 pub mod obj;
 mod props;
 pub use props::{PropertyRead, record_property_reads};
 mod shapes;
+pub mod spectrum;
 mod transform;
 mod xml;
 

@@ -1,5 +1,6 @@
 //! Typed reading of an object's properties, with every unused one reported as an error.
 
+use crate::spectrum::{Meaning, Spectrum};
 use crate::transform::parse_transform;
 use crate::xml::{Node, Source};
 use crate::{ErrorKind, LoadError};
@@ -13,6 +14,7 @@ pub const PROPERTY_TAGS: &[&str] = &[
     "boolean",
     "string",
     "rgb",
+    "spectrum",
     "point",
     "vector",
     "transform",
@@ -101,6 +103,18 @@ impl<'a> Props<'a> {
 
     fn err(&self, pos: usize, kind: ErrorKind, msg: String) -> LoadError {
         self.src.error(pos, kind, msg)
+    }
+
+    /// Marks property `name` used whatever its type, without reading it: where it is, if given
+    /// (for properties read but not modelled).
+    pub fn take(&self, name: &str) -> Option<usize> {
+        self.note(name, "any", Some("read, not modelled".into()));
+        let (i, c) = self.node.children.iter().enumerate().find(|(_, c)| {
+            PROPERTY_TAGS.contains(&c.tag.as_str())
+                && c.attr("name").map(|a| a.value.as_str()) == Some(name)
+        })?;
+        self.used[i].set(true);
+        Some(c.pos)
     }
 
     /// The property node named `name`, marked used; checks its tag is one of `tags`.
@@ -294,10 +308,20 @@ impl<'a> Props<'a> {
 
     /// A colour: `<rgb value="r, g, b">` (or one number for grey), or a `<float>` grey.
     fn read_rgb(&self, name: &str, default: Vec3) -> Result<Vec3, LoadError> {
-        let Some(n) = self.find(name, &["rgb", "float"])? else {
+        let Some(n) = self.find(name, &["rgb", "float", "spectrum"])? else {
             return Ok(default);
         };
         let v = self.value_of(n)?;
+        if n.tag == "spectrum" {
+            let s = Spectrum::parse(&v.value).map_err(|why| {
+                let msg = format!(
+                    "'{name}' of {}: {why} (allowed: one value, or wavelength:value pairs in nm)",
+                    self.what
+                );
+                self.err(v.pos, ErrorKind::WrongType, msg)
+            })?;
+            return Ok(s.to_rgb(self.spectrum_meaning(name)));
+        }
         match parse_floats(&v.value).as_deref() {
             Some([g]) => Ok(Vec3::splat(*g)),
             Some([r, g, b]) => Ok(Vec3::new(*r, *g, *b)),
@@ -305,13 +329,25 @@ impl<'a> Props<'a> {
         }
     }
 
+    /// How a `<spectrum>` given as `name` becomes RGB: as emission inside an emitter, as a
+    /// coefficient without bound for a medium's σ, else as a fraction (Mitsuba's rule).
+    fn spectrum_meaning(&self, name: &str) -> Meaning {
+        if self.what.starts_with("<emitter") {
+            Meaning::Emission
+        } else if name.starts_with("sigma_") {
+            Meaning::Coefficient
+        } else {
+            Meaning::Fraction
+        }
+    }
+
     /// A non-negative colour.
     pub fn rgb_nonneg(&self, name: &str, default: Vec3) -> Result<Vec3, LoadError> {
-        self.note(name, "rgb", Some(colour_text(default)));
+        self.note(name, "rgb, spectrum", Some(colour_text(default)));
         let c = self.read_rgb(name, default)?;
         if c.min_element() < 0.0 {
             let pos = self
-                .find(name, &["rgb", "float"])?
+                .find(name, &["rgb", "float", "spectrum"])?
                 .map_or(self.node.pos, |n| n.pos);
             return Err(self.err(
                 pos,

@@ -294,6 +294,17 @@ fn nested(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Nested, LoadError> {
             });
             continue;
         }
+        // An area emitter defined at scene level and referred to by id.
+        if c.tag == "ref"
+            && let Some(r) = c.attr("id").and_then(|id| ctx.area_emitters.get(&id.value))
+        {
+            if emission.is_some() {
+                let msg = format!("{what} has more than one emitter");
+                return Err(ctx.err(c.pos, ErrorKind::Duplicate, msg));
+            }
+            emission = Some(*r);
+            continue;
+        }
         match c.tag.as_str() {
             "bsdf" | "ref" => {
                 if bsdf.is_some() {
@@ -333,16 +344,7 @@ fn nested(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Nested, LoadError> {
                         format!("{what} has more than one emitter"),
                     ));
                 }
-                ctx.check_attrs(c, &["type", "id", "name"])?;
-                let et = ctx.type_of(c, "area")?;
-                if et != "area" {
-                    return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), ErrorKind::Structure, format!("a shape can only carry an area emitter, not '{et}'; put point and spot emitters at scene level")));
-                }
-                ctx.only_properties(c, "<emitter type=\"area\">")?;
-                let p = Props::new(ctx.src, c, "<emitter type=\"area\">".into(), &["radiance"]);
-                let r = p.rgb_nonneg("radiance", Vec3::ONE)?;
-                p.finish()?;
-                emission = Some(r);
+                emission = Some(area_emission(ctx, c)?);
             }
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
             _ => {
@@ -358,6 +360,21 @@ fn nested(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Nested, LoadError> {
         interior,
         exterior,
     })
+}
+
+/// An area emitter's radiance: the `<emitter type="area">` `c`, inside a shape or at scene
+/// level with an id.
+pub fn area_emission(ctx: &Ctx, c: &Node) -> Result<Vec3, LoadError> {
+    ctx.check_attrs(c, &["type", "id", "name"])?;
+    let et = ctx.type_of(c, "area")?;
+    if et != "area" {
+        return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), ErrorKind::Structure, format!("a shape can only carry an area emitter, not '{et}'; put point and spot emitters at scene level")));
+    }
+    ctx.only_properties(c, "<emitter type=\"area\">")?;
+    let p = Props::new(ctx.src, c, "<emitter type=\"area\">".into(), &["radiance"]);
+    let r = p.rgb_nonneg("radiance", Vec3::ONE)?;
+    p.finish()?;
+    Ok(r)
 }
 
 /// The shape's geometry of type `ty`, placed by its `to_world` (read from `p`).

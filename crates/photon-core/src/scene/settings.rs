@@ -84,14 +84,20 @@ pub enum PixelFilter {
         /// Standard deviation in pixels (Mitsuba's default 0.5).
         stddev: f32,
     },
+    /// Mitsuba's tent: weight falling linearly from the pixel centre to 0 at `radius`.
+    Tent {
+        /// Where the weight reaches 0, in pixels (Mitsuba's default 1).
+        radius: f32,
+    },
 }
 
 impl PixelFilter {
     /// Filter radius in pixels.
     pub fn radius(&self) -> f32 {
-        match self {
+        match *self {
             Self::Box => 0.5,
             Self::Gaussian { stddev } => 4.0 * stddev,
+            Self::Tent { radius } => radius,
         }
     }
 
@@ -110,6 +116,7 @@ impl PixelFilter {
                 let r = 4.0 * stddev;
                 ((alpha * x * x).exp() - (alpha * r * r).exp()).max(0.0)
             }
+            Self::Tent { radius } => (1.0 - x.abs() / radius).max(0.0),
         }
     }
 }

@@ -56,10 +56,14 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             BsdfKind::Diffuse { reflectance: r }
         }
         "conductor" => {
-            match p.string("material")? {
-                Some((m, _)) if m == "none" => {}
-                Some((m, pos)) => return Err(ctx.err(pos, ErrorKind::InvalidValue, format!("conductor material '{m}' is not supported; accepted: none (a perfect mirror)"))),
-                None => return Err(ctx.err(n.pos, ErrorKind::Structure, "a conductor needs <string name=\"material\" value=\"none\"/> (a perfect mirror; measured metals are not supported)")),
+            // Mitsuba's default material is `none`: a perfect mirror, which is all photon models.
+            if let Some((m, pos)) = p.string("material")?
+                && m != "none"
+            {
+                let msg = format!(
+                    "conductor material '{m}' is not supported; accepted: none (a perfect mirror, the default)"
+                );
+                return Err(ctx.err(pos, ErrorKind::InvalidValue, msg));
             }
             BsdfKind::Mirror
         }

@@ -72,7 +72,7 @@ pub(super) fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError>
         "area" => Err(ctx.err(
             n.pos,
             ErrorKind::Structure,
-            "an area emitter must be placed inside a <shape>",
+            "an area emitter must be placed inside a <shape>, or given an id for shapes to refer to with <ref id=\"…\"/>",
         )),
         other => Err(ctx.unknown_type(n, "emitter", other, EMITTER_TYPES)),
     }

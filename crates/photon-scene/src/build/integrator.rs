@@ -1,55 +1,114 @@
-//! `<integrator>`: `photon_mapper`, its properties read from the settings schema, or Mitsuba's
-//! `path` (accepted so its scenes load, the depth limit carried over).
+//! `<integrator>`: `photon_mapper`, its properties read from the settings schema, or one of
+//! Mitsuba's (`path`, `volpath`, `direct`, `moment`, …), accepted so its scenes load unchanged:
+//! rendered by photon mapping with the depth limit carried over, saying so.
 
 use super::*;
 
+/// Mitsuba's integrators a scene may name, rendered by photon mapping with what carries over.
+const MITSUBA_INTEGRATORS: &str = "path, volpath, volpathmis, ptracer, direct, moment";
+
 pub(super) fn build_integrator(ctx: &Ctx, n: &Node) -> Result<PhotonSettings, LoadError> {
     ctx.check_attrs(n, &["type", "id", "name"])?;
-    let ty = ctx.type_of(n, "photon_mapper, path")?;
+    let accepted = format!("photon_mapper, {MITSUBA_INTEGRATORS}");
+    let ty = ctx.type_of(n, &accepted)?;
     let what = format!("<integrator type=\"{ty}\">");
-    ctx.only_properties(n, &what)?;
-    let d = PhotonSettings::default();
-    let depth = |v: i64| if v < 0 { None } else { Some(v as u32) };
     match ty {
         "photon_mapper" => {
-            // Every property, its type, range and default come from the settings schema.
-            let names: Vec<&str> = schema::SETTINGS
-                .iter()
-                .filter(|s| s.source == schema::Source::Integrator)
-                .map(|s| s.name)
-                .collect();
-            let p = Props::new(ctx.src, n, what, &names);
-            let mut s = d;
-            for setting in schema::SETTINGS
-                .iter()
-                .filter(|s| s.source == schema::Source::Integrator)
-            {
-                let value = read_setting(&p, setting)?;
-                setting.set(&mut s, value).map_err(|why| {
-                    ctx.err(
-                        p.at(setting.name),
-                        ErrorKind::InvalidValue,
-                        format!("'{}' of {}: {why}", setting.name, p.what),
-                    )
-                })?;
-            }
-            p.finish()?;
-            Ok(s)
+            ctx.only_properties(n, &what)?;
+            photon_mapper(ctx, n, what)
         }
-        "path" => {
-            // Mitsuba's own path tracer element: accepted so its scenes load unchanged; the
-            // photon settings take their defaults and the depth limit carries over.
-            let p = Props::new(ctx.src, n, what, &["max_depth", "rr_depth"]);
-            let s = PhotonSettings {
-                max_depth: depth(p.int_in("max_depth", -1, -1, 100_000)?),
-                ..d
+        "moment" => {
+            // It renders the integrators it wraps and their squares; the image is the first's.
+            ctx.only_children(n, &what, &["integrator"], "the integrators it wraps")?;
+            let inner = n.children.iter().find(|c| c.tag == "integrator");
+            let Some(inner) = inner else {
+                let msg = format!("{what} wraps no <integrator>");
+                return Err(ctx.err(n.pos, ErrorKind::Structure, msg));
             };
-            let _ = p.int_in("rr_depth", 5, 0, 100_000)?;
-            p.finish()?;
-            Ok(s)
+            ctx.note(n.pos, what, "the image of the first integrator it wraps");
+            build_integrator(ctx, inner)
         }
-        other => Err(ctx.unknown_type(n, "integrator", other, "photon_mapper, path")),
+        "path" | "volpath" | "volpathmis" | "ptracer" | "direct" => {
+            ctx.only_properties(n, &what)?;
+            mitsuba(ctx, n, ty, what)
+        }
+        other => Err(ctx.unknown_type(n, "integrator", other, &accepted)),
     }
+}
+
+/// `photon_mapper`: every property, its type, range and default from the settings schema.
+fn photon_mapper(ctx: &Ctx, n: &Node, what: String) -> Result<PhotonSettings, LoadError> {
+    let names: Vec<&str> = schema::SETTINGS
+        .iter()
+        .filter(|s| s.source == schema::Source::Integrator)
+        .map(|s| s.name)
+        .collect();
+    let p = Props::new(ctx.src, n, what, &names);
+    let mut s = PhotonSettings::default();
+    for setting in schema::SETTINGS
+        .iter()
+        .filter(|s| s.source == schema::Source::Integrator)
+    {
+        let value = read_setting(&p, setting)?;
+        setting.set(&mut s, value).map_err(|why| {
+            ctx.err(
+                p.at(setting.name),
+                ErrorKind::InvalidValue,
+                format!("'{}' of {}: {why}", setting.name, p.what),
+            )
+        })?;
+    }
+    p.finish()?;
+    Ok(s)
+}
+
+/// One of Mitsuba's own integrators, accepted so its scenes load unchanged: the scene is
+/// rendered by photon mapping with the default settings, and the depth limit carries over
+/// (`direct`: direct light only, as Mitsuba's `max_depth` 2). What does not carry over is
+/// noted, with what is used instead.
+fn mitsuba(ctx: &Ctx, n: &Node, ty: &str, what: String) -> Result<PhotonSettings, LoadError> {
+    let direct = ty == "direct";
+    let accepted: &[&str] = if direct {
+        &[
+            "shading_samples",
+            "emitter_samples",
+            "bsdf_samples",
+            "hide_emitters",
+        ]
+    } else {
+        &["max_depth", "rr_depth", "hide_emitters", "samples_per_pass"]
+    };
+    let p = Props::new(ctx.src, n, what.clone(), accepted);
+    let depth = if direct {
+        Some(2)
+    } else {
+        u32::try_from(p.int_in("max_depth", -1, -1, 100_000)?).ok()
+    };
+    let unmodelled = [
+        (
+            "rr_depth",
+            "Jensen's Russian roulette on photon paths (rr_depth 0)",
+        ),
+        ("hide_emitters", "emitters stay visible to the camera"),
+        ("samples_per_pass", "the sensor's sample count"),
+        ("shading_samples", "one shadow ray per light a sample"),
+        ("emitter_samples", "one shadow ray per light a sample"),
+        ("bsdf_samples", "one shadow ray per light a sample"),
+    ];
+    for (name, instead) in unmodelled {
+        ctx.not_modelled(&p, name, instead);
+    }
+    p.finish()?;
+    let carried = match depth {
+        Some(d) => format!("max_depth {d}"),
+        None => "unlimited depth".into(),
+    };
+    let instead = format!("rendered by photon mapping, default settings, {carried}");
+    ctx.note(n.pos, what, &instead);
+    Ok(PhotonSettings {
+        max_depth: depth,
+        ..PhotonSettings::default()
+    })
 }
 
 /// Reads `setting` from `p` with the reader its type needs; the default is the schema's.

@@ -61,11 +61,15 @@ pub struct Ctx<'a> {
     pub medium_ids: HashMap<String, u32>,
     /// Every medium, in the order built.
     pub media: Vec<Medium>,
+    /// Area emitters defined at scene level, by id, for shapes to refer to: their radiance.
+    pub area_emitters: HashMap<String, Vec3>,
     /// Subtracted from every position before it is rounded to f32 (see [`recentre_shift`]).
     pub shift: DVec3,
     /// The errors found so far: an object that fails is reported here and left out, and
     /// loading goes on with the next, so one run reports every independent mistake.
     pub errors: std::cell::RefCell<Vec<LoadError>>,
+    /// What was read but is not modelled, with what is used instead ([`Scene::unmodelled`]).
+    pub unmodelled: std::cell::RefCell<Vec<String>>,
 }
 
 impl Ctx<'_> {
@@ -77,6 +81,22 @@ impl Ctx<'_> {
     /// A world position in f64, moved by `-shift` and rounded to f32.
     pub fn place_point(&self, p: DVec3) -> Vec3 {
         (p - self.shift).as_vec3()
+    }
+
+    /// Reads property `name` of `p`, if given, as one Mitsuba accepts but photon does not
+    /// model, and notes it with `instead`, what is used in its place.
+    pub fn not_modelled(&self, p: &crate::props::Props, name: &str, instead: &str) {
+        if let Some(pos) = p.take(name) {
+            self.note(pos, format!("{name} of {}", p.what), instead);
+        }
+    }
+
+    /// Notes that `what`, at `pos`, is read but not modelled: `instead` is used.
+    pub fn note(&self, pos: usize, what: String, instead: &str) {
+        let at = self.src.error(pos, ErrorKind::Structure, "");
+        let at = format!("{}:{}:{}", at.file, at.line, at.col);
+        let line = format!("{what} ({at}): {instead}");
+        self.unmodelled.borrow_mut().push(line);
     }
 
     /// `r`'s value, or `None` with its error kept for the report.
@@ -323,6 +343,13 @@ fn stand_in_bsdf() -> Bsdf {
     Bsdf::diffuse(Vec3::splat(0.5))
 }
 
+/// A scene-level `<emitter type="area" id="…">`: shapes carry it by `<ref id="…"/>`.
+fn is_area_emitter_with_id(c: &Node) -> bool {
+    c.tag == "emitter"
+        && c.attr("type").is_some_and(|t| t.value == "area")
+        && c.attr("id").is_some()
+}
+
 /// Why a scene-level `<medium>` needs an id.
 const MEDIUM_NEEDS_ID: &str =
     "a <medium> at scene level needs an id so shapes, the sensor and emitters can refer to it";
@@ -367,12 +394,22 @@ pub fn build_scene(
         default_bsdf: None,
         medium_ids: HashMap::new(),
         media: Vec::new(),
+        area_emitters: HashMap::new(),
         shift,
         errors: Default::default(),
+        unmodelled: Default::default(),
     };
     // Media and BSDFs with ids first, so shapes may refer to ones defined later. One that fails
     // still takes its id (with a stand-in), so the shapes that use it report nothing more.
     for c in &root.children {
+        if is_area_emitter_with_id(c) {
+            let id = ctx.keep(scene_id(&ctx, c, "", &ctx.area_emitters));
+            let radiance = ctx.keep(crate::shapes::area_emission(&ctx, c));
+            if let Some(id) = id {
+                ctx.area_emitters.insert(id, radiance.unwrap_or(Vec3::ZERO));
+            }
+            continue;
+        }
         let (missing, is_medium) = match c.tag.as_str() {
             "medium" => (MEDIUM_NEEDS_ID, true),
             "bsdf" => (BSDF_NEEDS_ID, false),
@@ -422,6 +459,8 @@ pub fn build_scene(
                 let built = build_shape(&mut ctx, c, shapes.len());
                 shapes.extend(ctx.keep(built));
             }
+            // Built above, for the shapes that refer to it.
+            "emitter" if is_area_emitter_with_id(c) => {}
             "emitter" => {
                 let built = build_emitter(&mut ctx, c);
                 lights.extend(ctx.keep(built));
@@ -459,6 +498,7 @@ pub fn build_scene(
         media: ctx.media,
         settings,
         origin: shift,
+        unmodelled: ctx.unmodelled.take(),
     })
 }
 

@@ -71,6 +71,12 @@ pub(super) fn build_sensor(
             }
         },
     };
+    // Mitsuba's perspective camera takes it and is a pinhole itself (its thinlens would use it).
+    ctx.not_modelled(
+        &p,
+        "focus_distance",
+        "a pinhole camera, everything in focus",
+    );
     let to_world = ctx.place(p.transform("to_world")?.unwrap_or(DMat4::IDENTITY));
     let near_clip = p.float("near_clip", 0.01)?;
     let far_clip = p.float("far_clip", 10_000.0)?;
@@ -124,38 +130,53 @@ fn build_sampler(ctx: &Ctx, c: &Node) -> Result<(u32, SamplerKind), LoadError> {
     Ok((spp, kind))
 }
 
+/// The pixel filters, by Mitsuba's names.
+const RFILTER_TYPES: &str = "box, gaussian, tent";
+
+/// `<rfilter>`: box, gaussian (`stddev`) or tent (`radius`), in pixels.
+fn build_rfilter(ctx: &Ctx, c: &Node) -> Result<PixelFilter, LoadError> {
+    ctx.check_attrs(c, &["type", "id", "name"])?;
+    ctx.only_properties(c, "<rfilter>")?;
+    let ty = ctx.type_of(c, RFILTER_TYPES)?;
+    let accepted: &[&str] = match ty {
+        "box" => &[],
+        "gaussian" => &["stddev"],
+        "tent" => &["radius"],
+        other => return Err(ctx.unknown_type(c, "rfilter", other, RFILTER_TYPES)),
+    };
+    let p = Props::new(ctx.src, c, format!("<rfilter type=\"{ty}\">"), accepted);
+    // Wider than 4 pixels blurs more than any real use wants, and each sample would reach
+    // that many pixels around it.
+    let width = |name: &str, default: f32, max: f32| -> Result<f32, LoadError> {
+        let w = p.float(name, default)?;
+        if !(w > 0.0 && w <= max) {
+            let msg = format!(
+                "{} of {} must be in (0, {max}] pixels, got {w}",
+                name, p.what
+            );
+            return Err(ctx.err(p.at(name), ErrorKind::InvalidValue, msg));
+        }
+        Ok(w)
+    };
+    let filter = match ty {
+        "gaussian" => PixelFilter::Gaussian {
+            stddev: width("stddev", 0.5, 4.0)?,
+        },
+        "tent" => PixelFilter::Tent {
+            radius: width("radius", 1.0, 4.0)?,
+        },
+        _ => PixelFilter::Box,
+    };
+    p.finish()?;
+    Ok(filter)
+}
+
 fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
     ctx.only_type(n, "film", "hdrfilm")?;
     let mut filter = PixelFilter::Gaussian { stddev: 0.5 };
     for c in &n.children {
         match c.tag.as_str() {
-            "rfilter" => {
-                ctx.check_attrs(c, &["type", "id", "name"])?;
-                ctx.only_properties(c, "<rfilter>")?;
-                let ty = ctx.type_of(c, "box, gaussian")?;
-                let p = Props::new(
-                    ctx.src,
-                    c,
-                    format!("<rfilter type=\"{ty}\">"),
-                    if ty == "gaussian" { &["stddev"] } else { &[] },
-                );
-                filter = match ty {
-                    "box" => PixelFilter::Box,
-                    "gaussian" => {
-                        let s = p.float("stddev", 0.5)?;
-                        if !(s > 0.0 && s <= 4.0) {
-                            return Err(ctx.err(
-                                c.pos,
-                                ErrorKind::InvalidValue,
-                                "gaussian stddev must be in (0, 4] pixels",
-                            ));
-                        }
-                        PixelFilter::Gaussian { stddev: s }
-                    }
-                    other => return Err(ctx.unknown_type(c, "rfilter", other, "box, gaussian")),
-                };
-                p.finish()?;
-            }
+            "rfilter" => filter = build_rfilter(ctx, c)?,
             t if crate::props::PROPERTY_TAGS.contains(&t) => {}
             _ => return Err(ctx.unexpected(c, "<film>", "rfilter and properties")),
         }
@@ -168,6 +189,22 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
     );
     let width = p.int_in("width", 768, 1, MAX_RESOLUTION)? as u32;
     let height = p.int_in("height", 576, 1, MAX_RESOLUTION)? as u32;
+    let whole = "the whole image is rendered";
+    let unmodelled = [
+        (
+            "file_format",
+            "the format of the file given with -o (.exr or .png)",
+        ),
+        ("sample_border", "samples only inside the image"),
+        ("compensate", "plain summation"),
+        ("crop_offset_x", whole),
+        ("crop_offset_y", whole),
+        ("crop_width", whole),
+        ("crop_height", whole),
+    ];
+    for (name, instead) in unmodelled {
+        ctx.not_modelled(&p, name, instead);
+    }
     // Mitsuba's output formats: we always write RGB float (EXR) or sRGB (PNG), so any of
     // these is fine, and an unknown one is a mistake worth naming.
     let formats: [(&str, &[&str], &str); 2] = [
