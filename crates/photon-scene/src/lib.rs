@@ -9,6 +9,8 @@
 
 mod build;
 mod cie;
+mod files;
+mod include;
 mod media;
 pub mod obj;
 mod props;
@@ -219,8 +221,28 @@ pub fn load_file(path: &Path, overrides: &[(String, String)]) -> Result<Scene, L
 /// [`load_file`] with all the options.
 pub fn load_file_with(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
     let name = path.display().to_string();
+    let text = read_scene_text(path, &name)?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let base = if base.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        base
+    };
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut scene = load_str_with(&text, &name, base, opts)?;
+    scene.name = stem;
+    Ok(scene)
+}
+
+/// The text of the scene file (or included file) at `path`, named `name` in messages: refused
+/// if it is a folder, larger than [`MAX_SCENE_FILE_BYTES`], or not UTF-8 text (located where
+/// the text stops being text).
+pub(crate) fn read_scene_text(path: &Path, name: &str) -> Result<String, LoadError> {
     let io = |message: String| LoadError {
-        file: name.clone(),
+        file: name.to_string(),
         line: 0,
         col: 0,
         kind: ErrorKind::Io,
@@ -243,35 +265,16 @@ pub fn load_file_with(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadErro
     }
     let bytes = std::fs::read(path).map_err(|e| io(format!("cannot read scene file: {e}")))?;
     let text = String::from_utf8(bytes).map_err(|e| {
-        let src = xml::Source {
-            name: &name,
-            text: "",
-        };
         let valid = e.utf8_error().valid_up_to();
         let before = String::from_utf8_lossy(&e.as_bytes()[..valid]).into_owned();
-        let src = xml::Source {
-            text: &before,
-            ..src
-        };
+        let src = xml::Source::new(name, &before);
         src.error(
             valid,
             ErrorKind::Syntax,
             "not a text file: the bytes here are not UTF-8 (a scene file is XML text)",
         )
     })?;
-    let base = path.parent().unwrap_or(Path::new("."));
-    let base = if base.as_os_str().is_empty() {
-        Path::new(".")
-    } else {
-        base
-    };
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let mut scene = load_str_with(&text, &name, base, opts)?;
-    scene.name = stem;
-    Ok(scene)
+    Ok(text)
 }
 
 /// Scene files larger than this are refused before they are read.
@@ -299,7 +302,7 @@ pub fn load_str_with(
     base_dir: &Path,
     opts: &LoadOptions,
 ) -> Result<Scene, LoadError> {
-    let src = xml::Source { name, text };
+    let src = xml::Source::new(name, text);
     let root = xml::parse(&src)?;
     build::build_scene(&src, root, base_dir, opts)
 }

@@ -6,7 +6,6 @@ use crate::xml::Node;
 use crate::{ErrorKind, LoadError};
 use glam::{DMat4, DVec3, Mat3, Mat4, Vec3};
 use photon_core::scene::{Shape, ShapeGeometry, TriMesh};
-use std::path::Path;
 
 const SHAPE_TYPES: &str = "rectangle, cube, disk, sphere, obj";
 /// Segments of the triangulated disk: its area is within 0.04% of the true disk's.
@@ -87,74 +86,8 @@ fn disk() -> TriMesh {
 /// tens of millions of triangles).
 const MAX_MESH_FILE_BYTES: u64 = 2 << 30;
 
-/// Where a mesh file named in the scene lies: relative names resolve from the scene file's
-/// folder; unless the user allowed it, the file must lie inside that folder's tree (a handed-out
-/// scene must not read the rest of the student's files). Symbolic links are followed first.
-fn resolve_mesh_path(ctx: &Ctx, file: &str, pos: usize) -> Result<std::path::PathBuf, LoadError> {
-    let path = ctx.base_dir.join(file);
-    let outside = |root: &Path| {
-        ctx.err(
-            pos,
-            ErrorKind::OutsidePath,
-            format!(
-                "mesh file '{file}' lies outside the scene's folder ({}); a scene may only read files in its own folder tree unless you pass --allow-outside-paths",
-                root.display()
-            ),
-        )
-    };
-    // First by the name alone, so a file that does not exist is refused as outside too (the
-    // answer must not tell a handed-out scene which of the student's files exist).
-    let root = ctx
-        .base_dir
-        .canonicalize()
-        .unwrap_or_else(|_| ctx.base_dir.to_path_buf());
-    let name = Path::new(file);
-    let by_name = if name.is_absolute() {
-        !name.starts_with(&root)
-    } else {
-        escapes(name)
-    };
-    if !ctx.allow_outside_paths && by_name {
-        return Err(outside(&root));
-    }
-    let real = path.canonicalize().map_err(|e| {
-        ctx.err(
-            pos,
-            ErrorKind::Io,
-            format!("cannot read mesh file '{}': {e}", path.display()),
-        )
-    })?;
-    if !ctx.allow_outside_paths {
-        // Then where it really is: a symbolic link inside may point outside.
-        if !real.starts_with(&root) {
-            return Err(outside(&root));
-        }
-    }
-    Ok(real)
-}
-
-/// True if the relative name `file` climbs above its starting folder (`../x`, `a/../../x`).
-fn escapes(file: &Path) -> bool {
-    use std::path::Component;
-    let mut depth = 0i32;
-    for c in file.components() {
-        match c {
-            Component::Prefix(_) | Component::RootDir => return true,
-            Component::CurDir => {}
-            Component::ParentDir => {
-                depth -= 1;
-                if depth < 0 {
-                    return true;
-                }
-            }
-            Component::Normal(_) => depth += 1,
-        }
-    }
-    false
-}
-
 fn load_obj(ctx: &Ctx, file: &str, pos: usize, face_normals: bool) -> Result<TriMesh, LoadError> {
-    let path = resolve_mesh_path(ctx, file, pos)?;
+    let path = ctx.files.resolve(ctx.src, file, pos, "mesh file")?;
     let shown = path.display().to_string();
     let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     if size > MAX_MESH_FILE_BYTES {

@@ -31,26 +31,62 @@ impl Node {
 pub struct Source<'a> {
     pub name: &'a str,
     pub text: &'a str,
+    /// The files `<include>`d into it, each with the offset its positions start at: past the
+    /// end of `text` and of every file included before, so one position names one place in
+    /// one file wherever the node came from.
+    pub included: std::cell::RefCell<Vec<Included>>,
 }
 
-impl Source<'_> {
+/// A file included into a [`Source`].
+pub struct Included {
+    /// Its name, as messages show it.
+    pub name: String,
+    /// Its text.
+    pub text: String,
+    /// The position its first byte has.
+    pub base: usize,
+}
+
+/// Line and 1-based column of byte `pos` of `text`.
+fn line_col(text: &str, pos: usize) -> (usize, usize) {
+    let mut pos = pos.min(text.len());
+    // A position from the XML reader may fall inside a multi-byte character.
+    while !text.is_char_boundary(pos) {
+        pos -= 1;
+    }
+    let before = &text[..pos];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+impl<'a> Source<'a> {
+    /// The source `text`, named `name` in messages, with nothing included yet.
+    pub fn new(name: &'a str, text: &'a str) -> Self {
+        Source {
+            name,
+            text,
+            included: Default::default(),
+        }
+    }
+
+    /// The position the next included file starts at.
+    pub fn next_base(&self) -> usize {
+        let included = self.included.borrow();
+        included
+            .last()
+            .map_or(self.text.len(), |i| i.base + i.text.len())
+            + 1
+    }
+
     pub fn error(&self, pos: usize, kind: ErrorKind, msg: impl Into<String>) -> LoadError {
-        let mut pos = pos.min(self.text.len());
-        // A position from the XML reader may fall inside a multi-byte character.
-        while !self.text.is_char_boundary(pos) {
-            pos -= 1;
-        }
-        let before = &self.text[..pos];
-        let line = before.matches('\n').count() + 1;
-        let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        LoadError {
-            file: self.name.to_string(),
-            line,
-            col,
-            kind,
-            message: msg.into(),
-            also: Vec::new(),
-        }
+        let included = self.included.borrow();
+        let inside = included.iter().rev().find(|i| pos >= i.base);
+        let (name, (line, col)) = match inside {
+            Some(i) if pos > self.text.len() => (i.name.as_str(), line_col(&i.text, pos - i.base)),
+            _ => (self.name, line_col(self.text, pos)),
+        };
+        LoadError::at(name, (line, col), kind, msg.into())
     }
 }
 

@@ -75,6 +75,17 @@ impl PhotonApp {
                     ui.colored_label(egui::Color32::from_rgb(255, 140, 120), e);
                 });
         }
+        // What the file gives that is read but not modelled, as `photon info` lists it.
+        if let Some(s) = &self.scene
+            && !s.unmodelled.is_empty()
+        {
+            let title = format!("read, not modelled ({})", s.unmodelled.len());
+            egui::CollapsingHeader::new(title).show(ui, |ui| {
+                for line in &s.unmodelled {
+                    ui.label(egui::RichText::new(line).small());
+                }
+            });
+        }
     }
 
     /// The photon pass's, the estimate's and the eye pass's settings, each control made from

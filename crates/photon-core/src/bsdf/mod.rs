@@ -20,7 +20,7 @@ pub enum BsdfKind {
         /// Albedo per channel.
         reflectance: Rgb,
     },
-    /// A perfect mirror (`conductor` with `material="none"`).
+    /// A perfect mirror (`conductor`, whose default `material` is `none`).
     Mirror,
     /// A smooth glass interface with Fresnel reflection and refraction.
     Dielectric {

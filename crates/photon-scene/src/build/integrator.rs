@@ -95,7 +95,8 @@ fn mitsuba(ctx: &Ctx, n: &Node, ty: &str, what: String) -> Result<PhotonSettings
         ("emitter_samples", "one shadow ray per light a sample"),
         ("bsdf_samples", "one shadow ray per light a sample"),
     ];
-    for (name, instead) in unmodelled {
+    // Only those this integrator takes in Mitsuba: another is unused there too, an error.
+    for (name, instead) in unmodelled.into_iter().filter(|(n, _)| accepted.contains(n)) {
         ctx.not_modelled(&p, name, instead);
     }
     p.finish()?;

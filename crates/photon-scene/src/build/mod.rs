@@ -38,6 +38,10 @@ use photon_core::scene::{
 use std::collections::HashMap;
 use std::path::Path;
 
+/// What a texture gets until textures are modelled.
+const TEXTURES_LATER: &str =
+    "textures are not modelled yet; give the property as an <rgb>, <float> or <spectrum>";
+
 /// Largest image side accepted as a number; whether the image fits in memory is checked with
 /// everything else the render needs (`check_budget`).
 pub const MAX_RESOLUTION: i64 = 1 << 20;
@@ -45,15 +49,15 @@ pub const MAX_RESOLUTION: i64 = 1 << 20;
 /// The longest attribute value `$name` substitution may produce.
 const MAX_ATTRIBUTE_LEN: usize = 1 << 20;
 
-const SCENE_CHILDREN: &str = "default, integrator, sensor, bsdf, medium, shape, emitter";
+const SCENE_CHILDREN: &str =
+    "default, include, path, integrator, sensor, bsdf, medium, shape, emitter";
 pub const BSDF_TYPES: &str = "diffuse, conductor, dielectric, twosided, phong, null";
 const EMITTER_TYPES: &str = "area (inside a shape), point, spot";
 
 pub struct Ctx<'a> {
     pub src: &'a Source<'a>,
-    pub base_dir: &'a Path,
-    /// Mesh files may lie outside `base_dir`'s tree (`--allow-outside-paths`).
-    pub allow_outside_paths: bool,
+    /// Where the files the scene names are looked up.
+    pub files: crate::files::Files<'a>,
     pub bsdf_ids: HashMap<String, usize>,
     pub bsdfs: Vec<Bsdf>,
     pub default_bsdf: Option<usize>,
@@ -135,14 +139,24 @@ impl Ctx<'_> {
     /// The error for a child element `c` that does not belong inside `inside`; `accepted`
     /// says what does.
     pub fn unexpected(&self, c: &Node, inside: &str, accepted: &str) -> LoadError {
-        self.err(
-            c.pos,
-            ErrorKind::Structure,
-            format!(
-                "unexpected <{}> inside {inside}; accepted: {accepted}",
-                c.tag
+        // Textures are properties in Mitsuba: say what they are, not that they are misplaced.
+        let name = c.attr("name").map_or("", |a| a.value.as_str());
+        let id = c.attr("id").map_or("", |a| a.value.as_str());
+        let (kind, msg) = match c.tag.as_str() {
+            "texture" => (
+                ErrorKind::UnknownPlugin,
+                format!("'{name}' of {inside} is a <texture>: {TEXTURES_LATER}"),
             ),
-        )
+            "ref" if !name.is_empty() => (
+                ErrorKind::UnknownPlugin,
+                format!("'{name}' of {inside} refers to the texture '{id}': {TEXTURES_LATER}"),
+            ),
+            tag => (
+                ErrorKind::Structure,
+                format!("unexpected <{tag}> inside {inside}; accepted: {accepted}"),
+            ),
+        };
+        self.err(c.pos, kind, msg)
     }
 
     /// The type of the object element `n` (its attributes checked) when it is the one type
@@ -382,13 +396,18 @@ pub fn build_scene(
     opts: &LoadOptions,
 ) -> Result<Scene, LoadError> {
     check_root(src, &root)?;
+    let mut files = crate::files::Files {
+        base_dir,
+        allow_outside: opts.allow_outside_paths,
+        search: Vec::new(),
+    };
+    crate::include::expand(src, &mut root, &mut files, &mut Vec::new())?;
     apply_defaults(src, &mut root, &opts.overrides)?;
     // Stage 3: objects.
     let shift = recentre_shift(src, &root);
     let mut ctx = Ctx {
         src,
-        base_dir,
-        allow_outside_paths: opts.allow_outside_paths,
+        files,
         bsdf_ids: HashMap::new(),
         bsdfs: Vec::new(),
         default_bsdf: None,
@@ -458,6 +477,12 @@ pub fn build_scene(
             "shape" => {
                 let built = build_shape(&mut ctx, c, shapes.len());
                 shapes.extend(ctx.keep(built));
+            }
+            "texture" => {
+                let msg = format!(
+                    "a scene-level <texture> (for <ref> in BSDFs and emitters): {TEXTURES_LATER}"
+                );
+                ctx.keep::<()>(Err(src.error(c.pos, ErrorKind::UnknownPlugin, msg)));
             }
             // Built above, for the shapes that refer to it.
             "emitter" if is_area_emitter_with_id(c) => {}
