@@ -5,5 +5,5 @@
             <integer name="height" value="16"/>
         </film>
     </sensor>
-    <texture type="bitmap"/>
+    <volume type="gridvolume"/>
 </scene>

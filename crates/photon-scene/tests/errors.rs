@@ -57,10 +57,10 @@ fn unknown_things() {
         "unknown integrator type 'bdpt'; accepted: photon_mapper, path",
     );
     expect(
-        r#"<texture type="bitmap"/>"#,
+        r#"<volume type="gridvolume"/>"#,
         3,
         1,
-        "unknown element <texture> in <scene>; accepted:",
+        "unknown element <volume> in <scene>; accepted:",
     );
     expect(
         "<shape type=\"sphere\">\n  <float name=\"radius\" value=\"1\"/>\n  <float name=\"radiuss\" value=\"2\"/>\n</shape>",
