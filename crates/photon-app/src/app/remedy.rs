@@ -151,6 +151,7 @@ mod tests {
             filter: FilterKind::None,
             normal_exclusion: false,
             boundary_correction: false,
+            auto_radius: false,
             ..PhotonSettings::default()
         };
         for r in Remedy::ALL {

@@ -235,7 +235,9 @@ impl Default for PhotonSettings {
             gather: GatherShape::Sphere,
             boundary_correction: false,
             final_gather: 0,
-            auto_radius: false,
+            // Scale-free: no absolute length is a default (a scene 555 units across gets the
+            // radius its own size and photon count call for).
+            auto_radius: true,
             aim_caustics: true,
             sppm_passes: 0,
             sppm_alpha: 2.0 / 3.0,

@@ -58,6 +58,11 @@ fn photon_mapper(ctx: &Ctx, n: &Node, what: String) -> Result<PhotonSettings, Lo
             )
         })?;
     }
+    // A radius the file gives is meant: it switches the automatic one off unless the file
+    // asks for that too (as `--radius R` does on the command line).
+    if p.tag_of("global_lookup_radius").is_some() && p.tag_of("auto_radius").is_none() {
+        s.auto_radius = false;
+    }
     p.finish()?;
     Ok(s)
 }

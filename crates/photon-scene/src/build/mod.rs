@@ -389,6 +389,42 @@ fn scene_id<V>(
     Ok(id.value.clone())
 }
 
+/// The objects shapes refer to by id, built first so a shape may come before them: scene-level
+/// media, BSDFs and area emitters. One that fails still takes its id (with a stand-in), so
+/// the shapes that use it report nothing more; its error is kept in `ctx`.
+fn build_referenced(ctx: &mut Ctx, root: &Node) {
+    for c in &root.children {
+        if is_area_emitter_with_id(c) {
+            let id = ctx.keep(scene_id(ctx, c, "", &ctx.area_emitters));
+            let radiance = ctx.keep(crate::shapes::area_emission(ctx, c));
+            if let Some(id) = id {
+                ctx.area_emitters.insert(id, radiance.unwrap_or(Vec3::ZERO));
+            }
+            continue;
+        }
+        let (missing, is_medium) = match c.tag.as_str() {
+            "medium" => (MEDIUM_NEEDS_ID, true),
+            "bsdf" => (BSDF_NEEDS_ID, false),
+            _ => continue,
+        };
+        if is_medium {
+            let Some(id) = ctx.keep(scene_id(ctx, c, missing, &ctx.medium_ids)) else {
+                continue;
+            };
+            let m = ctx.add_medium(c);
+            let m = ctx.keep(m).unwrap_or_else(|| ctx.stand_in_medium(&id));
+            ctx.medium_ids.insert(id, m);
+        } else {
+            let Some(id) = ctx.keep(scene_id(ctx, c, missing, &ctx.bsdf_ids)) else {
+                continue;
+            };
+            let b = ctx.keep(build_bsdf(ctx, c));
+            ctx.bsdfs.push(b.unwrap_or_else(stand_in_bsdf));
+            ctx.bsdf_ids.insert(id, ctx.bsdfs.len() - 1);
+        }
+    }
+}
+
 pub fn build_scene(
     src: &Source,
     mut root: Node,
@@ -418,38 +454,7 @@ pub fn build_scene(
         errors: Default::default(),
         unmodelled: Default::default(),
     };
-    // Media and BSDFs with ids first, so shapes may refer to ones defined later. One that fails
-    // still takes its id (with a stand-in), so the shapes that use it report nothing more.
-    for c in &root.children {
-        if is_area_emitter_with_id(c) {
-            let id = ctx.keep(scene_id(&ctx, c, "", &ctx.area_emitters));
-            let radiance = ctx.keep(crate::shapes::area_emission(&ctx, c));
-            if let Some(id) = id {
-                ctx.area_emitters.insert(id, radiance.unwrap_or(Vec3::ZERO));
-            }
-            continue;
-        }
-        let (missing, is_medium) = match c.tag.as_str() {
-            "medium" => (MEDIUM_NEEDS_ID, true),
-            "bsdf" => (BSDF_NEEDS_ID, false),
-            _ => continue,
-        };
-        if is_medium {
-            let Some(id) = ctx.keep(scene_id(&ctx, c, missing, &ctx.medium_ids)) else {
-                continue;
-            };
-            let m = ctx.add_medium(c);
-            let m = ctx.keep(m).unwrap_or_else(|| ctx.stand_in_medium(&id));
-            ctx.medium_ids.insert(id, m);
-        } else {
-            let Some(id) = ctx.keep(scene_id(&ctx, c, missing, &ctx.bsdf_ids)) else {
-                continue;
-            };
-            let b = ctx.keep(build_bsdf(&ctx, c));
-            ctx.bsdfs.push(b.unwrap_or_else(stand_in_bsdf));
-            ctx.bsdf_ids.insert(id, ctx.bsdfs.len() - 1);
-        }
-    }
+    build_referenced(&mut ctx, &root);
     let mut settings = PhotonSettings::default();
     let (mut integrator_seen, mut sensor_seen) = (false, false);
     let mut sensor = None;
