@@ -13,6 +13,7 @@ mod files;
 mod include;
 mod media;
 pub mod obj;
+pub mod ply;
 mod props;
 pub use props::{PropertyRead, record_property_reads};
 mod shapes;

@@ -7,7 +7,7 @@ use crate::{ErrorKind, LoadError};
 use glam::{DMat4, DVec3, Mat3, Mat4, Vec3};
 use photon_core::scene::{Shape, ShapeGeometry, TriMesh};
 
-const SHAPE_TYPES: &str = "rectangle, cube, disk, sphere, obj";
+const SHAPE_TYPES: &str = "rectangle, cube, disk, sphere, obj, ply";
 /// Segments of the triangulated disk: its area is within 0.04% of the true disk's.
 const DISK_SEGMENTS: u32 = 128;
 
@@ -86,7 +86,26 @@ fn disk() -> TriMesh {
 /// tens of millions of triangles).
 const MAX_MESH_FILE_BYTES: u64 = 2 << 30;
 
-fn load_obj(ctx: &Ctx, file: &str, pos: usize, face_normals: bool) -> Result<TriMesh, LoadError> {
+/// An OBJ file's bytes as a mesh; `shown` names the file in errors.
+fn parse_obj_bytes(bytes: &[u8], shown: &str) -> Result<crate::obj::ObjMesh, LoadError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let before = &bytes[..e.valid_up_to()];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let col = before.len() - before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
+        let message = "not a text OBJ file (bytes that are not UTF-8 text here; binary meshes such as PLY or serialized are not supported)";
+        LoadError::at(shown, (line, col), ErrorKind::Mesh, message.into())
+    })?;
+    crate::obj::parse_obj(text, shown)
+}
+
+/// The mesh of an `obj` or `ply` shape (`ty`), from the file named `file` at `pos`.
+fn load_mesh(
+    ctx: &Ctx,
+    ty: &str,
+    file: &str,
+    pos: usize,
+    face_normals: bool,
+) -> Result<TriMesh, LoadError> {
     let path = ctx.files.resolve(ctx.src, file, pos, "mesh file")?;
     let shown = path.display().to_string();
     let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
@@ -108,14 +127,11 @@ fn load_obj(ctx: &Ctx, file: &str, pos: usize, face_normals: bool) -> Result<Tri
             format!("cannot read mesh file '{shown}': {e}"),
         )
     })?;
-    let text = std::str::from_utf8(&bytes).map_err(|e| {
-        let before = &bytes[..e.valid_up_to()];
-        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-        let col = before.len() - before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
-        let message = "not a text OBJ file (bytes that are not UTF-8 text here; binary meshes such as PLY or serialized are not supported)";
-        LoadError::at(&shown, (line, col), ErrorKind::Mesh, message.into())
-    })?;
-    let obj = crate::obj::parse_obj(text, &shown)?;
+    let obj = if ty == "ply" {
+        crate::ply::parse_ply(&bytes, &shown)?
+    } else {
+        parse_obj_bytes(&bytes, &shown)?
+    };
     let all_have_normals = obj.normals.is_some();
     let mut normals = obj.normals.unwrap_or_default();
     let mut m = TriMesh {
@@ -159,7 +175,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
     let accepted: &[&str] = match ty.as_str() {
         "rectangle" | "cube" | "disk" => &["to_world", "flip_normals"],
         "sphere" => &["center", "radius", "to_world", "flip_normals"],
-        "obj" => &["filename", "to_world", "flip_normals", "face_normals"],
+        "obj" | "ply" => &["filename", "to_world", "flip_normals", "face_normals"],
         other => return Err(ctx.unknown_type(n, "shape", other, SHAPE_TYPES)),
     };
     let p = Props::new(ctx.src, n, what.clone(), accepted);
@@ -346,15 +362,12 @@ fn geometry(ctx: &Ctx, n: &Node, p: &Props, ty: &str) -> Result<ShapeGeometry, L
         }
         _ => {
             let (file, pos) = p.string("filename")?.ok_or_else(|| {
-                ctx.err(
-                    n.pos,
-                    ErrorKind::Structure,
-                    "an obj shape needs <string name=\"filename\" value=\"...\"/>",
-                )
+                let msg = format!("an {ty} shape needs <string name=\"filename\" value=\"...\"/>");
+                ctx.err(n.pos, ErrorKind::Structure, msg)
             })?;
             let face_normals = p.boolean("face_normals", false)?;
             ShapeGeometry::Mesh(transform_mesh(
-                load_obj(ctx, &file, pos, face_normals)?,
+                load_mesh(ctx, ty, &file, pos, face_normals)?,
                 to_world,
                 flip,
             ))
