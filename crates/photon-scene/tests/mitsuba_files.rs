@@ -180,7 +180,7 @@ fn mitsubas_integrators_render_by_photon_mapping_and_say_so() {
         ),
         (
             r#"<integrator type="direct"><integer name="emitter_samples" value="4"/></integrator>"#,
-            Some(2),
+            None,
         ),
         (r#"<integrator type="volpath"/>"#, None),
         (

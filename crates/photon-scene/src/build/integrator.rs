@@ -69,8 +69,8 @@ fn photon_mapper(ctx: &Ctx, n: &Node, what: String) -> Result<PhotonSettings, Lo
 
 /// One of Mitsuba's own integrators, accepted so its scenes load unchanged: the scene is
 /// rendered by photon mapping with the default settings, and the depth limit carries over
-/// (`direct`: direct light only, as Mitsuba's `max_depth` 2). What does not carry over is
-/// noted, with what is used instead.
+/// (`direct` has none: the scene gets all its light, not only the direct light Mitsuba's
+/// `direct` shows). What does not carry over is noted, with what is used instead.
 fn mitsuba(ctx: &Ctx, n: &Node, ty: &str, what: String) -> Result<PhotonSettings, LoadError> {
     let direct = ty == "direct";
     let accepted: &[&str] = if direct {
@@ -84,8 +84,10 @@ fn mitsuba(ctx: &Ctx, n: &Node, ty: &str, what: String) -> Result<PhotonSettings
         &["max_depth", "rr_depth", "hide_emitters", "samples_per_pass"]
     };
     let p = Props::new(ctx.src, n, what.clone(), accepted);
+    // `direct` has no depth of its own: the scene is rendered with all its light, as the
+    // references (Mitsuba's path tracer, unlimited depth) show it.
     let depth = if direct {
-        Some(2)
+        None
     } else {
         u32::try_from(p.int_in("max_depth", -1, -1, 100_000)?).ok()
     };
@@ -107,6 +109,7 @@ fn mitsuba(ctx: &Ctx, n: &Node, ty: &str, what: String) -> Result<PhotonSettings
     p.finish()?;
     let carried = match depth {
         Some(d) => format!("max_depth {d}"),
+        None if direct => "all the light (direct shows direct light only)".into(),
         None => "unlimited depth".into(),
     };
     let instead = format!("rendered by photon mapping, default settings, {carried}");
