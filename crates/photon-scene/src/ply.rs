@@ -529,36 +529,28 @@ mod tests {
             assert!(e.message.contains(words), "{e}");
         };
         bad("obj\n".into(), 1, "first line must be 'ply'");
-        bad(
-            ASCII.replace("format ascii", "format utf16"),
-            2,
-            "unknown PLY format",
-        );
-        bad(
-            ASCII.replace("property float y", "property real y"),
-            6,
-            "unknown PLY type",
-        );
-        bad(
-            ASCII.replace("3 0 1 4", "3 0 1 9"),
-            20,
-            "refers to vertex 9",
-        );
-        bad(
-            ASCII.replace("0.5 0.5 1 0 0 1", "0.5 nope 1 0 0 1"),
-            18,
-            "'nope' is not a number",
-        );
-        bad(
-            ASCII.replace("element face 2", "element face 900000"),
-            11,
-            "claims 900000 entries",
-        );
-        bad(
-            ASCII.replace("end_header\n", ""),
-            13,
-            "unknown PLY header line '0'",
-        );
+        // Each a one-word change to the good file, the line it breaks and what the error says.
+        let broken = [
+            ("format ascii", "format utf16", 2, "unknown PLY format"),
+            ("property float y", "property real y", 6, "unknown PLY type"),
+            ("3 0 1 4", "3 0 1 9", 20, "refers to vertex 9"),
+            (
+                "0.5 0.5 1 0 0 1",
+                "0.5 nope 1 0 0 1",
+                18,
+                "'nope' is not a number",
+            ),
+            (
+                "element face 2",
+                "element face 900000",
+                11,
+                "claims 900000 entries",
+            ),
+            ("end_header\n", "", 13, "unknown PLY header line '0'"),
+        ];
+        for (from, to, line, words) in broken {
+            bad(ASCII.replace(from, to), line, words);
+        }
         bad("ply\nformat ascii 1.0\n".into(), 3, "no end_header");
         let mut cut = binary(false);
         cut.truncate(cut.len() - 3);

@@ -30,6 +30,11 @@ fn folder(name: &str, files: &[(&str, &str)]) -> PathBuf {
     d
 }
 
+/// True if a line of what `s` reads but does not model says `text`.
+fn noted(s: &Scene, text: &str) -> bool {
+    s.unmodelled.iter().any(|l| l.contains(text))
+}
+
 const TRIANGLE_OBJ: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
 
 #[test]
@@ -191,24 +196,16 @@ fn mitsubas_integrators_render_by_photon_mapping_and_say_so() {
         let s = scene(integrator).unwrap();
         assert_eq!(s.settings.max_depth, depth, "{integrator}");
         assert!(
-            s.unmodelled
-                .iter()
-                .any(|l| l.contains("rendered by photon mapping")),
-            "{integrator}: {:?}",
+            noted(&s, "rendered by photon mapping"),
+            "{:?}",
             s.unmodelled
         );
     }
-    let s = scene(
-        r#"<integrator type="direct"><integer name="emitter_samples" value="4"/></integrator>"#,
-    )
-    .unwrap();
-    assert!(
-        s.unmodelled
-            .iter()
-            .any(|l| l.starts_with("emitter_samples of <integrator type=\"direct\"> (t.xml:1:")),
-        "{:?}",
-        s.unmodelled
-    );
+    let direct =
+        r#"<integrator type="direct"><integer name="emitter_samples" value="4"/></integrator>"#;
+    let s = scene(direct).unwrap();
+    let where_ = "emitter_samples of <integrator type=\"direct\"> (t.xml:1:";
+    assert!(noted(&s, where_), "{:?}", s.unmodelled);
     // What Mitsuba itself would refuse stays an error.
     let e = scene(
         r#"<integrator type="path"><integer name="shading_samples" value="4"/></integrator>"#,

@@ -34,12 +34,12 @@ pub struct Scene {
     pub media: Vec<Medium>,
     /// The photon mapper's settings (`<integrator type="photon_mapper">`).
     pub settings: PhotonSettings,
-    /// Where this scene's origin lies in the file's coordinates: the loader moves scenes far from
-    /// the origin next to it before rounding to f32 (zero when the camera is within 1024 units of it).
-    pub origin: DVec3,
     /// What the file gives that photon reads but does not model, each with where it is and
     /// what is used instead (`photon info` lists them): nothing is dropped without a word.
     pub unmodelled: Vec<String>,
+    /// Where this scene's origin lies in the file's coordinates: the loader moves scenes far from
+    /// the origin next to it before rounding to f32 (zero when the camera is within 1024 units of it).
+    pub origin: DVec3,
 }
 
 /// Which image axis `fov` measures (Mitsuba's `fov_axis`).
