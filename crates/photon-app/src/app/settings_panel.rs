@@ -92,6 +92,8 @@ impl PhotonApp {
     /// the settings schema; true if one changed.
     fn photon_settings(&mut self, ui: &mut egui::Ui) -> bool {
         let mut restart = false;
+        // The diffuse area the automatic radius is derived from, once a render has built the world.
+        let area = self.prepared.as_ref().map(|p| p.world.diffuse_area);
         if let Some(s) = &mut self.scene {
             let media = s.has_media();
             let st = &mut s.settings;
@@ -104,9 +106,17 @@ impl PhotonApp {
             ui.strong("estimate (no re-tracing)");
             restart |= controls::drag(ui, st, "lookup_size", "k ", 1.0).changed();
             ui.horizontal(|ui| {
-                ui.add_enabled_ui(!st.auto_radius, |ui| {
-                    restart |= controls::drag(ui, st, "global_lookup_radius", "radius ", 0.005).changed();
-                });
+                match (st.auto_radius, area) {
+                    // The radius the render uses, not the fixed one it would fall back to.
+                    (true, Some(a)) => {
+                        ui.label(format!("radius {:.4}", st.auto_radius_for(a)));
+                    }
+                    _ => {
+                        ui.add_enabled_ui(!st.auto_radius, |ui| {
+                            restart |= controls::drag(ui, st, "global_lookup_radius", "radius ", 0.005).changed();
+                        });
+                    }
+                }
                 restart |= ui
                     .checkbox(&mut st.auto_radius, "auto")
                     .on_hover_text("2 √(k A / (π N)): twice the radius holding k photons on average over the diffuse area A")
