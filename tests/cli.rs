@@ -573,3 +573,30 @@ fn an_output_may_not_overwrite_the_input() {
     assert!(err.contains("refusing to overwrite it"), "{err}");
     assert_eq!(std::fs::read(&scene).unwrap(), before);
 }
+
+/// A scene with a medium reports its volume maps too: the global and volume maps together hold
+/// the photons asked for.
+#[test]
+fn render_json_reports_the_volume_maps() {
+    let d = tmp("volume-json");
+    let v = photon_json(&[
+        "render",
+        "scenes/smoke-cornell.xml",
+        "-o",
+        s(&d.join("smoke.exr")),
+        "--size",
+        "16x16",
+        "--spp",
+        "1",
+        "--photons",
+        "20000",
+    ]);
+    let p = &v["photons"];
+    assert_eq!(p["volume"]["built"], true, "{p}");
+    let (global, volume) = (
+        p["global"]["stored"].as_u64().unwrap(),
+        p["volume"]["stored"].as_u64().unwrap(),
+    );
+    assert!(volume > 0 && global + volume >= 20_000, "{p}");
+    assert!(p["volume_caustic"].is_object(), "{p}");
+}

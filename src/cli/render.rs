@@ -104,6 +104,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let total_s = t0.elapsed().as_secs_f64();
     if a.json {
         let mut v = report(&name, &a, &opts, &settings, &stats, threads, total_s);
+        if world.has_media {
+            // The volume maps are filled by the same paths as the surface map of their pass.
+            let volume = |k: MapKind, stored: usize| json!({ "built": stats.built.contains(&k), "stored": stored });
+            v["photons"]["volume"] = volume(MapKind::Volume, stats.volume_stored);
+            v["photons"]["volume_caustic"] =
+                volume(MapKind::VolumeCaustic, stats.volume_caustic_stored);
+        }
         v["unmodelled"] = json!(world.scene.unmodelled);
         if let Some(sp) = &sppm {
             v["sppm"] = json!({
