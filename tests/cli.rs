@@ -579,18 +579,13 @@ fn an_output_may_not_overwrite_the_input() {
 #[test]
 fn render_json_reports_the_volume_maps() {
     let d = tmp("volume-json");
-    let v = photon_json(&[
-        "render",
-        "scenes/smoke-cornell.xml",
-        "-o",
-        s(&d.join("smoke.exr")),
-        "--size",
-        "16x16",
-        "--spp",
-        "1",
-        "--photons",
-        "20000",
-    ]);
+    let out = d.join("smoke.exr");
+    let mut args: Vec<&str> =
+        "render scenes/smoke-cornell.xml --size 16x16 --spp 1 --photons 20000 -o"
+            .split(' ')
+            .collect();
+    args.push(s(&out));
+    let v = photon_json(&args);
     let p = &v["photons"];
     assert_eq!(p["volume"]["built"], true, "{p}");
     let (global, volume) = (
