@@ -267,16 +267,14 @@ impl<'a> Data<'a> {
             return Ok(());
         }
         loop {
-            let Some(len) = self
-                .bytes
-                .get(self.pos..)
-                .and_then(|b| (!b.is_empty()).then_some(b))
-            else {
+            // The rest of the data, one line of it an entry.
+            let rest = self.bytes.get(self.pos..).unwrap_or_default();
+            if rest.is_empty() {
                 return Err(self.err(format!("the file ends before {what}")));
-            };
-            let end = len.iter().position(|&b| b == b'\n').unwrap_or(len.len());
-            let raw = &self.bytes[self.pos..self.pos + end];
-            self.pos += (end + 1).min(len.len());
+            }
+            let end = rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len());
+            let raw = &rest[..end];
+            self.pos += (end + 1).min(rest.len());
             self.line += 1;
             let text =
                 std::str::from_utf8(raw).map_err(|_| self.err("the PLY data is not text"))?;

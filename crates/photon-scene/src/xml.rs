@@ -79,14 +79,20 @@ impl<'a> Source<'a> {
             + 1
     }
 
-    pub fn error(&self, pos: usize, kind: ErrorKind, msg: impl Into<String>) -> LoadError {
+    /// The file, line and column of position `pos` (in this text or a file included into it).
+    pub fn locate(&self, pos: usize) -> (String, usize, usize) {
         let included = self.included.borrow();
         let inside = included.iter().rev().find(|i| pos >= i.base);
         let (name, (line, col)) = match inside {
             Some(i) if pos > self.text.len() => (i.name.as_str(), line_col(&i.text, pos - i.base)),
             _ => (self.name, line_col(self.text, pos)),
         };
-        LoadError::at(name, (line, col), kind, msg.into())
+        (name.to_string(), line, col)
+    }
+
+    pub fn error(&self, pos: usize, kind: ErrorKind, msg: impl Into<String>) -> LoadError {
+        let (name, line, col) = self.locate(pos);
+        LoadError::at(&name, (line, col), kind, msg.into())
     }
 }
 

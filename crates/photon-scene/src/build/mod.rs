@@ -97,9 +97,8 @@ impl Ctx<'_> {
 
     /// Notes that `what`, at `pos`, is read but not modelled: `instead` is used.
     pub fn note(&self, pos: usize, what: String, instead: &str) {
-        let at = self.src.error(pos, ErrorKind::Structure, "");
-        let at = format!("{}:{}:{}", at.file, at.line, at.col);
-        let line = format!("{what} ({at}): {instead}");
+        let (file, line, col) = self.src.locate(pos);
+        let line = format!("{what} ({file}:{line}:{col}): {instead}");
         self.unmodelled.borrow_mut().push(line);
     }
 
