@@ -105,3 +105,16 @@ fn path_tracer_matches_mitsuba_volpath_with_a_spot_through_glass() {
         Some("128x128"),
     );
 }
+
+/// What real Mitsuba files use (our own scenes of it): an environment map, bitmap and
+/// checkerboard textures, plastic, a PLY mesh (env-plastic); textured area and spot lights,
+/// plastic inside twosided (textured-box). Mitsuba 3.9.1 `scalar_rgb`, 8192 spp, 96².
+#[test]
+fn path_tracer_matches_mitsuba_under_an_envmap_on_textures_and_plastic() {
+    check("tests/data/scenes/env-plastic.xml", "env-plastic", 64);
+}
+
+#[test]
+fn path_tracer_matches_mitsuba_with_textured_lights_and_plastic() {
+    check("tests/data/scenes/textured-box.xml", "textured-box", 64);
+}

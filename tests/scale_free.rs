@@ -43,6 +43,14 @@ fn scaled(mut scene: Scene, s: f32) -> Scene {
                 move_by(to_world);
                 *intensity *= s * s;
             }
+            Light::Projector {
+                to_world, scale, ..
+            } => {
+                move_by(to_world);
+                *scale *= s * s;
+            }
+            // Radiance from infinity lights a scene of any size alike.
+            Light::Environment { .. } => {}
         }
     }
     for m in &mut scene.media {

@@ -5,7 +5,10 @@ import mitsuba as mi
 
 
 def set_variant():
-    """llvm_ad_rgb when Debian's libllvm19 is there, else scalar_rgb; returns the name."""
+    """llvm_ad_rgb when Debian's libllvm19 is there, else scalar_rgb (or MI_VARIANT: the LLVM
+    variant fails to compile some scenes' kernels, e.g. with envmaps); returns the name."""
+    if os.environ.get('MI_VARIANT'):
+        mi.set_variant(os.environ['MI_VARIANT']); return os.environ['MI_VARIANT']
     try:
         mi.set_variant('llvm_ad_rgb'); return 'llvm_ad_rgb'
     except Exception:

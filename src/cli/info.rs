@@ -134,6 +134,23 @@ fn light_samplers(world: &World) -> Vec<(String, &'static str, String)> {
                         cutoff.to_degrees()
                     ),
                 ),
+                LightSource::Projector(_) => (
+                    format!("light {i}"),
+                    "a point (delta) casting an image: reached by shadow rays only; photons uniform over its image".into(),
+                ),
+                LightSource::Environment(e) => (
+                    format!("light {i}"),
+                    match &e.map {
+                        Some(m) => format!(
+                            "at infinity, a {} × {} map: shadow rays by its luminance × sin θ; photons from a disc of the scene's radius {:.4}",
+                            m.image.width, m.image.height, e.radius
+                        ),
+                        None => format!(
+                            "at infinity, uniform: shadow rays uniform over the sphere; photons from a disc of the scene's radius {:.4}",
+                            e.radius
+                        ),
+                    },
+                ),
             };
             (name, l.kind_name(), how)
         })
@@ -194,6 +211,7 @@ impl<'a> Facts<'a> {
                 BsdfKind::Dielectric { .. } => "dielectric",
                 BsdfKind::Null => "null (medium boundary)",
                 BsdfKind::Phong { .. } => "phong",
+                BsdfKind::Plastic(_) => "plastic",
             };
             *bsdfs.entry(name).or_default() += 1;
         }
@@ -280,8 +298,9 @@ impl<'a> Facts<'a> {
             "total_light_power_w": world.lights.total_power.to_array(),
             "specular_paths": self.specular,
             "maps": {
-                "global": { "build": self.global, "photons": if self.global { s.global_photons } else { 0 } },
-                "caustic": { "build": self.caustic, "photons": if self.caustic { s.caustic_photons } else { 0 }, "why": self.caustic_why },
+                "global": { "build": self.global, "photons": if self.global { s.global_photons } else { 0 }, "max_paths": s.max_paths(s.global_photons) },
+                "caustic": { "build": self.caustic, "photons": if self.caustic { s.caustic_photons } else { 0 }, "max_paths": s.max_paths(s.caustic_photons), "why": self.caustic_why },
+                "emission_cap": s.emission_cap,
             },
             "light_sampling": {
                 "photons": LIGHT_PICK,
@@ -383,6 +402,16 @@ impl<'a> Facts<'a> {
         println!("global map   {global_map}");
         let caustic_map = built(caustic, s.caustic_photons, "");
         println!("caustic map  {caustic_map} ({caustic_why})");
+        println!(
+            "emission cap {} paths per photon: a map stops (with a warning) after {} paths for the global map{}",
+            s.emission_cap,
+            s.max_paths(s.global_photons),
+            if caustic {
+                format!(", {} for the caustic map", s.max_paths(s.caustic_photons))
+            } else {
+                String::new()
+            }
+        );
         self.print_rendering(world);
     }
 

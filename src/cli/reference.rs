@@ -68,7 +68,12 @@ pub fn run(a: ReferenceArgs) -> Result<()> {
     check_limits(&no_photons, w, h, spp)?;
     let (pool, threads) = thread_pool(a.threads)?;
     let name = scene.name.clone();
-    let delta_lights = scene.lights.len();
+    // Lights at infinity are reached by escaping rays too; point, spot and projector lights are not.
+    let delta_lights = scene
+        .lights
+        .iter()
+        .filter(|l| !matches!(l, photon_core::scene::Light::Environment { .. }))
+        .count();
     let opts = RenderOptions {
         width: w,
         height: h,
@@ -113,7 +118,7 @@ pub fn run(a: ReferenceArgs) -> Result<()> {
         );
         if delta_lights > 0 {
             eprintln!(
-                "note: {delta_lights} point/spot light(s): seen only through shadow rays, so their caustics are missing from a path-traced reference"
+                "note: {delta_lights} point, spot or projector light(s): seen only through shadow rays, so their caustics are missing from a path-traced reference"
             );
         }
     }

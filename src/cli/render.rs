@@ -112,6 +112,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 volume(MapKind::VolumeCaustic, stats.volume_caustic_stored);
         }
         v["unmodelled"] = json!(world.scene.unmodelled);
+        v["warnings"] = json!(
+            stats
+                .capped
+                .iter()
+                .map(|k| cap_warning(*k, &settings, &stats))
+                .collect::<Vec<_>>()
+        );
         if let Some(sp) = &sppm {
             v["sppm"] = json!({
                 "passes": sp.passes,
@@ -164,13 +171,27 @@ pub fn run(a: RenderArgs) -> Result<()> {
             a.output.display()
         );
         for kind in &stats.capped {
-            eprintln!(
-                "warning: the {} map reached the emission cap before storing its target; few photon paths reach its surfaces",
-                kind.name()
-            );
+            eprintln!("warning: {}", cap_warning(*kind, &settings, &stats));
         }
     }
     Ok(())
+}
+
+/// Why map `kind` holds fewer photons than asked: it reached the emission cap, with the counts.
+pub fn cap_warning(
+    kind: MapKind,
+    s: &photon_core::scene::PhotonSettings,
+    st: &RenderStats,
+) -> String {
+    let (target, stored, emitted) = match kind {
+        MapKind::Caustic => (s.caustic_photons, st.caustic_stored, st.caustic_emitted),
+        _ => (s.global_photons, st.global_stored, st.global_emitted),
+    };
+    format!(
+        "the {} map stopped at its emission cap: {emitted} paths emitted ({} per photon asked for) stored {stored} of its {target} photons; the lights barely reach the surfaces that store them (raise --emission-cap to trace on, or ask for fewer photons)",
+        kind.name(),
+        s.emission_cap
+    )
 }
 
 /// An `f32` as the shortest decimal that reads back to it (0.9, not 0.8999999761581421).
@@ -188,10 +209,11 @@ fn report(
     total_s: f64,
 ) -> serde_json::Value {
     let map = |k: MapKind, stored: usize, emitted: u64| {
+        let capped = st.capped.contains(&k);
         if st.built.contains(&k) {
-            json!({ "built": true, "stored": stored, "emitted": emitted })
+            json!({ "built": true, "stored": stored, "emitted": emitted, "capped": capped })
         } else {
-            json!({ "built": false, "stored": 0, "emitted": 0 })
+            json!({ "built": false, "stored": 0, "emitted": 0, "capped": false })
         }
     };
     json!({

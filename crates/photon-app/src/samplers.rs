@@ -162,7 +162,7 @@ fn light_name(world: &World, i: usize) -> String {
             .get(*shape as usize)
             .map(|s| format!(" '{}'", s.name))
             .unwrap_or_default(),
-        LightSource::Point { .. } | LightSource::Spot { .. } => String::new(),
+        _ => String::new(),
     };
     format!("{} {i}{shape}", l.kind_name())
 }

@@ -43,6 +43,7 @@ pub mod photon;
 pub mod render;
 pub mod sampler;
 pub mod scene;
+pub mod texture;
 pub mod world;
 
 pub use world::World;

@@ -34,7 +34,8 @@ impl World {
     /// Builds the BVH and the light sampler for `scene`.
     pub fn new(scene: Scene) -> Self {
         let geometry = Geometry::build(&scene);
-        let lights = Lights::build(&scene);
+        let (lo, hi) = geometry.bounds;
+        let lights = Lights::build(&scene, ((lo + hi) * 0.5, (hi - lo).length() * 0.5));
         let diffuse_area = scene
             .shapes
             .iter()
@@ -128,10 +129,27 @@ impl World {
         }
     }
 
-    /// The BSDF of shape `shape`.
+    /// The BSDF of shape `shape`, its textured colours as the file gives them (their means):
+    /// for what kind of surface it is. What it does at a point is [`World::bsdf_at`].
     #[inline]
     pub fn bsdf(&self, shape: u32) -> &Bsdf {
         &self.scene.bsdfs[self.scene.shapes[shape as usize].bsdf]
+    }
+
+    /// The BSDF at the surface point `hit`, with its textures' values there (borrowed, no copy,
+    /// when it has none).
+    #[inline]
+    pub fn bsdf_at(&self, hit: &Hit) -> std::borrow::Cow<'_, Bsdf> {
+        self.bsdf(hit.shape).at(hit.uv, &self.scene.textures)
+    }
+
+    /// The radiance shape `shape` emits from its front at surface coordinates `uv` (`None` if
+    /// it is no emitter).
+    #[inline]
+    pub fn emitted(&self, shape: u32, uv: glam::Vec2) -> Option<Rgb> {
+        self.scene.shapes[shape as usize]
+            .emission
+            .map(|c| c.at(uv, &self.scene.textures))
     }
 
     /// True if any surface is a mirror or glass that lights could reach: the caustic map is only

@@ -47,6 +47,7 @@ fn furnace_scene(rho: f32, intensity: f32) -> Scene {
         }],
         bsdfs: vec![Bsdf::diffuse(Rgb::splat(rho))],
         media: Vec::new(),
+        textures: Vec::new(),
         lights: vec![Light::Point {
             position: Vec3::new(0.0, 0.0, 0.0),
             intensity: Rgb::splat(intensity),
@@ -339,7 +340,7 @@ fn path_tracer_furnace_with_a_point_light() {
 fn path_tracer_emissive_furnace_counts_light_once() {
     let mut scene = furnace_scene(0.5, 0.0);
     scene.lights.clear();
-    scene.shapes[0].emission = Some(Rgb::splat(1.0));
+    scene.shapes[0].emission = Some(photon_core::texture::Colour::Constant(Rgb::splat(1.0)));
     let world = World::new(scene);
     let opts = RenderOptions {
         width: 16,
@@ -367,7 +368,7 @@ fn a_non_absorbing_medium_keeps_the_furnace_at_its_radiance() {
     let rho = 0.5;
     let mut scene = furnace_scene(rho, 0.0);
     scene.lights.clear();
-    scene.shapes[0].emission = Some(Rgb::splat(1.0));
+    scene.shapes[0].emission = Some(photon_core::texture::Colour::Constant(Rgb::splat(1.0)));
     scene.media.push(Medium {
         name: "fog".into(),
         sigma_t: Rgb::splat(1.0),

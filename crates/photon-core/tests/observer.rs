@@ -60,9 +60,11 @@ fn scene() -> Scene {
             Bsdf {
                 kind: BsdfKind::Dielectric { eta: 1.5 },
                 twosided: false,
+                textures: Default::default(),
             },
         ],
         media: Vec::new(),
+        textures: Vec::new(),
         lights: vec![Light::Point {
             position: Vec3::new(0.0, 1.0, 0.5),
             intensity: Rgb::splat(3.0),

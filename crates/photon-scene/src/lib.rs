@@ -16,8 +16,10 @@ pub mod obj;
 pub mod ply;
 mod props;
 pub use props::{PropertyRead, record_property_reads};
+pub mod serialized;
 mod shapes;
 pub mod spectrum;
+mod textures;
 mod transform;
 mod xml;
 

@@ -164,8 +164,10 @@ pub fn medium_ref(ctx: &Ctx, r: &Node) -> Result<u32, LoadError> {
 pub fn endpoint_medium(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Option<u32>, LoadError> {
     let mut found = None;
     for c in &n.children {
+        // A named `<ref>` other than `medium` gives a texture (a spot's, a projector's).
+        let named = c.attr("name").is_some_and(|a| a.value != "medium");
         let m = match c.tag.as_str() {
-            "ref" => medium_ref(ctx, c)?,
+            "ref" if !named => medium_ref(ctx, c)?,
             "medium" => ctx.add_medium(c)?,
             _ => continue,
         };

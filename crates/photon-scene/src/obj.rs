@@ -7,7 +7,7 @@
 //! Each distinct (position, normal) pair becomes one vertex, so normals given per corner survive.
 
 use crate::{ErrorKind, LoadError};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::collections::HashMap;
 
 /// A triangle mesh read from an OBJ file, in the file's coordinates.
@@ -17,6 +17,9 @@ pub struct ObjMesh {
     pub positions: Vec<Vec3>,
     /// One normal per vertex, if every face corner gave one.
     pub normals: Option<Vec<Vec3>>,
+    /// One texture coordinate per vertex, if every face corner gave one, as the file gives it
+    /// (the shape flips `v` if `flip_tex_coords` says so).
+    pub uvs: Option<Vec<Vec2>>,
     /// Triangles, as indices into `positions`.
     pub triangles: Vec<[u32; 3]>,
 }
@@ -40,11 +43,11 @@ pub fn parse_obj(text: &str, file: &str) -> Result<ObjMesh, LoadError> {
             continue;
         };
         match keyword {
-            "v" | "vn" => r.vertex(keyword, &mut words, &at)?,
+            "v" | "vn" | "vt" => r.vertex(keyword, &mut words, &at)?,
             "f" => r.face(&mut words, &at)?,
-            // Read past: texture coordinates, parameter-space vertices, grouping, materials,
-            // smoothing, and lines, points and curves (nothing a surface renderer draws).
-            "vt" | "vp" | "o" | "g" | "s" | "mtllib" | "usemtl" | "l" | "p" | "cstype" | "deg"
+            // Read past: parameter-space vertices, grouping, materials, smoothing, and lines,
+            // points and curves (nothing a surface renderer draws).
+            "vp" | "o" | "g" | "s" | "mtllib" | "usemtl" | "l" | "p" | "cstype" | "deg"
             | "curv" | "curv2" | "surf" | "parm" | "trim" | "hole" | "end" | "mg" | "lod"
             | "bevel" | "c_interp" | "d_interp" | "shadow_obj" | "trace_obj" => {}
             other => {
@@ -67,6 +70,9 @@ pub fn parse_obj(text: &str, file: &str) -> Result<ObjMesh, LoadError> {
     if r.all_have_normals {
         mesh.normals = Some(r.mesh_normals);
     }
+    if r.all_have_uvs {
+        mesh.uvs = Some(r.mesh_uvs);
+    }
     Ok(mesh)
 }
 
@@ -86,15 +92,19 @@ impl Line<'_> {
 
 /// What the reader has seen so far.
 struct ObjReader {
-    /// The file's `v` and `vn` lists.
+    /// The file's `v`, `vn` and `vt` lists.
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
-    /// The mesh: one vertex per distinct (position, normal) pair the faces use.
+    uvs: Vec<Vec2>,
+    /// The mesh: one vertex per distinct (position, normal, uv) triple the faces use.
     mesh: ObjMesh,
     mesh_normals: Vec<Vec3>,
+    mesh_uvs: Vec<Vec2>,
     /// True while every face corner has a normal.
     all_have_normals: bool,
-    vertex_of: HashMap<(u32, u32), u32>,
+    /// True while every face corner has a texture coordinate.
+    all_have_uvs: bool,
+    vertex_of: HashMap<(u32, u32, u32), u32>,
     /// The current face's corners (reused).
     corners: Vec<u32>,
 }
@@ -104,9 +114,12 @@ impl Default for ObjReader {
         Self {
             positions: Vec::new(),
             normals: Vec::new(),
+            uvs: Vec::new(),
             mesh: ObjMesh::default(),
             mesh_normals: Vec::new(),
+            mesh_uvs: Vec::new(),
             all_have_normals: true,
+            all_have_uvs: true,
             vertex_of: HashMap::new(),
             corners: Vec::new(),
         }
@@ -114,7 +127,7 @@ impl Default for ObjReader {
 }
 
 impl ObjReader {
-    /// A `v` (position) or `vn` (normal) line: three finite numbers.
+    /// A `v` (position) or `vn` (normal) line: three finite numbers; a `vt` line: two.
     fn vertex<'w>(
         &mut self,
         keyword: &str,
@@ -122,12 +135,14 @@ impl ObjReader {
         at: &Line,
     ) -> Result<(), LoadError> {
         let mut xyz = [0.0f32; 3];
-        for (k, c) in xyz.iter_mut().enumerate() {
+        let wanted = if keyword == "vt" { 2 } else { 3 };
+        for (k, c) in xyz.iter_mut().take(wanted).enumerate() {
             let Some((col, w)) = words.next() else {
+                let count = if wanted == 2 { "two" } else { "three" };
                 return Err(at.err(
                     at.end,
                     ErrorKind::Mesh,
-                    format!("'{keyword}' needs three numbers, found {k}"),
+                    format!("'{keyword}' needs {count} numbers, found {k}"),
                 ));
             };
             *c = match w.parse::<f32>() {
@@ -146,6 +161,13 @@ impl ObjReader {
         }
         // A fourth number (w, or a vertex colour's start) is allowed and ignored.
         let v = Vec3::from(xyz);
+        if keyword == "vt" {
+            if self.uvs.len() >= MAX_ELEMENTS {
+                return Err(at.err(1, ErrorKind::Limit, "more than 2³² − 2 vertices".into()));
+            }
+            self.uvs.push(Vec2::new(v.x, v.y));
+            return Ok(());
+        }
         let list = if keyword == "v" {
             &mut self.positions
         } else {
@@ -169,7 +191,10 @@ impl ObjReader {
         for (col, w) in words {
             let mut parts = w.split('/');
             let v = parts.next().unwrap_or("");
-            let _vt = parts.next();
+            // A file without `vt` lines has nothing to refer to: its corners' vt are ignored.
+            let vt = parts
+                .next()
+                .filter(|s| !s.is_empty() && !self.uvs.is_empty());
             let vn = parts.next().filter(|s| !s.is_empty());
             if parts.next().is_some() {
                 return Err(at.err(
@@ -192,8 +217,19 @@ impl ObjReader {
                 })?),
                 None => None,
             };
+            let ti = match vt {
+                Some(t) => Some(index(t, self.uvs.len()).map_err(|m| {
+                    at.err(
+                        col,
+                        ErrorKind::Mesh,
+                        format!("face corner '{w}' texture coordinate: {m}"),
+                    )
+                })?),
+                None => None,
+            };
             self.all_have_normals &= ni.is_some();
-            let key = (vi, ni.map_or(u32::MAX, |n| n));
+            self.all_have_uvs &= ti.is_some();
+            let key = (vi, ni.map_or(u32::MAX, |n| n), ti.map_or(u32::MAX, |t| t));
             let next = self.mesh.positions.len() as u32;
             let id = *self.vertex_of.entry(key).or_insert(next);
             if id == next {
@@ -203,6 +239,8 @@ impl ObjReader {
                 self.mesh.positions.push(self.positions[vi as usize]);
                 self.mesh_normals
                     .push(ni.map_or(Vec3::ZERO, |n| self.normals[n as usize]));
+                self.mesh_uvs
+                    .push(ti.map_or(Vec2::ZERO, |t| self.uvs[t as usize]));
             }
             self.corners.push(id);
         }

@@ -350,9 +350,14 @@ pub fn parse_ply(bytes: &[u8], file: &str) -> Result<ObjMesh, LoadError> {
         [Some(a), Some(b), Some(c)] => Some([a, b, c]),
         _ => None,
     };
+    // Mitsuba's names for texture coordinates, in the order it looks for them.
+    let uv = [["u", "v"], ["texture_u", "texture_v"], ["s", "t"]]
+        .iter()
+        .find_map(|[a, b]| Some([find(v, a)?, find(v, b)?]));
     let mut mesh = ObjMesh {
         positions: Vec::with_capacity(v.count as usize),
         normals: normal.map(|_| Vec::with_capacity(v.count as usize)),
+        uvs: uv.map(|_| Vec::with_capacity(v.count as usize)),
         triangles: Vec::new(),
     };
     let mut data = Data {
@@ -400,6 +405,9 @@ pub fn parse_ply(bytes: &[u8], file: &str) -> Result<ObjMesh, LoadError> {
                 mesh.positions.push(p);
                 if let (Some(n), Some([a, b, c])) = (&mut mesh.normals, normal) {
                     n.push(Vec3::new(get(a), get(b), get(c)));
+                }
+                if let (Some(t), Some([a, b])) = (&mut mesh.uvs, uv) {
+                    t.push(glam::Vec2::new(get(a), get(b)));
                 }
             }
         }

@@ -1,13 +1,15 @@
-//! Shapes: rectangle, cube, disk, sphere and OBJ meshes, with their BSDF and area emitter.
+//! Shapes: rectangle, cube, disk, sphere and OBJ, PLY and Mitsuba `serialized` meshes, with
+//! their BSDF and area emitter.
 
 use crate::build::{BSDF_TYPES, Ctx, build_bsdf};
 use crate::props::Props;
 use crate::xml::Node;
 use crate::{ErrorKind, LoadError};
-use glam::{DMat4, DVec3, Mat3, Mat4, Vec3};
+use glam::{DMat4, DVec3, Mat3, Mat4, Vec2, Vec3};
 use photon_core::scene::{Shape, ShapeGeometry, TriMesh};
+use photon_core::texture::Colour;
 
-const SHAPE_TYPES: &str = "rectangle, cube, disk, sphere, obj, ply";
+const SHAPE_TYPES: &str = "rectangle, cube, disk, sphere, obj, ply, serialized";
 /// Segments of the triangulated disk: its area is within 0.04% of the true disk's.
 const DISK_SEGMENTS: u32 = 128;
 
@@ -34,15 +36,17 @@ fn transform_mesh(mut m: TriMesh, to_world: Mat4, flip: bool) -> TriMesh {
     m
 }
 
+/// Mitsuba's rectangle: [−1, 1]² in the z = 0 plane, `(u, v) = ((x + 1)/2, (y + 1)/2)`.
 fn rectangle() -> TriMesh {
+    let corners = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
     TriMesh {
-        positions: vec![
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
+        positions: corners.map(|(x, y)| Vec3::new(x, y, 0.0)).to_vec(),
         normals: None,
+        uvs: Some(
+            corners
+                .map(|(x, y)| Vec2::new((x + 1.0) / 2.0, (y + 1.0) / 2.0))
+                .to_vec(),
+        ),
         indices: vec![[0, 1, 2], [0, 2, 3]],
     }
 }
@@ -72,6 +76,7 @@ fn disk() -> TriMesh {
     let mut m = TriMesh {
         positions: vec![Vec3::ZERO],
         normals: None,
+        uvs: None,
         indices: Vec::new(),
     };
     for i in 0..DISK_SEGMENTS {
@@ -98,13 +103,21 @@ fn parse_obj_bytes(bytes: &[u8], shown: &str) -> Result<crate::obj::ObjMesh, Loa
     crate::obj::parse_obj(text, shown)
 }
 
-/// The mesh of an `obj` or `ply` shape (`ty`), from the file named `file` at `pos`.
+/// How a mesh file is read: its type, which of its shapes (`serialized`), whether to drop its
+/// normals and flip its texture coordinates' v.
+struct MeshOptions {
+    face_normals: bool,
+    flip_tex_coords: bool,
+    shape_index: u32,
+}
+
+/// The mesh of an `obj`, `ply` or `serialized` shape (`ty`), from the file named `file` at `pos`.
 fn load_mesh(
     ctx: &Ctx,
     ty: &str,
     file: &str,
     pos: usize,
-    face_normals: bool,
+    o: &MeshOptions,
 ) -> Result<TriMesh, LoadError> {
     let path = ctx.files.resolve(ctx.src, file, pos, "mesh file")?;
     let shown = path.display().to_string();
@@ -127,19 +140,26 @@ fn load_mesh(
             format!("cannot read mesh file '{shown}': {e}"),
         )
     })?;
-    let obj = if ty == "ply" {
-        crate::ply::parse_ply(&bytes, &shown)?
-    } else {
-        parse_obj_bytes(&bytes, &shown)?
+    let obj = match ty {
+        "ply" => crate::ply::parse_ply(&bytes, &shown)?,
+        "serialized" => crate::serialized::parse_serialized(&bytes, &shown, o.shape_index)?,
+        _ => parse_obj_bytes(&bytes, &shown)?,
     };
     let all_have_normals = obj.normals.is_some();
     let mut normals = obj.normals.unwrap_or_default();
+    let mut uvs = obj.uvs;
+    if o.flip_tex_coords {
+        for t in uvs.iter_mut().flatten() {
+            t.y = 1.0 - t.y;
+        }
+    }
     let mut m = TriMesh {
         positions: obj.positions,
         normals: None,
+        uvs,
         indices: obj.triangles,
     };
-    if !face_normals {
+    if !o.face_normals {
         if !all_have_normals {
             // As Mitsuba does for meshes without normals: area-weighted smooth vertex normals.
             normals = vec![Vec3::ZERO; m.positions.len()];
@@ -175,7 +195,20 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
     let accepted: &[&str] = match ty.as_str() {
         "rectangle" | "cube" | "disk" => &["to_world", "flip_normals"],
         "sphere" => &["center", "radius", "to_world", "flip_normals"],
-        "obj" | "ply" => &["filename", "to_world", "flip_normals", "face_normals"],
+        "obj" | "ply" => &[
+            "filename",
+            "to_world",
+            "flip_normals",
+            "face_normals",
+            "flip_tex_coords",
+        ],
+        "serialized" => &[
+            "filename",
+            "to_world",
+            "flip_normals",
+            "face_normals",
+            "shape_index",
+        ],
         other => return Err(ctx.unknown_type(n, "shape", other, SHAPE_TYPES)),
     };
     let p = Props::new(ctx.src, n, what.clone(), accepted);
@@ -201,7 +234,7 @@ pub fn build_shape(ctx: &mut Ctx, n: &Node, index: usize) -> Result<Shape, LoadE
 /// medium on each side.
 struct Nested {
     bsdf: Option<usize>,
-    emission: Option<Vec3>,
+    emission: Option<Colour>,
     interior: Option<u32>,
     exterior: Option<u32>,
 }
@@ -311,19 +344,24 @@ fn nested(ctx: &mut Ctx, n: &Node, what: &str) -> Result<Nested, LoadError> {
     })
 }
 
-/// An area emitter's radiance: the `<emitter type="area">` `c`, inside a shape or at scene
-/// level with an id.
-pub fn area_emission(ctx: &Ctx, c: &Node) -> Result<Vec3, LoadError> {
+/// An area emitter's radiance (constant or a texture): the `<emitter type="area">` `c`,
+/// inside a shape or at scene level with an id.
+pub fn area_emission(ctx: &Ctx, c: &Node) -> Result<Colour, LoadError> {
     ctx.check_attrs(c, &["type", "id", "name"])?;
     let et = ctx.type_of(c, "area")?;
     if et != "area" {
         return Err(ctx.err(c.attr("type").map_or(c.pos, |a| a.pos), ErrorKind::Structure, format!("a shape can only carry an area emitter, not '{et}'; put point and spot emitters at scene level")));
     }
-    ctx.only_properties(c, "<emitter type=\"area\">")?;
-    let p = Props::new(ctx.src, c, "<emitter type=\"area\">".into(), &["radiance"]);
-    let r = p.rgb_nonneg("radiance", Vec3::ONE)?;
+    let what = "<emitter type=\"area\">";
+    ctx.only_children(c, what, &["texture", "ref"], "properties")?;
+    let textured = crate::textures::textured_props(ctx, c, what, &["radiance"])?;
+    let p = Props::new(ctx.src, c, what.into(), &["radiance"]);
+    let r = crate::textures::colour(ctx, &p, &textured, "radiance", Vec3::ONE)?;
     p.finish()?;
-    Ok(r)
+    Ok(match r {
+        (_, Some(t)) => Colour::Texture(t),
+        (v, None) => Colour::Constant(v),
+    })
 }
 
 /// The shape's geometry of type `ty`, placed by its `to_world` (read from `p`).
@@ -365,9 +403,19 @@ fn geometry(ctx: &Ctx, n: &Node, p: &Props, ty: &str) -> Result<ShapeGeometry, L
                 let msg = format!("an {ty} shape needs <string name=\"filename\" value=\"...\"/>");
                 ctx.err(n.pos, ErrorKind::Structure, msg)
             })?;
-            let face_normals = p.boolean("face_normals", false)?;
+            // Mitsuba flips an OBJ's v by default (most OBJ files count it from the bottom).
+            let o = MeshOptions {
+                face_normals: p.boolean("face_normals", false)?,
+                flip_tex_coords: ty == "obj" && p.boolean("flip_tex_coords", true)?
+                    || ty == "ply" && p.boolean("flip_tex_coords", false)?,
+                shape_index: if ty == "serialized" {
+                    p.int_in("shape_index", 0, 0, u32::MAX as i64)? as u32
+                } else {
+                    0
+                },
+            };
             ShapeGeometry::Mesh(transform_mesh(
-                load_mesh(ctx, ty, &file, pos, face_normals)?,
+                load_mesh(ctx, ty, &file, pos, &o)?,
                 to_world,
                 flip,
             ))

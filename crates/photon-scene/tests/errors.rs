@@ -39,16 +39,16 @@ fn unknown_things() {
         "unknown shape type 'teapot'; accepted: rectangle, cube, disk, sphere, obj",
     );
     expect(
-        r#"<bsdf type="plastic" id="a"/>"#,
+        r#"<bsdf type="hair" id="a"/>"#,
         3,
         7,
-        "unknown BSDF type 'plastic'; accepted: diffuse",
+        "unknown BSDF type 'hair'; accepted: diffuse",
     );
     expect(
-        r#"<emitter type="envmap"/>"#,
+        r#"<emitter type="directional_area"/>"#,
         3,
         10,
-        "unknown emitter type 'envmap'",
+        "unknown emitter type 'directional_area'",
     );
     expect(
         r#"<integrator type="bdpt"/>"#,
@@ -267,7 +267,7 @@ fn references_and_structure() {
         r#"<bsdf type="twosided" id="t"><bsdf type="dielectric"/></bsdf>"#,
         3,
         30,
-        "twosided wraps diffuse or phong BSDFs",
+        "twosided wraps diffuse, phong, plastic or conductor BSDFs",
     );
     expect(
         r#"<shape type="cube">hello</shape>"#,

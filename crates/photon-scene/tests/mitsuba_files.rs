@@ -140,7 +140,9 @@ fn spectra_become_the_colours_mitsuba_gives_them() {
     assert_eq!(reflectance, spectrum.to_rgb(Meaning::Fraction));
     assert_eq!(
         s.shapes[0].emission,
-        Some(spectrum.to_rgb(Meaning::Emission))
+        Some(photon_core::texture::Colour::Constant(
+            spectrum.to_rgb(Meaning::Emission)
+        ))
     );
     let e = scene(r#"<bsdf type="diffuse" id="a"><spectrum name="reflectance" value="500:0.5, 400:0.2"/></bsdf>"#)
         .unwrap_err();
@@ -169,7 +171,12 @@ fn tent_filters_bare_conductors_and_area_emitters_by_reference_load() {
     )
     .unwrap();
     assert!(matches!(s.bsdfs[s.shapes[0].bsdf].kind, BsdfKind::Mirror));
-    assert_eq!(s.shapes[0].emission, Some(glam::Vec3::splat(2.0)));
+    assert_eq!(
+        s.shapes[0].emission,
+        Some(photon_core::texture::Colour::Constant(glam::Vec3::splat(
+            2.0
+        )))
+    );
     assert!(
         s.lights.is_empty(),
         "the area emitter lives on its shape only"
@@ -229,18 +236,28 @@ fn properties_read_but_not_modelled_are_listed_with_what_is_used_instead() {
 }
 
 #[test]
-fn textures_are_named_as_textures_not_as_misplaced_elements() {
+fn textures_where_none_is_taken_say_where_textures_are_taken() {
     let e = scene(
-        r#"<bsdf type="diffuse" id="a"><texture type="checkerboard" name="reflectance"/></bsdf>"#,
+        r#"<bsdf type="dielectric" id="a"><texture type="checkerboard" name="specular_reflectance"/></bsdf>"#,
     )
     .unwrap_err();
-    assert_eq!(e.kind, ErrorKind::UnknownPlugin, "{e}");
+    assert_eq!(e.kind, ErrorKind::UnknownProperty, "{e}");
     assert!(
         e.message
-            .contains("'reflectance' of <bsdf type=\"diffuse\"> is a <texture>"),
+            .contains("'specular_reflectance' of <bsdf type=\"dielectric\"> is a <texture>"),
+        "{e}"
+    );
+    assert!(
+        e.message
+            .contains("textures give colour properties of BSDFs"),
         "{e}"
     );
     let e = scene(r#"<bsdf type="diffuse" id="a"><ref name="reflectance" id="checks"/></bsdf>"#)
         .unwrap_err();
-    assert!(e.message.contains("refers to the texture 'checks'"), "{e}");
+    assert_eq!(e.kind, ErrorKind::Unresolved, "{e}");
+    assert!(e.message.contains("no texture with id 'checks'"), "{e}");
+    let e =
+        scene(r#"<bsdf type="diffuse" id="a"><texture type="checkerboard" name="albedo"/></bsdf>"#)
+            .unwrap_err();
+    assert!(e.message.contains("'albedo' of <bsdf type=\"diffuse\"> cannot be a texture; textured properties here: reflectance"), "{e}");
 }

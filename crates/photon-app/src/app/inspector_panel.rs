@@ -49,6 +49,15 @@ impl PhotonApp {
                 h.point.z,
                 h.event
             ));
+            if h.textured {
+                // The texel the shading used: the texture's (filtered) value at the hit's uv.
+                ui.label(format!(
+                    "   texture at uv ({:.3}, {:.3}): {}",
+                    h.uv.x,
+                    h.uv.y,
+                    c(h.albedo)
+                ));
+            }
         }
         for (i, seg) in ins.media.iter().enumerate() {
             ui.separator();

@@ -118,6 +118,30 @@ pub(super) fn lights_and_camera(scene: &Scene, size: f32) -> (Vec<FlatVertex>, V
                 }
                 circle(&mut fix, o + z * len, x, y, r, yellow);
             }
+            Light::Projector {
+                to_world,
+                fov_x,
+                aspect,
+                ..
+            } => {
+                // A pyramid toward its image's four corners.
+                let o = to_world.transform_point3(Vec3::ZERO);
+                let len = size * 0.15;
+                let (tx, ty) = ((fov_x * 0.5).tan(), (fov_x * 0.5).tan() / aspect);
+                cross(&mut fix, o, size * 0.02, yellow);
+                let corners = [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)].map(|(a, b)| {
+                    o + to_world
+                        .transform_vector3(Vec3::new(a * tx, b * ty, 1.0))
+                        .normalize()
+                        * len
+                });
+                for (k, c) in corners.iter().enumerate() {
+                    line(&mut fix, o, *c, yellow);
+                    line(&mut fix, *c, corners[(k + 1) % 4], yellow);
+                }
+            }
+            // Light at infinity has no place in the scene to draw; its photons show where it enters.
+            Light::Environment { .. } => {}
         }
     }
     let (w, h) = (scene.film.width, scene.film.height);

@@ -1,15 +1,20 @@
-//! Surface scattering: diffuse, perfect mirror, smooth dielectric and modified Phong.
+//! Surface scattering: diffuse, perfect mirror, smooth dielectric, modified Phong and smooth
+//! plastic.
 //!
 //! A closed set, so an enum matched explicitly. Every function works in the local shading frame
 //! (`z` is the normal) with both directions pointing away from the surface. One-sided BSDFs are
 //! black from behind, as in Mitsuba; `twosided` mirrors the back side onto the front.
 
 mod fresnel;
+mod plastic;
 
 pub use fresnel::{fresnel_dielectric, fresnel_transmittance};
+pub use plastic::{Plastic, diffuse_fresnel};
 
 use crate::math::{Frame, Rgb, phong_lobe_pdf, sample_cosine_hemisphere, sample_phong_lobe};
+use crate::texture::Texture;
 use glam::{Vec2, Vec3};
+use std::borrow::Cow;
 use std::f32::consts::FRAC_1_PI;
 
 /// The scattering model of a surface.
@@ -38,6 +43,20 @@ pub enum BsdfKind {
     },
     /// No surface at all (`null`): the boundary of a medium. Light passes straight through.
     Null,
+    /// A diffuse base under a smooth dielectric coat (`plastic`): a mirror lobe weighted by
+    /// Fresnel over a nearly Lambertian one.
+    Plastic(Plastic),
+}
+
+/// Which of a BSDF's colours come from textures (indices into
+/// [`crate::scene::Scene::textures`]); [`Bsdf::at`] puts their values in.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BsdfTextures {
+    /// The diffuse colour: `reflectance` of `diffuse`, `diffuse_reflectance` of `phong` and
+    /// `plastic`.
+    pub diffuse: Option<u32>,
+    /// `specular_reflectance` of `phong` and `plastic`.
+    pub specular: Option<u32>,
 }
 
 /// A BSDF and whether it reflects on both sides.
@@ -47,6 +66,8 @@ pub struct Bsdf {
     pub kind: BsdfKind,
     /// Wrapped in `twosided`: the back side behaves like the front.
     pub twosided: bool,
+    /// Its textured colours, if any.
+    pub textures: BsdfTextures,
 }
 
 /// Transport mode: radiance (eye pass) or importance/power (photon pass). They differ only in
@@ -75,10 +96,47 @@ pub struct BsdfSample {
 impl Bsdf {
     /// A one-sided diffuse BSDF.
     pub fn diffuse(reflectance: Rgb) -> Self {
+        Self::of(BsdfKind::Diffuse { reflectance })
+    }
+
+    /// A one-sided, untextured BSDF of `kind`.
+    pub fn of(kind: BsdfKind) -> Self {
         Self {
-            kind: BsdfKind::Diffuse { reflectance },
+            kind,
             twosided: false,
+            textures: BsdfTextures::default(),
         }
+    }
+
+    /// This BSDF at surface coordinates `uv`: itself when nothing is textured (no copy), else
+    /// a copy with the textures' values there.
+    #[inline]
+    pub fn at(&self, uv: Vec2, textures: &[Texture]) -> Cow<'_, Bsdf> {
+        let t = self.textures;
+        if t == BsdfTextures::default() {
+            return Cow::Borrowed(self);
+        }
+        let mut b = self.clone();
+        let look = |i: Option<u32>, c: &mut Rgb| {
+            if let Some(i) = i {
+                *c = textures[i as usize].eval(uv);
+            }
+        };
+        match &mut b.kind {
+            BsdfKind::Diffuse { reflectance } => look(t.diffuse, reflectance),
+            BsdfKind::Phong {
+                diffuse, specular, ..
+            } => {
+                look(t.diffuse, diffuse);
+                look(t.specular, specular);
+            }
+            BsdfKind::Plastic(p) => {
+                look(t.diffuse, &mut p.diffuse);
+                look(t.specular, &mut p.specular);
+            }
+            BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::Null => {}
+        }
+        Cow::Owned(b)
     }
 
     /// True for mirrors and glass: only delta lobes, no photons stored.
@@ -97,6 +155,7 @@ impl Bsdf {
         match self.kind {
             BsdfKind::Diffuse { reflectance } => reflectance,
             BsdfKind::Phong { diffuse, .. } => diffuse,
+            BsdfKind::Plastic(p) => p.diffuse,
             _ => Rgb::ZERO,
         }
     }
@@ -129,6 +188,7 @@ impl Bsdf {
                 specular,
                 exponent,
             } => diffuse * FRAC_1_PI + specular * phong_lobe(wo, wi, exponent),
+            BsdfKind::Plastic(p) => p.eval(wo, wi),
             BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::Null => Rgb::ZERO,
         }
     }
@@ -145,6 +205,9 @@ impl Bsdf {
         if wi.z <= 0.0 {
             return 0.0;
         }
+        if let BsdfKind::Plastic(p) = &self.kind {
+            return (1.0 - p.specular_probability(wo.z)) * wi.z * FRAC_1_PI;
+        }
         let (kd, ks, n) = self.phong_parts();
         let pd = kd.element_sum() / (kd.element_sum() + ks.element_sum()).max(1e-12);
         lobe_pdf(wo, wi, pd, n)
@@ -152,11 +215,13 @@ impl Bsdf {
 
     /// The diffuse part of `f(wo, wi)`: what a photon-map estimate multiplies photon power with.
     pub fn eval_diffuse(&self, wo: Vec3, wi: Vec3) -> Rgb {
-        let Some((_, wi)) = self.orient(wo, wi) else {
+        let Some((wo, wi)) = self.orient(wo, wi) else {
             return Rgb::ZERO;
         };
         if wi.z <= 0.0 {
             Rgb::ZERO
+        } else if let BsdfKind::Plastic(p) = &self.kind {
+            p.eval_estimate(wo)
         } else {
             self.diffuse_reflectance() * FRAC_1_PI
         }
@@ -187,6 +252,32 @@ impl Bsdf {
                 specular: true,
                 transmitted: true,
             }),
+            BsdfKind::Plastic(p) => {
+                let (wo_f, _) = self.orient(wo, Vec3::Z)?;
+                let ps = p.specular_probability(wo_f.z);
+                let (wi, weight, specular) = if u.x < ps {
+                    let wi = Vec3::new(-wo_f.x, -wo_f.y, wo_f.z);
+                    (wi, p.coat(wo_f.z) / ps, true)
+                } else {
+                    let uu = Vec2::new(((u.x - ps) / (1.0 - ps)).min(0.999_999), u.y);
+                    let wi = sample_cosine_hemisphere(uu);
+                    if wi.z <= 0.0 {
+                        return None;
+                    }
+                    // f cos / (pd cos/π) = f π / pd.
+                    (
+                        wi,
+                        p.eval(wo_f, wi) * (std::f32::consts::PI / (1.0 - ps)),
+                        false,
+                    )
+                };
+                Some(BsdfSample {
+                    wi: wi * Vec3::new(1.0, 1.0, flip),
+                    weight,
+                    specular,
+                    transmitted: false,
+                })
+            }
             BsdfKind::Diffuse { .. } | BsdfKind::Phong { .. } => {
                 let (wo_f, _) = self.orient(wo, Vec3::Z)?;
                 let (kd, ks, n) = self.phong_parts();
@@ -216,17 +307,29 @@ impl Bsdf {
 
     /// Samples the glossy lobe of a Phong BSDF alone (the eye pass traces it while the diffuse
     /// part comes from the photon maps). Weight is `f_glossy cos θ / pdf`.
+    ///
+    /// A plastic's coat is this lobe too: its mirror direction, always, with weight `F(θ_o)`
+    /// (`specular` set, so the ray counts the lights it reaches).
     pub fn sample_glossy(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+        let flip = if wo.z < 0.0 && self.twosided {
+            -1.0
+        } else {
+            1.0
+        };
+        if let BsdfKind::Plastic(p) = &self.kind {
+            let (wo, _) = self.orient(wo, Vec3::Z)?;
+            return Some(BsdfSample {
+                wi: Vec3::new(-wo.x, -wo.y, wo.z * flip),
+                weight: p.coat(wo.z),
+                specular: true,
+                transmitted: false,
+            });
+        }
         let BsdfKind::Phong {
             specular, exponent, ..
         } = self.kind
         else {
             return None;
-        };
-        let flip = if wo.z < 0.0 && self.twosided {
-            -1.0
-        } else {
-            1.0
         };
         let (wo, _) = self.orient(wo, Vec3::Z)?;
         let r = Vec3::new(-wo.x, -wo.y, wo.z);
@@ -318,172 +421,4 @@ pub fn dielectric_split(wo: Vec3, eta: f32) -> [(Vec3, f32); 2] {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// `pdf` is the density `sample` draws with: every sample's weight is f cos θ / pdf, and
-    /// the density integrates to one over the hemisphere.
-    #[test]
-    fn pdf_matches_sampling() {
-        let bsdfs = [
-            Bsdf::diffuse(Rgb::new(0.7, 0.5, 0.3)),
-            Bsdf {
-                kind: BsdfKind::Phong {
-                    diffuse: Rgb::splat(0.3),
-                    specular: Rgb::splat(0.4),
-                    exponent: 20.0,
-                },
-                twosided: false,
-            },
-        ];
-        let wo = Vec3::new(0.3, -0.2, 0.9).normalize();
-        let mut rng = crate::math::Rng::stream(1, 2, 3);
-        for b in &bsdfs {
-            for _ in 0..2000 {
-                let Some(s) = b.sample(wo, rng.next_2d(), Mode::Radiance) else {
-                    continue;
-                };
-                let expect = b.eval(wo, s.wi) * s.wi.z / b.pdf(wo, s.wi);
-                assert!(
-                    (s.weight - expect).abs().max_element() < 1e-3 * (1.0 + expect.max_element())
-                );
-            }
-            // ∫ pdf dω over the hemisphere, by uniform hemisphere sampling.
-            let n = 200_000;
-            let mut sum = 0.0f64;
-            for _ in 0..n {
-                let u = rng.next_2d();
-                let z = u.x;
-                let r = (1.0 - z * z).max(0.0).sqrt();
-                let phi = std::f32::consts::TAU * u.y;
-                let wi = Vec3::new(r * phi.cos(), r * phi.sin(), z);
-                sum += b.pdf(wo, wi) as f64 * std::f64::consts::TAU;
-            }
-            let total = sum / n as f64;
-            assert!((total - 1.0).abs() < 0.03, "∫ pdf = {total}");
-        }
-        assert_eq!(
-            Bsdf {
-                kind: BsdfKind::Mirror,
-                twosided: false
-            }
-            .pdf(wo, wo),
-            0.0
-        );
-    }
-    use crate::math::{Rng, sample_uniform_sphere, uniform_sphere_pdf};
-
-    fn all_bsdfs() -> Vec<Bsdf> {
-        let mut v = vec![
-            Bsdf::diffuse(Rgb::new(0.8, 0.5, 0.2)),
-            Bsdf {
-                kind: BsdfKind::Phong {
-                    diffuse: Rgb::splat(0.3),
-                    specular: Rgb::splat(0.6),
-                    exponent: 20.0,
-                },
-                twosided: false,
-            },
-            Bsdf {
-                kind: BsdfKind::Phong {
-                    diffuse: Rgb::splat(0.0),
-                    specular: Rgb::splat(1.0),
-                    exponent: 3.0,
-                },
-                twosided: false,
-            },
-        ];
-        let two: Vec<Bsdf> = v
-            .iter()
-            .map(|b| Bsdf {
-                twosided: true,
-                ..b.clone()
-            })
-            .collect();
-        v.extend(two);
-        v
-    }
-
-    #[test]
-    fn reciprocity() {
-        let mut rng = Rng::stream(9, 9, 9);
-        for b in all_bsdfs() {
-            for _ in 0..2000 {
-                let wo = sample_uniform_sphere(rng.next_2d());
-                let wi = sample_uniform_sphere(rng.next_2d());
-                let (a, c) = (b.eval(wo, wi), b.eval(wi, wo));
-                assert!(
-                    (a - c).abs().max_element() <= 1e-4 * a.max_element().max(1.0),
-                    "{b:?}"
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn energy_conservation_and_sampling_agree() {
-        // ∫ f cos dω ≤ 1, estimated two ways: uniform directions and the BSDF's own sampling.
-        let mut rng = Rng::stream(4, 4, 4);
-        for b in all_bsdfs() {
-            for &cz in &[1.0f32, 0.7, 0.3, 0.05] {
-                let wo = Vec3::new((1.0 - cz * cz).sqrt(), 0.0, cz);
-                let n = 200_000;
-                let mut uni = Rgb::ZERO;
-                let mut imp = Rgb::ZERO;
-                for _ in 0..n {
-                    let w = sample_uniform_sphere(rng.next_2d());
-                    uni += b.eval(wo, w) * w.z.abs() / uniform_sphere_pdf();
-                    if let Some(s) = b.sample(wo, rng.next_2d(), Mode::Radiance) {
-                        imp += s.weight;
-                    }
-                }
-                uni /= n as f32;
-                imp /= n as f32;
-                assert!(uni.max_element() <= 1.01, "{b:?} {uni}");
-                assert!(
-                    (uni - imp).abs().max_element() < 0.02,
-                    "{b:?} cos {cz}: {uni} vs {imp}"
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn one_sided_back_is_black() {
-        let b = Bsdf::diffuse(Rgb::ONE);
-        assert_eq!(
-            b.eval(Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.0, -1.0)),
-            Rgb::ZERO
-        );
-        let t = Bsdf {
-            twosided: true,
-            ..b
-        };
-        assert!(
-            t.eval(Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.6, -0.8))
-                .x
-                > 0.3
-        );
-    }
-
-    #[test]
-    fn dielectric_is_energy_conserving_in_power_mode() {
-        let mut rng = Rng::stream(1, 1, 1);
-        for &eta in &[1.5f32, 1.33] {
-            for &cz in &[0.9f32, 0.2, -0.9, -0.5, -0.2] {
-                let wo = Vec3::new((1.0 - cz * cz).sqrt(), 0.0, cz);
-                let b = Bsdf {
-                    kind: BsdfKind::Dielectric { eta },
-                    twosided: false,
-                };
-                for _ in 0..100 {
-                    let s = b.sample(wo, rng.next_2d(), Mode::Power).unwrap();
-                    assert_eq!(s.weight, Rgb::ONE);
-                    assert!((s.wi.length() - 1.0).abs() < 1e-5);
-                    // Refraction bends toward the other side; reflection stays.
-                    assert_eq!(s.transmitted, s.wi.z * wo.z < 0.0);
-                }
-            }
-        }
-    }
-}
+mod tests;

@@ -46,6 +46,9 @@ pub struct Hit {
     pub ns: Vec3,
     /// Index into [`Scene::shapes`].
     pub shape: u32,
+    /// Surface coordinates for textures: the mesh's own, a triangle's barycentric `(b1, b2)`
+    /// where it has none, a sphere's `(φ/2π, θ/π)` (Mitsuba's parameterisations).
+    pub uv: Vec2,
     /// The scene's largest coordinate magnitude, which sets the ray offset near the origin
     /// ([`offset_ray_origin`]).
     pub scene_scale: f32,
@@ -173,6 +176,8 @@ pub struct Geometry {
     prims: Vec<Primitive>,
     /// Smooth normals per shape (when its mesh has them) and sphere orientation, for shading.
     shading: Vec<ShapeShading>,
+    /// Texture coordinates per triangle, per shape.
+    uvs: Vec<ShapeUvs>,
     /// Bounds of everything.
     pub bounds: (Vec3, Vec3),
     /// Largest coordinate magnitude of `bounds` (1 for an empty scene).
@@ -191,11 +196,16 @@ enum ShapeShading {
     },
 }
 
+/// A triangle's texture coordinates at its three corners, per shape (empty for shapes without
+/// them): kept apart from [`ShapeShading`] so meshes without UVs pay nothing.
+type ShapeUvs = Vec<[Vec2; 3]>;
+
 impl Geometry {
     /// Builds the BVH over every shape of the scene.
     pub fn build(scene: &Scene) -> Self {
         let mut prims = Vec::new();
         let mut shading = Vec::new();
+        let mut uvs = Vec::new();
         for (si, shape) in scene.shapes.iter().enumerate() {
             let shape_id = si as u32;
             match &shape.geometry {
@@ -217,6 +227,12 @@ impl Geometry {
                         },
                         None => ShapeShading::Flat,
                     });
+                    uvs.push(mesh.uvs.as_ref().map_or_else(Vec::new, |t| {
+                        mesh.indices
+                            .iter()
+                            .map(|tri| tri.map(|i| t[i as usize]))
+                            .collect()
+                    }));
                 }
                 ShapeGeometry::Sphere {
                     center,
@@ -231,6 +247,7 @@ impl Geometry {
                     shading.push(ShapeShading::Sphere {
                         flip: *flip_normals,
                     });
+                    uvs.push(Vec::new());
                 }
             }
         }
@@ -262,6 +279,7 @@ impl Geometry {
             bvh,
             prims,
             shading,
+            uvs,
             bounds,
             // An empty or point-sized scene still needs a positive scale.
             scene_scale: if scene_scale > 0.0 { scene_scale } else { 1.0 },
@@ -336,12 +354,17 @@ impl Geometry {
                     }
                     _ => ng,
                 };
+                let uv = match self.uvs[shape as usize].get(index as usize) {
+                    Some([a, b, c]) => *a * (1.0 - b1 - b2) + *b * b1 + *c * b2,
+                    None => Vec2::new(b1, b2),
+                };
                 Hit {
                     t,
                     p,
                     ng,
                     ns,
                     shape,
+                    uv,
                     scene_scale: self.scene_scale,
                 }
             }
@@ -354,6 +377,7 @@ impl Geometry {
                 let mut n = (p_ray - center).normalize_or(Vec3::Z);
                 // Re-project onto the sphere: removes the error of the quadratic solve.
                 let p = center + n * radius;
+                let uv = sphere_uv(n);
                 if let ShapeShading::Sphere { flip: true } = self.shading[shape as usize] {
                     n = -n;
                 }
@@ -363,9 +387,18 @@ impl Geometry {
                     ng: n,
                     ns: n,
                     shape,
+                    uv,
                     scene_scale: self.scene_scale,
                 }
             }
+        }
+    }
+
+    /// The texture coordinates of triangle `index` of `shape` at barycentric `b`.
+    pub fn triangle_uv(&self, shape: u32, index: u32, b: Vec2) -> Vec2 {
+        match self.uvs[shape as usize].get(index as usize) {
+            Some([p, q, r]) => *p * (1.0 - b.x - b.y) + *q * b.x + *r * b.y,
+            None => b,
         }
     }
 
@@ -386,4 +419,19 @@ impl Geometry {
             _ => ng,
         }
     }
+}
+
+/// A sphere's texture coordinates at the outward unit normal `n`: `(φ/2π, θ/π)` with φ around
+/// +z from +x and θ from +z (Mitsuba's, in world axes: photon keeps no sphere rotation).
+pub fn sphere_uv(n: Vec3) -> Vec2 {
+    let phi = n.y.atan2(n.x);
+    let phi = if phi < 0.0 {
+        phi + std::f32::consts::TAU
+    } else {
+        phi
+    };
+    Vec2::new(
+        phi / std::f32::consts::TAU,
+        n.z.clamp(-1.0, 1.0).acos() / std::f32::consts::PI,
+    )
 }

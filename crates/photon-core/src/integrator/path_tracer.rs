@@ -112,10 +112,15 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
             }
         }
         let Some(hit) = hit else {
+            // Leaving the scene: the light at infinity, weighted against its shadow rays.
+            if let Some((_, env)) = world.lights.environment() {
+                let w = last_pdf.map_or(1.0, |pdf| power_heuristic(pdf, env.pdf(ray.dir)));
+                l += beta * env.eval(ray.dir) * w;
+            }
             break;
         };
         let shape = &world.scene.shapes[hit.shape as usize];
-        let bsdf = world.bsdf(hit.shape);
+        let bsdf = world.bsdf_at(&hit);
         if bsdf.is_null() {
             // A medium boundary: straight on, into the medium beyond; MIS keeps the last
             // scattering point and density.
@@ -128,7 +133,7 @@ pub fn path_radiance(world: &World, ray: &Ray, rng: &mut Rng) -> Rgb {
             continue;
         }
         let front = ray.dir.dot(hit.ng) < 0.0;
-        if let Some(le) = shape.emission
+        if let Some(le) = world.emitted(hit.shape, hit.uv)
             && front
         {
             let w = match last_pdf {
@@ -181,7 +186,7 @@ fn next_event(
     rng: &mut Rng,
     l: &mut Rgb,
 ) {
-    let bsdf = world.bsdf(hit.shape);
+    let bsdf = world.bsdf_at(hit);
     for light in &world.lights.sources {
         let Some(ds) = light.sample_direct(hit.p, rng.next_2d()) else {
             continue;
@@ -198,13 +203,21 @@ fn next_event(
         let w = if light.is_delta() {
             1.0
         } else {
-            let cos_l = -ds.wi.dot(ds.light_normal);
-            let area = light.area().unwrap_or(0.0);
-            let pdf_light = ds.dist * ds.dist / (cos_l.max(1e-12) * area);
-            power_heuristic(pdf_light, bsdf.pdf(wo, wi))
+            power_heuristic(shadow_pdf(light, &ds), bsdf.pdf(wo, wi))
         };
         *l += beta * f * ds.value * tr * (wi.z.abs() * w);
     }
+}
+
+/// The solid-angle density of the shadow-ray sample `ds` of the non-delta `light`: the
+/// environment's own, an area light's uniform-area density turned into solid angle.
+fn shadow_pdf(light: &crate::light::LightSource, ds: &crate::light::DirectSample) -> f32 {
+    if let Some(env) = light.environment() {
+        return env.pdf(ds.wi);
+    }
+    let cos_l = -ds.wi.dot(ds.light_normal);
+    let area = light.area().unwrap_or(0.0);
+    ds.dist * ds.dist / (cos_l.max(1e-12) * area)
 }
 
 /// Russian roulette past [`RR_START`] bounces on the throughput (which it rescales); false
@@ -252,10 +265,7 @@ pub(crate) fn scatter_nee(
         let w = if light.is_delta() || !mis {
             1.0
         } else {
-            let cos_l = -ds.wi.dot(ds.light_normal);
-            let area = light.area().unwrap_or(0.0);
-            let pdf_light = ds.dist * ds.dist / (cos_l.max(1e-12) * area);
-            power_heuristic(pdf_light, ph)
+            power_heuristic(shadow_pdf(light, &ds), ph)
         };
         l += ds.value * tr * (ph * w);
     }

@@ -114,6 +114,8 @@ struct VisiblePoint {
     /// Toward the eye, world space.
     wo: Vec3,
     shape: u32,
+    /// Surface coordinates, for the BSDF's textures.
+    uv: glam::Vec2,
     /// Throughput from the eye to here.
     beta: Rgb,
 }
@@ -299,7 +301,7 @@ fn gather_and_shrink(
     let Some(v) = vp else {
         return;
     };
-    let bsdf = world.bsdf(v.shape);
+    let bsdf = world.bsdf(v.shape).at(v.uv, &world.scene.textures);
     let frame = Frame::from_normal(v.n);
     let wo = frame.to_local(v.wo);
     let mut phi = Rgb::ZERO;
@@ -365,12 +367,11 @@ fn trace_eye<O: Observer>(
     let lights = world.lights.sources.len() as u32;
     for depth in 0..s.depth_limit() {
         let Some(hit) = world.geometry.intersect(&ray) else {
-            return (l, None);
+            return (l + beta * world.lights.escaped(ray.dir), None);
         };
-        let shape = &world.scene.shapes[hit.shape as usize];
-        let bsdf = world.bsdf(hit.shape);
+        let bsdf = world.bsdf_at(&hit);
         let front = ray.dir.dot(hit.ng) < 0.0;
-        if let Some(le) = shape.emission
+        if let Some(le) = world.emitted(hit.shape, hit.uv)
             && front
         {
             l += beta * le;
@@ -398,6 +399,7 @@ fn trace_eye<O: Observer>(
                 n,
                 wo: -ray.dir,
                 shape: hit.shape,
+                uv: hit.uv,
                 beta,
             }),
         );

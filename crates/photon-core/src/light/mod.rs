@@ -1,14 +1,22 @@
 //! Lights: emission sampling (where photons start) and direct sampling (shadow rays).
 //!
-//! Area lights are the front sides of emissive shapes, point and spot lights come from the scene.
-//! Photons are shared among lights in proportion to their power ([`Lights::pick`]).
+//! Area lights are the front sides of emissive shapes; point, spot and projector lights and the
+//! lights at infinity ([`env`]) come from the scene. Photons are shared among lights in
+//! proportion to their power ([`Lights::pick`]).
+
+mod env;
+mod lights;
+
+pub use env::{EnvLight, EnvMap};
+pub use lights::Lights;
 
 use crate::math::{
-    Frame, Rgb, angle_between, luminance, sample_cosine_hemisphere, sample_uniform_cone,
+    Frame, Rgb, angle_between, sample_cosine_hemisphere, sample_uniform_cone,
     sample_uniform_sphere, sample_uniform_triangle, uniform_cone_pdf,
 };
-use crate::scene::{Light, Scene, ShapeGeometry};
-use glam::{Mat4, Vec2, Vec3};
+use crate::texture::Texture;
+use glam::{Mat3, Vec2, Vec3};
+use lights::pick_cdf_reuse;
 use std::f32::consts::PI;
 
 /// One light, ready for sampling.
@@ -16,7 +24,7 @@ use std::f32::consts::PI;
 pub enum LightSource {
     /// A mesh with an area emitter on its front side.
     AreaMesh {
-        /// Emitted radiance.
+        /// Emitted radiance (the texture's scale when it has one).
         radiance: Rgb,
         /// Owning shape.
         shape: u32,
@@ -26,10 +34,12 @@ pub enum LightSource {
         cdf: Vec<f32>,
         /// Total area.
         area: f32,
+        /// A radiance texture and each triangle's texture coordinates (aligned with `tris`).
+        texture: Option<Box<(Texture, Vec<[Vec2; 3]>)>>,
     },
     /// A sphere with an area emitter on its outside (inside when flipped).
     AreaSphere {
-        /// Emitted radiance.
+        /// Emitted radiance (the texture's scale when it has one).
         radiance: Rgb,
         /// Owning shape.
         shape: u32,
@@ -39,6 +49,8 @@ pub enum LightSource {
         radius: f32,
         /// Emits inward.
         flip: bool,
+        /// A radiance texture over the sphere's `(φ/2π, θ/π)`.
+        texture: Option<Box<Texture>>,
     },
     /// Isotropic point light.
     Point {
@@ -59,7 +71,85 @@ pub enum LightSource {
         cutoff: f32,
         /// Full-intensity half-angle, radians.
         beam_width: f32,
+        /// The texture it projects, if any.
+        texture: Option<Box<SpotTexture>>,
     },
+    /// A projector: a pinhole casting a texture's irradiance.
+    Projector(Box<Projector>),
+    /// Light from infinitely far away.
+    Environment(Box<EnvLight>),
+}
+
+/// A spot light's projected texture, over `[0, 1]²` spanning the cone's tangent square.
+#[derive(Clone, Debug)]
+pub struct SpotTexture {
+    /// The texture.
+    pub texture: Texture,
+    /// World-to-light rotation (the file's `to_world`, whose x and y orient the texture).
+    pub to_local: Mat3,
+    /// tan(cutoff): the texture's half-width at unit distance.
+    pub tan_cutoff: f32,
+}
+
+/// Mitsuba's `projector`, in the camera's convention (image right is local −x, top local +y).
+#[derive(Clone, Debug)]
+pub struct Projector {
+    /// Where it sits.
+    pub position: Vec3,
+    /// Light-to-world rotation.
+    pub to_world: Mat3,
+    /// Its inverse.
+    pub to_local: Mat3,
+    /// The irradiance image at unit distance.
+    pub texture: Texture,
+    /// Scales it.
+    pub scale: f32,
+    /// tan of the half field of view across and up.
+    pub tan: Vec2,
+}
+
+impl Projector {
+    /// The image coordinates of local direction `l` (`None` outside the image or behind).
+    fn uv_of(&self, l: Vec3) -> Option<Vec2> {
+        if l.z <= 0.0 {
+            return None;
+        }
+        let uv = Vec2::new(
+            0.5 - 0.5 * l.x / (l.z * self.tan.x),
+            0.5 - 0.5 * l.y / (l.z * self.tan.y),
+        );
+        (uv.cmpge(Vec2::ZERO).all() && uv.cmple(Vec2::ONE).all()).then_some(uv)
+    }
+
+    /// Radiant intensity toward world direction `dir`: `π s E(uv) / cos³ θ`, which casts
+    /// irradiance `π s E` on the plane at unit distance.
+    pub fn intensity_toward(&self, dir: Vec3) -> Rgb {
+        let l = (self.to_local * dir).normalize_or_zero();
+        match self.uv_of(l) {
+            Some(uv) => self.texture.eval(uv) * (PI * self.scale / (l.z * l.z * l.z)),
+            None => Rgb::ZERO,
+        }
+    }
+
+    /// The area of the image on the plane at unit distance.
+    fn image_area(&self) -> f32 {
+        4.0 * self.tan.x * self.tan.y
+    }
+}
+
+impl SpotTexture {
+    /// The texture's value toward world direction `dir` from the spot.
+    fn toward(&self, dir: Vec3) -> Rgb {
+        let l = self.to_local * dir;
+        if l.z <= 0.0 {
+            return Rgb::ZERO;
+        }
+        let uv = Vec2::new(
+            0.5 + 0.5 * l.x / (l.z * self.tan_cutoff),
+            0.5 + 0.5 * l.y / (l.z * self.tan_cutoff),
+        );
+        self.texture.eval(uv)
+    }
 }
 
 /// A public view of an area-light triangle (for the debugger's drawing).
@@ -108,18 +198,32 @@ pub fn spot_falloff(theta: f32, cutoff: f32, beam_width: f32) -> f32 {
 }
 
 impl LightSource {
-    /// Emitted power (W) per channel.
+    /// Emitted power (W) per channel (a textured light's from its texture's mean: it only
+    /// shares photons among lights, each photon carries its own point's value).
     pub fn power(&self) -> Rgb {
         match self {
-            Self::AreaMesh { radiance, area, .. } => *radiance * (*area * PI),
+            Self::AreaMesh {
+                radiance,
+                area,
+                texture,
+                ..
+            } => *radiance * texture.as_ref().map_or(Rgb::ONE, |t| t.0.mean()) * (*area * PI),
             Self::AreaSphere {
-                radiance, radius, ..
-            } => *radiance * (4.0 * PI * radius * radius * PI),
+                radiance,
+                radius,
+                texture,
+                ..
+            } => {
+                *radiance
+                    * texture.as_ref().map_or(Rgb::ONE, |t| t.mean())
+                    * (4.0 * PI * radius * radius * PI)
+            }
             Self::Point { intensity, .. } => *intensity * (4.0 * PI),
             Self::Spot {
                 intensity,
                 cutoff,
                 beam_width,
+                texture,
                 ..
             } => {
                 // ∫ falloff dω over the cone, by the midpoint rule in θ (smooth integrand).
@@ -129,13 +233,17 @@ impl LightSource {
                     let th = (i as f32 + 0.5) / n as f32 * cutoff;
                     s += spot_falloff(th, *cutoff, *beam_width) * th.sin();
                 }
-                *intensity * (2.0 * PI * s * cutoff / n as f32)
+                let tex = texture.as_ref().map_or(Rgb::ONE, |t| t.texture.mean());
+                *intensity * tex * (2.0 * PI * s * cutoff / n as f32)
             }
+            Self::Projector(p) => p.texture.mean() * (PI * p.scale * p.image_area()),
+            Self::Environment(e) => e.power(),
         }
     }
 
     // ANCHOR: light_emit
     /// A photon leaving this light from two uniform pairs: where (`u1`) and which way (`u2`).
+    /// Zero power if the light has nothing to send that way.
     pub fn emit(&self, u1: Vec2, u2: Vec2) -> Emission {
         if let Some((origin, n, area, radiance)) = self.sample_area_point(u1) {
             let dir = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u2));
@@ -146,33 +254,51 @@ impl LightSource {
                 power: radiance * (area * PI),
             };
         }
+        let at = |origin: Vec3, dir: Vec3, power: Rgb| Emission {
+            origin,
+            dir,
+            normal: Vec3::ZERO,
+            power,
+        };
         match self {
             Self::AreaMesh { .. } | Self::AreaSphere { .. } => unreachable!("handled above"),
             Self::Point {
                 position,
                 intensity,
-            } => Emission {
-                origin: *position,
-                dir: sample_uniform_sphere(u1),
-                normal: Vec3::ZERO,
-                power: *intensity * (4.0 * PI),
-            },
+            } => at(
+                *position,
+                sample_uniform_sphere(u1),
+                *intensity * (4.0 * PI),
+            ),
             Self::Spot {
                 position,
                 frame,
-                intensity,
                 cutoff,
-                beam_width,
+                ..
             } => {
-                let (local, theta) = sample_uniform_cone(u1, *cutoff);
-                let f = spot_falloff(theta, *cutoff, *beam_width);
-                Emission {
-                    origin: *position,
-                    dir: frame.to_world(local),
-                    normal: Vec3::ZERO,
-                    power: *intensity * (f / uniform_cone_pdf(*cutoff)),
-                }
+                let (local, _) = sample_uniform_cone(u1, *cutoff);
+                let dir = frame.to_world(local);
+                at(
+                    *position,
+                    dir,
+                    self.intensity_toward(dir) / uniform_cone_pdf(*cutoff),
+                )
             }
+            Self::Projector(p) => {
+                // Uniform over the image: the direction through (u, v) on the unit plane.
+                let l = Vec3::new(
+                    (1.0 - 2.0 * u1.x) * p.tan.x,
+                    (1.0 - 2.0 * u1.y) * p.tan.y,
+                    1.0,
+                );
+                let dir = (p.to_world * l).normalize();
+                let power = p.texture.eval(u1) * (PI * p.scale * p.image_area());
+                at(p.position, dir, power)
+            }
+            Self::Environment(e) => match e.emit(u1, u2) {
+                Some((origin, dir, power)) => at(origin, dir, power),
+                None => at(e.center, Vec3::Z, Rgb::ZERO),
+            },
         }
     }
 
@@ -180,7 +306,7 @@ impl LightSource {
 
     /// A direction from `p` toward this light from a uniform pair, for a shadow ray.
     pub fn sample_direct(&self, p: Vec3, u1: Vec2) -> Option<DirectSample> {
-        let area_sample = |y: Vec3, n: Vec3, radiance: Rgb, area: f32| {
+        if let Some((y, n, area, radiance)) = self.sample_area_point(u1) {
             let d = y - p;
             let dist2 = d.length_squared();
             let dist = dist2.sqrt();
@@ -192,62 +318,46 @@ impl LightSource {
             if cos_l <= 0.0 {
                 return None;
             }
-            Some(DirectSample {
+            return Some(DirectSample {
                 wi,
                 dist,
                 point: y,
                 value: radiance * (cos_l * area / dist2),
                 light_normal: n,
-            })
-        };
-        if let Some((y, n, area, radiance)) = self.sample_area_point(u1) {
-            return area_sample(y, n, radiance, area);
+            });
         }
-        match self {
-            Self::AreaMesh { .. } | Self::AreaSphere { .. } => unreachable!("handled above"),
-            Self::Point {
-                position,
-                intensity,
-            } => {
-                let d = *position - p;
-                let dist2 = d.length_squared();
-                let dist = dist2.sqrt();
-                (dist > 0.0).then(|| DirectSample {
-                    wi: d / dist,
-                    dist,
-                    point: *position,
-                    value: *intensity / dist2,
-                    light_normal: Vec3::ZERO,
-                })
-            }
-            Self::Spot {
-                position,
-                frame,
-                intensity,
-                cutoff,
-                beam_width,
-            } => {
-                let d = *position - p;
-                let dist2 = d.length_squared();
-                let dist = dist2.sqrt();
-                if dist <= 0.0 {
-                    return None;
-                }
-                let wi = d / dist;
-                let f = spot_falloff(angle_between(-wi, frame.n), *cutoff, *beam_width);
-                (f > 0.0).then(|| DirectSample {
-                    wi,
-                    dist,
-                    point: *position,
-                    value: *intensity * (f / dist2),
-                    light_normal: Vec3::ZERO,
-                })
-            }
+        if let Self::Environment(e) = self {
+            let (wi, pdf) = e.sample_dir(u1)?;
+            let dist = e.far(p);
+            return Some(DirectSample {
+                wi,
+                dist,
+                point: p + wi * dist,
+                value: e.eval(wi) / pdf,
+                light_normal: -wi,
+            });
         }
+        // Point, spot and projector: one position, its intensity toward `p` over dist².
+        let position = self.position()?;
+        let d = position - p;
+        let dist2 = d.length_squared();
+        let dist = dist2.sqrt();
+        if dist <= 0.0 {
+            return None;
+        }
+        let wi = d / dist;
+        let i = self.intensity_toward(-wi);
+        (i != Rgb::ZERO).then(|| DirectSample {
+            wi,
+            dist,
+            point: position,
+            value: i / dist2,
+            light_normal: Vec3::ZERO,
+        })
     }
 
     /// For area lights: a point uniform by area with its front normal, the total area and the
-    /// radiance; `None` for point and spot lights. Photon emission and shadow rays share it.
+    /// radiance there; `None` for other lights. Photon emission and shadow rays share it.
     /// A mesh's triangle is chosen by `u.x` (by area), which is then stretched back over
     /// [0, 1): one pair places the point, so a stratified pair stays stratified over the
     /// whole light (a separate number for the triangle would split the pattern at random).
@@ -258,49 +368,64 @@ impl LightSource {
                 tris,
                 cdf,
                 area,
+                texture,
                 ..
             } => {
                 let (i, x) = pick_cdf_reuse(cdf, u.x);
                 let [p0, e1, e2, n] = tris[i];
                 let (b1, b2) = sample_uniform_triangle(Vec2::new(x, u.y));
-                Some((p0 + e1 * b1 + e2 * b2, n, *area, *radiance))
+                let le = match texture.as_deref() {
+                    None => *radiance,
+                    Some((tex, uvs)) => {
+                        let [a, b, c] = uvs[i];
+                        *radiance * tex.eval(a * (1.0 - b1 - b2) + b * b1 + c * b2)
+                    }
+                };
+                Some((p0 + e1 * b1 + e2 * b2, n, *area, le))
             }
             Self::AreaSphere {
                 radiance,
                 center,
                 radius,
                 flip,
+                texture,
                 ..
             } => {
                 let n = sample_uniform_sphere(u);
                 let y = *center + n * *radius;
+                let le = match texture.as_deref() {
+                    None => *radiance,
+                    Some(t) => *radiance * t.eval(crate::geometry::sphere_uv(n)),
+                };
                 Some((
                     y,
                     if *flip { -n } else { n },
                     4.0 * PI * radius * radius,
-                    *radiance,
+                    le,
                 ))
             }
-            Self::Point { .. } | Self::Spot { .. } => None,
+            _ => None,
         }
     }
 
     /// A point on an area light uniform by area, with its normal, the light's area and
-    /// radiance, from a uniform pair (`None` for point and spot lights).
+    /// radiance, from a uniform pair (`None` for other lights).
     pub fn sample_point(&self, u: Vec2) -> Option<(Vec3, Vec3, f32, Rgb)> {
         self.sample_area_point(u)
     }
 
-    /// Where a point or spot light sits (`None` for area lights).
+    /// Where a point, spot or projector light sits (`None` for area lights and lights at
+    /// infinity).
     pub fn position(&self) -> Option<Vec3> {
         match self {
             Self::Point { position, .. } | Self::Spot { position, .. } => Some(*position),
-            Self::AreaMesh { .. } | Self::AreaSphere { .. } => None,
+            Self::Projector(p) => Some(p.position),
+            _ => None,
         }
     }
 
-    /// The radiant intensity (W/sr) of a point or spot light in direction `dir` (zero for area
-    /// lights and outside a spot's cone).
+    /// The radiant intensity (W/sr) of a point, spot or projector light in direction `dir`
+    /// (zero for other lights and outside a spot's cone or a projector's image).
     pub fn intensity_toward(&self, dir: Vec3) -> Rgb {
         match self {
             Self::Point { intensity, .. } => *intensity,
@@ -309,18 +434,26 @@ impl LightSource {
                 intensity,
                 cutoff,
                 beam_width,
+                texture,
                 ..
-            } => *intensity * spot_falloff(angle_between(dir, frame.n), *cutoff, *beam_width),
-            Self::AreaMesh { .. } | Self::AreaSphere { .. } => Rgb::ZERO,
+            } => {
+                let f = spot_falloff(angle_between(dir, frame.n), *cutoff, *beam_width);
+                match texture.as_deref() {
+                    Some(t) if f > 0.0 => *intensity * f * t.toward(dir),
+                    _ => *intensity * f,
+                }
+            }
+            Self::Projector(p) => p.intensity_toward(dir),
+            _ => Rgb::ZERO,
         }
     }
 
-    /// The emitting area of an area light (`None` for point and spot lights).
+    /// The emitting area of an area light (`None` for the others).
     pub fn area(&self) -> Option<f32> {
         match self {
             Self::AreaMesh { area, .. } => Some(*area),
             Self::AreaSphere { radius, .. } => Some(4.0 * PI * radius * radius),
-            Self::Point { .. } | Self::Spot { .. } => None,
+            _ => None,
         }
     }
 
@@ -330,209 +463,27 @@ impl LightSource {
             Self::AreaMesh { .. } | Self::AreaSphere { .. } => "area",
             Self::Point { .. } => "point",
             Self::Spot { .. } => "spot",
+            Self::Projector(_) => "projector",
+            Self::Environment(e) if e.map.is_some() => "envmap",
+            Self::Environment(_) => "constant",
         }
     }
 
-    /// True for lights of zero size (point, spot): no path tracer can see them through glass.
+    /// True for lights of zero size (point, spot, projector): no path tracer can see them
+    /// through glass.
     pub fn is_delta(&self) -> bool {
-        matches!(self, Self::Point { .. } | Self::Spot { .. })
-    }
-}
-
-/// [`pick_cdf`], and `u` stretched over [0, 1) within the picked entry's share: uniform again,
-/// and independent of the pick, so the same number can go on to place the sample (in f64, so
-/// the stretch loses no more of the number's 24 bits than the entry's share takes).
-fn pick_cdf_reuse(cdf: &[f32], u: f32) -> (usize, f32) {
-    let i = pick_cdf(cdf, u);
-    let total = *cdf.last().unwrap_or(&0.0) as f64;
-    let lo = if i == 0 { 0.0 } else { cdf[i - 1] as f64 };
-    let width = cdf.get(i).map_or(total, |&c| c as f64) - lo;
-    let x = if width > 0.0 {
-        (u as f64 * total - lo) / width
-    } else {
-        0.5
-    };
-    (i, (x as f32).clamp(0.0, 1.0 - f32::EPSILON / 2.0))
-}
-
-fn pick_cdf(cdf: &[f32], u: f32) -> usize {
-    let total = *cdf.last().unwrap_or(&0.0);
-    let x = u * total;
-    cdf.partition_point(|&c| c <= x)
-        .min(cdf.len().saturating_sub(1))
-}
-
-/// All lights of a scene, with the power-proportional choice among them.
-#[derive(Clone, Debug, Default)]
-pub struct Lights {
-    /// The lights.
-    pub sources: Vec<LightSource>,
-    /// Cumulative luminance power.
-    cdf: Vec<f32>,
-    /// Total power per channel.
-    pub total_power: Rgb,
-    /// The medium each light's photons start in: a point or spot light's own, an area light's
-    /// shape's exterior.
-    pub media: Vec<Option<u32>>,
-}
-
-impl Lights {
-    /// Collects the emissive shapes and the point and spot lights of `scene`.
-    pub fn build(scene: &Scene) -> Self {
-        let mut sources = Vec::new();
-        for (si, shape) in scene.shapes.iter().enumerate() {
-            let Some(radiance) = shape.emission else {
-                continue;
-            };
-            match &shape.geometry {
-                ShapeGeometry::Mesh(m) => {
-                    let mut tris = Vec::new();
-                    let mut cdf = Vec::new();
-                    let mut acc = 0.0;
-                    for t in &m.indices {
-                        let [a, b, c] = t.map(|i| m.positions[i as usize]);
-                        let cr = (b - a).cross(c - a);
-                        let ar = 0.5 * cr.length();
-                        if ar <= 0.0 || !ar.is_finite() {
-                            continue;
-                        }
-                        acc += ar;
-                        tris.push([a, b - a, c - a, cr.normalize()]);
-                        cdf.push(acc);
-                    }
-                    if acc > 0.0 {
-                        sources.push(LightSource::AreaMesh {
-                            radiance,
-                            shape: si as u32,
-                            tris,
-                            cdf,
-                            area: acc,
-                        });
-                    }
-                }
-                ShapeGeometry::Sphere {
-                    center,
-                    radius,
-                    flip_normals,
-                } => sources.push(LightSource::AreaSphere {
-                    radiance,
-                    shape: si as u32,
-                    center: *center,
-                    radius: *radius,
-                    flip: *flip_normals,
-                }),
-            }
-        }
-        for l in &scene.lights {
-            sources.push(match l {
-                Light::Point {
-                    position,
-                    intensity,
-                    ..
-                } => LightSource::Point {
-                    position: *position,
-                    intensity: *intensity,
-                },
-                Light::Spot {
-                    to_world,
-                    intensity,
-                    cutoff,
-                    beam_width,
-                    ..
-                } => spot_from(to_world, *intensity, *cutoff, *beam_width),
-            });
-        }
-        let mut cdf = Vec::new();
-        let mut acc = 0.0;
-        let mut total_power = Rgb::ZERO;
-        for s in &sources {
-            let p = s.power();
-            total_power += p;
-            acc += luminance(p).max(0.0);
-            cdf.push(acc);
-        }
-        // Area lights come first (one per emissive shape), then the scene's point and spot
-        // lights in order.
-        let mut media: Vec<Option<u32>> = sources
-            .iter()
-            .filter_map(|s| match s {
-                LightSource::AreaMesh { shape, .. } | LightSource::AreaSphere { shape, .. } => {
-                    Some(scene.shapes[*shape as usize].exterior)
-                }
-                _ => None,
-            })
-            .collect();
-        media.extend(scene.lights.iter().map(|l| match l {
-            Light::Point { medium, .. } | Light::Spot { medium, .. } => *medium,
-        }));
-        debug_assert_eq!(media.len(), sources.len());
-        Self {
-            sources,
-            cdf,
-            total_power,
-            media,
-        }
+        matches!(
+            self,
+            Self::Point { .. } | Self::Spot { .. } | Self::Projector(_)
+        )
     }
 
-    /// Total luminance power: zero means no photon can be emitted.
-    pub fn total_luminance(&self) -> f32 {
-        *self.cdf.last().unwrap_or(&0.0)
-    }
-
-    /// The probability that [`Lights::pick`] picks light `i`.
-    pub fn pick_probability(&self, i: usize) -> f32 {
-        let prev = if i == 0 { 0.0 } else { self.cdf[i - 1] };
-        (self.cdf[i] - prev) / self.total_luminance()
-    }
-
-    /// The solid-angle density with which that light's shadow-ray sample from `from` (a point
-    /// uniform over its area, see [`LightSource::sample_direct`]; every light gets one) lands
-    /// at `at` with normal `n` on the area light of shape `shape`; zero if that shape emits
-    /// nothing. Multiple importance sampling weighs a BSDF-sampled hit on a light with it.
-    pub fn direct_pdf(&self, shape: u32, from: Vec3, at: Vec3, n: Vec3) -> f32 {
-        let Some(area) = self.sources.iter().find_map(|s| match s {
-            LightSource::AreaMesh { shape: sh, .. } | LightSource::AreaSphere { shape: sh, .. }
-                if *sh == shape =>
-            {
-                s.area()
-            }
+    /// The light at infinity, if this is one.
+    pub fn environment(&self) -> Option<&EnvLight> {
+        match self {
+            Self::Environment(e) => Some(e),
             _ => None,
-        }) else {
-            return 0.0;
-        };
-        let d = at - from;
-        let dist2 = d.length_squared();
-        let cos_l = (d.dot(n) / dist2.sqrt()).abs();
-        if cos_l <= 0.0 || area <= 0.0 {
-            return 0.0;
         }
-        dist2 / (cos_l * area)
-    }
-
-    /// Picks a light in proportion to its power: `(index, probability)`.
-    pub fn pick(&self, u: f32) -> (usize, f32) {
-        let i = pick_cdf(&self.cdf, u);
-        (i, self.pick_probability(i))
-    }
-
-    /// [`Lights::pick`], and `u` stretched back over [0, 1) within the light's share: a photon
-    /// places itself on its light with the same number, so an even set of numbers stays even
-    /// on every light.
-    pub fn pick_reuse(&self, u: f32) -> (usize, f32, f32) {
-        let (i, x) = pick_cdf_reuse(&self.cdf, u);
-        (i, self.pick_probability(i), x)
-    }
-}
-
-fn spot_from(to_world: &Mat4, intensity: Rgb, cutoff: f32, beam_width: f32) -> LightSource {
-    let position = to_world.transform_point3(Vec3::ZERO);
-    let axis = to_world.transform_vector3(Vec3::Z).normalize_or(Vec3::Z);
-    LightSource::Spot {
-        position,
-        frame: Frame::from_normal(axis),
-        intensity,
-        cutoff,
-        beam_width,
     }
 }
 
@@ -548,6 +499,7 @@ mod tests {
             intensity: Rgb::ONE,
             cutoff: 0.5,
             beam_width: 0.5,
+            texture: None,
         };
         let expect = 2.0 * PI * (1.0 - 0.5f32.cos());
         assert!((s.power().x - expect).abs() < 1e-3 * expect);

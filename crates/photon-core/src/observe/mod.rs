@@ -171,7 +171,7 @@ pub trait Observer: Sync {
     fn eye_leave(&self) {}
     /// The eye ray of the current part met shape `shape` at `point`, arriving from `wo`, and
     /// `event` happens there.
-    fn eye_hit(&self, _shape: u32, _point: Vec3, _wo: Vec3, _event: EyeEvent) {}
+    fn eye_hit(&self, _shape: u32, _point: Vec3, _uv: glam::Vec2, _wo: Vec3, _event: EyeEvent) {}
     /// The eye ray of the current part runs through medium `medium` from `origin` along `dir`,
     /// marched to `t_end` in `steps` steps, with transmittance `transmittance` to the surface
     /// that ends it (zero if none does).

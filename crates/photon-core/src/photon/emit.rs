@@ -78,6 +78,11 @@ pub fn emit_toward_specular(world: &World, sampler: &mut Sampler) -> Option<Emit
     let (light, p_light, x) = world.lights.pick_reuse(u1.x);
     u1.x = x;
     let src = &world.lights.sources[light];
+    if src.environment().is_some() {
+        // Light from infinity is not aimed: its photons come across the whole scene (the
+        // emission cap bounds how many it takes to reach the mirrors and glass).
+        return emit(world, sampler);
+    }
     let pick = sampler.get_1d(dims::AIM_TARGET);
     let u2 = sampler.get_2d(dims::LIGHT_DIRECTION);
     let point = src.sample_point(u1);
@@ -240,7 +245,10 @@ pub fn emission_pattern(
                 })
                 .collect();
         }
-        LightSource::Point { .. } | LightSource::Spot { .. } => {}
+        LightSource::Point { .. }
+        | LightSource::Spot { .. }
+        | LightSource::Projector(_)
+        | LightSource::Environment(_) => {}
     }
     out
 }

@@ -219,7 +219,7 @@ fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
     let t0 = Instant::now();
     // Scenes where few paths store anything (a caustic map behind a small glass object) need many
     // paths per stored photon; the cap keeps a hopeless target from running forever.
-    let max_paths: u64 = (target as u64).saturating_mul(2000).clamp(1 << 20, 1 << 36);
+    let max_paths = settings.max_paths(target);
     let mut batches: Vec<Batch> = Vec::new();
     let mut stored = 0usize;
     let mut next_batch = 0u64;

@@ -282,13 +282,36 @@ impl<O: Observer, const MEDIA: bool> PhotonPath<'_, O, MEDIA> {
     /// Phong surface, Fresnel's choice at glass, reflection at a mirror; `None` if absorbed.
     fn bounce(&mut self, hit: &Hit, seg: u32, sampler: &mut Sampler) -> Option<BsdfSample> {
         let (obs, path, settings) = (self.obs, self.path, self.settings);
-        let bsdf = self.world.bsdf(hit.shape);
+        // The albedo where the photon scatters: a texture's value at the hit.
+        let bsdf = self.world.bsdf_at(hit);
+        let bsdf = &*bsdf;
         let frame = Frame::from_normal(hit.ns);
         let wo = frame.to_local(-self.ray.dir);
         let diffuse = !bsdf.is_specular();
         let bounce = self.bounce;
         // ANCHOR: bounce
-        let (sample, event) = if diffuse && bounce >= settings.rr_depth {
+        let (sample, event) = if let BsdfKind::Plastic(_) = bsdf.kind
+            && bounce >= settings.rr_depth
+        {
+            // A plastic's base is not Lambertian and its coat a mirror: sample the whole BSDF,
+            // then roulette on the sampled weight (survivors carry weight / P(survive)).
+            let u = sampler.get_1d(seg + dims::CHOICE);
+            let s = bsdf
+                .sample(wo, sampler.get_2d(seg + dims::DIRECTION), Mode::Power)
+                .and_then(|mut s| {
+                    let q = (s.weight.element_sum() / 3.0).min(1.0);
+                    (u < q).then(|| {
+                        s.weight /= q;
+                        s
+                    })
+                });
+            let ev = match &s {
+                Some(s) if s.specular => BounceEvent::Reflect,
+                Some(_) => BounceEvent::Diffuse,
+                None => BounceEvent::Absorb,
+            };
+            (s, ev)
+        } else if diffuse && bounce >= settings.rr_depth {
             // Russian roulette on the albedo: survivors carry power · albedo / P(survive).
             let (kd, ks, _) = bsdf.phong_parts();
             let (pd, ps) = (kd.element_sum() / 3.0, ks.element_sum() / 3.0);

@@ -26,7 +26,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
-        let kd = self.world.bsdf(hit.shape).diffuse_reflectance();
+        let kd = self.world.bsdf_at(hit).diffuse_reflectance();
         let Some(map) = &self.maps.global else {
             return Rgb::ZERO;
         };
@@ -67,7 +67,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             let Some(hit) = self.world.geometry.intersect(&ray) else {
                 return Rgb::ZERO;
             };
-            let bsdf = self.world.bsdf(hit.shape);
+            let bsdf = self.world.bsdf_at(&hit);
+            let bsdf = &*bsdf;
             let frame = Frame::from_normal(hit.ns);
             let wo = frame.to_local(-ray.dir);
             if bsdf.is_specular() {

@@ -120,6 +120,14 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             None => (Rgb::ZERO, Rgb::ONE),
         };
         let Some(hit) = found else {
+            // Leaving the scene: the light at infinity, counted as emission is.
+            if count_emission && matches!(want, Component::All | Component::Direct) {
+                let le = self.world.lights.escaped(ray.dir);
+                if le != Rgb::ZERO {
+                    observe!(self.obs.eye_term(EyeTerm::Emitted, tr * le));
+                }
+                return in_scattered + tr * le;
+            }
             return in_scattered;
         };
         if tr == Rgb::ZERO {
@@ -135,7 +143,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         let beyond = if MEDIA && bsdf.is_null() {
             observe!(
                 self.obs
-                    .eye_hit(hit.shape, hit.p, -ray.dir, EyeEvent::Cross)
+                    .eye_hit(hit.shape, hit.p, hit.uv, -ray.dir, EyeEvent::Cross)
             );
             let next = self.world.medium_across(&hit, ray.dir);
             self.li_in(
@@ -184,12 +192,12 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         let bsdf = self.world.bsdf(hit.shape);
         let front = ray.dir.dot(hit.ng) < 0.0;
         let emitted = match shape.emission {
-            Some(le)
+            Some(_)
                 if front
                     && count_emission
                     && matches!(want, Component::All | Component::Direct) =>
             {
-                le
+                self.world.emitted(hit.shape, hit.uv).unwrap_or(Rgb::ZERO)
             }
             _ => Rgb::ZERO,
         };
@@ -201,7 +209,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             } else {
                 EyeEvent::Shade
             };
-            observe!(self.obs.eye_hit(hit.shape, hit.p, -ray.dir, event));
+            observe!(self.obs.eye_hit(hit.shape, hit.p, hit.uv, -ray.dir, event));
             if emitted != Rgb::ZERO {
                 observe!(self.obs.eye_term(EyeTerm::Emitted, emitted));
             }
@@ -360,7 +368,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         sampler: &mut Sampler,
         scratch: &mut ShadeScratch,
     ) -> Rgb {
-        let bsdf = self.world.bsdf(hit.shape);
+        let bsdf = self.world.bsdf_at(hit);
+        let bsdf = &*bsdf;
         let wo_world = -ray.dir;
         // Shading normal on the viewer's side (two-sided surfaces can be seen from behind).
         let n = if wo_world.dot(hit.ng) >= 0.0 {
@@ -435,6 +444,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                     ),
                 )
             {
+                // A glossy lobe's lights are in the direct term already (its `eval`); a
+                // plastic's mirror coat is not, so its ray counts the lights it reaches.
                 observe!(self.obs.eye_enter(EyeStep::Glossy, g.weight));
                 l += g.weight
                     * self.trace_next(
@@ -443,7 +454,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                         medium,
                         depth,
                         Component::All,
-                        false,
+                        g.specular,
                         sampler,
                         scratch,
                     );
@@ -474,7 +485,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         depth: u32,
         sampler: &mut Sampler,
     ) -> Rgb {
-        let bsdf = self.world.bsdf(hit.shape);
+        let bsdf = self.world.bsdf_at(hit);
         let mut l = Rgb::ZERO;
         let block = dims::eye_depth(depth, self.lights());
         for (i, light) in self.world.lights.sources.iter().enumerate() {

@@ -32,6 +32,8 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// The participating media that shapes, the camera and lights refer to by index.
     pub media: Vec<Medium>,
+    /// The textures that BSDFs and lights refer to by index ([`crate::texture::Colour`]).
+    pub textures: Vec<crate::texture::Texture>,
     /// The photon mapper's settings (`<integrator type="photon_mapper">`).
     pub settings: PhotonSettings,
     /// What the file gives that photon reads but does not model, each with where it is and
@@ -81,9 +83,7 @@ impl Scene {
         let thick =
             |m: &Option<u32>| m.is_some_and(|i| self.media[i as usize].sigma_t.max_element() > 0.0);
         thick(&self.camera.medium)
-            || self.lights.iter().any(|l| match l {
-                Light::Point { medium, .. } | Light::Spot { medium, .. } => thick(medium),
-            })
+            || self.lights.iter().any(|l| thick(&l.medium()))
             || self
                 .shapes
                 .iter()
@@ -138,8 +138,9 @@ pub struct Shape {
     pub geometry: ShapeGeometry,
     /// Index into [`Scene::bsdfs`].
     pub bsdf: usize,
-    /// Radiance of an `area` emitter on its front side, if it has one.
-    pub emission: Option<Rgb>,
+    /// Radiance of an `area` emitter on its front side, if it has one (textured or not: look
+    /// it up with [`crate::World::emitted`]).
+    pub emission: Option<crate::texture::Colour>,
     /// The medium inside it (Mitsuba's `interior`; index into [`Scene::media`]).
     pub interior: Option<u32>,
     /// The medium around it (Mitsuba's `exterior`).
@@ -208,6 +209,9 @@ pub struct TriMesh {
     pub positions: Vec<Vec3>,
     /// Per-vertex shading normals; `None` means flat (face) normals.
     pub normals: Option<Vec<Vec3>>,
+    /// Per-vertex texture coordinates; `None` means a triangle's own barycentric `(b1, b2)`,
+    /// as Mitsuba uses for meshes without them.
+    pub uvs: Option<Vec<glam::Vec2>>,
     /// Triangles as vertex indices, counter-clockwise seen from the front.
     pub indices: Vec<[u32; 3]>,
 }
@@ -247,7 +251,48 @@ pub enum Light {
         cutoff: f32,
         /// Half-angle in radians up to which the beam is at full intensity.
         beam_width: f32,
+        /// A texture the beam projects (index into [`Scene::textures`]), over the square of
+        /// the cone's tangent (Mitsuba's spot `texture`).
+        texture: Option<u32>,
         /// The medium it sits in.
         medium: Option<u32>,
     },
+    /// A slide projector (`projector`): a pinhole looking along the local +z of `to_world`
+    /// that casts a texture's irradiance at unit distance.
+    Projector {
+        /// Light-to-world transform.
+        to_world: Mat4,
+        /// The irradiance image (index into [`Scene::textures`]).
+        texture: u32,
+        /// Its aspect ratio (width / height), which with `fov_x` spans the projected image.
+        aspect: f32,
+        /// Full horizontal field of view, radians.
+        fov_x: f32,
+        /// Scales the irradiance.
+        scale: f32,
+        /// The medium it sits in.
+        medium: Option<u32>,
+    },
+    /// Light from infinitely far away: uniform (`constant`) or an image over the sphere of
+    /// directions (`envmap`), turned by `to_world`.
+    Environment {
+        /// Light-to-world transform (its rotation is used).
+        to_world: Mat4,
+        /// The uniform radiance, or the scale of the map.
+        radiance: Rgb,
+        /// The latitude–longitude image (linear RGB, not yet scaled), for an `envmap`.
+        map: Option<std::sync::Arc<crate::texture::Bitmap>>,
+    },
+}
+
+impl Light {
+    /// The medium the light sits in (none for lights at infinity).
+    pub fn medium(&self) -> Option<u32> {
+        match self {
+            Self::Point { medium, .. }
+            | Self::Spot { medium, .. }
+            | Self::Projector { medium, .. } => *medium,
+            Self::Environment { .. } => None,
+        }
+    }
 }

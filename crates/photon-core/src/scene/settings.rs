@@ -214,6 +214,9 @@ pub struct PhotonSettings {
     pub max_depth: Option<u32>,
     /// Bounces before Russian roulette starts (0: Jensen's roulette from the first bounce).
     pub rr_depth: u32,
+    /// The most photon paths a map may emit per photon it is asked to store: a map that
+    /// reaches `emission_cap × target` paths stops there, with fewer photons and a warning.
+    pub emission_cap: u32,
     /// Seed of every random stream.
     pub seed: u64,
     /// Where the random numbers come from: the sensor's `<sampler type="…">` (not an
@@ -246,6 +249,7 @@ impl Default for PhotonSettings {
             volume_step: None,
             max_depth: None,
             rr_depth: 0,
+            emission_cap: Self::DEFAULT_EMISSION_CAP,
             seed: 0,
             sampler: crate::sampler::SamplerKind::Independent,
         }
@@ -256,6 +260,21 @@ impl PhotonSettings {
     /// The hard cap on bounces when `max_depth` is unbounded: paths between two mirrors would
     /// otherwise never end.
     pub const SAFETY_DEPTH: u32 = 256;
+
+    /// The default [`PhotonSettings::emission_cap`]: paths per stored photon run from 0.2 to
+    /// about 130 over the scenes measured (the book's "Bringing your own scene" lists them),
+    /// so 500 stops only a map whose lights barely reach what stores photons.
+    pub const DEFAULT_EMISSION_CAP: u32 = 500;
+
+    /// However small the target, a map may emit this many paths before the cap applies.
+    pub const EMISSION_FLOOR: u64 = 1 << 16;
+
+    /// The most paths a map asked for `target` photons emits.
+    pub fn max_paths(&self, target: usize) -> u64 {
+        (target as u64)
+            .saturating_mul(self.emission_cap as u64)
+            .clamp(Self::EMISSION_FLOOR, 1 << 40)
+    }
 
     /// The longest path actually traced.
     pub fn depth_limit(&self) -> u32 {

@@ -1,6 +1,8 @@
-//! `<bsdf>`: diffuse, conductor (a mirror), dielectric, twosided, phong and null.
+//! `<bsdf>`: diffuse, conductor (a mirror), dielectric, twosided, phong, plastic and null.
 
 use super::*;
+use crate::textures::{colour, textured_props};
+use photon_core::bsdf::{BsdfTextures, Plastic};
 
 pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
     ctx.check_attrs(n, &["type", "id", "name"])?;
@@ -19,34 +21,52 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             ));
         };
         let mut b = build_bsdf(ctx, inner)?;
-        if b.is_specular() || b.is_null() {
+        if matches!(b.kind, BsdfKind::Dielectric { .. }) || b.is_null() {
             return Err(ctx.err(
                 inner.pos,
                 ErrorKind::Structure,
-                "twosided wraps diffuse or phong BSDFs (mirrors and glass are handled as they are)",
+                "twosided wraps diffuse, phong, plastic or conductor BSDFs (glass and null surfaces have no back to mirror)",
             ));
         }
         b.twosided = true;
         return Ok(b);
     }
-    ctx.only_properties(n, &what)?;
-    let (accepted, kind): (&[&str], _) = match ty {
-        "diffuse" => (&["reflectance"], None),
-        "conductor" => (&["material"], None),
-        "dielectric" => (&["int_ior", "ext_ior"], None),
-        "null" => (&[], None),
+    // Colour properties that may be textures.
+    let (accepted, texturable): (&[&str], &[&str]) = match ty {
+        "diffuse" => (&["reflectance"], &["reflectance"]),
+        "conductor" => (&["material"], &[]),
+        "dielectric" => (&["int_ior", "ext_ior"], &[]),
+        "null" => (&[], &[]),
         "phong" => (
             &["diffuse_reflectance", "specular_reflectance", "exponent"],
-            None,
+            &["diffuse_reflectance", "specular_reflectance"],
+        ),
+        "plastic" => (
+            &[
+                "diffuse_reflectance",
+                "specular_reflectance",
+                "int_ior",
+                "ext_ior",
+                "nonlinear",
+            ],
+            &["diffuse_reflectance", "specular_reflectance"],
         ),
         other => return Err(ctx.unknown_type(n, "BSDF", other, BSDF_TYPES)),
     };
-    let _: Option<()> = kind;
+    let tags: &[&str] = if texturable.is_empty() {
+        &[]
+    } else {
+        &["texture", "ref"]
+    };
+    ctx.only_children(n, &what, tags, "properties")?;
+    let textured = textured_props(ctx, n, &what, texturable)?;
+    let mut textures = BsdfTextures::default();
     let p = Props::new(ctx.src, n, what.clone(), accepted);
     let kind = match ty {
         "diffuse" => {
-            let r = p.rgb_nonneg("reflectance", Vec3::splat(0.5))?;
-            if r.max_element() > 1.0 {
+            let (r, t) = colour(ctx, &p, &textured, "reflectance", Vec3::splat(0.5))?;
+            textures.diffuse = t;
+            if r.max_element() > 1.0 && t.is_none() {
                 return Err(ctx.err(
                     p.at("reflectance"),
                     ErrorKind::InvalidValue,
@@ -73,9 +93,23 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             let ext = ior(&p, "ext_ior", 1.000277)?;
             BsdfKind::Dielectric { eta: int / ext }
         }
+        "plastic" => {
+            // Mitsuba's plastic: polypropylene in air by default.
+            let int = ior(&p, "int_ior", 1.49)?;
+            let ext = ior(&p, "ext_ior", 1.000277)?;
+            let (kd, td) = colour(ctx, &p, &textured, "diffuse_reflectance", Vec3::splat(0.5))?;
+            let given = p.tag_of("specular_reflectance").is_some()
+                || textured.contains_key("specular_reflectance");
+            let (ks, ts) = colour(ctx, &p, &textured, "specular_reflectance", Vec3::ONE)?;
+            let nonlinear = p.boolean("nonlinear", false)?;
+            (textures.diffuse, textures.specular) = (td, ts);
+            let ks = given.then_some(ks);
+            BsdfKind::Plastic(Plastic::new(kd, ks, int / ext, nonlinear, (kd, ks)))
+        }
         _ => {
-            let kd = p.rgb_nonneg("diffuse_reflectance", Vec3::splat(0.5))?;
-            let ks = p.rgb_nonneg("specular_reflectance", Vec3::splat(0.2))?;
+            let (kd, td) = colour(ctx, &p, &textured, "diffuse_reflectance", Vec3::splat(0.5))?;
+            let (ks, ts) = colour(ctx, &p, &textured, "specular_reflectance", Vec3::splat(0.2))?;
+            (textures.diffuse, textures.specular) = (td, ts);
             let e = p.float("exponent", 30.0)?;
             if e < 0.0 {
                 return Err(ctx.err(n.pos, ErrorKind::InvalidValue, "phong exponent must be ≥ 0"));
@@ -94,6 +128,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
     Ok(Bsdf {
         kind,
         twosided: false,
+        textures,
     })
 }
 

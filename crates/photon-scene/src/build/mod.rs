@@ -38,9 +38,8 @@ use photon_core::scene::{
 use std::collections::HashMap;
 use std::path::Path;
 
-/// What a texture gets until textures are modelled.
-const TEXTURES_LATER: &str =
-    "textures are not modelled yet; give the property as an <rgb>, <float> or <spectrum>";
+/// Where textures may stand, for messages about one that stands elsewhere.
+const TEXTURES_WHERE: &str = "textures give colour properties of BSDFs (reflectance, diffuse_reflectance, specular_reflectance), an area emitter's radiance, a spot light's texture and a projector's irradiance";
 
 /// Largest image side accepted as a number; whether the image fits in memory is checked with
 /// everything else the render needs (`check_budget`).
@@ -50,9 +49,9 @@ pub const MAX_RESOLUTION: i64 = 1 << 20;
 const MAX_ATTRIBUTE_LEN: usize = 1 << 20;
 
 const SCENE_CHILDREN: &str =
-    "default, include, path, integrator, sensor, bsdf, medium, shape, emitter";
-pub const BSDF_TYPES: &str = "diffuse, conductor, dielectric, twosided, phong, null";
-const EMITTER_TYPES: &str = "area (inside a shape), point, spot";
+    "default, include, path, integrator, sensor, bsdf, texture, medium, shape, emitter";
+pub const BSDF_TYPES: &str = "diffuse, conductor, dielectric, twosided, phong, plastic, null";
+const EMITTER_TYPES: &str = "area (inside a shape), point, spot, projector, constant, envmap";
 
 pub struct Ctx<'a> {
     pub src: &'a Source<'a>,
@@ -66,7 +65,15 @@ pub struct Ctx<'a> {
     /// Every medium, in the order built.
     pub media: Vec<Medium>,
     /// Area emitters defined at scene level, by id, for shapes to refer to: their radiance.
-    pub area_emitters: HashMap<String, Vec3>,
+    pub area_emitters: HashMap<String, photon_core::texture::Colour>,
+    /// Scene-level textures by id.
+    pub texture_ids: HashMap<String, u32>,
+    /// Every texture, in the order built.
+    pub textures: std::cell::RefCell<Vec<photon_core::texture::Texture>>,
+    /// Images already read, by real path and `raw`: a file several textures name is read once.
+    pub images: std::cell::RefCell<
+        HashMap<(std::path::PathBuf, bool), std::sync::Arc<photon_core::texture::Bitmap>>,
+    >,
     /// Subtracted from every position before it is rounded to f32 (see [`recentre_shift`]).
     pub shift: DVec3,
     /// The errors found so far: an object that fails is reported here and left out, and
@@ -93,6 +100,13 @@ impl Ctx<'_> {
         if let Some(pos) = p.take(name) {
             self.note(pos, format!("{name} of {}", p.what), instead);
         }
+    }
+
+    /// Adds texture `t` and returns its index.
+    pub fn add_texture(&self, t: photon_core::texture::Texture) -> u32 {
+        let mut v = self.textures.borrow_mut();
+        v.push(t);
+        v.len() as u32 - 1
     }
 
     /// Notes that `what`, at `pos`, is read but not modelled: `instead` is used.
@@ -143,12 +157,16 @@ impl Ctx<'_> {
         let id = c.attr("id").map_or("", |a| a.value.as_str());
         let (kind, msg) = match c.tag.as_str() {
             "texture" => (
-                ErrorKind::UnknownPlugin,
-                format!("'{name}' of {inside} is a <texture>: {TEXTURES_LATER}"),
+                ErrorKind::UnknownProperty,
+                format!(
+                    "'{name}' of {inside} is a <texture>, which {inside} does not take; {TEXTURES_WHERE}"
+                ),
             ),
             "ref" if !name.is_empty() => (
-                ErrorKind::UnknownPlugin,
-                format!("'{name}' of {inside} refers to the texture '{id}': {TEXTURES_LATER}"),
+                ErrorKind::UnknownProperty,
+                format!(
+                    "'{name}' of {inside} refers to '{id}', which {inside} does not take; {TEXTURES_WHERE}"
+                ),
             ),
             tag => (
                 ErrorKind::Structure,
@@ -392,12 +410,30 @@ fn scene_id<V>(
 /// media, BSDFs and area emitters. One that fails still takes its id (with a stand-in), so
 /// the shapes that use it report nothing more; its error is kept in `ctx`.
 fn build_referenced(ctx: &mut Ctx, root: &Node) {
+    // Textures first: BSDFs and emitters refer to them.
+    for c in root.children.iter().filter(|c| c.tag == "texture") {
+        const NEEDS_ID: &str =
+            "a <texture> at scene level needs an id so BSDFs and emitters can refer to it";
+        let Some(id) = ctx.keep(scene_id(ctx, c, NEEDS_ID, &ctx.texture_ids)) else {
+            continue;
+        };
+        let t = ctx.keep(crate::textures::build_texture(ctx, c));
+        // A stand-in keeps the id, so what refers to it reports nothing more.
+        let t = t.unwrap_or(photon_core::texture::Texture::Checkerboard {
+            color0: Vec3::splat(0.5),
+            color1: Vec3::splat(0.5),
+            to_uv: glam::Affine2::IDENTITY,
+        });
+        let i = ctx.add_texture(t);
+        ctx.texture_ids.insert(id, i);
+    }
     for c in &root.children {
         if is_area_emitter_with_id(c) {
             let id = ctx.keep(scene_id(ctx, c, "", &ctx.area_emitters));
             let radiance = ctx.keep(crate::shapes::area_emission(ctx, c));
             if let Some(id) = id {
-                ctx.area_emitters.insert(id, radiance.unwrap_or(Vec3::ZERO));
+                let black = photon_core::texture::Colour::Constant(Vec3::ZERO);
+                ctx.area_emitters.insert(id, radiance.unwrap_or(black));
             }
             continue;
         }
@@ -449,6 +485,9 @@ pub fn build_scene(
         medium_ids: HashMap::new(),
         media: Vec::new(),
         area_emitters: HashMap::new(),
+        texture_ids: HashMap::new(),
+        textures: Default::default(),
+        images: Default::default(),
         shift,
         errors: Default::default(),
         unmodelled: Default::default(),
@@ -464,7 +503,8 @@ pub fn build_scene(
             break;
         }
         match c.tag.as_str() {
-            "default" | "bsdf" | "medium" => {}
+            // Built first, for what refers to them.
+            "default" | "bsdf" | "medium" | "texture" => {}
             "integrator" => {
                 let once = ctx.once(&mut integrator_seen, c, "only one <integrator> is allowed");
                 if let Some(s) = ctx.keep(once.and_then(|()| build_integrator(&ctx, c))) {
@@ -481,12 +521,6 @@ pub fn build_scene(
             "shape" => {
                 let built = build_shape(&mut ctx, c, shapes.len());
                 shapes.extend(ctx.keep(built));
-            }
-            "texture" => {
-                let msg = format!(
-                    "a scene-level <texture> (for <ref> in BSDFs and emitters): {TEXTURES_LATER}"
-                );
-                ctx.keep::<()>(Err(src.error(c.pos, ErrorKind::UnknownPlugin, msg)));
             }
             // Built above, for the shapes that refer to it.
             "emitter" if is_area_emitter_with_id(c) => {}
@@ -525,6 +559,7 @@ pub fn build_scene(
         bsdfs: ctx.bsdfs,
         lights,
         media: ctx.media,
+        textures: ctx.textures.take(),
         settings,
         origin: shift,
         unmodelled: ctx.unmodelled.take(),

@@ -43,34 +43,7 @@ pub(super) fn build_sensor(
         "<sensor type=\"perspective\">".into(),
         &["fov", "fov_axis", "to_world", "near_clip", "far_clip"],
     );
-    // Without fov, Mitsuba derives it from a 50 mm lens on a 36×24 mm film: diagonal 2·atan(43.27/100).
-    let fov_given = p.float_opt("fov")?;
-    let fov = fov_given.unwrap_or(46.793);
-    if !(fov > 0.0 && fov < 180.0) {
-        return Err(ctx.err(
-            p.at("fov"),
-            ErrorKind::InvalidValue,
-            format!("fov {fov} is out of range (allowed: between 0 and 180 degrees)"),
-        ));
-    }
-    let fov_axis = match p.string("fov_axis")? {
-        None if fov_given.is_none() => FovAxis::Diagonal,
-        None => FovAxis::X,
-        Some((s, pos)) => match s.as_str() {
-            "x" => FovAxis::X,
-            "y" => FovAxis::Y,
-            "diagonal" => FovAxis::Diagonal,
-            "smaller" => FovAxis::Smaller,
-            "larger" => FovAxis::Larger,
-            _ => {
-                return Err(ctx.err(
-                    pos,
-                    ErrorKind::InvalidValue,
-                    format!("unknown fov_axis '{s}'; accepted: x, y, diagonal, smaller, larger"),
-                ));
-            }
-        },
-    };
+    let (fov, fov_axis) = fov_of(ctx, &p)?;
     // Mitsuba's perspective camera takes it and is a pinhole itself (its thinlens would use it).
     ctx.not_modelled(
         &p,
@@ -229,4 +202,38 @@ fn build_film(ctx: &Ctx, n: &Node) -> Result<Film, LoadError> {
         height,
         filter,
     })
+}
+
+/// The field of view of a perspective camera or projector `p` and the axis it measures, as
+/// Mitsuba reads `fov` and `fov_axis`.
+pub(super) fn fov_of(ctx: &Ctx, p: &Props) -> Result<(f32, FovAxis), LoadError> {
+    // Without fov, Mitsuba derives it from a 50 mm lens on a 36×24 mm film: diagonal 2·atan(43.27/100).
+    let fov_given = p.float_opt("fov")?;
+    let fov = fov_given.unwrap_or(46.793);
+    if !(fov > 0.0 && fov < 180.0) {
+        return Err(ctx.err(
+            p.at("fov"),
+            ErrorKind::InvalidValue,
+            format!("fov {fov} is out of range (allowed: between 0 and 180 degrees)"),
+        ));
+    }
+    let fov_axis = match p.string("fov_axis")? {
+        None if fov_given.is_none() => FovAxis::Diagonal,
+        None => FovAxis::X,
+        Some((s, pos)) => match s.as_str() {
+            "x" => FovAxis::X,
+            "y" => FovAxis::Y,
+            "diagonal" => FovAxis::Diagonal,
+            "smaller" => FovAxis::Smaller,
+            "larger" => FovAxis::Larger,
+            _ => {
+                return Err(ctx.err(
+                    pos,
+                    ErrorKind::InvalidValue,
+                    format!("unknown fov_axis '{s}'; accepted: x, y, diagonal, smaller, larger"),
+                ));
+            }
+        },
+    };
+    Ok((fov, fov_axis))
 }

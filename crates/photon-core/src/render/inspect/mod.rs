@@ -41,6 +41,12 @@ pub struct HitReport {
     pub wo: Vec3,
     /// The material kind.
     pub material: &'static str,
+    /// The surface coordinates there (what textures are looked up by).
+    pub uv: glam::Vec2,
+    /// The diffuse colour there: a texture's value (the texel, filtered) where it is textured.
+    pub albedo: crate::math::Rgb,
+    /// True if the BSDF's colour comes from a texture.
+    pub textured: bool,
     /// What the eye pass did there: "reflect", "refract", "shade", "cross" (a medium boundary)
     /// or "back face".
     pub event: &'static str,

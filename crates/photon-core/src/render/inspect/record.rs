@@ -42,7 +42,7 @@ pub(super) struct Part {
     pub(super) step: Option<EyeStep>,
     pub(super) weight: Rgb,
     pub(super) children: Vec<usize>,
-    pub(super) hits: Vec<(u32, Vec3, Vec3, EyeEvent)>,
+    pub(super) hits: Vec<(u32, Vec3, glam::Vec2, Vec3, EyeEvent)>,
     pub(super) terms: Vec<(EyeTerm, Rgb)>,
     pub(super) gathers: Vec<Gathered>,
     pub(super) media: Vec<Marched>,
@@ -156,8 +156,8 @@ impl Observer for EyeRecorder {
             }
         });
     }
-    fn eye_hit(&self, shape: u32, point: Vec3, wo: Vec3, event: EyeEvent) {
-        self.with(|r| r.top().hits.push((shape, point, wo, event)));
+    fn eye_hit(&self, shape: u32, point: Vec3, uv: glam::Vec2, wo: Vec3, event: EyeEvent) {
+        self.with(|r| r.top().hits.push((shape, point, uv, wo, event)));
     }
     fn eye_medium(&self, medium: u32, o: Vec3, dir: Vec3, t_end: f32, steps: u32, tr: Rgb) {
         self.with(|r| {

@@ -19,6 +19,7 @@ fn material_name(kind: &BsdfKind) -> &'static str {
         BsdfKind::Dielectric { .. } => "glass",
         BsdfKind::Phong { .. } => "phong",
         BsdfKind::Null => "null (medium boundary)",
+        BsdfKind::Plastic(_) => "plastic",
     }
 }
 
@@ -54,7 +55,7 @@ pub(super) fn describe_path(
                 report.media.push(seg);
             }
         };
-        for (k, &(shape, point, wo, event)) in part.hits.iter().enumerate() {
+        for (k, &(shape, point, uv, wo, event)) in part.hits.iter().enumerate() {
             marched(k, report);
             let event = match event {
                 EyeEvent::Specular => match next.and_then(|c| path[c].step) {
@@ -71,11 +72,17 @@ pub(super) fn describe_path(
                 shape_index: shape,
                 wo,
                 material: material_name(&world.bsdf(shape).kind),
+                uv,
+                albedo: world
+                    .bsdf(shape)
+                    .at(uv, &world.scene.textures)
+                    .diffuse_reflectance(),
+                textured: world.bsdf(shape).textures != Default::default(),
                 event,
             });
         }
         marched(part.hits.len(), report);
-        if part.hits.iter().any(|h| h.3 == EyeEvent::Shade) {
+        if part.hits.iter().any(|h| h.4 == EyeEvent::Shade) {
             report.surface_transmittance = eye_tr;
             shade_report(world, maps, path, i, report);
             return;
@@ -107,14 +114,16 @@ fn shade_report(
         .filter(|(t, _)| *t == EyeTerm::Direct)
         .map(|(_, v)| *v)
         .sum();
-    let shape = part
+    let (shape, uv) = part
         .hits
         .iter()
-        .find(|h| h.3 == EyeEvent::Shade)
-        .map_or(0, |h| h.0);
+        .find(|h| h.4 == EyeEvent::Shade)
+        .map_or((0, glam::Vec2::ZERO), |h| (h.0, h.2));
     for g in &part.gathers {
         if let Some(map) = maps.get(g.map) {
-            report.estimates.push(estimate_report(world, map, shape, g));
+            report
+                .estimates
+                .push(estimate_report(world, map, (shape, uv), g));
         }
     }
     let rays: Vec<usize> = part
@@ -140,9 +149,15 @@ fn shade_report(
 
 /// One recorded estimate with what the inspector adds to it: the same estimate without and
 /// with weighting and normal exclusion, and the gather sphere's photons with their verdicts.
-fn estimate_report(world: &World, map: &PhotonMap, shape: u32, g: &Gathered) -> EstimateReport {
+fn estimate_report(
+    world: &World,
+    map: &PhotonMap,
+    (shape, uv): (u32, glam::Vec2),
+    g: &Gathered,
+) -> EstimateReport {
     let q = g.query;
-    let bsdf = world.bsdf(shape);
+    let bsdf = world.bsdf(shape).at(uv, &world.scene.textures);
+    let bsdf = &*bsdf;
     let s = &world.scene.settings;
     let weighted = if s.filter == FilterKind::None {
         FilterKind::Cone { k: 1.1 }
