@@ -65,6 +65,52 @@ fn obj_loader_inputs_load_or_fail_located() {
     }
 }
 
+#[test]
+fn ply_loader_inputs_load_or_fail_located() {
+    for p in files(&["seeds/ply_loader"]) {
+        let bytes = std::fs::read(&p).unwrap();
+        let r = std::panic::catch_unwind(|| photon_scene::ply::parse_ply(&bytes, "fuzz.ply"));
+        match r {
+            Err(_) => panic!("{} panics the PLY loader", p.display()),
+            Ok(Err(e)) => assert!(e.line >= 1 || e.message.contains("at byte"), "{e}"),
+            Ok(Ok(m)) => assert!(
+                m.triangles
+                    .iter()
+                    .flatten()
+                    .all(|&i| (i as usize) < m.positions.len())
+            ),
+        }
+    }
+}
+
+#[test]
+fn serialized_loader_inputs_load_or_fail_naming_the_file() {
+    let mut read = 0;
+    for p in files(&["seeds/serialized_loader"]) {
+        let bytes = std::fs::read(&p).unwrap();
+        for index in 0..3 {
+            let r = std::panic::catch_unwind(|| {
+                photon_scene::serialized::parse_serialized(&bytes, "fuzz.serialized", index)
+            });
+            match r {
+                Err(_) => panic!("{} panics the serialized loader", p.display()),
+                Ok(Err(e)) => assert_eq!(e.file, "fuzz.serialized"),
+                Ok(Ok(m)) => {
+                    read += 1;
+                    assert!(
+                        m.triangles
+                            .iter()
+                            .flatten()
+                            .all(|&i| (i as usize) < m.positions.len())
+                    );
+                }
+            }
+        }
+    }
+    // The valid seeds' meshes (two files of two) do read.
+    assert!(read >= 4, "{read} meshes read");
+}
+
 /// Every folder of inputs under fuzz/regressions/ is one a test above runs: a crash kept for a
 /// target these tests do not read would never be checked.
 #[test]
@@ -73,7 +119,7 @@ fn every_regression_folder_is_run() {
     for e in std::fs::read_dir(&root).unwrap() {
         let name = e.unwrap().file_name().into_string().unwrap();
         assert!(
-            ["scene_parser"].contains(&name.as_str()),
+            ["scene_parser", "ply_loader", "serialized_loader"].contains(&name.as_str()),
             "fuzz/regressions/{name} is run by no test in tests/fuzz_regressions.rs"
         );
     }

@@ -5,7 +5,7 @@ usage: python3 real_scene_ref.py SCENE.xml OUT.exr SPP [WIDTH]
 The file's own `<default>`s `res` (or `resx`/`resy`), `spp`, `max_depth` and `integrator` are
 set where it has them (Mitsuba refuses parameters a file does not declare); WIDTH (default 128)
 is the resolution given to `res`. Needs: pip install mitsuba (3.9.x)."""
-import glob, os, re, sys, time
+import glob, os, re, shutil, sys, tempfile, time
 import numpy as np
 import mitsuba as mi
 
@@ -27,7 +27,30 @@ for wk, hk in (('width', 'height'), ('resx', 'resy')):
         wanted[wk], wanted[hk] = width, max(1, round(width * h0 / w0))
 params = {k: v for k, v in wanted.items() if k in declared}
 t0 = time.time()
-scene = mi.load_file(scene_fn, **params)
+# A film of a fixed size wider than WIDTH (docs' bunny: 960 × 720) is rendered at WIDTH wide, its
+# aspect kept, from a copy of its folder in a temporary one (so its relative paths still
+# resolve; the original may be read-only); photon gets the same size with --size.
+size_re = r'<integer\s+name="width"\s+value="(\d+)"\s*/>\s*<integer\s+name="height"\s+value="(\d+)"\s*/>'
+def shrink(m):
+    w0, h0 = int(m.group(1)), int(m.group(2))
+    if w0 <= width:
+        return m.group(0)
+    return m.group(0).replace(f'value="{w0}"', f'value="{width}"').replace(f'value="{h0}"', f'value="{max(1, round(width * h0 / w0))}"')
+files = [scene_fn] + glob.glob(folder + '/*/*.xml')
+load_fn = scene_fn
+if any(shrink(m) != m.group(0) for f in files for m in re.finditer(size_re, open(f).read())):
+    tmp = tempfile.mkdtemp()
+    shutil.copytree(folder, tmp, dirs_exist_ok=True)
+    for f in files:
+        g = os.path.join(tmp, os.path.relpath(f, folder))
+        os.chmod(g, 0o644)
+        open(g, 'w').write(re.sub(size_re, shrink, open(f).read()))
+    load_fn = os.path.join(tmp, os.path.basename(scene_fn))
+try:
+    scene = mi.load_file(load_fn, **params)
+finally:
+    if load_fn != scene_fn:
+        shutil.rmtree(os.path.dirname(load_fn), ignore_errors=True)
 integrator = mi.load_dict({'type': 'path', 'max_depth': -1})
 # In chunks of at most 256 samples (the LLVM variant holds a chunk's paths in memory at once).
 chunk = min(spp, 256)

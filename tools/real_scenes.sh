@@ -4,7 +4,8 @@
 # For every REAL_SCENES_DIR/NAME/scene.xml: renders a Mitsuba 3 reference (path tracer,
 # unlimited depth, whatever integrator the file names; `res`/`spp` defaults set where the file
 # has them) with tools/real_scene_ref.py, then photon with default settings (only --size,
-# --spp 16 and --photons 400000), and prints one Markdown row per scene: what `photon info`
+# --spp 16 and --photons 400000, and -D max_depth=-1 where the file declares that default, as
+# the reference does), and prints one Markdown row per scene: what `photon info`
 # says, relMSE, mean ratio and time. A scene that does not load gets its first error.
 # Needs: pip install mitsuba (3.9.x); a release build of photon (cargo build --release).
 set -u
@@ -24,8 +25,12 @@ for dir in "$real"/*/; do
     notes=$("$photon" info --json "$scene" 2>/dev/null | python3 -c 'import json,sys; print(len(json.load(sys.stdin)["unmodelled"]))')
     python3 "$here/real_scene_ref.py" "$scene" "$out/$name.ref.exr" "$mspp" "$width" >/dev/null 2>&1 || { echo "| $name | no reference | | | |"; continue; }
     size=$(python3 -c "import mitsuba as mi; mi.set_variant('scalar_rgb'); b=mi.Bitmap('$out/$name.ref.exr'); print(f'{b.width()}x{b.height()}')")
+    # The reference is unlimited in depth (its script sets a declared max_depth default to -1):
+    # so is photon, where the file declares one.
+    depth=()
+    grep -q '<default name="max_depth"' "$scene" && depth=(-D max_depth=-1)
     t0=$(date +%s.%N)
-    "$photon" render "$scene" -o "$out/$name.exr" --size "$size" --spp 16 --photons 400000 >/dev/null 2>&1
+    "$photon" render "$scene" -o "$out/$name.exr" --size "$size" --spp 16 --photons 400000 "${depth[@]}" >/dev/null 2>&1
     t=$(echo "$(date +%s.%N) - $t0" | bc)
     line=$("$photon" compare "$out/$name.exr" "$out/$name.ref.exr" 2>&1 | tail -1)
     rel=$(echo "$line" | sed -n 's/.*relMSE \([0-9.e-]*\).*/\1/p')

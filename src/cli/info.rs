@@ -84,7 +84,7 @@ fn media_lines(world: &World) -> Vec<String> {
         "volume photon map built from the global pass{}: k {}, radius {:.4}; ray-marching step {}; single scattering by shadow rays at every step",
         if caustic { ", a volume caustic map from the caustic pass" } else { "" },
         s.volume_lookup_size,
-        s.volume_lookup_radius,
+        world.volume_radius(),
         s.volume_step.map_or("auto (1/24 of the scene's size)".to_string(), |v| format!("{v}"))
     ));
     out

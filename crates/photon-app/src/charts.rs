@@ -100,7 +100,7 @@ pub fn radius_histograms(
 ) -> [Histogram; 2] {
     let s = &world.scene.settings;
     let obs = RadiusObserver {
-        max_r: [world.global_radius(), s.caustic_lookup_radius],
+        max_r: [world.global_radius(), world.caustic_radius()],
         bins: std::array::from_fn(|_| std::array::from_fn(|_| AtomicU64::new(0))),
     };
     let opts = RenderOptions {

@@ -60,6 +60,46 @@ pub fn drag(
     }
 }
 
+/// [`drag`] for a setting that may be `auto` (derived from the scene): an `auto` checkbox,
+/// beside the value the render uses (`derived`) while it is on, a drag value once it is off
+/// (starting from `derived`). The response says whether either changed the setting.
+pub fn drag_or_auto(
+    ui: &mut egui::Ui,
+    st: &mut PhotonSettings,
+    name: &str,
+    prefix: &str,
+    speed: f64,
+    derived: f32,
+) -> bool {
+    let Some(s) = schema::setting(name) else {
+        missing(ui, name);
+        return false;
+    };
+    let mut auto = s.get(st) == Value::Auto;
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        if auto {
+            ui.label(format!("{prefix}{derived:.4}"))
+                .on_hover_text(s.doc);
+        } else {
+            changed |= drag(ui, st, name, prefix, speed).changed();
+        }
+        if ui
+            .checkbox(&mut auto, "auto")
+            .on_hover_text(s.doc)
+            .changed()
+        {
+            let v = if auto {
+                Value::Auto
+            } else {
+                Value::Float(derived as f64)
+            };
+            changed |= s.set(st, v).is_ok();
+        }
+    });
+    changed
+}
+
 /// A slider over the whole range of the float setting `name` of `st`.
 pub fn slider(
     ui: &mut egui::Ui,

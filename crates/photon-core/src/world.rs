@@ -129,6 +129,16 @@ impl World {
         }
     }
 
+    /// The caustic map's largest gather radius ([`crate::scene::PhotonSettings::caustic_radius_for`]).
+    pub fn caustic_radius(&self) -> f32 {
+        self.scene.settings.caustic_radius_for(self.global_radius())
+    }
+
+    /// The volume maps' largest gather radius ([`crate::scene::PhotonSettings::volume_radius_for`]).
+    pub fn volume_radius(&self) -> f32 {
+        self.scene.settings.volume_radius_for(self.global_radius())
+    }
+
     /// The BSDF of shape `shape`, its textured colours as the file gives them (their means):
     /// for what kind of surface it is. What it does at a point is [`World::bsdf_at`].
     #[inline]

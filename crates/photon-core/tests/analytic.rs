@@ -379,7 +379,7 @@ fn a_non_absorbing_medium_keeps_the_furnace_at_its_radiance() {
     scene.shapes[0].exterior = Some(0);
     scene.camera.medium = Some(0);
     scene.settings.global_photons = 400_000;
-    scene.settings.volume_lookup_radius = 0.3;
+    scene.settings.volume_lookup_radius = Some(0.3);
     let expected = 1.0 / (1.0 - rho as f64);
     let world = World::new(scene);
     assert!(world.has_media);

@@ -110,7 +110,7 @@ impl Stream<'_> {
             err(
                 self.file,
                 format!(
-                    "mesh {} at decompressed byte {}: {what} ends early or is damaged ({e})",
+                    "mesh {} at decompressed byte {}: reading {what}, the data ends early or is damaged ({e})",
                     self.index, self.read
                 ),
             )
@@ -202,12 +202,14 @@ pub fn parse_serialized(bytes: &[u8], file: &str, index: u32) -> Result<ObjMesh,
         ));
     }
     let (nv, nf) = (nv as usize, nf as usize);
+    let (at, size) = (s.read, if double { 8 } else { 4 });
     let p = s.values(nv, 3, double, "the positions")?;
     let positions: Vec<Vec3> = p.chunks_exact(3).map(Vec3::from_slice).collect();
     if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+        let at = at + (i * 3 * size) as u64;
         return Err(err(
             file,
-            format!("mesh {index}: vertex {i} is not a finite position"),
+            format!("mesh {index} at decompressed byte {at}: vertex {i} is not a finite position"),
         ));
     }
     let normals = (flags & 0x1 != 0)
@@ -222,14 +224,18 @@ pub fn parse_serialized(bytes: &[u8], file: &str, index: u32) -> Result<ObjMesh,
         s.values(nv, 3, double, "the vertex colours")?;
     }
     let mut raw = vec![0u8; nf * 12];
+    let at = s.read;
     s.bytes(&mut raw, "the triangles")?;
     let mut triangles = Vec::with_capacity(nf);
     for (t, c) in raw.chunks_exact(12).enumerate() {
         let tri = [0, 4, 8].map(|o| u32::from_le_bytes([c[o], c[o + 1], c[o + 2], c[o + 3]]));
         if let Some(&bad) = tri.iter().find(|&&i| i as usize >= nv) {
+            let at = at + t as u64 * 12;
             return Err(err(
                 file,
-                format!("mesh {index}: triangle {t} refers to vertex {bad}; the mesh has {nv}"),
+                format!(
+                    "mesh {index} at decompressed byte {at}: triangle {t} refers to vertex {bad}; the mesh has {nv}"
+                ),
             ));
         }
         triangles.push(tri);

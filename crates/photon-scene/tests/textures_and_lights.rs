@@ -132,8 +132,20 @@ fn plastic_takes_mitsubas_parameters_and_defaults() {
 fn constant_and_envmap_lights_load_with_their_scale_and_turn() {
     let s = load(&folder(
         "env",
-        r#"<emitter type="envmap"><string name="filename" value="sky.exr"/><float name="scale" value="3"/><transform name="to_world"><rotate y="1" angle="90"/></transform></emitter><emitter type="constant"><rgb name="radiance" value="0.25"/></emitter>"#,
+        r#"<emitter type="envmap"><string name="filename" value="sky.exr"/><float name="scale" value="3"/><transform name="to_world"><rotate y="1" angle="90"/></transform></emitter>"#,
         &[("sky.exr", exr())],
+    ))
+    .unwrap();
+    let c = load(&folder(
+        "constant",
+        r#"<emitter type="constant"><rgb name="radiance" value="0.25"/></emitter>"#,
+        &[],
+    ))
+    .unwrap();
+    let c = load(&folder(
+        "constant",
+        r#"<emitter type="constant"><rgb name="radiance" value="0.25"/></emitter>"#,
+        &[],
     ))
     .unwrap();
     let Light::Environment {
@@ -156,15 +168,26 @@ fn constant_and_envmap_lights_load_with_their_scale_and_turn() {
         radiance,
         map: None,
         ..
-    } = &s.lights[1]
+    } = &c.lights[0]
     else {
         panic!()
     };
     assert_eq!(*radiance, Vec3::splat(0.25));
-    // Both become lights at infinity around the scene (here only the sensor: a tiny sphere).
-    let w = photon_core::World::new(s);
-    assert_eq!(w.lights.sources.len(), 2);
-    assert_eq!(w.lights.sources[1].kind_name(), "constant");
+    let w = photon_core::World::new(c);
+    assert_eq!(w.lights.sources[0].kind_name(), "constant");
+    assert_eq!(
+        photon_core::World::new(s).lights.sources[0].kind_name(),
+        "envmap"
+    );
+    // As Mitsuba: one light at infinity per scene.
+    let e = load(&folder(
+        "two-env",
+        r#"<emitter type="constant"/><emitter type="constant"/>"#,
+        &[],
+    ))
+    .unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Duplicate, "{e}");
+    assert!(e.message.contains("only one environment emitter"), "{e}");
 }
 
 #[test]

@@ -122,8 +122,20 @@ impl PhotonApp {
                     .on_hover_text("2 √(k A / (π N)): twice the radius holding k photons on average over the diffuse area A")
                     .changed();
             });
-            restart |=
-                controls::drag(ui, st, "caustic_lookup_radius", "caustic radius ", 0.002).changed();
+            // The radius the render derives: a fifth of the global one.
+            let global = match (st.auto_radius, area) {
+                (true, Some(a)) => st.auto_radius_for(a),
+                _ => st.global_lookup_radius,
+            };
+            let caustic = st.caustic_radius_for(global);
+            restart |= controls::drag_or_auto(
+                ui,
+                st,
+                "caustic_lookup_radius",
+                "caustic radius ",
+                0.002,
+                caustic,
+            );
             egui::ComboBox::from_label("filter")
                 .selected_text(st.filter.name())
                 .show_ui(ui, |ui| {

@@ -47,7 +47,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 x,
                 -ray.dir,
                 s.volume_lookup_size,
-                s.volume_lookup_radius,
+                self.world.volume_radius(),
                 self.obs,
                 &mut scratch.nearest,
                 &mut scratch.hints[2],
@@ -76,7 +76,6 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         rng: &mut Rng,
         scratch: &mut ShadeScratch,
     ) -> (Rgb, Rgb) {
-        let s = self.settings;
         let (t_end, n, dt) = self.march_layout(t_hit);
         let offset = rng.next_f32();
         let wants = |c: Component| want == Component::All || want == c;
@@ -121,8 +120,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         }
         if wants(Component::Caustic) {
             let (map, r) = match &self.maps.volume_caustic {
-                Some(map) => (Some(map), s.caustic_lookup_radius),
-                None => (self.maps.volume.as_ref(), s.volume_lookup_radius),
+                Some(map) => (Some(map), self.world.caustic_radius()),
+                None => (self.maps.volume.as_ref(), self.world.volume_radius()),
             };
             if let Some(map) = map {
                 // The beam estimate photon by photon, each told to the observer.

@@ -394,7 +394,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 let c = estimate_radiance(
                     map,
                     bsdf,
-                    &query(None, s.caustic_lookup_radius),
+                    &query(None, self.world.caustic_radius()),
                     self.obs,
                     &mut scratch.nearest,
                     &mut scratch.hints[0],

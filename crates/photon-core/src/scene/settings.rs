@@ -177,8 +177,9 @@ pub struct PhotonSettings {
     pub lookup_size: usize,
     /// Largest gather radius in the global map.
     pub global_lookup_radius: f32,
-    /// Largest gather radius in the caustic map.
-    pub caustic_lookup_radius: f32,
+    /// Largest gather radius in the caustic map; `None` (the default): a fifth of the global
+    /// radius ([`PhotonSettings::caustic_radius_for`]).
+    pub caustic_lookup_radius: Option<f32>,
     /// The density-estimation filter.
     pub filter: FilterKind,
     /// The corner fix: exclude photons whose stored normal has a cosine below
@@ -206,8 +207,9 @@ pub struct PhotonSettings {
     pub sppm_alpha: f32,
     /// k of the volume radiance estimate.
     pub volume_lookup_size: usize,
-    /// Largest gather radius (of the gather sphere) in the volume maps.
-    pub volume_lookup_radius: f32,
+    /// Largest gather radius (of the gather sphere) in the volume maps; `None` (the default):
+    /// the global radius ([`PhotonSettings::volume_radius_for`]).
+    pub volume_lookup_radius: Option<f32>,
     /// The eye pass's ray-marching step through media; `None`: 1/24 of the scene's size.
     pub volume_step: Option<f32>,
     /// Longest path in bounces; `None` is unbounded (a hard safety cap still applies).
@@ -231,7 +233,7 @@ impl Default for PhotonSettings {
             caustic_photons: 100_000,
             lookup_size: 120,
             global_lookup_radius: 0.25,
-            caustic_lookup_radius: 0.05,
+            caustic_lookup_radius: None,
             filter: FilterKind::None,
             normal_exclusion: true,
             normal_threshold: 0.9,
@@ -245,7 +247,7 @@ impl Default for PhotonSettings {
             sppm_passes: 0,
             sppm_alpha: 2.0 / 3.0,
             volume_lookup_size: 60,
-            volume_lookup_radius: 0.25,
+            volume_lookup_radius: None,
             volume_step: None,
             max_depth: None,
             rr_depth: 0,
@@ -291,6 +293,21 @@ impl PhotonSettings {
     pub fn auto_radius_for(&self, area: f32) -> f32 {
         let n = self.global_photons.max(1) as f32;
         2.0 * (self.lookup_size as f32 * area / (std::f32::consts::PI * n)).sqrt()
+    }
+
+    /// The caustic map's largest gather radius for a scene whose global radius is `global`:
+    /// the setting, or a fifth of `global`. The fifth is the ratio of the absolute defaults
+    /// this replaces (0.05 against 0.25, chosen together for scenes a few units across):
+    /// caustics stay as sharp beside the indirect estimate at every scale, and a scene that
+    /// fixes its global radius gets the caustic radius it had.
+    pub fn caustic_radius_for(&self, global: f32) -> f32 {
+        self.caustic_lookup_radius.unwrap_or(global / 5.0)
+    }
+
+    /// The volume maps' largest gather radius for a scene whose global radius is `global`: the
+    /// setting, or `global` itself (the ratio of the defaults it replaces, 0.25 and 0.25).
+    pub fn volume_radius_for(&self, global: f32) -> f32 {
+        self.volume_lookup_radius.unwrap_or(global)
     }
 
     /// True if `other` traces the same photon maps: they differ at most in estimate-only

@@ -525,7 +525,15 @@ pub fn build_scene(
             // Built above, for the shapes that refer to it.
             "emitter" if is_area_emitter_with_id(c) => {}
             "emitter" => {
-                let built = build_emitter(&mut ctx, c);
+                let built = build_emitter(&mut ctx, c).and_then(|l| {
+                    // As Mitsuba: one light at infinity per scene.
+                    let infinite = |l: &Light| matches!(l, Light::Environment { .. });
+                    if infinite(&l) && lights.iter().any(infinite) {
+                        let msg = "only one environment emitter (constant or envmap) is allowed per scene, as in Mitsuba";
+                        return Err(src.error(c.pos, ErrorKind::Duplicate, msg));
+                    }
+                    Ok(l)
+                });
                 lights.extend(ctx.keep(built));
             }
             other => {

@@ -5,5 +5,7 @@
             <integer name="height" value="16"/>
         </film>
     </sensor>
-    <bsdf type="plastic" id="p"/>
+    <shape type="ply">
+        <string name="filename" value="meshes/ply-face-two-corners.ply"/>
+    </shape>
 </scene>

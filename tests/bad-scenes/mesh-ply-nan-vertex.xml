@@ -5,5 +5,7 @@
             <integer name="height" value="16"/>
         </film>
     </sensor>
-    <emitter type="envmap"/>
+    <shape type="ply">
+        <string name="filename" value="meshes/ply-nan-vertex.ply"/>
+    </shape>
 </scene>

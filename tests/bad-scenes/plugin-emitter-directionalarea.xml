@@ -1,0 +1,9 @@
+<scene version="3.0.0">
+    <sensor type="perspective">
+        <film type="hdrfilm">
+            <integer name="width" value="16"/>
+            <integer name="height" value="16"/>
+        </film>
+    </sensor>
+    <emitter type="directionalarea"/>
+</scene>
