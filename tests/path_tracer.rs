@@ -118,3 +118,10 @@ fn path_tracer_matches_mitsuba_under_an_envmap_on_textures_and_plastic() {
 fn path_tracer_matches_mitsuba_with_textured_lights_and_plastic() {
     check("tests/data/scenes/textured-box.xml", "textured-box", 64);
 }
+
+/// Rough and smooth metals (GGX and Beckmann, a named material, eta and k given) under the
+/// test sky: Mitsuba 3.9.1 `scalar_rgb`, 8192 spp, 96².
+#[test]
+fn path_tracer_matches_mitsuba_on_rough_and_smooth_metals() {
+    check("tests/data/scenes/rough-metal.xml", "rough-metal", 64);
+}

@@ -212,6 +212,8 @@ impl<'a> Facts<'a> {
                 BsdfKind::Null => "null (medium boundary)",
                 BsdfKind::Phong { .. } => "phong",
                 BsdfKind::Plastic(_) => "plastic",
+                BsdfKind::Conductor(c) if c.distribution.is_some() => "roughconductor",
+                BsdfKind::Conductor(_) => "conductor",
             };
             *bsdfs.entry(name).or_default() += 1;
         }

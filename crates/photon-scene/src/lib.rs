@@ -9,6 +9,7 @@
 
 mod build;
 mod cie;
+mod conductors;
 mod files;
 mod include;
 mod media;

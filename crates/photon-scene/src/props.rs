@@ -334,7 +334,8 @@ impl<'a> Props<'a> {
     fn spectrum_meaning(&self, name: &str) -> Meaning {
         if self.what.starts_with("<emitter") {
             Meaning::Emission
-        } else if name.starts_with("sigma_") {
+        } else if name.starts_with("sigma_") || name == "eta" || name == "k" {
+            // Unbounded, as Mitsuba's `get_unbounded_texture` reads them.
             Meaning::Coefficient
         } else {
             Meaning::Fraction

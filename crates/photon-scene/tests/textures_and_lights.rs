@@ -142,12 +142,6 @@ fn constant_and_envmap_lights_load_with_their_scale_and_turn() {
         &[],
     ))
     .unwrap();
-    let c = load(&folder(
-        "constant",
-        r#"<emitter type="constant"><rgb name="radiance" value="0.25"/></emitter>"#,
-        &[],
-    ))
-    .unwrap();
     let Light::Environment {
         radiance,
         map: Some(map),

@@ -6,9 +6,11 @@
 //! black from behind, as in Mitsuba; `twosided` mirrors the back side onto the front.
 
 mod fresnel;
+mod microfacet;
 mod plastic;
 
 pub use fresnel::{fresnel_dielectric, fresnel_transmittance};
+pub use microfacet::{Conductor, Microfacet, MicrofacetKind, fresnel_conductor};
 pub use plastic::{Plastic, diffuse_fresnel};
 
 use crate::math::{Frame, Rgb, phong_lobe_pdf, sample_cosine_hemisphere, sample_phong_lobe};
@@ -46,6 +48,9 @@ pub enum BsdfKind {
     /// A diffuse base under a smooth dielectric coat (`plastic`): a mirror lobe weighted by
     /// Fresnel over a nearly Lambertian one.
     Plastic(Plastic),
+    /// A metal with a complex index (`conductor` with `eta`/`k` or a `material`, and
+    /// `roughconductor`): smooth, a Fresnel-weighted mirror; rough, a glossy microfacet lobe.
+    Conductor(Conductor),
 }
 
 /// Which of a BSDF's colours come from textures (indices into
@@ -134,14 +139,36 @@ impl Bsdf {
                 look(t.diffuse, &mut p.diffuse);
                 look(t.specular, &mut p.specular);
             }
+            BsdfKind::Conductor(c) => look(t.specular, &mut c.specular),
             BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::Null => {}
         }
         Cow::Owned(b)
     }
 
-    /// True for mirrors and glass: only delta lobes, no photons stored.
+    /// True for mirrors and glass (smooth conductors too): only delta lobes, no photons stored.
     pub fn is_specular(&self) -> bool {
-        matches!(self.kind, BsdfKind::Mirror | BsdfKind::Dielectric { .. })
+        match &self.kind {
+            BsdfKind::Mirror | BsdfKind::Dielectric { .. } => true,
+            BsdfKind::Conductor(c) => c.distribution.is_none(),
+            _ => false,
+        }
+    }
+
+    /// True where photons are stored: a surface with a diffuse part (diffuse, Phong, plastic),
+    /// which is all the photon estimate multiplies them with. A rough conductor is glossy
+    /// only: its light is traced and shadow-ray sampled, so photons pass it by.
+    pub fn stores_photons(&self) -> bool {
+        matches!(
+            self.kind,
+            BsdfKind::Diffuse { .. } | BsdfKind::Phong { .. } | BsdfKind::Plastic(_)
+        )
+    }
+
+    /// True for BSDFs the photon pass samples whole and plays roulette on the sampled weight
+    /// (plastic, rough conductors), rather than choosing between diffuse and Phong parts.
+    pub fn roulette_on_sample(&self) -> bool {
+        matches!(self.kind, BsdfKind::Plastic(_))
+            || matches!(&self.kind, BsdfKind::Conductor(c) if c.distribution.is_some())
     }
 
     /// True for a `null` medium boundary, which every pass crosses as if it were not there.
@@ -189,6 +216,7 @@ impl Bsdf {
                 exponent,
             } => diffuse * FRAC_1_PI + specular * phong_lobe(wo, wi, exponent),
             BsdfKind::Plastic(p) => p.eval(wo, wi),
+            BsdfKind::Conductor(c) => c.eval(wo, wi),
             BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::Null => Rgb::ZERO,
         }
     }
@@ -207,6 +235,9 @@ impl Bsdf {
         }
         if let BsdfKind::Plastic(p) = &self.kind {
             return (1.0 - p.specular_probability(wo.z)) * wi.z * FRAC_1_PI;
+        }
+        if let BsdfKind::Conductor(c) = &self.kind {
+            return c.pdf(wo, wi);
         }
         let (kd, ks, n) = self.phong_parts();
         let pd = kd.element_sum() / (kd.element_sum() + ks.element_sum()).max(1e-12);
@@ -252,6 +283,16 @@ impl Bsdf {
                 specular: true,
                 transmitted: true,
             }),
+            BsdfKind::Conductor(c) => {
+                let (wo_f, _) = self.orient(wo, Vec3::Z)?;
+                let (wi, weight, specular) = c.sample(wo_f, u)?;
+                Some(BsdfSample {
+                    wi: wi * Vec3::new(1.0, 1.0, flip),
+                    weight,
+                    specular,
+                    transmitted: false,
+                })
+            }
             BsdfKind::Plastic(p) => {
                 let (wo_f, _) = self.orient(wo, Vec3::Z)?;
                 let ps = p.specular_probability(wo_f.z);
@@ -316,6 +357,12 @@ impl Bsdf {
         } else {
             1.0
         };
+        if let BsdfKind::Conductor(c) = &self.kind
+            && c.distribution.is_some()
+        {
+            // A rough conductor is all glossy lobe: its whole BSDF, sampled.
+            return self.sample(wo, u, Mode::Radiance);
+        }
         if let BsdfKind::Plastic(p) = &self.kind {
             let (wo, _) = self.orient(wo, Vec3::Z)?;
             return Some(BsdfSample {

@@ -78,13 +78,11 @@ pub fn emit_toward_specular(world: &World, sampler: &mut Sampler) -> Option<Emit
     let (light, p_light, x) = world.lights.pick_reuse(u1.x);
     u1.x = x;
     let src = &world.lights.sources[light];
-    if src.environment().is_some() {
-        // Light from infinity is not aimed: its photons come across the whole scene (the
-        // emission cap bounds how many it takes to reach the mirrors and glass).
-        return emit(world, sampler);
-    }
     let pick = sampler.get_1d(dims::AIM_TARGET);
     let u2 = sampler.get_2d(dims::LIGHT_DIRECTION);
+    if let Some(env) = src.environment() {
+        return aim_from_infinity(env, targets, (pick, u1, u2), light, p_light);
+    }
     let point = src.sample_point(u1);
     let origin = match point {
         Some((y, _, _, _)) => y,
@@ -128,6 +126,43 @@ pub fn emit_toward_specular(world: &World, sampler: &mut Sampler) -> Option<Emit
     })
 }
 // ANCHOR_END: aim_caustics
+
+/// A caustic photon from the light at infinity: a direction from the light's own density, and
+/// across it a point uniform on the disc of one specular object's bounding sphere, far outside
+/// the scene. The density of the ray is the direction's times the mixture over the objects
+/// whose disc it crosses (each `1 / (N π r²)`), so a ray two spheres share is not counted twice.
+fn aim_from_infinity(
+    env: &crate::light::EnvLight,
+    targets: &[(Vec3, f32)],
+    (pick, u1, u2): (f32, glam::Vec2, glam::Vec2),
+    light: usize,
+    p_light: f32,
+) -> Option<EmittedPhoton> {
+    let j = ((pick * targets.len() as f32) as usize).min(targets.len() - 1);
+    let (toward, pdf_dir) = env.sample_dir(u2)?;
+    let (c, r) = targets[j];
+    let d = crate::math::sample_concentric_disk(u1) * r;
+    let origin =
+        c + Frame::from_normal(toward).to_world(Vec3::new(d.x, d.y, 0.0)) + toward * env.far(c);
+    let dir = -toward;
+    let density: f32 = targets
+        .iter()
+        .filter(|(ck, rk)| (*ck - origin).cross(dir).length() <= *rk)
+        .map(|(_, rk)| 1.0 / (std::f32::consts::PI * rk * rk))
+        .sum::<f32>()
+        / targets.len() as f32;
+    let power = env.eval(toward) / (pdf_dir * density * p_light);
+    if !power.is_finite() || power.max_element() <= 0.0 || density <= 0.0 {
+        return None;
+    }
+    Some(EmittedPhoton {
+        light,
+        origin,
+        dir,
+        normal: Vec3::ZERO,
+        power,
+    })
+}
 
 /// A direction from `from` uniform in the cone of the sphere `(center, radius)`, or over all
 /// directions when `from` is inside it.

@@ -247,7 +247,7 @@ impl<O: Observer, const MEDIA: bool> PhotonPath<'_, O, MEDIA> {
         let front = self.ray.dir.dot(hit.ng) < 0.0;
         let diffuse = !bsdf.is_specular();
         // ANCHOR: store
-        if diffuse && (front || bsdf.twosided) {
+        if bsdf.stores_photons() && (front || bsdf.twosided) {
             let kind = path_kind(self.bounce, self.only_specular);
             if map == MapKind::Global || kind == PathKind::Caustic {
                 let normal = if front { hit.ns } else { -hit.ns };
@@ -290,11 +290,10 @@ impl<O: Observer, const MEDIA: bool> PhotonPath<'_, O, MEDIA> {
         let diffuse = !bsdf.is_specular();
         let bounce = self.bounce;
         // ANCHOR: bounce
-        let (sample, event) = if let BsdfKind::Plastic(_) = bsdf.kind
-            && bounce >= settings.rr_depth
-        {
-            // A plastic's base is not Lambertian and its coat a mirror: sample the whole BSDF,
-            // then roulette on the sampled weight (survivors carry weight / P(survive)).
+        let (sample, event) = if bsdf.roulette_on_sample() && bounce >= settings.rr_depth {
+            // A plastic's base is not Lambertian and its coat a mirror, a rough metal is all
+            // glossy: sample the whole BSDF, then roulette on the sampled weight (survivors
+            // carry weight / P(survive)).
             let u = sampler.get_1d(seg + dims::CHOICE);
             let s = bsdf
                 .sample(wo, sampler.get_2d(seg + dims::DIRECTION), Mode::Power)

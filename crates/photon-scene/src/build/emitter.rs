@@ -20,45 +20,7 @@ pub(super) fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError>
     let medium = crate::media::endpoint_medium(ctx, n, &what)?;
     match ty {
         "constant" | "envmap" => environment(ctx, n, what, ty),
-        "projector" => {
-            let p = Props::new(
-                ctx.src,
-                n,
-                what.clone(),
-                &["irradiance", "scale", "fov", "fov_axis", "to_world"],
-            );
-            let Some(&(texture, _)) = textured.get("irradiance") else {
-                let msg = format!("{what} needs an irradiance image: <texture name=\"irradiance\" type=\"bitmap\">");
-                return Err(ctx.err(n.pos, ErrorKind::Structure, msg));
-            };
-            let aspect = match &ctx.textures.borrow()[texture as usize] {
-                photon_core::texture::Texture::Bitmap { image, .. } => {
-                    image.width as f32 / image.height as f32
-                }
-                _ => 1.0,
-            };
-            let scale = p.float("scale", 1.0)?;
-            let (fov, axis) = super::sensor::fov_of(ctx, &p)?;
-            let camera = Camera {
-                to_world: Mat4::IDENTITY,
-                fov_deg: fov,
-                fov_axis: axis,
-                near_clip: 0.0,
-                far_clip: 0.0,
-                medium: None,
-            };
-            let fov_x = 2.0 * camera.tan_half_fov_x(aspect).atan();
-            let to_world = ctx.place(p.transform("to_world")?.unwrap_or(DMat4::IDENTITY));
-            p.finish()?;
-            Ok(Light::Projector {
-                to_world,
-                texture,
-                aspect,
-                fov_x,
-                scale,
-                medium,
-            })
-        }
+        "projector" => projector(ctx, n, what, &textured, medium),
         "point" => {
             let p = Props::new(ctx.src, n, what, &["intensity", "position", "to_world"]);
             let intensity = p.rgb_nonneg("intensity", Vec3::ONE)?;
@@ -173,4 +135,53 @@ fn environment(ctx: &Ctx, n: &Node, what: String, ty: &str) -> Result<Light, Loa
     };
     p.finish()?;
     Ok(light)
+}
+
+/// A `projector`: a pinhole casting its `irradiance` image over its field of view.
+fn projector(
+    ctx: &Ctx,
+    n: &Node,
+    what: String,
+    textured: &crate::textures::TexturedProps,
+    medium: Option<u32>,
+) -> Result<Light, LoadError> {
+    let p = Props::new(
+        ctx.src,
+        n,
+        what.clone(),
+        &["irradiance", "scale", "fov", "fov_axis", "to_world"],
+    );
+    let Some(&(texture, _)) = textured.get("irradiance") else {
+        let msg = format!(
+            "{what} needs an irradiance image: <texture name=\"irradiance\" type=\"bitmap\">"
+        );
+        return Err(ctx.err(n.pos, ErrorKind::Structure, msg));
+    };
+    let aspect = match &ctx.textures.borrow()[texture as usize] {
+        photon_core::texture::Texture::Bitmap { image, .. } => {
+            image.width as f32 / image.height as f32
+        }
+        _ => 1.0,
+    };
+    let scale = p.float("scale", 1.0)?;
+    let (fov, axis) = super::sensor::fov_of(ctx, &p)?;
+    let camera = Camera {
+        to_world: Mat4::IDENTITY,
+        fov_deg: fov,
+        fov_axis: axis,
+        near_clip: 0.0,
+        far_clip: 0.0,
+        medium: None,
+    };
+    let fov_x = 2.0 * camera.tan_half_fov_x(aspect).atan();
+    let to_world = ctx.place(p.transform("to_world")?.unwrap_or(DMat4::IDENTITY));
+    p.finish()?;
+    Ok(Light::Projector {
+        to_world,
+        texture,
+        aspect,
+        fov_x,
+        scale,
+        medium,
+    })
 }

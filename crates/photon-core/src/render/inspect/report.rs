@@ -20,6 +20,8 @@ fn material_name(kind: &BsdfKind) -> &'static str {
         BsdfKind::Phong { .. } => "phong",
         BsdfKind::Null => "null (medium boundary)",
         BsdfKind::Plastic(_) => "plastic",
+        BsdfKind::Conductor(c) if c.distribution.is_some() => "rough conductor",
+        BsdfKind::Conductor(_) => "conductor",
     }
 }
 
