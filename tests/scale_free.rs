@@ -50,7 +50,7 @@ fn scaled(mut scene: Scene, s: f32) -> Scene {
                 *scale *= s * s;
             }
             // Radiance from infinity lights a scene of any size alike.
-            Light::Environment { .. } => {}
+            Light::Environment { .. } | Light::Directional { .. } => {}
         }
     }
     for m in &mut scene.media {

@@ -138,6 +138,10 @@ fn light_samplers(world: &World) -> Vec<(String, &'static str, String)> {
                     format!("light {i}"),
                     "a point (delta) casting an image: reached by shadow rays only; photons uniform over its image".into(),
                 ),
+                LightSource::Directional { radius, .. } => (
+                    format!("light {i}"),
+                    format!("one direction (delta): reached by shadow rays only; photons from a disc of the scene's radius {radius:.4}"),
+                ),
                 LightSource::Environment(e) => (
                     format!("light {i}"),
                     match &e.map {
@@ -214,6 +218,7 @@ impl<'a> Facts<'a> {
                 BsdfKind::Plastic(_) => "plastic",
                 BsdfKind::Conductor(c) if c.distribution.is_some() => "roughconductor",
                 BsdfKind::Conductor(_) => "conductor",
+                BsdfKind::ThinDielectric { .. } => "thindielectric",
             };
             *bsdfs.entry(name).or_default() += 1;
         }

@@ -303,3 +303,88 @@ fn images_that_cannot_be_read_are_located() {
             .all(|e| e.line > 0 && e.file.ends_with("scene.xml"))
     );
 }
+
+#[test]
+fn a_directional_light_shines_along_its_direction_with_its_irradiance() {
+    let s = load(&folder(
+        "directional",
+        r#"<emitter type="directional"><vector name="direction" value="0, -2, 0"/><rgb name="irradiance" value="3"/></emitter><shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/></transform></shape>"#,
+        &[],
+    ))
+    .unwrap();
+    let Light::Directional {
+        direction,
+        irradiance,
+    } = s.lights[0]
+    else {
+        panic!("{:?}", s.lights[0])
+    };
+    assert_eq!((direction, irradiance), (Vec3::NEG_Y, Vec3::splat(3.0)));
+    let w = photon_core::World::new(s);
+    // A shadow ray from the floor goes straight up, carrying the irradiance.
+    let ds = w.lights.sources[0]
+        .sample_direct(Vec3::ZERO, Vec2::splat(0.5))
+        .unwrap();
+    assert_eq!((ds.wi, ds.value), (Vec3::Y, Vec3::splat(3.0)));
+    // Its photons carry E π r² in all across the bounding disc, heading down.
+    let e = w.lights.sources[0].emit(Vec2::splat(0.3), Vec2::splat(0.7));
+    assert_eq!(e.dir, Vec3::NEG_Y);
+    assert!(e.origin.y > 0.9, "{}", e.origin);
+    let e = load(&folder(
+        "directional-bad",
+        r#"<emitter type="directional"><vector name="direction" value="0, 0, 0"/></emitter>"#,
+        &[],
+    ))
+    .unwrap_err();
+    assert!(e.message.contains("non-zero vector"), "{e}");
+}
+
+#[test]
+fn rough_and_thin_materials_load_as_mitsuba_names_them() {
+    let s = load(&folder(
+        "materials",
+        r#"<shape type="rectangle"><bsdf type="roughconductor"><string name="material" value="Au"/><string name="distribution" value="ggx"/><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf></shape>
+        <shape type="rectangle"><bsdf type="conductor"><rgb name="eta" value="0.2, 0.9, 1.1"/><rgb name="k" value="3.9, 2.4, 2.1"/></bsdf></shape>
+        <shape type="rectangle"><bsdf type="conductor"/></shape>
+        <shape type="rectangle"><bsdf type="thindielectric"><float name="int_ior" value="1.5"/></bsdf></shape>
+        <shape type="rectangle"><bsdf type="roughplastic"><float name="alpha" value="0.2"/></bsdf></shape>"#,
+        &[],
+    ))
+    .unwrap();
+    let kind = |i: usize| s.bsdfs[s.shapes[i].bsdf].kind.clone();
+    let BsdfKind::Conductor(gold) = kind(0) else {
+        panic!("{:?}", kind(0))
+    };
+    let d = gold.distribution.unwrap();
+    assert_eq!((d.alpha_x, d.alpha_y), (0.1, 0.3));
+    assert!((gold.eta.x - 0.143).abs() < 1e-3 && (gold.k.x - 3.983).abs() < 1e-3);
+    let BsdfKind::Conductor(copper) = kind(1) else {
+        panic!()
+    };
+    assert!(copper.distribution.is_none() && copper.eta == Vec3::new(0.2, 0.9, 1.1));
+    // A bare conductor is Mitsuba's perfect mirror.
+    assert_eq!(kind(2), BsdfKind::Mirror);
+    assert!(
+        matches!(kind(3), BsdfKind::ThinDielectric { eta } if (eta - 1.5 / 1.000277).abs() < 1e-6)
+    );
+    // roughplastic: read, its roughness noted, the smooth plastic standing in.
+    assert!(matches!(kind(4), BsdfKind::Plastic(_)));
+    assert!(
+        s.unmodelled
+            .iter()
+            .any(|l| l.contains("rough coat of <bsdf type=\"roughplastic\">")),
+        "{:?}",
+        s.unmodelled
+    );
+    let e = load(&folder(
+        "bad-material",
+        r#"<shape type="rectangle"><bsdf type="conductor"><string name="material" value="Unobtainium"/></bsdf></shape>"#,
+        &[],
+    ))
+    .unwrap_err();
+    assert!(
+        e.message
+            .contains("unknown conductor material 'Unobtainium'; accepted: none, "),
+        "{e}"
+    );
+}

@@ -140,8 +140,8 @@ pub(super) fn lights_and_camera(scene: &Scene, size: f32) -> (Vec<FlatVertex>, V
                     line(&mut fix, *c, corners[(k + 1) % 4], yellow);
                 }
             }
-            // Light at infinity has no place in the scene to draw; its photons show where it enters.
-            Light::Environment { .. } => {}
+            // Lights at infinity have no place in the scene to draw; their photons show where they enter.
+            Light::Environment { .. } | Light::Directional { .. } => {}
         }
     }
     let (w, h) = (scene.film.width, scene.film.height);

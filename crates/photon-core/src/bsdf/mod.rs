@@ -51,6 +51,12 @@ pub enum BsdfKind {
     /// A metal with a complex index (`conductor` with `eta`/`k` or a `material`, and
     /// `roughconductor`): smooth, a Fresnel-weighted mirror; rough, a glossy microfacet lobe.
     Conductor(Conductor),
+    /// A thin sheet of glass (`thindielectric`): reflects `2R / (1 + R)` of the light (every
+    /// inner reflection counted) and lets the rest through undeflected, from either side.
+    ThinDielectric {
+        /// Relative index `int_ior / ext_ior`.
+        eta: f32,
+    },
 }
 
 /// Which of a BSDF's colours come from textures (indices into
@@ -140,6 +146,7 @@ impl Bsdf {
                 look(t.specular, &mut p.specular);
             }
             BsdfKind::Conductor(c) => look(t.specular, &mut c.specular),
+            BsdfKind::ThinDielectric { .. } => {}
             BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::Null => {}
         }
         Cow::Owned(b)
@@ -148,7 +155,9 @@ impl Bsdf {
     /// True for mirrors and glass (smooth conductors too): only delta lobes, no photons stored.
     pub fn is_specular(&self) -> bool {
         match &self.kind {
-            BsdfKind::Mirror | BsdfKind::Dielectric { .. } => true,
+            BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::ThinDielectric { .. } => {
+                true
+            }
             BsdfKind::Conductor(c) => c.distribution.is_none(),
             _ => false,
         }
@@ -217,7 +226,10 @@ impl Bsdf {
             } => diffuse * FRAC_1_PI + specular * phong_lobe(wo, wi, exponent),
             BsdfKind::Plastic(p) => p.eval(wo, wi),
             BsdfKind::Conductor(c) => c.eval(wo, wi),
-            BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::Null => Rgb::ZERO,
+            BsdfKind::Mirror
+            | BsdfKind::Dielectric { .. }
+            | BsdfKind::ThinDielectric { .. }
+            | BsdfKind::Null => Rgb::ZERO,
         }
     }
 
@@ -277,6 +289,21 @@ impl Bsdf {
                 })
             }
             BsdfKind::Dielectric { eta } => Some(sample_dielectric(wo, eta, u.x, mode)),
+            BsdfKind::ThinDielectric { eta } => {
+                let r = fresnel_dielectric(wo.z.abs(), eta).0;
+                let r = 2.0 * r / (1.0 + r);
+                let reflect = u.x < r;
+                Some(BsdfSample {
+                    wi: if reflect {
+                        Vec3::new(-wo.x, -wo.y, wo.z)
+                    } else {
+                        -wo
+                    },
+                    weight: Rgb::ONE,
+                    specular: true,
+                    transmitted: !reflect,
+                })
+            }
             BsdfKind::Null => Some(BsdfSample {
                 wi: -wo,
                 weight: Rgb::ONE,

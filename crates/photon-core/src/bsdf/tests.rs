@@ -477,3 +477,32 @@ fn rough_conductors_conserve_energy_and_their_weights_match_eval() {
             < 1e-6
     );
 }
+
+#[test]
+fn a_thin_sheet_of_glass_reflects_its_inner_bounces_and_passes_the_rest_straight() {
+    let b = Bsdf::of(BsdfKind::ThinDielectric { eta: 1.5 });
+    let mut rng = Rng::stream(2, 3, 4);
+    for &cz in &[0.95f32, -0.95, 0.3, -0.3] {
+        let wo = Vec3::new((1.0 - cz * cz).sqrt(), 0.0, cz);
+        let r = fresnel_dielectric(cz.abs(), 1.5).0;
+        let n = 100_000;
+        let mut reflected = 0;
+        for _ in 0..n {
+            let s = b.sample(wo, rng.next_2d(), Mode::Radiance).unwrap();
+            assert_eq!(s.weight, Rgb::ONE);
+            if s.transmitted {
+                assert_eq!(s.wi, -wo, "undeflected");
+            } else {
+                assert_eq!(s.wi, Vec3::new(-wo.x, -wo.y, wo.z));
+                reflected += 1;
+            }
+        }
+        // R' = R + T R T + T R³ T + … = 2R / (1 + R), from either side.
+        let want = 2.0 * r / (1.0 + r);
+        assert!(
+            (reflected as f32 / n as f32 - want).abs() < 0.005,
+            "cos {cz}"
+        );
+    }
+    assert!(b.is_specular() && b.eval(Vec3::Z, Vec3::Z) == Rgb::ZERO);
+}

@@ -258,6 +258,15 @@ fn source_of(scene: &Scene, l: &Light, sphere: (Vec3, f32)) -> LightSource {
                 tan: Vec2::new(tan_x, tan_x / aspect),
             }))
         }
+        Light::Directional {
+            direction,
+            irradiance,
+        } => LightSource::Directional {
+            direction: direction.normalize_or(Vec3::Z),
+            irradiance: *irradiance,
+            center: sphere.0,
+            radius: sphere.1.max(1e-6),
+        },
         Light::Environment {
             to_world,
             radiance,

@@ -78,6 +78,17 @@ pub enum LightSource {
     Projector(Box<Projector>),
     /// Light from infinitely far away.
     Environment(Box<EnvLight>),
+    /// Parallel light from one direction.
+    Directional {
+        /// The direction the light travels in.
+        direction: Vec3,
+        /// Irradiance on a surface facing it.
+        irradiance: Rgb,
+        /// The scene's bounding sphere: photons start on a disc of its radius.
+        center: Vec3,
+        /// Its radius.
+        radius: f32,
+    },
 }
 
 /// A spot light's projected texture, over `[0, 1]²` spanning the cone's tangent square.
@@ -238,6 +249,10 @@ impl LightSource {
             }
             Self::Projector(p) => p.texture.mean() * (PI * p.scale * p.image_area()),
             Self::Environment(e) => e.power(),
+            // What crosses the scene's bounding disc.
+            Self::Directional {
+                irradiance, radius, ..
+            } => *irradiance * (PI * radius * radius),
         }
     }
 
@@ -299,6 +314,18 @@ impl LightSource {
                 Some((origin, dir, power)) => at(origin, dir, power),
                 None => at(e.center, Vec3::Z, Rgb::ZERO),
             },
+            Self::Directional {
+                direction,
+                irradiance,
+                center,
+                radius,
+            } => {
+                // From a disc of the bounding radius across the light's path, just outside.
+                let d = crate::math::sample_concentric_disk(u1);
+                let offset = Frame::from_normal(*direction).to_world(Vec3::new(d.x, d.y, 0.0));
+                let origin = *center + (offset - *direction) * *radius;
+                at(origin, *direction, *irradiance * (PI * radius * radius))
+            }
         }
     }
 
@@ -335,6 +362,22 @@ impl LightSource {
                 point: p + wi * dist,
                 value: e.eval(wi) / pdf,
                 light_normal: -wi,
+            });
+        }
+        if let Self::Directional {
+            direction,
+            irradiance,
+            center,
+            radius,
+        } = self
+        {
+            let dist = 2.0 * radius.max((p - *center).length());
+            return Some(DirectSample {
+                wi: -*direction,
+                dist,
+                point: p - *direction * dist,
+                value: *irradiance,
+                light_normal: *direction,
             });
         }
         // Point, spot and projector: one position, its intensity toward `p` over dist².
@@ -466,15 +509,16 @@ impl LightSource {
             Self::Projector(_) => "projector",
             Self::Environment(e) if e.map.is_some() => "envmap",
             Self::Environment(_) => "constant",
+            Self::Directional { .. } => "directional",
         }
     }
 
-    /// True for lights of zero size (point, spot, projector): no path tracer can see them
-    /// through glass.
+    /// True for lights of zero size (point, spot, projector) or from one direction
+    /// (directional): no path tracer can see them through glass.
     pub fn is_delta(&self) -> bool {
         matches!(
             self,
-            Self::Point { .. } | Self::Spot { .. } | Self::Projector(_)
+            Self::Point { .. } | Self::Spot { .. } | Self::Projector(_) | Self::Directional { .. }
         )
     }
 

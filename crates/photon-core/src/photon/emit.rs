@@ -2,6 +2,7 @@
 
 use super::map::{MapKind, MapSampler};
 use crate::geometry::offset_ray_origin;
+use crate::light::LightSource;
 use crate::math::{
     Frame, Rgb, angle_between, sample_uniform_cone, sample_uniform_sphere, uniform_cone_pdf,
     uniform_sphere_pdf,
@@ -81,7 +82,22 @@ pub fn emit_toward_specular(world: &World, sampler: &mut Sampler) -> Option<Emit
     let pick = sampler.get_1d(dims::AIM_TARGET);
     let u2 = sampler.get_2d(dims::LIGHT_DIRECTION);
     if let Some(env) = src.environment() {
-        return aim_from_infinity(env, targets, (pick, u1, u2), light, p_light);
+        let (toward, pdf) = env.sample_dir(u2)?;
+        // Beyond the whole scene from any target (targets lie inside it).
+        let far = 2.0 * env.far(targets[0].0);
+        let weight = env.eval(toward) / pdf;
+        return aim_from_infinity(targets, (pick, u1), (toward, weight, far), light, p_light);
+    }
+    if let LightSource::Directional {
+        direction,
+        irradiance,
+        radius,
+        center,
+    } = src
+    {
+        let far = 4.0 * radius.max((targets[0].0 - *center).length());
+        let aim = (-*direction, *irradiance, far);
+        return aim_from_infinity(targets, (pick, u1), aim, light, p_light);
     }
     let point = src.sample_point(u1);
     let origin = match point {
@@ -127,23 +143,23 @@ pub fn emit_toward_specular(world: &World, sampler: &mut Sampler) -> Option<Emit
 }
 // ANCHOR_END: aim_caustics
 
-/// A caustic photon from the light at infinity: a direction from the light's own density, and
-/// across it a point uniform on the disc of one specular object's bounding sphere, far outside
-/// the scene. The density of the ray is the direction's times the mixture over the objects
-/// whose disc it crosses (each `1 / (N π r²)`), so a ray two spheres share is not counted twice.
+/// A caustic photon from a light at infinity (an environment or a directional light), arriving
+/// from `toward` with `weight` (radiance over the direction's density, or the directional
+/// light's irradiance): a point uniform on the disc of one specular object's bounding sphere,
+/// `far` outside it. The density of the ray across its direction is the mixture over the
+/// objects whose disc it crosses (each `1 / (N π r²)`), so a ray two spheres share is not
+/// counted twice.
 fn aim_from_infinity(
-    env: &crate::light::EnvLight,
     targets: &[(Vec3, f32)],
-    (pick, u1, u2): (f32, glam::Vec2, glam::Vec2),
+    (pick, u1): (f32, glam::Vec2),
+    (toward, weight, far): (Vec3, Rgb, f32),
     light: usize,
     p_light: f32,
 ) -> Option<EmittedPhoton> {
     let j = ((pick * targets.len() as f32) as usize).min(targets.len() - 1);
-    let (toward, pdf_dir) = env.sample_dir(u2)?;
     let (c, r) = targets[j];
     let d = crate::math::sample_concentric_disk(u1) * r;
-    let origin =
-        c + Frame::from_normal(toward).to_world(Vec3::new(d.x, d.y, 0.0)) + toward * env.far(c);
+    let origin = c + Frame::from_normal(toward).to_world(Vec3::new(d.x, d.y, 0.0)) + toward * far;
     let dir = -toward;
     let density: f32 = targets
         .iter()
@@ -151,7 +167,7 @@ fn aim_from_infinity(
         .map(|(_, rk)| 1.0 / (std::f32::consts::PI * rk * rk))
         .sum::<f32>()
         / targets.len() as f32;
-    let power = env.eval(toward) / (pdf_dir * density * p_light);
+    let power = weight / (density * p_light);
     if !power.is_finite() || power.max_element() <= 0.0 || density <= 0.0 {
         return None;
     }
@@ -283,7 +299,8 @@ pub fn emission_pattern(
         LightSource::Point { .. }
         | LightSource::Spot { .. }
         | LightSource::Projector(_)
-        | LightSource::Environment(_) => {}
+        | LightSource::Environment(_)
+        | LightSource::Directional { .. } => {}
     }
     out
 }

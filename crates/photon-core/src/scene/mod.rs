@@ -273,6 +273,13 @@ pub enum Light {
         /// The medium it sits in.
         medium: Option<u32>,
     },
+    /// Parallel light from one direction, infinitely far (`directional`): the sun.
+    Directional {
+        /// The direction the light travels in (unit).
+        direction: Vec3,
+        /// Irradiance on a surface facing it, W/m².
+        irradiance: Rgb,
+    },
     /// Light from infinitely far away: uniform (`constant`) or an image over the sphere of
     /// directions (`envmap`), turned by `to_world`.
     Environment {
@@ -292,7 +299,7 @@ impl Light {
             Self::Point { medium, .. }
             | Self::Spot { medium, .. }
             | Self::Projector { medium, .. } => *medium,
-            Self::Environment { .. } => None,
+            Self::Environment { .. } | Self::Directional { .. } => None,
         }
     }
 }

@@ -17,20 +17,15 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         "diffuse" => (&["reflectance"], &["reflectance"]),
         "conductor" => (CONDUCTOR, &["specular_reflectance"]),
         "roughconductor" => (ROUGH_CONDUCTOR, &["specular_reflectance"]),
-        "dielectric" => (&["int_ior", "ext_ior"], &[]),
+        "dielectric" | "thindielectric" => (&["int_ior", "ext_ior"], &[]),
         "null" => (&[], &[]),
         "phong" => (
             &["diffuse_reflectance", "specular_reflectance", "exponent"],
             &["diffuse_reflectance", "specular_reflectance"],
         ),
-        "plastic" => (
-            &[
-                "diffuse_reflectance",
-                "specular_reflectance",
-                "int_ior",
-                "ext_ior",
-                "nonlinear",
-            ],
+        "plastic" => (PLASTIC, &["diffuse_reflectance", "specular_reflectance"]),
+        "roughplastic" => (
+            ROUGH_PLASTIC,
             &["diffuse_reflectance", "specular_reflectance"],
         ),
         other => return Err(ctx.unknown_type(n, "BSDF", other, BSDF_TYPES)),
@@ -64,12 +59,29 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             conductor(ctx, &p, ty == "roughconductor", ks)?
         }
         "null" => BsdfKind::Null,
-        "dielectric" => {
+        "dielectric" | "thindielectric" => {
             let int = ior(&p, "int_ior", 1.5046)?;
             let ext = ior(&p, "ext_ior", 1.000277)?;
-            BsdfKind::Dielectric { eta: int / ext }
+            let eta = int / ext;
+            if ty == "thindielectric" {
+                BsdfKind::ThinDielectric { eta }
+            } else {
+                BsdfKind::Dielectric { eta }
+            }
         }
-        "plastic" => {
+        "plastic" | "roughplastic" => {
+            if ty == "roughplastic" {
+                // Its coat's roughness is read, not modelled: the smooth plastic stands in.
+                for name in ["distribution", "alpha", "sample_visible"] {
+                    p.take(name);
+                }
+                let instead = "the smooth plastic: the same base and coat, its highlights sharp";
+                ctx.note(
+                    p.node.pos,
+                    "the rough coat of <bsdf type=\"roughplastic\">".into(),
+                    instead,
+                );
+            }
             // Mitsuba's plastic: polypropylene in air by default.
             let int = ior(&p, "int_ior", 1.49)?;
             let ext = ior(&p, "ext_ior", 1.000277)?;
@@ -142,6 +154,23 @@ fn phong(ctx: &Ctx, p: &Props, kd: Vec3, ks: Vec3) -> Result<BsdfKind, LoadError
     })
 }
 
+const PLASTIC: &[&str] = &[
+    "diffuse_reflectance",
+    "specular_reflectance",
+    "int_ior",
+    "ext_ior",
+    "nonlinear",
+];
+const ROUGH_PLASTIC: &[&str] = &[
+    "diffuse_reflectance",
+    "specular_reflectance",
+    "int_ior",
+    "ext_ior",
+    "nonlinear",
+    "distribution",
+    "alpha",
+    "sample_visible",
+];
 const CONDUCTOR: &[&str] = &["material", "eta", "k", "specular_reflectance"];
 const ROUGH_CONDUCTOR: &[&str] = &[
     "material",

@@ -20,6 +20,7 @@ pub(super) fn build_emitter(ctx: &mut Ctx, n: &Node) -> Result<Light, LoadError>
     let medium = crate::media::endpoint_medium(ctx, n, &what)?;
     match ty {
         "constant" | "envmap" => environment(ctx, n, what, ty),
+        "directional" => directional(ctx, n, what),
         "projector" => projector(ctx, n, what, &textured, medium),
         "point" => {
             let p = Props::new(ctx.src, n, what, &["intensity", "position", "to_world"]);
@@ -183,5 +184,35 @@ fn projector(
         fov_x,
         scale,
         medium,
+    })
+}
+
+/// A `directional` light: `irradiance` travelling along `direction`, or along the local +z
+/// of `to_world` (one of them; +z by default).
+fn directional(ctx: &Ctx, n: &Node, what: String) -> Result<Light, LoadError> {
+    let p = Props::new(
+        ctx.src,
+        n,
+        what.clone(),
+        &["irradiance", "direction", "to_world"],
+    );
+    let irradiance = p.rgb_nonneg("irradiance", Vec3::ONE)?;
+    let direction = match (p.point("direction")?, p.transform("to_world")?) {
+        (Some(_), Some(_)) => {
+            let msg = format!("{what} takes direction or to_world, not both");
+            return Err(ctx.err(n.pos, ErrorKind::InvalidValue, msg));
+        }
+        (Some(d), None) => d,
+        (None, Some(m)) => m.transform_vector3(DVec3::Z),
+        (None, None) => DVec3::Z,
+    };
+    if !(direction.is_finite() && direction.length() > 0.0) {
+        let msg = format!("the direction of {what} must be a non-zero vector");
+        return Err(ctx.err(p.at("direction"), ErrorKind::InvalidValue, msg));
+    }
+    p.finish()?;
+    Ok(Light::Directional {
+        direction: direction.normalize().as_vec3(),
+        irradiance,
     })
 }

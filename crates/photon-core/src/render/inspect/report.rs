@@ -22,6 +22,7 @@ fn material_name(kind: &BsdfKind) -> &'static str {
         BsdfKind::Plastic(_) => "plastic",
         BsdfKind::Conductor(c) if c.distribution.is_some() => "rough conductor",
         BsdfKind::Conductor(_) => "conductor",
+        BsdfKind::ThinDielectric { .. } => "thin glass",
     }
 }
 
