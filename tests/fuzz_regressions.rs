@@ -73,12 +73,7 @@ fn ply_loader_inputs_load_or_fail_located() {
         match r {
             Err(_) => panic!("{} panics the PLY loader", p.display()),
             Ok(Err(e)) => assert!(e.line >= 1 || e.message.contains("at byte"), "{e}"),
-            Ok(Ok(m)) => assert!(
-                m.triangles
-                    .iter()
-                    .flatten()
-                    .all(|&i| (i as usize) < m.positions.len())
-            ),
+            Ok(Ok(m)) => assert!(m.is_consistent(), "{}", p.display()),
         }
     }
 }
@@ -97,12 +92,7 @@ fn serialized_loader_inputs_load_or_fail_naming_the_file() {
                 Ok(Err(e)) => assert_eq!(e.file, "fuzz.serialized"),
                 Ok(Ok(m)) => {
                     read += 1;
-                    assert!(
-                        m.triangles
-                            .iter()
-                            .flatten()
-                            .all(|&i| (i as usize) < m.positions.len())
-                    );
+                    assert!(m.is_consistent(), "{}", p.display());
                 }
             }
         }

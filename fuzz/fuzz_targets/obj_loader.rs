@@ -8,12 +8,8 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     match photon_scene::obj::parse_obj(text, "fuzz.obj") {
-        Ok(m) => {
-            // Every triangle indexes a vertex; every vertex is finite.
-            let n = m.positions.len() as u32;
-            assert!(m.triangles.iter().flatten().all(|&i| i < n));
-            assert!(m.positions.iter().all(|p| p.is_finite()));
-        }
+        // Every triangle indexes a vertex; every vertex is finite; per-vertex lists match.
+        Ok(m) => assert!(m.is_consistent()),
         Err(e) => assert!(e.line >= 1 && e.col >= 1, "{e}"),
     }
 });

@@ -5,11 +5,7 @@
 //!
 //! `cargo run -p photon-app --example inspector_figures` writes them into book/src/figures/.
 
-use eframe::egui_wgpu;
-use egui_kittest::Harness;
-use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
 use photon_app::PhotonApp;
-use photon_app::view3d::gpu::Gpu3d;
 use std::path::{Path, PathBuf};
 
 #[path = "../tests/common/mod.rs"]
@@ -25,17 +21,7 @@ fn figure(
     focus: bool,
     out: &Path,
 ) {
-    let rs = create_render_state(
-        default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    Gpu3d::register(&rs);
-    let mut app = PhotonApp::with_options(Some(scene.to_path_buf()), true, None);
-    setup(&mut app);
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .renderer(WgpuTestRenderer::from_render_state(rs))
-        .build_ui_state(|ui, app: &mut PhotonApp| app.show(ui), app);
+    let mut h = common::harness_with(Some(scene.to_path_buf()), setup);
     wait(&mut h);
     let rect = h.state().image_rect().expect("the image is shown");
     let zoom = h.state().zoom();

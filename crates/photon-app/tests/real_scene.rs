@@ -2,16 +2,11 @@
 //! an environment map) opens when dropped on the window, renders, and the pixel inspector says
 //! which texel the clicked surface point shows.
 
-use eframe::egui_wgpu;
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
-use photon_app::PhotonApp;
-use photon_app::view3d::gpu::Gpu3d;
 use std::path::PathBuf;
 
 mod common;
-use common::{click_at, wait};
+use common::{harness_with, inspect_pixel, wait};
 
 /// The sRGB-encoded byte `b` as a linear value.
 fn linear(b: u8) -> f32 {
@@ -57,20 +52,12 @@ impl egui::DroppedFile for Dropped {
 
 #[test]
 fn a_dropped_real_scene_renders_and_the_inspector_shows_the_texel() {
-    let rs = create_render_state(
-        default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    Gpu3d::register(&rs);
-    let mut app = PhotonApp::with_options(None, true, None);
-    let scene = app.scene_mut().expect("the default scene loads");
-    scene.settings.global_photons = 20_000;
-    scene.settings.caustic_photons = 5_000;
-    scene.spp = 1;
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .renderer(WgpuTestRenderer::from_render_state(rs))
-        .build_ui_state(|ui, app: &mut PhotonApp| app.show(ui), app);
+    let mut h = harness_with(None, |app| {
+        let scene = app.scene_mut().expect("the default scene loads");
+        scene.settings.global_photons = 20_000;
+        scene.settings.caustic_photons = 5_000;
+        scene.spp = 1;
+    });
     wait(&mut h);
     // Drop the scene file on the window.
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -104,17 +91,7 @@ fn a_dropped_real_scene_renders_and_the_inspector_shows_the_texel() {
     wait(&mut h);
     // A floor pixel near the bottom of the image, between the two objects.
     let (px, py) = (48u32, 86u32);
-    let rect = h.state().image_rect().expect("the image is shown");
-    let zoom = h.state().zoom();
-    click_at(
-        &mut h,
-        rect.min + egui::vec2(px as f32 + 0.5, py as f32 + 0.5) * zoom,
-    );
-    let ins = h
-        .state()
-        .inspection()
-        .expect("the inspector opened")
-        .clone();
+    let ins = inspect_pixel(&mut h, (px, py));
     let hit = ins.hits.last().expect("the floor");
     assert_eq!(
         (hit.material, hit.event, hit.textured),

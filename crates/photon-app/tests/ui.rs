@@ -2,12 +2,9 @@
 //! GPU, `WGPU_BACKEND=vulkan` pins it for the snapshots): open the default scene, wait for the
 //! render, click a pixel, compare before/after, draw kd-tree cells.
 
-use eframe::egui_wgpu;
 use egui_kittest::kittest::Queryable;
-use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
 use egui_kittest::{Harness, SnapshotOptions};
 use photon_app::PhotonApp;
-use photon_app::view3d::gpu::Gpu3d;
 use photon_app::view3d::palette;
 use photon_core::estimate::{GatherQuery, Verdict, gather};
 use photon_core::kdtree::NearestPhotons;
@@ -15,26 +12,16 @@ use photon_core::observe::NoObserver;
 use photon_core::photon::{MapKind, PathKind};
 
 mod common;
-use common::{click_at, step_until, wait};
-
-const SIZE: [f32; 2] = [1280.0, 800.0];
+use common::{click_at, harness_with, inspect_pixel, step_until, wait};
 
 /// The default scene with fewer photons and samples, so a debug build renders it in seconds.
 fn harness() -> Harness<'static, PhotonApp> {
-    let rs = create_render_state(
-        default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    Gpu3d::register(&rs);
-    let mut app = PhotonApp::with_options(None, true, None);
-    let scene = app.scene_mut().expect("the default scene loads");
-    scene.settings.global_photons = 100_000;
-    scene.settings.caustic_photons = 20_000;
-    scene.spp = 2;
-    Harness::builder()
-        .with_size(SIZE)
-        .renderer(WgpuTestRenderer::from_render_state(rs))
-        .build_ui_state(|ui, app: &mut PhotonApp| app.show(ui), app)
+    harness_with(None, |app| {
+        let scene = app.scene_mut().expect("the default scene loads");
+        scene.settings.global_photons = 100_000;
+        scene.settings.caustic_photons = 20_000;
+        scene.spp = 2;
+    })
 }
 
 /// Masks what changes from run to run (timings) before a snapshot.
@@ -75,17 +62,7 @@ fn clicking_a_pixel_shows_the_cores_estimate() {
     };
     // The back wall, left of the light's reflection.
     let (px, py) = (100u32, 90u32);
-    let rect = h.state().image_rect().expect("the image is shown");
-    let zoom = h.state().zoom();
-    click_at(
-        &mut h,
-        rect.min + egui::vec2(px as f32 + 0.5, py as f32 + 0.5) * zoom,
-    );
-    let shown = h
-        .state()
-        .inspection()
-        .expect("the inspector opened")
-        .clone();
+    let shown = inspect_pixel(&mut h, (px, py));
     assert_eq!(shown.pixel, (px, py));
     // The inspection is the render's own: its value is the displayed image's pixel, exactly.
     let (world, maps) = h.state().prepared().expect("photon maps");
@@ -148,22 +125,14 @@ fn clicking_a_pixel_shows_the_cores_estimate() {
 
 #[test]
 fn the_inspector_breaks_down_the_light_a_medium_scatters() {
-    let rs = create_render_state(
-        default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    Gpu3d::register(&rs);
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/smoke-cornell.xml");
-    let mut app = PhotonApp::with_options(Some(path), true, None);
-    let scene = app.scene_mut().expect("smoke-cornell loads");
-    scene.settings.global_photons = 100_000;
-    scene.spp = 1;
-    (scene.film.width, scene.film.height) = (128, 128);
-    let mut h = Harness::builder()
-        .with_size(SIZE)
-        .renderer(WgpuTestRenderer::from_render_state(rs))
-        .build_ui_state(|ui, app: &mut PhotonApp| app.show(ui), app);
+    let mut h = harness_with(Some(path), |app| {
+        let scene = app.scene_mut().expect("smoke-cornell loads");
+        scene.settings.global_photons = 100_000;
+        scene.spp = 1;
+        (scene.film.width, scene.film.height) = (128, 128);
+    });
     wait(&mut h);
     // Final gathering and SPPM do not follow light through media: the app says so.
     h.get_by_label("this scene has a medium: final gathering and SPPM are not available");

@@ -24,6 +24,19 @@ pub struct ObjMesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
+impl ObjMesh {
+    /// True if every triangle indexes a vertex, every vertex is finite and the per-vertex
+    /// lists hold one entry per vertex: what every mesh reader must return (the fuzz targets
+    /// check it on whatever they are fed).
+    pub fn is_consistent(&self) -> bool {
+        let n = self.positions.len();
+        self.triangles.iter().flatten().all(|&i| (i as usize) < n)
+            && self.positions.iter().all(|p| p.is_finite())
+            && self.normals.as_ref().is_none_or(|v| v.len() == n)
+            && self.uvs.as_ref().is_none_or(|v| v.len() == n)
+    }
+}
+
 /// The most vertices or triangles a mesh may have (indices are 32-bit).
 const MAX_ELEMENTS: usize = u32::MAX as usize - 1;
 

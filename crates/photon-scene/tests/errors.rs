@@ -170,10 +170,10 @@ fn bad_values() {
         "must be <float> or <integer>, not <rgb>",
     );
     expect(
-        r#"<bsdf type="conductor" id="m"><string name="material" value="Au"/></bsdf>"#,
+        r#"<bsdf type="conductor" id="m"><string name="material" value="Gold"/></bsdf>"#,
         3,
         55,
-        "conductor material 'Au' is not supported; accepted: none",
+        "unknown conductor material 'Gold'; accepted: none, ",
     );
     expect(
         r#"<shape type="sphere"><transform name="to_world"><scale x="1" y="2" z="1"/></transform></shape>"#,

@@ -1,9 +1,32 @@
 //! Driving the app in egui_kittest: waiting for its renders and clicking, shared by the UI
 //! tests and the example that makes the book's inspector figures.
 
+use eframe::egui_wgpu;
 use egui_kittest::Harness;
+use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
 use photon_app::PhotonApp;
+use photon_app::view3d::gpu::Gpu3d;
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
+
+/// The app in a 1280 × 800 window rendered with wgpu (the 3D view's pipelines registered),
+/// opened on `scene` (`None`: the default scene) and adjusted by `setup` before its first frame.
+pub fn harness_with(
+    scene: Option<PathBuf>,
+    setup: impl FnOnce(&mut PhotonApp),
+) -> Harness<'static, PhotonApp> {
+    let rs = create_render_state(
+        default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    Gpu3d::register(&rs);
+    let mut app = PhotonApp::with_options(scene, true, None);
+    setup(&mut app);
+    Harness::builder()
+        .with_size([1280.0, 800.0])
+        .renderer(WgpuTestRenderer::from_render_state(rs))
+        .build_ui_state(|ui, app: &mut PhotonApp| app.show(ui), app)
+}
 
 /// Steps the UI until every render has finished.
 pub fn wait(h: &mut Harness<'_, PhotonApp>) {
@@ -48,4 +71,23 @@ pub fn click_at(h: &mut Harness<'_, PhotonApp>, pos: egui::Pos2) {
         h.step();
     }
     h.run();
+}
+
+/// Clicks image pixel `(px, py)` and returns the inspection it opens.
+// Not every user of this module inspects (the figures example does its own clicking).
+#[allow(dead_code)]
+pub fn inspect_pixel(
+    h: &mut Harness<'_, PhotonApp>,
+    (px, py): (u32, u32),
+) -> photon_core::render::inspect::PixelInspection {
+    let rect = h.state().image_rect().expect("the image is shown");
+    let zoom = h.state().zoom();
+    click_at(
+        h,
+        rect.min + egui::vec2(px as f32 + 0.5, py as f32 + 0.5) * zoom,
+    );
+    h.state()
+        .inspection()
+        .expect("the inspector opened")
+        .clone()
 }
