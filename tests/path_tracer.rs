@@ -125,3 +125,10 @@ fn path_tracer_matches_mitsuba_with_textured_lights_and_plastic() {
 fn path_tracer_matches_mitsuba_on_rough_and_smooth_metals() {
     check("tests/data/scenes/rough-metal.xml", "rough-metal", 64);
 }
+
+/// Rough glass (GGX and Beckmann, both sides, past the critical angle inside) under the test
+/// sky: Mitsuba 3.9.1 `scalar_rgb`, 8192 spp, 96².
+#[test]
+fn path_tracer_matches_mitsuba_through_rough_glass() {
+    check("tests/data/scenes/rough-glass.xml", "rough-glass", 64);
+}

@@ -219,6 +219,7 @@ impl<'a> Facts<'a> {
                 BsdfKind::Conductor(c) if c.distribution.is_some() => "roughconductor",
                 BsdfKind::Conductor(_) => "conductor",
                 BsdfKind::ThinDielectric { .. } => "thindielectric",
+                BsdfKind::RoughDielectric(_) => "roughdielectric",
             };
             *bsdfs.entry(name).or_default() += 1;
         }

@@ -161,6 +161,30 @@ fn tent_filters_bare_conductors_and_area_emitters_by_reference_load() {
         tent(r#"<rfilter type="tent"/>"#).unwrap().film.filter,
         PixelFilter::Tent { radius: 1.0 }
     );
+    // Mitchell's and Lanczos's filters, their weights integrating to 1 (negative lobes too).
+    let mitchell = tent(r#"<rfilter type="mitchell"/>"#).unwrap().film.filter;
+    let lanczos = tent(r#"<rfilter type="lanczos"><integer name="lobes" value="2"/></rfilter>"#)
+        .unwrap()
+        .film
+        .filter;
+    assert_eq!(
+        mitchell,
+        PixelFilter::Mitchell {
+            b: 1.0 / 3.0,
+            c: 1.0 / 3.0
+        }
+    );
+    assert_eq!(lanczos, PixelFilter::Lanczos { lobes: 2 });
+    for f in [mitchell, lanczos] {
+        let n = 4000;
+        let r = f.radius();
+        let integral: f32 = (0..n)
+            .map(|i| f.eval_1d(-r + (i as f32 + 0.5) / n as f32 * 2.0 * r) * 2.0 * r / n as f32)
+            .sum();
+        assert!((integral - 1.0).abs() < 0.02, "{f:?}: {integral}");
+        assert!(f.eval_1d(r * 0.999).abs() < 0.01 && f.eval_1d(r + 0.1) == 0.0);
+    }
+    assert!(mitchell.eval_1d(1.5) < 0.0, "Mitchell's negative lobe");
     let e = tent(r#"<rfilter type="tent"><float name="radius" value="0"/></rfilter>"#).unwrap_err();
     assert!(
         e.message.contains("radius") && e.message.contains("(0, 4]"),

@@ -347,7 +347,8 @@ fn rough_and_thin_materials_load_as_mitsuba_names_them() {
         <shape type="rectangle"><bsdf type="conductor"><rgb name="eta" value="0.2, 0.9, 1.1"/><rgb name="k" value="3.9, 2.4, 2.1"/></bsdf></shape>
         <shape type="rectangle"><bsdf type="conductor"/></shape>
         <shape type="rectangle"><bsdf type="thindielectric"><float name="int_ior" value="1.5"/></bsdf></shape>
-        <shape type="rectangle"><bsdf type="roughplastic"><float name="alpha" value="0.2"/></bsdf></shape>"#,
+        <shape type="rectangle"><bsdf type="roughplastic"><float name="alpha" value="0.2"/></bsdf></shape>
+        <shape type="rectangle"><bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="alpha" value="0.05"/><string name="int_ior" value="water"/></bsdf></shape>"#,
         &[],
     ))
     .unwrap();
@@ -376,6 +377,10 @@ fn rough_and_thin_materials_load_as_mitsuba_names_them() {
         "{:?}",
         s.unmodelled
     );
+    let BsdfKind::RoughDielectric(g) = kind(5) else {
+        panic!("{:?}", kind(5))
+    };
+    assert!((g.eta - 1.333 / 1.000277).abs() < 1e-3 && g.distribution.alpha_x == 0.05);
     let e = load(&folder(
         "bad-material",
         r#"<shape type="rectangle"><bsdf type="conductor"><string name="material" value="Unobtainium"/></bsdf></shape>"#,

@@ -260,3 +260,140 @@ impl Conductor {
         Some((wi, self.eval(wo, wi) * wi.z / pdf, false))
     }
 }
+
+/// Mitsuba's `roughdielectric`: microfacet reflection and refraction at a rough glass
+/// interface (Walter et al. 2007), from either side. `eval` is radiance's BSDF (the `1/η²` of
+/// refraction included); power's differs by `η²` on transmission, which [`RoughDielectric::sample`]
+/// puts back in power mode.
+///
+/// Sampling picks reflection or refraction first, with the macro surface's Fresnel reflectance
+/// (kept between 0.1 and 0.9, so microfacets that refract past the macro surface's critical
+/// angle are still reached), then a visible normal: an unbiased pair whose density
+/// [`RoughDielectric::pdf`] states exactly (the χ² test checks it), with one fewer random
+/// number than Mitsuba's choice by the microfacet's own Fresnel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoughDielectric {
+    /// The normals' distribution.
+    pub distribution: Microfacet,
+    /// Relative index `int_ior / ext_ior`.
+    pub eta: f32,
+}
+
+impl RoughDielectric {
+    /// `wo`, `wi` turned so that `wo` is on the front, and the index across from `wo`'s side.
+    fn side(&self, wo: Vec3, wi: Vec3) -> (Vec3, Vec3, f32) {
+        if wo.z >= 0.0 {
+            (wo, wi, self.eta)
+        } else {
+            let f = Vec3::new(1.0, 1.0, -1.0);
+            (wo * f, wi * f, 1.0 / self.eta)
+        }
+    }
+
+    /// The probability of sampling reflection for a front-side `wo`.
+    fn reflect_probability(&self, wo: Vec3, eta: f32) -> f32 {
+        super::fresnel_dielectric(wo.z, eta).0.clamp(0.1, 0.9)
+    }
+
+    /// The half vector of `wo`, `wi` (front-side `wo`, index `eta` across): reflection's or
+    /// refraction's, facing the front; `None` if the pair is impossible.
+    fn half(wo: Vec3, wi: Vec3, eta: f32) -> Option<(Vec3, bool)> {
+        let reflect = wi.z > 0.0;
+        let h = if reflect { wo + wi } else { wo + wi * eta };
+        let h = h.normalize_or_zero();
+        let h = if h.z < 0.0 { -h } else { h };
+        // Refraction goes through the microfacet: wo and wi on its two sides.
+        let ok = h != Vec3::ZERO
+            && wo.dot(h) > 0.0
+            && if reflect {
+                wi.dot(h) > 0.0
+            } else {
+                wi.dot(h) < 0.0
+            };
+        ok.then_some((h, reflect))
+    }
+
+    /// Radiance's `f(wo, wi)` from either side.
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        let (wo, wi, eta) = self.side(wo, wi);
+        if wo.z <= 0.0 || wi.z == 0.0 {
+            return Rgb::ZERO;
+        }
+        let Some((h, reflect)) = Self::half(wo, wi, eta) else {
+            return Rgb::ZERO;
+        };
+        let d = &self.distribution;
+        let f = super::fresnel_dielectric(wo.dot(h), eta).0;
+        // Smith's masking is even in z: a direction below the surface is masked alike.
+        let dg = d.d(h) * d.g1(wo, h) * d.g1(wi, h);
+        let v = if reflect {
+            f * dg / (4.0 * wo.z * wi.z)
+        } else {
+            let denom = wo.dot(h) + eta * wi.dot(h);
+            (1.0 - f) * dg * wi.dot(h).abs() * wo.dot(h) / (wo.z * wi.z.abs() * denom * denom)
+        };
+        Rgb::splat(v.max(0.0))
+    }
+
+    /// The density with which [`RoughDielectric::sample`] picks `wi` for `wo`.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        let (wo, wi, eta) = self.side(wo, wi);
+        if wo.z <= 0.0 || wi.z == 0.0 {
+            return 0.0;
+        }
+        let Some((h, reflect)) = Self::half(wo, wi, eta) else {
+            return 0.0;
+        };
+        let pr = self.reflect_probability(wo, eta);
+        let pm = self.distribution.pdf(wo, h);
+        if reflect {
+            pr * pm / (4.0 * wo.dot(h))
+        } else {
+            let denom = wo.dot(h) + eta * wi.dot(h);
+            (1.0 - pr) * pm * eta * eta * wi.dot(h).abs() / (denom * denom)
+        }
+    }
+
+    /// A direction for `wo` and its weight `f cos / pdf` (power's on transmission in power
+    /// mode), and whether it crossed the surface.
+    pub fn sample(&self, wo: Vec3, u: Vec2, power: bool) -> Option<(Vec3, Rgb, bool)> {
+        let flip = if wo.z >= 0.0 { 1.0 } else { -1.0 };
+        let (wf, _, eta) = self.side(wo, Vec3::Z);
+        let pr = self.reflect_probability(wf, eta);
+        let reflect = u.x < pr;
+        let u = if reflect {
+            Vec2::new(u.x / pr, u.y)
+        } else {
+            Vec2::new(((u.x - pr) / (1.0 - pr)).min(0.999_999), u.y)
+        };
+        let h = self.distribution.sample(wf, u);
+        let c = wf.dot(h);
+        if c <= 0.0 {
+            return None;
+        }
+        let wi = if reflect {
+            2.0 * c * h - wf
+        } else {
+            let (r, cos_t, _) = super::fresnel_dielectric(c, eta);
+            if r >= 1.0 {
+                return None;
+            }
+            (-wf / eta + (c / eta + cos_t) * h).normalize()
+        };
+        // A reflection must stay on wo's side of the surface and a refraction cross it
+        // (microfacets can turn either the wrong way): otherwise it is no sample of its lobe.
+        if (wi.z > 0.0) != reflect || wi.z == 0.0 {
+            return None;
+        }
+        let wi = Vec3::new(wi.x, wi.y, wi.z * flip);
+        let pdf = self.pdf(wo, wi);
+        if pdf <= 0.0 {
+            return None;
+        }
+        let mut weight = self.eval(wo, wi) * (wi.z.abs() / pdf);
+        if power && !reflect {
+            weight *= eta * eta;
+        }
+        Some((wi, weight, !reflect))
+    }
+}

@@ -10,7 +10,7 @@ mod microfacet;
 mod plastic;
 
 pub use fresnel::{fresnel_dielectric, fresnel_transmittance};
-pub use microfacet::{Conductor, Microfacet, MicrofacetKind, fresnel_conductor};
+pub use microfacet::{Conductor, Microfacet, MicrofacetKind, RoughDielectric, fresnel_conductor};
 pub use plastic::{Plastic, diffuse_fresnel};
 
 use crate::math::{Frame, Rgb, phong_lobe_pdf, sample_cosine_hemisphere, sample_phong_lobe};
@@ -57,6 +57,8 @@ pub enum BsdfKind {
         /// Relative index `int_ior / ext_ior`.
         eta: f32,
     },
+    /// Rough glass (`roughdielectric`): microfacet reflection and refraction, glossy.
+    RoughDielectric(RoughDielectric),
 }
 
 /// Which of a BSDF's colours come from textures (indices into
@@ -146,7 +148,7 @@ impl Bsdf {
                 look(t.specular, &mut p.specular);
             }
             BsdfKind::Conductor(c) => look(t.specular, &mut c.specular),
-            BsdfKind::ThinDielectric { .. } => {}
+            BsdfKind::ThinDielectric { .. } | BsdfKind::RoughDielectric(_) => {}
             BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::Null => {}
         }
         Cow::Owned(b)
@@ -173,11 +175,25 @@ impl Bsdf {
         )
     }
 
+    /// True if light arriving at the back scatters: a `twosided` BSDF, or glass, which has two
+    /// sides of its own. Otherwise the back is black, as in Mitsuba.
+    pub fn has_back(&self) -> bool {
+        self.twosided
+            || matches!(
+                self.kind,
+                BsdfKind::Dielectric { .. }
+                    | BsdfKind::ThinDielectric { .. }
+                    | BsdfKind::RoughDielectric(_)
+            )
+    }
+
     /// True for BSDFs the photon pass samples whole and plays roulette on the sampled weight
     /// (plastic, rough conductors), rather than choosing between diffuse and Phong parts.
     pub fn roulette_on_sample(&self) -> bool {
-        matches!(self.kind, BsdfKind::Plastic(_))
-            || matches!(&self.kind, BsdfKind::Conductor(c) if c.distribution.is_some())
+        matches!(
+            self.kind,
+            BsdfKind::Plastic(_) | BsdfKind::RoughDielectric(_)
+        ) || matches!(&self.kind, BsdfKind::Conductor(c) if c.distribution.is_some())
     }
 
     /// True for a `null` medium boundary, which every pass crosses as if it were not there.
@@ -211,6 +227,10 @@ impl Bsdf {
 
     /// The non-delta part of `f(wo, wi)` (no cosine). Zero for delta BSDFs.
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        // Glass has two sides of its own (no orientation to fold).
+        if let BsdfKind::RoughDielectric(r) = &self.kind {
+            return r.eval(wo, wi);
+        }
         let Some((wo, wi)) = self.orient(wo, wi) else {
             return Rgb::ZERO;
         };
@@ -229,6 +249,7 @@ impl Bsdf {
             BsdfKind::Mirror
             | BsdfKind::Dielectric { .. }
             | BsdfKind::ThinDielectric { .. }
+            | BsdfKind::RoughDielectric(_)
             | BsdfKind::Null => Rgb::ZERO,
         }
     }
@@ -238,6 +259,9 @@ impl Bsdf {
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         if self.is_specular() || self.is_null() {
             return 0.0;
+        }
+        if let BsdfKind::RoughDielectric(r) = &self.kind {
+            return r.pdf(wo, wi);
         }
         let Some((wo, wi)) = self.orient(wo, wi) else {
             return 0.0;
@@ -310,6 +334,15 @@ impl Bsdf {
                 specular: true,
                 transmitted: true,
             }),
+            BsdfKind::RoughDielectric(r) => {
+                let (wi, weight, transmitted) = r.sample(wo, u, mode == Mode::Power)?;
+                Some(BsdfSample {
+                    wi,
+                    weight,
+                    specular: false,
+                    transmitted,
+                })
+            }
             BsdfKind::Conductor(c) => {
                 let (wo_f, _) = self.orient(wo, Vec3::Z)?;
                 let (wi, weight, specular) = c.sample(wo_f, u)?;
@@ -384,6 +417,9 @@ impl Bsdf {
         } else {
             1.0
         };
+        if let BsdfKind::RoughDielectric(_) = &self.kind {
+            return self.sample(wo, u, Mode::Radiance);
+        }
         if let BsdfKind::Conductor(c) = &self.kind
             && c.distribution.is_some()
         {

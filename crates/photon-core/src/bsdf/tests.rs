@@ -506,3 +506,69 @@ fn a_thin_sheet_of_glass_reflects_its_inner_bounces_and_passes_the_rest_straight
     }
     assert!(b.is_specular() && b.eval(Vec3::Z, Vec3::Z) == Rgb::ZERO);
 }
+
+fn rough_glass(kind: MicrofacetKind, alpha: f32, eta: f32) -> Bsdf {
+    Bsdf::of(BsdfKind::RoughDielectric(RoughDielectric {
+        distribution: Microfacet {
+            kind,
+            alpha_x: alpha,
+            alpha_y: alpha,
+        },
+        eta,
+    }))
+}
+
+#[test]
+fn rough_glass_samples_what_it_evaluates_by_chi2_from_both_sides() {
+    for (i, b) in [
+        rough_glass(MicrofacetKind::Ggx, 0.3, 1.5),
+        rough_glass(MicrofacetKind::Beckmann, 0.2, 1.33),
+    ]
+    .iter()
+    .enumerate()
+    {
+        // Outside, and inside below and past the critical angle (about 42° for 1.5).
+        for (j, &cz) in [0.8f32, 0.3, -0.9, -0.6].iter().enumerate() {
+            let wo = Vec3::new((1.0 - cz * cz).sqrt(), 0.0, cz);
+            let p = chi2_of_sampling(b, wo, (40 + i * 10 + j) as u64);
+            assert!(p > 0.01, "{b:?} cos {cz}: χ² p-value {p}");
+        }
+    }
+}
+
+#[test]
+fn rough_glass_keeps_power_and_its_weights_match_eval() {
+    let mut rng = Rng::stream(13, 1, 1);
+    let b = rough_glass(MicrofacetKind::Ggx, 0.2, 1.5);
+    for &cz in &[0.9f32, 0.4, -0.9, -0.4] {
+        let wo = Vec3::new((1.0 - cz * cz).sqrt(), 0.0, cz);
+        let n = 100_000;
+        let mut power = Rgb::ZERO;
+        for _ in 0..n {
+            let u = rng.next_2d();
+            if let Some(s) = b.sample(wo, u, Mode::Radiance) {
+                let expect = b.eval(wo, s.wi) * s.wi.z.abs() / b.pdf(wo, s.wi);
+                assert!(
+                    (s.weight - expect).abs().max_element() < 1e-3 * (1.0 + expect.max_element())
+                );
+            }
+            if let Some(s) = b.sample(wo, u, Mode::Power) {
+                power += s.weight;
+            }
+        }
+        // Power is kept up to what masking loses (single scattering): between 0.85 and 1.
+        let kept = power / n as f32;
+        assert!(kept.x <= 1.0 + 0.01 && kept.x > 0.85, "cos {cz}: {kept}");
+    }
+    // Nearly smooth, it reflects what a smooth interface does at normal incidence (4 %).
+    let smooth = rough_glass(MicrofacetKind::Ggx, 0.001, 1.5);
+    let mut reflected = 0.0;
+    for _ in 0..100_000 {
+        if let Some(s) = smooth.sample(Vec3::Z, rng.next_2d(), Mode::Power)
+            && !s.transmitted
+        {
+            reflected += s.weight.x;
+        }
+    }
+    assert!((reflected / 100_000.0 - 0.04).abs() < 0.005, "{reflected}");
+}

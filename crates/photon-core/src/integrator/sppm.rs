@@ -387,7 +387,7 @@ fn trace_eye<O: Observer>(
             ray = hit.spawn(frame.to_world(smp.wi));
             continue;
         }
-        if !front && !bsdf.twosided {
+        if !front && !bsdf.has_back() {
             return (l, None);
         }
         let n = if front { hit.ns } else { -hit.ns };

@@ -247,7 +247,7 @@ impl<O: Observer, const MEDIA: bool> PhotonPath<'_, O, MEDIA> {
         let front = self.ray.dir.dot(hit.ng) < 0.0;
         let diffuse = !bsdf.is_specular();
         // ANCHOR: store
-        if bsdf.stores_photons() && (front || bsdf.twosided) {
+        if bsdf.stores_photons() && (front || bsdf.has_back()) {
             let kind = path_kind(self.bounce, self.only_specular);
             if map == MapKind::Global || kind == PathKind::Caustic {
                 let normal = if front { hit.ns } else { -hit.ns };
@@ -270,7 +270,7 @@ impl<O: Observer, const MEDIA: bool> PhotonPath<'_, O, MEDIA> {
         if diffuse && map == MapKind::Caustic {
             return false;
         }
-        if diffuse && !front && !bsdf.twosided {
+        if diffuse && !front && !bsdf.has_back() {
             // The back of a one-sided surface is black, as in Mitsuba: the photon is absorbed.
             observe!(obs.bounce(path, hit.p, BounceEvent::BackFace));
             return false;

@@ -85,7 +85,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 continue;
             }
             let front = ray.dir.dot(hit.ng) < 0.0;
-            if !front && !bsdf.twosided {
+            if !front && !bsdf.has_back() {
                 return Rgb::ZERO;
             }
             let n = if front { hit.ns } else { -hit.ns };

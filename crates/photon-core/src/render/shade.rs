@@ -204,7 +204,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         if O::ENABLED {
             let event = if bsdf.is_specular() {
                 EyeEvent::Specular
-            } else if !front && !bsdf.twosided {
+            } else if !front && !bsdf.has_back() {
                 EyeEvent::BackFace
             } else {
                 EyeEvent::Shade
@@ -224,7 +224,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             }
             return emitted + self.specular(ray, &hit, medium, depth, sub, sampler, scratch);
         }
-        if want == Component::Specular || (!front && !bsdf.twosided) {
+        if want == Component::Specular || (!front && !bsdf.has_back()) {
             return emitted;
         }
         emitted
@@ -445,7 +445,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 )
             {
                 // A glossy lobe's lights are in the direct term already (its `eval`); a
-                // plastic's mirror coat is not, so its ray counts the lights it reaches.
+                // plastic's mirror coat is not, nor light through rough glass (the shadow rays
+                // stay on the viewer's side), so those rays count the lights they reach.
                 observe!(self.obs.eye_enter(EyeStep::Glossy, g.weight));
                 l += g.weight
                     * self.trace_next(
@@ -454,7 +455,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                         medium,
                         depth,
                         Component::All,
-                        g.specular,
+                        g.specular || g.transmitted,
                         sampler,
                         scratch,
                     );

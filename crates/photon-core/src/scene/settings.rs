@@ -89,6 +89,18 @@ pub enum PixelFilter {
         /// Where the weight reaches 0, in pixels (Mitsuba's default 1).
         radius: f32,
     },
+    /// Mitchell–Netravali's cubic (Mitsuba's `mitchell`, radius 2), negative lobes included.
+    Mitchell {
+        /// The B parameter (Mitsuba's default ⅓).
+        b: f32,
+        /// The C parameter (Mitsuba's default ⅓).
+        c: f32,
+    },
+    /// A windowed sinc (Mitsuba's `lanczos`): `sinc(x) sinc(x / lobes)` out to `lobes` pixels.
+    Lanczos {
+        /// Side lobes, and so the radius in pixels (Mitsuba's default 3).
+        lobes: u32,
+    },
 }
 
 impl PixelFilter {
@@ -98,6 +110,8 @@ impl PixelFilter {
             Self::Box => 0.5,
             Self::Gaussian { stddev } => 4.0 * stddev,
             Self::Tent { radius } => radius,
+            Self::Mitchell { .. } => 2.0,
+            Self::Lanczos { lobes } => lobes as f32,
         }
     }
 
@@ -117,6 +131,34 @@ impl PixelFilter {
                 ((alpha * x * x).exp() - (alpha * r * r).exp()).max(0.0)
             }
             Self::Tent { radius } => (1.0 - x.abs() / radius).max(0.0),
+            Self::Mitchell { b, c } => {
+                let x = x.abs();
+                let v = if x < 1.0 {
+                    (12.0 - 9.0 * b - 6.0 * c) * x * x * x
+                        + (-18.0 + 12.0 * b + 6.0 * c) * x * x
+                        + (6.0 - 2.0 * b)
+                } else if x < 2.0 {
+                    (-b - 6.0 * c) * x * x * x
+                        + (6.0 * b + 30.0 * c) * x * x
+                        + (-12.0 * b - 48.0 * c) * x
+                        + (8.0 * b + 24.0 * c)
+                } else {
+                    0.0
+                };
+                v / 6.0
+            }
+            Self::Lanczos { lobes } => {
+                let a = lobes as f32;
+                let x = x.abs();
+                if x >= a {
+                    0.0
+                } else if x < 1e-5 {
+                    1.0
+                } else {
+                    let (p, q) = (std::f32::consts::PI * x, std::f32::consts::PI * x / a);
+                    p.sin() * q.sin() / (p * q)
+                }
+            }
         }
     }
 }

@@ -3,7 +3,9 @@
 
 use super::*;
 use crate::textures::{colour, textured_props};
-use photon_core::bsdf::{BsdfTextures, Conductor, Microfacet, MicrofacetKind, Plastic};
+use photon_core::bsdf::{
+    BsdfTextures, Conductor, Microfacet, MicrofacetKind, Plastic, RoughDielectric,
+};
 
 pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
     ctx.check_attrs(n, &["type", "id", "name"])?;
@@ -18,6 +20,7 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
         "conductor" => (CONDUCTOR, &["specular_reflectance"]),
         "roughconductor" => (ROUGH_CONDUCTOR, &["specular_reflectance"]),
         "dielectric" | "thindielectric" => (&["int_ior", "ext_ior"], &[]),
+        "roughdielectric" => (ROUGH_DIELECTRIC, &[]),
         "null" => (&[], &[]),
         "phong" => (
             &["diffuse_reflectance", "specular_reflectance", "exponent"],
@@ -68,6 +71,14 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             } else {
                 BsdfKind::Dielectric { eta }
             }
+        }
+        "roughdielectric" => {
+            let int = ior(&p, "int_ior", 1.5046)?;
+            let ext = ior(&p, "ext_ior", 1.000277)?;
+            BsdfKind::RoughDielectric(RoughDielectric {
+                distribution: microfacet(ctx, &p)?,
+                eta: int / ext,
+            })
         }
         "plastic" | "roughplastic" => {
             if ty == "roughplastic" {
@@ -123,7 +134,11 @@ fn twosided(ctx: &Ctx, n: &Node, what: &str) -> Result<Bsdf, LoadError> {
         ));
     };
     let mut b = build_bsdf(ctx, inner)?;
-    if matches!(b.kind, BsdfKind::Dielectric { .. }) || b.is_null() {
+    if matches!(
+        b.kind,
+        BsdfKind::Dielectric { .. } | BsdfKind::RoughDielectric(_)
+    ) || b.is_null()
+    {
         return Err(ctx.err(
             inner.pos,
             ErrorKind::Structure,
@@ -154,6 +169,15 @@ fn phong(ctx: &Ctx, p: &Props, kd: Vec3, ks: Vec3) -> Result<BsdfKind, LoadError
     })
 }
 
+const ROUGH_DIELECTRIC: &[&str] = &[
+    "int_ior",
+    "ext_ior",
+    "distribution",
+    "alpha",
+    "alpha_u",
+    "alpha_v",
+    "sample_visible",
+];
 const PLASTIC: &[&str] = &[
     "diffuse_reflectance",
     "specular_reflectance",

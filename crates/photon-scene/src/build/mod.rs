@@ -53,7 +53,7 @@ const MAX_ATTRIBUTE_LEN: usize = 1 << 20;
 
 const SCENE_CHILDREN: &str =
     "default, include, path, integrator, sensor, bsdf, texture, medium, shape, emitter";
-pub const BSDF_TYPES: &str = "diffuse, conductor, roughconductor, dielectric, thindielectric, twosided, phong, plastic, roughplastic, null";
+pub const BSDF_TYPES: &str = "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, phong, plastic, roughplastic, null";
 const EMITTER_TYPES: &str =
     "area (inside a shape), point, spot, projector, directional, constant, envmap";
 

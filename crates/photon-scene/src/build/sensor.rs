@@ -104,9 +104,10 @@ fn build_sampler(ctx: &Ctx, c: &Node) -> Result<(u32, SamplerKind), LoadError> {
 }
 
 /// The pixel filters, by Mitsuba's names.
-const RFILTER_TYPES: &str = "box, gaussian, tent";
+const RFILTER_TYPES: &str = "box, gaussian, tent, mitchell, lanczos";
 
-/// `<rfilter>`: box, gaussian (`stddev`) or tent (`radius`), in pixels.
+/// `<rfilter>`: box, gaussian (`stddev`), tent (`radius`), mitchell (`B`, `C`) or lanczos
+/// (`lobes`), in pixels.
 fn build_rfilter(ctx: &Ctx, c: &Node) -> Result<PixelFilter, LoadError> {
     ctx.check_attrs(c, &["type", "id", "name"])?;
     ctx.only_properties(c, "<rfilter>")?;
@@ -115,6 +116,8 @@ fn build_rfilter(ctx: &Ctx, c: &Node) -> Result<PixelFilter, LoadError> {
         "box" => &[],
         "gaussian" => &["stddev"],
         "tent" => &["radius"],
+        "mitchell" => &["B", "C"],
+        "lanczos" => &["lobes"],
         other => return Err(ctx.unknown_type(c, "rfilter", other, RFILTER_TYPES)),
     };
     let p = Props::new(ctx.src, c, format!("<rfilter type=\"{ty}\">"), accepted);
@@ -137,6 +140,13 @@ fn build_rfilter(ctx: &Ctx, c: &Node) -> Result<PixelFilter, LoadError> {
         },
         "tent" => PixelFilter::Tent {
             radius: width("radius", 1.0, 4.0)?,
+        },
+        "mitchell" => PixelFilter::Mitchell {
+            b: p.float("B", 1.0 / 3.0)?,
+            c: p.float("C", 1.0 / 3.0)?,
+        },
+        "lanczos" => PixelFilter::Lanczos {
+            lobes: p.int_in("lobes", 3, 1, 4)? as u32,
         },
         _ => PixelFilter::Box,
     };

@@ -23,6 +23,7 @@ fn material_name(kind: &BsdfKind) -> &'static str {
         BsdfKind::Conductor(c) if c.distribution.is_some() => "rough conductor",
         BsdfKind::Conductor(_) => "conductor",
         BsdfKind::ThinDielectric { .. } => "thin glass",
+        BsdfKind::RoughDielectric(_) => "rough glass",
     }
 }
 
