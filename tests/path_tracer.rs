@@ -132,3 +132,10 @@ fn path_tracer_matches_mitsuba_on_rough_and_smooth_metals() {
 fn path_tracer_matches_mitsuba_through_rough_glass() {
     check("tests/data/scenes/rough-glass.xml", "rough-glass", 64);
 }
+
+/// Rough plastic coats (Beckmann and GGX, `nonlinear`) under the test sky: Mitsuba 3.9.1
+/// `scalar_rgb`, 8192 spp, 96².
+#[test]
+fn path_tracer_matches_mitsuba_on_rough_plastic() {
+    check("tests/data/scenes/rough-plastic.xml", "rough-plastic", 64);
+}

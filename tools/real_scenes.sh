@@ -23,7 +23,10 @@ for dir in "$real"/*/; do
         continue
     fi
     notes=$("$photon" info --json "$scene" 2>/dev/null | python3 -c 'import json,sys; print(len(json.load(sys.stdin)["unmodelled"]))')
-    python3 "$here/real_scene_ref.py" "$scene" "$out/$name.ref.exr" "$mspp" "$width" >/dev/null 2>&1 || { echo "| $name | no reference | | | |"; continue; }
+    # REUSE_REFS=1 keeps references already in OUT_DIR (they take minutes each to make).
+    if [ -z "${REUSE_REFS:-}" ] || [ ! -f "$out/$name.ref.exr" ]; then
+        python3 "$here/real_scene_ref.py" "$scene" "$out/$name.ref.exr" "$mspp" "$width" >/dev/null 2>&1 || { echo "| $name | no reference | | | |"; continue; }
+    fi
     size=$(python3 -c "import mitsuba as mi; mi.set_variant('scalar_rgb'); b=mi.Bitmap('$out/$name.ref.exr'); print(f'{b.width()}x{b.height()}')")
     # The reference is unlimited in depth (its script sets a declared max_depth default to -1):
     # so is photon, where the file declares one.

@@ -4,7 +4,6 @@ use super::{load_scene, parse_define};
 use anyhow::Result;
 use clap::Args;
 use photon_core::World;
-use photon_core::bsdf::BsdfKind;
 use photon_core::light::LightSource;
 use photon_core::scene::ShapeGeometry;
 use serde_json::json;
@@ -209,18 +208,7 @@ impl<'a> Facts<'a> {
         let mut bsdfs: BTreeMap<&str, usize> = BTreeMap::new();
         for s in &sc.shapes {
             let b = &sc.bsdfs[s.bsdf];
-            let name = match b.kind {
-                BsdfKind::Diffuse { .. } => "diffuse",
-                BsdfKind::Mirror => "mirror",
-                BsdfKind::Dielectric { .. } => "dielectric",
-                BsdfKind::Null => "null (medium boundary)",
-                BsdfKind::Phong { .. } => "phong",
-                BsdfKind::Plastic(_) => "plastic",
-                BsdfKind::Conductor(c) if c.distribution.is_some() => "roughconductor",
-                BsdfKind::Conductor(_) => "conductor",
-                BsdfKind::ThinDielectric { .. } => "thindielectric",
-                BsdfKind::RoughDielectric(_) => "roughdielectric",
-            };
+            let name = b.kind.name();
             *bsdfs.entry(name).or_default() += 1;
         }
         let mut lights: BTreeMap<&str, usize> = BTreeMap::new();

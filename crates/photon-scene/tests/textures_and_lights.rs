@@ -368,15 +368,11 @@ fn rough_and_thin_materials_load_as_mitsuba_names_them() {
     assert!(
         matches!(kind(3), BsdfKind::ThinDielectric { eta } if (eta - 1.5 / 1.000277).abs() < 1e-6)
     );
-    // roughplastic: read, its roughness noted, the smooth plastic standing in.
-    assert!(matches!(kind(4), BsdfKind::Plastic(_)));
-    assert!(
-        s.unmodelled
-            .iter()
-            .any(|l| l.contains("rough coat of <bsdf type=\"roughplastic\">")),
-        "{:?}",
-        s.unmodelled
-    );
+    let BsdfKind::RoughPlastic(rp) = kind(4) else {
+        panic!("{:?}", kind(4))
+    };
+    assert_eq!(rp.distribution.alpha_x, 0.2);
+    assert!(rp.distribution.kind == photon_core::bsdf::MicrofacetKind::Beckmann);
     let BsdfKind::RoughDielectric(g) = kind(5) else {
         panic!("{:?}", kind(5))
     };

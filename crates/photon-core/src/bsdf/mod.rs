@@ -11,7 +11,7 @@ mod plastic;
 
 pub use fresnel::{fresnel_dielectric, fresnel_transmittance};
 pub use microfacet::{Conductor, Microfacet, MicrofacetKind, RoughDielectric, fresnel_conductor};
-pub use plastic::{Plastic, diffuse_fresnel};
+pub use plastic::{Plastic, RoughPlastic, diffuse_fresnel};
 
 use crate::math::{Frame, Rgb, phong_lobe_pdf, sample_cosine_hemisphere, sample_phong_lobe};
 use crate::texture::Texture;
@@ -59,6 +59,9 @@ pub enum BsdfKind {
     },
     /// Rough glass (`roughdielectric`): microfacet reflection and refraction, glossy.
     RoughDielectric(RoughDielectric),
+    /// A diffuse base under a rough coat (`roughplastic`): a glossy lobe over a nearly
+    /// Lambertian one.
+    RoughPlastic(RoughPlastic),
 }
 
 /// Which of a BSDF's colours come from textures (indices into
@@ -106,6 +109,26 @@ pub struct BsdfSample {
     pub transmitted: bool,
 }
 
+impl BsdfKind {
+    /// The name photon reports it by (`photon info`, the inspector): Mitsuba's plugin name,
+    /// `mirror` for a bare conductor.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Diffuse { .. } => "diffuse",
+            Self::Mirror => "mirror",
+            Self::Dielectric { .. } => "dielectric",
+            Self::Phong { .. } => "phong",
+            Self::Null => "null (medium boundary)",
+            Self::Plastic(_) => "plastic",
+            Self::Conductor(c) if c.distribution.is_some() => "roughconductor",
+            Self::Conductor(_) => "conductor",
+            Self::ThinDielectric { .. } => "thindielectric",
+            Self::RoughDielectric(_) => "roughdielectric",
+            Self::RoughPlastic(_) => "roughplastic",
+        }
+    }
+}
+
 impl Bsdf {
     /// A one-sided diffuse BSDF.
     pub fn diffuse(reflectance: Rgb) -> Self {
@@ -148,6 +171,10 @@ impl Bsdf {
                 look(t.specular, &mut p.specular);
             }
             BsdfKind::Conductor(c) => look(t.specular, &mut c.specular),
+            BsdfKind::RoughPlastic(p) => {
+                look(t.diffuse, &mut p.diffuse);
+                look(t.specular, &mut p.specular);
+            }
             BsdfKind::ThinDielectric { .. } | BsdfKind::RoughDielectric(_) => {}
             BsdfKind::Mirror | BsdfKind::Dielectric { .. } | BsdfKind::Null => {}
         }
@@ -171,7 +198,10 @@ impl Bsdf {
     pub fn stores_photons(&self) -> bool {
         matches!(
             self.kind,
-            BsdfKind::Diffuse { .. } | BsdfKind::Phong { .. } | BsdfKind::Plastic(_)
+            BsdfKind::Diffuse { .. }
+                | BsdfKind::Phong { .. }
+                | BsdfKind::Plastic(_)
+                | BsdfKind::RoughPlastic(_)
         )
     }
 
@@ -192,7 +222,7 @@ impl Bsdf {
     pub fn roulette_on_sample(&self) -> bool {
         matches!(
             self.kind,
-            BsdfKind::Plastic(_) | BsdfKind::RoughDielectric(_)
+            BsdfKind::Plastic(_) | BsdfKind::RoughDielectric(_) | BsdfKind::RoughPlastic(_)
         ) || matches!(&self.kind, BsdfKind::Conductor(c) if c.distribution.is_some())
     }
 
@@ -208,6 +238,7 @@ impl Bsdf {
             BsdfKind::Diffuse { reflectance } => reflectance,
             BsdfKind::Phong { diffuse, .. } => diffuse,
             BsdfKind::Plastic(p) => p.diffuse,
+            BsdfKind::RoughPlastic(ref p) => p.diffuse,
             _ => Rgb::ZERO,
         }
     }
@@ -245,6 +276,7 @@ impl Bsdf {
                 exponent,
             } => diffuse * FRAC_1_PI + specular * phong_lobe(wo, wi, exponent),
             BsdfKind::Plastic(p) => p.eval(wo, wi),
+            BsdfKind::RoughPlastic(ref p) => p.eval(wo, wi),
             BsdfKind::Conductor(c) => c.eval(wo, wi),
             BsdfKind::Mirror
             | BsdfKind::Dielectric { .. }
@@ -275,6 +307,9 @@ impl Bsdf {
         if let BsdfKind::Conductor(c) = &self.kind {
             return c.pdf(wo, wi);
         }
+        if let BsdfKind::RoughPlastic(p) = &self.kind {
+            return p.pdf(wo, wi);
+        }
         let (kd, ks, n) = self.phong_parts();
         let pd = kd.element_sum() / (kd.element_sum() + ks.element_sum()).max(1e-12);
         lobe_pdf(wo, wi, pd, n)
@@ -288,6 +323,8 @@ impl Bsdf {
         if wi.z <= 0.0 {
             Rgb::ZERO
         } else if let BsdfKind::Plastic(p) = &self.kind {
+            p.eval_estimate(wo)
+        } else if let BsdfKind::RoughPlastic(p) = &self.kind {
             p.eval_estimate(wo)
         } else {
             self.diffuse_reflectance() * FRAC_1_PI
@@ -334,6 +371,16 @@ impl Bsdf {
                 specular: true,
                 transmitted: true,
             }),
+            BsdfKind::RoughPlastic(ref p) => {
+                let (wo_f, _) = self.orient(wo, Vec3::Z)?;
+                let (wi, weight) = p.sample(wo_f, u)?;
+                Some(BsdfSample {
+                    wi: wi * Vec3::new(1.0, 1.0, flip),
+                    weight,
+                    specular: false,
+                    transmitted: false,
+                })
+            }
             BsdfKind::RoughDielectric(r) => {
                 let (wi, weight, transmitted) = r.sample(wo, u, mode == Mode::Power)?;
                 Some(BsdfSample {
@@ -419,6 +466,16 @@ impl Bsdf {
         };
         if let BsdfKind::RoughDielectric(_) = &self.kind {
             return self.sample(wo, u, Mode::Radiance);
+        }
+        if let BsdfKind::RoughPlastic(p) = &self.kind {
+            let (wo, _) = self.orient(wo, Vec3::Z)?;
+            let (wi, weight) = p.sample_coat(wo, u)?;
+            return Some(BsdfSample {
+                wi: wi * Vec3::new(1.0, 1.0, flip),
+                weight,
+                specular: false,
+                transmitted: false,
+            });
         }
         if let BsdfKind::Conductor(c) = &self.kind
             && c.distribution.is_some()
@@ -532,3 +589,5 @@ pub fn dielectric_split(wo: Vec3, eta: f32) -> [(Vec3, f32); 2] {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_microfacet;

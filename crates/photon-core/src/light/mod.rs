@@ -208,6 +208,14 @@ pub fn spot_falloff(theta: f32, cutoff: f32, beam_width: f32) -> f32 {
     ((cutoff - theta) / (cutoff - beam_width).max(1e-12)).clamp(0.0, 1.0)
 }
 
+/// The unit direction from `p` to `y`, their distance and its square (`None` if they meet).
+fn toward(p: Vec3, y: Vec3) -> Option<(Vec3, f32, f32)> {
+    let d = y - p;
+    let dist2 = d.length_squared();
+    let dist = dist2.sqrt();
+    (dist > 0.0).then(|| (d / dist, dist, dist2))
+}
+
 impl LightSource {
     /// Emitted power (W) per channel (a textured light's from its texture's mean: it only
     /// shares photons among lights, each photon carries its own point's value).
@@ -334,13 +342,7 @@ impl LightSource {
     /// A direction from `p` toward this light from a uniform pair, for a shadow ray.
     pub fn sample_direct(&self, p: Vec3, u1: Vec2) -> Option<DirectSample> {
         if let Some((y, n, area, radiance)) = self.sample_area_point(u1) {
-            let d = y - p;
-            let dist2 = d.length_squared();
-            let dist = dist2.sqrt();
-            if dist <= 0.0 {
-                return None;
-            }
-            let wi = d / dist;
+            let (wi, dist, dist2) = toward(p, y)?;
             let cos_l = -wi.dot(n);
             if cos_l <= 0.0 {
                 return None;
@@ -382,13 +384,7 @@ impl LightSource {
         }
         // Point, spot and projector: one position, its intensity toward `p` over dist².
         let position = self.position()?;
-        let d = position - p;
-        let dist2 = d.length_squared();
-        let dist = dist2.sqrt();
-        if dist <= 0.0 {
-            return None;
-        }
-        let wi = d / dist;
+        let (wi, dist, dist2) = toward(p, position)?;
         let i = self.intensity_toward(-wi);
         (i != Rgb::ZERO).then(|| DirectSample {
             wi,

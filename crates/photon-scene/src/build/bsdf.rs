@@ -4,7 +4,7 @@
 use super::*;
 use crate::textures::{colour, textured_props};
 use photon_core::bsdf::{
-    BsdfTextures, Conductor, Microfacet, MicrofacetKind, Plastic, RoughDielectric,
+    BsdfTextures, Conductor, Microfacet, MicrofacetKind, Plastic, RoughDielectric, RoughPlastic,
 };
 
 pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
@@ -81,18 +81,6 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             })
         }
         "plastic" | "roughplastic" => {
-            if ty == "roughplastic" {
-                // Its coat's roughness is read, not modelled: the smooth plastic stands in.
-                for name in ["distribution", "alpha", "sample_visible"] {
-                    p.take(name);
-                }
-                let instead = "the smooth plastic: the same base and coat, its highlights sharp";
-                ctx.note(
-                    p.node.pos,
-                    "the rough coat of <bsdf type=\"roughplastic\">".into(),
-                    instead,
-                );
-            }
             // Mitsuba's plastic: polypropylene in air by default.
             let int = ior(&p, "int_ior", 1.49)?;
             let ext = ior(&p, "ext_ior", 1.000277)?;
@@ -103,7 +91,14 @@ pub fn build_bsdf(ctx: &Ctx, n: &Node) -> Result<Bsdf, LoadError> {
             let nonlinear = p.boolean("nonlinear", false)?;
             (textures.diffuse, textures.specular) = (td, ts);
             let ks = given.then_some(ks);
-            BsdfKind::Plastic(Plastic::new(kd, ks, int / ext, nonlinear, (kd, ks)))
+            if ty == "roughplastic" {
+                // Isotropic only, as Mitsuba's.
+                let d = microfacet(ctx, &p)?;
+                let r = RoughPlastic::new(kd, ks, int / ext, nonlinear, d, (kd, ks));
+                BsdfKind::RoughPlastic(r)
+            } else {
+                BsdfKind::Plastic(Plastic::new(kd, ks, int / ext, nonlinear, (kd, ks)))
+            }
         }
         _ => {
             let (kd, td) = colour("diffuse_reflectance", Vec3::splat(0.5))?;

@@ -3,7 +3,6 @@
 
 use super::record::{Gathered, Marched, Path, weighted_sum};
 use super::{EstimateReport, HitReport, MarchStep, MediumReport, PixelInspection};
-use crate::bsdf::BsdfKind;
 use crate::estimate::{GatherQuery, classify_gather, estimate_radiance};
 use crate::kdtree::NearestPhotons;
 use crate::math::Rgb;
@@ -11,21 +10,6 @@ use crate::observe::{EyeEvent, EyeStep, EyeTerm, NoObserver};
 use crate::photon::{PhotonMap, PhotonMaps};
 use crate::scene::FilterKind;
 use crate::world::World;
-
-fn material_name(kind: &BsdfKind) -> &'static str {
-    match kind {
-        BsdfKind::Diffuse { .. } => "diffuse",
-        BsdfKind::Mirror => "mirror",
-        BsdfKind::Dielectric { .. } => "glass",
-        BsdfKind::Phong { .. } => "phong",
-        BsdfKind::Null => "null (medium boundary)",
-        BsdfKind::Plastic(_) => "plastic",
-        BsdfKind::Conductor(c) if c.distribution.is_some() => "rough conductor",
-        BsdfKind::Conductor(_) => "conductor",
-        BsdfKind::ThinDielectric { .. } => "thin glass",
-        BsdfKind::RoughDielectric(_) => "rough glass",
-    }
-}
 
 /// Fills `report`'s path fields from a recorded camera path: its heaviest branch through
 /// mirrors, glass and media, and what the eye pass did where it was shaded.
@@ -75,7 +59,7 @@ pub(super) fn describe_path(
                 shape: world.scene.shapes[shape as usize].name.clone(),
                 shape_index: shape,
                 wo,
-                material: material_name(&world.bsdf(shape).kind),
+                material: world.bsdf(shape).kind.name(),
                 uv,
                 albedo: world
                     .bsdf(shape)
