@@ -47,7 +47,8 @@ pub struct Hit {
     /// Index into [`Scene::shapes`].
     pub shape: u32,
     /// Surface coordinates for textures: the mesh's own, a triangle's barycentric `(b1, b2)`
-    /// where it has none, a sphere's `(φ/2π, θ/π)` (Mitsuba's parameterisations).
+    /// where it has none, a sphere's `(φ/2π, θ/π)` (Mitsuba's parameterisations); zero in a
+    /// scene without textures, where nothing reads them.
     pub uv: Vec2,
     /// The scene's largest coordinate magnitude, which sets the ray offset near the origin
     /// ([`offset_ray_origin`]).
@@ -178,6 +179,9 @@ pub struct Geometry {
     shading: Vec<ShapeShading>,
     /// Texture coordinates per triangle, per shape.
     uvs: Vec<ShapeUvs>,
+    /// True if the scene has textures: only then is a hit's `uv` worked out (it costs a sphere
+    /// an `atan2` and an `acos` on every hit).
+    wants_uv: bool,
     /// Bounds of everything.
     pub bounds: (Vec3, Vec3),
     /// Largest coordinate magnitude of `bounds` (1 for an empty scene).
@@ -280,6 +284,7 @@ impl Geometry {
             prims,
             shading,
             uvs,
+            wants_uv: !scene.textures.is_empty(),
             bounds,
             // An empty or point-sized scene still needs a positive scale.
             scene_scale: if scene_scale > 0.0 { scene_scale } else { 1.0 },
@@ -355,6 +360,7 @@ impl Geometry {
                     _ => ng,
                 };
                 let uv = match self.uvs[shape as usize].get(index as usize) {
+                    _ if !self.wants_uv => Vec2::ZERO,
                     Some([a, b, c]) => *a * (1.0 - b1 - b2) + *b * b1 + *c * b2,
                     None => Vec2::new(b1, b2),
                 };
@@ -377,7 +383,11 @@ impl Geometry {
                 let mut n = (p_ray - center).normalize_or(Vec3::Z);
                 // Re-project onto the sphere: removes the error of the quadratic solve.
                 let p = center + n * radius;
-                let uv = sphere_uv(n);
+                let uv = if self.wants_uv {
+                    sphere_uv(n)
+                } else {
+                    Vec2::ZERO
+                };
                 if let ShapeShading::Sphere { flip: true } = self.shading[shape as usize] {
                     n = -n;
                 }
@@ -391,14 +401,6 @@ impl Geometry {
                     scene_scale: self.scene_scale,
                 }
             }
-        }
-    }
-
-    /// The texture coordinates of triangle `index` of `shape` at barycentric `b`.
-    pub fn triangle_uv(&self, shape: u32, index: u32, b: Vec2) -> Vec2 {
-        match self.uvs[shape as usize].get(index as usize) {
-            Some([p, q, r]) => *p * (1.0 - b.x - b.y) + *q * b.x + *r * b.y,
-            None => b,
         }
     }
 
