@@ -167,6 +167,12 @@ impl C {
     fn norm2(self) -> f32 {
         self.0 * self.0 + self.1 * self.1
     }
+    fn sub_c(self, o: C) -> C {
+        C(self.0 - o.0, self.1 - o.1)
+    }
+    fn add_c(self, o: C) -> C {
+        C(self.0 + o.0, self.1 + o.1)
+    }
 }
 
 /// Unpolarised Fresnel reflectance of a conductor of complex index `eta + i k` (relative to
@@ -186,15 +192,6 @@ pub fn fresnel_conductor(cos_i: f32, eta: Rgb, k: Rgb) -> Rgb {
         0.5 * (r_par.norm2() + r_perp.norm2())
     };
     Rgb::new(one(eta.x, k.x), one(eta.y, k.y), one(eta.z, k.z))
-}
-
-impl C {
-    fn sub_c(self, o: C) -> C {
-        C(self.0 - o.0, self.1 - o.1)
-    }
-    fn add_c(self, o: C) -> C {
-        C(self.0 + o.0, self.1 + o.1)
-    }
 }
 
 /// Mitsuba's `roughconductor` (and `conductor` with `eta`, `k`): microfacet reflection off a

@@ -53,6 +53,13 @@ fn coat_weight((diffuse, specular): (Rgb, Option<Rgb>)) -> f32 {
     s / (d + s).max(1e-12)
 }
 
+/// The probability of sampling a coat that reflects `r` of the light, against the base that
+/// gets the rest, with the coat's sampling weight `w` (Mitsuba's choice for both plastics).
+fn coat_choice(r: f32, w: f32) -> f32 {
+    let (ps, pd) = (r * w, (1.0 - r) * (1.0 - w));
+    if ps + pd > 0.0 { ps / (ps + pd) } else { 0.0 }
+}
+
 /// ρ / (π η² (1 − r)) or, `nonlinear`, ρ / (π η² (1 − ρ r)): a base seen under a coat that
 /// reflects `r` of the light back down, its inner bounces summed.
 fn under_coat(diffuse: Rgb, r: f32, nonlinear: bool, eta: f32) -> Rgb {
@@ -109,10 +116,7 @@ impl Plastic {
 
     /// The probability of sampling the coat's mirror reflection for `cos_o`.
     pub fn specular_probability(&self, cos_o: f32) -> f32 {
-        let f = self.fresnel(cos_o);
-        let ps = f * self.specular_weight;
-        let pd = (1.0 - f) * (1.0 - self.specular_weight);
-        if ps + pd > 0.0 { ps / (ps + pd) } else { 0.0 }
+        coat_choice(self.fresnel(cos_o), self.specular_weight)
     }
 
     /// The coat's mirror weight, `F(θ_o)` times its scale (the delta lobe's `f cos / δ`).
@@ -249,10 +253,7 @@ impl RoughPlastic {
 
     /// The probability of sampling the coat for `cos_o`.
     fn coat_probability(&self, cos_o: f32) -> f32 {
-        let t = self.t(cos_o);
-        let ps = (1.0 - t) * self.specular_weight;
-        let pd = t * (1.0 - self.specular_weight);
-        if ps + pd > 0.0 { ps / (ps + pd) } else { 0.0 }
+        coat_choice(1.0 - self.t(cos_o), self.specular_weight)
     }
 
     /// The density of [`RoughPlastic::sample`] choosing `wi`.

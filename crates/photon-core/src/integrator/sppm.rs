@@ -391,7 +391,7 @@ fn trace_eye<O: Observer>(
             return (l, None);
         }
         let n = if front { hit.ns } else { -hit.ns };
-        l += beta * shader.direct(&hit, n, &frame, wo, None, depth, sampler);
+        l += beta * shader.direct(&hit, &bsdf, n, &frame, wo, None, depth, sampler);
         return (
             l,
             Some(VisiblePoint {

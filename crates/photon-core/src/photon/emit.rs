@@ -237,7 +237,6 @@ pub fn emission_pattern(
     seed: u64,
     n: usize,
 ) -> EmissionPattern {
-    use crate::light::LightSource;
     let mut out = EmissionPattern::default();
     let Some(src) = world.lights.sources.get(light) else {
         return out;

@@ -382,7 +382,7 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         let wants = |c: Component| want == Component::All || want == c;
         let mut l = Rgb::ZERO;
         if wants(Component::Direct) {
-            let d = self.direct(hit, n, &frame, wo, medium, depth, sampler);
+            let d = self.direct(hit, bsdf, n, &frame, wo, medium, depth, sampler);
             observe!(self.obs.eye_term(EyeTerm::Direct, d));
             l += d;
         }
@@ -472,13 +472,15 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         self.world.lights.sources.len() as u32
     }
 
-    /// Direct light at eye depth `depth`: one shadow ray per light, attenuated by the media it
-    /// crosses (starting in `medium`, the one the shaded ray arrived through).
+    /// Direct light at eye depth `depth` on `bsdf` (the one at `hit`, textures looked up): one
+    /// shadow ray per light, attenuated by the media it crosses (starting in `medium`, the one
+    /// the shaded ray arrived through).
     // ANCHOR: shade_direct
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn direct(
         &self,
         hit: &Hit,
+        bsdf: &crate::bsdf::Bsdf,
         n: Vec3,
         frame: &Frame,
         wo: Vec3,
@@ -486,7 +488,6 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         depth: u32,
         sampler: &mut Sampler,
     ) -> Rgb {
-        let bsdf = self.world.bsdf_at(hit);
         let mut l = Rgb::ZERO;
         let block = dims::eye_depth(depth, self.lights());
         for (i, light) in self.world.lights.sources.iter().enumerate() {
