@@ -72,7 +72,7 @@ pub struct Demo {
 }
 
 /// The remedies `compare` accepts besides `corner-fix` (the app's before/after menu).
-pub const REMEDIES: &str = "full-corner-fix, cone-filter, disc, boundary-correction, final-gather, sppm, auto-radius, sobol";
+pub const REMEDIES: &str = "full-corner-fix, cone-filter, disc, boundary-correction, final-gather, sppm, auto-radius, adaptive, sobol";
 
 /// The names `set` accepts: every flag of the settings schema (with `_` for `-`), and `spp`.
 fn settings() -> String {

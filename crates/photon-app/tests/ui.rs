@@ -90,6 +90,7 @@ fn clicking_a_pixel_shows_the_cores_estimate() {
         filter: s.filter,
         shape: s.gather,
         boundary: s.boundary_correction,
+        adaptive: None,
     };
     let mut scratch = NearestPhotons::new(q.k);
     gather(maps.global.as_ref().unwrap(), &q, &NoObserver, &mut scratch);

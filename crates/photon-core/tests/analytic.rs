@@ -285,6 +285,7 @@ fn uniformly_lit_plane() {
                         filter,
                         shape,
                         boundary: false,
+                        adaptive: None,
                     };
                     let e = estimate_flux_density(&map, &q, &NoObserver, &mut scratch).x;
                     assert!(

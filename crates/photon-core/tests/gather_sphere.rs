@@ -78,6 +78,7 @@ fn every_nearby_photon_gets_the_estimates_verdict() {
             filter: FilterKind::None,
             shape: photon_core::scene::GatherShape::Sphere,
             boundary: false,
+            adaptive: None,
         };
         let extent_d2 = 0.15f32 * 0.15;
         let sphere = classify_gather(&map, &q, extent_d2);

@@ -13,6 +13,8 @@ pub(super) enum RadiusChoice {
     Scene,
     /// `--radius auto`.
     Auto,
+    /// `--radius adaptive`: each estimate chooses its own, within the automatic radius.
+    Adaptive,
     /// A given radius.
     Fixed(f32),
 }
@@ -66,9 +68,17 @@ impl RunSpec {
         st.final_gather = self.final_gather;
         match self.radius {
             RadiusChoice::Scene => {}
-            RadiusChoice::Auto => st.auto_radius = true,
+            RadiusChoice::Auto => {
+                st.auto_radius = true;
+                st.adaptive_radius = false;
+            }
+            RadiusChoice::Adaptive => {
+                st.auto_radius = true;
+                st.adaptive_radius = true;
+            }
             RadiusChoice::Fixed(r) => {
                 st.auto_radius = false;
+                st.adaptive_radius = false;
                 st.global_lookup_radius = r;
             }
         }
@@ -114,9 +124,10 @@ impl Grid {
                 });
             }
         }
-        let radius = |v: &PhotonSettings| match v.auto_radius {
-            true => RadiusChoice::Auto,
-            false => RadiusChoice::Fixed(v.global_lookup_radius),
+        let radius = |v: &PhotonSettings| match (v.adaptive_radius, v.auto_radius) {
+            (true, _) => RadiusChoice::Adaptive,
+            (false, true) => RadiusChoice::Auto,
+            (false, false) => RadiusChoice::Fixed(v.global_lookup_radius),
         };
         Ok(Self {
             photons: axes.axis("photons", s, s.global_photons, |v| v.global_photons)?,

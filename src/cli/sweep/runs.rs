@@ -238,6 +238,10 @@ impl Sweep<'_> {
             final_gather: spec.final_gather,
             radius: match spec.radius {
                 RadiusChoice::Auto => format!("auto {radius_used:.4}"),
+                RadiusChoice::Adaptive => format!("adaptive {radius_used:.4}"),
+                RadiusChoice::Scene if world.scene.settings.adaptive_radius => {
+                    format!("adaptive {radius_used:.4}")
+                }
                 _ => format!("{radius_used}"),
             },
             spp: spec.spp,

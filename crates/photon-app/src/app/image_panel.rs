@@ -32,7 +32,9 @@ impl PhotonApp {
         let (a_label, b_label) = self.compare_labels();
         let mut clicked: Option<egui::Vec2> = None;
         let mut rect_out: Option<egui::Rect> = None;
-        let heat = if self.heatmap {
+        let heat = if let Some(t) = self.radius.texture() {
+            Some(t.clone())
+        } else if self.heatmap {
             self.heat_texture.clone()
         } else {
             None

@@ -183,6 +183,13 @@ fn estimate_block(ui: &mut egui::Ui, e: &EstimateReport, shown: bool) -> bool {
             .clicked();
     });
     ui.label(format!("k found {} within radius {:.4}", e.found, e.radius));
+    if let Some(a) = &e.adaptive {
+        ui.label(adaptive_line(a)).on_hover_text(
+            "the adaptive radius: of the photons gathered, the nearest k whose estimated \
+             bias (ΔL r²/8, from the photons' Laplacian) and noise (their Poisson variance) \
+             give the least error",
+        );
+    }
     ui.label(format!(
         "visited {}, candidates {}, rejected by the corner fix {}",
         e.visited, e.candidates, e.rejected_normal
@@ -219,4 +226,17 @@ fn estimate_block(ui: &mut egui::Ui, e: &EstimateReport, shown: bool) -> bool {
     ui.label(format!("  normal exclusion only     {}", c(e.variants[2])));
     ui.label(format!("  both                      {}", c(e.variants[3])));
     picked
+}
+
+/// The adaptive radius's choice in one line: k of the gathered, the radius, and the estimated
+/// bias and noise beside each other.
+pub fn adaptive_line(a: &photon_core::estimate::adaptive::Choice) -> String {
+    format!(
+        "adaptive: k {} of {} gathered, radius {:.4}; estimated bias {:+.1} %, noise {:.1} %",
+        a.k,
+        a.gathered,
+        a.r2.sqrt(),
+        a.bias * 100.0,
+        a.noise * 100.0
+    )
 }

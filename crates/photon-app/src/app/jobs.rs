@@ -100,6 +100,9 @@ impl PhotonApp {
     }
 
     pub(super) fn poll(&mut self, ctx: &egui::Context) {
+        if let Some(p) = &self.prepared {
+            self.radius.update(ctx, &p.world, &p.maps);
+        }
         let (photons, new_image) = self.main.poll();
         if new_image {
             self.heat_texture = None;

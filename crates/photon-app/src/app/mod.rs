@@ -19,6 +19,7 @@ mod files;
 mod image_panel;
 mod inspector_panel;
 mod jobs;
+mod radius_view;
 mod remedy;
 mod settings_panel;
 mod slides;
@@ -122,6 +123,8 @@ pub struct PhotonApp {
     reference_error: Option<String>,
     heatmap: bool,
     heat_texture: Option<egui::TextureHandle>,
+    /// The radius heat map.
+    radius: radius_view::RadiusView,
     pub(crate) save_input: String,
     /// This app's render threads still running.
     threads: ThreadCount,
@@ -197,6 +200,7 @@ impl PhotonApp {
             reference_error: None,
             heatmap: false,
             heat_texture: None,
+            radius: Default::default(),
             save_input: "photon.png".into(),
             threads: ThreadCount::default(),
             inject_failure: false,
@@ -287,6 +291,17 @@ impl PhotonApp {
     /// True if the last main render re-estimated over photon maps it did not trace.
     pub fn reused_maps(&self) -> bool {
         self.main.reused
+    }
+
+    /// The radius heat map of the render on show, once made (see [`PhotonApp::show_radius_map`]).
+    pub fn radius_map(&self) -> Option<&photon_core::render::radius_map::RadiusMap> {
+        let p = self.prepared.as_ref()?;
+        self.radius.map_for(&p.world)
+    }
+
+    /// Shows the radius heat map in place of the image (or the image again).
+    pub fn show_radius_map(&mut self, on: bool) {
+        self.radius.on = on;
     }
 
     /// The pixel inspector's current report.

@@ -35,6 +35,9 @@ pub enum Remedy {
     Sppm,
     /// The scene's radius ↔ the automatic one.
     AutoRadius,
+    /// A fixed k ↔ the adaptive radius (each estimate choosing k/4 to 4k where its estimated
+    /// bias and noise balance).
+    Adaptive,
     /// Independent random numbers ↔ the Sobol sequence (the seed paper's "better generators
     /// of random numbers"); from Halton it goes to independent.
     LowDiscrepancy,
@@ -42,7 +45,7 @@ pub enum Remedy {
 
 impl Remedy {
     /// Every remedy, in the menu's order.
-    pub const ALL: [Remedy; 8] = [
+    pub const ALL: [Remedy; 9] = [
         Remedy::FullCornerFix,
         Remedy::Filter,
         Remedy::Disc,
@@ -50,6 +53,7 @@ impl Remedy {
         Remedy::FinalGather,
         Remedy::Sppm,
         Remedy::AutoRadius,
+        Remedy::Adaptive,
         Remedy::LowDiscrepancy,
     ];
 
@@ -63,6 +67,7 @@ impl Remedy {
             "final-gather" => Remedy::FinalGather,
             "sppm" => Remedy::Sppm,
             "auto-radius" => Remedy::AutoRadius,
+            "adaptive" => Remedy::Adaptive,
             "sobol" => Remedy::LowDiscrepancy,
             _ => return None,
         })
@@ -78,6 +83,7 @@ impl Remedy {
             Remedy::FinalGather => "final gathering",
             Remedy::Sppm => "progressive (SPPM)",
             Remedy::AutoRadius => "automatic radius",
+            Remedy::Adaptive => "adaptive radius",
             Remedy::LowDiscrepancy => "low-discrepancy sampler (Sobol)",
         }
     }
@@ -94,6 +100,7 @@ impl Remedy {
             Remedy::FinalGather => s.final_gather > 0,
             Remedy::Sppm => s.sppm_passes > 0,
             Remedy::AutoRadius => s.auto_radius,
+            Remedy::Adaptive => s.adaptive_radius,
             Remedy::LowDiscrepancy => s.sampler != SamplerKind::Independent,
         }
     }
@@ -128,6 +135,11 @@ impl Remedy {
             Remedy::FinalGather => f.final_gather = if on { 0 } else { 16 },
             Remedy::Sppm => f.sppm_passes = if on { 0 } else { 16 },
             Remedy::AutoRadius => f.auto_radius = !on,
+            // As `--radius adaptive`: the search's limit becomes the automatic radius too.
+            Remedy::Adaptive => {
+                f.adaptive_radius = !on;
+                f.auto_radius |= !on;
+            }
             Remedy::LowDiscrepancy => {
                 f.sampler = if on {
                     SamplerKind::Independent

@@ -121,7 +121,19 @@ impl PhotonApp {
                     .checkbox(&mut st.auto_radius, "auto")
                     .on_hover_text("2 √(k A / (π N)): twice the radius holding k photons on average over the diffuse area A")
                     .changed();
+                restart |= ui
+                    .checkbox(&mut st.adaptive_radius, "adaptive")
+                    .on_hover_text("each estimate keeps the k/4 to 4k nearest photons whose estimated bias and noise balance (the radius above is then only the search's limit)")
+                    .changed();
             });
+            ui.checkbox(&mut self.radius.on, "radius heat map")
+                .on_hover_text(
+                    "show, in place of the image, the gather radius each pixel's indirect \
+                 estimate used (its first sample), on a log scale",
+                );
+            if self.radius.on {
+                ui.label(self.radius.legend());
+            }
             // The radius the render derives: a fifth of the global one.
             let global = match (st.auto_radius, area) {
                 (true, Some(a)) => st.auto_radius_for(a),

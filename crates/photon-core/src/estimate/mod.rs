@@ -5,6 +5,7 @@
 //! k-th, or the maximum radius when fewer were found. `w_p` is the [`filter`] weight and `N_w`
 //! its normalisation, so every filter gives the same answer on a uniform photon density.
 
+pub mod adaptive;
 pub mod filter;
 pub mod irradiance;
 pub mod volume;
@@ -42,6 +43,10 @@ pub struct GatherQuery {
     /// Boundary correction: divide by the part of the disc πr² the found photons actually
     /// cover (see [`covered_fraction`]) instead of all of it.
     pub boundary: bool,
+    /// The adaptive radius ([`adaptive`]): `Some(k0)` with the setting's k0, `k` then being the
+    /// widest candidate the query gathers; each estimate keeps the prefix of the nearest photons
+    /// with the least estimated error.
+    pub adaptive: Option<usize>,
 }
 
 impl GatherQuery {
@@ -56,17 +61,19 @@ impl GatherQuery {
         kind: Option<PathKind>,
         max_r: f32,
     ) -> Self {
+        let adaptive = settings.adaptive_radius.then_some(settings.lookup_size);
         Self {
             p,
             n,
             wo,
-            k: settings.lookup_size,
+            k: adaptive.map_or(settings.lookup_size, adaptive::gathered),
             max_d2: max_r * max_r,
             kind,
             normal_cos: settings.normal_cos(),
             filter: settings.filter,
             shape: settings.gather,
             boundary: settings.boundary_correction,
+            adaptive,
         }
     }
 
@@ -183,6 +190,9 @@ pub fn estimate_radiance<O: Observer>(
     if scratch.is_empty() {
         observe!(obs.estimate(map.kind, q.p, q.max_d2, 0, Rgb::ZERO));
         return Rgb::ZERO;
+    }
+    if let Some(k) = q.adaptive {
+        adaptive::choose(map, q, k, scratch);
     }
     let (value, r2) = radiance_of_gathered(map, bsdf, q, scratch, |_, _, _| {});
     observe!(obs.estimate(map.kind, q.p, r2, scratch.len(), value));
@@ -350,6 +360,9 @@ pub struct EstimateBreakdown {
 pub fn explain_radiance(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery) -> EstimateBreakdown {
     let mut scratch = NearestPhotons::new(q.k);
     gather(map, q, &crate::observe::NoObserver, &mut scratch);
+    if let Some(k) = q.adaptive {
+        adaptive::choose(map, q, k, &mut scratch);
+    }
     let frame = Frame::from_normal(q.n);
     let mut out = EstimateBreakdown {
         brdf: bsdf.eval_diffuse(frame.to_local(q.wo), glam::Vec3::Z),
@@ -459,6 +472,9 @@ impl GatherSphere {
 pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> GatherSphere {
     let mut scratch = NearestPhotons::new(q.k);
     gather(map, q, &crate::observe::NoObserver, &mut scratch);
+    if let Some(k) = q.adaptive {
+        adaptive::choose(map, q, k, &mut scratch);
+    }
     let r2 = if scratch.is_empty() {
         q.max_d2
     } else {
@@ -504,6 +520,15 @@ pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> Gath
     }
 }
 
+/// What the adaptive radius chose for query `q` (`None` for a fixed-k query, or where too few
+/// photons were found to choose): the same gather and choice as [`estimate_radiance`].
+pub fn adaptive_choice(map: &PhotonMap, q: &GatherQuery) -> Option<adaptive::Choice> {
+    let k = q.adaptive?;
+    let mut scratch = NearestPhotons::new(q.k);
+    gather(map, q, &crate::observe::NoObserver, &mut scratch);
+    adaptive::choose(map, q, k, &mut scratch)
+}
+
 /// Irradiance-like density `Σ w_p Φ_p / (N_w π r²)` (no BSDF): what the uniformly-lit-plane test checks.
 pub fn estimate_flux_density<O: Observer>(
     map: &PhotonMap,
@@ -534,3 +559,5 @@ pub fn estimate_flux_density<O: Observer>(
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_adaptive;

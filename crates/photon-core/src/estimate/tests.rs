@@ -101,6 +101,7 @@ fn coverage_follows_edges_and_corners() {
                     filter: FilterKind::None,
                     shape: GatherShape::Sphere,
                     boundary: true,
+                    adaptive: None,
                 };
                 let mut scratch = NearestPhotons::new(K);
                 gather(&map, &q, &NoObserver, &mut scratch);
@@ -222,6 +223,7 @@ fn the_disc_gather_stays_near_the_tangent_plane() {
         filter: FilterKind::None,
         shape,
         boundary: false,
+        adaptive: None,
     };
     let mut scratch = NearestPhotons::new(100);
     let on_wall = |scratch: &NearestPhotons| {
@@ -270,6 +272,7 @@ fn coded_admission_agrees_with_the_decoded_normal() {
                 filter: FilterKind::None,
                 shape: GatherShape::Sphere,
                 boundary: false,
+                adaptive: None,
             };
             let code = encode_normal_code(n);
             if q.admit_coded(&ph, code).is_ok() {

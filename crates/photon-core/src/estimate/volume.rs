@@ -46,6 +46,7 @@ pub fn estimate_volume<O: Observer>(
         filter: FilterKind::None,
         shape: GatherShape::Sphere,
         boundary: false,
+        adaptive: None,
     };
     // A hint that was set for another map or kind only costs a retry.
     gather_with_hint(map, &q, obs, scratch, hint);

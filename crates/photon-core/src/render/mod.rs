@@ -10,6 +10,7 @@ mod final_gather;
 pub mod inspect;
 mod march;
 pub mod mask;
+pub mod radius_map;
 pub mod shade;
 
 pub use camera::CameraRays;

@@ -240,6 +240,9 @@ pub struct PhotonSettings {
     /// Whether `global_lookup_radius` is derived from the scene (see
     /// [`PhotonSettings::auto_radius_for`]) instead of taken as given.
     pub auto_radius: bool,
+    /// The adaptive radius: each radiance estimate gathers 4k photons and keeps the nearest
+    /// k/4 to 4k of them with the least estimated error ([`crate::estimate::adaptive`]).
+    pub adaptive_radius: bool,
     /// Aim caustic photons at the mirrors and glass (their bounding spheres) instead of
     /// emitting them everywhere and keeping the few that hit one.
     pub aim_caustics: bool,
@@ -277,7 +280,10 @@ impl Default for PhotonSettings {
             global_lookup_radius: 0.25,
             caustic_lookup_radius: None,
             filter: FilterKind::None,
-            normal_exclusion: true,
+            // The naive estimate by default: the corner fix without a coverage correction
+            // darkens the very corners it is for, and measured on every scene the project has
+            // it was never better than no fix at k = 120 ("Choosing the radius" in the book).
+            normal_exclusion: false,
             normal_threshold: 0.9,
             gather: GatherShape::Sphere,
             boundary_correction: false,
@@ -285,6 +291,7 @@ impl Default for PhotonSettings {
             // Scale-free: no absolute length is a default (a scene 555 units across gets the
             // radius its own size and photon count call for).
             auto_radius: true,
+            adaptive_radius: false,
             aim_caustics: true,
             sppm_passes: 0,
             sppm_alpha: 2.0 / 3.0,
@@ -332,9 +339,22 @@ impl PhotonSettings {
     /// spread evenly, `2 √(k A / (π N))`. The radius is only the search's limit (the k-th
     /// nearest photon sets the estimate's own), so a margin of 2 costs little where photons are
     /// dense and keeps k photons in reach where they are sparser than average.
+    ///
+    /// With the adaptive radius, k is the widest candidate's photon count (4k): the radius must
+    /// leave room for every candidate, or where photons are sparse the wide ones never form.
     pub fn auto_radius_for(&self, area: f32) -> f32 {
         let n = self.global_photons.max(1) as f32;
-        2.0 * (self.lookup_size as f32 * area / (std::f32::consts::PI * n)).sqrt()
+        2.0 * (self.gathered() as f32 * area / (std::f32::consts::PI * n)).sqrt()
+    }
+
+    /// Photons a radiance estimate gathers: k, or with the adaptive radius its widest
+    /// candidate ([`crate::estimate::adaptive::gathered`]).
+    pub fn gathered(&self) -> usize {
+        if self.adaptive_radius {
+            crate::estimate::adaptive::gathered(self.lookup_size)
+        } else {
+            self.lookup_size
+        }
     }
 
     /// The caustic map's largest gather radius for a scene whose global radius is `global`:

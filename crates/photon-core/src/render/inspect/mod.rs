@@ -78,6 +78,8 @@ pub struct EstimateReport {
     /// The same estimate without and with weighting (the filter) and normal exclusion:
     /// `[neither, filter only, exclusion only, both]`.
     pub variants: [Rgb; 4],
+    /// What the adaptive radius chose and why (estimated bias and noise; `None` with a fixed k).
+    pub adaptive: Option<crate::estimate::adaptive::Choice>,
     /// Every photon out to 1.5 × the gather radius (at most the largest radius) with its
     /// verdict: the debugger's gather sphere.
     pub sphere: GatherSphere,

@@ -188,6 +188,7 @@ fn estimate_report(
         visited: g.counts[0],
         value: g.value,
         variants,
+        adaptive: crate::estimate::adaptive_choice(map, &q),
     }
 }
 

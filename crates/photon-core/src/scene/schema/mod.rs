@@ -131,6 +131,10 @@ pub struct Setting {
     /// On the command line, a number given to this boolean setting's flag turns it on and sets
     /// the named setting to that number (`--normal-exclusion 0.8`).
     pub number_sets: Option<&'static str>,
+    /// On the command line, this word given to the setting's flag switches on the named
+    /// boolean setting (and the [`Auto::Switch`] one): `--radius adaptive` sets
+    /// `adaptive_radius` and `auto_radius`; `auto` or a number switches it off again.
+    pub word_sets: Option<(&'static str, &'static str)>,
     /// Its unit ("" for none).
     pub unit: &'static str,
     /// One line of documentation.
@@ -185,6 +189,7 @@ impl Setting {
             kind,
             auto: Auto::No,
             number_sets: None,
+            word_sets: None,
             unit: "",
             doc: "",
             pass,
@@ -211,6 +216,15 @@ impl Setting {
     pub(super) const fn with_number_sets(self, other: &'static str) -> Setting {
         Setting {
             number_sets: Some(other),
+            ..self
+        }
+    }
+
+    /// With its flag's word `word` switching on the boolean setting `other` (see
+    /// [`Setting::word_sets`]).
+    pub(super) const fn with_word_sets(self, word: &'static str, other: &'static str) -> Setting {
+        Setting {
+            word_sets: Some((word, other)),
             ..self
         }
     }
@@ -277,6 +291,10 @@ impl Setting {
         let base = match self.kind {
             Kind::Bool => "on, off".to_string(),
             _ => self.allowed(),
+        };
+        let base = match self.word_sets {
+            Some((word, _)) => format!("{word}, {base}"),
+            None => base,
         };
         match (self.auto, self.number_sets) {
             (Auto::Switch(_), _) => format!("{AUTO}, or {base}"),
@@ -383,6 +401,10 @@ impl Setting {
             Some(_) => format!("{base}|X"),
             None => base,
         };
+        let base = match self.word_sets {
+            Some((word, _)) => format!("{word}|{base}"),
+            None => base,
+        };
         match self.auto {
             Auto::No => base,
             _ => format!("{AUTO}|{base}"),
@@ -413,6 +435,21 @@ pub fn apply_flag(s: &mut PhotonSettings, flag: &str, text: &str) -> Result<(), 
     })?;
     let t = text.trim();
     let allowed = setting.flag_allowed();
+    if let Some((word, other)) = setting.word_sets {
+        let target = self::setting(other).ok_or_else(|| format!("no setting {other}"))?;
+        if t == word {
+            if let Auto::Switch(auto) = setting.auto {
+                let switch = self::setting(auto).ok_or_else(|| format!("no setting {auto}"))?;
+                switch.set(s, Value::Bool(true))?;
+            }
+            return target.set(s, Value::Bool(true));
+        }
+        // Checked before anything changes, so a refused value leaves `s` as it was.
+        if t != AUTO || setting.auto == Auto::No {
+            setting.parse_allowing(t, &allowed)?;
+        }
+        target.set(s, Value::Bool(false))?;
+    }
     if let Auto::Switch(other) = setting.auto {
         let switch = self::setting(other).ok_or_else(|| format!("no setting {other}"))?;
         if t == AUTO {
@@ -433,6 +470,11 @@ pub fn apply_flag(s: &mut PhotonSettings, flag: &str, text: &str) -> Result<(), 
 
 /// A flag's current value in `s`, as [`apply_flag`] reads it back.
 pub fn flag_text(s: &PhotonSettings, setting: &Setting) -> String {
+    if let Some((word, other)) = setting.word_sets
+        && self::setting(other).is_some_and(|o| o.get(s) == Value::Bool(true))
+    {
+        return word.to_string();
+    }
     match setting.auto {
         Auto::Switch(other)
             if self::setting(other).is_some_and(|o| o.get(s) == Value::Bool(true)) =>
