@@ -143,7 +143,7 @@ fn render_takes_the_image_quality_settings() {
     );
     assert_eq!(v["nan_count"], 0);
     for (flag, bad, says) in [
-        ("--radius", "big", "allowed: auto, or more than 0"),
+        ("--radius", "big", "allowed: auto, adaptive, or more than 0"),
         ("--gather", "cube", "allowed: sphere, disc"),
         ("--final-gather", "5000", "allowed: 0 to 4096"),
     ] {

@@ -105,35 +105,7 @@ impl PhotonApp {
             restart |= controls::drag(ui, st, "seed", "seed ", 1.0).changed();
             ui.strong("estimate (no re-tracing)");
             restart |= controls::drag(ui, st, "lookup_size", "k ", 1.0).changed();
-            ui.horizontal(|ui| {
-                match (st.auto_radius, area) {
-                    // The radius the render uses, not the fixed one it would fall back to.
-                    (true, Some(a)) => {
-                        ui.label(format!("radius {:.4}", st.auto_radius_for(a)));
-                    }
-                    _ => {
-                        ui.add_enabled_ui(!st.auto_radius, |ui| {
-                            restart |= controls::drag(ui, st, "global_lookup_radius", "radius ", 0.005).changed();
-                        });
-                    }
-                }
-                restart |= ui
-                    .checkbox(&mut st.auto_radius, "auto")
-                    .on_hover_text("2 √(k A / (π N)): twice the radius holding k photons on average over the diffuse area A")
-                    .changed();
-                restart |= ui
-                    .checkbox(&mut st.adaptive_radius, "adaptive")
-                    .on_hover_text("each estimate keeps the k/4 to 4k nearest photons whose estimated bias and noise balance (the radius above is then only the search's limit)")
-                    .changed();
-            });
-            ui.checkbox(&mut self.radius.on, "radius heat map")
-                .on_hover_text(
-                    "show, in place of the image, the gather radius each pixel's indirect \
-                 estimate used (its first sample), on a log scale",
-                );
-            if self.radius.on {
-                ui.label(self.radius.legend());
-            }
+            restart |= radius_row(ui, st, area, &mut self.radius);
             // The radius the render derives: a fifth of the global one.
             let global = match (st.auto_radius, area) {
                 (true, Some(a)) => st.auto_radius_for(a),
@@ -423,4 +395,45 @@ fn path_and_button(
         ui.button(label).clicked()
     })
     .inner
+}
+
+/// The global radius's row (the value, or the automatic one the render uses, and the *auto* and
+/// *adaptive* switches) and the radius heat map's switch and legend. True if a setting changed.
+fn radius_row(
+    ui: &mut egui::Ui,
+    st: &mut PhotonSettings,
+    area: Option<f32>,
+    radius: &mut super::radius_view::RadiusView,
+) -> bool {
+    let mut restart = false;
+    ui.horizontal(|ui| {
+        match (st.auto_radius, area) {
+            // The radius the render uses, not the fixed one it would fall back to.
+            (true, Some(a)) => {
+                ui.label(format!("radius {:.4}", st.auto_radius_for(a)));
+            }
+            _ => {
+                ui.add_enabled_ui(!st.auto_radius, |ui| {
+                    restart |= controls::drag(ui, st, "global_lookup_radius", "radius ", 0.005).changed();
+                });
+            }
+        }
+        restart |= ui
+            .checkbox(&mut st.auto_radius, "auto")
+            .on_hover_text("2 √(k A / (π N)): twice the radius holding k photons on average over the diffuse area A")
+            .changed();
+        restart |= ui
+            .checkbox(&mut st.adaptive_radius, "adaptive")
+            .on_hover_text("each estimate keeps the k/4 to 4k nearest photons whose estimated bias and noise balance (the radius above is then only the search's limit)")
+            .changed();
+    });
+    ui.checkbox(&mut radius.on, "radius heat map")
+        .on_hover_text(
+            "show, in place of the image, the gather radius each pixel's indirect \
+         estimate used (its first sample), on a log scale",
+        );
+    if radius.on {
+        ui.label(radius.legend());
+    }
+    restart
 }

@@ -202,6 +202,7 @@ pub fn choose(
         let area = PI as f64 * r2d;
         let value = s.y / area;
         let noise2 = s.y2 / (area * area);
+        // ANCHOR: choose
         // Σ y (u − ½) and its variance Σ y² (u − ½)², u = d²/r², over the disc's photons.
         let (yu, y2u, y2u2) = (s.yd / r2d, s.y2d / r2d, s.y2d2 / (r2d * r2d));
         let moment = yu - 0.5 * s.y_inner;
@@ -211,6 +212,7 @@ pub fn choose(
         let bias_sd = 6.0 * moment_var.sqrt() / area;
         let sure = (bias.abs() - SURE * bias_sd).max(0.0);
         let mse = sure * sure + noise2;
+        // ANCHOR_END: choose
         if best.as_ref().is_none_or(|(e, _)| mse < *e) {
             let choice = Choice {
                 k: m,

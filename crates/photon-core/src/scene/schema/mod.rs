@@ -292,12 +292,11 @@ impl Setting {
             Kind::Bool => "on, off".to_string(),
             _ => self.allowed(),
         };
-        let base = match self.word_sets {
-            Some((word, _)) => format!("{word}, {base}"),
-            None => base,
-        };
         match (self.auto, self.number_sets) {
-            (Auto::Switch(_), _) => format!("{AUTO}, or {base}"),
+            (Auto::Switch(_), _) => match self.word_sets {
+                Some((word, _)) => format!("{AUTO}, {word}, or {base}"),
+                None => format!("{AUTO}, or {base}"),
+            },
             (_, Some(other)) => match setting(other) {
                 Some(o) => format!("{base}, or a {other} of {}", o.allowed()),
                 None => base,
