@@ -218,28 +218,23 @@ impl ObjReader {
                     ),
                 ));
             }
-            let vi = index(v, self.positions.len())
-                .map_err(|m| at.err(col, ErrorKind::Mesh, format!("face corner '{w}': {m}")))?;
-            let ni = match vn {
-                Some(n) => Some(index(n, self.normals.len()).map_err(|m| {
+            // Each part of the corner by the same rule, its error naming which part it was.
+            let lookup = |text: &str, len: usize, part: &str| {
+                index(text, len).map_err(|m| {
                     at.err(
                         col,
                         ErrorKind::Mesh,
-                        format!("face corner '{w}' normal: {m}"),
+                        format!("face corner '{w}'{part}: {m}"),
                     )
-                })?),
-                None => None,
+                })
             };
-            let ti = match vt {
-                Some(t) => Some(index(t, self.uvs.len()).map_err(|m| {
-                    at.err(
-                        col,
-                        ErrorKind::Mesh,
-                        format!("face corner '{w}' texture coordinate: {m}"),
-                    )
-                })?),
-                None => None,
-            };
+            let vi = lookup(v, self.positions.len(), "")?;
+            let ni = vn
+                .map(|n| lookup(n, self.normals.len(), " normal"))
+                .transpose()?;
+            let ti = vt
+                .map(|t| lookup(t, self.uvs.len(), " texture coordinate"))
+                .transpose()?;
             self.all_have_normals &= ni.is_some();
             self.all_have_uvs &= ti.is_some();
             let key = (vi, ni.map_or(u32::MAX, |n| n), ti.map_or(u32::MAX, |t| t));

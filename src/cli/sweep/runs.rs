@@ -236,12 +236,11 @@ impl Sweep<'_> {
             gather: spec.gather.name().into(),
             boundary: spec.boundary,
             final_gather: spec.final_gather,
-            radius: match spec.radius {
-                RadiusChoice::Auto => format!("auto {radius_used:.4}"),
-                RadiusChoice::Adaptive => format!("adaptive {radius_used:.4}"),
-                RadiusChoice::Scene if world.scene.settings.adaptive_radius => {
-                    format!("adaptive {radius_used:.4}")
-                }
+            // From the settings rendered with: an adaptive scene file swept without --radius
+            // is adaptive too.
+            radius: match (world.scene.settings.adaptive_radius, spec.radius) {
+                (true, _) => format!("adaptive {radius_used:.4}"),
+                (false, RadiusChoice::Auto) => format!("auto {radius_used:.4}"),
                 _ => format!("{radius_used}"),
             },
             spp: spec.spp,

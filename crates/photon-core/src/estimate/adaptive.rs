@@ -42,14 +42,12 @@ use super::GatherQuery;
 /// deviations sure, which matched the widest fixed k wherever bias was small.
 const SURE: f64 = 3.0;
 
-/// Prefix sums over a candidate's photons: `y_inner` and the `d` sums leave out the photon that
-/// sets its radius (see [`choose`]).
+/// Prefix sums over the photons nearer than a candidate's radius (leaving out the photon that
+/// sets it, see [`choose`]).
 #[derive(Clone, Copy, Debug, Default)]
 struct Sums {
     y: f64,
     y2: f64,
-    y_inner: f64,
-    y2_inner: f64,
     yd: f64,
     y2d: f64,
     y2d2: f64,
@@ -59,8 +57,6 @@ impl Sums {
     fn add(&mut self, y: f64, d2: f64) {
         self.y += y;
         self.y2 += y * y;
-        self.y_inner += y;
-        self.y2_inner += y * y;
         self.yd += y * d2;
         self.y2d += y * y * d2;
         self.y2d2 += y * y * d2 * d2;
@@ -167,7 +163,8 @@ pub fn choose(
     // luminance of its power, scaled) and prefix sums of y, y², y d², y² d², y² d⁴, read off at
     // every candidate. The photon that sets a candidate's radius (at u = 1 by construction,
     // not by chance) counts in its value but not in its Laplacian.
-    let mut sums = [Sums::default(); MAX_CANDIDATES];
+    // Each candidate's sums and the contribution of the photon that sets its radius.
+    let mut sums = [(Sums::default(), 0.0f64); MAX_CANDIDATES];
     let mut acc = Sums::default();
     let mut j = 0;
     for (i, nb) in found.iter().enumerate() {
@@ -178,35 +175,34 @@ pub fn choose(
             0.0
         };
         if j < ms.len() && i + 1 == ms[j] {
-            sums[j] = acc;
-            sums[j].y += y;
-            sums[j].y2 += y * y;
+            sums[j] = (acc, y);
             j += 1;
         }
         acc.add(y, nb.d2 as f64);
     }
     let mut best: Option<(f64, Choice)> = None;
-    for (&m, s) in ms.iter().zip(&sums) {
+    for (&m, (s, last)) in ms.iter().zip(&sums) {
         let r2 = if m < n || full {
             found[m - 1].d2
         } else {
             q.max_d2
         };
+        let (y, y2) = (s.y + last, s.y2 + last * last);
         // NaN-safe: a radius or sum that is not positive (or not a number) is no candidate.
         if r2.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-            || s.y.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+            || y.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
         {
             continue;
         }
         let r2d = r2 as f64;
         let area = PI as f64 * r2d;
-        let value = s.y / area;
-        let noise2 = s.y2 / (area * area);
+        let value = y / area;
+        let noise2 = y2 / (area * area);
         // ANCHOR: choose
         // Σ y (u − ½) and its variance Σ y² (u − ½)², u = d²/r², over the disc's photons.
         let (yu, y2u, y2u2) = (s.yd / r2d, s.y2d / r2d, s.y2d2 / (r2d * r2d));
-        let moment = yu - 0.5 * s.y_inner;
-        let moment_var = (y2u2 - y2u + 0.25 * s.y2_inner).max(0.0);
+        let moment = yu - 0.5 * s.y;
+        let moment_var = (y2u2 - y2u + 0.25 * s.y2).max(0.0);
         // ΔL = 48/(π r⁴) Σ y (u − ½), so the bias ΔL r²/8 is 6 Σ y (u − ½) / (π r²).
         let bias = 6.0 * moment / area;
         let bias_sd = 6.0 * moment_var.sqrt() / area;

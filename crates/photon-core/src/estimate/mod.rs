@@ -61,19 +61,18 @@ impl GatherQuery {
         kind: Option<PathKind>,
         max_r: f32,
     ) -> Self {
-        let adaptive = settings.adaptive_radius.then_some(settings.lookup_size);
         Self {
             p,
             n,
             wo,
-            k: adaptive.map_or(settings.lookup_size, adaptive::gathered),
+            k: settings.gathered(),
             max_d2: max_r * max_r,
             kind,
             normal_cos: settings.normal_cos(),
             filter: settings.filter,
             shape: settings.gather,
             boundary: settings.boundary_correction,
-            adaptive,
+            adaptive: settings.adaptive_radius.then_some(settings.lookup_size),
         }
     }
 
@@ -191,9 +190,7 @@ pub fn estimate_radiance<O: Observer>(
         observe!(obs.estimate(map.kind, q.p, q.max_d2, 0, Rgb::ZERO));
         return Rgb::ZERO;
     }
-    if let Some(k) = q.adaptive {
-        adaptive::choose(map, q, k, scratch);
-    }
+    adapt(map, q, scratch);
     let (value, r2) = radiance_of_gathered(map, bsdf, q, scratch, |_, _, _| {});
     observe!(obs.estimate(map.kind, q.p, r2, scratch.len(), value));
     value
@@ -359,10 +356,7 @@ pub struct EstimateBreakdown {
 /// [`estimate_radiance`] with every term recorded (no radius hint: the full search).
 pub fn explain_radiance(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery) -> EstimateBreakdown {
     let mut scratch = NearestPhotons::new(q.k);
-    gather(map, q, &crate::observe::NoObserver, &mut scratch);
-    if let Some(k) = q.adaptive {
-        adaptive::choose(map, q, k, &mut scratch);
-    }
+    gather_adapted(map, q, &mut scratch);
     let frame = Frame::from_normal(q.n);
     let mut out = EstimateBreakdown {
         brdf: bsdf.eval_diffuse(frame.to_local(q.wo), glam::Vec3::Z),
@@ -471,10 +465,7 @@ impl GatherSphere {
 /// photon's verdict by the same rules the estimate applies.
 pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> GatherSphere {
     let mut scratch = NearestPhotons::new(q.k);
-    gather(map, q, &crate::observe::NoObserver, &mut scratch);
-    if let Some(k) = q.adaptive {
-        adaptive::choose(map, q, k, &mut scratch);
-    }
+    gather_adapted(map, q, &mut scratch);
     let r2 = if scratch.is_empty() {
         q.max_d2
     } else {
@@ -523,10 +514,29 @@ pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> Gath
 /// What the adaptive radius chose for query `q` (`None` for a fixed-k query, or where too few
 /// photons were found to choose): the same gather and choice as [`estimate_radiance`].
 pub fn adaptive_choice(map: &PhotonMap, q: &GatherQuery) -> Option<adaptive::Choice> {
-    let k = q.adaptive?;
     let mut scratch = NearestPhotons::new(q.k);
-    gather(map, q, &crate::observe::NoObserver, &mut scratch);
-    adaptive::choose(map, q, k, &mut scratch)
+    gather_adapted(map, q, &mut scratch)
+}
+
+/// With the adaptive radius, keeps in `scratch` only the photons its choice uses (see
+/// [`adaptive::choose`]); a fixed-k query's photons are all used.
+fn adapt(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    scratch: &mut NearestPhotons,
+) -> Option<adaptive::Choice> {
+    adaptive::choose(map, q, q.adaptive?, scratch)
+}
+
+/// The photons an estimate uses, without the radius hint: [`gather`], then [`adapt`]. What the
+/// debugger's breakdown, gather sphere and adaptive report ask, so they see the estimate's own.
+fn gather_adapted(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    scratch: &mut NearestPhotons,
+) -> Option<adaptive::Choice> {
+    gather(map, q, &crate::observe::NoObserver, scratch);
+    adapt(map, q, scratch)
 }
 
 /// Irradiance-like density `Σ w_p Φ_p / (N_w π r²)` (no BSDF): what the uniformly-lit-plane test checks.
