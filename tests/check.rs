@@ -35,7 +35,9 @@ fn every_scene_matches_its_reference_within_its_tolerance() {
             "cornell-glass",
             "corner",
             "phong",
+            "shadow-corner",
             "smoke-cornell",
+            "spot-corner",
             "volume-caustic",
             "point-spot"
         ]

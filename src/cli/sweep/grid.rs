@@ -19,6 +19,28 @@ pub(super) enum RadiusChoice {
     Fixed(f32),
 }
 
+impl RadiusChoice {
+    /// Sets `st`'s radius settings to this choice.
+    pub fn apply(self, st: &mut PhotonSettings) {
+        match self {
+            RadiusChoice::Scene => {}
+            RadiusChoice::Auto => {
+                st.auto_radius = true;
+                st.adaptive_radius = false;
+            }
+            RadiusChoice::Adaptive => {
+                st.auto_radius = true;
+                st.adaptive_radius = true;
+            }
+            RadiusChoice::Fixed(r) => {
+                st.auto_radius = false;
+                st.adaptive_radius = false;
+                st.global_lookup_radius = r;
+            }
+        }
+    }
+}
+
 /// The caustic map of one run: its photon count (`None`: a quarter of the global count),
 /// whether its photons are aimed, and how the run's label names the choice ("" when the sweep
 /// does not vary it).
@@ -66,22 +88,7 @@ impl RunSpec {
         st.gather = self.gather;
         st.boundary_correction = self.boundary;
         st.final_gather = self.final_gather;
-        match self.radius {
-            RadiusChoice::Scene => {}
-            RadiusChoice::Auto => {
-                st.auto_radius = true;
-                st.adaptive_radius = false;
-            }
-            RadiusChoice::Adaptive => {
-                st.auto_radius = true;
-                st.adaptive_radius = true;
-            }
-            RadiusChoice::Fixed(r) => {
-                st.auto_radius = false;
-                st.adaptive_radius = false;
-                st.global_lookup_radius = r;
-            }
-        }
+        self.radius.apply(st);
         scene
     }
 }
@@ -148,6 +155,12 @@ impl Grid {
     /// The first photon count of the series (the one SPPM traces per pass).
     pub fn first_photons(&self) -> usize {
         self.photons[0]
+    }
+
+    /// The first value of the radius axis: the SPPM series' (`--radius adaptive` gives it the
+    /// adaptive schedule).
+    pub fn first_radius(&self) -> RadiusChoice {
+        self.radii[0]
     }
 
     /// How many runs the grid holds.

@@ -163,7 +163,12 @@ pub fn run(a: SweepArgs) -> Result<()> {
         runs.push(r);
     }
     if let Some(passes) = a.sppm {
-        runs.extend(sweep.sppm(grid.first_photons(), passes, a.alpha, a.json)?);
+        runs.extend(sweep.sppm(
+            grid.first_photons(),
+            passes,
+            (a.alpha, grid.first_radius()),
+            a.json,
+        )?);
     }
     for &spp in &a.path_tracer_spp {
         let r = sweep.path(spp)?;

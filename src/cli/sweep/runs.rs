@@ -223,7 +223,6 @@ impl Sweep<'_> {
         crate::cli::check_limits(&scene, w, h, spec.spp)?;
         let t0 = Instant::now();
         let world = World::new(scene);
-        let radius_used = world.global_radius();
         let (st, measured) = self.measure(t0, &PhotonMapper, &world, spec.spp)?;
         Ok(Run {
             integrator: "photon",
@@ -236,13 +235,7 @@ impl Sweep<'_> {
             gather: spec.gather.name().into(),
             boundary: spec.boundary,
             final_gather: spec.final_gather,
-            // From the settings rendered with: an adaptive scene file swept without --radius
-            // is adaptive too.
-            radius: match (world.scene.settings.adaptive_radius, spec.radius) {
-                (true, _) => format!("adaptive {radius_used:.4}"),
-                (false, RadiusChoice::Auto) => format!("auto {radius_used:.4}"),
-                _ => format!("{radius_used}"),
-            },
+            radius: radius_label(&world, spec.radius),
             spp: spec.spp,
             emit_s: st.emit_s,
             build_s: st.build_s,
@@ -250,10 +243,17 @@ impl Sweep<'_> {
         })
     }
 
-    /// SPPM over `passes` passes of `photons` photons each with α `alpha`, measured after passes
-    /// 1, 2, 4, … and the last (the time spent measuring is taken out of the clock); with
-    /// `quiet` off, its memory is reported.
-    pub fn sppm(&self, photons: usize, passes: u32, alpha: f32, quiet: bool) -> Result<Vec<Run>> {
+    /// SPPM over `passes` passes of `photons` photons each with α `alpha` and the radius
+    /// `radius` (adaptive: the adaptive schedule), measured after passes 1, 2, 4, … and the last
+    /// (the time spent measuring is taken out of the clock); with `quiet` off, its memory is
+    /// reported.
+    pub fn sppm(
+        &self,
+        photons: usize,
+        passes: u32,
+        (alpha, radius): (f32, RadiusChoice),
+        quiet: bool,
+    ) -> Result<Vec<Run>> {
         if passes == 0 {
             bail!("--sppm 0: the SPPM series needs at least one pass");
         }
@@ -261,12 +261,13 @@ impl Sweep<'_> {
         scene.settings.global_photons = photons;
         scene.settings.sppm_passes = passes;
         scene.settings.sppm_alpha = alpha;
+        radius.apply(&mut scene.settings);
         let (w, h) = (self.base.film.width, self.base.film.height);
         crate::cli::check_limits(&scene, w, h, 1)?;
         let world = World::new(scene);
         let opts = self.opts(1);
         Sppm.check(&world, &opts)?;
-        let radius = world.global_radius();
+        let label = radius_label(&world, radius);
         let t0 = Instant::now();
         let mut measuring = 0.0f64;
         let mut rows = Vec::new();
@@ -301,7 +302,7 @@ impl Sweep<'_> {
                 Run {
                     photons: photons * pass as usize,
                     fix: fix.clone(),
-                    radius: format!("{radius}"),
+                    radius: label.clone(),
                     render_s: total_s,
                     total_s,
                     rel_mse: rel,
@@ -328,5 +329,17 @@ impl Sweep<'_> {
         let world = World::new(self.base.clone());
         let (_, run) = self.measure(t0, &PathTracer { seed: 1 }, &world, spp)?;
         Ok(run)
+    }
+}
+
+/// How a run's radius is reported: the radius `world` searches within, and whether it is
+/// automatic or adaptive. From the settings rendered with, so an adaptive scene file swept
+/// without `--radius` says so too.
+fn radius_label(world: &World, choice: RadiusChoice) -> String {
+    let r = world.global_radius();
+    match (world.scene.settings.adaptive_radius, choice) {
+        (true, _) => format!("adaptive {r:.4}"),
+        (false, RadiusChoice::Auto) => format!("auto {r:.4}"),
+        _ => format!("{r}"),
     }
 }

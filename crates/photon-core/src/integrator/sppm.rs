@@ -15,7 +15,7 @@ use super::{EachPass, Integrator, Job, Rendered};
 use crate::bsdf::Mode;
 use crate::geometry::Ray;
 use crate::image::Image;
-use crate::math::{Frame, Rgb, Rng};
+use crate::math::{Frame, Rgb, Rng, luminance};
 use crate::observe::Observer;
 use crate::photon::map::build_photon_maps_from;
 use crate::photon::{MapKind, PathKind, PhotonMap, PhotonMaps};
@@ -85,6 +85,69 @@ pub struct PixelStats {
     /// Sum over passes of the light seen directly or through specular surfaces plus direct
     /// light at the visible point.
     pub direct: Rgb,
+    /// What the adaptive radius schedule has learnt of the pixel (see [`Learnt`]).
+    pub learnt: Learnt,
+}
+
+/// What the adaptive radius schedule (Kaplanyan and Dachsbacher 2013) learns of a pixel over
+/// the passes: sums of each pass's estimate of the Laplacian ΔL of its photon density and of
+/// its photons' second moment, from which the radius that balances bias against noise follows.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Learnt {
+    /// Passes that found photons.
+    pub passes: u32,
+    /// Σ over passes of ΔL, `48/(π r⁴) Σ y (u − ½)` with `u = d²/r²` (as in
+    /// [`crate::estimate::adaptive`]), y each photon's luminance of `f Φ`.
+    pub laplacian: f32,
+    /// Σ over passes of ΔL².
+    pub laplacian2: f32,
+    /// Σ over passes of `Σ y² / (π r²)`: the photons' second moment per unit area, whose
+    /// passes-th part is the variance a pass's estimate has per unit of disc area.
+    pub moment2: f32,
+}
+
+impl Learnt {
+    /// The least SPPM's α may become where bias dominates: the radius then shrinks with
+    /// `(N + 0.1 M) / (N + M)` per pass at most, so a noisy bias estimate cannot collapse it.
+    pub const ALPHA_MIN: f32 = 0.1;
+
+    /// The Laplacian the passes are sure of: their mean less three standard deviations of it
+    /// (zero if that leaves nothing), as [`crate::estimate::adaptive`] counts bias.
+    pub fn sure_laplacian(&self) -> f32 {
+        if self.passes < 2 {
+            return 0.0;
+        }
+        let p = self.passes as f32;
+        let mean = self.laplacian / p;
+        let var = (self.laplacian2 / p - mean * mean).max(0.0) / (p - 1.0);
+        (mean.abs() - 3.0 * var.sqrt()).max(0.0)
+    }
+
+    /// The squared radius with the least error after `passes` passes: minimising
+    /// `(ΔL r²/8)² + m₂ / (passes π r²)` gives `r⁶ = 32 m₂ / (passes π ΔL²)`; infinite where no
+    /// bias is sure (noise alone asks for the widest radius).
+    pub fn best_r2(&self, passes: u32) -> f32 {
+        let lap = self.sure_laplacian();
+        if lap <= 0.0 || self.passes == 0 {
+            return f32::INFINITY;
+        }
+        let m2 = self.moment2 / self.passes as f32;
+        (32.0 * m2 / (passes as f32 * PI * lap * lap)).cbrt()
+    }
+
+    /// This pass's α for a pixel of count `n` that found `m` photons within `r2`: the setting's
+    /// `alpha`, or less (down to [`Learnt::ALPHA_MIN`]) where the best radius is smaller than
+    /// the one `alpha` would leave. Never more: the schedule may shrink the radius faster, never
+    /// slower, so the estimate still converges.
+    pub fn alpha(&self, alpha: f32, n: f32, m: f32, r2: f32, passes: u32) -> f32 {
+        let target = self.best_r2(passes);
+        if !target.is_finite() || m <= 0.0 {
+            return alpha;
+        }
+        // r'² = r² (N + α M) / (N + M) = target.
+        let a = (target / r2 * (n + m) - n) / m;
+        a.clamp(Self::ALPHA_MIN, alpha)
+    }
 }
 
 impl PixelStats {
@@ -159,6 +222,7 @@ pub fn render_sppm<O: Observer>(
             n: 0.0,
             tau: Rgb::ZERO,
             direct: Rgb::ZERO,
+            learnt: Learnt::default(),
         };
         (w * h) as usize
     ];
@@ -201,7 +265,7 @@ pub fn render_sppm<O: Observer>(
             pixels
                 .par_iter_mut()
                 .zip(visible.par_iter())
-                .for_each(|(px, vp)| gather_and_shrink(world, map, px, vp));
+                .for_each(|(px, vp)| gather_and_shrink(world, map, px, vp, pass + 1));
         }
         stats.render_s += t1.elapsed().as_secs_f64();
         let done = (pass + 1) as f32;
@@ -287,16 +351,17 @@ fn pass_photons<O: Observer>(world: &World, pass: u32, emitted: u64, obs: &O) ->
     build_photon_maps_from(world, &ps, first_path, obs, &|_, _| {})
 }
 
-/// One pixel's photon gather at its visible point `vp` in this pass's `map`, and the update of
-/// its count, radius and flux.
+/// One pixel's photon gather at its visible point `vp` in this pass's `map` (the `passes`-th),
+/// and the update of its count, radius and flux; with the adaptive radius, α is the pixel's
+/// own ([`Learnt::alpha`]).
 fn gather_and_shrink(
     world: &World,
     map: &PhotonMap,
     px: &mut PixelStats,
     vp: &Option<VisiblePoint>,
+    passes: u32,
 ) {
     let s = &world.scene.settings;
-    let alpha = s.sppm_alpha;
     let scale = map.power_scale;
     let Some(v) = vp else {
         return;
@@ -306,11 +371,13 @@ fn gather_and_shrink(
     let wo = frame.to_local(v.wo);
     let mut phi = Rgb::ZERO;
     let mut m = 0u32;
+    // Σ y, Σ y u, Σ y² for the adaptive schedule (y: luminance of f Φ, u = d²/r²).
+    let (mut y1, mut yu, mut y2) = (0.0f64, 0.0f64, 0.0f64);
     for part in &map.parts {
         if part.kind == PathKind::Direct {
             continue;
         }
-        part.tree.locate_in_radius(v.p, px.r2, |j, _| {
+        part.tree.locate_in_radius(v.p, px.r2, |j, d2| {
             let ph = part.tree.photon(j as usize);
             // Light from behind the surface, or stored on another surface
             // (corner fix), is not this point's light.
@@ -320,10 +387,29 @@ fn gather_and_shrink(
                 return;
             }
             let f = bsdf.eval(wo, frame.to_local(ph.incoming()));
-            phi += f * ph.power();
+            let c = f * ph.power();
+            phi += c;
             m += 1;
+            let y = luminance(c * scale) as f64;
+            y1 += y;
+            yu += y * (d2 / px.r2) as f64;
+            y2 += y * y;
         });
     }
+    let alpha = if s.adaptive_radius && m > 0 {
+        let area = PI as f64 * px.r2 as f64;
+        let lap = (48.0 / (area * px.r2 as f64) * (yu - 0.5 * y1)) as f32;
+        let l = &mut px.learnt;
+        if lap.is_finite() {
+            l.passes += 1;
+            l.laplacian += lap;
+            l.laplacian2 += lap * lap;
+            l.moment2 += (y2 / area) as f32;
+        }
+        l.alpha(s.sppm_alpha, px.n, m as f32, px.r2, passes)
+    } else {
+        s.sppm_alpha
+    };
     // ANCHOR: sppm_update
     if m > 0 {
         let m = m as f32;
@@ -405,4 +491,45 @@ fn trace_eye<O: Observer>(
         );
     }
     (l, None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Learnt;
+
+    /// Passes that agree on a Laplacian make it sure and ask for a radius that shrinks as
+    /// passes^−1/3 in r²; passes that scatter around zero ask for nothing, and α is only ever
+    /// lowered, never below its floor.
+    #[test]
+    fn the_schedule_shrinks_only_where_the_passes_agree_on_bias() {
+        let mut sure = Learnt::default();
+        let mut noise = Learnt::default();
+        for p in 0..16 {
+            let wobble = if p % 2 == 0 { 1.0 } else { -1.0 };
+            for (l, lap) in [(&mut sure, 10.0 + wobble), (&mut noise, 10.0 * wobble)] {
+                l.passes += 1;
+                l.laplacian += lap;
+                l.laplacian2 += lap * lap;
+                l.moment2 += 2.0;
+            }
+        }
+        assert_eq!(noise.sure_laplacian(), 0.0);
+        assert!(noise.best_r2(16).is_infinite());
+        assert_eq!(noise.alpha(2.0 / 3.0, 100.0, 50.0, 0.01, 16), 2.0 / 3.0);
+        let lap = sure.sure_laplacian();
+        assert!(lap > 9.0 && lap < 10.0, "{lap}");
+        let r2 = sure.best_r2(16);
+        let want = (32.0 * 2.0 / (16.0 * std::f32::consts::PI * lap * lap)).cbrt();
+        assert!((r2 - want).abs() < 1e-6 * want);
+        assert!((sure.best_r2(128) / r2 - 0.5).abs() < 1e-5);
+        // Far wider than the best radius: α drops to the floor; just at it: α as set.
+        assert_eq!(
+            sure.alpha(2.0 / 3.0, 100.0, 50.0, 100.0 * r2, 16),
+            Learnt::ALPHA_MIN
+        );
+        let a = sure.alpha(2.0 / 3.0, 100.0, 50.0, r2 * 150.0 / 133.33, 16);
+        assert!((a - 2.0 / 3.0).abs() < 1e-3, "{a}");
+        let mid = sure.alpha(2.0 / 3.0, 100.0, 50.0, 1.2 * r2, 16);
+        assert!(mid > Learnt::ALPHA_MIN && mid < 2.0 / 3.0, "{mid}");
+    }
 }

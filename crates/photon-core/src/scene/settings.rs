@@ -342,9 +342,15 @@ impl PhotonSettings {
     ///
     /// With the adaptive radius, k is the widest candidate's photon count (4k): the radius must
     /// leave room for every candidate, or where photons are sparse the wide ones never form.
+    /// SPPM's is its starting radius, which its adaptive schedule only ever shrinks faster: k.
     pub fn auto_radius_for(&self, area: f32) -> f32 {
         let n = self.global_photons.max(1) as f32;
-        2.0 * (self.gathered() as f32 * area / (std::f32::consts::PI * n)).sqrt()
+        let k = if self.sppm_passes > 0 {
+            self.lookup_size
+        } else {
+            self.gathered()
+        };
+        2.0 * (k as f32 * area / (std::f32::consts::PI * n)).sqrt()
     }
 
     /// Photons a radiance estimate gathers: k, or with the adaptive radius its widest
