@@ -16,8 +16,8 @@
         <integer name="lookup_size" value="120"/>
         <float name="global_lookup_radius" value="0.25"/>
         <float name="caustic_lookup_radius" value="0.05"/>
-        <string name="filter" value="cone"/>
-        <boolean name="normal_exclusion" value="true"/>
+        <!-- No filter and no corner fix: measured against Mitsuba, each made this scene's
+             error worse (book: "Choosing the radius"). -->
         <integer name="max_depth" value="$max_depth"/>
     </integrator>
 

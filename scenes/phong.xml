@@ -11,7 +11,6 @@
         <integer name="global_photons" value="$photons"/>
         <integer name="lookup_size" value="120"/>
         <float name="global_lookup_radius" value="0.25"/>
-        <string name="filter" value="cone"/>
     </integrator>
 
     <sensor type="perspective">

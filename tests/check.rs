@@ -56,7 +56,7 @@ fn every_scene_matches_its_reference_within_its_tolerance() {
     }
     assert_eq!(v["failed"], 0);
     let x = std::fs::read_to_string(&junit).unwrap();
-    assert!(x.contains("tests=\"7\" failures=\"0\""), "{x}");
+    assert!(x.contains("tests=\"9\" failures=\"0\""), "{x}");
 }
 
 #[test]

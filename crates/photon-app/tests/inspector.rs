@@ -42,10 +42,10 @@ fn inspector_breaks_down_the_estimate_at_a_pixel() {
     assert!(
         indirect.visited >= indirect.candidates && indirect.candidates >= indirect.found as u64
     );
-    // The scene uses the cone filter and the corner fix: the estimate is the "both" variant
-    // (to rounding: the render's search started from the previous pixel's radius, so the same
-    // photons came in another order).
-    let d = (indirect.value - indirect.variants[3]).abs().max_element();
+    // The scene uses neither the filter nor the corner fix: the estimate is the "neither"
+    // variant (to rounding: the render's search started from the previous pixel's radius, so
+    // the same photons came in another order).
+    let d = (indirect.value - indirect.variants[0]).abs().max_element();
     assert!(d <= 1e-6 * indirect.value.max_element(), "{d}");
     assert!(indirect.variants[0] != indirect.variants[3]);
     // Through the glass sphere: refractions first, then the shaded surface.

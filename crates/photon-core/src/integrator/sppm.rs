@@ -396,6 +396,7 @@ fn gather_and_shrink(
             y2 += y * y;
         });
     }
+    // ANCHOR: sppm_alpha
     let alpha = if s.adaptive_radius && m > 0 {
         let area = PI as f64 * px.r2 as f64;
         let lap = (48.0 / (area * px.r2 as f64) * (yu - 0.5 * y1)) as f32;
@@ -410,6 +411,7 @@ fn gather_and_shrink(
     } else {
         s.sppm_alpha
     };
+    // ANCHOR_END: sppm_alpha
     // ANCHOR: sppm_update
     if m > 0 {
         let m = m as f32;
