@@ -455,6 +455,36 @@ fn sweep_writes_csv_table_and_plot() {
     assert!(err.iter().all(|e| *e > 0.0 && e.is_finite()), "{err:?}");
     assert_eq!(std::fs::read_to_string(&table).unwrap().lines().count(), 5);
     assert!(std::fs::read_to_string(&plot).unwrap().contains("<svg"));
+    // The SPPM series is measured after passes 1, 2, 4 and the last, or after every pass.
+    for (every, passes) in [(false, vec![1, 2, 4, 5]), (true, vec![1, 2, 3, 4, 5])] {
+        let mut args = vec![
+            "sweep",
+            "tests/data/scenes/point-spot.xml",
+            "--reference",
+            "tests/data/refs/point-spot.exr",
+            "-o",
+            s(&csv),
+            "--photons",
+            "2000",
+            "--spp",
+            "1",
+            "--sppm",
+            "5",
+        ];
+        if every {
+            args.push("--every-pass");
+        }
+        photon_ok(&args);
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let spp = header.iter().position(|c| *c == "spp").unwrap();
+        let got: Vec<u32> = text
+            .lines()
+            .filter(|l| l.starts_with("sppm,"))
+            .map(|l| l.split(',').nth(spp).unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(got, passes, "--every-pass {every}");
+    }
     // A reference of the wrong size is refused before any work.
     let out = photon(&[
         "sweep",

@@ -65,6 +65,9 @@ pub struct SweepArgs {
     /// `--photons` photons, the first value), recording the error after passes 1, 2, 4, ….
     #[arg(long, value_name = "PASSES")]
     pub sppm: Option<u32>,
+    /// Record the SPPM series' error after every pass, not only after passes 1, 2, 4, ….
+    #[arg(long, requires = "sppm")]
+    pub every_pass: bool,
     /// SPPM's α.
     #[arg(long, default_value_t = 2.0 / 3.0)]
     pub alpha: f32,
@@ -167,7 +170,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
             grid.first_photons(),
             passes,
             (a.alpha, grid.first_radius()),
-            a.json,
+            (a.every_pass, a.json),
         )?);
     }
     for &spp in &a.path_tracer_spp {

@@ -244,15 +244,15 @@ impl Sweep<'_> {
     }
 
     /// SPPM over `passes` passes of `photons` photons each with α `alpha` and the radius
-    /// `radius` (adaptive: the adaptive schedule), measured after passes 1, 2, 4, … and the last
-    /// (the time spent measuring is taken out of the clock); with `quiet` off, its memory is
-    /// reported.
+    /// `radius` (adaptive: the adaptive schedule), measured after passes 1, 2, 4, … and the last,
+    /// or after every pass with `every` (the time spent measuring is taken out of the clock);
+    /// with `quiet` off, its memory is reported.
     pub fn sppm(
         &self,
         photons: usize,
         passes: u32,
         (alpha, radius): (f32, RadiusChoice),
-        quiet: bool,
+        (every, quiet): (bool, bool),
     ) -> Result<Vec<Run>> {
         if passes == 0 {
             bail!("--sppm 0: the SPPM series needs at least one pass");
@@ -278,7 +278,7 @@ impl Sweep<'_> {
             progress: self.bars,
         };
         let rendered = Sppm.render_passes(&job, &mut |pass, img| {
-            if pass.is_power_of_two() || pass == passes {
+            if every || pass.is_power_of_two() || pass == passes {
                 let tm = Instant::now();
                 let m = metrics(img, self.reference, |_| true);
                 let corner = self.mask.error(img, self.reference);
