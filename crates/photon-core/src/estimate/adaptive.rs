@@ -20,7 +20,7 @@
 //!   bias while a wider one that has does (one Laplacian from the widest disc, extrapolated
 //!   down, blamed the small discs for the step too and chose them 2× too noisy). Its variance
 //!   `(48/(π r⁴))² Σ y_i² (u_i − ½)²` says how sure the bias is: only the part of it more than
-//!   [`SURE`] deviations from zero counts, so noise in the Laplacian does not pass for bias.
+//!   `SURE` (3) deviations from zero counts, so noise in the Laplacian does not pass for bias.
 //!
 //! The chosen m minimises `sure bias² + noise²`; the estimate is then the ordinary one
 //! over those m photons, so every remedy (filter, corner fix, boundary correction) and the
