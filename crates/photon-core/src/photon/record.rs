@@ -98,6 +98,7 @@ impl Photon {
     }
 
     /// Decoded power (before the map's `1 / emitted` scale).
+    #[inline]
     pub fn power(&self) -> Rgb {
         decode_rgbe(self.data.power)
     }
@@ -193,17 +194,18 @@ fn encode_rgbe(c: Rgb) -> [u8; 4] {
     ]
 }
 
+#[inline]
 fn decode_rgbe(v: [u8; 4]) -> Rgb {
     if v == [0; 4] {
         return Rgb::ZERO;
     }
-    // 2^(e − 128 − 8) built from its bits: decoding runs for every photon of every estimate.
-    let exp = v[3] as i32 - 136 + 127;
-    let s = if (1..255).contains(&exp) {
-        f32::from_bits((exp as u32) << 23)
-    } else {
-        2f32.powi(v[3] as i32 - 136)
-    };
+    // 2^(e − 128 − 8) built from the bits of two halves, each a normal float for every byte e:
+    // decoding runs for every photon of every estimate. A branch to `powi` for the rare
+    // exponents outside one float's range was turned by the compiler into a select that called
+    // `powi` for every photon (callgrind: 4.9 % of a render's instructions).
+    let n = v[3] as i32 - 136;
+    let half = |e: i32| f32::from_bits(((e + 127) as u32) << 23);
+    let s = half(n >> 1) * half(n - (n >> 1));
     Rgb::new(v[0] as f32, v[1] as f32, v[2] as f32) * s
 }
 
@@ -282,6 +284,15 @@ mod tests {
                 }
             }
             assert_eq!(p.axis(), LEAF_AXIS);
+        }
+    }
+
+    #[test]
+    fn every_exponent_byte_decodes_to_its_power_of_two() {
+        for e in 0..=255u8 {
+            let exact = 2f64.powi(e as i32 - 136) * 128.0;
+            let got = decode_rgbe([128, 0, 0, e]).x as f64;
+            assert_eq!(got, exact, "exponent byte {e}");
         }
     }
 
