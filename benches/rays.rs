@@ -1,4 +1,4 @@
-//! Closest-hit rays per second against the cornell-box triangles and a ~100k-triangle mesh, on
+//! Closest-hit and shadow rays per second against the cornell-box triangles and a ~100k-triangle mesh, on
 //! two threads. Throughput is reported in elements (rays).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -79,6 +79,19 @@ fn bench(c: &mut Criterion) {
                 pool.install(|| {
                     rs.par_iter()
                         .filter(|r| world.geometry.intersect(r).is_some())
+                        .count()
+                })
+            })
+        });
+        // Shadow rays: the same rays cut to length 1, any hit ends the search (as in
+        // tools/mitsuba_rays.py's `ray_test`).
+        let shadow: Vec<Ray> = rs.iter().map(|r| Ray { t_max: 1.0, ..*r }).collect();
+        g.bench_function(format!("{name}/shadow"), |b| {
+            b.iter(|| {
+                pool.install(|| {
+                    shadow
+                        .par_iter()
+                        .filter(|r| world.geometry.unoccluded(r))
                         .count()
                 })
             })
