@@ -162,8 +162,8 @@ pub fn choose(
     // One pass over the photons, nearest candidates first: each photon's contribution y (the
     // luminance of its power, scaled) and prefix sums of y, y², y d², y² d², y² d⁴, read off at
     // every candidate. The photon that sets a candidate's radius (at u = 1 by construction,
-    // not by chance) counts in its value but not in its Laplacian.
-    // Each candidate's sums and the contribution of the photon that sets its radius.
+    // not by chance) counts in its value but not in its Laplacian: each candidate keeps its
+    // sums before that photon and the photon's own contribution.
     let mut sums = [(Sums::default(), 0.0f64); MAX_CANDIDATES];
     let mut acc = Sums::default();
     let mut j = 0;

@@ -92,13 +92,6 @@ impl NearestPhotons {
         v
     }
 
-    /// Sorts the found photons by distance in place (ties by index, so the order is the same
-    /// on every run).
-    pub fn sort(&mut self) {
-        self.found_unsorted
-            .sort_unstable_by(|a, b| a.d2.total_cmp(&b.d2).then(a.index.cmp(&b.index)));
-    }
-
     /// Keeps only the first `m` found, as if the query had asked for `m` (so the gather radius
     /// becomes the farthest of them's distance): the m nearest, once a sort or a selection has
     /// put them first.
