@@ -124,9 +124,15 @@ fn counts_match_the_structures_built() {
         obs.get(6) > 0 && obs.get(7) > 0,
         "accepts and normal rejections happen"
     );
-    // Observing does not change the image.
+    // Observing does not change the image. An observed estimate always searches the tree; an
+    // unobserved one is mostly served from reused lists (estimate/reuse.rs), so with several
+    // samples per pixel this also checks that reuse gives the search's estimates exactly.
     let mut stats2 = RenderStats::default();
     let maps2 = photon_pass(&world, &NoObserver, &NoProgress, &mut stats2);
     let img2 = eye_pass(&world, &maps2, &opts, &NoObserver, &NoProgress, &mut stats2);
     assert_eq!(img, img2);
+    let opts = RenderOptions { spp: 4, ..opts };
+    let observed = eye_pass(&world, &maps, &opts, &obs, &NoProgress, &mut stats);
+    let plain = eye_pass(&world, &maps2, &opts, &NoObserver, &NoProgress, &mut stats2);
+    assert_eq!(observed, plain);
 }

@@ -6,8 +6,11 @@
 //! its normalisation, so every filter gives the same answer on a uniform photon density.
 
 pub mod adaptive;
+mod coverage;
 pub mod filter;
 pub mod irradiance;
+pub mod reuse;
+pub mod sum;
 pub mod volume;
 
 use crate::bsdf::Bsdf;
@@ -16,8 +19,12 @@ use crate::math::{Frame, Rgb};
 use crate::observe::{Observer, Rejection};
 use crate::photon::{PathKind, Photon, PhotonMap, encode_normal_code};
 use crate::scene::{FilterKind, GatherShape};
+pub use coverage::covered_fraction;
+#[cfg(test)]
+use coverage::{SECTORS, sector};
 use glam::Vec3;
 use std::f32::consts::PI;
+use sum::PowerSum;
 
 /// One radiance estimate's question: where, seen from where, and which photons count.
 #[derive(Clone, Copy, Debug)]
@@ -186,6 +193,38 @@ pub fn estimate_radiance<O: Observer>(
 ) -> Rgb {
     observe!(obs.gather_query(map.kind, q, *hint));
     gather_with_hint(map, q, obs, scratch, hint);
+    estimate_gathered(map, bsdf, q, obs, scratch)
+}
+
+/// [`estimate_radiance`] with the photons from `cache` where it provably holds them
+/// ([`reuse`]): the same value, bit for bit. An observed estimate (the debugger watches the
+/// tree search) and the adaptive radius (whose choice sums in the order found) always search.
+pub fn estimate_radiance_reusing<O: Observer>(
+    map: &PhotonMap,
+    bsdf: &Bsdf,
+    q: &GatherQuery,
+    obs: &O,
+    scratch: &mut NearestPhotons,
+    hint: &mut f32,
+    cache: &mut reuse::GatherCache,
+) -> Rgb {
+    if O::ENABLED || q.adaptive.is_some() {
+        return estimate_radiance(map, bsdf, q, obs, scratch, hint);
+    }
+    match cache.estimate(map, bsdf, q, scratch, hint) {
+        Some(value) => value,
+        None => estimate_gathered(map, bsdf, q, obs, scratch),
+    }
+}
+
+/// The estimate over the photons a gather left in `scratch`.
+fn estimate_gathered<O: Observer>(
+    map: &PhotonMap,
+    bsdf: &Bsdf,
+    q: &GatherQuery,
+    obs: &O,
+    scratch: &mut NearestPhotons,
+) -> Rgb {
     if scratch.is_empty() {
         observe!(obs.estimate(map.kind, q.p, q.max_d2, 0, Rgb::ZERO));
         return Rgb::ZERO;
@@ -210,114 +249,45 @@ fn radiance_of_gathered(
     mut each: impl FnMut(&Nearest, &Photon, f32),
 ) -> (Rgb, f32) {
     let r2 = scratch.gather_r2(q.max_d2);
-    // The diffuse part of every BSDF here is constant over the front hemisphere, so photons
-    // only need a side test and the BRDF is applied once to the filtered sum of power.
-    let frame = Frame::from_normal(q.n);
-    let f = bsdf.eval_diffuse(frame.to_local(q.wo), glam::Vec3::Z);
-    let mut sum = Rgb::ZERO;
+    // Exact, so the value does not depend on the order the search found the photons in.
+    let mut sum = PowerSum::new(map.max_exponent());
     for found in &scratch.found_unsorted {
         let ph = map.photon(found.index);
         if ph.arrives_from_front(q.n) {
             let w = filter::weight(q.filter, found.d2, r2);
-            sum += ph.power() * w;
+            sum.add(&ph, w);
             each(found, &ph, w);
         } else {
             each(found, &ph, 0.0);
         }
     }
-    let sum = sum * f;
-    let area = PI
-        * r2
-        * if q.boundary {
-            covered_fraction(map, q, scratch, r2)
-        } else {
-            1.0
-        };
-    let value = sum * (map.power_scale / (filter::normalization(q.filter) * area));
-    (value, r2)
+    let cover = if q.boundary {
+        covered_fraction(map, q, scratch, r2)
+    } else {
+        1.0
+    };
+    (radiance_of_sum(map, bsdf, q, &sum, r2, cover), r2)
 }
 // ANCHOR_END: radiance_estimate
 
-/// Angular sectors of the boundary correction.
-const SECTORS: usize = 32;
-
-/// Which of the 32 wedges of 11.25° around the origin `(x, y)` lies in, by comparisons only (an
-/// `atan2` per photon made the estimate 60 % slower): the quadrant from the signs, the octant
-/// from |x| against |y|, then the wedge within it from the tangents of 11.25°, 22.5° and
-/// 33.75°. Wedges are numbered in no angular order, which coverage does not need.
+/// `f_r Σ w_p Φ_p / (N_w π r² · cover)` from the summed power: the one place the estimate's
+/// last arithmetic is written, so an estimate served from a reused list ([`reuse`]) is the
+/// search's bit for bit.
 #[inline]
-fn sector(x: f32, y: f32) -> usize {
-    const T1: f32 = 0.198_912_37; // tan 11.25°
-    const T2: f32 = 0.414_213_57; // tan 22.5°
-    const T3: f32 = 0.668_178_6; // tan 33.75°
-    let quadrant = (usize::from(x < 0.0) << 1) | usize::from(y < 0.0);
-    let (ax, ay) = (x.abs(), y.abs());
-    let (octant, lo, hi) = if ay <= ax { (0, ay, ax) } else { (1, ax, ay) };
-    let wedge = if lo < T2 * hi {
-        usize::from(lo >= T1 * hi)
-    } else {
-        2 + usize::from(lo >= T3 * hi)
-    };
-    (quadrant * 2 + octant) * 4 + wedge
-}
-
-/// The fraction of the gather disc the found photons cover, for the boundary correction.
-///
-/// Near a free edge (a table's rim) or, with the corner fix, a concave edge (the photons on
-/// the other wall excluded) part of the disc of radius r holds no surface, and dividing by the
-/// whole πr² darkens the estimate: a point on an edge gets half its radiance. The photons found
-/// show where the surface is: the disc is split into 32 wedges of 11.25° around the point (in
-/// the tangent plane), and each wedge counts for the part of it its photons reach. Photons
-/// spread evenly over a wedge of radius R have ρ² uniform in [0, R²], and the farthest of n lies
-/// at R² n / (n + 1) on average, so ρ²_max (n + 1) / n estimates R² without bias; the k-th
-/// photon, which sets r and so lies at r by construction, is left out. Measured on an evenly
-/// covered plane (k = 200; `coverage_follows_edges_and_corners`): within 2 % of the exact area
-/// from an edge's line to beyond r and 5 % near a right-angled corner, except within r/10 of its
-/// apex (14 % over: the two wedges the edges cut there count whole); 16 wedges that counted
-/// any wedge with a photon beyond r/2 as whole were 15–40 % off between r/2 and r. Whole wedges are
-/// not capped at 1, so an open surface averages 1: capping made interiors 3 % bright. With a
-/// filter each wedge counts for its share of the filter's weight ([`filter::weight_within`]),
-/// not of the area: the photons the filter favours sit near the point.
-pub fn covered_fraction(
+pub(crate) fn radiance_of_sum(
     map: &PhotonMap,
+    bsdf: &Bsdf,
     q: &GatherQuery,
-    scratch: &NearestPhotons,
+    sum: &PowerSum,
     r2: f32,
-) -> f32 {
+    cover: f32,
+) -> Rgb {
+    // The diffuse part of every BSDF here is constant over the front hemisphere, so photons
+    // only need a side test and the BRDF is applied once to the filtered sum of power.
     let frame = Frame::from_normal(q.n);
-    let mut count = [0u32; SECTORS];
-    let mut far = [0f32; SECTORS];
-    let mut off_plane = [false; SECTORS];
-    let full = scratch.is_full();
-    let mut skipped = false;
-    for found in &scratch.found_unsorted {
-        if full && !skipped && found.d2 >= r2 {
-            skipped = true;
-            continue;
-        }
-        let d = frame.to_local(map.photon(found.index).pos() - q.p);
-        let i = sector(d.x, d.y);
-        count[i] += 1;
-        far[i] = far[i].max(d.x * d.x + d.y * d.y);
-        // A photon well off the tangent plane (on the other wall of a corner, when the corner
-        // fix does not exclude it) lies on surface the disc does not picture: its wedge counts
-        // whole, so without the corner fix a corner keeps the plain sphere's estimate.
-        off_plane[i] |= d.z * d.z * 16.0 > r2;
-    }
-    let mut covered = 0.0f32;
-    for i in 0..SECTORS {
-        covered += if off_plane[i] {
-            1.0
-        } else if count[i] > 0 {
-            let n = count[i] as f32;
-            filter::weight_within(q.filter, far[i] * (n + 1.0) / (n * r2))
-        } else {
-            0.0
-        };
-    }
-    // An estimate always has at least its own photons' wedge; a disc never more than twice
-    // over (photons off the tangent plane of a curved surface may project beyond r).
-    (covered / SECTORS as f32).clamp(1.0 / SECTORS as f32, 2.0)
+    let f = bsdf.eval_diffuse(frame.to_local(q.wo), glam::Vec3::Z);
+    let area = PI * r2 * cover;
+    sum.value() * f * (map.power_scale / (filter::normalization(q.filter) * area))
 }
 
 /// One gathered photon's term in an estimate.
@@ -551,14 +521,15 @@ pub fn estimate_flux_density<O: Observer>(
         return Rgb::ZERO;
     }
     let r2 = scratch.gather_r2(q.max_d2);
-    let mut sum = Rgb::ZERO;
+    let mut sum = PowerSum::new(map.max_exponent());
     for found in &scratch.found_unsorted {
         let ph = map.photon(found.index);
         // As in the radiance estimate: light arriving from behind the surface is not its light.
         if ph.arrives_from_front(q.n) {
-            sum += ph.power() * filter::weight(q.filter, found.d2, r2);
+            sum.add(&ph, filter::weight(q.filter, found.d2, r2));
         }
     }
+    let sum = sum.value();
     let cover = if q.boundary {
         covered_fraction(map, q, scratch, r2)
     } else {
@@ -571,3 +542,5 @@ pub fn estimate_flux_density<O: Observer>(
 mod tests;
 #[cfg(test)]
 mod tests_adaptive;
+#[cfg(test)]
+mod tests_reuse;

@@ -80,10 +80,12 @@ impl KdTree {
         } else {
             bounds_of(&photons)
         };
+        let max_exponent = photons.iter().map(|p| p.power_rgbe()[3]).max().unwrap_or(0);
         KdTree {
             nodes: photons,
             bounds,
             rejected_nonfinite,
+            max_exponent,
         }
     }
 }

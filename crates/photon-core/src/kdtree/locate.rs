@@ -20,6 +20,17 @@ pub struct Nearest {
     pub index: u32,
 }
 
+impl Nearest {
+    /// The order of nearness, by distance then index, as one integer: a distance is never
+    /// negative (a sum of squares), and a non-negative float's bits order as its value. One
+    /// integer comparison instead of a float comparison and a tie test made the selection
+    /// of the k nearest (a sixth of a render's instructions) cheaper.
+    #[inline]
+    pub fn order_key(&self) -> u64 {
+        ((self.d2.to_bits() as u64) << 32) | self.index as u64
+    }
+}
+
 /// The result of a k-nearest query; reuse one per thread to avoid allocation.
 ///
 /// Candidates are appended to a buffer of up to 2k; when it is full, a selection keeps the k
@@ -103,6 +114,24 @@ impl NearestPhotons {
         }
     }
 
+    /// Starts a search over a candidate list instead of the tree ([`crate::estimate::reuse`]):
+    /// empty, for up to `k` photons, accepting only candidates closer than `sqrt(bound)`.
+    pub(crate) fn start(&mut self, k: usize, bound: f32) {
+        self.reset(k);
+        self.bound = bound;
+    }
+
+    /// Offers a candidate the caller found closer than the current bound: [`Self::push`].
+    #[inline]
+    pub(crate) fn offer(&mut self, n: Nearest) -> f32 {
+        self.push(n)
+    }
+
+    /// Ends a search begun with [`Self::start`]: keeps exactly the k nearest offered.
+    pub(crate) fn finish(&mut self) {
+        self.select();
+    }
+
     /// Adds a candidate; returns the squared radius a closer candidate must now beat.
     #[inline]
     fn push(&mut self, n: Nearest) -> f32 {
@@ -118,9 +147,7 @@ impl NearestPhotons {
         let k = self.k;
         let f = &mut self.found_unsorted;
         if f.len() > k {
-            f.select_nth_unstable_by(k - 1, |a, b| {
-                a.d2.total_cmp(&b.d2).then(a.index.cmp(&b.index))
-            });
+            f.select_nth_unstable_by_key(k - 1, Nearest::order_key);
             f.truncate(k);
         }
         if f.len() == k {

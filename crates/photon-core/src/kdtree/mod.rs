@@ -38,6 +38,9 @@ pub struct KdTree {
     pub bounds: (Vec3, Vec3),
     /// Photons dropped at insertion for a non-finite position or power.
     pub rejected_nonfinite: usize,
+    /// The largest RGBE exponent byte of any photon's power: the top of an estimate's exact
+    /// sum ([`crate::estimate::sum::PowerSum`]).
+    pub max_exponent: u8,
 }
 
 impl KdTree {

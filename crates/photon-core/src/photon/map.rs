@@ -107,6 +107,16 @@ impl PhotonMap {
         unreachable!("photon index {index} outside the map")
     }
 
+    /// The largest RGBE exponent byte of any of its photons (see
+    /// [`crate::estimate::sum::PowerSum`]).
+    pub fn max_exponent(&self) -> u8 {
+        self.parts
+            .iter()
+            .map(|p| p.tree.max_exponent)
+            .max()
+            .unwrap_or(0)
+    }
+
     /// The part holding photons of path kind `kind`, if any.
     pub fn part(&self, kind: PathKind) -> Option<&MapPart> {
         self.parts.iter().find(|p| p.kind == kind)

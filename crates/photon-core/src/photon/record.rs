@@ -103,6 +103,13 @@ impl Photon {
         decode_rgbe(self.data.power)
     }
 
+    /// The power's RGBE bytes: three mantissas and the shared exponent (`e` decodes to
+    /// 2^(e − 136)), what [`crate::estimate::sum::PowerSum`] adds exactly.
+    #[inline]
+    pub fn power_rgbe(&self) -> [u8; 4] {
+        self.data.power
+    }
+
     /// Unit direction toward where the photon came from.
     pub fn incoming(&self) -> Vec3 {
         decode_oct(Vec2::new(self.data.dir[0] as f32, self.data.dir[1] as f32) / 65535.0)

@@ -6,7 +6,8 @@
 
 use crate::bsdf::{BsdfKind, Mode, dielectric_split};
 use crate::estimate::irradiance::IrradianceCache;
-use crate::estimate::{GatherQuery, estimate_radiance};
+use crate::estimate::reuse::GatherCache;
+use crate::estimate::{GatherQuery, estimate_radiance_reusing};
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::NearestPhotons;
 use crate::math::{Frame, Rgb};
@@ -48,6 +49,8 @@ pub struct ShadeScratch {
     /// guess (see [`crate::estimate::gather_with_hint`]), and of the last volume estimate.
     /// Reset at every tile.
     pub hints: [f32; 3],
+    /// The caustic and global estimates' candidate lists ([`GatherCache`]), also per tile.
+    pub caches: [GatherCache; 2],
 }
 
 impl ShadeScratch {
@@ -56,6 +59,7 @@ impl ShadeScratch {
         Self {
             nearest: NearestPhotons::new(k),
             hints: [0.0; 3],
+            caches: Default::default(),
         }
     }
 }
@@ -391,13 +395,14 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             |kind, max_r: f32| GatherQuery::with_settings(s, hit.p, n, wo_world, kind, max_r);
         if wants(Component::Caustic) {
             if let Some(map) = &self.maps.caustic {
-                let c = estimate_radiance(
+                let c = estimate_radiance_reusing(
                     map,
                     bsdf,
                     &query(None, self.world.caustic_radius()),
                     self.obs,
                     &mut scratch.nearest,
                     &mut scratch.hints[0],
+                    &mut scratch.caches[0],
                 );
                 observe!(self.obs.eye_term(EyeTerm::Caustic, c));
                 l += c;
@@ -406,13 +411,14 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             {
                 // No caustic map (none asked for): the global map's own caustic photons, with
                 // its k and radius — blurrier, but the light is not lost.
-                let c = estimate_radiance(
+                let c = estimate_radiance_reusing(
                     map,
                     bsdf,
                     &query(Some(PathKind::Caustic), self.world.global_radius()),
                     self.obs,
                     &mut scratch.nearest,
                     &mut scratch.hints[0],
+                    &mut scratch.caches[0],
                 );
                 observe!(self.obs.eye_term(EyeTerm::Caustic, c));
                 l += c;
@@ -425,13 +431,14 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 l += self.final_gather(hit, n, depth, sampler, scratch);
             } else if let Some(map) = &self.maps.global {
                 // Without a caustic map (no specular surface), caustic-kind photons cannot exist.
-                let v = estimate_radiance(
+                let v = estimate_radiance_reusing(
                     map,
                     bsdf,
                     &query(Some(PathKind::Indirect), self.world.global_radius()),
                     self.obs,
                     &mut scratch.nearest,
                     &mut scratch.hints[1],
+                    &mut scratch.caches[1],
                 );
                 observe!(self.obs.eye_term(EyeTerm::Indirect, v));
                 l += v;

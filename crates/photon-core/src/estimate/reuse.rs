@@ -1,0 +1,552 @@
+//! Exact gather reuse: one wider search serves the estimates of nearby points.
+//!
+//! The samples of a pixel, and the pixels next to it, shade points a fraction of a gather radius
+//! apart, and each asks the kd-tree for nearly the same k photons. A [`GatherCache`] keeps lists
+//! of every photon within a reach `R` of a centre `c` (one radius search each). For a query
+//! point `p` at distance `e < R` from `c`, every photon *not* in a list lies at least `R − e`
+//! from `p`; so if the k-th nearest admitted candidate is closer than that, the k nearest of the
+//! whole map are exactly the k nearest candidates, and if fewer than k candidates lie within the
+//! maximum radius while `R − e` exceeds it, so do all the map's. Otherwise a list is made
+//! around `p`.
+//!
+//! For the plain estimate (no filter, sphere, no corner fix), which is the default, a list also
+//! keeps its photons ring by ring around the centre with the running sum of their power: the
+//! query's k nearest are then all of the inner rings (counted by one sum) plus a selection
+//! from a thin shell of rings measured one by one ([`List::estimate`]).
+//!
+//! Because the power sum is exact ([`super::sum`]), an estimate is the plain search's, bit for
+//! bit, however its photons were found (`reuse_gives_the_plain_gather` checks it over every
+//! gather option). Floating-point distances carry a relative error below 10⁻⁶; every test
+//! keeps a margin of 10⁻⁵ R.
+
+use super::GatherQuery;
+use super::sum::PowerSum;
+use crate::bsdf::Bsdf;
+use crate::kdtree::{Nearest, NearestPhotons};
+use crate::math::Rgb;
+use crate::photon::{PathKind, PhotonMap, encode_normal_code};
+use crate::scene::{FilterKind, GatherShape};
+use glam::Vec3;
+
+/// The reach beyond the gather radius at the centre: larger serves more queries from one list
+/// but makes each list dearer to build and every query test more candidates. Render bench
+/// (cornell-glass, 512², 4 spp, 2 threads), seconds: 0.1: 2.87, 0.2: 2.31, 0.3: 2.19,
+/// 0.6: 2.39 (the book's "Making it fast").
+const MARGIN: f32 = 0.3;
+
+/// Rings of equal width the list is stored in (see [`List::fill`]).
+const RINGS: usize = 64;
+
+/// Relative slack on the reuse test for floating-point rounding of the distances.
+const SLACK: f32 = 1e-5;
+
+/// Whether `q` asks the plain estimate the running sums work out: no filter, the sphere, no
+/// corner fix, no boundary correction, a fixed k.
+fn plain_estimate(q: &GatherQuery) -> bool {
+    q.filter == FilterKind::None
+        && q.shape == GatherShape::Sphere
+        && q.normal_cos.is_none()
+        && !q.boundary
+        && q.adaptive.is_none()
+}
+
+/// The query parameters a candidate list is valid for (besides the point and the normal).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Key {
+    /// Which map (its address: one render's maps do not move).
+    map: usize,
+    kind: Option<PathKind>,
+    max_d2: u32,
+}
+
+impl Key {
+    fn of(map: &PhotonMap, q: &GatherQuery) -> Self {
+        Key {
+            map: map as *const PhotonMap as usize,
+            kind: q.kind,
+            max_d2: q.max_d2.to_bits(),
+        }
+    }
+}
+
+/// How many lists a thread keeps per estimate. A glass pixel's samples alternate between the
+/// reflected and the refracted point, each far from the other: with one list every sample
+/// would rebuild it.
+const LISTS: usize = 4;
+
+/// Candidate lists of the photons near recent queries, for serving the k-nearest queries of
+/// points near them (see the module text).
+///
+/// Per thread and per estimate kind; the eye pass makes a fresh one for every tile, like the
+/// radius hint, so what a pixel gets never depends on which thread rendered its neighbours.
+#[derive(Clone, Debug, Default)]
+pub struct GatherCache {
+    lists: [List; LISTS],
+    /// When each list last served (`clock` ticks once per query); the oldest is rebuilt.
+    used: [u64; LISTS],
+    clock: u64,
+}
+
+impl GatherCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Queries served from a list, estimates worked out from the running sums, lists built.
+    pub fn counts(&self) -> (u64, u64, u64) {
+        self.lists.iter().fold((0, 0, 0), |(s, e, b), l| {
+            (s + l.served, e + l.estimated, b + l.built)
+        })
+    }
+
+    /// The list nearest `p` made for queries like `key` that reaches past `p`.
+    fn nearest(&self, key: Key, p: Vec3) -> Option<usize> {
+        let mut best: Option<(usize, f32)> = None;
+        for (i, l) in self.lists.iter().enumerate() {
+            if l.key == Some(key) {
+                let e = l.center.distance(p);
+                if e < l.reach && best.is_none_or(|(_, b)| e < b) {
+                    best = Some((i, e));
+                }
+            }
+        }
+        best.map(|(i, _)| i)
+    }
+
+    fn touch(&mut self, i: usize) {
+        self.clock += 1;
+        self.used[i] = self.clock;
+    }
+
+    /// The k nearest admitted photons for `q` into `scratch`, from a list if it provably holds
+    /// them, else by a new list around `q.p` (or, where no list can hold them, the tree).
+    /// `hint` is the radius guess of [`super::gather_with_hint`], updated the same way.
+    pub fn gather(
+        &mut self,
+        map: &PhotonMap,
+        q: &GatherQuery,
+        scratch: &mut NearestPhotons,
+        hint: &mut f32,
+    ) {
+        let key = Key::of(map, q);
+        let served = self
+            .nearest(key, q.p)
+            .filter(|&i| self.lists[i].serve(map, q, scratch));
+        let i = served.unwrap_or_else(|| {
+            let oldest = (0..LISTS).min_by_key(|&i| self.used[i]).unwrap_or(0);
+            self.lists[oldest].rebuild(map, q, key, scratch, hint, false);
+            oldest
+        });
+        self.touch(i);
+        *hint = if scratch.is_full() {
+            (scratch.max_d2() * 1.21).min(q.max_d2)
+        } else {
+            q.max_d2
+        };
+    }
+
+    /// The estimate of `q` worked out from a list's running sums ([`List::estimate`]) where
+    /// `q` asks the plain estimate (making a new list around `q.p` if none near it can), or
+    /// `None` with `q`'s k nearest photons gathered into `scratch` ([`GatherCache::gather`]).
+    pub fn estimate(
+        &mut self,
+        map: &PhotonMap,
+        bsdf: &Bsdf,
+        q: &GatherQuery,
+        scratch: &mut NearestPhotons,
+        hint: &mut f32,
+    ) -> Option<Rgb> {
+        if !plain_estimate(q) {
+            self.gather(map, q, scratch, hint);
+            return None;
+        }
+        let key = Key::of(map, q);
+        // Nearest first: the shell to measure is thinnest there.
+        let mut order = [(f32::INFINITY, 0usize); LISTS];
+        for (i, l) in self.lists.iter().enumerate() {
+            if l.key == Some(key) && l.normal == q.n {
+                order[i] = (l.center.distance(q.p), i);
+            }
+        }
+        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for (e, i) in order {
+            if e == f32::INFINITY {
+                break;
+            }
+            if let Some(value) = self.lists[i].estimate(map, bsdf, q, key, hint) {
+                self.touch(i);
+                return Some(value);
+            }
+        }
+        // Where the nearest list has no running sums (fewer than k photons within the
+        // maximum radius there, as in a caustic map away from its caustics), a new list would
+        // not have them either: gather.
+        if let Some(i) = self.nearest(key, q.p)
+            && self.lists[i].kth_ring.is_none()
+            && !self.lists[i].sparse
+        {
+            self.gather(map, q, scratch, hint);
+            return None;
+        }
+        // None near enough: a new list here serves this query and its neighbours'.
+        let i = (0..LISTS).min_by_key(|&i| self.used[i]).unwrap_or(0);
+        self.touch(i);
+        scratch.reset(q.k);
+        let list = &mut self.lists[i];
+        list.rebuild(map, q, key, scratch, hint, true);
+        if let Some(value) = list.estimate(map, bsdf, q, key, hint) {
+            return Some(value);
+        }
+        // The running sums do not apply here (fewer than k photons within the maximum
+        // radius, say): the photons themselves.
+        if scratch.is_empty() && !list.serve(map, q, scratch) {
+            super::gather_with_hint(map, q, &crate::observe::NoObserver, scratch, hint);
+        }
+        None
+    }
+}
+
+/// Every photon within a reach of a centre, nearest first.
+#[derive(Clone, Debug, Default)]
+struct List {
+    key: Option<Key>,
+    center: Vec3,
+    /// Every photon of the wanted kind within this distance of `center` is listed.
+    reach: f32,
+    /// The gather radius at the centre (a first guess of a nearby query's).
+    radius: f32,
+    xs: Vec<f32>,
+    ys: Vec<f32>,
+    zs: Vec<f32>,
+    index: Vec<u32>,
+    /// `ring_start[j]`: the first candidate of ring j (candidates are stored ring by ring);
+    /// `ring_start[RINGS]` their number.
+    ring_start: Vec<u32>,
+    /// `ring_power[j]`: the summed power of the candidates in rings below j that arrive from
+    /// the front of the surface with normal `normal` (lists made for a plain estimate only).
+    ring_power: Vec<PowerSum>,
+    /// The ring holding the centre's k-th nearest photon, when the running sums apply.
+    kth_ring: Option<usize>,
+    /// True if the list holds every photon within the maximum radius of its centre (the
+    /// running sums of [`List::estimate_sparse`] apply).
+    sparse: bool,
+    /// The normal of the query the list was made for.
+    normal: Vec3,
+    /// The radius search's photons and rings while filling.
+    found: Vec<(u32, u8)>,
+    /// The shell's sort keys while estimating.
+    shell: Vec<u64>,
+    /// Squared distances of the current query, one per candidate.
+    d2: Vec<f32>,
+    served: u64,
+    estimated: u64,
+    built: u64,
+}
+
+impl List {
+    /// A new list around `q.p`: first with the reach the radius hint suggests, served at once
+    /// (or, with `sums_suffice`, holding the k nearest at its centre for the running sums; then
+    /// `scratch` is left empty); if that list is too
+    /// short, the tree's own search into `scratch` and then a list around its radius.
+    fn rebuild(
+        &mut self,
+        map: &PhotonMap,
+        q: &GatherQuery,
+        key: Key,
+        scratch: &mut NearestPhotons,
+        hint: &mut f32,
+        sums_suffice: bool,
+    ) {
+        let max_r = q.max_d2.sqrt();
+        if *hint > 0.0 && *hint < q.max_d2 {
+            // The hint is 1.21 × the last query's r²: that radius, plus the margin.
+            let r = (*hint / 1.21).sqrt();
+            self.fill(map, q, key, r * (1.0 + MARGIN), r);
+            if (sums_suffice && (self.kth_ring.is_some() || self.sparse))
+                || self.serve(map, q, scratch)
+            {
+                return;
+            }
+        }
+        super::gather_with_hint(map, q, &crate::observe::NoObserver, scratch, hint);
+        let r = if scratch.is_full() {
+            scratch.max_d2().sqrt()
+        } else {
+            max_r
+        };
+        self.fill(map, q, key, r * (1.0 + MARGIN), r);
+    }
+
+    /// Lists every photon of `q`'s kind within `reach` of `q.p`, ring by ring around it, and
+    /// when `q` asks the plain estimate, the running sums for [`GatherCache::estimate`].
+    ///
+    /// Rings of equal width, not a sort by distance: a counting sort into [`RINGS`] rings is
+    /// linear, and the estimate needs only to know which photons are surely inside or surely
+    /// outside its radius, which whole rings tell; a full sort of the list took half of all
+    /// the instructions of building it (callgrind).
+    fn fill(&mut self, map: &PhotonMap, q: &GatherQuery, key: Key, reach: f32, radius: f32) {
+        self.built += 1;
+        self.key = Some(key);
+        self.center = q.p;
+        self.reach = reach;
+        self.radius = radius;
+        self.found.clear();
+        let mut count = [0u32; RINGS + 1];
+        let per_unit = RINGS as f32 / reach;
+        for part in &map.parts {
+            if q.kind.is_none_or(|k| k == part.kind) {
+                part.tree.locate_in_radius(q.p, reach * reach, |i, d2| {
+                    let ring = ((d2.sqrt() * per_unit) as usize).min(RINGS - 1);
+                    count[ring + 1] += 1;
+                    self.found.push((i + part.offset, ring as u8));
+                });
+            }
+        }
+        for j in 0..RINGS {
+            count[j + 1] += count[j];
+        }
+        self.ring_start.clear();
+        self.ring_start.extend_from_slice(&count);
+        let n = self.found.len();
+        self.xs.resize(n, 0.0);
+        self.ys.resize(n, 0.0);
+        self.zs.resize(n, 0.0);
+        self.index.resize(n, 0);
+        let plain = plain_estimate(q);
+        let mut ring_power = [PowerSum::new(map.max_exponent()); RINGS + 1];
+        let mut next = count;
+        for &(index, ring) in &self.found {
+            let ring = ring as usize;
+            let at = next[ring] as usize;
+            next[ring] += 1;
+            let ph = map.photon(index);
+            self.xs[at] = ph.position[0];
+            self.ys[at] = ph.position[1];
+            self.zs[at] = ph.position[2];
+            self.index[at] = index;
+            if plain && ph.arrives_from_front(q.n) {
+                ring_power[ring + 1].add(&ph, 1.0);
+            }
+        }
+        for j in 0..RINGS {
+            let below = ring_power[j];
+            ring_power[j + 1].add_sum(&below);
+        }
+        self.ring_power.clear();
+        self.ring_power.extend_from_slice(&ring_power);
+        // The ring of the centre's k-th nearest, when the list holds the k nearest there (not
+        // in the last ring: that one may be cut by the reach).
+        self.kth_ring = (plain && q.k >= 1 && n >= q.k)
+            .then(|| (0..RINGS).find(|&j| count[j + 1] as usize >= q.k))
+            .flatten()
+            .filter(|&j| j + 1 < RINGS);
+        self.sparse = plain && reach * reach > q.max_d2;
+        self.normal = q.n;
+    }
+
+    /// [`List::estimate`] where fewer than k photons lie within the maximum radius `R` (a
+    /// caustic map away from its caustics): the estimate uses all of them, and for a query at
+    /// `e` from the centre those are every candidate nearer the centre than `R − e`, none
+    /// farther than `R + e`, and the shell between, measured. `None` if k or more are found.
+    fn estimate_sparse(
+        &mut self,
+        map: &PhotonMap,
+        bsdf: &Bsdf,
+        q: &GatherQuery,
+        hint: &mut f32,
+    ) -> Option<Rgb> {
+        let width = self.reach / RINGS as f32;
+        let max_r = q.max_d2.sqrt();
+        let e = self.center.distance(q.p);
+        let slack = 3.0 * SLACK * self.reach;
+        let (inner, outer) = (max_r - e - slack, max_r + e + slack);
+        if outer >= self.reach * (1.0 - SLACK) {
+            return None;
+        }
+        let first = if inner > 0.0 {
+            ((inner / width) as usize).min(RINGS)
+        } else {
+            0
+        };
+        let last = ((outer / width) as usize).min(RINGS - 1);
+        let (lo, hi) = (
+            self.ring_start[first] as usize,
+            self.ring_start[last + 1] as usize,
+        );
+        if lo >= q.k {
+            return None;
+        }
+        let mut sum = self.ring_power[first];
+        let mut count = lo;
+        for i in lo..hi {
+            let (dx, dy, dz) = (self.xs[i] - q.p.x, self.ys[i] - q.p.y, self.zs[i] - q.p.z);
+            if dx * dx + dy * dy + dz * dz < q.max_d2 {
+                count += 1;
+                let ph = map.photon(self.index[i]);
+                if ph.arrives_from_front(q.n) {
+                    sum.add(&ph, 1.0);
+                }
+            }
+        }
+        if count >= q.k {
+            return None;
+        }
+        self.estimated += 1;
+        *hint = q.max_d2;
+        Some(if count == 0 {
+            Rgb::ZERO
+        } else {
+            super::radiance_of_sum(map, bsdf, q, &sum, q.max_d2, 1.0)
+        })
+    }
+
+    // ANCHOR: running_sums
+    /// The plain estimate (no filter, sphere, no corner fix, no boundary correction) of a query
+    /// on the surface the list was made on (the same normal), worked out from the running sums
+    /// without selecting all k. The centre's gather radius `r_c` lies in a known ring
+    /// `[ρ₀, ρ₁)`; the query's own radius, at `e` from the centre, then lies within
+    /// `[ρ₀ − e, ρ₁ + e]`, so every candidate nearer the centre than `ρ₀ − 2e` is among the
+    /// query's k nearest and none farther than `ρ₁ + 2e` is: whole rings inside count by their
+    /// running sum, only the rings of the shell between are measured and selected. The same
+    /// photons and the same exact sum as the search, so the same value, bit for bit; `None`
+    /// where this does not apply (the caller then gathers).
+    fn estimate(
+        &mut self,
+        map: &PhotonMap,
+        bsdf: &Bsdf,
+        q: &GatherQuery,
+        key: Key,
+        hint: &mut f32,
+    ) -> Option<Rgb> {
+        if self.key != Some(key) || q.n != self.normal || !plain_estimate(q) {
+            return None;
+        }
+        let Some(ring) = self.kth_ring else {
+            return if self.sparse {
+                self.estimate_sparse(map, bsdf, q, hint)
+            } else {
+                None
+            };
+        };
+        let width = self.reach / RINGS as f32;
+        let (r0, r1) = (ring as f32 * width, (ring + 1) as f32 * width);
+        let e = self.center.distance(q.p);
+        let slack = 3.0 * SLACK * self.reach;
+        let (inner, outer) = (r0 - 2.0 * e - slack, r1 + 2.0 * e + slack);
+        // The shell must be listed, and the query's radius (at most ρ₁ + e) inside the maximum.
+        let max_r = q.max_d2.sqrt();
+        if outer >= self.reach * (1.0 - SLACK) || r1 + e + slack >= max_r * (1.0 - SLACK) {
+            return None;
+        }
+        // Rings below `first` lie wholly inside `inner`; rings above `last` wholly beyond
+        // `outer`.
+        let first = if inner > 0.0 {
+            ((inner / width) as usize).min(RINGS)
+        } else {
+            0
+        };
+        let last = ((outer / width) as usize).min(RINGS - 1);
+        let (lo, hi) = (
+            self.ring_start[first] as usize,
+            self.ring_start[last + 1] as usize,
+        );
+        let want = q.k.checked_sub(lo).filter(|&w| w >= 1 && hi - lo >= w)?;
+        self.shell.clear();
+        for i in lo..hi {
+            let (dx, dy, dz) = (self.xs[i] - q.p.x, self.ys[i] - q.p.y, self.zs[i] - q.p.z);
+            let d2 = dx * dx + dy * dy + dz * dz;
+            let index = self.index[i];
+            self.shell.push(Nearest { d2, index }.order_key());
+        }
+        let (_, nearest, _) = self.shell.select_nth_unstable(want - 1);
+        let kth = *nearest;
+        let mut sum = self.ring_power[first];
+        let r2 = f32::from_bits((kth >> 32) as u32);
+        for &key in self.shell[..want].iter() {
+            let ph = map.photon(key as u32);
+            if ph.arrives_from_front(q.n) {
+                sum.add(&ph, 1.0);
+            }
+        }
+        self.estimated += 1;
+        *hint = (r2 * 1.21).min(q.max_d2);
+        Some(super::radiance_of_sum(map, bsdf, q, &sum, r2, 1.0))
+    }
+
+    // ANCHOR_END: running_sums
+
+    /// Serves `q` from the list if it provably holds `q`'s k nearest; false if not.
+    fn serve(&mut self, map: &PhotonMap, q: &GatherQuery, scratch: &mut NearestPhotons) -> bool {
+        let e = self.center.distance(q.p);
+        // Photons not listed lie at least this far from q.p.
+        let unlisted = self.reach - e - SLACK * self.reach;
+        // (NaN, from a non-finite point, fails too.)
+        if unlisted.is_nan() || unlisted <= 0.0 {
+            return false;
+        }
+        self.distances(q);
+        // First only the candidates inside the centre's radius grown by e (most of the k
+        // nearest are there); all of them if that finds fewer than k.
+        let guess = (self.radius + e) * (1.0 + SLACK);
+        for bound in [guess * guess, f32::INFINITY] {
+            self.select(map, q, scratch, bound);
+            if scratch.is_full() || bound == f32::INFINITY || guess * guess >= q.max_d2 {
+                break;
+            }
+        }
+        let ok = if scratch.is_full() {
+            scratch.max_d2() < unlisted * unlisted
+        } else {
+            q.max_d2 < unlisted * unlisted
+        };
+        if ok {
+            self.served += 1;
+        }
+        ok
+    }
+
+    /// Squared distances from `q.p` to every candidate, in the query's metric before the
+    /// disc's flattening (the arithmetic of the tree search: `(Δx² + Δy²) + Δz²`, bit for bit).
+    fn distances(&mut self, q: &GatherQuery) {
+        let n = self.index.len();
+        self.d2.resize(n, 0.0);
+        let (xs, ys, zs) = (&self.xs[..n], &self.ys[..n], &self.zs[..n]);
+        for (i, d2) in self.d2.iter_mut().enumerate() {
+            let (dx, dy, dz) = (xs[i] - q.p.x, ys[i] - q.p.y, zs[i] - q.p.z);
+            *d2 = dx * dx + dy * dy + dz * dz;
+        }
+    }
+
+    /// The k nearest admitted candidates closer than `sqrt(bound)` into `scratch`, with the
+    /// tree search's rules (maximum radius, disc flattening, corner fix).
+    fn select(&self, map: &PhotonMap, q: &GatherQuery, scratch: &mut NearestPhotons, bound: f32) {
+        scratch.start(q.k, bound);
+        let code = encode_normal_code(q.n);
+        let stretch = q.stretch();
+        let mut r2 = bound.min(q.max_d2);
+        for (i, &d2) in self.d2.iter().enumerate() {
+            if d2 >= r2 {
+                continue;
+            }
+            let d2 = match stretch {
+                None => d2,
+                Some((n, s)) => {
+                    let pos = Vec3::new(self.xs[i], self.ys[i], self.zs[i]);
+                    let off = (pos - q.p).dot(n);
+                    let d2 = d2 + s * off * off;
+                    if d2 >= r2 {
+                        continue;
+                    }
+                    d2
+                }
+            };
+            let index = self.index[i];
+            if q.normal_cos.is_some() && q.admit_coded(&map.photon(index), code).is_err() {
+                continue;
+            }
+            r2 = scratch.offer(Nearest { d2, index }).min(r2);
+        }
+        scratch.finish();
+    }
+}

@@ -1,0 +1,150 @@
+//! The sum of weighted photon powers `Σ w_p Φ_p`, exact and so independent of the order the
+//! photons are added in.
+//!
+//! A float sum depends on its order: the same k photons summed in the order one search found
+//! them and in the order another did differ in the last bits. An estimate whose value depends on
+//! how its photons were found cannot be served from a reused candidate list ([`super::reuse`]), a
+//! faster traversal or a SIMD scan without changing the image. Here every term is an integer:
+//! the power's RGBE mantissa (8 bits) times the filter weight in 24-bit fixed point, shifted by
+//! the photon's exponent relative to the map's largest; integer addition is exact and
+//! associative, and the total is rounded to a float once. The weight's fixed point changes a
+//! term by at most 2⁻²⁴ of the largest weight (RGBE itself rounds to 2⁻⁹), and powers more than
+//! 2⁶⁴ below the map's largest lose their low bits: both depend only on the photon, never on the
+//! order.
+
+use crate::math::Rgb;
+use crate::photon::Photon;
+
+/// Bits of the filter weight's fixed-point fraction.
+const WEIGHT_BITS: u32 = 24;
+
+/// Binary orders below the map's largest exponent that are kept exactly. A term is below
+/// 2⁸ · 2²⁵ (mantissa times a weight of at most 2), shifted by at most this many bits: below
+/// 2⁹⁷, so 2¹⁶ terms (more than the largest k the settings allow, four times over) fit in 128.
+const WINDOW: i32 = 64;
+
+/// A running exact sum of weighted photon powers (see the module text).
+#[derive(Clone, Copy, Debug)]
+pub struct PowerSum {
+    acc: [u128; 3],
+    /// The RGBE exponent byte of the map's largest power: the window's top.
+    top: i32,
+}
+
+impl PowerSum {
+    /// An empty sum for photons whose RGBE exponent byte is at most `max_exponent` (the map's
+    /// [`crate::kdtree::KdTree::max_exponent`] over its parts).
+    pub fn new(max_exponent: u8) -> Self {
+        Self {
+            acc: [0; 3],
+            top: max_exponent as i32,
+        }
+    }
+
+    // ANCHOR: power_sum_add
+    /// Adds `w · Φ` for photon `ph` (`w` is clamped to [0, 2], a NaN weight counts as 0).
+    #[inline]
+    pub fn add(&mut self, ph: &Photon, w: f32) {
+        let [r, g, b, e] = ph.power_rgbe();
+        // `as` saturates and maps NaN to 0; w · 2²⁴ is exact in f32, the cast truncates.
+        let wq = (w.clamp(0.0, 2.0) * (1u32 << WEIGHT_BITS) as f32) as u64;
+        let shift = e as i32 - (self.top - WINDOW);
+        let term = |m: u8| -> u128 {
+            let t = m as u64 * wq;
+            if shift >= 0 {
+                (t as u128) << shift
+            } else {
+                // Far below the map's brightest photon: the bits below the window go.
+                (t >> (-shift).min(63)) as u128
+            }
+        };
+        self.acc[0] += term(r);
+        self.acc[1] += term(g);
+        self.acc[2] += term(b);
+    }
+
+    // ANCHOR_END: power_sum_add
+
+    /// Adds another sum over the same map (exact, like every addition here).
+    #[inline]
+    pub fn add_sum(&mut self, other: &PowerSum) {
+        for (a, b) in self.acc.iter_mut().zip(other.acc) {
+            *a += b;
+        }
+    }
+
+    /// The sum, rounded to `f32` once per channel.
+    pub fn value(&self) -> Rgb {
+        // RGBE decodes to m · 2^(e − 136); the window's bottom is top − WINDOW, the weight's
+        // fixed point 2^−WEIGHT_BITS. 2^(that) built from its bits: the exponent lies within
+        // f64's normal range for every exponent byte.
+        let exp = self.top - WINDOW - 136 - WEIGHT_BITS as i32;
+        let scale = f64::from_bits(((exp + 1023) as u64) << 52);
+        let ch = |a: u128| (a as f64 * scale) as f32;
+        Rgb::new(ch(self.acc[0]), ch(self.acc[1]), ch(self.acc[2]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Rng;
+    use crate::photon::PathKind;
+    use glam::Vec3;
+
+    fn photon(power: Rgb) -> Photon {
+        Photon::new(Vec3::ZERO, power, Vec3::Z, Vec3::Z, PathKind::Indirect, 1)
+    }
+
+    /// The sum does not depend on the order of its terms, and is the f64 sum of the decoded
+    /// powers within float rounding; a reversed f32 sum of the same terms differs in the last
+    /// bits (which is why the estimate does not use one).
+    #[test]
+    fn order_does_not_change_the_sum_and_it_is_the_exact_one() {
+        let mut rng = Rng::stream(1, 2, 3);
+        let photons: Vec<Photon> = (0..500)
+            .map(|_| {
+                let s = 2f32.powi((rng.next_f32() * 20.0) as i32 - 10);
+                photon(Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * s)
+            })
+            .collect();
+        let weights: Vec<f32> = (0..500).map(|_| rng.next_f32()).collect();
+        let top = photons.iter().map(|p| p.power_rgbe()[3]).max().unwrap();
+        let (mut fwd, mut back) = (PowerSum::new(top), PowerSum::new(top));
+        let (mut f32_fwd, mut f32_back) = (Rgb::ZERO, Rgb::ZERO);
+        let mut exact = [0f64; 3];
+        for (p, w) in photons.iter().zip(&weights) {
+            fwd.add(p, *w);
+            f32_fwd += p.power() * *w;
+            let wq = (*w * (1u32 << WEIGHT_BITS) as f32) as u64 as f64 / (1u64 << 24) as f64;
+            for (c, e) in exact.iter_mut().enumerate() {
+                *e += p.power()[c] as f64 * wq;
+            }
+        }
+        for (p, w) in photons.iter().zip(&weights).rev() {
+            back.add(p, *w);
+            f32_back += p.power() * *w;
+        }
+        assert_eq!(fwd.value(), back.value());
+        for (c, want) in exact.iter().enumerate() {
+            let got = fwd.value()[c] as f64;
+            assert!((got - want).abs() <= want * 1e-7, "{got} vs {want}");
+        }
+        assert_ne!(f32_fwd, f32_back, "the float sums were expected to differ");
+    }
+
+    /// Weight 1 sums powers exactly; zero, negative and NaN weights add nothing.
+    #[test]
+    fn unit_weights_are_plain_sums_and_bad_weights_add_nothing() {
+        let p = photon(Rgb::new(0.5, 0.25, 1.0));
+        let mut s = PowerSum::new(p.power_rgbe()[3]);
+        for _ in 0..3 {
+            s.add(&p, 1.0);
+        }
+        s.add(&p, 0.0);
+        s.add(&p, -1.0);
+        s.add(&p, f32::NAN);
+        assert_eq!(s.value(), p.power() * 3.0);
+        assert_eq!(PowerSum::new(200).value(), Rgb::ZERO);
+    }
+}

@@ -1,0 +1,143 @@
+//! Unit tests of exact gather reuse (`reuse.rs`): against the plain search, bit for bit.
+
+use super::reuse::*;
+use super::{GatherQuery, PathKind, PhotonMap};
+use crate::bsdf::Bsdf;
+use crate::estimate::{estimate_radiance, estimate_radiance_reusing, gather};
+use crate::kdtree::KdTree;
+use crate::kdtree::NearestPhotons;
+use crate::kdtree::synthetic::cornell_like_points;
+use crate::math::{Rgb, Rng};
+use crate::observe::NoObserver;
+use crate::photon::map::MapPart;
+use crate::photon::{MapKind, Photon};
+use crate::scene::{FilterKind, GatherShape, PhotonSettings};
+use glam::Vec3;
+
+fn ids(s: &NearestPhotons) -> Vec<(u32, u32)> {
+    let mut v: Vec<_> = s
+        .found_unsorted
+        .iter()
+        .map(|f| (f.index, f.d2.to_bits()))
+        .collect();
+    v.sort_unstable();
+    v
+}
+
+/// A global map of caustic and indirect photons in two parts, over a Cornell-box-like
+/// spread of points, with powers spanning 2⁻¹⁰…2¹⁰.
+fn two_part_map() -> PhotonMap {
+    let mut rng = Rng::stream(5, 6, 7);
+    let (mut caustic, mut indirect) = (Vec::new(), Vec::new());
+    for p in cornell_like_points(60_000, 3) {
+        let s = 2f32.powi((rng.next_f32() * 20.0) as i32 - 10);
+        let power = Rgb::new(rng.next_f32(), rng.next_f32(), 0.3) * s;
+        // Walls of the [-1, 1]³ box face inward; the spheres' photons get the floor's.
+        let n = if p.x <= -0.999 { Vec3::X } else { Vec3::Y };
+        let incoming = (n + Vec3::new(rng.next_f32() - 0.5, 0.0, 0.3)).normalize();
+        if rng.next_f32() < 0.3 {
+            caustic.push(Photon::new(p, power, incoming, n, PathKind::Caustic, 1));
+        } else {
+            indirect.push(Photon::new(p, power, incoming, n, PathKind::Indirect, 2));
+        }
+    }
+    let caustic = KdTree::balance(caustic, &NoObserver);
+    let offset = caustic.len() as u32;
+    let part = |kind, tree, offset| MapPart { kind, tree, offset };
+    PhotonMap {
+        kind: MapKind::Global,
+        parts: vec![
+            part(PathKind::Caustic, caustic, 0),
+            part(
+                PathKind::Indirect,
+                KdTree::balance(indirect, &NoObserver),
+                offset,
+            ),
+        ],
+        emitted: 1000,
+        power_scale: 1e-3,
+        trace_s: 0.0,
+        build_s: 0.0,
+        hit_emission_cap: false,
+    }
+}
+
+/// Walks of nearby queries (as a tile's samples are) with every gather option: the cache's
+/// photons and estimates are the plain search's, bit for bit, and most queries are served
+/// from a list.
+#[test]
+fn reuse_gives_the_plain_gather() {
+    let map = two_part_map();
+    let mut rng = Rng::stream(8, 9, 10);
+    let bsdf = Bsdf::diffuse(Rgb::splat(0.7));
+    let filters = [
+        FilterKind::None,
+        FilterKind::Cone { k: 1.1 },
+        FilterKind::Gaussian,
+    ];
+    let (mut served, mut estimated, mut total) = (0, 0, 0);
+    for case in 0..18 {
+        // Cases 12 and on ask the plain estimate (the running sums' case).
+        let plain = case >= 12;
+        let settings = PhotonSettings {
+            lookup_size: [20, 120, 400][case % 3],
+            filter: if plain {
+                FilterKind::None
+            } else {
+                filters[(case / 3) % 3]
+            },
+            gather: [GatherShape::Sphere, GatherShape::Disc][usize::from(!plain) * (case % 2)],
+            normal_exclusion: !plain && case % 4 >= 2,
+            ..Default::default()
+        };
+        let kind = [None, Some(PathKind::Indirect), Some(PathKind::Caustic)][(case / 2) % 3];
+        let max_r = [0.05, 0.2, 10.0][(case / 4) % 3];
+        let mut cache = GatherCache::new();
+        let (mut hint, mut hint_plain) = (0.0, 0.0);
+        let (mut a, mut b) = (NearestPhotons::new(1), NearestPhotons::new(1));
+        let mut p = Vec3::new(0.3, -1.0, 0.4);
+        for step in 0..400 {
+            // Mostly small steps along the floor, now and then a jump (a new tile, a
+            // sample through glass) and a point on the left wall.
+            p += Vec3::new(rng.next_f32() - 0.5, 0.0, rng.next_f32() - 0.5) * 0.01;
+            if step % 97 == 0 {
+                p = Vec3::new(rng.next_f32() * 1.8 - 0.9, -1.0, rng.next_f32() * 1.8 - 0.9);
+            }
+            let (pt, n) = if step % 13 == 0 {
+                (Vec3::new(-1.0, p.x, p.z), Vec3::X)
+            } else {
+                (p, Vec3::Y)
+            };
+            let q = GatherQuery::with_settings(&settings, pt, n, n, kind, max_r);
+            cache.gather(&map, &q, &mut a, &mut hint);
+            gather(&map, &q, &NoObserver, &mut b);
+            assert_eq!(ids(&a), ids(&b), "case {case}, step {step}");
+            let plain = estimate_radiance(&map, &bsdf, &q, &NoObserver, &mut b, &mut hint_plain);
+            let reused = estimate_radiance_reusing(
+                &map,
+                &bsdf,
+                &q,
+                &NoObserver,
+                &mut a,
+                &mut hint,
+                &mut cache,
+            );
+            assert_eq!(
+                plain.to_array().map(f32::to_bits),
+                reused.to_array().map(f32::to_bits)
+            );
+            total += 2;
+        }
+        let (s, e, _) = cache.counts();
+        served += s + e;
+        estimated += e;
+    }
+    assert!(
+        served * 2 > total,
+        "only {served} of {total} served from a list"
+    );
+    assert!(
+        estimated > 200,
+        "only {estimated} estimates from the running sums"
+    );
+}
