@@ -12,7 +12,7 @@
 //! For the plain estimate (no filter, sphere, no corner fix), which is the default, a list also
 //! keeps its photons ring by ring around the centre with the running sum of their power: the
 //! query's k nearest are then all of the inner rings (counted by one sum) plus a selection
-//! from a thin shell of rings measured one by one ([`List::estimate`]).
+//! from a thin shell of rings measured one by one (`List::estimate`).
 //!
 //! Because the power sum is exact ([`super::sum`]), an estimate is the plain search's, bit for
 //! bit, however its photons were found (`reuse_gives_the_plain_gather` checks it over every
@@ -146,7 +146,7 @@ impl GatherCache {
         };
     }
 
-    /// The estimate of `q` worked out from a list's running sums ([`List::estimate`]) where
+    /// The estimate of `q` worked out from a list's running sums (`List::estimate`) where
     /// `q` asks the plain estimate (making a new list around `q.p` if none near it can), or
     /// `None` with `q`'s k nearest photons gathered into `scratch` ([`GatherCache::gather`]).
     pub fn estimate(
