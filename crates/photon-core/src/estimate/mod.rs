@@ -198,7 +198,8 @@ pub fn estimate_radiance<O: Observer>(
 
 /// [`estimate_radiance`] with the photons from `cache` where it provably holds them
 /// ([`reuse`]): the same value, bit for bit. An observed estimate (the debugger watches the
-/// tree search) and the adaptive radius (whose choice sums in the order found) always search.
+/// tree search), the adaptive radius (whose choice sums in the order found) and a non-finite
+/// point always search.
 pub fn estimate_radiance_reusing<O: Observer>(
     map: &PhotonMap,
     bsdf: &Bsdf,
@@ -208,7 +209,8 @@ pub fn estimate_radiance_reusing<O: Observer>(
     hint: &mut f32,
     cache: &mut reuse::GatherCache,
 ) -> Rgb {
-    if O::ENABLED || q.adaptive.is_some() {
+    // A non-finite point (the tree search finds nothing there) never meets a list.
+    if O::ENABLED || q.adaptive.is_some() || !q.p.is_finite() {
         return estimate_radiance(map, bsdf, q, obs, scratch, hint);
     }
     match cache.estimate(map, bsdf, q, scratch, hint) {
