@@ -198,8 +198,8 @@ pub fn estimate_radiance<O: Observer>(
 
 /// [`estimate_radiance`] with the photons from `cache` where it provably holds them
 /// ([`reuse`]): the same value, bit for bit. An observed estimate (the debugger watches the
-/// tree search), the adaptive radius (whose choice sums in the order found) and a non-finite
-/// point always search.
+/// tree search), the adaptive radius (whose choice sums in the order found), a non-finite
+/// point and k = 0 always search.
 pub fn estimate_radiance_reusing<O: Observer>(
     map: &PhotonMap,
     bsdf: &Bsdf,
@@ -210,7 +210,7 @@ pub fn estimate_radiance_reusing<O: Observer>(
     cache: &mut reuse::GatherCache,
 ) -> Rgb {
     // A non-finite point (the tree search finds nothing there) never meets a list.
-    if O::ENABLED || q.adaptive.is_some() || !q.p.is_finite() {
+    if O::ENABLED || q.adaptive.is_some() || !q.p.is_finite() || q.k == 0 {
         return estimate_radiance(map, bsdf, q, obs, scratch, hint);
     }
     match cache.estimate(map, bsdf, q, scratch, hint) {

@@ -57,6 +57,8 @@ struct Key {
     map: usize,
     kind: Option<PathKind>,
     max_d2: u32,
+    /// k: a list's ring of the centre's k-th nearest is for this k.
+    k: usize,
 }
 
 impl Key {
@@ -65,6 +67,7 @@ impl Key {
             map: map as *const PhotonMap as usize,
             kind: q.kind,
             max_d2: q.max_d2.to_bits(),
+            k: q.k,
         }
     }
 }
@@ -203,6 +206,11 @@ impl GatherCache {
         if scratch.is_empty() && !list.serve(map, q, scratch) {
             super::gather_with_hint(map, q, &crate::observe::NoObserver, scratch, hint);
         }
+        *hint = if scratch.is_full() {
+            (scratch.max_d2() * 1.21).min(q.max_d2)
+        } else {
+            q.max_d2
+        };
         None
     }
 }
@@ -359,6 +367,9 @@ impl List {
         let width = self.reach / RINGS as f32;
         let max_r = q.max_d2.sqrt();
         let e = self.center.distance(q.p);
+        if !e.is_finite() {
+            return None;
+        }
         let slack = 3.0 * SLACK * self.reach;
         let (inner, outer) = (max_r - e - slack, max_r + e + slack);
         if outer >= self.reach * (1.0 - SLACK) {
@@ -432,6 +443,10 @@ impl List {
         let width = self.reach / RINGS as f32;
         let (r0, r1) = (ring as f32 * width, (ring + 1) as f32 * width);
         let e = self.center.distance(q.p);
+        // Every test below fails safe only for a finite distance.
+        if !e.is_finite() {
+            return None;
+        }
         let slack = 3.0 * SLACK * self.reach;
         let (inner, outer) = (r0 - 2.0 * e - slack, r1 + 2.0 * e + slack);
         // The shell must be listed, and the query's radius (at most ρ₁ + e) inside the maximum.

@@ -7,7 +7,7 @@
 //! faster traversal or a SIMD scan without changing the image. Here every term is an integer:
 //! the power's RGBE mantissa (8 bits) times the filter weight in 24-bit fixed point, shifted by
 //! the photon's exponent relative to the map's largest; integer addition is exact and
-//! associative, and the total is rounded to a float once. The weight's fixed point changes a
+//! associative, and the exact total is rounded to a float. The weight's fixed point changes a
 //! term by at most 2⁻²⁴ of the largest weight (RGBE itself rounds to 2⁻⁹), and powers more than
 //! 2⁶⁴ below the map's largest lose their low bits: both depend only on the photon, never on the
 //! order.
@@ -48,7 +48,9 @@ impl PowerSum {
         let [r, g, b, e] = ph.power_rgbe();
         // `as` saturates and maps NaN to 0; w · 2²⁴ is exact in f32, the cast truncates.
         let wq = (w.clamp(0.0, 2.0) * (1u32 << WEIGHT_BITS) as f32) as u64;
-        let shift = e as i32 - (self.top - WINDOW);
+        // At most WINDOW for every photon of the map (its exponent is at most the top); the
+        // clamp only keeps a photon of another map from shifting past 128 bits.
+        let shift = (e as i32 - (self.top - WINDOW)).min(WINDOW);
         let term = |m: u8| -> u128 {
             let t = m as u64 * wq;
             if shift >= 0 {
@@ -73,7 +75,8 @@ impl PowerSum {
         }
     }
 
-    /// The sum, rounded to `f32` once per channel.
+    /// The sum as `f32` per channel: the integer rounded to f64, then to f32 (two roundings,
+    /// both of the exact total, so still independent of the order).
     pub fn value(&self) -> Rgb {
         // RGBE decodes to m · 2^(e − 136); the window's bottom is top − WINDOW, the weight's
         // fixed point 2^−WEIGHT_BITS. 2^(that) built from its bits: the exponent lies within

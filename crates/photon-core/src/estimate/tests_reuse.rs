@@ -141,3 +141,81 @@ fn reuse_gives_the_plain_gather() {
         "only {estimated} estimates from the running sums"
     );
 }
+
+/// Photons on a lattice, queried at lattice and half-lattice points, where many photons lie at
+/// exactly the k-th distance: the tree search and the lists settle the ties alike (by index),
+/// for several k served from one cache, and a non-finite point finds nothing either way.
+#[test]
+fn ties_and_changing_k_give_the_plain_gather() {
+    let mut photons = Vec::new();
+    for i in 0..120 {
+        for j in 0..120 {
+            let p = Vec3::new(i as f32 * 0.01 - 0.6, -1.0, j as f32 * 0.01 - 0.6);
+            let power = Rgb::new(1.0 + (i % 7) as f32, 1.0 + (j % 5) as f32, 2.0) * 1e-3;
+            photons.push(Photon::new(
+                p,
+                power,
+                Vec3::Y,
+                Vec3::Y,
+                PathKind::Indirect,
+                2,
+            ));
+        }
+    }
+    let map = PhotonMap {
+        kind: MapKind::Global,
+        parts: vec![MapPart {
+            kind: PathKind::Indirect,
+            tree: KdTree::balance(photons, &NoObserver),
+            offset: 0,
+        }],
+        emitted: 1000,
+        power_scale: 1e-3,
+        trace_s: 0.0,
+        build_s: 0.0,
+        hit_emission_cap: false,
+    };
+    let bsdf = Bsdf::diffuse(Rgb::splat(0.5));
+    let mut cache = GatherCache::new();
+    let (mut hint, mut hint_plain) = (0.0, 0.0);
+    let (mut a, mut b) = (NearestPhotons::new(1), NearestPhotons::new(1));
+    let mut checked = 0;
+    for step in 0..600 {
+        let k = [9, 12, 21, 4, 45][step / 120];
+        let (i, j) = ((step % 40) as f32, (step / 40 % 3) as f32);
+        let half = if step % 2 == 0 { 0.0 } else { 0.005 };
+        let p = Vec3::new(i * 0.01 - 0.2 + half, -1.0, j * 0.01 + half);
+        let settings = PhotonSettings {
+            lookup_size: k,
+            ..Default::default()
+        };
+        let q = GatherQuery::with_settings(&settings, p, Vec3::Y, Vec3::Y, None, 0.2);
+        cache.gather(&map, &q, &mut a, &mut hint);
+        gather(&map, &q, &NoObserver, &mut b);
+        assert_eq!(ids(&a), ids(&b), "step {step}");
+        let plain = estimate_radiance(&map, &bsdf, &q, &NoObserver, &mut b, &mut hint_plain);
+        let reused =
+            estimate_radiance_reusing(&map, &bsdf, &q, &NoObserver, &mut a, &mut hint, &mut cache);
+        assert_eq!(plain.to_array(), reused.to_array(), "step {step}");
+        checked += 1;
+    }
+    let nan = GatherQuery::with_settings(
+        &PhotonSettings::default(),
+        Vec3::NAN,
+        Vec3::Y,
+        Vec3::Y,
+        None,
+        0.2,
+    );
+    let v = estimate_radiance_reusing(
+        &map,
+        &bsdf,
+        &nan,
+        &NoObserver,
+        &mut a,
+        &mut hint,
+        &mut cache,
+    );
+    assert_eq!(v, Rgb::ZERO);
+    assert_eq!(checked, 600);
+}

@@ -110,7 +110,7 @@ impl NearestPhotons {
         if m < self.found_unsorted.len() {
             self.found_unsorted.truncate(m);
             self.k = m;
-            self.bound = self.max_d2();
+            self.bound = tie_inclusive(self.max_d2());
         }
     }
 
@@ -146,13 +146,27 @@ impl NearestPhotons {
     fn select(&mut self) {
         let k = self.k;
         let f = &mut self.found_unsorted;
-        if f.len() > k {
+        if k > 0 && f.len() > k {
             f.select_nth_unstable_by_key(k - 1, Nearest::order_key);
             f.truncate(k);
         }
         if f.len() == k {
-            self.bound = f.iter().fold(0.0, |m, n| m.max(n.d2));
+            self.bound = tie_inclusive(f.iter().fold(0.0, |m, n| m.max(n.d2)));
         }
+    }
+}
+
+/// The bound a candidate must be strictly nearer than once `kth` is the k-th distance held: the
+/// next float above it, so a candidate exactly as far as the k-th still comes in and the
+/// selection settles the tie by index. With the bound at `kth` itself, which of two equally far
+/// photons a search keeps would depend on the order it met them, and a search of the same
+/// photons in another order (a reused list, `estimate/reuse.rs`) could keep the other.
+#[inline]
+fn tie_inclusive(kth: f32) -> f32 {
+    if kth.is_finite() {
+        f32::from_bits(kth.to_bits() + 1)
+    } else {
+        kth
     }
 }
 
