@@ -161,7 +161,7 @@ fn query_replays_to_the_brute_force_answer() {
         tree.locate_nearest(q, k, max_d2, filter, &rec, &mut out);
         let events = rec.0.into_inner().unwrap();
         // Replay the candidate buffer from the accept events: up to 2k candidates, then the k
-        // nearest are kept and the farthest of them becomes the radius.
+        // nearest are kept and the farthest of them (just above it) becomes the radius.
         let mut buf: Vec<(f32, usize)> = Vec::new();
         let mut bound = f32::INFINITY;
         let mut last_r2 = max_d2;
@@ -184,7 +184,10 @@ fn query_replays_to_the_brute_force_answer() {
                     buf.push((d2, node));
                     if buf.len() >= 2 * k {
                         keep_nearest(&mut buf);
-                        bound = buf.iter().map(|b| b.0).fold(0.0, f32::max);
+                        // Photons exactly as far as the k-th still come in (ties are settled
+                        // by index): the radius is the next float above the k-th distance.
+                        let kth = buf.iter().map(|b| b.0).fold(0.0, f32::max);
+                        bound = f32::from_bits(kth.to_bits() + 1);
                     }
                     assert_eq!(r2, bound.min(last_r2), "the radius after each insertion");
                     last_r2 = r2;

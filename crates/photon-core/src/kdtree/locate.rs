@@ -142,7 +142,7 @@ impl NearestPhotons {
         self.bound
     }
 
-    /// Keeps only the k nearest; their farthest distance becomes the bound.
+    /// Keeps only the k nearest; just above their farthest distance becomes the bound ([`tie_inclusive`]).
     fn select(&mut self) {
         let k = self.k;
         let f = &mut self.found_unsorted;
