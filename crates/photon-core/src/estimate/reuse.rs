@@ -364,7 +364,6 @@ impl List {
         q: &GatherQuery,
         hint: &mut f32,
     ) -> Option<Rgb> {
-        let width = self.reach / RINGS as f32;
         let max_r = q.max_d2.sqrt();
         let e = self.center.distance(q.p);
         if !e.is_finite() {
@@ -375,16 +374,7 @@ impl List {
         if outer >= self.reach * (1.0 - SLACK) {
             return None;
         }
-        let first = if inner > 0.0 {
-            ((inner / width) as usize).min(RINGS)
-        } else {
-            0
-        };
-        let last = ((outer / width) as usize).min(RINGS - 1);
-        let (lo, hi) = (
-            self.ring_start[first] as usize,
-            self.ring_start[last + 1] as usize,
-        );
+        let (first, lo, hi) = self.rings_between(inner, outer);
         if lo >= q.k {
             return None;
         }
@@ -410,6 +400,21 @@ impl List {
         } else {
             super::radiance_of_sum(map, bsdf, q, &sum, q.max_d2, 1.0)
         })
+    }
+
+    /// The rings wholly nearer the centre than `inner` (those below `first`) and the
+    /// candidates of the rings from `first` to the last that reaches inside `outer`: `(first,
+    /// lo, hi)` with the shell's candidates at `lo..hi` and every candidate before `lo` inside.
+    fn rings_between(&self, inner: f32, outer: f32) -> (usize, usize, usize) {
+        let width = self.reach / RINGS as f32;
+        let first = if inner > 0.0 {
+            ((inner / width) as usize).min(RINGS)
+        } else {
+            0
+        };
+        let last = ((outer / width) as usize).min(RINGS - 1);
+        let (lo, hi) = (self.ring_start[first], self.ring_start[last + 1]);
+        (first, lo as usize, hi as usize)
     }
 
     // ANCHOR: running_sums
@@ -454,18 +459,7 @@ impl List {
         if outer >= self.reach * (1.0 - SLACK) || r1 + e + slack >= max_r * (1.0 - SLACK) {
             return None;
         }
-        // Rings below `first` lie wholly inside `inner`; rings above `last` wholly beyond
-        // `outer`.
-        let first = if inner > 0.0 {
-            ((inner / width) as usize).min(RINGS)
-        } else {
-            0
-        };
-        let last = ((outer / width) as usize).min(RINGS - 1);
-        let (lo, hi) = (
-            self.ring_start[first] as usize,
-            self.ring_start[last + 1] as usize,
-        );
+        let (first, lo, hi) = self.rings_between(inner, outer);
         let want = q.k.checked_sub(lo).filter(|&w| w >= 1 && hi - lo >= w)?;
         self.shell.clear();
         for i in lo..hi {
