@@ -170,13 +170,18 @@ pub fn gather_with_hint<O: Observer>(
     if !done {
         gather(map, q, obs, scratch);
     }
-    // Next guess: 1.1 × this radius. Neighbouring queries need nearly the same radius; a larger
-    // margin gathers more candidates than it saves retries (measured: 1.5× took 25 % longer).
-    *hint = if scratch.is_full() {
-        (scratch.max_d2() * 1.21).min(q.max_d2)
+    *hint = next_hint(scratch, q.max_d2);
+}
+
+/// The radius guess for the next nearby query after a gather left `scratch`: 1.1 × this radius.
+/// Neighbouring queries need nearly the same radius; a larger margin gathers more candidates
+/// than it saves retries (measured: 1.5× took 25 % longer).
+pub(crate) fn next_hint(scratch: &NearestPhotons, max_d2: f32) -> f32 {
+    if scratch.is_full() {
+        (scratch.max_d2() * 1.21).min(max_d2)
     } else {
-        q.max_d2
-    };
+        max_d2
+    }
 }
 
 /// The radiance estimate from `map` for the diffuse part of `bsdf` at `q`.

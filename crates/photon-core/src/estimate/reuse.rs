@@ -117,6 +117,11 @@ impl GatherCache {
         best.map(|(i, _)| i)
     }
 
+    /// The list unused longest: the one a new list replaces.
+    fn oldest(&self) -> usize {
+        (0..LISTS).min_by_key(|&i| self.used[i]).unwrap_or(0)
+    }
+
     fn touch(&mut self, i: usize) {
         self.clock += 1;
         self.used[i] = self.clock;
@@ -137,16 +142,12 @@ impl GatherCache {
             .nearest(key, q.p)
             .filter(|&i| self.lists[i].serve(map, q, scratch));
         let i = served.unwrap_or_else(|| {
-            let oldest = (0..LISTS).min_by_key(|&i| self.used[i]).unwrap_or(0);
+            let oldest = self.oldest();
             self.lists[oldest].rebuild(map, q, key, scratch, hint, false);
             oldest
         });
         self.touch(i);
-        *hint = if scratch.is_full() {
-            (scratch.max_d2() * 1.21).min(q.max_d2)
-        } else {
-            q.max_d2
-        };
+        *hint = super::next_hint(scratch, q.max_d2);
     }
 
     /// The estimate of `q` worked out from a list's running sums (`List::estimate`) where
@@ -193,7 +194,7 @@ impl GatherCache {
             return None;
         }
         // None near enough: a new list here serves this query and its neighbours'.
-        let i = (0..LISTS).min_by_key(|&i| self.used[i]).unwrap_or(0);
+        let i = self.oldest();
         self.touch(i);
         scratch.reset(q.k);
         let list = &mut self.lists[i];
@@ -206,11 +207,7 @@ impl GatherCache {
         if scratch.is_empty() && !list.serve(map, q, scratch) {
             super::gather_with_hint(map, q, &crate::observe::NoObserver, scratch, hint);
         }
-        *hint = if scratch.is_full() {
-            (scratch.max_d2() * 1.21).min(q.max_d2)
-        } else {
-            q.max_d2
-        };
+        *hint = super::next_hint(scratch, q.max_d2);
         None
     }
 }
