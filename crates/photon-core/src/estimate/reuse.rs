@@ -551,8 +551,8 @@ impl List {
             if q.normal_cos.is_some() && q.admit_coded(&map.photon(index), code).is_err() {
                 continue;
             }
-            r2 = scratch.offer(Nearest { d2, index }).min(r2);
+            r2 = scratch.push(Nearest { d2, index }).min(r2);
         }
-        scratch.finish();
+        scratch.select();
     }
 }

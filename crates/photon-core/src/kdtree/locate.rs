@@ -115,26 +115,17 @@ impl NearestPhotons {
     }
 
     /// Starts a search over a candidate list instead of the tree ([`crate::estimate::reuse`]):
-    /// empty, for up to `k` photons, accepting only candidates closer than `sqrt(bound)`.
+    /// empty, for up to `k` photons, accepting only candidates closer than `sqrt(bound)`; the
+    /// caller [`pushes`](Self::push) them and [`selects`](Self::select) at the end.
     pub(crate) fn start(&mut self, k: usize, bound: f32) {
         self.reset(k);
         self.bound = bound;
     }
 
-    /// Offers a candidate the caller found closer than the current bound: [`Self::push`].
+    /// Adds a candidate (one the caller found closer than the current bound); returns the
+    /// squared radius a closer candidate must now beat.
     #[inline]
-    pub(crate) fn offer(&mut self, n: Nearest) -> f32 {
-        self.push(n)
-    }
-
-    /// Ends a search begun with [`Self::start`]: keeps exactly the k nearest offered.
-    pub(crate) fn finish(&mut self) {
-        self.select();
-    }
-
-    /// Adds a candidate; returns the squared radius a closer candidate must now beat.
-    #[inline]
-    fn push(&mut self, n: Nearest) -> f32 {
+    pub(crate) fn push(&mut self, n: Nearest) -> f32 {
         self.found_unsorted.push(n);
         if self.found_unsorted.len() >= 2 * self.k.max(1) {
             self.select();
@@ -143,7 +134,7 @@ impl NearestPhotons {
     }
 
     /// Keeps only the k nearest; just above their farthest distance becomes the bound ([`tie_inclusive`]).
-    fn select(&mut self) {
+    pub(crate) fn select(&mut self) {
         let k = self.k;
         let f = &mut self.found_unsorted;
         if k > 0 && f.len() > k {
