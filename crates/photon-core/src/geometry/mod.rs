@@ -1,5 +1,6 @@
-//! Ray intersection: triangles and analytic spheres in one BVH (obvhs' compressed wide BVH).
+//! Ray intersection: triangles and analytic spheres in one four-wide BVH ([`bvh`]).
 
+mod bvh;
 mod offset;
 mod shapes;
 
@@ -7,9 +8,8 @@ pub use offset::offset_ray_origin;
 pub use shapes::{intersect_sphere, intersect_triangle};
 
 use crate::scene::{Scene, ShapeGeometry};
-use glam::{Vec2, Vec3, Vec3A};
-use obvhs::{BvhBuildParams, aabb::Aabb, cwbvh::CwBvh, cwbvh::builder::build_cwbvh, ray::RayHit};
-use std::time::Duration;
+use bvh::{Bvh4, Shape};
+use glam::{Vec2, Vec3};
 
 /// A ray with a finite extent `(0, t_max)`; the origin is already offset off the surface it left.
 #[derive(Clone, Copy, Debug)]
@@ -107,17 +107,6 @@ pub fn shadow_ray_from(origin: Vec3, target: Vec3, target_normal: Vec3, scene_sc
     }
 }
 
-/// The BVH's ray for `ray`, with negative zeros in the direction made positive: obvhs 0.4 picks
-/// the traversal octant by `d < 0` (false for −0.0) but inverts `d` with `signum` (−1 for −0.0),
-/// and a ray whose direction has a −0.0 component, such as one leaving along `−n` of an
-/// axis-aligned face, then misses boxes it starts in (found by the thin-slab hard case).
-#[inline]
-fn bvh_ray(ray: &Ray) -> obvhs::ray::Ray {
-    // −0.0 + 0.0 is +0.0; every other value is unchanged.
-    let dir = ray.dir + Vec3::ZERO;
-    obvhs::ray::Ray::new(ray.origin.into(), dir.into(), 0.0, ray.t_max)
-}
-
 /// One primitive of the BVH: a triangle with precomputed edges, or a sphere.
 #[derive(Clone, Copy, Debug)]
 pub enum Primitive {
@@ -146,25 +135,20 @@ pub enum Primitive {
 }
 
 impl Primitive {
-    fn aabb(&self) -> Aabb {
+    fn bounds(&self) -> (Vec3, Vec3) {
         match *self {
             Primitive::Triangle { p0, e1, e2, .. } => {
-                let (a, b, c) = (Vec3A::from(p0), Vec3A::from(p0 + e1), Vec3A::from(p0 + e2));
-                Aabb::new(a.min(b).min(c), a.max(b).max(c))
+                let (a, b, c) = (p0, p0 + e1, p0 + e2);
+                (a.min(b).min(c), a.max(b).max(c))
             }
-            Primitive::Sphere { center, radius, .. } => {
-                let c = Vec3A::from(center);
-                Aabb::new(c - radius, c + radius)
-            }
+            Primitive::Sphere { center, radius, .. } => (center - radius, center + radius),
         }
     }
 
-    fn intersect(&self, ray: &Ray) -> f32 {
+    fn shape(&self) -> Shape {
         match *self {
-            Primitive::Triangle { p0, e1, e2, .. } => {
-                intersect_triangle(ray, p0, e1, e2).map_or(f32::INFINITY, |h| h.0)
-            }
-            Primitive::Sphere { center, radius, .. } => intersect_sphere(ray, center, radius),
+            Primitive::Triangle { p0, e1, e2, .. } => Shape::Triangle(p0, e1, e2),
+            Primitive::Sphere { center, radius, .. } => Shape::Sphere(center, radius),
         }
     }
 }
@@ -172,8 +156,8 @@ impl Primitive {
 /// The scene's geometry, ready for closest-hit and shadow queries.
 #[derive(Clone)]
 pub struct Geometry {
-    bvh: CwBvh,
-    /// Primitives in BVH order.
+    bvh: Bvh4,
+    /// Primitives in scene order (shape by shape).
     prims: Vec<Primitive>,
     /// Smooth normals per shape (when its mesh has them) and sphere orientation, for shading.
     shading: Vec<ShapeShading>,
@@ -255,29 +239,16 @@ impl Geometry {
                 }
             }
         }
-        let aabbs: Vec<Aabb> = prims.iter().map(Primitive::aabb).collect();
         let mut bounds = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
-        for b in &aabbs {
-            bounds.0 = bounds.0.min(b.min.into());
-            bounds.1 = bounds.1.max(b.max.into());
+        for p in &prims {
+            let (lo, hi) = p.bounds();
+            bounds.0 = bounds.0.min(lo);
+            bounds.1 = bounds.1.max(hi);
         }
         if prims.is_empty() {
             bounds = (Vec3::ZERO, Vec3::ZERO);
         }
-        let bvh = if prims.is_empty() {
-            CwBvh::default()
-        } else {
-            build_cwbvh(
-                &aabbs,
-                BvhBuildParams::slow_build(),
-                &mut Duration::default(),
-            )
-        };
-        let prims = bvh
-            .primitive_indices
-            .iter()
-            .map(|&i| prims[i as usize])
-            .collect();
+        let bvh = Bvh4::build(&prims.iter().map(Primitive::shape).collect::<Vec<_>>());
         let scene_scale = bounds.0.abs().max(bounds.1.abs()).max_element();
         Self {
             bvh,
@@ -303,42 +274,18 @@ impl Geometry {
 
     /// The closest hit along `ray`, if any.
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        if self.prims.is_empty() {
-            return None;
-        }
-        let bray = bvh_ray(ray);
-        let mut hit = RayHit::none();
-        let found = self.bvh.ray_traverse(bray, &mut hit, |r, id| {
-            let rr = Ray {
-                origin: r.origin.into(),
-                dir: r.direction.into(),
-                t_max: r.tmax,
-            };
-            self.prims[id].intersect(&rr)
-        });
-        if !found {
-            return None;
-        }
-        Some(self.surface_at(ray, hit.primitive_id as usize, hit.t))
+        let c = self.bvh.closest(ray)?;
+        Some(self.surface_at(ray, c.prim as usize, c.t, c.b))
     }
 
     /// True if nothing blocks `ray` before `t_max`.
     pub fn unoccluded(&self, ray: &Ray) -> bool {
-        if self.prims.is_empty() {
-            return true;
-        }
-        let bray = bvh_ray(ray);
-        self.bvh.ray_traverse_miss(bray, |r, id| {
-            let rr = Ray {
-                origin: r.origin.into(),
-                dir: r.direction.into(),
-                t_max: r.tmax,
-            };
-            self.prims[id].intersect(&rr)
-        })
+        !self.bvh.occluded(ray)
     }
 
-    fn surface_at(&self, ray: &Ray, prim: usize, t: f32) -> Hit {
+    /// The surface at the hit `t` on `prim`, with barycentrics `(b1, b2)` for a triangle (the
+    /// traversal's, from the same operations as [`intersect_triangle`]).
+    fn surface_at(&self, ray: &Ray, prim: usize, t: f32, (b1, b2): (f32, f32)) -> Hit {
         match self.prims[prim] {
             Primitive::Triangle {
                 p0,
@@ -347,7 +294,6 @@ impl Geometry {
                 shape,
                 index,
             } => {
-                let (_, b1, b2) = intersect_triangle(ray, p0, e1, e2).unwrap_or((t, 0.0, 0.0));
                 let ng = e1.cross(e2).normalize_or(Vec3::Z);
                 // The barycentric point is more accurate than origin + t·dir far from the origin.
                 let p = p0 + e1 * b1 + e2 * b2;
