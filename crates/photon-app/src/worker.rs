@@ -7,7 +7,7 @@ use photon_core::integrator::{Integrator, Job, SceneIntegrator, SppmStats, for_s
 use photon_core::observe::NoObserver;
 use photon_core::photon::PhotonMaps;
 use photon_core::render::budget::{MemoryEstimate, MemoryLimit};
-use photon_core::render::{NoProgress, RenderOptions, RenderStats};
+use photon_core::render::{NoProgress, Progress, RenderOptions, RenderStats};
 use photon_core::scene::{Component, PhotonSettings, Scene};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -204,6 +204,17 @@ pub fn eye_seed(settings: &PhotonSettings) -> u64 {
     settings.seed.wrapping_add(1)
 }
 
+/// The eye pass's progress: none to show, but it stops at its next tile once the job is
+/// cancelled, so a job replaced by a newer one (the user moved a slider) stops taking the
+/// cores from it within a tile instead of finishing its pass.
+struct Cancel<'a>(&'a AtomicBool);
+
+impl Progress for Cancel<'_> {
+    fn cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
 /// Where a job's updates go: the channel and the UI's wake-up call.
 struct Reply<'a> {
     tx: &'a SyncSender<Update>,
@@ -353,9 +364,13 @@ fn render(
             eye_seed(&world.scene.settings),
             pass,
             &NoObserver,
-            &NoProgress,
+            &Cancel(cancel),
             &mut stats,
         );
+        // A pass broken off is missing tiles: not an image to show.
+        if cancel.load(Ordering::Relaxed) {
+            break;
+        }
         for (s, v) in sum.data.iter_mut().zip(&img.data) {
             *s += *v;
         }

@@ -215,7 +215,9 @@ pub fn estimate_radiance_reusing<O: Observer>(
     cache: &mut reuse::GatherCache,
 ) -> Rgb {
     // A non-finite point (the tree search finds nothing there) never meets a list.
-    if O::ENABLED || q.adaptive.is_some() || !q.p.is_finite() || q.k == 0 {
+    // Where lists do not pay for themselves (`GatherCache::bypass`) the tree serves too: the
+    // value is the same either way, only the time differs.
+    if O::ENABLED || q.adaptive.is_some() || !q.p.is_finite() || q.k == 0 || cache.bypass() {
         return estimate_radiance(map, bsdf, q, obs, scratch, hint);
     }
     match cache.estimate(map, bsdf, q, scratch, hint) {

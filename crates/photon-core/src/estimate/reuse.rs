@@ -82,18 +82,75 @@ const LISTS: usize = 4;
 ///
 /// Per thread and per estimate kind; the eye pass makes a fresh one for every tile, like the
 /// radius hint, so what a pixel gets never depends on which thread rendered its neighbours.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct GatherCache {
     lists: [List; LISTS],
     /// When each list last served (`clock` ticks once per query); the oldest is rebuilt.
     used: [u64; LISTS],
     clock: u64,
+    /// Queries each replaced list served, averaged over the last few (weight 1/4 each).
+    payoff: f32,
+    /// Queries left that go to the tree without trying a list ([`GatherCache::bypass`]).
+    skip: u32,
 }
+
+impl Default for GatherCache {
+    fn default() -> Self {
+        Self {
+            lists: Default::default(),
+            used: [0; LISTS],
+            clock: 0,
+            payoff: PAYOFF_START,
+            skip: 0,
+        }
+    }
+}
+
+/// Queries a list must serve to pay for itself: building one costs about what two searches
+/// of the tree do. Where neighbouring queries are far apart beside the gather radius (a 256²
+/// image at one sample per pixel: 1.2 per list), lists cost more than they save (0.33 s
+/// against 0.22 s for that eye pass); at 4 or 16 samples per pixel they serve 4.3 each and
+/// the eye pass is 1.36× faster with them.
+const BREAK_EVEN: f32 = 2.0;
+/// The average a cache starts with, and restarts with after a bypass: a little above
+/// [`BREAK_EVEN`], so that three poor lists in a row are enough to turn lists off again.
+const PAYOFF_START: f32 = 3.0;
+/// Queries sent straight to the tree once lists have not paid, before trying lists again
+/// (the picture can change within a tile: a wall seen edge-on, then face-on).
+const SKIP: u32 = 256;
 
 impl GatherCache {
     /// An empty cache.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// True if this query should search the tree without trying a list: the lists replaced
+    /// lately served fewer than [`BREAK_EVEN`] queries each. Either way the estimate is the
+    /// same, bit for bit; this only chooses the faster way to it.
+    pub fn bypass(&mut self) -> bool {
+        if self.skip == 0 {
+            return false;
+        }
+        self.skip -= 1;
+        if self.skip == 0 {
+            self.payoff = PAYOFF_START;
+        }
+        true
+    }
+
+    /// The list to rebuild: the oldest, with what it served counted into the payoff.
+    fn replace(&mut self) -> usize {
+        let i = self.oldest();
+        let l = &self.lists[i];
+        if l.key.is_some() {
+            let uses = (l.served + l.estimated - l.uses_at_fill) as f32;
+            self.payoff = 0.75 * self.payoff + 0.25 * uses;
+            if self.payoff < BREAK_EVEN {
+                self.skip = SKIP;
+            }
+        }
+        i
     }
 
     /// Queries served from a list, estimates worked out from the running sums, lists built.
@@ -142,7 +199,7 @@ impl GatherCache {
             .nearest(key, q.p)
             .filter(|&i| self.lists[i].serve(map, q, scratch));
         let i = served.unwrap_or_else(|| {
-            let oldest = self.oldest();
+            let oldest = self.replace();
             self.lists[oldest].rebuild(map, q, key, scratch, hint, false);
             oldest
         });
@@ -194,7 +251,7 @@ impl GatherCache {
             return None;
         }
         // None near enough: a new list here serves this query and its neighbours'.
-        let i = self.oldest();
+        let i = self.replace();
         self.touch(i);
         scratch.reset(q.k);
         let list = &mut self.lists[i];
@@ -247,6 +304,8 @@ struct List {
     served: u64,
     estimated: u64,
     built: u64,
+    /// `served + estimated` when last filled: what it served since is the difference.
+    uses_at_fill: u64,
 }
 
 impl List {
@@ -292,6 +351,7 @@ impl List {
     /// the instructions of building it (callgrind).
     fn fill(&mut self, map: &PhotonMap, q: &GatherQuery, key: Key, reach: f32, radius: f32) {
         self.built += 1;
+        self.uses_at_fill = self.served + self.estimated;
         self.key = Some(key);
         self.center = q.p;
         self.reach = reach;

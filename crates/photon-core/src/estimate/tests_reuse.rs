@@ -219,3 +219,47 @@ fn ties_and_changing_k_give_the_plain_gather() {
     assert_eq!(v, Rgb::ZERO);
     assert_eq!(checked, 600);
 }
+
+/// Queries scattered far apart (a small image at one sample per pixel): lists serve about one
+/// query each, so the cache stops building them and sends queries to the tree for a while,
+/// then tries lists again; the estimates stay the plain search's throughout, and close
+/// queries afterwards are served from lists again.
+#[test]
+fn lists_that_do_not_pay_are_bypassed() {
+    let map = two_part_map();
+    let bsdf = Bsdf::diffuse(Rgb::splat(0.7));
+    let settings = PhotonSettings::default();
+    let mut rng = Rng::stream(3, 1, 4);
+    let mut cache = GatherCache::new();
+    let (mut hint, mut hint_plain) = (0.0, 0.0);
+    let (mut a, mut b) = (NearestPhotons::new(1), NearestPhotons::new(1));
+    let mut check = |p: Vec3, cache: &mut GatherCache| {
+        let q = GatherQuery::with_settings(&settings, p, Vec3::Y, Vec3::Y, None, 0.2);
+        let plain = estimate_radiance(&map, &bsdf, &q, &NoObserver, &mut b, &mut hint_plain);
+        let reused =
+            estimate_radiance_reusing(&map, &bsdf, &q, &NoObserver, &mut a, &mut hint, cache);
+        assert_eq!(
+            plain.to_array().map(f32::to_bits),
+            reused.to_array().map(f32::to_bits)
+        );
+    };
+    for _ in 0..1000 {
+        let p = Vec3::new(rng.next_f32() * 1.8 - 0.9, -1.0, rng.next_f32() * 1.8 - 0.9);
+        check(p, &mut cache);
+    }
+    let (_, _, built) = cache.counts();
+    assert!(
+        built < 100,
+        "{built} lists built for 1000 scattered queries"
+    );
+    // Then a slow walk: once the bypass ends, lists pay again and serve most queries.
+    let (s0, e0, b0) = cache.counts();
+    let mut p = Vec3::new(0.1, -1.0, 0.1);
+    for _ in 0..1000 {
+        p += Vec3::new(rng.next_f32() - 0.5, 0.0, rng.next_f32() - 0.5) * 0.002;
+        check(p, &mut cache);
+    }
+    let (s1, e1, b1) = cache.counts();
+    assert!(s1 + e1 - s0 - e0 > 500, "{} served", s1 + e1 - s0 - e0);
+    assert!(b1 - b0 < 100, "{} built", b1 - b0);
+}

@@ -192,7 +192,9 @@ fn hits_right_beside_the_origin_are_found() {
         Vec3::new(-5e-5, 1e-6, -0.5),
         Vec3::new(1.0, 1.0, 0.0).normalize(),
     );
-    let hit = bvh.closest(&ray).unwrap_or_else(|| panic!("{:?}", brute(&shapes, &ray)));
+    let hit = bvh
+        .closest(&ray)
+        .unwrap_or_else(|| panic!("{:?}", brute(&shapes, &ray)));
     assert_eq!(hit.prim, 0);
     assert!(hit.t < 1e-4, "{hit:?}");
     assert!(bvh.occluded(&Ray { t_max: 1e-4, ..ray }));

@@ -37,6 +37,11 @@ pub trait Progress: Sync {
     fn set(&self, _done: u64) {}
     /// The current phase ended.
     fn end(&self) {}
+    /// True once the work is no longer wanted (the app's user changed a setting): the eye
+    /// pass then skips the tiles it has not begun, and its image is not meant to be shown.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// No progress reporting.
@@ -142,6 +147,9 @@ pub(crate) fn render_image<S>(
         .map(|&(x0, y0)| {
             let (x1, y1) = ((x0 + TILE).min(w), (y0 + TILE).min(h));
             let mut film = TileFilm::new(x0, y0, x1, y1, filter);
+            if progress.cancelled() {
+                return film;
+            }
             let mut scratch = scratch();
             let bad = tile_samples(
                 &camera,
