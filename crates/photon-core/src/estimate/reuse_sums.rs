@@ -1,0 +1,143 @@
+//! The running-sum estimates of a list ([`super::List`]): the plain estimate of a query near
+//! the list's centre from whole rings counted by their sums and a thin shell measured.
+
+use super::{Key, List, RINGS, SLACK, plain_estimate};
+use crate::bsdf::Bsdf;
+use crate::estimate::{GatherQuery, radiance_of_sum};
+use crate::kdtree::Nearest;
+use crate::math::Rgb;
+use crate::photon::PhotonMap;
+
+impl List {
+    /// [`List::estimate`] where fewer than k photons lie within the maximum radius `R` (a
+    /// caustic map away from its caustics): the estimate uses all of them, and for a query at
+    /// `e` from the centre those are every candidate nearer the centre than `R − e`, none
+    /// farther than `R + e`, and the shell between, measured. `None` if k or more are found.
+    fn estimate_sparse(
+        &mut self,
+        map: &PhotonMap,
+        bsdf: &Bsdf,
+        q: &GatherQuery,
+        hint: &mut f32,
+    ) -> Option<Rgb> {
+        let max_r = q.max_d2.sqrt();
+        let e = self.center.distance(q.p);
+        if !e.is_finite() {
+            return None;
+        }
+        let slack = 3.0 * SLACK * self.reach;
+        let (inner, outer) = (max_r - e - slack, max_r + e + slack);
+        if outer >= self.reach * (1.0 - SLACK) {
+            return None;
+        }
+        let (first, lo, hi) = self.rings_between(inner, outer);
+        if lo >= q.k {
+            return None;
+        }
+        let mut sum = self.ring_power[first];
+        let mut count = lo;
+        for i in lo..hi {
+            let (dx, dy, dz) = (self.xs[i] - q.p.x, self.ys[i] - q.p.y, self.zs[i] - q.p.z);
+            if dx * dx + dy * dy + dz * dz < q.max_d2 {
+                count += 1;
+                let ph = map.photon(self.index[i]);
+                if ph.arrives_from_front(q.n) {
+                    sum.add(&ph, 1.0);
+                }
+            }
+        }
+        if count >= q.k {
+            return None;
+        }
+        self.estimated += 1;
+        *hint = q.max_d2;
+        Some(if count == 0 {
+            Rgb::ZERO
+        } else {
+            radiance_of_sum(map, bsdf, q, &sum, q.max_d2, 1.0)
+        })
+    }
+
+    /// The rings wholly nearer the centre than `inner` (those below `first`) and the
+    /// candidates of the rings from `first` to the last that reaches inside `outer`: `(first,
+    /// lo, hi)` with the shell's candidates at `lo..hi` and every candidate before `lo` inside.
+    fn rings_between(&self, inner: f32, outer: f32) -> (usize, usize, usize) {
+        let width = self.reach / RINGS as f32;
+        let first = if inner > 0.0 {
+            ((inner / width) as usize).min(RINGS)
+        } else {
+            0
+        };
+        let last = ((outer / width) as usize).min(RINGS - 1);
+        let (lo, hi) = (self.ring_start[first], self.ring_start[last + 1]);
+        (first, lo as usize, hi as usize)
+    }
+
+    // ANCHOR: running_sums
+    /// The plain estimate (no filter, sphere, no corner fix, no boundary correction) of a query
+    /// on the surface the list was made on (the same normal), worked out from the running sums
+    /// without selecting all k. The centre's gather radius `r_c` lies in a known ring
+    /// `[ρ₀, ρ₁)`; the query's own radius, at `e` from the centre, then lies within
+    /// `[ρ₀ − e, ρ₁ + e]`, so every candidate nearer the centre than `ρ₀ − 2e` is among the
+    /// query's k nearest and none farther than `ρ₁ + 2e` is: whole rings inside count by their
+    /// running sum, only the rings of the shell between are measured and selected. The same
+    /// photons and the same exact sum as the search, so the same value, bit for bit; `None`
+    /// where this does not apply (the caller then gathers).
+    pub(super) fn estimate(
+        &mut self,
+        map: &PhotonMap,
+        bsdf: &Bsdf,
+        q: &GatherQuery,
+        key: Key,
+        hint: &mut f32,
+    ) -> Option<Rgb> {
+        if self.key != Some(key) || q.n != self.normal || !plain_estimate(q) {
+            return None;
+        }
+        let Some(ring) = self.kth_ring else {
+            return if self.sparse {
+                self.estimate_sparse(map, bsdf, q, hint)
+            } else {
+                None
+            };
+        };
+        let width = self.reach / RINGS as f32;
+        let (r0, r1) = (ring as f32 * width, (ring + 1) as f32 * width);
+        let e = self.center.distance(q.p);
+        // Every test below fails safe only for a finite distance.
+        if !e.is_finite() {
+            return None;
+        }
+        let slack = 3.0 * SLACK * self.reach;
+        let (inner, outer) = (r0 - 2.0 * e - slack, r1 + 2.0 * e + slack);
+        // The shell must be listed, and the query's radius (at most ρ₁ + e) inside the maximum.
+        let max_r = q.max_d2.sqrt();
+        if outer >= self.reach * (1.0 - SLACK) || r1 + e + slack >= max_r * (1.0 - SLACK) {
+            return None;
+        }
+        let (first, lo, hi) = self.rings_between(inner, outer);
+        let want = q.k.checked_sub(lo).filter(|&w| w >= 1 && hi - lo >= w)?;
+        self.shell.clear();
+        for i in lo..hi {
+            let (dx, dy, dz) = (self.xs[i] - q.p.x, self.ys[i] - q.p.y, self.zs[i] - q.p.z);
+            let d2 = dx * dx + dy * dy + dz * dz;
+            let index = self.index[i];
+            self.shell.push(Nearest { d2, index }.order_key());
+        }
+        let (_, nearest, _) = self.shell.select_nth_unstable(want - 1);
+        let kth = *nearest;
+        let mut sum = self.ring_power[first];
+        let r2 = f32::from_bits((kth >> 32) as u32);
+        for &key in self.shell[..want].iter() {
+            let ph = map.photon(key as u32);
+            if ph.arrives_from_front(q.n) {
+                sum.add(&ph, 1.0);
+            }
+        }
+        self.estimated += 1;
+        *hint = (r2 * 1.21).min(q.max_d2);
+        Some(radiance_of_sum(map, bsdf, q, &sum, r2, 1.0))
+    }
+
+    // ANCHOR_END: running_sums
+}
