@@ -253,13 +253,19 @@ impl KdTree {
                 let n = hi - lo;
                 if n <= BUCKET {
                     // A small subtree is one contiguous run: scan it instead of descending.
-                    for (i, ph) in nodes[lo..hi].iter().enumerate() {
-                        let d2 = ph.pos().distance_squared(p);
-                        let id = (lo + i) as u32 + index_offset;
-                        observe!(obs.visit(id as usize, d2));
-                        if d2 < r2 {
-                            r2 = inside(id, lo + i, d2, r2);
+                    if O::ENABLED {
+                        for (i, ph) in nodes[lo..hi].iter().enumerate() {
+                            let d2 = ph.pos().distance_squared(p);
+                            let id = (lo + i) as u32 + index_offset;
+                            observe!(obs.visit(id as usize, d2));
+                            if d2 < r2 {
+                                r2 = inside(id, lo + i, d2, r2);
+                            }
                         }
+                    } else {
+                        r2 = scan_bucket(&nodes[lo..hi], p, r2, |i, d2, r2| {
+                            inside((lo + i) as u32 + index_offset, lo + i, d2, r2)
+                        });
                     }
                     break;
                 }
@@ -431,4 +437,53 @@ mod segment_tests {
             assert_eq!(got, want);
         }
     }
+}
+
+/// The scan of a bucket, four photons at a time: their squared distances in one vector (the
+/// same operations as `distance_squared`, so the same bits), then `inside(i, d2, r2)` for
+/// each closer than the radius, in order, with the radius as it is then. The same calls as
+/// the one-at-a-time loop, with one branch per four photons instead of one per photon
+/// (most of a bucket lies outside the radius, and that branch mispredicted often).
+#[inline]
+fn scan_bucket(
+    run: &[Photon],
+    p: Vec3,
+    mut r2: f32,
+    mut inside: impl FnMut(usize, f32, f32) -> f32,
+) -> f32 {
+    use wide::f32x4;
+    let (px, py, pz) = (f32x4::splat(p.x), f32x4::splat(p.y), f32x4::splat(p.z));
+    let mut chunks = run.chunks_exact(4);
+    let mut base = 0;
+    for c in &mut chunks {
+        let axis = |k: usize| {
+            f32x4::from([
+                c[0].position[k],
+                c[1].position[k],
+                c[2].position[k],
+                c[3].position[k],
+            ])
+        };
+        let (dx, dy, dz) = (axis(0) - px, axis(1) - py, axis(2) - pz);
+        let d2 = dx * dx + dy * dy + dz * dz;
+        let mut mask = d2.simd_lt(f32x4::splat(r2)).to_bitmask();
+        if mask != 0 {
+            let d2 = d2.to_array();
+            while mask != 0 {
+                let j = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                if d2[j] < r2 {
+                    r2 = inside(base + j, d2[j], r2);
+                }
+            }
+        }
+        base += 4;
+    }
+    for (j, ph) in chunks.remainder().iter().enumerate() {
+        let d2 = ph.pos().distance_squared(p);
+        if d2 < r2 {
+            r2 = inside(base + j, d2, r2);
+        }
+    }
+    r2
 }
