@@ -402,43 +402,6 @@ impl KdTree {
     }
 }
 
-#[cfg(test)]
-mod segment_tests {
-    use super::*;
-    use crate::math::{Rgb, Rng};
-    use crate::photon::{PathKind, Photon};
-
-    /// The segment query finds exactly the photons a brute-force scan finds.
-    #[test]
-    fn segment_query_matches_brute_force() {
-        let mut rng = Rng::stream(3, 1, 4);
-        let photons: Vec<Photon> = (0..20_000)
-            .map(|_| {
-                let p = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
-                Photon::new(p, Rgb::ONE, Vec3::Z, Vec3::Z, PathKind::Caustic, 1)
-            })
-            .collect();
-        let tree = KdTree::balance(photons, &crate::observe::NoObserver);
-        for _ in 0..20 {
-            let origin = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 3.0 - 1.5;
-            let dir = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5).normalize();
-            let (t_max, r) = (0.5 + 2.0 * rng.next_f32(), 0.02 + 0.1 * rng.next_f32());
-            let mut got = Vec::new();
-            tree.locate_near_segment(origin, dir, t_max, r, |i, _| got.push(i));
-            got.sort_unstable();
-            let want: Vec<u32> = (0..tree.len())
-                .filter(|&i| {
-                    let v = tree.photon(i).pos() - origin;
-                    let t = v.dot(dir);
-                    (0.0..=t_max).contains(&t) && (v - dir * t).length_squared() < r * r
-                })
-                .map(|i| i as u32)
-                .collect();
-            assert_eq!(got, want);
-        }
-    }
-}
-
 /// The scan of a bucket, four photons at a time: their squared distances in one vector (the
 /// same operations as `distance_squared`, so the same bits), then `inside(i, d2, r2)` for
 /// each closer than the radius, in order, with the radius as it is then. The same calls as
@@ -486,4 +449,41 @@ fn scan_bucket(
         }
     }
     r2
+}
+
+#[cfg(test)]
+mod segment_tests {
+    use super::*;
+    use crate::math::{Rgb, Rng};
+    use crate::photon::{PathKind, Photon};
+
+    /// The segment query finds exactly the photons a brute-force scan finds.
+    #[test]
+    fn segment_query_matches_brute_force() {
+        let mut rng = Rng::stream(3, 1, 4);
+        let photons: Vec<Photon> = (0..20_000)
+            .map(|_| {
+                let p = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+                Photon::new(p, Rgb::ONE, Vec3::Z, Vec3::Z, PathKind::Caustic, 1)
+            })
+            .collect();
+        let tree = KdTree::balance(photons, &crate::observe::NoObserver);
+        for _ in 0..20 {
+            let origin = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 3.0 - 1.5;
+            let dir = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5).normalize();
+            let (t_max, r) = (0.5 + 2.0 * rng.next_f32(), 0.02 + 0.1 * rng.next_f32());
+            let mut got = Vec::new();
+            tree.locate_near_segment(origin, dir, t_max, r, |i, _| got.push(i));
+            got.sort_unstable();
+            let want: Vec<u32> = (0..tree.len())
+                .filter(|&i| {
+                    let v = tree.photon(i).pos() - origin;
+                    let t = v.dot(dir);
+                    (0.0..=t_max).contains(&t) && (v - dir * t).length_squared() < r * r
+                })
+                .map(|i| i as u32)
+                .collect();
+            assert_eq!(got, want);
+        }
+    }
 }
