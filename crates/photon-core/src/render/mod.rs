@@ -159,8 +159,8 @@ pub(crate) fn render_image<S>(
                 (x0, y0, x1, y1),
                 spp,
                 &mut scratch,
-                |_, ray, sampler, scratch| li(ray, sampler, scratch),
-                |px, py, _, x, y, l| film.splat(px, py, x, y, l),
+                |_, ray, sampler, scratch| (li(ray, sampler, scratch), ()),
+                |px, py, _, x, y, l, ()| film.splat(px, py, x, y, l),
             );
             nan.fetch_add(bad, Ordering::Relaxed);
             progress.set(done.fetch_add(1, Ordering::Relaxed) + 1);
@@ -186,14 +186,22 @@ pub(crate) fn tile_corners(width: u32, height: u32) -> Vec<(u32, u32)> {
         .collect()
 }
 
-/// The samples of one tile, pixel by pixel in scan order, `spp` each: the pixel's sampler
-/// ([`PixelSamples::pixel`]), the sample's position in the pixel, `li(pixel, ray, sampler,
-/// scratch)` the radiance along its camera ray, and `each(px, py, s, x, y, l)` with that radiance
-/// after the NaN guard (a NaN, infinite or negative sample becomes black). Returns how many the
-/// guard dropped. The image loop and the pixel inspector both render through it, so the
-/// inspector replays a tile exactly as the render did.
+/// The samples of one tile, `spp` per pixel: the pixel's sampler ([`PixelSamples::pixel`]),
+/// the sample's position in the pixel, `li(pixel, ray, sampler, scratch)` the radiance along
+/// its camera ray and what the caller keeps of the sample (`T`: the inspector's recorded path,
+/// the heat map's radius), and `each(px, py, s, x, y, l, t)` with that radiance after the NaN
+/// guard (a NaN, infinite or negative sample becomes black). Returns how many the guard dropped. The image
+/// loop and the pixel inspector both render through it, so the inspector replays a tile
+/// exactly as the render did.
+///
+/// The pixels are shaded in Z order ([`z_order`]), so that pixels shaded one after another
+/// lie close in both directions and their gathers reuse each other's photon lists
+/// ([`crate::estimate::reuse`]); `each` is still called in scan order, pixel by pixel, so the
+/// film adds the samples in the order it always did. Neither the order nor the lists change
+/// a sample's value: every pixel has its own random stream, and a reused gather is the plain
+/// one, bit for bit.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn tile_samples<S>(
+pub(crate) fn tile_samples<S, T>(
     camera: &CameraRays,
     pixels: &PixelSamples,
     pass: &PassSampler,
@@ -201,28 +209,48 @@ pub(crate) fn tile_samples<S>(
     (x0, y0, x1, y1): (u32, u32, u32, u32),
     spp: u32,
     scratch: &mut S,
-    mut li: impl FnMut((u32, u32, u32), &crate::geometry::Ray, &mut Sampler, &mut S) -> Rgb,
-    mut each: impl FnMut(u32, u32, u32, f32, f32, Rgb),
+    mut li: impl FnMut((u32, u32, u32), &crate::geometry::Ray, &mut Sampler, &mut S) -> (Rgb, T),
+    mut each: impl FnMut(u32, u32, u32, f32, f32, Rgb, T),
 ) -> u64 {
     let mut bad = 0;
-    for py in y0..y1 {
-        for px in x0..x1 {
-            let mut sampler = pixels.pixel(pass, py as u64 * width as u64 + px as u64);
-            for s in 0..spp {
-                sampler.start_sample((pixels.first + s) as u64);
-                let (x, y) = sample_position(px, py, s, spp, &mut sampler);
-                let l = li((px, py, s), &camera.ray(x, y), &mut sampler, scratch);
-                // Guard: a NaN or infinity never reaches the image; it is counted instead.
-                if l.is_finite() && l.min_element() >= 0.0 {
-                    each(px, py, s, x, y, l);
-                } else {
-                    bad += 1;
-                    each(px, py, s, x, y, Rgb::ZERO);
-                }
-            }
+    let tw = x1 - x0;
+    let mut done: Vec<Option<(f32, f32, Rgb, T)>> =
+        (0..(x1 - x0) * (y1 - y0) * spp).map(|_| None).collect();
+    for (px, py) in z_order(x0, y0, x1, y1) {
+        let mut sampler = pixels.pixel(pass, py as u64 * width as u64 + px as u64);
+        let at = (((py - y0) * tw + (px - x0)) * spp) as usize;
+        for s in 0..spp {
+            sampler.start_sample((pixels.first + s) as u64);
+            let (x, y) = sample_position(px, py, s, spp, &mut sampler);
+            let (l, t) = li((px, py, s), &camera.ray(x, y), &mut sampler, scratch);
+            // Guard: a NaN or infinity never reaches the image; it is counted instead.
+            let l = if l.is_finite() && l.min_element() >= 0.0 {
+                l
+            } else {
+                bad += 1;
+                Rgb::ZERO
+            };
+            done[at + s as usize] = Some((x, y, l, t));
+        }
+    }
+    for (i, d) in done.into_iter().enumerate() {
+        let (pixel, s) = (i as u32 / spp, i as u32 % spp);
+        if let Some((x, y, l, t)) = d {
+            each(x0 + pixel % tw, y0 + pixel / tw, s, x, y, l, t);
         }
     }
     bad
+}
+
+/// The pixels of the tile `[x0, x1) × [y0, y1)` in Z (Morton) order: each 2 × 2 block, then
+/// each 4 × 4 block of those, and so on. A tile at the image's edge skips what lies outside.
+pub(crate) fn z_order(x0: u32, y0: u32, x1: u32, y1: u32) -> impl Iterator<Item = (u32, u32)> {
+    let side = (x1 - x0).max(y1 - y0).next_power_of_two();
+    // The bits of i alternate between x (even) and y (odd).
+    let half = |i: u32| (0..16).fold(0, |v, b| v | ((i >> (2 * b)) & 1) << b);
+    (0..side * side)
+        .map(move |i| (x0 + half(i), y0 + half(i >> 1)))
+        .filter(move |&(x, y)| x < x1 && y < y1)
 }
 
 /// Where sample `s` of `spp` in pixel `(px, py)` lies. The independent sampler's jitter is
@@ -248,4 +276,27 @@ pub(crate) fn sample_position(
         (j.x, j.y)
     };
     (px as f32 + ox, py as f32 + oy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::z_order;
+
+    #[test]
+    fn z_order_visits_every_pixel_of_a_tile_once() {
+        for (x0, y0, x1, y1) in [(0, 0, 16, 16), (32, 16, 41, 19), (5, 7, 6, 8)] {
+            let mut seen: Vec<(u32, u32)> = z_order(x0, y0, x1, y1).collect();
+            assert_eq!(seen.len() as u32, (x1 - x0) * (y1 - y0));
+            seen.sort_unstable();
+            seen.dedup();
+            assert_eq!(seen.len() as u32, (x1 - x0) * (y1 - y0));
+            assert!(
+                seen.iter()
+                    .all(|&(x, y)| (x0..x1).contains(&x) && (y0..y1).contains(&y))
+            );
+        }
+        // The first four are one 2 × 2 block.
+        let first: Vec<_> = z_order(0, 0, 16, 16).take(4).collect();
+        assert_eq!(first, [(0, 0), (1, 0), (0, 1), (1, 1)]);
+    }
 }

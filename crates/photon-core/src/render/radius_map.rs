@@ -136,10 +136,11 @@ pub fn radius_map(
                     &mut scratch,
                     |_, ray, smp, scratch| {
                         obs.begin();
-                        shader.li(ray, 0, Component::All, true, smp, scratch)
+                        let l = shader.li(ray, 0, Component::All, true, smp, scratch);
+                        (l, obs.get())
                     },
-                    |px, py, _, _, _, _| {
-                        if let Some(r2) = obs.get() {
+                    |px, py, _, _, _, _, r2| {
+                        if let Some(r2) = r2 {
                             found.push((py * width + px, r2.sqrt()));
                         }
                     },

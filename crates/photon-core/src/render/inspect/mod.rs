@@ -306,11 +306,11 @@ pub fn inspect_pixel(
                 &mut scratch,
                 |_, ray, smp, scratch| {
                     recorder.begin();
-                    shader.li(ray, 0, Component::All, true, smp, scratch)
+                    let l = shader.li(ray, 0, Component::All, true, smp, scratch);
+                    (l, recorder.take())
                 },
-                |qx, qy, _, x, y, l| {
+                |qx, qy, _, x, y, l, path| {
                     film.splat(qx, qy, x, y, l);
-                    let path = recorder.take();
                     // The guard made a bad sample black: its terms count for nothing.
                     let c = if l == Rgb::ZERO {
                         [DVec3::ZERO; 4]
