@@ -129,7 +129,7 @@ impl GatherCache {
     }
 
     /// True if this query should search the tree without trying a list: the lists replaced
-    /// lately served fewer than [`BREAK_EVEN`] queries each. Either way the estimate is the
+    /// lately served fewer than `BREAK_EVEN` (2) queries each. Either way the estimate is the
     /// same, bit for bit; this only chooses the faster way to it.
     pub fn bypass(&mut self) -> bool {
         if self.skip == 0 {

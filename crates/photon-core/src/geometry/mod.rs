@@ -1,4 +1,4 @@
-//! Ray intersection: triangles and analytic spheres in one four-wide BVH ([`bvh`]).
+//! Ray intersection: triangles and analytic spheres in one four-wide BVH (module `bvh`).
 
 mod bvh;
 mod offset;
