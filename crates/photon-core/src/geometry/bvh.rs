@@ -69,6 +69,19 @@ pub(super) enum Shape {
     Sphere(Vec3, f32),
 }
 
+impl Shape {
+    /// The smallest box holding the shape.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        match *self {
+            Shape::Triangle(p0, e1, e2) => {
+                let (a, b, c) = (p0, p0 + e1, p0 + e2);
+                (a.min(b).min(c), a.max(b).max(c))
+            }
+            Shape::Sphere(c, r) => (c - r, c + r),
+        }
+    }
+}
+
 /// The four-wide BVH over a scene's primitives.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Bvh4 {
@@ -470,13 +483,8 @@ fn open(bvh2: &Bvh2, n: usize) -> Vec<usize> {
 }
 
 fn shape_aabb(s: &Shape) -> Aabb {
-    match *s {
-        Shape::Triangle(p0, e1, e2) => {
-            let (a, b, c) = (p0, p0 + e1, p0 + e2);
-            Aabb::new(a.min(b).min(c).into(), a.max(b).max(c).into())
-        }
-        Shape::Sphere(c, r) => Aabb::new((c - r).into(), (c + r).into()),
-    }
+    let (lo, hi) = s.bounds();
+    Aabb::new(lo.into(), hi.into())
 }
 
 #[cfg(test)]

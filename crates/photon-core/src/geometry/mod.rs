@@ -135,16 +135,6 @@ pub enum Primitive {
 }
 
 impl Primitive {
-    fn bounds(&self) -> (Vec3, Vec3) {
-        match *self {
-            Primitive::Triangle { p0, e1, e2, .. } => {
-                let (a, b, c) = (p0, p0 + e1, p0 + e2);
-                (a.min(b).min(c), a.max(b).max(c))
-            }
-            Primitive::Sphere { center, radius, .. } => (center - radius, center + radius),
-        }
-    }
-
     fn shape(&self) -> Shape {
         match *self {
             Primitive::Triangle { p0, e1, e2, .. } => Shape::Triangle(p0, e1, e2),
@@ -241,7 +231,7 @@ impl Geometry {
         }
         let mut bounds = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
         for p in &prims {
-            let (lo, hi) = p.bounds();
+            let (lo, hi) = p.shape().bounds();
             bounds.0 = bounds.0.min(lo);
             bounds.1 = bounds.1.max(hi);
         }
