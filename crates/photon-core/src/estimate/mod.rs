@@ -24,7 +24,7 @@ pub use coverage::covered_fraction;
 use coverage::{SECTORS, sector};
 use glam::Vec3;
 use std::f32::consts::PI;
-use sum::PowerSum;
+use sum::{PowerSum, UnitSum};
 
 /// One radiance estimate's question: where, seen from where, and which photons count.
 #[derive(Clone, Copy, Debug)]
@@ -259,6 +259,42 @@ fn radiance_of_gathered(
 ) -> (Rgb, f32) {
     let r2 = scratch.gather_r2(q.max_d2);
     // Exact, so the value does not depend on the order the search found the photons in.
+    let top = map.max_exponent();
+    let sum = if q.filter == FilterKind::None {
+        // Every weight is 1: the cheaper exact sum, the same total (`UnitSum`).
+        let mut unit = UnitSum::new(top);
+        for found in &scratch.found_unsorted {
+            let ph = map.photon(found.index);
+            let front = ph.arrives_from_front(q.n);
+            if front {
+                unit.add(&ph);
+            }
+            each(found, &ph, if front { 1.0 } else { 0.0 });
+        }
+        unit.exact()
+            .unwrap_or_else(|| weighted_sum(map, q, scratch, r2, |_, _, _| {}))
+    } else {
+        weighted_sum(map, q, scratch, r2, each)
+    };
+    let cover = if q.boundary {
+        covered_fraction(map, q, scratch, r2)
+    } else {
+        1.0
+    };
+    (radiance_of_sum(map, bsdf, q, &sum, r2, cover), r2)
+}
+// ANCHOR_END: radiance_estimate
+
+/// `Σ w_p Φ_p` over the gathered photons with the query's filter weights (0 from behind),
+/// calling `each(found, photon, weight)` for every one.
+#[inline]
+fn weighted_sum(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    scratch: &NearestPhotons,
+    r2: f32,
+    mut each: impl FnMut(&Nearest, &Photon, f32),
+) -> PowerSum {
     let mut sum = PowerSum::new(map.max_exponent());
     for found in &scratch.found_unsorted {
         let ph = map.photon(found.index);
@@ -270,14 +306,8 @@ fn radiance_of_gathered(
             each(found, &ph, 0.0);
         }
     }
-    let cover = if q.boundary {
-        covered_fraction(map, q, scratch, r2)
-    } else {
-        1.0
-    };
-    (radiance_of_sum(map, bsdf, q, &sum, r2, cover), r2)
+    sum
 }
-// ANCHOR_END: radiance_estimate
 
 /// `f_r Σ w_p Φ_p / (N_w π r² · cover)` from the summed power: the one place the estimate's
 /// last arithmetic is written, so an estimate served from a reused list ([`reuse`]) is the

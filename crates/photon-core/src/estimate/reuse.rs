@@ -20,7 +20,7 @@
 //! keeps a margin of 10⁻⁵ R.
 
 use super::GatherQuery;
-use super::sum::PowerSum;
+use super::sum::{PowerSum, UnitSum};
 use crate::bsdf::Bsdf;
 use crate::kdtree::{Nearest, NearestPhotons};
 use crate::math::Rgb;
@@ -39,6 +39,26 @@ const MARGIN: f32 = 0.3;
 
 /// Rings of equal width the list is stored in (see [`List::fill`]).
 const RINGS: usize = 64;
+
+/// `RINGS / reach²`: a squared distance times this is its ring's index ([`ring_of`]).
+#[inline]
+fn ring_scale(reach: f32) -> f32 {
+    RINGS as f32 / (reach * reach)
+}
+
+/// The ring of a candidate at squared distance `d2` from the centre, with `per_area` =
+/// [`ring_scale`]: rings of equal area, ring j holding `j ≤ d2 · RINGS / reach² < j + 1`.
+/// Equal area rather than equal width needs no square root per candidate, and makes the
+/// rings thinnest toward the reach, where the gather radii of nearby queries lie (at 0.77 of
+/// the reach a ring is 1 % of it wide, against 1.6 % for equal widths): fewer candidates to
+/// measure one by one. A float product is monotone in `d2`, so `d2 < d2'` never puts `d2` in
+/// a later ring: the ring tests of [`List::estimate`] hold with rounding.
+#[inline]
+fn ring_of(d2: f32, per_area: f32) -> usize {
+    // `as` saturates (a NaN becomes 0); candidates lie within the reach, so only rounding
+    // at the very edge reaches RINGS.
+    ((d2 * per_area) as u32).min(RINGS as u32 - 1) as usize
+}
 
 /// Relative slack on the reuse test for floating-point rounding of the distances.
 const SLACK: f32 = 1e-5;
@@ -348,10 +368,10 @@ impl List {
     /// Lists every photon of `q`'s kind within `reach` of `q.p`, ring by ring around it, and
     /// when `q` asks the plain estimate, the running sums for [`GatherCache::estimate`].
     ///
-    /// Rings of equal width, not a sort by distance: a counting sort into [`RINGS`] rings is
-    /// linear, and the estimate needs only to know which photons are surely inside or surely
-    /// outside its radius, which whole rings tell; a full sort of the list took half of all
-    /// the instructions of building it (callgrind).
+    /// Rings of equal area ([`ring_of`]), not a sort by distance: a counting sort into
+    /// [`RINGS`] rings is linear, and the estimate needs only to know which photons are surely
+    /// inside or surely outside its radius, which whole rings tell; a full sort of the list
+    /// took half of all the instructions of building it (callgrind).
     fn fill(&mut self, map: &PhotonMap, q: &GatherQuery, key: Key, reach: f32, radius: f32) {
         self.built += 1;
         self.uses_at_fill = self.served + self.estimated;
@@ -361,11 +381,11 @@ impl List {
         self.radius = radius;
         self.found.clear();
         let mut count = [0u32; RINGS + 1];
-        let per_unit = RINGS as f32 / reach;
+        let per_area = ring_scale(reach);
         for part in &map.parts {
             if q.kind.is_none_or(|k| k == part.kind) {
                 part.tree.locate_in_radius(q.p, reach * reach, |i, d2| {
-                    let ring = ((d2.sqrt() * per_unit) as usize).min(RINGS - 1);
+                    let ring = ring_of(d2, per_area);
                     count[ring + 1] += 1;
                     self.found.push((i + part.offset, ring as u8));
                 });
@@ -382,7 +402,8 @@ impl List {
         self.zs.resize(n, 0.0);
         self.index.resize(n, 0);
         let plain = plain_estimate(q);
-        let mut ring_power = [PowerSum::new(map.max_exponent()); RINGS + 1];
+        let top = map.max_exponent();
+        let mut unit = [UnitSum::new(top); RINGS + 1];
         let mut next = count;
         for &(index, ring) in &self.found {
             let ring = ring as usize;
@@ -394,7 +415,23 @@ impl List {
             self.zs[at] = ph.position[2];
             self.index[at] = index;
             if plain && ph.arrives_from_front(q.n) {
-                ring_power[ring + 1].add(&ph, 1.0);
+                unit[ring + 1].add(&ph);
+            }
+        }
+        let mut ring_power = [PowerSum::new(top); RINGS + 1];
+        if plain {
+            if unit.iter().all(|u| u.exact().is_some()) {
+                for (sum, u) in ring_power.iter_mut().zip(&unit) {
+                    *sum = u.exact().unwrap_or(*sum);
+                }
+            } else {
+                // A photon outside the unit sums' window: the 128-bit sums, ring by ring.
+                for &(index, ring) in &self.found {
+                    let ph = map.photon(index);
+                    if ph.arrives_from_front(q.n) {
+                        ring_power[ring as usize + 1].add(&ph, 1.0);
+                    }
+                }
             }
         }
         for j in 0..RINGS {

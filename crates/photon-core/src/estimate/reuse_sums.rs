@@ -1,8 +1,9 @@
 //! The running-sum estimates of a list ([`super::List`]): the plain estimate of a query near
 //! the list's centre from whole rings counted by their sums and a thin shell measured.
 
-use super::{Key, List, RINGS, SLACK, plain_estimate};
+use super::{Key, List, RINGS, SLACK, plain_estimate, ring_of, ring_scale};
 use crate::bsdf::Bsdf;
+use crate::estimate::sum::UnitSum;
 use crate::estimate::{GatherQuery, radiance_of_sum};
 use crate::kdtree::Nearest;
 use crate::math::Rgb;
@@ -62,13 +63,15 @@ impl List {
     /// candidates of the rings from `first` to the last that reaches inside `outer`: `(first,
     /// lo, hi)` with the shell's candidates at `lo..hi` and every candidate before `lo` inside.
     fn rings_between(&self, inner: f32, outer: f32) -> (usize, usize, usize) {
-        let width = self.reach / RINGS as f32;
+        let per_area = ring_scale(self.reach);
+        // Ring j < first holds only d2 with d2 · per_area < j + 1 ≤ inner² · per_area (as
+        // floats; the product is monotone), so d2 < inner²; likewise past `last`.
         let first = if inner > 0.0 {
-            ((inner / width) as usize).min(RINGS)
+            (((inner * inner) * per_area) as usize).min(RINGS)
         } else {
             0
         };
-        let last = ((outer / width) as usize).min(RINGS - 1);
+        let last = ring_of(outer * outer, per_area);
         let (lo, hi) = (self.ring_start[first], self.ring_start[last + 1]);
         (first, lo as usize, hi as usize)
     }
@@ -101,8 +104,9 @@ impl List {
                 None
             };
         };
-        let width = self.reach / RINGS as f32;
-        let (r0, r1) = (ring as f32 * width, (ring + 1) as f32 * width);
+        // The ring's edges: equal areas, so at the square roots of j / RINGS of the reach.
+        let edge = |j: usize| self.reach * (j as f32 / RINGS as f32).sqrt();
+        let (r0, r1) = (edge(ring), edge(ring + 1));
         let e = self.center.distance(q.p);
         // Every test below fails safe only for a finite distance.
         if !e.is_finite() {
@@ -128,10 +132,22 @@ impl List {
         let kth = *nearest;
         let mut sum = self.ring_power[first];
         let r2 = f32::from_bits((kth >> 32) as u32);
+        let mut shell = UnitSum::new(map.max_exponent());
         for &key in self.shell[..want].iter() {
             let ph = map.photon(key as u32);
             if ph.arrives_from_front(q.n) {
-                sum.add(&ph, 1.0);
+                shell.add(&ph);
+            }
+        }
+        match shell.exact() {
+            Some(shell) => sum.add_sum(&shell),
+            None => {
+                for &key in self.shell[..want].iter() {
+                    let ph = map.photon(key as u32);
+                    if ph.arrives_from_front(q.n) {
+                        sum.add(&ph, 1.0);
+                    }
+                }
             }
         }
         self.estimated += 1;

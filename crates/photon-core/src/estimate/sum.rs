@@ -88,6 +88,72 @@ impl PowerSum {
     }
 }
 
+/// Binary orders below the map's largest exponent that [`UnitSum`] keeps: a term is then below
+/// 2⁸ · 2⁴⁰ = 2⁴⁸, and [`UNIT_TERMS`] of them fit in 64 bits.
+const UNIT_WINDOW: i32 = 40;
+/// The most terms a [`UnitSum`] adds exactly.
+const UNIT_TERMS: u32 = 1 << 16;
+
+/// The sum of unit-weight photon powers (the plain estimate's, no filter) in 64-bit integers:
+/// the same exact total as [`PowerSum`] with weight 1, at a third of its instructions (one
+/// 64-bit shift and add per channel instead of a multiply and a 128-bit shift). It holds that
+/// total only while every photon lies within 2⁴⁰ of the map's largest power and at most 2¹⁶
+/// were added; [`UnitSum::exact`] says `None` otherwise, and the caller sums again with a
+/// [`PowerSum`] (photons that dim are rare: a map's powers span a few binary orders).
+#[derive(Clone, Copy, Debug)]
+pub struct UnitSum {
+    acc: [u64; 3],
+    /// The exponent byte of the window's bottom (the map's largest minus [`UNIT_WINDOW`]).
+    base: i32,
+    top: i32,
+    /// Terms added.
+    terms: u32,
+    /// True once a photon fell outside the window (the total is then not the exact one).
+    outside: bool,
+}
+
+impl UnitSum {
+    /// An empty sum for photons whose RGBE exponent byte is at most `max_exponent`.
+    #[inline]
+    pub fn new(max_exponent: u8) -> Self {
+        Self {
+            acc: [0; 3],
+            base: max_exponent as i32 - UNIT_WINDOW,
+            top: max_exponent as i32,
+            terms: 0,
+            outside: false,
+        }
+    }
+
+    /// Adds `Φ` for photon `ph`, as [`PowerSum::add`] with weight 1 does.
+    #[inline]
+    pub fn add(&mut self, ph: &Photon) {
+        let [r, g, b, e] = ph.power_rgbe();
+        let shift = e as i32 - self.base;
+        self.outside |= !(0..=UNIT_WINDOW).contains(&shift);
+        let s = (shift as u32) & 63;
+        self.acc[0] += (r as u64) << s;
+        self.acc[1] += (g as u64) << s;
+        self.acc[2] += (b as u64) << s;
+        self.terms += 1;
+    }
+
+    /// The same sum as a [`PowerSum`] (bit for bit the one `PowerSum::add(ph, 1.0)` over the
+    /// same photons makes), or `None` where this sum could not hold it exactly.
+    #[inline]
+    pub fn exact(&self) -> Option<PowerSum> {
+        if self.outside || self.terms > UNIT_TERMS {
+            return None;
+        }
+        // A PowerSum term is m · 2²⁴ · 2^(e − (top − 64)), this one m · 2^(e − (top − 40)).
+        let up = (WEIGHT_BITS as i32 + WINDOW - UNIT_WINDOW) as u32;
+        Some(PowerSum {
+            acc: self.acc.map(|a| (a as u128) << up),
+            top: self.top,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,6 +200,34 @@ mod tests {
             assert!((got - want).abs() <= want * 1e-7, "{got} vs {want}");
         }
         assert_ne!(f32_fwd, f32_back, "the float sums were expected to differ");
+    }
+
+    /// The 64-bit unit sum is the 128-bit one with weight 1, bit for bit, and says so only
+    /// while every photon lies in its window.
+    #[test]
+    fn unit_sum_is_the_power_sum_of_weight_one() {
+        let mut rng = Rng::stream(4, 5, 6);
+        let photons: Vec<Photon> = (0..2000)
+            .map(|_| {
+                let s = 2f32.powi((rng.next_f32() * 30.0) as i32 - 15);
+                photon(Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * s)
+            })
+            .collect();
+        let top = photons.iter().map(|p| p.power_rgbe()[3]).max().unwrap();
+        let (mut unit, mut full) = (UnitSum::new(top), PowerSum::new(top));
+        for p in &photons {
+            unit.add(p);
+            full.add(p, 1.0);
+        }
+        let got = unit
+            .exact()
+            .expect("all photons within 2^40 of the largest");
+        assert_eq!(got.acc, full.acc);
+        assert_eq!(got.value(), full.value());
+        // One photon far dimmer than the brightest: the unit sum cannot hold it.
+        let dim = photon(Rgb::splat(2f32.powi(-60)));
+        unit.add(&dim);
+        assert!(unit.exact().is_none());
     }
 
     /// Weight 1 sums powers exactly; zero, negative and NaN weights add nothing.
