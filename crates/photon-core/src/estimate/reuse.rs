@@ -305,6 +305,10 @@ struct List {
     ys: Vec<f32>,
     zs: Vec<f32>,
     index: Vec<u32>,
+    /// Each candidate's power as RGBE bytes where it arrives from the front of the surface
+    /// with normal `normal`, zero mantissas where not (lists made for a plain estimate only):
+    /// what the running-sum estimates add, without going back to the map.
+    power: Vec<[u8; 4]>,
     /// `ring_start[j]`: the first candidate of ring j (candidates are stored ring by ring);
     /// `ring_start[RINGS]` their number.
     ring_start: Vec<u32>,
@@ -320,8 +324,8 @@ struct List {
     normal: Vec3,
     /// The radius search's photons and rings while filling.
     found: Vec<(u32, u8)>,
-    /// The shell's sort keys while estimating.
-    shell: Vec<u64>,
+    /// The shell's sort keys while estimating: [`Nearest::order_key`] above, the power below.
+    shell: Vec<u128>,
     /// Squared distances of the current query, one per candidate.
     d2: Vec<f32>,
     served: u64,
@@ -403,6 +407,9 @@ impl List {
         self.index.resize(n, 0);
         let plain = plain_estimate(q);
         let top = map.max_exponent();
+        // A photon from behind adds nothing; its exponent is the top's, inside every window.
+        let behind = [0, 0, 0, top];
+        self.power.resize(n, behind);
         let mut unit = [UnitSum::new(top); RINGS + 1];
         let mut next = count;
         for &(index, ring) in &self.found {
@@ -416,6 +423,9 @@ impl List {
             self.index[at] = index;
             if plain && ph.arrives_from_front(q.n) {
                 unit[ring + 1].add(&ph);
+                self.power[at] = ph.power_rgbe();
+            } else {
+                self.power[at] = behind;
             }
         }
         let mut ring_power = [PowerSum::new(top); RINGS + 1];
@@ -426,10 +436,10 @@ impl List {
                 }
             } else {
                 // A photon outside the unit sums' window: the 128-bit sums, ring by ring.
-                for &(index, ring) in &self.found {
-                    let ph = map.photon(index);
-                    if ph.arrives_from_front(q.n) {
-                        ring_power[ring as usize + 1].add(&ph, 1.0);
+                for j in 0..RINGS {
+                    let ring = count[j] as usize..count[j + 1] as usize;
+                    for &rgbe in &self.power[ring] {
+                        ring_power[j + 1].add_rgbe(rgbe, 1.0);
                     }
                 }
             }

@@ -37,18 +37,25 @@ impl List {
         }
         let mut sum = self.ring_power[first];
         let mut count = lo;
-        for i in lo..hi {
+        let mut shell = UnitSum::new(map.max_exponent());
+        let inside = |i: usize| {
             let (dx, dy, dz) = (self.xs[i] - q.p.x, self.ys[i] - q.p.y, self.zs[i] - q.p.z);
-            if dx * dx + dy * dy + dz * dz < q.max_d2 {
+            dx * dx + dy * dy + dz * dz < q.max_d2
+        };
+        for i in lo..hi {
+            if inside(i) {
                 count += 1;
-                let ph = map.photon(self.index[i]);
-                if ph.arrives_from_front(q.n) {
-                    sum.add(&ph, 1.0);
-                }
+                shell.add_rgbe(self.power[i]);
             }
         }
         if count >= q.k {
             return None;
+        }
+        match shell.exact() {
+            Some(shell) => sum.add_sum(&shell),
+            None => (lo..hi)
+                .filter(|&i| inside(i))
+                .for_each(|i| sum.add_rgbe(self.power[i], 1.0)),
         }
         self.estimated += 1;
         *hint = q.max_d2;
@@ -126,29 +133,26 @@ impl List {
             let (dx, dy, dz) = (self.xs[i] - q.p.x, self.ys[i] - q.p.y, self.zs[i] - q.p.z);
             let d2 = dx * dx + dy * dy + dz * dz;
             let index = self.index[i];
-            self.shell.push(Nearest { d2, index }.order_key());
+            // The order of nearness above (unique per photon, so the power below never
+            // decides an order), the power to sum below.
+            let key = Nearest { d2, index }.order_key();
+            self.shell
+                .push(((key as u128) << 64) | u32::from_le_bytes(self.power[i]) as u128);
         }
         let (_, nearest, _) = self.shell.select_nth_unstable(want - 1);
-        let kth = *nearest;
+        let kth = (*nearest >> 64) as u64;
         let mut sum = self.ring_power[first];
         let r2 = f32::from_bits((kth >> 32) as u32);
+        let power = |key: &u128| (*key as u32).to_le_bytes();
         let mut shell = UnitSum::new(map.max_exponent());
-        for &key in self.shell[..want].iter() {
-            let ph = map.photon(key as u32);
-            if ph.arrives_from_front(q.n) {
-                shell.add(&ph);
-            }
+        for key in &self.shell[..want] {
+            shell.add_rgbe(power(key));
         }
         match shell.exact() {
             Some(shell) => sum.add_sum(&shell),
-            None => {
-                for &key in self.shell[..want].iter() {
-                    let ph = map.photon(key as u32);
-                    if ph.arrives_from_front(q.n) {
-                        sum.add(&ph, 1.0);
-                    }
-                }
-            }
+            None => self.shell[..want]
+                .iter()
+                .for_each(|key| sum.add_rgbe(power(key), 1.0)),
         }
         self.estimated += 1;
         *hint = (r2 * 1.21).min(q.max_d2);

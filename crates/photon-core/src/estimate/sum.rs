@@ -45,7 +45,13 @@ impl PowerSum {
     /// Adds `w · Φ` for photon `ph` (`w` is clamped to [0, 2], a NaN weight counts as 0).
     #[inline]
     pub fn add(&mut self, ph: &Photon, w: f32) {
-        let [r, g, b, e] = ph.power_rgbe();
+        self.add_rgbe(ph.power_rgbe(), w);
+    }
+
+    /// [`PowerSum::add`] for a power given by its RGBE bytes ([`Photon::power_rgbe`]).
+    #[inline]
+    pub fn add_rgbe(&mut self, rgbe: [u8; 4], w: f32) {
+        let [r, g, b, e] = rgbe;
         // `as` saturates and maps NaN to 0; w · 2²⁴ is exact in f32, the cast truncates.
         let wq = (w.clamp(0.0, 2.0) * (1u32 << WEIGHT_BITS) as f32) as u64;
         // At most WINDOW for every photon of the map (its exponent is at most the top); the
@@ -64,7 +70,6 @@ impl PowerSum {
         self.acc[1] += term(g);
         self.acc[2] += term(b);
     }
-
     // ANCHOR_END: power_sum_add
 
     /// Adds another sum over the same map (exact, like every addition here).
@@ -128,7 +133,13 @@ impl UnitSum {
     /// Adds `Φ` for photon `ph`, as [`PowerSum::add`] with weight 1 does.
     #[inline]
     pub fn add(&mut self, ph: &Photon) {
-        let [r, g, b, e] = ph.power_rgbe();
+        self.add_rgbe(ph.power_rgbe());
+    }
+
+    /// [`UnitSum::add`] for a power given by its RGBE bytes.
+    #[inline]
+    pub fn add_rgbe(&mut self, rgbe: [u8; 4]) {
+        let [r, g, b, e] = rgbe;
         let shift = e as i32 - self.base;
         self.outside |= !(0..=UNIT_WINDOW).contains(&shift);
         let s = (shift as u32) & 63;
