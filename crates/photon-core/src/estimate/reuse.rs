@@ -324,8 +324,8 @@ struct List {
     normal: Vec3,
     /// The radius search's photons and rings while filling.
     found: Vec<(u32, u8)>,
-    /// The shell's sort keys while estimating: [`Nearest::order_key`] above, the power below.
-    shell: Vec<u128>,
+    /// The shell's sort keys while estimating: squared distance above, place in the list below.
+    shell: Vec<u64>,
     /// Squared distances of the current query, one per candidate.
     d2: Vec<f32>,
     served: u64,

@@ -128,22 +128,38 @@ impl List {
         }
         let (first, lo, hi) = self.rings_between(inner, outer);
         let want = q.k.checked_sub(lo).filter(|&w| w >= 1 && hi - lo >= w)?;
+        // Sort keys of distance and place in the list: a 64-bit selection moves half the bytes
+        // a key with the photon's index and power would. The search orders equal distances by
+        // photon index, which the place does not follow; so where a candidate left out is
+        // exactly as far as the want-th, the selection is made again with the index.
         self.shell.clear();
         for i in lo..hi {
             let (dx, dy, dz) = (self.xs[i] - q.p.x, self.ys[i] - q.p.y, self.zs[i] - q.p.z);
             let d2 = dx * dx + dy * dy + dz * dz;
-            let index = self.index[i];
-            // The order of nearness above (unique per photon, so the power below never
-            // decides an order), the power to sum below.
-            let key = Nearest { d2, index }.order_key();
             self.shell
-                .push(((key as u128) << 64) | u32::from_le_bytes(self.power[i]) as u128);
+                .push(((d2.to_bits() as u64) << 32) | (i - lo) as u64);
         }
-        let (_, nearest, _) = self.shell.select_nth_unstable(want - 1);
-        let kth = (*nearest >> 64) as u64;
+        let (_, nearest, rest) = self.shell.select_nth_unstable(want - 1);
+        let kth = *nearest >> 32;
+        if rest.iter().any(|&key| key >> 32 == kth) {
+            let list = &*self;
+            let by_index = |&key: &u64| {
+                let i = lo + key as u32 as usize;
+                Nearest {
+                    d2: f32::from_bits((key >> 32) as u32),
+                    index: list.index[i],
+                }
+                .order_key()
+            };
+            let mut keyed: Vec<(u64, u64)> = self.shell.iter().map(|k| (by_index(k), *k)).collect();
+            keyed.select_nth_unstable(want - 1);
+            for (s, (_, k)) in self.shell.iter_mut().zip(keyed) {
+                *s = k;
+            }
+        }
         let mut sum = self.ring_power[first];
-        let r2 = f32::from_bits((kth >> 32) as u32);
-        let power = |key: &u128| (*key as u32).to_le_bytes();
+        let r2 = f32::from_bits(kth as u32);
+        let power = |key: &u64| self.power[lo + *key as u32 as usize];
         let mut shell = UnitSum::new(map.max_exponent());
         for key in &self.shell[..want] {
             shell.add_rgbe(power(key));
