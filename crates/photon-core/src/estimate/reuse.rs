@@ -359,6 +359,14 @@ impl List {
             {
                 return;
             }
+        } else if sums_suffice && *hint >= q.max_d2 {
+            // The last query found fewer than k photons within the maximum radius (a caustic
+            // map away from its caustics), and so most likely does this one: a list reaching
+            // past the maximum radius has the sparse sums ([`List::estimate_sparse`]), with no
+            // search of the tree first to learn the radius (half of all the caustic map's
+            // searches went there).
+            self.fill(map, q, key, max_r * (1.0 + MARGIN), max_r);
+            return;
         }
         super::gather_with_hint(map, q, &crate::observe::NoObserver, scratch, hint);
         let r = if scratch.is_full() {
