@@ -155,17 +155,30 @@ pub fn gather_with_hint<O: Observer>(
     hint: &mut f32,
 ) {
     let mut done = false;
-    if *hint > 0.0 && *hint < q.max_d2 {
+    let mut guess = *hint;
+    // A guess that falls short is grown once by what it found (on a surface the count grows
+    // with r²) before the whole maximum radius is searched: a search with a radius far too
+    // large keeps and selects many more candidates than it needs (a quarter of the guesses
+    // fall short, at the silhouettes and corners a walk of pixels crosses).
+    for _ in 0..2 {
+        if !(guess > 0.0 && guess < q.max_d2) {
+            break;
+        }
         gather(
             map,
             &GatherQuery {
-                max_d2: *hint,
+                max_d2: guess,
                 ..*q
             },
             obs,
             scratch,
         );
         done = scratch.is_full();
+        if done {
+            break;
+        }
+        let found = scratch.len().max(1) as f32;
+        guess *= (HINT_GROWTH * q.k as f32 / found).max(2.0);
     }
     if !done {
         gather(map, q, obs, scratch);
@@ -173,12 +186,17 @@ pub fn gather_with_hint<O: Observer>(
     *hint = next_hint(scratch, q.max_d2);
 }
 
+/// The next nearby query's first guess of r² over the last query's r² (1.1², so 1.1 × the
+/// radius). Measured on the render bench and at one sample per pixel: 1.1², 1.15 and 1.3
+/// within 1–2 % of it.
+pub(crate) const HINT_GROWTH: f32 = 1.21;
+
 /// The radius guess for the next nearby query after a gather left `scratch`: 1.1 × this radius.
 /// Neighbouring queries need nearly the same radius; a larger margin gathers more candidates
 /// than it saves retries (measured: 1.5× took 25 % longer).
 pub(crate) fn next_hint(scratch: &NearestPhotons, max_d2: f32) -> f32 {
     if scratch.is_full() {
-        (scratch.max_d2() * 1.21).min(max_d2)
+        (scratch.max_d2() * HINT_GROWTH).min(max_d2)
     } else {
         max_d2
     }

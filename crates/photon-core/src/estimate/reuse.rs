@@ -352,7 +352,7 @@ impl List {
         let max_r = q.max_d2.sqrt();
         if *hint > 0.0 && *hint < q.max_d2 {
             // The hint is 1.21 × the last query's r²: that radius, plus the margin.
-            let r = (*hint / 1.21).sqrt();
+            let r = (*hint / super::HINT_GROWTH).sqrt();
             self.fill(map, q, key, r * (1.0 + MARGIN), r);
             if (sums_suffice && (self.kth_ring.is_some() || self.sparse))
                 || self.serve(map, q, scratch)

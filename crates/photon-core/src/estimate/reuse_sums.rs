@@ -171,7 +171,7 @@ impl List {
                 .for_each(|key| sum.add_rgbe(power(key), 1.0)),
         }
         self.estimated += 1;
-        *hint = (r2 * 1.21).min(q.max_d2);
+        *hint = (r2 * crate::estimate::HINT_GROWTH).min(q.max_d2);
         Some(radiance_of_sum(map, bsdf, q, &sum, r2, 1.0))
     }
 
