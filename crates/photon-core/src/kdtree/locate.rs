@@ -138,10 +138,12 @@ impl NearestPhotons {
         let k = self.k;
         let f = &mut self.found_unsorted;
         if k > 0 && f.len() > k {
-            f.select_nth_unstable_by_key(k - 1, Nearest::order_key);
+            // The k-th in order is the farthest kept: the bound without another pass.
+            let (_, kth, _) = f.select_nth_unstable_by_key(k - 1, Nearest::order_key);
+            let kth = kth.d2;
             f.truncate(k);
-        }
-        if f.len() == k {
+            self.bound = tie_inclusive(kth);
+        } else if f.len() == k {
             self.bound = tie_inclusive(f.iter().fold(0.0, |m, n| m.max(n.d2)));
         }
     }
