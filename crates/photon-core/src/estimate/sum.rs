@@ -176,18 +176,23 @@ mod tests {
         Photon::new(Vec3::ZERO, power, Vec3::Z, Vec3::Z, PathKind::Indirect, 1)
     }
 
+    /// `n` photons of random colour, their powers spread over `orders` binary orders around 1.
+    fn random_photons(rng: &mut Rng, n: usize, orders: i32) -> Vec<Photon> {
+        (0..n)
+            .map(|_| {
+                let s = 2f32.powi((rng.next_f32() * orders as f32) as i32 - orders / 2);
+                photon(Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * s)
+            })
+            .collect()
+    }
+
     /// The sum does not depend on the order of its terms, and is the f64 sum of the decoded
     /// powers within float rounding; a reversed f32 sum of the same terms differs in the last
     /// bits (which is why the estimate does not use one).
     #[test]
     fn order_does_not_change_the_sum_and_it_is_the_exact_one() {
         let mut rng = Rng::stream(1, 2, 3);
-        let photons: Vec<Photon> = (0..500)
-            .map(|_| {
-                let s = 2f32.powi((rng.next_f32() * 20.0) as i32 - 10);
-                photon(Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * s)
-            })
-            .collect();
+        let photons = random_photons(&mut rng, 500, 20);
         let weights: Vec<f32> = (0..500).map(|_| rng.next_f32()).collect();
         let top = photons.iter().map(|p| p.power_rgbe()[3]).max().unwrap();
         let (mut fwd, mut back) = (PowerSum::new(top), PowerSum::new(top));
@@ -218,12 +223,7 @@ mod tests {
     #[test]
     fn unit_sum_is_the_power_sum_of_weight_one() {
         let mut rng = Rng::stream(4, 5, 6);
-        let photons: Vec<Photon> = (0..2000)
-            .map(|_| {
-                let s = 2f32.powi((rng.next_f32() * 30.0) as i32 - 15);
-                photon(Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * s)
-            })
-            .collect();
+        let photons = random_photons(&mut rng, 2000, 30);
         let top = photons.iter().map(|p| p.power_rgbe()[3]).max().unwrap();
         let (mut unit, mut full) = (UnitSum::new(top), PowerSum::new(top));
         for p in &photons {
