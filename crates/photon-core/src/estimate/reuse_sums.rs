@@ -121,11 +121,21 @@ impl List {
         }
         let slack = 3.0 * SLACK * self.reach;
         let (inner, outer) = (r0 - 2.0 * e - slack, r1 + 2.0 * e + slack);
-        // The shell must be listed, and the query's radius (at most ρ₁ + e) inside the maximum.
+        // The query's radius (at most ρ₁ + e) must lie inside the maximum.
         let max_r = q.max_d2.sqrt();
-        if outer >= self.reach * (1.0 - SLACK) || r1 + e + slack >= max_r * (1.0 - SLACK) {
+        if r1 + e + slack >= max_r * (1.0 - SLACK) {
             return None;
         }
+        // Where the shell would reach past the list, the shell is the rest of the list, and
+        // the answer holds if the query's own k-th nearest candidate lies nearer than every
+        // photon not listed (at least `reach − e` away): checked once it is known, below.
+        // Farther queries are served so (a list serves about twice as far from its centre).
+        let past = outer >= self.reach * (1.0 - SLACK);
+        // Only where the check is likely to pass: the centre's own radius, 2e from the reach.
+        if past && self.radius + 2.0 * e >= self.reach {
+            return None;
+        }
+        let outer = if past { self.reach } else { outer };
         let (first, lo, hi) = self.rings_between(inner, outer);
         let want = q.k.checked_sub(lo).filter(|&w| w >= 1 && hi - lo >= w)?;
         // Sort keys of distance and place in the list: a 64-bit selection moves half the bytes
@@ -157,8 +167,14 @@ impl List {
                 *s = k;
             }
         }
-        let mut sum = self.ring_power[first];
         let r2 = f32::from_bits(kth as u32);
+        if past {
+            let room = self.reach - e - slack;
+            if !(room > 0.0 && r2 < room * room * (1.0 - SLACK)) {
+                return None;
+            }
+        }
+        let mut sum = self.ring_power[first];
         let power = |key: &u64| self.power[lo + *key as u32 as usize];
         let mut shell = UnitSum::new(map.max_exponent());
         for key in &self.shell[..want] {
