@@ -263,3 +263,137 @@ fn lists_that_do_not_pay_are_bypassed() {
     assert!(s1 + e1 - s0 - e0 > 500, "{} served", s1 + e1 - s0 - e0);
     assert!(b1 - b0 < 100, "{} built", b1 - b0);
 }
+
+/// A list made around C from the radius guess of an earlier query (0.01, reach 0.013), where
+/// C's own four nearest lie at 0.0125, on one side. A query 0.001 from C, away from them, has
+/// its shell past the list's edge; its own fourth nearest candidate (0.0135 away) is farther
+/// than a photon just outside the list (0.0121 away), so the list cannot answer it, and the
+/// estimate must be the plain one all the same.
+#[test]
+fn running_sums_past_the_list_edge_check_the_query_radius() {
+    let at = |x: f32, z: f32| Vec3::new(x, -1.0, z);
+    let (a, c) = ((0.5, 0.5), (0.0, 0.0));
+    let mut points = vec![
+        at(a.0 + 0.01, a.1),
+        at(a.0 - 0.01, a.1),
+        at(a.0, a.1 + 0.01),
+        at(a.0, a.1 - 0.01),
+    ];
+    for (dx, dz) in [
+        (-0.0125, 0.0003),
+        (-0.0125, -0.0003),
+        (-0.0124, 0.0012),
+        (-0.0124, -0.0012),
+    ] {
+        points.push(at(c.0 + dx, c.1 + dz));
+    }
+    points.push(at(c.0 + 0.0131, c.1));
+    let photons: Vec<Photon> = (points.iter().enumerate())
+        .map(|(i, &p)| {
+            let power = Rgb::new(1.0 + i as f32, 2.0, 3.0) * 1e-3;
+            Photon::new(p, power, Vec3::Y, Vec3::Y, PathKind::Indirect, 2)
+        })
+        .collect();
+    let map = PhotonMap {
+        kind: MapKind::Global,
+        parts: vec![MapPart {
+            kind: PathKind::Indirect,
+            tree: KdTree::balance(photons, &NoObserver),
+            offset: 0,
+        }],
+        emitted: 1000,
+        power_scale: 1e-3,
+        trace_s: 0.0,
+        build_s: 0.0,
+        hit_emission_cap: false,
+    };
+    let bsdf = Bsdf::diffuse(Rgb::splat(0.5));
+    let settings = PhotonSettings {
+        lookup_size: 4,
+        ..Default::default()
+    };
+    let mut cache = GatherCache::new();
+    let mut hint = 0.0;
+    let (mut s, mut t) = (NearestPhotons::new(1), NearestPhotons::new(1));
+    for p in [at(a.0, a.1), at(c.0, c.1), at(c.0 + 0.001, c.1)] {
+        let q = GatherQuery::with_settings(&settings, p, Vec3::Y, Vec3::Y, None, 0.3);
+        let plain = estimate_radiance(&map, &bsdf, &q, &NoObserver, &mut t, &mut 0.0);
+        let reused =
+            estimate_radiance_reusing(&map, &bsdf, &q, &NoObserver, &mut s, &mut hint, &mut cache);
+        assert_eq!(plain.to_array(), reused.to_array(), "at {p}");
+    }
+}
+
+/// Clumps of very different density on one plane, walked with small steps and frequent jumps
+/// (so that lists are made from the radius guesses of other places): every estimate, running
+/// sums past a list's edge included, is the plain one, bit for bit.
+#[test]
+fn running_sums_past_the_list_edge_give_the_plain_estimate() {
+    let mut rng = Rng::stream(11, 12, 13);
+    let mut photons = Vec::new();
+    for _ in 0..40 {
+        let c = Vec3::new(rng.next_f32() * 1.6 - 0.8, -1.0, rng.next_f32() * 1.6 - 0.8);
+        let spread = 0.005 + 0.1 * rng.next_f32() * rng.next_f32();
+        for _ in 0..(50 + (rng.next_f32() * 1500.0) as usize) {
+            let o = Vec3::new(rng.next_f32() - 0.5, 0.0, rng.next_f32() - 0.5) * spread;
+            let power = Rgb::new(rng.next_f32(), 0.5, 1.0) * 1e-3;
+            photons.push(Photon::new(
+                c + o,
+                power,
+                Vec3::Y,
+                Vec3::Y,
+                PathKind::Indirect,
+                2,
+            ));
+        }
+    }
+    let map = PhotonMap {
+        kind: MapKind::Global,
+        parts: vec![MapPart {
+            kind: PathKind::Indirect,
+            tree: KdTree::balance(photons, &NoObserver),
+            offset: 0,
+        }],
+        emitted: 1000,
+        power_scale: 1e-3,
+        trace_s: 0.0,
+        build_s: 0.0,
+        hit_emission_cap: false,
+    };
+    let bsdf = Bsdf::diffuse(Rgb::splat(0.5));
+    let mut estimated = 0;
+    for k in [8, 30, 90] {
+        let settings = PhotonSettings {
+            lookup_size: k,
+            ..Default::default()
+        };
+        let mut cache = GatherCache::new();
+        let (mut hint, mut hint_plain) = (0.0, 0.0);
+        let (mut a, mut b) = (NearestPhotons::new(1), NearestPhotons::new(1));
+        let mut p = Vec3::new(0.0, -1.0, 0.0);
+        for step in 0..6000 {
+            p += Vec3::new(rng.next_f32() - 0.5, 0.0, rng.next_f32() - 0.5) * 0.0007;
+            if step % 7 == 0 {
+                p = Vec3::new(rng.next_f32() * 1.6 - 0.8, -1.0, rng.next_f32() * 1.6 - 0.8);
+            }
+            let q = GatherQuery::with_settings(&settings, p, Vec3::Y, Vec3::Y, None, 0.3);
+            let plain = estimate_radiance(&map, &bsdf, &q, &NoObserver, &mut b, &mut hint_plain);
+            let reused = estimate_radiance_reusing(
+                &map,
+                &bsdf,
+                &q,
+                &NoObserver,
+                &mut a,
+                &mut hint,
+                &mut cache,
+            );
+            assert_eq!(
+                plain.to_array().map(f32::to_bits),
+                reused.to_array().map(f32::to_bits),
+                "k {k}, step {step}"
+            );
+        }
+        estimated += cache.counts().1;
+    }
+    assert!(estimated > 3000, "only {estimated} from the running sums");
+}
