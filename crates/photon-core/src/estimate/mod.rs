@@ -8,6 +8,7 @@
 pub mod adaptive;
 mod coverage;
 pub mod filter;
+mod gather;
 pub mod irradiance;
 pub mod reuse;
 pub mod sum;
@@ -22,6 +23,8 @@ use crate::scene::{FilterKind, GatherShape};
 pub use coverage::covered_fraction;
 #[cfg(test)]
 use coverage::{SECTORS, sector};
+pub(crate) use gather::{HINT_GROWTH, next_hint};
+pub use gather::{gather, gather_with_hint};
 use glam::Vec3;
 use std::f32::consts::PI;
 use sum::{PowerSum, UnitSum};
@@ -115,91 +118,6 @@ impl GatherQuery {
         Ok(())
     }
     // ANCHOR_END: corner_fix
-}
-
-/// Gather: the k nearest admitted photons of the wanted kind(s) from the map's trees.
-pub fn gather<O: Observer>(
-    map: &PhotonMap,
-    q: &GatherQuery,
-    obs: &O,
-    scratch: &mut NearestPhotons,
-) {
-    scratch.reset(q.k);
-    let code = encode_normal_code(q.n);
-    for part in &map.parts {
-        if q.kind.is_none_or(|k| k == part.kind) {
-            part.tree.locate_nearest_more(
-                q.p,
-                q.max_d2,
-                q.stretch(),
-                |ph| q.admit_coded(ph, code),
-                obs,
-                scratch,
-                part.offset,
-            );
-        }
-    }
-}
-
-/// Gathers with a first guess of the radius: `hint` is the squared radius the previous nearby
-/// query needed (0 for none). If k photons lie within the guess they are exactly the k nearest
-/// (everything outside is farther); otherwise the search is repeated with the full radius. The
-/// guess saves most of the work of a search that starts with a far too large sphere. `hint` is
-/// updated for the next query; the eye pass resets it at every tile, so results do not depend on
-/// how tiles are spread over threads.
-pub fn gather_with_hint<O: Observer>(
-    map: &PhotonMap,
-    q: &GatherQuery,
-    obs: &O,
-    scratch: &mut NearestPhotons,
-    hint: &mut f32,
-) {
-    let mut done = false;
-    let mut guess = *hint;
-    // A guess that falls short is grown once by what it found (on a surface the count grows
-    // with r²) before the whole maximum radius is searched: a search with a radius far too
-    // large keeps and selects many more candidates than it needs (a quarter of the guesses
-    // fall short, at the silhouettes and corners a walk of pixels crosses).
-    for _ in 0..2 {
-        if !(guess > 0.0 && guess < q.max_d2) {
-            break;
-        }
-        gather(
-            map,
-            &GatherQuery {
-                max_d2: guess,
-                ..*q
-            },
-            obs,
-            scratch,
-        );
-        done = scratch.is_full();
-        if done {
-            break;
-        }
-        let found = scratch.len().max(1) as f32;
-        guess *= (HINT_GROWTH * q.k as f32 / found).max(2.0);
-    }
-    if !done {
-        gather(map, q, obs, scratch);
-    }
-    *hint = next_hint(scratch, q.max_d2);
-}
-
-/// The next nearby query's first guess of r² over the last query's r² (1.1², so 1.1 × the
-/// radius). Measured on the render bench and at one sample per pixel: 1.1², 1.15 and 1.3
-/// within 1–2 % of it.
-pub(crate) const HINT_GROWTH: f32 = 1.21;
-
-/// The radius guess for the next nearby query after a gather left `scratch`: 1.1 × this radius.
-/// Neighbouring queries need nearly the same radius; a larger margin gathers more candidates
-/// than it saves retries (measured: 1.5× took 25 % longer).
-pub(crate) fn next_hint(scratch: &NearestPhotons, max_d2: f32) -> f32 {
-    if scratch.is_full() {
-        (scratch.max_d2() * HINT_GROWTH).min(max_d2)
-    } else {
-        max_d2
-    }
 }
 
 /// The radiance estimate from `map` for the diffuse part of `bsdf` at `q`.

@@ -62,6 +62,23 @@ fn two_part_map() -> PhotonMap {
     }
 }
 
+/// A global map of one part, indirect photons only.
+fn one_part_map(photons: Vec<Photon>) -> PhotonMap {
+    PhotonMap {
+        kind: MapKind::Global,
+        parts: vec![MapPart {
+            kind: PathKind::Indirect,
+            tree: KdTree::balance(photons, &NoObserver),
+            offset: 0,
+        }],
+        emitted: 1000,
+        power_scale: 1e-3,
+        trace_s: 0.0,
+        build_s: 0.0,
+        hit_emission_cap: false,
+    }
+}
+
 /// Walks of nearby queries (as a tile's samples are) with every gather option: the cache's
 /// photons and estimates are the plain search's, bit for bit, and most queries are served
 /// from a list.
@@ -162,19 +179,7 @@ fn ties_and_changing_k_give_the_plain_gather() {
             ));
         }
     }
-    let map = PhotonMap {
-        kind: MapKind::Global,
-        parts: vec![MapPart {
-            kind: PathKind::Indirect,
-            tree: KdTree::balance(photons, &NoObserver),
-            offset: 0,
-        }],
-        emitted: 1000,
-        power_scale: 1e-3,
-        trace_s: 0.0,
-        build_s: 0.0,
-        hit_emission_cap: false,
-    };
+    let map = one_part_map(photons);
     let bsdf = Bsdf::diffuse(Rgb::splat(0.5));
     let mut cache = GatherCache::new();
     let (mut hint, mut hint_plain) = (0.0, 0.0);
@@ -294,19 +299,7 @@ fn running_sums_past_the_list_edge_check_the_query_radius() {
             Photon::new(p, power, Vec3::Y, Vec3::Y, PathKind::Indirect, 2)
         })
         .collect();
-    let map = PhotonMap {
-        kind: MapKind::Global,
-        parts: vec![MapPart {
-            kind: PathKind::Indirect,
-            tree: KdTree::balance(photons, &NoObserver),
-            offset: 0,
-        }],
-        emitted: 1000,
-        power_scale: 1e-3,
-        trace_s: 0.0,
-        build_s: 0.0,
-        hit_emission_cap: false,
-    };
+    let map = one_part_map(photons);
     let bsdf = Bsdf::diffuse(Rgb::splat(0.5));
     let settings = PhotonSettings {
         lookup_size: 4,
@@ -347,19 +340,7 @@ fn running_sums_past_the_list_edge_give_the_plain_estimate() {
             ));
         }
     }
-    let map = PhotonMap {
-        kind: MapKind::Global,
-        parts: vec![MapPart {
-            kind: PathKind::Indirect,
-            tree: KdTree::balance(photons, &NoObserver),
-            offset: 0,
-        }],
-        emitted: 1000,
-        power_scale: 1e-3,
-        trace_s: 0.0,
-        build_s: 0.0,
-        hit_emission_cap: false,
-    };
+    let map = one_part_map(photons);
     let bsdf = Bsdf::diffuse(Rgb::splat(0.5));
     let mut estimated = 0;
     for k in [8, 30, 90] {
