@@ -37,7 +37,7 @@ mod sums;
 /// 0.6: 2.39 (the book's "Making it fast").
 const MARGIN: f32 = 0.3;
 
-/// Rings of equal width the list is stored in (see [`List::fill`]).
+/// Rings of equal area the list is stored in (see [`List::fill`], [`ring_of`]).
 const RINGS: usize = 64;
 
 /// `RINGS / reach²`: a squared distance times this is its ring's index ([`ring_of`]).
@@ -438,11 +438,15 @@ impl List {
         }
         let mut ring_power = [PowerSum::new(top); RINGS + 1];
         if plain {
-            if unit.iter().all(|u| u.exact().is_some()) {
-                for (sum, u) in ring_power.iter_mut().zip(&unit) {
-                    *sum = u.exact().unwrap_or(*sum);
+            let mut exact = true;
+            for (sum, u) in ring_power.iter_mut().zip(&unit) {
+                match u.exact() {
+                    Some(e) => *sum = e,
+                    None => exact = false,
                 }
-            } else {
+            }
+            if !exact {
+                ring_power = [PowerSum::new(top); RINGS + 1];
                 // A photon outside the unit sums' window: the 128-bit sums, ring by ring.
                 for j in 0..RINGS {
                     let ring = count[j] as usize..count[j + 1] as usize;
