@@ -4,6 +4,12 @@ use super::*;
 
 /// A global map of indirect photons, each of power scale 1.
 pub(super) fn map_of(photons: Vec<Photon>) -> PhotonMap {
+    map_of_emitted(photons, 1)
+}
+
+/// A global map of indirect photons in one part, of `emitted` photons emitted (power scale
+/// 1 / emitted).
+pub(super) fn map_of_emitted(photons: Vec<Photon>, emitted: u64) -> PhotonMap {
     use crate::kdtree::KdTree;
     use crate::observe::NoObserver;
     use crate::photon::MapKind;
@@ -15,8 +21,8 @@ pub(super) fn map_of(photons: Vec<Photon>) -> PhotonMap {
             tree: KdTree::balance(photons, &NoObserver),
             offset: 0,
         }],
-        emitted: 1,
-        power_scale: 1.0,
+        emitted,
+        power_scale: 1.0 / emitted as f32,
         trace_s: 0.0,
         build_s: 0.0,
         hit_emission_cap: false,

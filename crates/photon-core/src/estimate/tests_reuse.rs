@@ -62,21 +62,23 @@ fn two_part_map() -> PhotonMap {
     }
 }
 
-/// A global map of one part, indirect photons only.
+/// The plain estimate of `q` (scratch and radius hint of its own) and the one `cache` serves
+/// (with the other scratch and hint), side by side.
+fn plain_and_reused(
+    map: &PhotonMap,
+    bsdf: &Bsdf,
+    q: &GatherQuery,
+    (b, hint_plain): (&mut NearestPhotons, &mut f32),
+    (a, hint, cache): (&mut NearestPhotons, &mut f32, &mut GatherCache),
+) -> (Rgb, Rgb) {
+    let plain = estimate_radiance(map, bsdf, q, &NoObserver, b, hint_plain);
+    let reused = estimate_radiance_reusing(map, bsdf, q, &NoObserver, a, hint, cache);
+    (plain, reused)
+}
+
+/// A global map of one part, indirect photons only, of 1000 emitted.
 fn one_part_map(photons: Vec<Photon>) -> PhotonMap {
-    PhotonMap {
-        kind: MapKind::Global,
-        parts: vec![MapPart {
-            kind: PathKind::Indirect,
-            tree: KdTree::balance(photons, &NoObserver),
-            offset: 0,
-        }],
-        emitted: 1000,
-        power_scale: 1e-3,
-        trace_s: 0.0,
-        build_s: 0.0,
-        hit_emission_cap: false,
-    }
+    super::tests::map_of_emitted(photons, 1000)
 }
 
 /// Walks of nearby queries (as a tile's samples are) with every gather option: the cache's
@@ -129,15 +131,12 @@ fn reuse_gives_the_plain_gather() {
             cache.gather(&map, &q, &mut a, &mut hint);
             gather(&map, &q, &NoObserver, &mut b);
             assert_eq!(ids(&a), ids(&b), "case {case}, step {step}");
-            let plain = estimate_radiance(&map, &bsdf, &q, &NoObserver, &mut b, &mut hint_plain);
-            let reused = estimate_radiance_reusing(
+            let (plain, reused) = plain_and_reused(
                 &map,
                 &bsdf,
                 &q,
-                &NoObserver,
-                &mut a,
-                &mut hint,
-                &mut cache,
+                (&mut b, &mut hint_plain),
+                (&mut a, &mut hint, &mut cache),
             );
             assert_eq!(
                 plain.to_array().map(f32::to_bits),
@@ -198,9 +197,13 @@ fn ties_and_changing_k_give_the_plain_gather() {
         cache.gather(&map, &q, &mut a, &mut hint);
         gather(&map, &q, &NoObserver, &mut b);
         assert_eq!(ids(&a), ids(&b), "step {step}");
-        let plain = estimate_radiance(&map, &bsdf, &q, &NoObserver, &mut b, &mut hint_plain);
-        let reused =
-            estimate_radiance_reusing(&map, &bsdf, &q, &NoObserver, &mut a, &mut hint, &mut cache);
+        let (plain, reused) = plain_and_reused(
+            &map,
+            &bsdf,
+            &q,
+            (&mut b, &mut hint_plain),
+            (&mut a, &mut hint, &mut cache),
+        );
         assert_eq!(plain.to_array(), reused.to_array(), "step {step}");
         checked += 1;
     }
@@ -358,15 +361,12 @@ fn running_sums_past_the_list_edge_give_the_plain_estimate() {
                 p = Vec3::new(rng.next_f32() * 1.6 - 0.8, -1.0, rng.next_f32() * 1.6 - 0.8);
             }
             let q = GatherQuery::with_settings(&settings, p, Vec3::Y, Vec3::Y, None, 0.3);
-            let plain = estimate_radiance(&map, &bsdf, &q, &NoObserver, &mut b, &mut hint_plain);
-            let reused = estimate_radiance_reusing(
+            let (plain, reused) = plain_and_reused(
                 &map,
                 &bsdf,
                 &q,
-                &NoObserver,
-                &mut a,
-                &mut hint,
-                &mut cache,
+                (&mut b, &mut hint_plain),
+                (&mut a, &mut hint, &mut cache),
             );
             assert_eq!(
                 plain.to_array().map(f32::to_bits),
