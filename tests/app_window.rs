@@ -3,6 +3,7 @@
 //! panic. `.ci/run` installs Xvfb and Mesa's software Vulkan, so in CI (`CI` set) a missing
 //! `xvfb-run` fails the test; elsewhere the test says so and passes (the UI itself is tested
 //! headless in crates/photon-app/tests/ui.rs).
+#![cfg(feature = "gui")]
 
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};

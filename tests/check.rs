@@ -82,7 +82,8 @@ fn a_scene_that_does_not_match_fails_with_its_error_map() {
         "--junit",
         s(&junit),
     ]);
-    assert!(!out.status.success(), "a mismatch must fail");
+    // Exit status 3: the check ran and found a scene outside its tolerance.
+    assert_eq!(out.status.code(), Some(3), "a mismatch must fail");
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("FAIL: relMSE"), "{stdout}");
     assert!(String::from_utf8_lossy(&out.stderr).contains("1 of 1 scenes failed"));

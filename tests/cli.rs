@@ -269,20 +269,27 @@ fn bad_input_is_a_located_error_not_a_panic() {
     );
     assert!(!err.contains("panicked"));
     assert!(!d.join("x.png").exists());
-    for args in [
-        vec!["render", "-o", "x.jpg"],
-        vec!["render", "-o", "x.png", "--size", "0x10"],
-        vec!["render", "-o", "x.png", "--filter", "box"],
-        vec!["render", "-o", "x.png", "--component", "glossy"],
-        vec!["render", "-o", "x.png", "--normal-exclusion", "maybe"],
-        vec!["render", "-o", "x.png", "--photons", "10000000000"],
-        vec!["render", "-o", "x.png", "--memory-limit", "lots"],
-        vec!["render", "-o", "/nonexistent-dir/x.png"],
-        vec!["render", "missing.xml", "-o", "x.png"],
+    // Refused values are usage errors (exit status 2), found while parsing; what only the
+    // run can find (a file, a limit) is a runtime error (1).
+    for (args, code) in [
+        (vec!["render", "-o", "x.jpg"], 1),
+        (vec!["render", "-o", "x.png", "--size", "0x10"], 2),
+        (vec!["render", "-o", "x.png", "--filter", "box"], 2),
+        (vec!["render", "-o", "x.png", "--component", "glossy"], 2),
+        (
+            vec!["render", "-o", "x.png", "--normal-exclusion", "maybe"],
+            2,
+        ),
+        (vec!["render", "-o", "x.png", "--spp", "0"], 2),
+        (vec!["render", "-o", "x.png", "--threads", "0"], 2),
+        (vec!["render", "-o", "x.png", "--photons", "10000000000"], 1),
+        (vec!["render", "-o", "x.png", "--memory-limit", "lots"], 2),
+        (vec!["render", "-o", "/nonexistent-dir/x.png"], 1),
+        (vec!["render", "missing.xml", "-o", "x.png"], 1),
     ] {
         let out = photon(&args);
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
         assert!(
             err.starts_with("error: ") && !err.contains("panicked"),
             "{args:?}: {err}"
@@ -334,6 +341,7 @@ fn a_scene_without_lights_or_shapes_renders_black() {
     assert!(info.contains("lights       none"), "{info}");
 }
 
+#[cfg(feature = "flip")]
 #[test]
 fn compare_reports_flip_and_writes_its_map() {
     use photon_core::image::Image;
@@ -624,4 +632,181 @@ fn render_json_reports_the_volume_maps() {
     );
     assert!(volume > 0 && global + volume >= 20_000, "{p}");
     assert!(p["volume_caustic"].is_object(), "{p}");
+}
+
+/// The command line's conventions: a refused value is a usage error (exit status 2) naming
+/// what is allowed; `--version` works on every subcommand; with `--json` a usage error is one
+/// JSON object too; `--help` documents the exit statuses.
+#[test]
+fn usage_errors_exit_2_and_name_the_allowed_values() {
+    let out = photon(&["render", "-o", "x.png", "--filter", "bogus"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("'bogus'") && err.contains("none, cone, gaussian"),
+        "{err}"
+    );
+    let out = photon(&["render", "-o", "x.png", "--component", "glossy"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("all, direct, caustic, indirect, specular"),
+        "{err}"
+    );
+    // A sweep axis checks each of its values the same way.
+    let out = photon(&[
+        "sweep",
+        "--reference",
+        "r.exr",
+        "-o",
+        "x.csv",
+        "--k",
+        "10,0",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("1 to 10000"), "{err}");
+    for sub in [
+        "render",
+        "info",
+        "reference",
+        "compare",
+        "check",
+        "sweep",
+        "view",
+        "completions",
+    ] {
+        let out = photon(&[sub, "--version"]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{sub} --version: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(text.contains(env!("CARGO_PKG_VERSION")), "{sub}: {text}");
+    }
+    let help = String::from_utf8_lossy(&photon(&["--help"]).stdout).into_owned();
+    assert!(
+        help.contains("Exit status") && help.contains("3 `photon check`"),
+        "{help}"
+    );
+}
+
+#[test]
+fn json_usage_errors_are_one_json_object() {
+    for args in [
+        vec!["render", "-o", "x.png", "--k", "0", "--json"],
+        vec!["render", "--json", "--no-such-flag"],
+        vec!["info", "--json", "--filter"],
+    ] {
+        let out = photon(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        let last = err.lines().last().unwrap_or_default();
+        let v: serde_json::Value = serde_json::from_str(last)
+            .unwrap_or_else(|e| panic!("{args:?}: the last line is not JSON ({e}): {err}"));
+        assert_eq!(v["error"]["kind"], "usage", "{v}");
+        assert!(!v["error"]["message"].as_str().unwrap().is_empty(), "{v}");
+        assert_eq!(
+            err.lines().filter(|l| l.starts_with('{')).count(),
+            1,
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn completions_generate_for_bash_and_zsh() {
+    for shell in ["bash", "zsh"] {
+        let out = photon(&["completions", shell]);
+        assert!(out.status.success(), "{shell}");
+        let text = String::from_utf8_lossy(&out.stdout);
+        // Subcommands, flags and the words of an enumerated setting are all offered.
+        for word in ["render", "--caustic-photons", "gaussian", "specular"] {
+            assert!(text.contains(word), "{shell} completion lacks {word}");
+        }
+    }
+    let out = photon(&["completions", "tcsh"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+/// Another renderer's curve as a spreadsheet saves it — a byte-order mark, quoted cells, CRLF
+/// — is read by `sweep --compare-csv` (the app's chart reads it with the same reader).
+#[test]
+fn sweep_reads_a_compared_csv_with_quotes_and_a_bom() {
+    let d = tmp("sweep-bom");
+    let other = d.join("other.csv");
+    std::fs::write(
+        &other,
+        "\u{feff}\"renderer\",\"spp\",\"total_s\",\"rel_mse\"\r\n\"mitsuba, path\",1,\"0.001\",\"50\"\r\n\"mitsuba, path\",4,0.002,0.5\r\n",
+    )
+    .unwrap();
+    let csv = d.join("r.csv");
+    let v = photon_json(&[
+        "sweep",
+        "tests/data/scenes/point-spot.xml",
+        "--reference",
+        "tests/data/refs/point-spot.exr",
+        "-o",
+        s(&csv),
+        "--photons",
+        "2000",
+        "--spp",
+        "1",
+        "--compare-csv",
+        s(&other),
+        "--target",
+        "1",
+    ]);
+    // Between (0.001 s, 50) and (0.002 s, 0.5) in log-log: relMSE 1 at 10^(-3 + log2/2·…).
+    let t = v["compare_s"]
+        .as_f64()
+        .expect("the compared curve reaches relMSE 1");
+    assert!(t > 0.001 && t < 0.002, "{v}");
+    std::fs::write(&other, "total_s,rel_mse\n\"0.5,0.1\n").unwrap();
+    let out = photon(&[
+        "sweep",
+        "tests/data/scenes/point-spot.xml",
+        "--reference",
+        "tests/data/refs/point-spot.exr",
+        "-o",
+        s(&csv),
+        "--photons",
+        "2000",
+        "--spp",
+        "1",
+        "--compare-csv",
+        s(&other),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("other.csv:2:"), "{err}");
+}
+
+/// Built headless (`--no-default-features`), plain `photon` says how to get the app and how to
+/// render without it, and `compare` works without FLIP.
+#[cfg(not(feature = "gui"))]
+#[test]
+fn a_headless_build_says_how_to_get_the_app() {
+    let out = photon(&[]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("without the app") && err.contains("photon render"),
+        "{err}"
+    );
+}
+
+#[cfg(not(feature = "flip"))]
+#[test]
+fn compare_without_flip_reports_the_rest_and_refuses_a_flip_map() {
+    let refs = "tests/data/refs/point-spot.exr";
+    let v = photon_json(&["compare", refs, refs]);
+    assert_eq!(v["relmse"].as_f64(), Some(0.0), "{v}");
+    assert!(v["flip"].is_null(), "{v}");
+    let d = tmp("noflip");
+    let out = photon(&["compare", refs, refs, "--flip-map", s(&d.join("f.png"))]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("`flip` feature"), "{err}");
 }

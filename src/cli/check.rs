@@ -365,7 +365,8 @@ pub fn run(a: CheckArgs) -> Result<()> {
         }
     }
     if failed > 0 {
-        bail!("{failed} of {} scenes failed", rows.len());
+        // Exit status 3 (see `super::EXIT_STATUS`), not a runtime error's 1.
+        return Err(super::CheckFailed(format!("{failed} of {} scenes failed", rows.len())).into());
     }
     Ok(())
 }

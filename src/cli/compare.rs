@@ -2,7 +2,7 @@
 
 use anyhow::{Result, bail};
 use clap::Args;
-use photon_core::image::{Image, error_heat_map, rel_denominator, rel_se, srgb_decode};
+use photon_core::image::{Image, error_heat_map, rel_denominator, rel_se};
 use photon_core::math::luminance;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -135,9 +135,42 @@ pub fn metrics(x: &Image, r: &Image, keep: impl Fn(usize) -> bool) -> Metrics {
     m
 }
 
+/// Mean LDR-FLIP over the pixels `keep` selects, its map written to `map_out` if asked for;
+/// `None` when photon was built without FLIP (the `flip` feature), which refuses a map.
+#[cfg(feature = "flip")]
+fn flip_of(
+    x: &Image,
+    r: &Image,
+    keep: impl Fn(usize) -> bool,
+    map_out: Option<&Path>,
+) -> Result<Option<f64>> {
+    let (mean, map) = flip(x, r, keep);
+    if let Some(out) = map_out {
+        write_flip_map(&map, x, out)?;
+    }
+    Ok(Some(mean))
+}
+
+/// Built without FLIP: no FLIP number, and a FLIP map is refused before any work.
+#[cfg(not(feature = "flip"))]
+fn flip_of(
+    _: &Image,
+    _: &Image,
+    _: impl Fn(usize) -> bool,
+    map_out: Option<&Path>,
+) -> Result<Option<f64>> {
+    if map_out.is_some() {
+        bail!(
+            "--flip-map: this photon was built without NVIDIA's FLIP (the `flip` feature, on by default)"
+        );
+    }
+    Ok(None)
+}
+
 /// Mean LDR-FLIP (NVIDIA's perceptual difference, 0 = none, 1 = maximal) of `x` against `r`,
 /// both shown as their PNGs would be (sRGB, clamped at 1, no exposure), over the pixels `keep`
 /// selects, and the per-pixel map. 67 pixels per degree: a 0.7 m view of a 24-inch monitor.
+#[cfg(feature = "flip")]
 pub fn flip(x: &Image, r: &Image, keep: impl Fn(usize) -> bool) -> (f64, nv_flip::FlipImageFloat) {
     let img = |i: &Image| nv_flip::FlipImageRgb8::with_data(i.width, i.height, &i.to_srgb8());
     let map = nv_flip::flip(img(r), img(x), nv_flip::DEFAULT_PIXELS_PER_DEGREE);
@@ -169,12 +202,13 @@ fn read_same_size(path: &Path, what: &str, like: &Image) -> Result<Image> {
 }
 
 /// Writes FLIP's error map, coloured with its magma scale, as an image the size of `like`.
+#[cfg(feature = "flip")]
 fn write_flip_map(map: &nv_flip::FlipImageFloat, like: &Image, out: &Path) -> Result<()> {
     let rgb = map.apply_color_lut(&nv_flip::magma_lut()).to_vec();
     let mut img = Image::new(like.width, like.height);
     for (p, c) in img.data.iter_mut().zip(rgb.chunks_exact(3)) {
         *p = glam::Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) / 255.0;
-        *p = p.map(srgb_decode);
+        *p = p.map(photon_core::image::srgb_decode);
     }
     img.write(out)?;
     Ok(())
@@ -199,6 +233,10 @@ pub fn run(a: CompareArgs) -> Result<()> {
         Some(a.reference.as_path()),
         a.mask.as_deref(),
     ];
+    if !cfg!(feature = "flip") && a.flip_map.is_some() {
+        // Refused before any work, as a limit is.
+        flip_of(&x, &r, |_| true, a.flip_map.as_deref())?;
+    }
     for out in [&a.heatmap, &a.flip_map].into_iter().flatten() {
         super::refuse_overwriting(out, &inputs)?;
         super::refuse_overwriting(
@@ -227,10 +265,13 @@ pub fn run(a: CompareArgs) -> Result<()> {
     if let Some(out) = &a.heatmap {
         error_heat_map(&x, &r).write(out)?;
     }
-    let (flip_mean, flip_map) = flip(&x, &r, |i| mask.as_ref().is_none_or(|k| k[i]));
-    if let Some(out) = &a.flip_map {
-        write_flip_map(&flip_map, &x, out)?;
-    }
+    let flip_mean = flip_of(
+        &x,
+        &r,
+        |i| mask.as_ref().is_none_or(|k| k[i]),
+        a.flip_map.as_deref(),
+    )?;
+    let flip_text = flip_mean.map_or(String::new(), |f| format!("  FLIP {f:.4}"));
     let ratio = m.mean_ratio();
     if a.json {
         println!(
@@ -258,7 +299,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         );
     } else {
         println!(
-            "relMSE {:.5}  RMSE {:.5}  MAE {:.5}  max error {:.4}  FLIP {flip_mean:.4}  mean luminance {:.5} vs {:.5} (ratio {ratio:.4}){}",
+            "relMSE {:.5}  RMSE {:.5}  MAE {:.5}  max error {:.4}{flip_text}  mean luminance {:.5} vs {:.5} (ratio {ratio:.4}){}",
             m.relmse,
             m.rmse,
             m.mae,

@@ -21,7 +21,8 @@ use photon_scene::DEFAULT_SCENE;
 // ANCHOR: commands
 /// photon: an educational, step-by-step photon-mapping renderer.
 #[derive(Parser, Debug)]
-#[command(name = "photon", version, about, long_about = None)]
+#[command(name = "photon", version, about, long_about = None, propagate_version = true,
+    after_help = EXIT_STATUS, after_long_help = EXIT_STATUS)]
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -31,9 +32,30 @@ pub struct Cli {
     allow_outside_paths: bool,
     /// The most memory a render may plan to use, e.g. 8G or 512M (default: PHOTON_MEMORY_LIMIT,
     /// else half of physical memory).
-    #[arg(long, global = true, value_name = "SIZE")]
-    memory_limit: Option<String>,
+    #[arg(long, global = true, value_name = "SIZE", value_parser = MemoryLimit::user)]
+    memory_limit: Option<MemoryLimit>,
 }
+
+/// The exit statuses, as `--help` lists them (and the book's command-line chapter).
+pub const EXIT_STATUS: &str = "Exit status: 0 done; 1 a runtime error (a scene, a file, a limit); \
+2 a usage error (an unknown flag, a refused value); 3 `photon check` found a scene outside its \
+tolerance.";
+
+/// The exit status of a usage error (clap's own).
+pub const EXIT_USAGE: u8 = 2;
+
+/// The error `photon check` returns when a scene fails its tolerance: exit status 3, so a
+/// script tells a failed check from a check that could not run (1).
+#[derive(Debug)]
+pub struct CheckFailed(pub String);
+
+impl std::fmt::Display for CheckFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for CheckFailed {}
 
 /// The guards every subcommand loads and renders under, from the global flags.
 #[derive(Clone, Copy, Debug)]
@@ -66,6 +88,11 @@ enum Command {
     Check(check::CheckArgs),
     /// Speed against error: render over a grid of settings, CSV and a log-log plot.
     Sweep(Box<sweep::SweepArgs>),
+    /// Print a shell completion script: `photon completions bash > /etc/bash_completion.d/photon`.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
     /// Open the visual debugger on a scene (the default scene if none is given).
     View {
         /// Scene file.
@@ -83,8 +110,8 @@ enum Command {
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
-    let memory_limit = match &cli.memory_limit {
-        Some(t) => MemoryLimit::user(t).map_err(|e| anyhow::anyhow!("--memory-limit: {e}"))?,
+    let memory_limit = match cli.memory_limit {
+        Some(m) => m,
         None => MemoryLimit::from_env().map_err(anyhow::Error::msg)?,
     };
     // Set once, before any subcommand runs.
@@ -99,6 +126,12 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Reference(a)) => reference::run(a),
         Some(Command::Check(a)) => check::run(a),
         Some(Command::Sweep(a)) => sweep::run(*a),
+        Some(Command::Completions { shell }) => {
+            use clap::CommandFactory;
+            let mut cmd = Cli::command();
+            clap_complete::generate(shell, &mut cmd, "photon", &mut std::io::stdout());
+            Ok(())
+        }
         Some(Command::View {
             scene,
             reference,
@@ -110,6 +143,7 @@ pub fn run(cli: Cli) -> Result<()> {
 }
 
 /// Opens the app; without a display it says what to do instead.
+#[cfg(feature = "gui")]
 fn view(scene: Option<PathBuf>, reference: Option<PathBuf>, demo: Option<PathBuf>) -> Result<()> {
     let g = guards();
     photon_app::set_load_options(photon_scene::LoadOptions {
@@ -120,6 +154,16 @@ fn view(scene: Option<PathBuf>, reference: Option<PathBuf>, demo: Option<PathBuf
     photon_app::run(scene, reference, demo).map_err(|e| {
         anyhow::anyhow!("{e}\n(no display? `photon render -o out.png` renders without one)")
     })
+}
+
+/// Built without the app (`--no-default-features`): says how to get it.
+#[cfg(not(feature = "gui"))]
+fn view(_: Option<PathBuf>, _: Option<PathBuf>, _: Option<PathBuf>) -> Result<()> {
+    bail!(
+        "this photon was built without the app (the `gui` feature); \
+`photon render -o out.png` renders headless, `photon --help` lists every command, and \
+`cargo install --path .` (default features) builds the app too"
+    )
 }
 
 /// Parses `-D name=value` definitions.
@@ -163,6 +207,9 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let h: u32 = h
         .parse()
         .map_err(|_| format!("height '{h}' is not a number"))?;
+    if w == 0 || h == 0 {
+        return Err(format!("{w}x{h}: each side must be at least 1"));
+    }
     Ok((w, h))
 }
 
@@ -194,6 +241,16 @@ fn check_image_ext(path: &Path) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// `--spp`'s values: 1 to 65536, checked while parsing (a usage error).
+fn spp_parser() -> clap::builder::RangedI64ValueParser<u32> {
+    clap::value_parser!(u32).range(1..=1 << 16)
+}
+
+/// `--threads`' values: 1 to 1024, checked while parsing (a usage error).
+fn threads_parser() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024)
 }
 
 /// The worker threads for `--threads` (default: every core) and their number.

@@ -3,7 +3,7 @@
 use super::progress::Bars;
 use super::{
     check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_size,
-    refuse_overwriting, thread_pool,
+    refuse_overwriting, spp_parser, thread_pool, threads_parser,
 };
 use anyhow::Result;
 use clap::Args;
@@ -25,7 +25,7 @@ pub struct ReferenceArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Samples per pixel (default: the scene's sampler's).
-    #[arg(long)]
+    #[arg(long, value_parser = spp_parser())]
     pub spp: Option<u32>,
     /// Image size, overriding the film's.
     #[arg(long, value_parser = parse_size, value_name = "WxH")]
@@ -34,7 +34,7 @@ pub struct ReferenceArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Worker threads (default: all cores). The image does not depend on it.
-    #[arg(long)]
+    #[arg(long, value_parser = threads_parser())]
     pub threads: Option<usize>,
     /// Print one JSON object with the timing instead of text.
     #[arg(long)]

@@ -4,10 +4,11 @@ use super::progress::Bars;
 use super::settings::SettingFlags;
 use super::{
     check_image_ext, check_limits, ensure_parent, load_scene, parse_define, parse_size,
-    refuse_overwriting, thread_pool,
+    refuse_overwriting, spp_parser, thread_pool, threads_parser,
 };
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use photon_core::World;
 use photon_core::integrator::{Integrator, Rendered, for_scene};
 use photon_core::observe::NoObserver;
@@ -30,13 +31,14 @@ pub struct RenderArgs {
     #[arg(long, value_parser = parse_size, value_name = "WxH")]
     pub size: Option<(u32, u32)>,
     /// Samples per pixel, overriding the sampler's.
-    #[arg(long)]
+    #[arg(long, value_parser = spp_parser())]
     pub spp: Option<u32>,
-    /// Render one component: all, direct, caustic, indirect or specular.
-    #[arg(long, default_value = "all")]
-    pub component: String,
+    /// Render one component: all, direct (lights seen and direct light), caustic, indirect or
+    /// specular (through mirrors and glass).
+    #[arg(long, default_value = "all", value_parser = component_parser())]
+    pub component: Component,
     /// Worker threads (default: all cores). The image does not depend on it.
-    #[arg(long)]
+    #[arg(long, value_parser = threads_parser())]
     pub threads: Option<usize>,
     /// Print one JSON object with timings and counts instead of text.
     #[arg(long)]
@@ -62,16 +64,16 @@ pub fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<()> {
     Ok(())
 }
 
+/// `--component`'s values: the core's component names, listed in `--help` and completions.
+fn component_parser() -> impl TypedValueParser<Value = Component> {
+    PossibleValuesParser::new(Component::EVERY.map(|c| c.name()))
+        .map(|name| Component::parse(&name).expect("a name of Component::EVERY"))
+}
+
 /// Runs `photon render`.
 pub fn run(a: RenderArgs) -> Result<()> {
     let t0 = Instant::now();
-    let component = Component::parse(&a.component).with_context(|| {
-        format!(
-            "--component '{}' is unknown; allowed: {}",
-            a.component,
-            Component::NAMES
-        )
-    })?;
+    let component = a.component;
     let mut scene = load_scene(a.scene.as_deref(), &a.define)?;
     apply_overrides(&mut scene, &a)?;
     check_image_ext(&a.output)?;

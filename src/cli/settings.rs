@@ -2,9 +2,10 @@
 //! ([`photon_core::scene::schema`]): one `--flag VALUE` per setting that has a flag, its help the
 //! schema's doc line, its values checked by the schema (the range in the error, never clamped).
 
+use clap::builder::{PossibleValue, TypedValueParser};
 use clap::{Arg, ArgMatches, Command};
 use photon_core::scene::PhotonSettings;
-use photon_core::scene::schema::{self, Setting};
+use photon_core::scene::schema::{self, Auto, Kind, Setting};
 
 /// The setting flags given on a command line, in schema order: (flag, text).
 #[derive(Clone, Debug, Default)]
@@ -32,9 +33,10 @@ pub(crate) fn help(s: &Setting, default: &str) -> String {
 }
 
 /// A setting's flag as a command-line argument under `heading`, its value name from the
-/// schema and its help `help`.
+/// schema and its help `help`. Its values are checked while the command line is parsed, so a
+/// refused one is a usage error (exit status 2) that says what is allowed.
 pub(crate) fn setting_arg(
-    s: &Setting,
+    s: &'static Setting,
     flag: &'static str,
     help: String,
     heading: &'static str,
@@ -44,9 +46,64 @@ pub(crate) fn setting_arg(
         // clap keeps names as `&'static str`; a few bytes per flag, once.
         .value_name(&*Box::leak(s.value_name().into_boxed_str()))
         .help(help)
+        .value_parser(SchemaValue(s))
+        // The help line already lists every allowed value, numbers and ranges included.
+        .hide_possible_values(true)
         // `--max-depth -1` and the like are values, not flags.
         .allow_negative_numbers(true)
         .help_heading(heading)
+}
+
+/// Parses a setting flag's text with the schema's own check ([`schema::apply_flag`]) and
+/// offers its words (choices, `on`/`off`, `auto`) to shell completion.
+#[derive(Clone, Copy)]
+struct SchemaValue(&'static Setting);
+
+impl SchemaValue {
+    /// The words the flag takes (a number or range besides them is not listed).
+    fn words(&self) -> Vec<&'static str> {
+        let s = self.0;
+        let mut words = Vec::new();
+        if s.auto != Auto::No {
+            words.push(schema::AUTO);
+        }
+        if let Some((word, _)) = s.word_sets {
+            words.push(word);
+        }
+        match s.kind {
+            Kind::Choice(names) => words.extend_from_slice(names),
+            Kind::Bool => words.extend(["on", "off"]),
+            _ => {}
+        }
+        words
+    }
+}
+
+impl TypedValueParser for SchemaValue {
+    type Value = String;
+
+    fn parse_ref(
+        &self,
+        cmd: &Command,
+        arg: Option<&Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<String, clap::Error> {
+        let flag = self.0.flag.unwrap_or(self.0.name);
+        // The schema's reason, in clap's own `invalid value` error (usage, exit status 2).
+        let check = move |t: &str| -> Result<String, String> {
+            schema::apply_flag(&mut PhotonSettings::default(), flag, t)?;
+            Ok(t.to_string())
+        };
+        check.parse_ref(cmd, arg, value)
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        let words = self.words();
+        (!words.is_empty()).then(|| {
+            Box::new(words.into_iter().map(PossibleValue::new))
+                as Box<dyn Iterator<Item = PossibleValue>>
+        })
+    }
 }
 
 /// Implements clap's [`clap::Args`] and [`clap::FromArgMatches`] for a group of flags made at run time

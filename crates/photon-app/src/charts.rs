@@ -132,84 +132,12 @@ pub fn radius_histograms(
     })
 }
 
-/// Speed against error: one point per row of a sweep CSV.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Sweep {
-    /// Seconds per render.
-    pub seconds: Vec<f64>,
-    /// relMSE against the reference.
-    pub error: Vec<f64>,
-    /// The columns used.
-    pub columns: (String, String),
-}
+pub use photon_scene::table::Sweep;
 
-/// Reads a sweep CSV: a header row naming a time column (`total_s`, `time_s`, `render_s` or
-/// `seconds`) and an error column (`rel_mse`, `relmse` or `error`), then one row per run.
-/// Errors name `file:line:col` and what was wrong.
+/// Reads a sweep CSV, as `photon sweep --compare-csv` does: [`photon_scene::table::read_sweep`]
+/// (one reader for both, quoting and byte-order marks included).
 pub fn parse_sweep(text: &str, file: &str) -> Result<Sweep, String> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| format!("{file}:1:1: empty file; expected a header row"))?;
-    let names: Vec<String> = header
-        .split(',')
-        .map(|s| s.trim().to_ascii_lowercase())
-        .collect();
-    let find = |wanted: &[&str]| names.iter().position(|n| wanted.contains(&n.as_str()));
-    let time_names = ["total_s", "time_s", "render_s", "seconds"];
-    let err_names = ["rel_mse", "relmse", "error"];
-    let t = find(&time_names).ok_or_else(|| {
-        format!(
-            "{file}:1:1: no time column; the header needs one of {}",
-            time_names.join(", ")
-        )
-    })?;
-    let e = find(&err_names).ok_or_else(|| {
-        format!(
-            "{file}:1:1: no error column; the header needs one of {}",
-            err_names.join(", ")
-        )
-    })?;
-    let mut sweep = Sweep {
-        seconds: Vec::new(),
-        error: Vec::new(),
-        columns: (names[t].clone(), names[e].clone()),
-    };
-    for (i, line) in lines {
-        let cells: Vec<&str> = line.split(',').collect();
-        let get = |c: usize| -> Result<f64, String> {
-            let col = cells[..c.min(cells.len())]
-                .iter()
-                .map(|s| s.len() + 1)
-                .sum::<usize>()
-                + 1;
-            let raw = cells
-                .get(c)
-                .ok_or_else(|| format!("{file}:{}:{col}: missing column '{}'", i + 1, names[c]))?;
-            raw.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite() && *v >= 0.0)
-                .ok_or_else(|| {
-                    format!(
-                        "{file}:{}:{col}: '{}' is not a non-negative number (column '{}')",
-                        i + 1,
-                        raw.trim(),
-                        names[c]
-                    )
-                })
-        };
-        let (s, err) = (get(t)?, get(e)?);
-        sweep.seconds.push(s);
-        sweep.error.push(err);
-    }
-    if sweep.seconds.is_empty() {
-        return Err(format!("{file}:2:1: no rows after the header"));
-    }
-    Ok(sweep)
+    photon_scene::table::read_sweep(text, file)
 }
 
 /// The charts window's state.
@@ -408,24 +336,34 @@ impl Charts {
 mod tests {
     use super::*;
 
+    /// The chart loads a sweep CSV as a spreadsheet saves it (byte-order mark, quoted cells,
+    /// CRLF), and shows a located error for a bad one.
     #[test]
-    fn a_sweep_csv_is_read_or_its_error_located() {
-        let s = parse_sweep(
-            "photons,total_s,rel_mse\n1000,0.5,0.1\n10000,1.5,0.02\n",
-            "s.csv",
+    fn the_chart_loads_a_csv_with_quotes_and_a_bom() {
+        let dir = std::env::temp_dir().join(format!("photon-chart-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("s.csv");
+        std::fs::write(
+            &path,
+            "\u{feff}\"label\",\"total_s\",\"rel_mse\"\r\n\"a, b\",\"0.5\",0.1\r\n\"c\",1.5,0.02\r\n",
         )
         .unwrap();
-        assert_eq!(s.seconds, vec![0.5, 1.5]);
-        assert_eq!(s.error, vec![0.1, 0.02]);
-        let e = parse_sweep("photons,total_s,rel_mse\n1000,0.5,x\n", "s.csv").unwrap_err();
-        assert!(e.starts_with("s.csv:2:10: 'x' is not"), "{e}");
-        let e = parse_sweep("photons,rel_mse\n1,2\n", "s.csv").unwrap_err();
-        assert!(e.contains("s.csv:1:1: no time column"), "{e}");
-        assert!(parse_sweep("", "s.csv").unwrap_err().contains("empty file"));
-        assert!(
-            parse_sweep("total_s,rel_mse\n", "s.csv")
-                .unwrap_err()
-                .contains("no rows")
+        let mut c = Charts::default();
+        c.load_sweep(&path);
+        assert_eq!(c.sweep_error, None);
+        let s = c.sweep().unwrap();
+        assert_eq!(
+            (s.seconds.clone(), s.error.clone()),
+            (vec![0.5, 1.5], vec![0.1, 0.02])
         );
+        std::fs::write(&path, "total_s,rel_mse\n1,x\n").unwrap();
+        c.load_sweep(&path);
+        assert!(c.sweep.is_none());
+        let e = c.sweep_error.clone().unwrap();
+        assert!(
+            e.ends_with("s.csv:2:3: 'x' is not a non-negative number (column 'rel_mse')"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

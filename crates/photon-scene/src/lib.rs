@@ -20,6 +20,7 @@ pub use props::{PropertyRead, record_property_reads};
 pub mod serialized;
 mod shapes;
 pub mod spectrum;
+pub mod table;
 mod textures;
 mod transform;
 mod xml;

@@ -83,7 +83,7 @@ pub(super) fn photon_convergence(runs: &[Run]) -> Option<(f64, u32, usize)> {
 pub(super) fn read_curve(path: &Path) -> Result<Vec<(f64, f64)>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let sweep = photon_app::charts::parse_sweep(&text, &path.display().to_string())
+    let sweep = photon_scene::table::read_sweep(&text, &path.display().to_string())
         .map_err(anyhow::Error::msg)?;
     Ok(sweep.seconds.into_iter().zip(sweep.error).collect())
 }

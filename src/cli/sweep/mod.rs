@@ -59,7 +59,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "LUM", conflicts_with = "corner_mask")]
     pub caustic_mask: Option<f32>,
     /// Samples per pixel.
-    #[arg(long, value_delimiter = ',', default_values_t = vec![1, 4, 16])]
+    #[arg(long, value_delimiter = ',', default_values_t = vec![1, 4, 16], value_parser = super::spp_parser())]
     pub spp: Vec<u32>,
     /// Also run stochastic progressive photon mapping for this many passes (each tracing
     /// `--photons` photons, the first value), recording the error after passes 1, 2, 4, ….
@@ -72,7 +72,7 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 2.0 / 3.0)]
     pub alpha: f32,
     /// Also path trace at these sample counts (our reference path tracer's curve).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', value_parser = super::spp_parser())]
     pub path_tracer_spp: Vec<u32>,
     /// Another renderer's curve to plot beside (CSV with `total_s` and `rel_mse` columns, e.g.
     /// from tools/mitsuba_sweep.py).

@@ -17,16 +17,35 @@ pub(super) fn report(a: &SweepArgs, runs: &[Run], mask: &Mask) -> Result<()> {
     summary(a, runs)
 }
 
-/// The CSV: one row per run.
+/// The CSV: one row per run (written by [`photon_scene::table::write_csv`], the writer the
+/// sweep and chart readers read back).
 fn csv(runs: &[Run], mask: &Mask) -> String {
     let masked_col = if mask.name.is_empty() {
-        "corner".to_string()
+        "corner_rel_mse".to_string()
     } else {
-        mask.name.to_string()
+        format!("{}_rel_mse", mask.name)
     };
-    let mut csv = format!(
-        "integrator,photons,caustic_photons,k,filter,normal_exclusion,gather,boundary_correction,final_gather,radius,spp,emit_s,build_s,render_s,total_s,rel_mse,{masked_col}_rel_mse,mae,mean_ratio\n",
-    );
+    let header = [
+        "integrator",
+        "photons",
+        "caustic_photons",
+        "k",
+        "filter",
+        "normal_exclusion",
+        "gather",
+        "boundary_correction",
+        "final_gather",
+        "radius",
+        "spp",
+        "emit_s",
+        "build_s",
+        "render_s",
+        "total_s",
+        "rel_mse",
+        &masked_col,
+        "mae",
+        "mean_ratio",
+    ];
     let opt = |v: f64| {
         if v.is_nan() {
             String::new()
@@ -34,18 +53,18 @@ fn csv(runs: &[Run], mask: &Mask) -> String {
             format!("{v:.6}")
         }
     };
-    for r in runs {
-        let times = r.times().map(|t| format!("{t:.4}")).join(",");
-        let masked = opt(r.corner_rel_mse);
-        csv += &format!(
-            "{},{times},{:.6},{masked},{:.6},{:.5}\n",
-            settings_cells(r, false).join(","),
-            r.rel_mse,
-            r.mae,
-            r.mean_ratio
-        );
-    }
-    csv
+    let rows = runs.iter().map(|r| {
+        let mut row = settings_cells(r, false);
+        row.extend(r.times().map(|t| format!("{t:.4}")));
+        row.extend([
+            format!("{:.6}", r.rel_mse),
+            opt(r.corner_rel_mse),
+            format!("{:.6}", r.mae),
+            format!("{:.5}", r.mean_ratio),
+        ]);
+        row
+    });
+    photon_scene::table::write_csv(&header, rows)
 }
 
 /// The runs as a Markdown table (for the book).

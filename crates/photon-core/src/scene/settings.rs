@@ -182,6 +182,15 @@ impl Component {
     /// The names accepted by `--component`.
     pub const NAMES: &'static str = "all, direct, caustic, indirect, specular";
 
+    /// Every component, in the order of [`Component::NAMES`].
+    pub const EVERY: [Self; 5] = [
+        Self::All,
+        Self::Direct,
+        Self::Caustic,
+        Self::Indirect,
+        Self::Specular,
+    ];
+
     /// Parses a component name.
     pub fn parse(s: &str) -> Option<Self> {
         match s {
