@@ -97,7 +97,7 @@ impl<'a> Source<'a> {
 }
 
 fn node_from(src: &Source, e: &BytesStart, start: usize, end: usize) -> Result<Node, LoadError> {
-    let tag = e.name().as_ref().to_string();
+    let tag = String::from_utf8_lossy(e.name().as_ref()).into_owned();
     // The reader's positions and ours (the `<` found after the previous event) agree for every
     // well-formed tag; for anything else an empty slice only loses attribute columns.
     let raw = src.text.get(start..end.min(src.text.len())).unwrap_or("");
@@ -110,7 +110,7 @@ fn node_from(src: &Source, e: &BytesStart, start: usize, end: usize) -> Result<N
                 format!("malformed attribute in <{tag}>: {err}"),
             )
         })?;
-        let name = a.key.as_ref().to_string();
+        let name = String::from_utf8_lossy(a.key.as_ref()).into_owned();
         let value = a
             .normalized_value(quick_xml::XmlVersion::Implicit1_0)
             .map_err(|err| {
@@ -212,7 +212,7 @@ pub fn parse(src: &Source) -> Result<Node, LoadError> {
                 }
             }
             Event::Text(t) => {
-                let s = AsRef::<str>::as_ref(&*t).trim().to_string();
+                let s = String::from_utf8_lossy(&t).trim().to_string();
                 if !s.is_empty() {
                     return Err(src.error(
                         before
