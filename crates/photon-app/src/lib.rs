@@ -18,7 +18,7 @@ pub mod stepper;
 pub mod view3d;
 pub mod worker;
 
-pub use app::{Compare, CompareView, PhotonApp, Remedy, heat_map, set_load_options};
+pub use app::{Compare, CompareView, PhotonApp, Placement, Remedy, heat_map, set_load_options};
 
 use std::path::PathBuf;
 

@@ -46,6 +46,7 @@ impl Saved {
         put("paths_shown", v3.paths_shown.to_string());
         put("kd_depth", v3.kd_depth.to_string());
         put("show_sphere", v3.show_sphere.to_string());
+        put("view3d_place", f.placement().name().to_string());
         Saved {
             scene: f.scene_path.clone(),
             values: v,
@@ -114,6 +115,13 @@ impl Saved {
         }
         if let Some(v) = self.values.get("save") {
             f.save_input = v.clone();
+        }
+        if let Some(p) = self
+            .values
+            .get("view3d_place")
+            .and_then(|v| crate::app::Placement::parse(v))
+        {
+            f.set_placement(p);
         }
         let v3 = &mut f.view3d;
         if let Some(v) = self.get("wireframe") {

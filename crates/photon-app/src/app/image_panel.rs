@@ -139,6 +139,16 @@ impl PhotonApp {
             {
                 self.fit = true;
             }
+            if let Some(img) = &self.main.image
+                && ui
+                    .button("copy image")
+                    .on_hover_text("copy the image as shown (exposure applied) to the clipboard")
+                    .clicked()
+            {
+                ui.ctx()
+                    .copy_image(textures::to_color_image(img, self.exposure));
+                self.status = Some(format!("copied the {}×{} image", img.width, img.height));
+            }
             if self.compare != Compare::Off {
                 ui.radio_value(&mut self.compare_view, CompareView::Split, "split");
                 ui.radio_value(

@@ -8,7 +8,19 @@ impl PhotonApp {
     /// The pixel inspector: the eye path and, at its diffuse hit, each estimate broken down.
     pub(super) fn inspector_panel(&mut self, ui: &mut egui::Ui) {
         let Some(ins) = &self.inspection else { return };
-        ui.heading(format!("pixel {}, {}", ins.pixel.0, ins.pixel.1));
+        let mut copy = false;
+        let mut out = Lines::new(ui);
+        let ui = &mut out;
+        let heading = format!("pixel {}, {}", ins.pixel.0, ins.pixel.1);
+        ui.text.push_str(&heading);
+        ui.text.push('\n');
+        ui.ui.horizontal(|ui| {
+            ui.heading(heading);
+            copy = ui
+                .button("copy")
+                .on_hover_text("copy this breakdown as text (Ctrl+C)")
+                .clicked();
+        });
         let c = |v: glam::Vec3| format!("{:.4} {:.4} {:.4}", v.x, v.y, v.z);
         ui.label(format!("value as rendered: {}", c(ins.value)));
         if let Some(sp) = &ins.sppm {
@@ -25,10 +37,8 @@ impl PhotonApp {
                 "  brought by photons τ / (passes π R²)       {}",
                 c(sp.photon)
             ));
-            if ui.button("close").clicked() {
-                self.inspection = None;
-                self.view3d.set_sphere(None);
-            }
+            let (close, text) = (ui.ui.button("close").clicked(), out.text);
+            self.finish_inspector(close, copy, text);
             return;
         }
         for (k, v) in ins.components.iter().skip(1) {
@@ -60,9 +70,9 @@ impl PhotonApp {
             }
         }
         for (i, seg) in ins.media.iter().enumerate() {
-            ui.separator();
+            ui.ui.separator();
             medium_breakdown(
-                ui,
+                &mut *ui,
                 i,
                 seg,
                 ins.hits.get(seg.before_hit).map(|h| &h.shape[..]),
@@ -70,7 +80,7 @@ impl PhotonApp {
         }
         let mut pick: Option<MapKind> = None;
         if ins.hits.last().is_some_and(|h| h.event == "shade") {
-            ui.separator();
+            ui.ui.separator();
             if !ins.media.is_empty() {
                 ui.label(format!(
                     "the shaded surface, seen through transmittance {}:",
@@ -88,8 +98,8 @@ impl PhotonApp {
                 ui.label(format!("glossy lobe (traced): {}", c(ins.glossy)));
             }
             for e in &ins.estimates {
-                ui.separator();
-                if estimate_block(ui, e, self.sphere_of == e.map) {
+                ui.ui.separator();
+                if estimate_block(&mut *ui, e, self.sphere_of == e.map) {
                     pick = Some(e.map);
                 }
             }
@@ -97,11 +107,21 @@ impl PhotonApp {
             ui.label("the eye ray left the scene");
         }
         let px = ins.pixel;
+        let (close, text) = (ui.ui.button("close").clicked(), out.text);
         if let Some(m) = pick {
             self.sphere_of = m;
             self.inspect(px.0, px.1);
         }
-        if ui.button("close").clicked() {
+        self.finish_inspector(close, copy, text);
+    }
+
+    /// Keeps the breakdown's text (for Ctrl+C), copies it if asked, closes if asked.
+    fn finish_inspector(&mut self, close: bool, copy: bool, text: String) {
+        if copy {
+            self.copy_requested = true;
+        }
+        self.inspector_text = text;
+        if close {
             self.inspection = None;
             self.view3d.set_sphere(None);
         }
@@ -112,7 +132,7 @@ impl PhotonApp {
 /// scattering, volume caustics) and, plotted along the ray, where it adds it. Segment `i`
 /// ends at the surface `end` (none: the ray leaves the scene).
 fn medium_breakdown(
-    ui: &mut egui::Ui,
+    ui: &mut Lines<'_>,
     i: usize,
     seg: &photon_core::render::inspect::MediumReport,
     end: Option<&str>,
@@ -156,7 +176,7 @@ fn medium_breakdown(
         .legend(Legend::default())
         .x_axis_label("distance along the ray")
         .allow_scroll(false)
-        .show(ui, |p| {
+        .show(ui.ui, |p| {
             p.line(Line::new("single", curve(|s| s.single)));
             p.line(Line::new("multiple", curve(|s| s.multiple)));
             p.line(Line::new("caustic", curve(|s| s.caustic)));
@@ -171,11 +191,12 @@ fn medium_breakdown(
 /// One estimate the render made at the shaded point: k, radius, the search's counts, the
 /// sphere's verdicts and the estimate four ways. `shown`: its sphere is the one the 3D view
 /// draws. True if *show sphere* was clicked.
-fn estimate_block(ui: &mut egui::Ui, e: &EstimateReport, shown: bool) -> bool {
+fn estimate_block(ui: &mut Lines<'_>, e: &EstimateReport, shown: bool) -> bool {
     use photon_core::estimate::Verdict;
     let c = |v: glam::Vec3| format!("{:.4} {:.4} {:.4}", v.x, v.y, v.z);
     let mut picked = false;
-    ui.horizontal(|ui| {
+    ui.text.push_str(&format!("{}\n", e.label()));
+    ui.ui.horizontal(|ui| {
         ui.strong(e.label());
         picked = ui
             .selectable_label(shown, "show sphere")
@@ -239,4 +260,38 @@ pub fn adaptive_line(a: &photon_core::estimate::adaptive::Choice) -> String {
         a.bias * 100.0,
         a.noise * 100.0
     )
+}
+
+/// The inspector's lines as drawn, and the same lines as text, so that *copy* and Ctrl+C copy
+/// exactly what the panel shows.
+struct Lines<'u> {
+    /// Where the lines are drawn.
+    ui: &'u mut egui::Ui,
+    /// Every line drawn so far, one per line.
+    text: String,
+}
+
+impl<'u> Lines<'u> {
+    fn new(ui: &'u mut egui::Ui) -> Self {
+        Self {
+            ui,
+            text: String::new(),
+        }
+    }
+
+    /// Draws and keeps one line.
+    fn label(&mut self, line: impl Into<String>) -> egui::Response {
+        let line = line.into();
+        self.text.push_str(&line);
+        self.text.push('\n');
+        self.ui.label(line)
+    }
+
+    /// Draws (in bold) and keeps one line.
+    fn strong(&mut self, line: impl Into<String>) -> egui::Response {
+        let line = line.into();
+        self.text.push_str(&line);
+        self.text.push('\n');
+        self.ui.strong(line)
+    }
 }

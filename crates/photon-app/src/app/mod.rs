@@ -19,6 +19,7 @@ mod files;
 mod image_panel;
 mod inspector_panel;
 mod jobs;
+mod layout;
 mod radius_view;
 mod remedy;
 mod settings_panel;
@@ -26,6 +27,7 @@ mod slides;
 mod stream;
 mod textures;
 
+pub use layout::Placement;
 pub use remedy::{Compare, Remedy};
 pub use textures::heat_map;
 
@@ -147,6 +149,12 @@ pub struct PhotonApp {
     /// Where the (main) image was drawn last frame, and its zoom: pixel (x, y) is at
     /// `min + (x + ½, y + ½) × zoom`.
     image_rect: Option<egui::Rect>,
+    /// The pixel inspector's breakdown as text, as last drawn (what *copy* and Ctrl+C copy).
+    inspector_text: String,
+    /// The inspector's *copy* was clicked: copy once its text of this frame is complete.
+    copy_requested: bool,
+    /// Where the 3D view sits beside the image, and which panels a demo shows.
+    layout: layout::Layout,
 }
 
 impl PhotonApp {
@@ -207,6 +215,9 @@ impl PhotonApp {
             status: None,
             browser: None,
             image_rect: None,
+            inspector_text: String::new(),
+            copy_requested: false,
+            layout: Default::default(),
             stepper: Default::default(),
             step_shown: None,
             charts: Default::default(),
@@ -349,6 +360,16 @@ impl PhotonApp {
         &mut self.view3d
     }
 
+    /// The pixel inspector's breakdown as the text *copy* and Ctrl+C put on the clipboard
+    /// (empty when no pixel is inspected).
+    pub fn inspector_text(&self) -> &str {
+        if self.inspection.is_some() {
+            &self.inspector_text
+        } else {
+            ""
+        }
+    }
+
     /// Where the image was drawn in the last frame (screen points).
     pub fn image_rect(&self) -> Option<egui::Rect> {
         self.image_rect
@@ -439,64 +460,7 @@ impl PhotonApp {
         self.poll(&ctx);
         self.run_commands(&ctx);
         self.demo_bar(ui);
-        egui::Panel::left("settings")
-            .default_size(270.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.settings_panel(ui));
-            });
-        if self.inspection.is_some() {
-            egui::Panel::right("inspector")
-                .default_size(330.0)
-                .show(ui, |ui| {
-                    egui::ScrollArea::vertical().show(ui, |ui| self.inspector_panel(ui));
-                });
-        }
-        let avail = ui.available_height();
-        self.stepper_window(&ctx);
-        if self.charts.open {
-            if let (Some(p), Some(img)) = (&self.prepared, &self.main.image) {
-                self.charts
-                    .update(&p.world, &p.maps, (img.width, img.height), &ctx);
-            }
-            let mut open = true;
-            tool_window("Charts", &mut open, [420.0, 600.0], [560.0, 40.0])
-                .show(&ctx, |ui| self.charts.ui(ui));
-            self.charts.open = open;
-        }
-        if self.samplers.open {
-            let mut open = true;
-            let world = self.prepared.as_ref().map(|p| p.world.clone());
-            tool_window("Sampler patterns", &mut open, [640.0, 620.0], [420.0, 40.0])
-                .show(&ctx, |ui| self.samplers.ui(ui, world.as_deref()));
-            self.samplers.open = open;
-        }
-        egui::Panel::bottom("view3d")
-            .resizable(true)
-            .default_size((avail * 0.58).max(200.0))
-            .show(ui, |ui| {
-                ui.horizontal(|ui| {
-                    ui.toggle_value(&mut self.stepper.open, "Step through…")
-                        .on_hover_text(
-                            "the algorithm one photon, one split, one candidate at a time",
-                        );
-                    ui.toggle_value(&mut self.charts.open, "Charts…")
-                        .on_hover_text(
-                            "photon power, photons per bounce, gather radii, speed against error",
-                        );
-                    ui.toggle_value(&mut self.samplers.open, "Sampler patterns…")
-                        .on_hover_text(
-                            "the first photons each sampler emits from a light, side by side",
-                        );
-                });
-                self.view3d.controls(ui);
-                let size = ui.available_size().max(egui::vec2(64.0, 64.0));
-                if self.has_3d {
-                    self.view3d.show(ui, size);
-                } else {
-                    ui.label("the 3D view needs the wgpu renderer");
-                }
-            });
-        egui::CentralPanel::default().show(ui, |ui| self.image_panel(ui));
+        self.panels(ui);
     }
 
     /// The stepper window, and keeping its recording and 3D overlay up to date.

@@ -1,0 +1,222 @@
+//! Where the panels go: the settings on the left, the inspector on the right, the 3D view
+//! beside the image (or below it, or hidden: the user's choice, remembered), the image in the
+//! middle taking the room that is left. A presented demo folds the settings and the inspector
+//! away, so the image and the 3D view share the screen.
+
+use super::*;
+
+/// Where the 3D view sits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Placement {
+    /// To the right of the image (the default: a window is wider than tall).
+    #[default]
+    Beside,
+    /// Below the image.
+    Below,
+    /// Not shown (the image takes all the room).
+    Hidden,
+}
+
+impl Placement {
+    /// Every placement, in the order the selector lists them.
+    pub const ALL: [Self; 3] = [Self::Beside, Self::Below, Self::Hidden];
+
+    /// The name saved between runs and shown in the selector.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Beside => "beside",
+            Self::Below => "below",
+            Self::Hidden => "hidden",
+        }
+    }
+
+    /// The placement saved as `name`.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+}
+
+/// The layout's state.
+#[derive(Clone, Debug, Default)]
+pub struct Layout {
+    /// Where the 3D view sits.
+    pub place: Placement,
+    /// While presenting a demo: the settings panel unfolded.
+    pub demo_settings: bool,
+    /// While presenting a demo: the inspector unfolded.
+    pub demo_inspector: bool,
+}
+
+/// The smallest width or height the 3D view's panel is given, and the share of the room it
+/// may take at most (so that the image always keeps the larger part).
+const VIEW_MIN: f32 = 240.0;
+const VIEW_MAX_SHARE: f32 = 0.6;
+
+impl PhotonApp {
+    /// Where the 3D view sits.
+    pub fn placement(&self) -> Placement {
+        self.layout.place
+    }
+
+    /// Puts the 3D view beside or below the image, or hides it.
+    pub fn set_placement(&mut self, place: Placement) {
+        self.layout.place = place;
+    }
+
+    /// Draws the panels around the image, then the image in what is left.
+    pub(super) fn panels(&mut self, ui: &mut egui::Ui) {
+        let presenting = self.demo.is_some();
+        if !presenting || self.layout.demo_settings {
+            egui::Panel::left("settings")
+                .default_size(270.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| self.settings_panel(ui));
+                });
+        }
+        if self.inspection.is_some() && (!presenting || self.layout.demo_inspector) {
+            egui::Panel::right("inspector")
+                .default_size(330.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| self.inspector_panel(ui));
+                });
+        }
+        self.copy_breakdown(ui.ctx());
+        self.tool_windows(ui.ctx());
+        self.view3d_panel(ui, presenting);
+        egui::CentralPanel::default().show(ui, |ui| self.image_panel(ui));
+    }
+
+    /// The 3D view's panel where the user placed it. Its first size leaves the image the room
+    /// to be drawn as tall as the panel allows; after that the divider is where it was
+    /// dragged (egui keeps a panel's size, per placement and in demos on its own).
+    fn view3d_panel(&mut self, ui: &mut egui::Ui, presenting: bool) {
+        let room = ui.available_size();
+        // The image's shape (the film's before the first render), and the height the image
+        // panel's toolbar and margins take.
+        let aspect = self
+            .main
+            .image
+            .as_ref()
+            .map(|i| (i.width as f32, i.height as f32))
+            .or_else(|| {
+                self.scene
+                    .as_ref()
+                    .map(|s| (s.film.width as f32, s.film.height as f32))
+            })
+            .map_or(1.0, |(w, h)| w / h.max(1.0));
+        let chrome = 48.0;
+        let id = |base: &str| {
+            if presenting {
+                format!("{base}-demo")
+            } else {
+                base.to_string()
+            }
+        };
+        match self.layout.place {
+            Placement::Beside => {
+                let image_w = (room.y - chrome) * aspect + 24.0;
+                let w = (room.x - image_w).clamp(VIEW_MIN, room.x * VIEW_MAX_SHARE);
+                egui::Panel::right(id("view3d-beside"))
+                    .resizable(true)
+                    .default_size(w)
+                    .size_range(VIEW_MIN..=(room.x * 0.8).max(VIEW_MIN))
+                    .show(ui, |ui| self.view3d_contents(ui));
+            }
+            Placement::Below => {
+                let image_h = room.x / aspect + chrome;
+                let h = (room.y - image_h).clamp(VIEW_MIN, room.y * VIEW_MAX_SHARE);
+                egui::Panel::bottom(id("view3d-below"))
+                    .resizable(true)
+                    .default_size(h)
+                    .size_range(VIEW_MIN..=(room.y * 0.8).max(VIEW_MIN))
+                    .show(ui, |ui| self.view3d_contents(ui));
+            }
+            Placement::Hidden => {
+                egui::Panel::bottom(id("view3d-hidden"))
+                    .resizable(false)
+                    .show(ui, |ui| self.view_bar(ui));
+            }
+        }
+    }
+
+    /// The 3D view with its bar and controls.
+    fn view3d_contents(&mut self, ui: &mut egui::Ui) {
+        self.view_bar(ui);
+        self.view3d.controls(ui);
+        let size = ui.available_size().max(egui::vec2(64.0, 64.0));
+        if self.has_3d {
+            self.view3d.show(ui, size);
+        } else {
+            ui.label("the 3D view needs the wgpu renderer");
+        }
+    }
+
+    /// The tools' toggles, where the 3D view goes, and (in a demo) the folded panels.
+    fn view_bar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.toggle_value(&mut self.stepper.open, "Step through…")
+                .on_hover_text("the algorithm one photon, one split, one candidate at a time");
+            ui.toggle_value(&mut self.charts.open, "Charts…")
+                .on_hover_text(
+                    "photon power, photons per bounce, gather radii, speed against error",
+                );
+            ui.toggle_value(&mut self.samplers.open, "Sampler patterns…")
+                .on_hover_text("the first photons each sampler emits from a light, side by side");
+            egui::ComboBox::from_id_salt("view3d-place")
+                .selected_text(format!("3D view {}", self.layout.place.name()))
+                .show_ui(ui, |ui| {
+                    for p in Placement::ALL {
+                        ui.selectable_value(&mut self.layout.place, p, p.name());
+                    }
+                })
+                .response
+                .on_hover_text("the 3D view beside the image, below it, or hidden");
+            if self.demo.is_some() {
+                ui.toggle_value(&mut self.layout.demo_settings, "settings")
+                    .on_hover_text("unfold the settings panel (folded while presenting)");
+                if self.inspection.is_some() {
+                    ui.toggle_value(&mut self.layout.demo_inspector, "inspector")
+                        .on_hover_text("unfold the pixel inspector (folded while presenting)");
+                }
+            }
+        });
+    }
+
+    /// The stepper, charts and sampler windows, where open.
+    fn tool_windows(&mut self, ctx: &egui::Context) {
+        self.stepper_window(ctx);
+        if self.charts.open {
+            if let (Some(p), Some(img)) = (&self.prepared, &self.main.image) {
+                self.charts
+                    .update(&p.world, &p.maps, (img.width, img.height), ctx);
+            }
+            let mut open = true;
+            tool_window("Charts", &mut open, [420.0, 600.0], [560.0, 40.0])
+                .show(ctx, |ui| self.charts.ui(ui));
+            self.charts.open = open;
+        }
+        if self.samplers.open {
+            let mut open = true;
+            let world = self.prepared.as_ref().map(|p| p.world.clone());
+            tool_window("Sampler patterns", &mut open, [640.0, 620.0], [420.0, 40.0])
+                .show(ctx, |ui| self.samplers.ui(ui, world.as_deref()));
+            self.samplers.open = open;
+        }
+    }
+
+    /// Copies the inspected pixel's breakdown when *copy* was clicked, or on Ctrl+C (⌘C)
+    /// while no text field has the keyboard (there Ctrl+C copies the field's selection).
+    fn copy_breakdown(&mut self, ctx: &egui::Context) {
+        let ctrl_c = ctx.input(|i| i.events.iter().any(|e| matches!(e, egui::Event::Copy)));
+        let typing = ctx.memory(|m| m.focused().is_some());
+        let asked = std::mem::take(&mut self.copy_requested) || (ctrl_c && !typing);
+        if asked && self.inspection.is_some() && !self.inspector_text.is_empty() {
+            ctx.copy_text(self.inspector_text.clone());
+            self.status = Some(format!(
+                "copied pixel {}, {}'s breakdown",
+                self.inspection.as_ref().map_or(0, |i| i.pixel.0),
+                self.inspection.as_ref().map_or(0, |i| i.pixel.1)
+            ));
+        }
+    }
+}
