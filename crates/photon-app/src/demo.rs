@@ -49,6 +49,21 @@ pub enum Action {
     Photons(usize),
     /// Photon colours.
     Colour(PhotonColor),
+    /// What shares the screen with the image while this slide is shown.
+    Room(Room),
+}
+
+/// What a slide gives the room beside the image (`room image|3d|inspector`); the panels not
+/// named stay folded (the presenter can unfold them).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Room {
+    /// The 3D view beside the image (a slide's default, but for a side-by-side comparison).
+    #[default]
+    View3d,
+    /// The image alone: a side-by-side comparison's three images across the screen.
+    Image,
+    /// The pixel inspector beside the image, the 3D view folded.
+    Inspector,
 }
 
 /// One slide.
@@ -206,11 +221,22 @@ impl Demo {
                 }
                 "step" => step(rest).map_err(|e| at(arg_col, e))?,
                 "overlay" => overlay(&words, rest).map_err(|e| at(arg_col, e))?,
+                "room" => match rest {
+                    "image" => Action::Room(Room::Image),
+                    "3d" => Action::Room(Room::View3d),
+                    "inspector" => Action::Room(Room::Inspector),
+                    _ => {
+                        return Err(at(
+                            arg_col,
+                            format!("room is image, 3d or inspector, got '{rest}'"),
+                        ));
+                    }
+                },
                 _ => {
                     return Err(at(
                         indent,
                         format!(
-                            "unknown line '{key}'; allowed: scene, slide, text, set, compare, pixel, view, camera, step, overlay"
+                            "unknown line '{key}'; allowed: scene, slide, text, set, compare, pixel, view, camera, step, overlay, room"
                         ),
                     ));
                 }
@@ -370,6 +396,24 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.starts_with("d.demo:3:8: camera needs six numbers"), "{e}");
+        let d = Demo::parse(
+            "scene a.xml\nslide s\nroom image\nslide t\nroom inspector\n",
+            "d.demo",
+            Path::new("."),
+        )
+        .unwrap();
+        assert_eq!(d.slides[0].actions, vec![Action::Room(Room::Image)]);
+        assert_eq!(d.slides[1].actions, vec![Action::Room(Room::Inspector)]);
+        let e = Demo::parse(
+            "scene a.xml\nslide s\nroom stage\n",
+            "d.demo",
+            Path::new("."),
+        )
+        .unwrap_err();
+        assert!(
+            e.starts_with("d.demo:3:6: room is image, 3d or inspector"),
+            "{e}"
+        );
         let e = Demo::parse("slide s\n", "d.demo", Path::new(".")).unwrap_err();
         assert!(e.contains("no `scene` line"), "{e}");
         let e = Demo::parse("scene a.xml\nfoo\n", "d.demo", Path::new(".")).unwrap_err();

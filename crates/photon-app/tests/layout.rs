@@ -4,7 +4,7 @@
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
-use photon_app::{Placement, PhotonApp};
+use photon_app::{PhotonApp, Placement};
 
 mod common;
 use common::{harness_with, inspect_pixel, wait};
@@ -30,11 +30,11 @@ fn snapshot(h: &mut Harness<'_, PhotonApp>, name: &str) {
     let masked: Vec<egui::Rect> = h
         .query_all_by_role(egui::accesskit::Role::TextInput)
         .map(|n| n.rect())
-        .chain(
-            ["passes,", ", kd-trees"]
-                .iter()
-                .flat_map(|t| h.query_all_by_label_contains(t).map(|n| n.rect()).collect::<Vec<_>>()),
-        )
+        .chain(["passes,", ", kd-trees"].iter().flat_map(|t| {
+            h.query_all_by_label_contains(t)
+                .map(|n| n.rect())
+                .collect::<Vec<_>>()
+        }))
         .collect();
     for r in masked {
         h.mask(r);
@@ -48,14 +48,14 @@ fn the_image_is_drawn_large_beside_the_3d_view() {
     wait(&mut h);
     assert_eq!(h.state().placement(), Placement::Beside);
     let beside = image_height(&mut h);
-    assert!(beside >= 440.0, "the image is drawn {beside} px tall");
-    // The 3D view is beside, not above or below: its panel shares the image's rows.
     let image = h.state().image_rect().unwrap();
     snapshot(&mut h, "layout_beside");
-    // Below the image, as before; hidden, the image takes the whole height.
+    assert!(beside >= 440.0, "the image is drawn {beside} px tall");
+    // Hidden, the image takes the whole room (less the tools' bar below it); below the image,
+    // as the 3D view once was, it is drawn smaller.
     h.state_mut().set_placement(Placement::Hidden);
     let hidden = image_height(&mut h);
-    assert!(hidden >= beside, "hidden {hidden} vs beside {beside}");
+    assert!(hidden >= 440.0, "hidden: {hidden} px");
     h.state_mut().set_placement(Placement::Below);
     let below = image_height(&mut h);
     assert!(below < beside, "below {below} vs beside {beside}");
@@ -73,17 +73,37 @@ fn the_corner_demo_gives_the_image_the_room() {
     s.spp = 1;
     wait(&mut h);
     let first = image_height(&mut h);
-    assert!(first >= 560.0, "slide 1: the image is drawn {first} px tall");
+    assert!(
+        first >= 560.0,
+        "slide 1: the image is drawn {first} px tall"
+    );
     // The pixel slide: the inspector stays folded (a toggle in the bar unfolds it).
     h.get_by_label("next >").click();
     wait(&mut h);
     assert!(h.state().inspection().is_some());
     let second = image_height(&mut h);
-    assert!(second >= 560.0, "slide 2: the image is drawn {second} px tall");
+    assert!(
+        second >= 560.0,
+        "slide 2: the image is drawn {second} px tall"
+    );
     snapshot(&mut h, "layout_demo");
     h.get_by_label("inspector").click();
     h.run();
     h.get_by_label_contains("value as rendered");
+    // The side-by-side before/after (slide 5) gives its three images the whole width.
+    for _ in 0..3 {
+        h.get_by_label("next >").click();
+        wait(&mut h);
+    }
+    assert_eq!(h.state().demo_slide(), Some((4, 8)));
+    h.run();
+    let each = h.state().image_rect().expect("the images are drawn");
+    assert!(
+        each.width() >= 380.0,
+        "slide 5: each image is {} px wide",
+        each.width()
+    );
+    snapshot(&mut h, "layout_demo_side_by_side");
 }
 
 /// The copied text of the last frame's clipboard commands.
@@ -109,14 +129,20 @@ fn the_inspectors_breakdown_is_copied_to_the_clipboard() {
     // Every line the panel shows, the estimates' breakdown included.
     let v = ins.value;
     assert!(
-        text.contains(&format!("value as rendered: {:.4} {:.4} {:.4}", v.x, v.y, v.z)),
+        text.contains(&format!(
+            "value as rendered: {:.4} {:.4} {:.4}",
+            v.x, v.y, v.z
+        )),
         "{text}"
     );
-    assert!(text.contains("k found ") && text.contains("  both  "), "{text}");
+    assert!(
+        text.contains("k found ") && text.contains("  both  "),
+        "{text}"
+    );
     // Ctrl+C (egui's copy event) with no text field focused copies the breakdown.
     h.event(egui::Event::Copy);
     h.step();
-    assert_eq!(copied(&h), [text.clone()]);
+    assert_eq!(copied(&h), std::slice::from_ref(&text));
     h.step();
     assert!(copied(&h).is_empty(), "copied once");
     // So does the panel's *copy* button.

@@ -1,7 +1,7 @@
 //! Settings survive a restart: what the app saves it restores, for the same scene only.
 
-use photon_app::PhotonApp;
 use photon_app::persist::Saved;
+use photon_app::{PhotonApp, Placement};
 
 #[test]
 fn saved_settings_come_back_for_the_same_scene() {
@@ -13,6 +13,7 @@ fn saved_settings_come_back_for_the_same_scene() {
     s.spp = 3;
     app.view3d_mut().kd_depth = 4;
     app.view3d_mut().paths_shown = 25;
+    app.set_placement(Placement::Below);
     let text = app.saved().to_string();
 
     let mut restored = PhotonApp::with_options(None, false, Some(Saved::parse(&text)));
@@ -23,6 +24,7 @@ fn saved_settings_come_back_for_the_same_scene() {
     assert_eq!(s.spp, 3);
     assert_eq!(restored.view3d().kd_depth, 4);
     assert_eq!(restored.view3d().paths_shown, 25);
+    assert_eq!(restored.placement(), Placement::Below);
 
     // Saved for a scene that is gone: the default scene opens with its own photon settings
     // (they were saved for the other scene); the view settings still apply.

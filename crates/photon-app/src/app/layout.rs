@@ -1,7 +1,7 @@
 //! Where the panels go: the settings on the left, the inspector on the right, the 3D view
 //! beside the image (or below it, or hidden: the user's choice, remembered), the image in the
 //! middle taking the room that is left. A presented demo folds the settings and the inspector
-//! away, so the image and the 3D view share the screen.
+//! away: the image shares the screen with what the slide names (`room 3d|image|inspector`).
 
 use super::*;
 
@@ -45,12 +45,17 @@ pub struct Layout {
     pub demo_settings: bool,
     /// While presenting a demo: the inspector unfolded.
     pub demo_inspector: bool,
+    /// While presenting a demo: what the slide gives the room beside the image.
+    pub demo_room: crate::demo::Room,
 }
 
-/// The smallest width or height the 3D view's panel is given, and the share of the room it
-/// may take at most (so that the image always keeps the larger part).
+/// The smallest width or height the 3D view's panel is given.
 const VIEW_MIN: f32 = 240.0;
-const VIEW_MAX_SHARE: f32 = 0.6;
+/// The room the 3D view always leaves the image (so opening the inspector narrows the view,
+/// not the image).
+const IMAGE_MIN: f32 = 400.0;
+/// The 3D view's first share of the room beside (or below) the image.
+const VIEW_SHARE: f32 = 0.4;
 
 impl PhotonApp {
     /// Where the 3D view sits.
@@ -86,25 +91,12 @@ impl PhotonApp {
         egui::CentralPanel::default().show(ui, |ui| self.image_panel(ui));
     }
 
-    /// The 3D view's panel where the user placed it. Its first size leaves the image the room
-    /// to be drawn as tall as the panel allows; after that the divider is where it was
-    /// dragged (egui keeps a panel's size, per placement and in demos on its own).
+    /// The 3D view's panel where the user placed it: at first two fifths of the room, so the
+    /// image keeps the larger part (a square image then fills the height of a 1280 × 800
+    /// window); after that the divider is where it was dragged (egui keeps a panel's size, per
+    /// placement, and in demos on its own).
     fn view3d_panel(&mut self, ui: &mut egui::Ui, presenting: bool) {
         let room = ui.available_size();
-        // The image's shape (the film's before the first render), and the height the image
-        // panel's toolbar and margins take.
-        let aspect = self
-            .main
-            .image
-            .as_ref()
-            .map(|i| (i.width as f32, i.height as f32))
-            .or_else(|| {
-                self.scene
-                    .as_ref()
-                    .map(|s| (s.film.width as f32, s.film.height as f32))
-            })
-            .map_or(1.0, |(w, h)| w / h.max(1.0));
-        let chrome = 48.0;
         let id = |base: &str| {
             if presenting {
                 format!("{base}-demo")
@@ -112,23 +104,26 @@ impl PhotonApp {
                 base.to_string()
             }
         };
-        match self.layout.place {
+        let place = match (presenting, self.layout.demo_room) {
+            (false, _) => self.layout.place,
+            (true, crate::demo::Room::View3d) => Placement::Beside,
+            (true, _) => Placement::Hidden,
+        };
+        match place {
             Placement::Beside => {
-                let image_w = (room.y - chrome) * aspect + 24.0;
-                let w = (room.x - image_w).clamp(VIEW_MIN, room.x * VIEW_MAX_SHARE);
+                let w = (room.x * VIEW_SHARE).clamp(VIEW_MIN, room.x.max(VIEW_MIN));
                 egui::Panel::right(id("view3d-beside"))
                     .resizable(true)
                     .default_size(w)
-                    .size_range(VIEW_MIN..=(room.x * 0.8).max(VIEW_MIN))
+                    .size_range(VIEW_MIN..=(room.x - IMAGE_MIN).max(VIEW_MIN))
                     .show(ui, |ui| self.view3d_contents(ui));
             }
             Placement::Below => {
-                let image_h = room.x / aspect + chrome;
-                let h = (room.y - image_h).clamp(VIEW_MIN, room.y * VIEW_MAX_SHARE);
+                let h = (room.y * VIEW_SHARE).clamp(VIEW_MIN, room.y.max(VIEW_MIN));
                 egui::Panel::bottom(id("view3d-below"))
                     .resizable(true)
                     .default_size(h)
-                    .size_range(VIEW_MIN..=(room.y * 0.8).max(VIEW_MIN))
+                    .size_range(VIEW_MIN..=(room.y - IMAGE_MIN).max(VIEW_MIN))
                     .show(ui, |ui| self.view3d_contents(ui));
             }
             Placement::Hidden => {
@@ -139,11 +134,14 @@ impl PhotonApp {
         }
     }
 
-    /// The 3D view with its bar and controls.
+    /// The 3D view with its bar and controls, all within the panel's width (so that no row
+    /// of controls widens the panel beyond where its divider was left).
     fn view3d_contents(&mut self, ui: &mut egui::Ui) {
+        let width = ui.available_width();
+        ui.set_max_width(width);
         self.view_bar(ui);
         self.view3d.controls(ui);
-        let size = ui.available_size().max(egui::vec2(64.0, 64.0));
+        let size = egui::vec2(width, ui.available_height()).max(egui::vec2(64.0, 64.0));
         if self.has_3d {
             self.view3d.show(ui, size);
         } else {
@@ -162,16 +160,28 @@ impl PhotonApp {
                 );
             ui.toggle_value(&mut self.samplers.open, "Sampler patterns…")
                 .on_hover_text("the first photons each sampler emits from a light, side by side");
-            egui::ComboBox::from_id_salt("view3d-place")
-                .selected_text(format!("3D view {}", self.layout.place.name()))
-                .show_ui(ui, |ui| {
-                    for p in Placement::ALL {
-                        ui.selectable_value(&mut self.layout.place, p, p.name());
-                    }
-                })
-                .response
-                .on_hover_text("the 3D view beside the image, below it, or hidden");
+            if self.demo.is_none() {
+                crate::view3d::controls::room_for(ui, 140.0);
+                egui::ComboBox::from_id_salt("view3d-place")
+                    .selected_text(format!("3D view {}", self.layout.place.name()))
+                    .show_ui(ui, |ui| {
+                        for p in Placement::ALL {
+                            ui.selectable_value(&mut self.layout.place, p, p.name());
+                        }
+                    })
+                    .response
+                    .on_hover_text("the 3D view beside the image, below it, or hidden");
+            }
             if self.demo.is_some() {
+                use crate::demo::Room;
+                let mut shown = self.layout.demo_room == Room::View3d;
+                if ui
+                    .toggle_value(&mut shown, "3D view")
+                    .on_hover_text("the 3D view beside the image, or the image alone")
+                    .changed()
+                {
+                    self.layout.demo_room = if shown { Room::View3d } else { Room::Image };
+                }
                 ui.toggle_value(&mut self.layout.demo_settings, "settings")
                     .on_hover_text("unfold the settings panel (folded while presenting)");
                 if self.inspection.is_some() {

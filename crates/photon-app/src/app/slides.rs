@@ -45,6 +45,12 @@ impl PhotonApp {
         };
         *cur = i;
         let mut restart = !self.started;
+        // A slide that names no room: the 3D view beside the image, or the image alone for a
+        // side-by-side comparison (three images across need the width).
+        let named = slide.actions.iter().find_map(|a| match a {
+            Action::Room(r) => Some(*r),
+            _ => None,
+        });
         for a in slide.actions {
             match a {
                 Action::Set(name, value) => {
@@ -118,8 +124,17 @@ impl PhotonApp {
                 Action::Paths(n) => self.view3d.paths_shown = n,
                 Action::Photons(n) => self.view3d.photons_shown = n,
                 Action::Colour(c) => self.view3d.photon_color = c,
+                Action::Room(_) => {}
             }
         }
+        let side_by_side =
+            self.compare != Compare::Off && self.compare_view == CompareView::SideBySide;
+        self.layout.demo_room = named.unwrap_or(if side_by_side {
+            crate::demo::Room::Image
+        } else {
+            crate::demo::Room::View3d
+        });
+        self.layout.demo_inspector = self.layout.demo_room == crate::demo::Room::Inspector;
         if restart {
             self.start(ctx);
         }

@@ -8,6 +8,7 @@ impl View3d {
         ui.horizontal_wrapped(|ui| {
             ui.checkbox(&mut self.wireframe, "wireframe");
             ui.checkbox(&mut self.show_photons, "photons");
+            room_for(ui, 150.0);
             egui::ComboBox::from_label("colour")
                 .selected_text(self.photon_color.name())
                 .show_ui(ui, |ui| {
@@ -17,6 +18,7 @@ impl View3d {
                 });
             // Only with photons: a slider over 0..=0 would clamp the saved count away.
             if self.photon_total > 0 {
+                room_for(ui, 220.0);
                 ui.add(
                     egui::Slider::new(&mut self.photons_shown, 0..=self.photon_total)
                         .logarithmic(true)
@@ -44,6 +46,7 @@ impl View3d {
                     .range(0..=5000)
                     .prefix("paths "),
             );
+            room_for(ui, 150.0);
             egui::ComboBox::from_label("map's")
                 .selected_text(self.paths_map.name())
                 .show_ui(ui, |ui| {
@@ -51,6 +54,7 @@ impl View3d {
                         ui.selectable_value(&mut self.paths_map, m, m.name());
                     }
                 });
+            room_for(ui, 210.0);
             ui.add(egui::Slider::new(&mut self.kd_depth, 0..=12).text("kd depth"))
                 .on_hover_text(
                     "split planes of the kd-tree down to this depth, one colour per level",
@@ -59,6 +63,7 @@ impl View3d {
                 let label = self.trees[self.kd_tree.min(self.trees.len() - 1)]
                     .label
                     .clone();
+                room_for(ui, 260.0);
                 egui::ComboBox::from_label("tree")
                     .selected_text(label)
                     .show_ui(ui, |ui| {
@@ -83,6 +88,16 @@ impl View3d {
     /// What the colours mean, the kd-tree's levels, and the gather sphere's verdict counts.
     fn legend(&mut self, ui: &mut egui::Ui) {
         let c = |[r, g, b, _]: [u8; 4]| egui::Color32::from_rgb(r, g, b);
+        if self.show_photons
+            && super::gpu::NO_PHOTON_SPLAT.load(std::sync::atomic::Ordering::Relaxed)
+        {
+            // Said where the photons are missing, not only on stderr.
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                "photons not drawn: this GPU backend has no compute shaders (without a GPU on \
+                 Linux, Mesa's Vulkan driver has them: apt-get install mesa-vulkan-drivers)",
+            );
+        }
         ui.horizontal_wrapped(|ui| {
             if self.show_photons {
                 match self.photon_color {
@@ -155,4 +170,13 @@ impl View3d {
 pub fn swatch(ui: &mut egui::Ui, color: egui::Color32) {
     let (r, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
     ui.painter().rect_filled(r, 1.0, color);
+}
+
+/// Starts a new row of a wrapped layout unless `width` is left on this one: a slider or a
+/// combo box with its label is placed as one group, which the layout cannot wrap itself, and
+/// past the edge it would widen the panel it sits in.
+pub(crate) fn room_for(ui: &mut egui::Ui, width: f32) {
+    if ui.available_size_before_wrap().x < width {
+        ui.end_row();
+    }
 }

@@ -5,7 +5,7 @@
 //! an algorithm: paths are re-traced with the core's own `retrace_path_with`, cells come from
 //! `KdTree::cells`, sphere verdicts from `classify_gather`); [`gpu`] draws them.
 
-mod controls;
+pub(crate) mod controls;
 pub use controls::swatch;
 mod draw;
 mod fixtures;

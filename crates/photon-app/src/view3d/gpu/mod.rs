@@ -17,6 +17,11 @@ use splat::Splat;
 use std::collections::HashMap;
 use std::sync::Arc;
 
+/// Set when the GPU the 3D view was registered with cannot run the photon splat (no compute
+/// shaders: OpenGL on llvmpipe, say), so the view can say why it draws no photons.
+pub static NO_PHOTON_SPLAT: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
 /// The offscreen colour format: display-encoded bytes, no sRGB conversion on write.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -240,6 +245,7 @@ impl Gpu3d {
         let splat = (limits.max_compute_workgroups_per_dimension > 0
             && limits.max_storage_buffers_per_shader_stage >= 3)
             .then(|| Splat::new(device, &module, &uniform_layout));
+        NO_PHOTON_SPLAT.store(splat.is_none(), std::sync::atomic::Ordering::Relaxed);
         if splat.is_none() {
             eprintln!("photon: this GPU has no compute shaders; the 3D view draws no photons");
         }
