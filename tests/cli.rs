@@ -742,7 +742,7 @@ fn sweep_reads_a_compared_csv_with_quotes_and_a_bom() {
     )
     .unwrap();
     let csv = d.join("r.csv");
-    let v = photon_json(&[
+    let sweep = [
         "sweep",
         "tests/data/scenes/point-spot.xml",
         "--reference",
@@ -755,29 +755,15 @@ fn sweep_reads_a_compared_csv_with_quotes_and_a_bom() {
         "1",
         "--compare-csv",
         s(&other),
-        "--target",
-        "1",
-    ]);
-    // Between (0.001 s, 50) and (0.002 s, 0.5) in log-log: relMSE 1 at 10^(-3 + log2/2·…).
+    ];
+    let v = photon_json(&[&sweep[..], &["--target", "1"]].concat());
+    // Between (1 ms, 50) and (2 ms, 0.5) in log-log: relMSE 1 at 2^(log 50 / log 100) ≈ 1.8 ms.
     let t = v["compare_s"]
         .as_f64()
         .expect("the compared curve reaches relMSE 1");
     assert!(t > 0.001 && t < 0.002, "{v}");
     std::fs::write(&other, "total_s,rel_mse\n\"0.5,0.1\n").unwrap();
-    let out = photon(&[
-        "sweep",
-        "tests/data/scenes/point-spot.xml",
-        "--reference",
-        "tests/data/refs/point-spot.exr",
-        "-o",
-        s(&csv),
-        "--photons",
-        "2000",
-        "--spp",
-        "1",
-        "--compare-csv",
-        s(&other),
-    ]);
+    let out = photon(&sweep);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("other.csv:2:"), "{err}");

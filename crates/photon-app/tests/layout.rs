@@ -7,7 +7,7 @@ use egui_kittest::{Harness, SnapshotOptions};
 use photon_app::{PhotonApp, Placement};
 
 mod common;
-use common::{harness_with, inspect_pixel, wait};
+use common::{harness_with, inspect_pixel, open_corner_demo, wait};
 
 /// The default scene with fewer photons and samples, so a debug build renders it in seconds.
 fn harness() -> Harness<'static, PhotonApp> {
@@ -64,14 +64,8 @@ fn the_image_is_drawn_large_beside_the_3d_view() {
 
 #[test]
 fn the_corner_demo_gives_the_image_the_room() {
-    let demo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/corner.demo");
     let mut h = harness();
-    h.state_mut().open_demo(&demo);
-    assert!(h.state().error().is_none(), "{:?}", h.state().error());
-    let s = h.state_mut().scene_mut().unwrap();
-    s.settings.global_photons = 50_000;
-    s.spp = 1;
-    wait(&mut h);
+    open_corner_demo(&mut h);
     let first = image_height(&mut h);
     assert!(
         first >= 560.0,

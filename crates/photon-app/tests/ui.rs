@@ -12,7 +12,7 @@ use photon_core::observe::NoObserver;
 use photon_core::photon::{MapKind, PathKind};
 
 mod common;
-use common::{click_at, harness_with, inspect_pixel, step_until, wait};
+use common::{click_at, harness_with, inspect_pixel, open_corner_demo, step_until, wait};
 
 /// The default scene with fewer photons and samples, so a debug build renders it in seconds.
 fn harness() -> Harness<'static, PhotonApp> {
@@ -509,15 +509,8 @@ fn stepping_a_search_to_the_end_finds_the_brute_force_k_nearest() {
 
 #[test]
 fn the_corner_demo_walks_from_the_artefact_to_the_fix() {
-    let demo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/corner.demo");
     let mut h = harness();
-    h.state_mut().open_demo(&demo);
-    assert!(h.state().error().is_none(), "{:?}", h.state().error());
-    // Fewer photons and samples, as for the default scene above.
-    let s = h.state_mut().scene_mut().unwrap();
-    s.settings.global_photons = 50_000;
-    s.spp = 2;
-    wait(&mut h);
+    open_corner_demo(&mut h);
     assert_eq!(h.state_mut().demo_slide(), Some((0, 8)));
     let fix = |h: &mut Harness<'_, PhotonApp>| {
         h.state_mut().scene_mut().unwrap().settings.normal_exclusion

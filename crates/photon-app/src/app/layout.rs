@@ -109,29 +109,22 @@ impl PhotonApp {
             (true, crate::demo::Room::View3d) => Placement::Beside,
             (true, _) => Placement::Hidden,
         };
-        match place {
-            Placement::Beside => {
-                let w = (room.x * VIEW_SHARE).clamp(VIEW_MIN, room.x.max(VIEW_MIN));
-                egui::Panel::right(id("view3d-beside"))
-                    .resizable(true)
-                    .default_size(w)
-                    .size_range(VIEW_MIN..=(room.x - IMAGE_MIN).max(VIEW_MIN))
-                    .show(ui, |ui| self.view3d_contents(ui));
-            }
-            Placement::Below => {
-                let h = (room.y * VIEW_SHARE).clamp(VIEW_MIN, room.y.max(VIEW_MIN));
-                egui::Panel::bottom(id("view3d-below"))
-                    .resizable(true)
-                    .default_size(h)
-                    .size_range(VIEW_MIN..=(room.y - IMAGE_MIN).max(VIEW_MIN))
-                    .show(ui, |ui| self.view3d_contents(ui));
-            }
+        // Beside: the room's width is shared; below: its height.
+        let (panel, extent) = match place {
+            Placement::Beside => (egui::Panel::right(id("view3d-beside")), room.x),
+            Placement::Below => (egui::Panel::bottom(id("view3d-below")), room.y),
             Placement::Hidden => {
                 egui::Panel::bottom(id("view3d-hidden"))
                     .resizable(false)
                     .show(ui, |ui| self.view_bar(ui));
+                return;
             }
-        }
+        };
+        panel
+            .resizable(true)
+            .default_size((extent * VIEW_SHARE).clamp(VIEW_MIN, extent.max(VIEW_MIN)))
+            .size_range(VIEW_MIN..=(extent - IMAGE_MIN).max(VIEW_MIN))
+            .show(ui, |ui| self.view3d_contents(ui));
     }
 
     /// The 3D view with its bar and controls, all within the panel's width (so that no row

@@ -91,3 +91,17 @@ pub fn inspect_pixel(
         .expect("the inspector opened")
         .clone()
 }
+
+/// Opens `scenes/corner.demo` in `h` with fewer photons and samples (50 000 photons, 2 spp,
+/// so a debug build renders it in seconds) and waits for its first slide's render.
+// Only the tests that present the demo use it.
+#[allow(dead_code)]
+pub fn open_corner_demo(h: &mut Harness<'_, PhotonApp>) {
+    let demo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/corner.demo");
+    h.state_mut().open_demo(&demo);
+    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    let s = h.state_mut().scene_mut().unwrap();
+    s.settings.global_photons = 50_000;
+    s.spp = 2;
+    wait(h);
+}
