@@ -23,7 +23,7 @@ pub use bsdf::build_bsdf;
 use defaults::apply_defaults;
 use emitter::build_emitter;
 use integrator::build_integrator;
-use referenced::{build_referenced, is_area_emitter_with_id};
+use referenced::{build_referenced, check_unique_ids, is_area_emitter_with_id};
 use sensor::build_sensor;
 
 use crate::props::Props;
@@ -404,6 +404,7 @@ pub fn build_scene(
         errors: Default::default(),
         unmodelled: Default::default(),
     };
+    check_unique_ids(&ctx, &root);
     build_referenced(&mut ctx, &root);
     let mut settings = PhotonSettings::default();
     let (mut integrator_seen, mut sensor_seen) = (false, false);

@@ -41,6 +41,53 @@ fn scene_id<V>(
     Ok(id.value.clone())
 }
 
+/// Refuses an id given to two objects of different kinds (a `<bsdf id="floor">` and a
+/// `<shape id="floor">`), or to a nested object and another: Mitsuba 3 keeps one namespace of
+/// ids for the whole file and refuses such a scene, so photon does too, before it could render
+/// what Mitsuba will not. Two scene-level objects of one kind are refused where they are built.
+pub(super) fn check_unique_ids(ctx: &Ctx, root: &Node) {
+    // id → (tag, position of the id, at scene level)
+    let mut seen: HashMap<&str, (&str, usize, bool)> = HashMap::new();
+    let mut stack: Vec<(&Node, bool)> = root.children.iter().map(|c| (c, true)).collect();
+    while let Some((n, top)) = stack.pop() {
+        stack.extend(n.children.iter().map(|c| (c, false)));
+        // `<ref id>` names an object; it defines none.
+        let Some(id) = n.attr("id").filter(|_| n.tag != "ref") else {
+            continue;
+        };
+        match seen.get(id.value.as_str()) {
+            None => {
+                seen.insert(&id.value, (&n.tag, id.pos, top));
+            }
+            Some(&(tag, first, first_top)) => {
+                let same_kind = tag == n.tag
+                    && top
+                    && first_top
+                    && matches!(tag, "texture" | "bsdf" | "medium" | "emitter");
+                if same_kind {
+                    continue;
+                }
+                let (file, line, col) = ctx.src.locate(first);
+                // The later one in the file is the one reported.
+                let (pos, other) = if first < id.pos {
+                    (id.pos, format!("<{tag}> at {file}:{line}:{col}"))
+                } else {
+                    let (f, l, c) = ctx.src.locate(id.pos);
+                    (first, format!("<{}> at {f}:{l}:{c}", n.tag))
+                };
+                ctx.keep::<()>(Err(ctx.src.error(
+                    pos,
+                    ErrorKind::Duplicate,
+                    format!(
+                        "id '{}' is defined twice, first by the {other}; every object's id must be unique in the file (as Mitsuba 3 requires)",
+                        id.value
+                    ),
+                )));
+            }
+        }
+    }
+}
+
 /// The objects shapes refer to by id, built first so a shape may come before them: scene-level
 /// media, BSDFs and area emitters. One that fails still takes its id (with a stand-in), so
 /// the shapes that use it report nothing more; its error is kept in `ctx`.
