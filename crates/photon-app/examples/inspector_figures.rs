@@ -1,7 +1,8 @@
-//! The book's two pixel-inspector figures, rendered by the real app (egui_kittest with wgpu,
-//! lavapipe without a GPU): the corner scene's gather sphere at a pixel by the wall
-//! (`debugger-corner-sphere.png`) and a pixel seen through the haze of the smoke-filled box
-//! (`debugger-media-inspector.png`).
+//! The book's pixel-inspector figures, rendered by the real app (egui_kittest with wgpu,
+//! lavapipe without a GPU): the whole window on the default scene with a pixel inspected
+//! (`debugger-overview.png`, also the README's `assets/app-debugger.png`), the corner scene's
+//! gather sphere at a pixel by the wall (`debugger-corner-sphere.png`) and a pixel seen through
+//! the haze of the smoke-filled box (`debugger-media-inspector.png`).
 //!
 //! `cargo run -p photon-app --example inspector_figures` writes them into book/src/figures/.
 
@@ -47,6 +48,18 @@ fn main() {
         .canonicalize()
         .expect("the repository");
     let figures = root.join("book/src/figures");
+    figure(
+        &root.join("scenes/cornell-glass.xml"),
+        |app| {
+            let s = app.scene_mut().expect("the default scene loads");
+            s.settings.global_photons = 200_000;
+            s.settings.caustic_photons = 50_000;
+            s.spp = 16;
+        },
+        (100, 90),
+        false,
+        &figures.join("debugger-overview.png"),
+    );
     figure(
         &root.join("scenes/corner.xml"),
         |app| {

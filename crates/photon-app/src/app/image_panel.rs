@@ -113,7 +113,11 @@ impl PhotonApp {
     }
     /// Exposure, zoom and fit, and how a comparison is shown.
     fn image_toolbar(&mut self, ui: &mut egui::Ui) {
+        // Sliders are one group each, which the wrapped row cannot break: each starts a new
+        // row where this one has no room, so the toolbar never widens the image's panel.
+        let room_for = crate::view3d::controls::room_for;
         ui.horizontal_wrapped(|ui| {
+            room_for(ui, 200.0);
             if ui
                 .add(egui::Slider::new(&mut self.exposure, -5.0..=5.0).text("exposure"))
                 .changed()
@@ -122,6 +126,7 @@ impl PhotonApp {
                 self.other.texture = None;
                 self.diff_texture = None;
             }
+            room_for(ui, 200.0);
             if ui
                 .add(
                     egui::Slider::new(&mut self.zoom, 0.25..=8.0)
@@ -157,6 +162,7 @@ impl PhotonApp {
                     "side by side",
                 );
                 if self.compare_view == CompareView::Split {
+                    room_for(ui, 200.0);
                     ui.add(egui::Slider::new(&mut self.split, 0.0..=1.0).text("split"));
                 }
             }
