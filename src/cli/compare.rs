@@ -135,8 +135,18 @@ pub fn metrics(x: &Image, r: &Image, keep: impl Fn(usize) -> bool) -> Metrics {
     m
 }
 
+/// Refuses a FLIP map when photon was built without FLIP (the `flip` feature), before any work.
+fn check_flip_map(map_out: Option<&Path>) -> Result<()> {
+    if !cfg!(feature = "flip") && map_out.is_some() {
+        bail!(
+            "--flip-map: this photon was built without NVIDIA's FLIP (the `flip` feature, on by default)"
+        );
+    }
+    Ok(())
+}
+
 /// Mean LDR-FLIP over the pixels `keep` selects, its map written to `map_out` if asked for;
-/// `None` when photon was built without FLIP (the `flip` feature), which refuses a map.
+/// `None` when photon was built without FLIP (the `flip` feature).
 #[cfg(feature = "flip")]
 fn flip_of(
     x: &Image,
@@ -151,19 +161,14 @@ fn flip_of(
     Ok(Some(mean))
 }
 
-/// Built without FLIP: no FLIP number, and a FLIP map is refused before any work.
+/// Built without FLIP: no FLIP number (a map was refused by [`check_flip_map`]).
 #[cfg(not(feature = "flip"))]
 fn flip_of(
     _: &Image,
     _: &Image,
     _: impl Fn(usize) -> bool,
-    map_out: Option<&Path>,
+    _: Option<&Path>,
 ) -> Result<Option<f64>> {
-    if map_out.is_some() {
-        bail!(
-            "--flip-map: this photon was built without NVIDIA's FLIP (the `flip` feature, on by default)"
-        );
-    }
     Ok(None)
 }
 
@@ -233,10 +238,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         Some(a.reference.as_path()),
         a.mask.as_deref(),
     ];
-    if !cfg!(feature = "flip") && a.flip_map.is_some() {
-        // Refused before any work, as a limit is.
-        flip_of(&x, &r, |_| true, a.flip_map.as_deref())?;
-    }
+    check_flip_map(a.flip_map.as_deref())?;
     for out in [&a.heatmap, &a.flip_map].into_iter().flatten() {
         super::refuse_overwriting(out, &inputs)?;
         super::refuse_overwriting(

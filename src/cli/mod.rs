@@ -253,13 +253,9 @@ fn threads_parser() -> clap::builder::RangedU64ValueParser<usize> {
     clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024)
 }
 
-/// The worker threads for `--threads` (default: every core) and their number.
+/// The worker threads for `--threads` (default: every core) and their number; `threads` was
+/// checked by [`threads_parser`] while parsing.
 fn thread_pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize)> {
-    if let Some(t) = threads
-        && !(1..=1024).contains(&t)
-    {
-        bail!("--threads {t} is out of range: 1 to 1024");
-    }
     let n = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(n)

@@ -164,8 +164,7 @@ impl PhotonApp {
                     })
                     .response
                     .on_hover_text("the 3D view beside the image, below it, or hidden");
-            }
-            if self.demo.is_some() {
+            } else {
                 use crate::demo::Room;
                 let mut shown = self.layout.demo_room == Room::View3d;
                 if ui
@@ -213,13 +212,13 @@ impl PhotonApp {
         let ctrl_c = ctx.input(|i| i.events.iter().any(|e| matches!(e, egui::Event::Copy)));
         let typing = ctx.memory(|m| m.focused().is_some());
         let asked = std::mem::take(&mut self.copy_requested) || (ctrl_c && !typing);
-        if asked && self.inspection.is_some() && !self.inspector_text.is_empty() {
+        if let Some(ins) = &self.inspection
+            && asked
+            && !self.inspector_text.is_empty()
+        {
             ctx.copy_text(self.inspector_text.clone());
-            self.status = Some(format!(
-                "copied pixel {}, {}'s breakdown",
-                self.inspection.as_ref().map_or(0, |i| i.pixel.0),
-                self.inspection.as_ref().map_or(0, |i| i.pixel.1)
-            ));
+            let (x, y) = ins.pixel;
+            self.status = Some(format!("copied pixel {x}, {y}'s breakdown"));
         }
     }
 }

@@ -179,10 +179,7 @@ pub enum Component {
 }
 
 impl Component {
-    /// The names accepted by `--component`.
-    pub const NAMES: &'static str = "all, direct, caustic, indirect, specular";
-
-    /// Every component, in the order of [`Component::NAMES`].
+    /// Every component (their [`Component::name`]s are what `--component` accepts).
     pub const EVERY: [Self; 5] = [
         Self::All,
         Self::Direct,
