@@ -16,6 +16,7 @@ fn every_scene_matches_its_reference_within_its_tolerance() {
         "check",
         "scenes",
         "tests/data/scenes/point-spot.xml",
+        "tests/data/scenes/door-ajar.xml",
         "--references",
         "tests/data/refs",
         "--out",
@@ -39,7 +40,8 @@ fn every_scene_matches_its_reference_within_its_tolerance() {
             "smoke-cornell",
             "spot-corner",
             "volume-caustic",
-            "point-spot"
+            "point-spot",
+            "door-ajar"
         ]
     );
     for sc in scenes {
@@ -56,7 +58,7 @@ fn every_scene_matches_its_reference_within_its_tolerance() {
     }
     assert_eq!(v["failed"], 0);
     let x = std::fs::read_to_string(&junit).unwrap();
-    assert!(x.contains("tests=\"9\" failures=\"0\""), "{x}");
+    assert!(x.contains("tests=\"10\" failures=\"0\""), "{x}");
 }
 
 #[test]

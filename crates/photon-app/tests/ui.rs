@@ -98,7 +98,8 @@ fn clicking_a_pixel_shows_the_cores_estimate() {
     assert_eq!(global.found, s.lookup_size);
     // The inspector shows exactly these numbers.
     let sph = &global.sphere;
-    let accepted = sph.count(Verdict::Used) + sph.count(Verdict::WrongSide);
+    let accepted =
+        sph.count(Verdict::Used) + sph.count(Verdict::WrongSide) + sph.count(Verdict::BehindWall);
     assert_eq!(accepted, global.found);
     h.get_by_label(&format!(
         "k found {} within radius {:.4}",
@@ -109,10 +110,11 @@ fn clicking_a_pixel_shows_the_cores_estimate() {
         global.visited, global.candidates, global.rejected_normal
     ));
     h.get_by_label(&format!(
-        "accepted {} (used {}, wrong side {})",
+        "accepted {} (used {}, wrong side {}, behind a wall {})",
         accepted,
         sph.count(Verdict::Used),
-        sph.count(Verdict::WrongSide)
+        sph.count(Verdict::WrongSide),
+        sph.count(Verdict::BehindWall)
     ));
     h.get_by_label(&format!(
         "outside the radius (to {:.4}): {}",

@@ -117,6 +117,8 @@ fn every_nearby_photon_gets_the_estimates_verdict() {
                 Verdict::OutsideRadius => assert!(indirect && agrees && s.d2 >= r2 * 0.9999),
                 Verdict::Used => assert!(s.d2 <= r2 * 1.0001 && ph.arrives_from_front(q.n)),
                 Verdict::WrongSide => assert!(s.d2 <= r2 * 1.0001 && !ph.arrives_from_front(q.n)),
+                // Only with a scene's geometry to test sight lines against (tests/walls.rs).
+                Verdict::BehindWall => panic!("no walls here, yet a photon is behind one"),
             }
         }
         // Near the corner the fix rejects the wall's photons; without it there are none.

@@ -217,10 +217,11 @@ fn estimate_block(ui: &mut Lines<'_>, e: &EstimateReport, shown: bool) -> bool {
     ));
     let s = &e.sphere;
     ui.label(format!(
-        "accepted {} (used {}, wrong side {})",
-        s.count(Verdict::Used) + s.count(Verdict::WrongSide),
+        "accepted {} (used {}, wrong side {}, behind a wall {})",
+        s.count(Verdict::Used) + s.count(Verdict::WrongSide) + s.count(Verdict::BehindWall),
         s.count(Verdict::Used),
-        s.count(Verdict::WrongSide)
+        s.count(Verdict::WrongSide),
+        s.count(Verdict::BehindWall)
     ));
     let r2 = s.radius * s.radius;
     let normal_inside = s

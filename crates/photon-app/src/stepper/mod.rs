@@ -400,6 +400,12 @@ fn search_steps(px: &record::PixelRecording, steps: &mut Vec<Step>) {
                              disagrees with the surface's: rejected by the corner fix.",
                             d2.sqrt()
                         ),
+                        Rejection::Wall => format!(
+                            "Photon #{node} is {:.4} away, inside the radius, but a surface \
+                             crosses the line from the shaded point to it: behind a wall, \
+                             rejected by the visibility test.",
+                            d2.sqrt()
+                        ),
                     }
                 }
                 _ => format!(
@@ -460,11 +466,12 @@ fn estimate_steps(px: &record::PixelRecording, steps: &mut Vec<Step>) {
         phase: Phase::Estimate,
         shown: Shown::Verdicts,
         text: format!(
-            "Around the point: {} photons used, {} from behind the surface (counted in k, add \
-             nothing), {} rejected because their normal disagrees, {} of another path kind, {} \
-             outside the radius.",
+            "Around the point: {} photons used, {} from behind the surface and {} behind a wall \
+             (both counted in k, adding nothing), {} rejected because their normal disagrees, {} \
+             of another path kind, {} outside the radius.",
             s.count(Verdict::Used),
             s.count(Verdict::WrongSide),
+            s.count(Verdict::BehindWall),
             s.count(Verdict::NormalDisagrees),
             s.count(Verdict::OtherKind),
             s.count(Verdict::OutsideRadius)

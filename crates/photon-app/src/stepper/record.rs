@@ -2,15 +2,16 @@
 //! levels of one kd-tree build, one pixel's k-nearest search and estimate, and its components.
 //!
 //! Everything is recorded through photon-core's observer hooks or computed by photon-core's own
-//! functions (`retrace_path_with`, `KdTree::balance`, `gather`, `explain_radiance`,
-//! `classify_gather`, the pixel inspector's recording of the render); nothing here
+//! functions (`retrace_path_with`, `KdTree::balance`, `gather`, `explain_radiance_in_sight`,
+//! `classify_gather_in_sight`, the pixel inspector's recording of the render); nothing here
 //! re-implements a step.
 
 use glam::Vec3;
 use photon_core::World;
+use photon_core::estimate::sight::Sight;
 use photon_core::estimate::{
-    EstimateBreakdown, GatherQuery, GatherSphere, classify_gather, explain_radiance,
-    gather_with_hint,
+    EstimateBreakdown, GatherQuery, GatherSphere, classify_gather_in_sight,
+    explain_radiance_in_sight, gather_with_hint,
 };
 use photon_core::kdtree::{KdCell, KdTree, NearestPhotons};
 use photon_core::math::Rgb;
@@ -377,9 +378,15 @@ impl Recording {
                     positions.insert(*node, map.photon(*node as u32).pos());
                 }
             }
-            let estimate = explain_radiance(map, world.bsdf(hit.shape_index), &q);
+            // The visibility test as the render made it (its sight lines from the point).
+            let sight = world
+                .scene
+                .settings
+                .visibility_test
+                .then(|| Sight::at(&world.geometry, q.p, q.n));
+            let estimate = explain_radiance_in_sight(map, world.bsdf(hit.shape_index), &q, sight);
             let r2 = estimate.r2;
-            let sphere = classify_gather(map, &q, (r2 * 2.25).min(q.max_d2));
+            let sphere = classify_gather_in_sight(map, &q, (r2 * 2.25).min(q.max_d2), sight);
             let components = ins.components.clone();
             rec.pixel = Some(PixelRecording {
                 pixel: ins.pixel,

@@ -26,6 +26,7 @@ pub fn verdict(v: Verdict) -> [u8; 4] {
     match v {
         Used => [60, 235, 90, 255],
         WrongSide => [255, 160, 30, 255],
+        BehindWall => [40, 220, 235, 255],
         NormalDisagrees => [255, 40, 40, 255],
         OtherKind => [125, 95, 175, 255],
         OutsideRadius => [150, 150, 150, 255],

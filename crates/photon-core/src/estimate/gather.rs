@@ -3,8 +3,8 @@
 
 use super::GatherQuery;
 use crate::kdtree::NearestPhotons;
-use crate::observe::Observer;
-use crate::photon::{PhotonMap, encode_normal_code};
+use crate::observe::{Observer, Rejection};
+use crate::photon::{Photon, PhotonMap, encode_normal_code};
 
 /// Gather: the k nearest admitted photons of the wanted kind(s) from the map's trees.
 pub fn gather<O: Observer>(
@@ -12,6 +12,18 @@ pub fn gather<O: Observer>(
     q: &GatherQuery,
     obs: &O,
     scratch: &mut NearestPhotons,
+) {
+    gather_among(map, q, obs, scratch, |_| Ok(()));
+}
+
+/// [`gather`] among the photons `more` also admits (after the query's own tests): the
+/// visibility test's ([`super::sight`]).
+pub(crate) fn gather_among<O: Observer>(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    obs: &O,
+    scratch: &mut NearestPhotons,
+    more: impl Fn(&Photon) -> Result<(), Rejection>,
 ) {
     scratch.reset(q.k);
     let code = encode_normal_code(q.n);
@@ -21,7 +33,7 @@ pub fn gather<O: Observer>(
                 q.p,
                 q.max_d2,
                 q.stretch(),
-                |ph| q.admit_coded(ph, code),
+                |ph| q.admit_coded(ph, code).and_then(|()| more(ph)),
                 obs,
                 scratch,
                 part.offset,
@@ -43,6 +55,18 @@ pub fn gather_with_hint<O: Observer>(
     scratch: &mut NearestPhotons,
     hint: &mut f32,
 ) {
+    gather_with_hint_among(map, q, obs, scratch, hint, |_| Ok(()));
+}
+
+/// [`gather_with_hint`] among the photons `more` also admits (see [`gather_among`]).
+pub(crate) fn gather_with_hint_among<O: Observer>(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    obs: &O,
+    scratch: &mut NearestPhotons,
+    hint: &mut f32,
+    more: impl Fn(&Photon) -> Result<(), Rejection>,
+) {
     let mut done = false;
     let mut guess = *hint;
     // A guess that falls short is grown once by what it found (on a surface the count grows
@@ -53,7 +77,7 @@ pub fn gather_with_hint<O: Observer>(
         if !(guess > 0.0 && guess < q.max_d2) {
             break;
         }
-        gather(
+        gather_among(
             map,
             &GatherQuery {
                 max_d2: guess,
@@ -61,6 +85,7 @@ pub fn gather_with_hint<O: Observer>(
             },
             obs,
             scratch,
+            &more,
         );
         done = scratch.is_full();
         if done {
@@ -70,7 +95,7 @@ pub fn gather_with_hint<O: Observer>(
         guess *= (HINT_GROWTH * q.k as f32 / found).max(2.0);
     }
     if !done {
-        gather(map, q, obs, scratch);
+        gather_among(map, q, obs, scratch, &more);
     }
     *hint = next_hint(scratch, q.max_d2);
 }

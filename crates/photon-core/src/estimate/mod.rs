@@ -11,6 +11,7 @@ pub mod filter;
 mod gather;
 pub mod irradiance;
 pub mod reuse;
+pub mod sight;
 pub mod sum;
 pub mod volume;
 
@@ -170,19 +171,32 @@ fn estimate_gathered<O: Observer>(
     obs: &O,
     scratch: &mut NearestPhotons,
 ) -> Rgb {
+    estimate_gathered_seen(map, bsdf, q, obs, scratch, |_| true)
+}
+
+/// [`estimate_gathered`] where a photon `seen` denies ([`sight`]) counts as found but adds
+/// nothing, like one arriving from behind.
+fn estimate_gathered_seen<O: Observer>(
+    map: &PhotonMap,
+    bsdf: &Bsdf,
+    q: &GatherQuery,
+    obs: &O,
+    scratch: &mut NearestPhotons,
+    seen: impl Fn(&Photon) -> bool,
+) -> Rgb {
     if scratch.is_empty() {
         observe!(obs.estimate(map.kind, q.p, q.max_d2, 0, Rgb::ZERO));
         return Rgb::ZERO;
     }
     adapt(map, q, scratch);
-    let (value, r2) = radiance_of_gathered(map, bsdf, q, scratch, |_, _, _| {});
+    let (value, r2) = radiance_of_gathered(map, bsdf, q, scratch, seen, |_, _, _| {});
     observe!(obs.estimate(map.kind, q.p, r2, scratch.len(), value));
     value
 }
 
 /// The estimate over the photons `scratch` gathered: `Σ f_r Φ_p w_p / (N_w π r²)`, calling
 /// `each(found, photon, weight)` for every gathered photon (weight 0 for one arriving from
-/// behind). [`estimate_radiance`] and [`explain_radiance`] share it, so the debugger's
+/// behind, or one `seen` denies: hidden by a wall). [`estimate_radiance`] and [`explain_radiance`] share it, so the debugger's
 /// breakdown is the estimate's own arithmetic. Returns the value and r².
 // ANCHOR: radiance_estimate
 #[inline]
@@ -191,6 +205,7 @@ fn radiance_of_gathered(
     bsdf: &Bsdf,
     q: &GatherQuery,
     scratch: &NearestPhotons,
+    seen: impl Fn(&Photon) -> bool,
     mut each: impl FnMut(&Nearest, &Photon, f32),
 ) -> (Rgb, f32) {
     let r2 = scratch.gather_r2(q.max_d2);
@@ -201,16 +216,16 @@ fn radiance_of_gathered(
         let mut unit = UnitSum::new(top);
         for found in &scratch.found_unsorted {
             let ph = map.photon(found.index);
-            let front = ph.arrives_from_front(q.n);
+            let front = ph.arrives_from_front(q.n) && seen(&ph);
             if front {
                 unit.add(&ph);
             }
             each(found, &ph, if front { 1.0 } else { 0.0 });
         }
         unit.exact()
-            .unwrap_or_else(|| weighted_sum(map, q, scratch, r2, |_, _, _| {}))
+            .unwrap_or_else(|| weighted_sum(map, q, scratch, r2, &seen, |_, _, _| {}))
     } else {
-        weighted_sum(map, q, scratch, r2, each)
+        weighted_sum(map, q, scratch, r2, &seen, each)
     };
     let cover = if q.boundary {
         covered_fraction(map, q, scratch, r2)
@@ -221,20 +236,21 @@ fn radiance_of_gathered(
 }
 // ANCHOR_END: radiance_estimate
 
-/// `Σ w_p Φ_p` over the gathered photons with the query's filter weights (0 from behind),
-/// calling `each(found, photon, weight)` for every one.
+/// `Σ w_p Φ_p` over the gathered photons with the query's filter weights (0 from behind, or
+/// where `seen` denies), calling `each(found, photon, weight)` for every one.
 #[inline]
 fn weighted_sum(
     map: &PhotonMap,
     q: &GatherQuery,
     scratch: &NearestPhotons,
     r2: f32,
+    seen: impl Fn(&Photon) -> bool,
     mut each: impl FnMut(&Nearest, &Photon, f32),
 ) -> PowerSum {
     let mut sum = PowerSum::new(map.max_exponent());
     for found in &scratch.found_unsorted {
         let ph = map.photon(found.index);
-        if ph.arrives_from_front(q.n) {
+        if ph.arrives_from_front(q.n) && seen(&ph) {
             let w = filter::weight(q.filter, found.d2, r2);
             sum.add(&ph, w);
             each(found, &ph, w);
@@ -300,8 +316,30 @@ pub struct EstimateBreakdown {
 
 /// [`estimate_radiance`] with every term recorded (no radius hint: the full search).
 pub fn explain_radiance(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery) -> EstimateBreakdown {
+    explain_radiance_in_sight(map, bsdf, q, None)
+}
+
+/// [`explain_radiance`] with the visibility test made where `sight` is given (the eye pass's
+/// [`sight::estimate_radiance_in_sight`]): a photon behind a wall is a term of weight 0.
+pub fn explain_radiance_in_sight(
+    map: &PhotonMap,
+    bsdf: &Bsdf,
+    q: &GatherQuery,
+    sight: Option<sight::Sight<'_>>,
+) -> EstimateBreakdown {
     let mut scratch = NearestPhotons::new(q.k);
     gather_adapted(map, q, &mut scratch);
+    let walls = sight.map(|s| {
+        (
+            s,
+            sight::Blockers::near(s, q, scratch.gather_r2(q.max_d2).sqrt()),
+        )
+    });
+    let seen = |ph: &Photon| {
+        walls
+            .as_ref()
+            .is_none_or(|(s, b)| b.sees(s.geometry, q, ph))
+    };
     let frame = Frame::from_normal(q.n);
     let mut out = EstimateBreakdown {
         brdf: bsdf.eval_diffuse(frame.to_local(q.wo), glam::Vec3::Z),
@@ -314,7 +352,7 @@ pub fn explain_radiance(map: &PhotonMap, bsdf: &Bsdf, q: &GatherQuery) -> Estima
         return out;
     }
     let mut terms = Vec::with_capacity(scratch.len());
-    let (value, r2) = radiance_of_gathered(map, bsdf, q, &scratch, |f, ph, w| {
+    let (value, r2) = radiance_of_gathered(map, bsdf, q, &scratch, seen, |f, ph, w| {
         terms.push(Term {
             index: f.index,
             d2: f.d2,
@@ -337,6 +375,9 @@ pub enum Verdict {
     Used,
     /// Among the k nearest but arriving from behind the surface: counted in k, adds nothing.
     WrongSide,
+    /// Among the k nearest, but a surface crosses the line from the point to it (the
+    /// visibility test, [`sight`]): light from beyond a wall, counted in k, adds nothing.
+    BehindWall,
     /// Inside the search radius, but its stored normal disagrees (rejected by the corner fix).
     NormalDisagrees,
     /// Of a path kind this estimate does not use (direct photons, for the indirect estimate).
@@ -347,9 +388,10 @@ pub enum Verdict {
 
 impl Verdict {
     /// Every verdict, in the order the debugger lists them.
-    pub const ALL: [Verdict; 5] = [
+    pub const ALL: [Verdict; 6] = [
         Verdict::Used,
         Verdict::WrongSide,
+        Verdict::BehindWall,
         Verdict::NormalDisagrees,
         Verdict::OtherKind,
         Verdict::OutsideRadius,
@@ -360,6 +402,7 @@ impl Verdict {
         match self {
             Verdict::Used => "used",
             Verdict::WrongSide => "wrong side",
+            Verdict::BehindWall => "behind a wall",
             Verdict::NormalDisagrees => "normal disagrees",
             Verdict::OtherKind => "other path kind",
             Verdict::OutsideRadius => "outside radius",
@@ -409,6 +452,18 @@ impl GatherSphere {
 /// [`estimate_radiance`] (the k nearest admitted photons of the wanted kind), then each nearby
 /// photon's verdict by the same rules the estimate applies.
 pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> GatherSphere {
+    classify_gather_in_sight(map, q, extent_d2, None)
+}
+
+/// [`classify_gather`] with the visibility test made where `sight` is given, as the eye pass
+/// makes it ([`sight::estimate_radiance_in_sight`]): used photons it hides are
+/// [`Verdict::BehindWall`].
+pub fn classify_gather_in_sight(
+    map: &PhotonMap,
+    q: &GatherQuery,
+    extent_d2: f32,
+    sight: Option<sight::Sight<'_>>,
+) -> GatherSphere {
     let mut scratch = NearestPhotons::new(q.k);
     gather_adapted(map, q, &mut scratch);
     let r2 = if scratch.is_empty() {
@@ -416,6 +471,7 @@ pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> Gath
     } else {
         scratch.gather_r2(q.max_d2)
     };
+    let walls = sight.map(|s| (s, sight::Blockers::near(s, q, r2.sqrt())));
     let mut used: Vec<u32> = scratch.found_unsorted.iter().map(|f| f.index).collect();
     used.sort_unstable();
     let code = encode_normal_code(q.n);
@@ -433,6 +489,11 @@ pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> Gath
                 Verdict::OutsideRadius
             } else if !ph.arrives_from_front(q.n) {
                 Verdict::WrongSide
+            } else if walls
+                .as_ref()
+                .is_some_and(|(s, b)| !b.sees(s.geometry, q, &ph))
+            {
+                Verdict::BehindWall
             } else {
                 Verdict::Used
             };

@@ -451,6 +451,55 @@ impl Bvh4 {
     }
 }
 
+impl Bvh4 {
+    /// Calls `each` with every primitive of a leaf whose box meets the ball of radius `r`
+    /// around `c` (each primitive once; a primitive itself may lie outside the ball: the
+    /// caller tests its shape). What the gather's visibility test asks: which surfaces could
+    /// stand between a shading point and the photons around it ([`super::Geometry::near_ball`]).
+    pub fn in_ball(&self, c: Vec3, r: f32, each: impl FnMut(u32)) {
+        if self.nodes.is_empty() || r.is_nan() || r < 0.0 || !c.is_finite() {
+            return;
+        }
+        if self.stack_need <= STACK {
+            self.in_ball_with(c, r, each, &mut [0; STACK]);
+        } else {
+            self.in_ball_with(c, r, each, &mut vec![0; self.stack_need]);
+        }
+    }
+
+    fn in_ball_with(&self, c: Vec3, r: f32, mut each: impl FnMut(u32), stack: &mut [u32]) {
+        let (cc, r2) = (c.to_array().map(f32x4::splat), f32x4::splat(r * r));
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let cur = stack[sp];
+            if cur & LEAF == 0 {
+                let n = &self.nodes[cur as usize];
+                // Squared distance from `c` to each child's box: per axis how far `c` lies
+                // outside it (an empty box's −∞ upper end puts it infinitely far).
+                let mut d2 = f32x4::ZERO;
+                for (k, &ck) in cc.iter().enumerate() {
+                    let out = (n.b[2 * k] - ck).fast_max(ck - n.b[2 * k + 1]);
+                    let out = out.fast_max(f32x4::ZERO);
+                    d2 += out * out;
+                }
+                let mut mask = d2.simd_le(r2).to_bitmask();
+                while mask != 0 {
+                    stack[sp] = n.child[mask.trailing_zeros() as usize];
+                    sp += 1;
+                    mask &= mask - 1;
+                }
+            } else {
+                for p in &self.packets[leaf_range(cur)] {
+                    for &id in p.id.iter().filter(|&&id| id != u32::MAX) {
+                        each(id & !SPHERE);
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// How far a box is widened at `c` (about eight ulps, and at least 10⁻²⁰): a ray that lies
 /// in a box's face, such as one running along a wall from a point on it, has a zero direction
 /// component whose reciprocal is 10³⁰ (see `Prepared`), and the box must then hold it for every

@@ -1,9 +1,11 @@
 //! Ray intersection: triangles and analytic spheres in one four-wide BVH (module `bvh`).
 
 mod bvh;
+mod near;
 mod offset;
 mod shapes;
 
+pub use near::Blocker;
 pub use offset::offset_ray_origin;
 pub use shapes::{intersect_sphere, intersect_triangle};
 
@@ -160,6 +162,9 @@ pub struct Geometry {
     pub bounds: (Vec3, Vec3),
     /// Largest coordinate magnitude of `bounds` (1 for an empty scene).
     scene_scale: f32,
+    /// Per shape, which sides can hold photons: [`near::FRONT`] and [`near::BACK`] bits (from
+    /// its BSDF, by the photon pass's own rule), and [`near::SMOOTH`] for interpolated normals.
+    photon_sides: Vec<u8>,
 }
 
 #[derive(Clone)]
@@ -240,7 +245,14 @@ impl Geometry {
         }
         let bvh = Bvh4::build(&prims.iter().map(Primitive::shape).collect::<Vec<_>>());
         let scene_scale = bounds.0.abs().max(bounds.1.abs()).max_element();
+        let photon_sides = scene
+            .shapes
+            .iter()
+            .zip(&shading)
+            .map(|(shape, sh)| near::photon_sides(&scene.bsdfs[shape.bsdf], sh))
+            .collect();
         Self {
+            photon_sides,
             bvh,
             prims,
             shading,

@@ -62,6 +62,8 @@ pub enum Decision {
 pub enum Rejection {
     /// Its stored normal disagrees with the query normal (the corner fix).
     Normal,
+    /// A surface crosses the line from the query point to it (the visibility test).
+    Wall,
 }
 
 /// Why the eye pass follows a camera path into a part of it whose radiance counts some weight

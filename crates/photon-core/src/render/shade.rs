@@ -5,9 +5,10 @@
 //! is told to the observer, which is how the pixel inspector sees the render's own paths.
 
 use crate::bsdf::{BsdfKind, Mode, dielectric_split};
+use crate::estimate::GatherQuery;
 use crate::estimate::irradiance::IrradianceCache;
 use crate::estimate::reuse::GatherCache;
-use crate::estimate::{GatherQuery, estimate_radiance_reusing};
+use crate::estimate::sight::{Sight, Walls, estimate_radiance_in_sight};
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::NearestPhotons;
 use crate::math::{Frame, Rgb};
@@ -51,6 +52,8 @@ pub struct ShadeScratch {
     pub hints: [f32; 3],
     /// The caustic and global estimates' candidate lists ([`GatherCache`]), also per tile.
     pub caches: [GatherCache; 2],
+    /// The visibility test's list of nearby surfaces ([`crate::estimate::sight`]).
+    pub near: Vec<crate::geometry::Blocker>,
 }
 
 impl ShadeScratch {
@@ -60,6 +63,7 @@ impl ShadeScratch {
             nearest: NearestPhotons::new(k),
             hints: [0.0; 3],
             caches: Default::default(),
+            near: Vec::new(),
         }
     }
 }
@@ -395,7 +399,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             |kind, max_r: f32| GatherQuery::with_settings(s, hit.p, n, wo_world, kind, max_r);
         if wants(Component::Caustic) {
             if let Some(map) = &self.maps.caustic {
-                let c = estimate_radiance_reusing(
+                let c = estimate_radiance_in_sight(
+                    self.walls(hit, &mut scratch.near),
                     map,
                     bsdf,
                     &query(None, self.world.caustic_radius()),
@@ -411,7 +416,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
             {
                 // No caustic map (none asked for): the global map's own caustic photons, with
                 // its k and radius — blurrier, but the light is not lost.
-                let c = estimate_radiance_reusing(
+                let c = estimate_radiance_in_sight(
+                    self.walls(hit, &mut scratch.near),
                     map,
                     bsdf,
                     &query(Some(PathKind::Caustic), self.world.global_radius()),
@@ -431,7 +437,8 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
                 l += self.final_gather(hit, n, depth, sampler, scratch);
             } else if let Some(map) = &self.maps.global {
                 // Without a caustic map (no specular surface), caustic-kind photons cannot exist.
-                let v = estimate_radiance_reusing(
+                let v = estimate_radiance_in_sight(
+                    self.walls(hit, &mut scratch.near),
                     map,
                     bsdf,
                     &query(Some(PathKind::Indirect), self.world.global_radius()),
@@ -472,6 +479,22 @@ impl<O: Observer, const MEDIA: bool> Shader<'_, O, MEDIA> {
         l
     }
     // ANCHOR_END: shade_diffuse
+
+    /// The visibility test's part of an estimate at `hit` (none with the test off).
+    #[inline]
+    pub(super) fn walls<'s>(
+        &self,
+        hit: &Hit,
+        near: &'s mut Vec<crate::geometry::Blocker>,
+    ) -> Option<Walls<'_, 's>> {
+        self.settings.visibility_test.then_some(Walls {
+            sight: Sight {
+                geometry: &self.world.geometry,
+                ng: hit.ng,
+            },
+            near,
+        })
+    }
 
     /// The number of lights, which sizes the sampler's blocks of dimensions ([`dims`]).
     #[inline]

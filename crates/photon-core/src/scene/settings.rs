@@ -240,6 +240,9 @@ pub struct PhotonSettings {
     /// Boundary correction: divide by the part of the gather disc the photons found cover
     /// (free edges, and concave edges with the corner fix on).
     pub boundary_correction: bool,
+    /// The visibility test: a gathered photon counts only if the line from the shaded point
+    /// to it crosses no surface ([`crate::estimate::sight`]).
+    pub visibility_test: bool,
     /// Final gathering: rays over the hemisphere at the first diffuse hit, each reading the
     /// global map where it lands (0: the global map is read at the hit itself).
     pub final_gather: u32,
@@ -293,6 +296,9 @@ impl Default for PhotonSettings {
             normal_threshold: 0.9,
             gather: GatherShape::Sphere,
             boundary_correction: false,
+            // On: without it a floor that runs under a wall lights the wall's foot from the
+            // room beside; where no surface comes near a gather sphere it costs one box walk.
+            visibility_test: true,
             final_gather: 0,
             // Scale-free: no absolute length is a default (a scene 555 units across gets the
             // radius its own size and photon count call for).

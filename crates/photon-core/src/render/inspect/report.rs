@@ -3,7 +3,8 @@
 
 use super::record::{Gathered, Marched, Path, weighted_sum};
 use super::{EstimateReport, HitReport, MarchStep, MediumReport, PixelInspection};
-use crate::estimate::{GatherQuery, classify_gather, estimate_radiance};
+use crate::estimate::sight::Sight;
+use crate::estimate::{GatherQuery, classify_gather_in_sight, estimate_radiance};
 use crate::kdtree::NearestPhotons;
 use crate::math::Rgb;
 use crate::observe::{EyeEvent, EyeStep, EyeTerm, NoObserver};
@@ -176,8 +177,11 @@ fn estimate_report(
     } else {
         q.max_d2
     };
+    let sight = s
+        .visibility_test
+        .then(|| Sight::at(&world.geometry, q.p, q.n));
     EstimateReport {
-        sphere: classify_gather(map, &q, extent_d2),
+        sphere: classify_gather_in_sight(map, &q, extent_d2, sight),
         map: g.map,
         query: q,
         hint: g.hint,
