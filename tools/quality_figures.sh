@@ -55,3 +55,9 @@ photon sweep scenes/cornell-glass.xml --reference tests/data/refs/cornell-glass.
 photon sweep scenes/cornell-box.xml --reference tests/data/refs/cornell-box.exr \
     -o "$fig/quality-radius.csv" --table "$fig/quality-radius.md" --photons 400000 --spp 16 \
     --radius 0.05,0.1,0.15,0.25,0.4,auto > /dev/null
+
+# Light through walls: the door-ajar scene at its defaults with the visibility test off and on.
+for v in off on; do
+    photon render tests/data/scenes/door-ajar.xml --visibility-test "$v" \
+        -o "$fig/quality-walls-$v.png" 2> /dev/null
+done
