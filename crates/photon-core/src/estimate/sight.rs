@@ -150,9 +150,10 @@ pub struct Walls<'a, 's> {
     pub near: &'s mut Vec<Blocker>,
 }
 
-/// [`estimate_radiance_reusing`] with the visibility test: the same value wherever no surface
-/// comes within [`reach`] of the gather radius (checked after the estimate, whose radius the
-/// hint then bounds); else the same k photons gathered again, the hidden ones counting nothing.
+/// [`estimate_radiance_reusing`] with the visibility test: the same value wherever no blocker
+/// comes within [`reach`] of the gather radius (looked for first at the radius the hint
+/// foresees, again only if the estimate's came out larger); else the k photons themselves,
+/// the hidden ones counting nothing.
 // Each part is the estimate's own (map, query, observer, scratch, hint, cache) plus the walls.
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_radiance_in_sight<O: Observer>(
