@@ -227,3 +227,47 @@ fn every_sampler_is_deterministic_across_thread_counts() {
         );
     }
 }
+
+/// Adaptive photon tracing's chains have fixed seeds and run in rounds of equal steps, merged
+/// in chain order: the image is the same for any number of threads, in plain photon mapping
+/// (global and caustic maps) and in SPPM.
+#[test]
+fn adaptive_photon_tracing_is_deterministic_across_thread_counts() {
+    let d = tmp("det-adaptive");
+    let run = |name: &str, threads: &str, extra: &[&str]| {
+        let out = d.join(name);
+        let mut args = vec![
+            "render",
+            "-o",
+            s(&out),
+            "--size",
+            "32x24",
+            "--spp",
+            "2",
+            "--photons",
+            "20000",
+            "--caustic-photons",
+            "5000",
+            "--threads",
+            threads,
+        ];
+        args.extend_from_slice(extra);
+        if !args.contains(&"--photon-tracing") {
+            args.extend_from_slice(&["--photon-tracing", "adaptive"]);
+        }
+        photon_ok(&args);
+        std::fs::read(out).unwrap()
+    };
+    let a = run("a.exr", "1", &[]);
+    let b = run("b.exr", "2", &[]);
+    let c = run("c.exr", "3", &[]);
+    assert!(
+        a == b && b == c,
+        "adaptive images differ between thread counts"
+    );
+    let u = run("u.exr", "2", &["--photon-tracing", "uniform"]);
+    assert_ne!(a, u, "adaptive tracing must change the image");
+    let p1 = run("p1.exr", "1", &["--sppm", "3"]);
+    let p2 = run("p2.exr", "2", &["--sppm", "3"]);
+    assert!(p1 == p2, "adaptive SPPM differs between thread counts");
+}

@@ -51,6 +51,10 @@ pub struct CheckArgs {
     /// Measure the tolerances instead: render each scene with N seeds and write its `.check`.
     #[arg(long, value_name = "N")]
     pub calibrate: Option<u32>,
+    /// How every scene's photon paths are chosen, in place of its own setting: uniform, or
+    /// adaptive (the scenes' tolerances were measured with their own).
+    #[arg(long = "photon-tracing", value_name = "uniform|adaptive", value_parser = ["uniform", "adaptive"])]
+    pub photon_tracing: Option<String>,
 }
 
 /// A scene's check settings.
@@ -161,9 +165,8 @@ fn scene_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
 
 fn render_scene(
     file: &Path,
-    spp: Option<u32>,
-    res: Option<u32>,
-    seed: Option<u64>,
+    (spp, res, seed): (Option<u32>, Option<u32>, Option<u64>),
+    tracing: Option<&str>,
     bars: &Bars,
 ) -> Result<(Image, f64, &'static str)> {
     let defines: Vec<(String, String)> = res
@@ -176,6 +179,10 @@ fn render_scene(
     }
     if let Some(s) = seed {
         scene.settings.seed = s;
+    }
+    if let Some(t) = tracing {
+        photon_core::scene::schema::apply_flag(&mut scene.settings, "photon-tracing", t)
+            .map_err(|e| anyhow!("--photon-tracing {e}"))?;
     }
     let opts = RenderOptions {
         width: scene.film.width,
@@ -233,7 +240,12 @@ fn check_scene(file: &Path, a: &CheckArgs, bars: &Bars) -> Row {
         let ref_name = tol.reference.clone().unwrap_or(format!("{stem}.exr"));
         let reference = Image::read(&a.references.join(&ref_name))?;
         row.tolerance = Some(tol.clone());
-        let (img, secs, integrator) = render_scene(file, tol.spp, tol.res, None, bars)?;
+        let (img, secs, integrator) = render_scene(
+            file,
+            (tol.spp, tol.res, None),
+            a.photon_tracing.as_deref(),
+            bars,
+        )?;
         row.seconds = secs;
         row.integrator = integrator;
         if (img.width, img.height) != (reference.width, reference.height) {
@@ -312,7 +324,12 @@ pub fn run(a: CheckArgs) -> Result<()> {
     let files = scene_files(&a.scenes)?;
     let bars = Bars::new(a.json);
     if let Some(n) = a.calibrate {
-        return calibrate(&files, &a.references, n.clamp(2, 64), &bars);
+        return calibrate(
+            &files,
+            &a.references,
+            (n.clamp(2, 64), a.photon_tracing.as_deref()),
+            &bars,
+        );
     }
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create the output folder {}", a.out.display()))?;
@@ -372,7 +389,12 @@ pub fn run(a: CheckArgs) -> Result<()> {
 }
 
 /// Renders every scene with `n` seeds and writes its `.check` with measured tolerances.
-fn calibrate(files: &[PathBuf], references: &Path, n: u32, bars: &Bars) -> Result<()> {
+fn calibrate(
+    files: &[PathBuf],
+    references: &Path,
+    (n, tracing): (u32, Option<&str>),
+    bars: &Bars,
+) -> Result<()> {
     for file in files {
         let stem = file
             .file_stem()
@@ -390,7 +412,7 @@ fn calibrate(files: &[PathBuf], references: &Path, n: u32, bars: &Bars) -> Resul
         let res = old.as_ref().and_then(|t| t.res);
         let (mut rel, mut dev) = (Vec::new(), Vec::new());
         for seed in 0..n as u64 {
-            let (img, _, _) = render_scene(file, spp, res, Some(1000 + seed), bars)?;
+            let (img, _, _) = render_scene(file, (spp, res, Some(1000 + seed)), tracing, bars)?;
             let m = metrics(&img, &reference, |_| true);
             rel.push(m.relmse);
             dev.push((m.mean_ratio() - 1.0).abs());

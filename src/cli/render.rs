@@ -113,6 +113,8 @@ pub fn run(a: RenderArgs) -> Result<()> {
             v["photons"]["volume_caustic"] =
                 volume(MapKind::VolumeCaustic, stats.volume_caustic_stored);
         }
+        add_tracing(&mut v, &stats);
+        v["visible_s"] = json!(stats.visible_s);
         v["unmodelled"] = json!(world.scene.unmodelled);
         v["warnings"] = json!(
             stats
@@ -129,6 +131,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 "pixel_state_bytes": sp.pixel_state_bytes,
                 "max_pass_map_bytes": sp.max_pass_map_bytes,
                 "mean_radius": sp.mean_radius.last().copied().map(short),
+                "tracing": settings.photon_tracing.name(),
+                "visible_share": sp.visible_share,
+                "chain": sp.chain.iter().map(chain_json).collect::<Vec<_>>(),
             });
         }
         println!("{v}");
@@ -177,6 +182,41 @@ pub fn run(a: RenderArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Each map's `tracing` (uniform or adaptive), its `visible_share` (the share of its photons
+/// where the camera's estimates read them, when measured) and adaptive tracing's `chain`.
+fn add_tracing(v: &mut serde_json::Value, stats: &RenderStats) {
+    for t in &stats.tracing {
+        let key = match t.kind {
+            MapKind::Global => "global",
+            MapKind::Caustic => "caustic",
+            MapKind::Volume => "volume",
+            MapKind::VolumeCaustic => "volume_caustic",
+        };
+        let m = &mut v["photons"][key];
+        m["tracing"] = json!(if t.chain.is_some() {
+            "adaptive"
+        } else {
+            "uniform"
+        });
+        m["visible_share"] = json!(t.visible_share);
+        if let Some(c) = &t.chain {
+            m["chain"] = chain_json(c);
+        }
+    }
+}
+
+/// Adaptive tracing's tallies of one map (one SPPM pass).
+fn chain_json(c: &photon_core::photon::chain::ChainStats) -> serde_json::Value {
+    json!({
+        "uniform_paths": c.uniform,
+        "visible_fraction": c.visible_fraction(),
+        "steps": c.steps,
+        "mutations": c.mutations,
+        "acceptance": c.acceptance(),
+        "mutation_size": c.rounds.last().map(|r| r.1),
+    })
 }
 
 /// Why map `kind` holds fewer photons than asked: it reached the emission cap, with the counts.

@@ -368,6 +368,28 @@ impl Sampler<'_> {
     }
 }
 
+/// Where a photon path's numbers come from: a [`Sampler`] (one point of the map's sequence,
+/// or the path's own stream), or a Markov chain's state in the cube of all of a path's numbers
+/// ([`crate::photon::chain`]). Emission and tracing read only dimensions, never the order
+/// of the calls, so a mutated state replays the same decisions from nearby numbers.
+pub trait PathNumbers {
+    /// The number of dimension `d`.
+    fn get_1d(&mut self, d: u32) -> f32;
+    /// The numbers of dimensions `d` and `d + 1`.
+    fn get_2d(&mut self, d: u32) -> Vec2;
+}
+
+impl PathNumbers for Sampler<'_> {
+    #[inline]
+    fn get_1d(&mut self, d: u32) -> f32 {
+        Sampler::get_1d(self, d)
+    }
+    #[inline]
+    fn get_2d(&mut self, d: u32) -> Vec2 {
+        Sampler::get_2d(self, d)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -260,6 +260,8 @@ fn uniformly_lit_plane() {
         trace_s: 0.0,
         build_s: 0.0,
         hit_emission_cap: false,
+        chain: None,
+        visible_share: None,
     };
     let exact = total_power / 100.0;
     for shape in [GatherShape::Sphere, GatherShape::Disc] {
@@ -425,5 +427,86 @@ fn a_non_absorbing_medium_keeps_the_furnace_at_its_radiance() {
     assert!(
         (stored / (phi / (1.0 - rho as f64)) - 1.0).abs() < 0.01,
         "stored {stored}"
+    );
+}
+
+/// Adaptive photon tracing in the closed-sphere furnace: the camera sees a cap of the sphere
+/// only, the chain keeps to paths whose photons land there and stores only those, and the
+/// chain's normalisation (visible share of the uniform chain over its steps) must still give
+/// L = 1 — the light's power stays exact.
+#[test]
+fn adaptive_tracing_keeps_the_furnace_at_one() {
+    use photon_core::scene::PhotonTracing;
+    let mut scene = furnace_scene(0.5, std::f32::consts::PI);
+    scene.settings.photon_tracing = PhotonTracing::Adaptive;
+    let world = World::new(scene);
+    let opts = RenderOptions {
+        width: 32,
+        height: 32,
+        spp: 4,
+        component: Component::Indirect,
+    };
+    let (img, stats) = render(&world, &opts, &NoObserver, &NoProgress);
+    assert_eq!(stats.nan_count, 0);
+    let t = &stats.tracing[0];
+    let chain = t
+        .chain
+        .as_ref()
+        .expect("the global map was traced by the chain");
+    // The cap is a small part of the sphere, and half the paths end at their first bounce.
+    let f = chain.visible_fraction();
+    assert!(f > 0.02 && f < 0.5, "visible fraction {f}");
+    assert_eq!(
+        t.visible_share,
+        Some(1.0),
+        "only photons the camera reads are stored"
+    );
+    let mean = img.mean();
+    assert!(
+        (mean - 0.5).abs() < 0.02,
+        "indirect {mean}, expected 0.5 within 4 %"
+    );
+}
+
+/// SPPM with adaptive photon tracing in the furnace: every pass's chain keeps to the photons
+/// that pass's visible points gather, and the image converges to L = 1, its error falling
+/// pass after pass (checked over blocks of passes, which per-pass noise cannot reorder).
+#[test]
+fn sppm_with_adaptive_tracing_converges_in_the_furnace() {
+    use photon_core::integrator::sppm::render_sppm;
+    use photon_core::scene::PhotonTracing;
+    let mut scene = furnace_scene(0.5, std::f32::consts::PI);
+    scene.settings.global_photons = 20_000;
+    scene.settings.sppm_passes = 16;
+    scene.settings.photon_tracing = PhotonTracing::Adaptive;
+    let world = World::new(scene);
+    let opts = RenderOptions {
+        width: 24,
+        height: 24,
+        spp: 1,
+        component: Component::All,
+    };
+    let mut err = Vec::new();
+    let mut st = RenderStats::default();
+    let (img, sp) = render_sppm(&world, &opts, &NoObserver, &NoProgress, &mut st, |_, im| {
+        let e: f64 = im
+            .data
+            .iter()
+            .map(|c| ((c.x - 1.0) as f64).powi(2))
+            .sum::<f64>()
+            / im.data.len() as f64;
+        err.push(e);
+        true
+    });
+    assert_eq!(sp.chain.len(), 16, "every pass ran the chain");
+    let mean = img.mean();
+    assert!(
+        (mean - 1.0).abs() < 0.03,
+        "SPPM adaptive furnace mean {mean}"
+    );
+    let block = |i: usize| err[i..i + 4].iter().sum::<f64>();
+    assert!(
+        block(0) > block(4) && block(4) > block(8) && block(8) > block(12),
+        "the error falls: {err:?}"
     );
 }

@@ -56,6 +56,8 @@ fn corner_map() -> PhotonMap {
         trace_s: 0.0,
         build_s: 0.0,
         hit_emission_cap: false,
+        chain: None,
+        visible_share: None,
     }
 }
 

@@ -9,7 +9,7 @@ use photon_core::scene::PhotonSettings;
 use photon_core::scene::schema::{self, by_flag};
 
 /// The swept settings' flags, in the order of the CSV's columns.
-pub(super) const AXES: [&str; 10] = [
+pub(super) const AXES: [&str; 11] = [
     "photons",
     "caustic-photons",
     "k",
@@ -20,6 +20,7 @@ pub(super) const AXES: [&str; 10] = [
     "boundary-correction",
     "final-gather",
     "radius",
+    "photon-tracing",
 ];
 
 /// The values an axis takes when its flag is not given: a photon series over a factor of 16
@@ -134,6 +135,7 @@ mod tests {
             ("normal-exclusion", "0.5", "1.5"),
             ("filter", "cone", "box"),
             ("aim-caustics", "on", "maybe"),
+            ("photon-tracing", "adaptive", "guided"),
         ] {
             let axes = Axes(vec![(flag, vec![good.into(), bad.into()])]);
             let mut s = base.clone();

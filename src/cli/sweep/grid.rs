@@ -4,7 +4,7 @@
 
 use super::SweepArgs;
 use anyhow::Result;
-use photon_core::scene::{FilterKind, GatherShape, PhotonSettings, Scene};
+use photon_core::scene::{FilterKind, GatherShape, PhotonSettings, PhotonTracing, Scene};
 
 /// A gather-radius choice of the sweep.
 #[derive(Clone, Copy, Debug)]
@@ -63,6 +63,7 @@ pub(super) struct RunSpec {
     pub boundary: bool,
     pub final_gather: u32,
     pub radius: RadiusChoice,
+    pub tracing: PhotonTracing,
     pub spp: u32,
 }
 
@@ -88,6 +89,7 @@ impl RunSpec {
         st.gather = self.gather;
         st.boundary_correction = self.boundary;
         st.final_gather = self.final_gather;
+        st.photon_tracing = self.tracing;
         self.radius.apply(st);
         scene
     }
@@ -104,6 +106,7 @@ pub(super) struct Grid {
     boundaries: Vec<bool>,
     final_gathers: Vec<u32>,
     radii: Vec<RadiusChoice>,
+    tracings: Vec<PhotonTracing>,
     spp: Vec<u32>,
 }
 
@@ -148,6 +151,7 @@ impl Grid {
             })?,
             final_gathers: axes.axis("final-gather", s, s.final_gather, |v| v.final_gather)?,
             radii: axes.axis("radius", s, RadiusChoice::Scene, radius)?,
+            tracings: axes.axis("photon-tracing", s, s.photon_tracing, |v| v.photon_tracing)?,
             spp: a.spp.clone(),
         })
     }
@@ -174,6 +178,7 @@ impl Grid {
             * self.boundaries.len()
             * self.final_gathers.len()
             * self.radii.len()
+            * self.tracings.len()
             * self.spp.len()
     }
 
@@ -191,6 +196,7 @@ impl Grid {
             d
         };
         let spp = self.spp[digit(self.spp.len())];
+        let tracing = self.tracings[digit(self.tracings.len())];
         let radius = self.radii[digit(self.radii.len())];
         let final_gather = self.final_gathers[digit(self.final_gathers.len())];
         let boundary = self.boundaries[digit(self.boundaries.len())];
@@ -210,6 +216,7 @@ impl Grid {
             boundary,
             final_gather,
             radius,
+            tracing,
             spp,
         }
     }

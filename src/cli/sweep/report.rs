@@ -36,6 +36,7 @@ fn csv(runs: &[Run], mask: &Mask) -> String {
         "boundary_correction",
         "final_gather",
         "radius",
+        "photon_tracing",
         "spp",
         "emit_s",
         "build_s",
@@ -71,15 +72,15 @@ fn csv(runs: &[Run], mask: &Mask) -> String {
 fn table(runs: &[Run], mask: &Mask) -> String {
     let corners = mask.pixels.is_some();
     let mut md = String::from(
-        "| integrator | photons | caustic | k | filter | corner fix | gather | boundary | final gather | radius | spp | photon pass s | kd-tree s | render s | total s | relMSE |",
+        "| integrator | photons | caustic | k | filter | corner fix | gather | boundary | final gather | radius | tracing | spp | photon pass s | kd-tree s | render s | total s | relMSE |",
     );
     if corners {
         md += &format!(
-            " {} relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+            " {} relMSE |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
             mask.name
         );
     } else {
-        md += "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        md += "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     }
     for r in runs {
         let times = r.times().map(|t| format!("{t:.2}")).join(" | ");
@@ -218,6 +219,7 @@ fn settings_cells(r: &Run, on_off: bool) -> Vec<String> {
         boundary,
         r.final_gather.to_string(),
         r.radius.clone(),
+        r.tracing.to_string(),
         r.spp.to_string(),
     ]
 }

@@ -32,6 +32,8 @@ pub(super) struct Run {
     pub(super) boundary: bool,
     pub(super) final_gather: u32,
     pub(super) radius: String,
+    /// How the photon paths were chosen ("-" for other integrators).
+    pub(super) tracing: &'static str,
     pub(super) spp: u32,
     pub(super) emit_s: f64,
     pub(super) build_s: f64,
@@ -60,6 +62,7 @@ impl Run {
             boundary: false,
             final_gather: 0,
             radius: "-".into(),
+            tracing: "-",
             spp,
             emit_s: 0.0,
             build_s: 0.0,
@@ -80,7 +83,7 @@ impl Run {
     /// The settings other than photons and spp: runs that share it form one curve.
     pub(super) fn series(&self) -> String {
         format!(
-            "{}k {}, {}, fix {}, {}{}, fg {}, r {}",
+            "{}k {}, {}, fix {}, {}{}, fg {}, r {}{}",
             self.caustic,
             self.k,
             self.filter,
@@ -88,7 +91,12 @@ impl Run {
             self.gather,
             if self.boundary { ", boundary" } else { "" },
             self.final_gather,
-            self.radius
+            self.radius,
+            if self.tracing == "adaptive" {
+                ", adaptive tracing"
+            } else {
+                ""
+            }
         )
     }
 }
@@ -236,6 +244,7 @@ impl Sweep<'_> {
             boundary: spec.boundary,
             final_gather: spec.final_gather,
             radius: radius_label(&world, spec.radius),
+            tracing: spec.tracing.name(),
             spp: spec.spp,
             emit_s: st.emit_s,
             build_s: st.build_s,

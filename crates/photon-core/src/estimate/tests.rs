@@ -26,6 +26,8 @@ pub(super) fn map_of_emitted(photons: Vec<Photon>, emitted: u64) -> PhotonMap {
         trace_s: 0.0,
         build_s: 0.0,
         hit_emission_cap: false,
+        chain: None,
+        visible_share: None,
     }
 }
 use crate::math::{Rng, sample_uniform_sphere};

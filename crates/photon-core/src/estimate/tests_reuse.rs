@@ -59,6 +59,8 @@ fn two_part_map() -> PhotonMap {
         trace_s: 0.0,
         build_s: 0.0,
         hit_emission_cap: false,
+        chain: None,
+        visible_share: None,
     }
 }
 

@@ -7,10 +7,16 @@ use crate::estimate::irradiance::IrradianceCache;
 use crate::image::Image;
 use crate::observe::Observer;
 use crate::photon::map::build_photon_maps_with;
+use crate::photon::visible::{Visible, VisibleRegions, VisibleSet};
 use crate::photon::{MapKind, PhotonMaps};
 use crate::render::shade::{ShadeScratch, Shader};
-use crate::render::{PixelSamples, Progress, RenderOptions, RenderStats, render_image};
+use crate::render::{
+    MapTracing, NoProgress, PixelSamples, Progress, RenderOptions, RenderStats, render_image,
+};
+use crate::scene::{Component, PhotonTracing};
 use crate::world::World;
+use glam::Vec3;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -55,6 +61,19 @@ pub fn photon_pass<O: Observer>(
     photon_pass_with::<O, true>(world, obs, progress, stats)
 }
 
+/// [`photon_pass`] that also finds what the camera sees when uniform emission does not need
+/// it (`measure`), so each map reports the share of its photons the eye pass can read
+/// ([`crate::photon::PhotonMap::visible_share`]); adaptive tracing always finds it.
+pub fn photon_pass_measured<O: Observer>(
+    world: &World,
+    obs: &O,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+    measure: bool,
+) -> PhotonMaps {
+    photon_pass_full::<O, true>(world, obs, progress, stats, measure)
+}
+
 /// [`photon_pass`] with the media code compiled in (`MEDIA = true`) or out ([`media_free`]).
 fn photon_pass_with<O: Observer, const MEDIA: bool>(
     world: &World,
@@ -62,7 +81,25 @@ fn photon_pass_with<O: Observer, const MEDIA: bool>(
     progress: &dyn Progress,
     stats: &mut RenderStats,
 ) -> PhotonMaps {
+    photon_pass_full::<O, MEDIA>(world, obs, progress, stats, false)
+}
+
+/// [`photon_pass_with`], finding what the camera sees first when adaptive tracing needs it or
+/// `measure` asks.
+fn photon_pass_full<O: Observer, const MEDIA: bool>(
+    world: &World,
+    obs: &O,
+    progress: &dyn Progress,
+    stats: &mut RenderStats,
+    measure: bool,
+) -> PhotonMaps {
     let settings = &world.scene.settings;
+    let visible = (measure || settings.photon_tracing == PhotonTracing::Adaptive).then(|| {
+        let t0 = Instant::now();
+        let v = visible_regions(world);
+        stats.visible_s += t0.elapsed().as_secs_f64();
+        v
+    });
     let total = settings.global_photons as u64
         + if world.has_specular() {
             settings.caustic_photons as u64
@@ -71,17 +108,24 @@ fn photon_pass_with<O: Observer, const MEDIA: bool>(
         };
     progress.begin("photons", total);
     let global_done = AtomicU64::new(0);
-    let maps = build_photon_maps_with::<O, MEDIA>(world, settings, 0, obs, &|kind, n| {
-        let base = if kind == MapKind::Caustic {
-            global_done.load(Ordering::Relaxed)
-        } else {
-            0
-        };
-        if kind == MapKind::Global {
-            global_done.store(n as u64, Ordering::Relaxed);
-        }
-        progress.set(base + n as u64);
-    });
+    let maps = build_photon_maps_with::<O, MEDIA>(
+        world,
+        settings,
+        0,
+        visible.as_ref(),
+        obs,
+        &|kind, n| {
+            let base = if kind == MapKind::Caustic {
+                global_done.load(Ordering::Relaxed)
+            } else {
+                0
+            };
+            if kind == MapKind::Global {
+                global_done.store(n as u64, Ordering::Relaxed);
+            }
+            progress.set(base + n as u64);
+        },
+    );
     progress.end();
     for map in [
         &maps.global,
@@ -95,6 +139,11 @@ fn photon_pass_with<O: Observer, const MEDIA: bool>(
         stats.emit_s += map.trace_s;
         stats.build_s += map.build_s;
         stats.built.push(map.kind);
+        stats.tracing.push(MapTracing {
+            kind: map.kind,
+            chain: map.chain.clone(),
+            visible_share: map.visible_share,
+        });
         stats.photons_rejected += map.rejected_nonfinite();
         if map.hit_emission_cap {
             stats.capped.push(map.kind);
@@ -207,6 +256,119 @@ fn eye_pass_with<O: Observer, const MEDIA: bool>(
         |ray, sampler, scratch| shader.li(ray, 0, opts.component, true, sampler, scratch),
     )
 }
+
+/// Records where the eye pass reads the maps: every gather's point and largest radius, and
+/// the box around every stretch of media it marches.
+struct SightRecorder {
+    /// The camera's position and the angle one pixel spans (at most): each ball grows by two
+    /// pixels' footprint at its distance, so the render's own samples, which fall between
+    /// this pass's one per pixel, stay inside.
+    eye: Vec3,
+    pixel_angle: f32,
+    global: Mutex<Vec<(Vec3, f32)>>,
+    caustic: Mutex<Vec<(Vec3, f32)>>,
+    media: Mutex<Option<(Vec3, Vec3)>>,
+}
+
+impl Observer for SightRecorder {
+    fn gather_query(&self, map: MapKind, q: &crate::estimate::GatherQuery, _hint: f32) {
+        let footprint = 2.0 * (q.p - self.eye).length() * self.pixel_angle;
+        let ball = (q.p, q.max_d2.sqrt() + footprint);
+        let list = match map {
+            MapKind::Caustic | MapKind::VolumeCaustic => &self.caustic,
+            MapKind::Global | MapKind::Volume => &self.global,
+        };
+        list.lock().expect("no panics while held").push(ball);
+    }
+
+    fn eye_medium(
+        &self,
+        _m: u32,
+        origin: Vec3,
+        dir: Vec3,
+        t_end: f32,
+        _n: u32,
+        _tr: crate::math::Rgb,
+    ) {
+        let end = origin + dir * t_end;
+        if !(origin.is_finite() && end.is_finite()) {
+            return;
+        }
+        let mut b = self.media.lock().expect("no panics while held");
+        let (lo, hi) = b.unwrap_or((origin, origin));
+        *b = Some((lo.min(origin).min(end), hi.max(origin).max(end)));
+    }
+}
+
+/// Pixels of the eye pass that finds what the camera sees: the film's, at most this many
+/// (a larger film is sampled on a coarser grid; every gather ball is already many pixels wide
+/// where photons are as dense as the default radius assumes).
+const SIGHT_PIXELS: u64 = 1 << 19;
+
+// ANCHOR: visible_regions
+/// What the camera sees, as the photon pass needs it: the render's own eye pass, one sample per
+/// pixel over empty photon maps, recording where every estimate would gather and how far its
+/// search may reach (the map's largest radius), and the media the eye rays march through
+/// (grown by the volume and caustic radii). Only the eye pass decides where maps are read —
+/// mirrors, glass, glossy lobes included — so no second copy of that logic can disagree.
+pub fn visible_regions(world: &World) -> VisibleRegions {
+    let s = &world.scene.settings;
+    let film = &world.scene.film;
+    let pixels = film.width as u64 * film.height as u64;
+    let shrink = ((pixels as f64 / SIGHT_PIXELS as f64).sqrt()).max(1.0);
+    let opts = RenderOptions {
+        width: ((film.width as f64 / shrink) as u32).max(1),
+        height: ((film.height as f64 / shrink) as u32).max(1),
+        spp: 1,
+        component: Component::All,
+    };
+    // The maps the photon pass will build, empty: the eye pass reads each where it would.
+    let empty = |built: bool, kind| built.then(|| crate::photon::PhotonMap::empty(kind));
+    let global = s.global_photons > 0;
+    let caustic = s.caustic_photons > 0 && world.has_specular();
+    let maps = PhotonMaps {
+        global: empty(global, MapKind::Global),
+        caustic: empty(caustic, MapKind::Caustic),
+        volume: empty(global && world.has_media, MapKind::Volume),
+        volume_caustic: empty(caustic && world.has_media, MapKind::VolumeCaustic),
+    };
+    let rec = SightRecorder {
+        eye: world.scene.camera.to_world.w_axis.truncate(),
+        pixel_angle: world.scene.camera.fov_deg.to_radians() / opts.width.min(opts.height) as f32,
+        global: Mutex::default(),
+        caustic: Mutex::default(),
+        media: Mutex::default(),
+    };
+    let mut stats = RenderStats::default();
+    let seed = s.seed ^ 0x5197_0000;
+    eye_pass_with::<SightRecorder, true>(
+        world,
+        &maps,
+        &opts,
+        (seed, 0),
+        &rec,
+        &NoProgress,
+        &mut stats,
+    );
+    let media = rec.media.into_inner().expect("no panics while held");
+    let grown = |r: f32| media.map(|(lo, hi)| (lo - Vec3::splat(r), hi + Vec3::splat(r)));
+    let ball_set = |m: Mutex<Vec<(Vec3, f32)>>| {
+        VisibleSet::new(&m.into_inner().expect("no panics while held"))
+    };
+    VisibleRegions {
+        global: Visible {
+            surface: ball_set(rec.global),
+            volume: grown(world.volume_radius()),
+            reads_direct: false,
+        },
+        caustic: Visible {
+            surface: ball_set(rec.caustic),
+            volume: grown(world.caustic_radius().max(world.volume_radius())),
+            reads_direct: false,
+        },
+    }
+}
+// ANCHOR_END: visible_regions
 
 // ANCHOR: two_passes
 /// Both passes: the photon maps, then the image.

@@ -13,16 +13,20 @@
 
 use super::{EachPass, Integrator, Job, Rendered};
 use crate::bsdf::Mode;
+use crate::estimate::GatherQuery;
+use crate::estimate::sight::{Blockers, Sight};
 use crate::geometry::Ray;
 use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng, luminance};
 use crate::observe::Observer;
+use crate::photon::chain::ChainStats;
 use crate::photon::map::build_photon_maps_from;
+use crate::photon::visible::{Visible, VisibleRegions, VisibleSet};
 use crate::photon::{MapKind, PathKind, PhotonMap, PhotonMaps};
 use crate::render::shade::Shader;
 use crate::render::{CameraRays, Progress, RenderOptions, RenderStats};
 use crate::sampler::{PassSampler, Sampler, SamplerKind, dims};
-use crate::scene::Component;
+use crate::scene::{Component, PhotonTracing};
 use crate::world::World;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -198,6 +202,11 @@ pub struct SppmStats {
     pub max_pass_map_bytes: usize,
     /// Every pixel's state after the last pass, row by row (what the pixel inspector reads).
     pub pixels: Vec<PixelStats>,
+    /// Per pass, adaptive tracing's chain tallies (empty with uniform emission).
+    pub chain: Vec<ChainStats>,
+    /// Per pass, the share of the pass's photons (direct ones left out) within some pixel's
+    /// radius of its visible point.
+    pub visible_share: Vec<f64>,
 }
 
 /// Renders `passes` SPPM passes of `world.scene.settings.global_photons` stored photons each,
@@ -255,12 +264,21 @@ pub fn render_sppm<O: Observer>(
         stats.render_s += t0.elapsed().as_secs_f64();
         // A fresh global map (its direct photons are skipped: shadow rays at the visible points
         // already counted that light); it is dropped before the next pass traces its own.
-        let maps = pass_photons(world, pass, out.photons_emitted, obs);
+        // Adaptive tracing keeps to the paths whose photons this pass's visible points gather;
+        // uniform emission reports the share of its photons they gather.
+        let sight = pass_sight(&pixels, &visible);
+        let maps = pass_photons(world, pass, out.photons_emitted, &sight, obs);
         let t1 = Instant::now();
         if let Some(map) = &maps.global {
             stats.emit_s += map.trace_s;
             stats.build_s += map.build_s;
             out.photons_emitted += map.emitted;
+            if let Some(c) = &map.chain {
+                out.chain.push(c.clone());
+            }
+            if let Some(v) = map.visible_share {
+                out.visible_share.push(v);
+            }
             out.max_pass_map_bytes = out.max_pass_map_bytes.max(map.bytes());
             pixels
                 .par_iter_mut()
@@ -335,11 +353,21 @@ impl<O: Observer> EyePass<'_, O> {
 /// Pass `pass`'s photon map: global photons only. With independent numbers a fresh seed per
 /// pass; with a low-discrepancy sequence the same seed, this pass's paths continuing the
 /// sequence after the `emitted` paths of the earlier passes.
-fn pass_photons<O: Observer>(world: &World, pass: u32, emitted: u64, obs: &O) -> PhotonMaps {
+fn pass_photons<O: Observer>(
+    world: &World,
+    pass: u32,
+    emitted: u64,
+    sight: &VisibleRegions,
+    obs: &O,
+) -> PhotonMaps {
     let s = &world.scene.settings;
     let mut ps = s.clone();
     ps.caustic_photons = 0;
-    let first_path = if s.sampler == SamplerKind::Independent {
+    // Adaptive tracing's chains draw independent numbers whatever the sampler: a fresh seed
+    // per pass, or every pass would repeat the same chains.
+    let fresh_seed =
+        s.sampler == SamplerKind::Independent || s.photon_tracing == PhotonTracing::Adaptive;
+    let first_path = if fresh_seed {
         ps.seed = s
             .seed
             .wrapping_mul(0x9e37_79b9_7f4a_7c15)
@@ -348,7 +376,25 @@ fn pass_photons<O: Observer>(world: &World, pass: u32, emitted: u64, obs: &O) ->
     } else {
         emitted
     };
-    build_photon_maps_from(world, &ps, first_path, obs, &|_, _| {})
+    build_photon_maps_from(world, &ps, first_path, Some(sight), obs, &|_, _| {})
+}
+
+/// What the camera sees this pass: every pixel's visible point with its current radius (SPPM
+/// reads no other map, and refuses media).
+fn pass_sight(pixels: &[PixelStats], visible: &[Option<VisiblePoint>]) -> VisibleRegions {
+    let balls: Vec<(Vec3, f32)> = pixels
+        .iter()
+        .zip(visible)
+        .filter_map(|(px, v)| v.as_ref().map(|v| (v.p, px.r2.sqrt())))
+        .collect();
+    VisibleRegions {
+        global: Visible {
+            surface: VisibleSet::new(&balls),
+            volume: None,
+            reads_direct: false,
+        },
+        caustic: Visible::default(),
+    }
 }
 
 /// One pixel's photon gather at its visible point `vp` in this pass's `map` (the `passes`-th),
@@ -369,6 +415,13 @@ fn gather_and_shrink(
     let bsdf = world.bsdf(v.shape).at(v.uv, &world.scene.textures);
     let frame = Frame::from_normal(v.n);
     let wo = frame.to_local(v.wo);
+    // The visibility test, as the photon mapper's (no light through a thin wall from the room
+    // beside): the surfaces near enough to cross a sight line, once per pixel and pass.
+    let q = GatherQuery::with_settings(s, v.p, v.n, v.wo, None, px.r2.sqrt());
+    let walls = s
+        .visibility_test
+        .then(|| Blockers::near(Sight::at(&world.geometry, v.p, v.n), &q, px.r2.sqrt()))
+        .filter(|b| !b.is_empty());
     let mut phi = Rgb::ZERO;
     let mut m = 0u32;
     // Σ y, Σ y u, Σ y² for the adaptive schedule (y: luminance of f Φ, u = d²/r²).
@@ -379,10 +432,13 @@ fn gather_and_shrink(
         }
         part.tree.locate_in_radius(v.p, px.r2, |j, d2| {
             let ph = part.tree.photon(j as usize);
-            // Light from behind the surface, or stored on another surface
-            // (corner fix), is not this point's light.
+            // Light from behind the surface, stored on another surface (corner fix), or
+            // behind a wall (visibility test) is not this point's light.
             if !ph.arrives_from_front(v.n)
                 || s.normal_cos().is_some_and(|c| !ph.normal_agrees(v.n, c))
+                || walls
+                    .as_ref()
+                    .is_some_and(|b| !b.sees(&world.geometry, &q, &ph))
             {
                 return;
             }

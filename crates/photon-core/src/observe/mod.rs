@@ -143,6 +143,9 @@ pub trait Observer: Sync {
     fn decide(&self, _path: u64, _point: Vec3, _decision: Decision) {}
     /// Photon path `path` stored `photon` in map `map`.
     fn store(&self, _path: u64, _map: MapKind, _photon: &Photon) {}
+    /// Adaptive photon tracing's chain made a proposal for map `map` (traced as photon path
+    /// `step.path`, whose events came just before) and decided on it.
+    fn chain_step(&self, _map: MapKind, _step: &crate::photon::chain::ChainStep) {}
     /// The kd-tree build put the median `median` at index `node`, splitting on `axis` the
     /// photons bounded by `bounds`.
     fn split(&self, _node: usize, _axis: usize, _median: Vec3, _bounds: (Vec3, Vec3)) {}

@@ -7,7 +7,7 @@ use crate::math::{
     Frame, Rgb, angle_between, sample_uniform_cone, sample_uniform_sphere, uniform_cone_pdf,
     uniform_sphere_pdf,
 };
-use crate::sampler::{Sampler, dims};
+use crate::sampler::{PathNumbers, dims};
 use crate::world::World;
 use glam::{Vec2, Vec3};
 
@@ -30,7 +30,7 @@ pub struct EmittedPhoton {
 /// sampler's dimensions for them, [`dims`]; the light is chosen by the point's first number,
 /// which then places the point on the light).
 // ANCHOR: emit
-pub fn emit(world: &World, sampler: &mut Sampler) -> Option<EmittedPhoton> {
+pub fn emit(world: &World, sampler: &mut impl PathNumbers) -> Option<EmittedPhoton> {
     if world.lights.total_luminance() <= 0.0 {
         return None;
     }
@@ -67,7 +67,10 @@ pub fn emit(world: &World, sampler: &mut Sampler) -> Option<EmittedPhoton> {
 /// caustic map stores. Photons aimed behind an area light carry nothing and are not emitted
 /// (they still count as emitted, as with any photon that stores nothing).
 // ANCHOR: aim_caustics
-pub fn emit_toward_specular(world: &World, sampler: &mut Sampler) -> Option<EmittedPhoton> {
+pub fn emit_toward_specular(
+    world: &World,
+    sampler: &mut impl PathNumbers,
+) -> Option<EmittedPhoton> {
     let targets = &world.specular_bounds;
     if targets.is_empty() {
         return emit(world, sampler);

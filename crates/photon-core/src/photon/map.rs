@@ -1,12 +1,14 @@
 //! The photon maps: photons traced in deterministic batches, then balanced into kd-trees.
 
+use super::chain::{ChainStats, trace_adaptive};
 use super::record::{PathKind, Photon};
 use super::trace::{trace, trace_with};
+use super::visible::{Visible, VisibleRegions};
 use crate::kdtree::KdTree;
 use crate::math::Rng;
 use crate::observe::Observer;
 use crate::sampler::{PassSampler, Sampler};
-use crate::scene::PhotonSettings;
+use crate::scene::{PhotonSettings, PhotonTracing};
 use crate::world::World;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -73,9 +75,10 @@ pub struct PhotonMap {
     pub kind: MapKind,
     /// The photons by path kind, each part a kd-tree.
     pub parts: Vec<MapPart>,
-    /// Photon paths emitted to fill it: every photon's power is divided by this.
+    /// Photon paths traced to fill it: uniform emission divides every photon's power by this.
     pub emitted: u64,
-    /// `1 / emitted`, the factor applied to stored power in estimates.
+    /// The factor applied to stored power in estimates: `1 / emitted`, or with adaptive
+    /// tracing the chain's normalisation ([`ChainStats::power_scale`]).
     pub power_scale: f32,
     /// Seconds spent tracing.
     pub trace_s: f64,
@@ -83,9 +86,19 @@ pub struct PhotonMap {
     pub build_s: f64,
     /// True if the emission cap stopped tracing before the target was stored.
     pub hit_emission_cap: bool,
+    /// What adaptive tracing's chains did (`None`: uniform emission).
+    pub chain: Option<ChainStats>,
+    /// The share of its photons (direct ones left out) where an estimate of the camera's can
+    /// read them, when the pass knew what the camera sees.
+    pub visible_share: Option<f64>,
 }
 
 impl PhotonMap {
+    /// A map of kind `kind` without photons.
+    pub fn empty(kind: MapKind) -> Self {
+        balanced(kind, Vec::new(), 0, &crate::observe::NoObserver)
+    }
+
     /// Photons stored, all parts.
     pub fn len(&self) -> usize {
         self.parts.iter().map(|p| p.tree.len()).sum()
@@ -210,12 +223,14 @@ pub fn build_maps_of_pass<O: Observer>(
     obs: &O,
     progress: &(dyn Fn(usize) + Sync),
 ) -> (PhotonMap, Option<PhotonMap>) {
-    build_maps_of_pass_with::<O, true>(world, kind, target, settings, 0, obs, progress)
+    build_maps_of_pass_with::<O, true>(world, kind, target, settings, 0, None, obs, progress)
 }
 
 /// [`build_maps_of_pass`] with the media code compiled in or out (see
 /// [`super::trace::trace_with`]), its paths numbered from `first_path` (SPPM's later passes
-/// continue the sampler's sequence where the earlier ones stopped).
+/// continue the sampler's sequence where the earlier ones stopped). Given what the camera sees
+/// (`visible`), the paths are adaptive tracing's chains ([`super::chain`]) instead, and the
+/// maps report the share of their photons the camera's estimates can read.
 #[allow(clippy::too_many_arguments)]
 fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
     world: &World,
@@ -223,10 +238,63 @@ fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
     target: usize,
     settings: &PhotonSettings,
     first_path: u64,
+    visible: Option<(&Visible, bool)>,
     obs: &O,
     progress: &(dyn Fn(usize) + Sync),
 ) -> (PhotonMap, Option<PhotonMap>) {
     let t0 = Instant::now();
+    let (photons, volume, emitted, chain, capped) = match visible {
+        Some((v, true)) => {
+            let out = trace_adaptive::<O, MEDIA>(world, kind, target, settings, v, obs, progress);
+            let traced = out.stats.traced();
+            (out.photons, out.volume, traced, Some(out.stats), out.capped)
+        }
+        _ => {
+            let (photons, volume, emitted, capped) =
+                trace_uniform::<O, MEDIA>(world, kind, target, settings, first_path, obs, progress);
+            (photons, volume, emitted, None, capped)
+        }
+    };
+    let trace_s = t0.elapsed().as_secs_f64();
+    let finish = |mut m: PhotonMap, t1: Instant, is_volume: bool| {
+        m.trace_s = trace_s;
+        m.build_s = t1.elapsed().as_secs_f64();
+        m.hit_emission_cap = capped;
+        if let Some(c) = &chain {
+            m.power_scale = c.power_scale();
+            m.chain = Some(c.clone());
+        }
+        if let Some((v, _)) = visible {
+            let all = m
+                .parts
+                .iter()
+                .flat_map(|p| (0..p.tree.len()).map(|i| p.tree.photon(i)));
+            m.visible_share = Some(v.share(all, is_volume));
+        }
+        m
+    };
+    let volume_map = (MEDIA && world.has_media).then(|| {
+        let t1 = Instant::now();
+        finish(balanced(kind.volume(), volume, emitted, obs), t1, true)
+    });
+    let t1 = Instant::now();
+    let map = finish(balanced(kind, photons, emitted, obs), t1, false);
+    (map, volume_map)
+}
+
+/// Uniform emission: paths numbered from `first_path`, traced in batches until `target`
+/// photons are stored; the surface and volume photons, the paths emitted and whether the
+/// emission cap stopped it.
+#[allow(clippy::too_many_arguments)]
+fn trace_uniform<O: Observer, const MEDIA: bool>(
+    world: &World,
+    kind: MapKind,
+    target: usize,
+    settings: &PhotonSettings,
+    first_path: u64,
+    obs: &O,
+    progress: &(dyn Fn(usize) + Sync),
+) -> (Vec<Photon>, Vec<Photon>, u64, bool) {
     // Scenes where few paths store anything (a caustic map behind a small glass object) need many
     // paths per stored photon; the cap keeps a hopeless target from running forever.
     let max_paths = settings.max_paths(target);
@@ -296,21 +364,7 @@ fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
         photons.extend_from_slice(&b.photons);
         volume.extend_from_slice(&b.volume);
     }
-    let trace_s = t0.elapsed().as_secs_f64();
-    let volume_map = (MEDIA && world.has_media).then(|| {
-        let t1 = Instant::now();
-        let mut m = balanced(kind.volume(), volume, emitted, obs);
-        m.trace_s = trace_s;
-        m.build_s = t1.elapsed().as_secs_f64();
-        m.hit_emission_cap = capped;
-        m
-    });
-    let t1 = Instant::now();
-    let mut map = balanced(kind, photons, emitted, obs);
-    map.trace_s = trace_s;
-    map.build_s = t1.elapsed().as_secs_f64();
-    map.hit_emission_cap = capped;
-    (map, volume_map)
+    (photons, volume, emitted, capped)
 }
 
 /// The photons of one map, one balanced kd-tree per path kind.
@@ -357,6 +411,8 @@ fn balanced<O: Observer>(kind: MapKind, photons: Vec<Photon>, emitted: u64, obs:
         trace_s: 0.0,
         build_s: 0.0,
         hit_emission_cap: false,
+        chain: None,
+        visible_share: None,
     }
 }
 
@@ -447,19 +503,22 @@ pub fn build_photon_maps<O: Observer>(
     obs: &O,
     progress: &(dyn Fn(MapKind, usize) + Sync),
 ) -> PhotonMaps {
-    build_photon_maps_with::<O, true>(world, settings, 0, obs, progress)
+    build_photon_maps_with::<O, true>(world, settings, 0, None, obs, progress)
 }
 
-/// [`build_photon_maps`] with the paths numbered from `first_path`: SPPM's passes continue one
-/// low-discrepancy sequence instead of restarting it.
+/// [`build_photon_maps`] with the paths numbered from `first_path` (SPPM's passes continue one
+/// low-discrepancy sequence instead of restarting it) and, if known, what the camera sees:
+/// adaptive tracing needs it ([`PhotonSettings::photon_tracing`]), and uniform emission then
+/// reports the share of each map's photons the camera's estimates can read.
 pub fn build_photon_maps_from<O: Observer>(
     world: &World,
     settings: &PhotonSettings,
     first_path: u64,
+    visible: Option<&VisibleRegions>,
     obs: &O,
     progress: &(dyn Fn(MapKind, usize) + Sync),
 ) -> PhotonMaps {
-    build_photon_maps_with::<O, true>(world, settings, first_path, obs, progress)
+    build_photon_maps_with::<O, true>(world, settings, first_path, visible, obs, progress)
 }
 
 /// [`build_photon_maps`] with the media code compiled in or out (see
@@ -468,9 +527,17 @@ pub(crate) fn build_photon_maps_with<O: Observer, const MEDIA: bool>(
     world: &World,
     settings: &PhotonSettings,
     first_path: u64,
+    visible: Option<&VisibleRegions>,
     obs: &O,
     progress: &(dyn Fn(MapKind, usize) + Sync),
 ) -> PhotonMaps {
+    let adaptive = settings.photon_tracing == PhotonTracing::Adaptive;
+    // With final gathering the global map is read where the gather rays land, which the
+    // camera's visible points do not tell: its paths stay uniform, and no share is reported.
+    let global_sight = visible
+        .filter(|_| settings.final_gather == 0)
+        .map(|v| (&v.global, adaptive));
+    let caustic_sight = visible.map(|v| (&v.caustic, adaptive));
     let mut maps = PhotonMaps::default();
     if world.lights.total_luminance() <= 0.0 || !(world.has_diffuse() || MEDIA && world.has_media) {
         return maps;
@@ -482,6 +549,7 @@ pub(crate) fn build_photon_maps_with<O: Observer, const MEDIA: bool>(
             settings.global_photons,
             settings,
             first_path,
+            global_sight,
             obs,
             &|n| progress(MapKind::Global, n),
         );
@@ -495,6 +563,7 @@ pub(crate) fn build_photon_maps_with<O: Observer, const MEDIA: bool>(
             settings.caustic_photons,
             settings,
             first_path,
+            caustic_sight,
             obs,
             &|n| progress(MapKind::Caustic, n),
         );

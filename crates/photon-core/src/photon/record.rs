@@ -173,6 +173,14 @@ impl Photon {
         }
     }
 
+    /// The same photon carrying `factor` times its power (a Markov chain's state held for
+    /// several steps is stored once, with its power times their count).
+    pub fn scaled(&self, factor: f32) -> Self {
+        let mut p = *self;
+        p.data.power = encode_rgbe(self.power() * factor);
+        p
+    }
+
     /// Sets the kd-tree split axis.
     pub fn set_axis(&mut self, axis: usize) {
         self.data.flags = (self.data.flags & !3) | (axis as u8 & 3);

@@ -14,7 +14,7 @@ use crate::geometry::{Hit, Ray};
 use crate::math::{Frame, sample_cosine_hemisphere};
 use crate::medium::FreeFlight;
 use crate::observe::{BounceEvent, Decision, Observer};
-use crate::sampler::{Sampler, dims};
+use crate::sampler::{PathNumbers, dims};
 use crate::scene::PhotonSettings;
 use crate::world::World;
 
@@ -34,7 +34,7 @@ pub fn trace<O: Observer>(
     map: MapKind,
     settings: &PhotonSettings,
     path: u64,
-    sampler: &mut Sampler,
+    sampler: &mut impl PathNumbers,
     obs: &O,
     out: &mut Vec<Photon>,
     out_volume: &mut Vec<Photon>,
@@ -51,7 +51,7 @@ pub(crate) fn trace_with<O: Observer, const MEDIA: bool>(
     map: MapKind,
     settings: &PhotonSettings,
     path: u64,
-    sampler: &mut Sampler,
+    sampler: &mut impl PathNumbers,
     obs: &O,
     out: &mut Vec<Photon>,
     out_volume: &mut Vec<Photon>,
@@ -161,7 +161,7 @@ impl<O: Observer, const MEDIA: bool> PhotonPath<'_, O, MEDIA> {
         &mut self,
         t_hit: f32,
         seg: u32,
-        sampler: &mut Sampler,
+        sampler: &mut impl PathNumbers,
         out_volume: &mut Vec<Photon>,
     ) -> Flight {
         let Some(m) = (if MEDIA {
@@ -280,7 +280,12 @@ impl<O: Observer, const MEDIA: bool> PhotonPath<'_, O, MEDIA> {
 
     /// The photon's next direction at `hit` and its weight: Russian roulette at a diffuse or
     /// Phong surface, Fresnel's choice at glass, reflection at a mirror; `None` if absorbed.
-    fn bounce(&mut self, hit: &Hit, seg: u32, sampler: &mut Sampler) -> Option<BsdfSample> {
+    fn bounce(
+        &mut self,
+        hit: &Hit,
+        seg: u32,
+        sampler: &mut impl PathNumbers,
+    ) -> Option<BsdfSample> {
         let (obs, path, settings) = (self.obs, self.path, self.settings);
         // The albedo where the photon scatters: a texture's value at the hit.
         let bsdf = self.world.bsdf_at(hit);

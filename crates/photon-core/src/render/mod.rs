@@ -90,6 +90,21 @@ pub struct RenderStats {
     pub photons_rejected: usize,
     /// Maps whose tracing stopped at the emission cap.
     pub capped: Vec<MapKind>,
+    /// Seconds finding what the camera sees (adaptive photon tracing's first step).
+    pub visible_s: f64,
+    /// How each map's paths were chosen, and the share of its photons the camera reads.
+    pub tracing: Vec<MapTracing>,
+}
+
+/// How one map's photon paths were chosen, for reports.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapTracing {
+    /// The map.
+    pub kind: MapKind,
+    /// Adaptive tracing's chain tallies (`None`: uniform emission).
+    pub chain: Option<crate::photon::chain::ChainStats>,
+    /// The share of its photons where the camera's estimates read them, if measured.
+    pub visible_share: Option<f64>,
 }
 
 /// Which samples of which sampler an image loop takes in every pixel.

@@ -6,7 +6,9 @@
 pub mod schema;
 mod settings;
 
-pub use settings::{Component, FilterKind, GatherShape, PhotonSettings, PixelFilter};
+pub use settings::{
+    Component, FilterKind, GatherShape, PhotonSettings, PhotonTracing, PixelFilter,
+};
 
 use crate::bsdf::Bsdf;
 use crate::math::Rgb;

@@ -74,6 +74,37 @@ impl GatherShape {
     }
 }
 
+/// How the photon pass chooses its paths.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PhotonTracing {
+    /// Every path independent, emitted from the lights by power (Jensen's).
+    #[default]
+    Uniform,
+    /// Hachisuka and Jensen's adaptive photon tracing: a Markov chain that keeps to paths
+    /// whose photons land where the camera's estimates read them
+    /// ([`crate::photon::chain`]).
+    Adaptive,
+}
+
+impl PhotonTracing {
+    /// Parses `uniform` or `adaptive`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "uniform" => Some(Self::Uniform),
+            "adaptive" => Some(Self::Adaptive),
+            _ => None,
+        }
+    }
+
+    /// The name used in files and reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Uniform => "uniform",
+            Self::Adaptive => "adaptive",
+        }
+    }
+}
+
 /// The pixel reconstruction filter of the film (`rfilter`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PixelFilter {
@@ -255,6 +286,8 @@ pub struct PhotonSettings {
     /// Aim caustic photons at the mirrors and glass (their bounding spheres) instead of
     /// emitting them everywhere and keeping the few that hit one.
     pub aim_caustics: bool,
+    /// Uniform emission, or adaptive tracing guided by what the camera sees.
+    pub photon_tracing: PhotonTracing,
     /// Stochastic progressive photon mapping: passes (0: ordinary photon mapping).
     pub sppm_passes: u32,
     /// SPPM's α in (0, 1): the fraction of new photons kept each pass (radius reduction).
@@ -305,6 +338,9 @@ impl Default for PhotonSettings {
             auto_radius: true,
             adaptive_radius: false,
             aim_caustics: true,
+            // Uniform: where light is everywhere the chain's second path per step costs time
+            // and buys nothing (the book's "Light that has to find its way" measures it).
+            photon_tracing: PhotonTracing::Uniform,
             sppm_passes: 0,
             sppm_alpha: 2.0 / 3.0,
             volume_lookup_size: 60,

@@ -3,7 +3,7 @@
 
 use super::{Auto, Kind, Pass, Setting, Source, Value};
 use crate::sampler::SamplerKind;
-use crate::scene::{FilterKind, GatherShape};
+use crate::scene::{FilterKind, GatherShape, PhotonTracing};
 
 /// The most photons a map may be asked to store (the memory budget usually refuses earlier).
 pub const MAX_PHOTONS: i64 = 1 << 40;
@@ -77,6 +77,7 @@ pub static SETTINGS: &[Setting] = &[
     Setting::new("auto_radius", Kind::Bool, Pass::Estimate, |s| Value::Bool(s.auto_radius), |s, v| s.auto_radius = boolean(v)).with_doc("derive global_lookup_radius as 2 √(k A / (π N)) from the diffuse area A, so the radius scales with the scene (on the command line: --radius auto)"),
     Setting::new("adaptive_radius", Kind::Bool, Pass::Estimate, |s| Value::Bool(s.adaptive_radius), |s, v| s.adaptive_radius = boolean(v)).with_doc("choose each estimate's radius, from k/4 to 4k photons, where its estimated bias and noise balance (on the command line: --radius adaptive)"),
     Setting::new("aim_caustics", Kind::Bool, Pass::Photons, |s| Value::Bool(s.aim_caustics), |s, v| s.aim_caustics = boolean(v)).with_flag("aim-caustics").with_doc("emit caustic photons only toward the mirrors' and glass's bounding spheres"),
+    Setting::new("photon_tracing", Kind::Choice(&["uniform", "adaptive"]), Pass::Photons, |s| Value::Choice(s.photon_tracing.name()), |s, v| s.photon_tracing = PhotonTracing::parse(choice(v)).unwrap_or(s.photon_tracing)).with_flag("photon-tracing").with_doc("how photon paths are chosen: uniform (independent paths from the lights), or adaptive (a Markov chain that keeps to paths whose photons land where the camera looks; for light that reaches the view through a narrow opening)"),
     Setting::new("sppm_passes", Kind::Int { min: 0, max: MAX_SPPM_PASSES }, Pass::Estimate, |s| Value::Int(s.sppm_passes as i64), |s, v| s.sppm_passes = int(v) as u32).with_flag("sppm").with_unit("passes").with_doc("stochastic progressive photon mapping: passes of global_photons photons each (0: off)"),
     Setting::new("sppm_alpha", Kind::Float { min: 0.0, min_open: true, max: 1.0, max_open: true }, Pass::Estimate, |s| Value::Float(s.sppm_alpha as f64), |s, v| s.sppm_alpha = float(v)).with_flag("alpha").with_doc("SPPM's α: the share of each pass's photons a pixel keeps (radius reduction)"),
     Setting::new("volume_lookup_size", Kind::Int { min: 1, max: MAX_LOOKUP }, Pass::Estimate, |s| Value::Int(s.volume_lookup_size as i64), |s, v| s.volume_lookup_size = int(v) as usize).with_unit("photons").with_doc("k of the volume radiance estimate (scenes with a medium)"),
