@@ -216,3 +216,53 @@ fn crossed(world: &World, a: Vec3, b: Vec3, p: Vec3, ng: Vec3) -> bool {
     }
     false
 }
+
+/// What the camera sees respects the walls: in the two rooms, none of the lit room's photons
+/// lies where an estimate of the dark room would read it unhidden — though the gather balls
+/// beside the wall reach through it (without the visibility test the same balls take some).
+/// So adaptive tracing finds (all but) no visible path there, and the dark room stays black.
+#[test]
+fn what_the_camera_sees_stops_at_the_wall() {
+    use photon_core::integrator::photon_mapper::photon_pass_measured;
+    use photon_core::render::RenderStats;
+    use photon_core::scene::PhotonTracing;
+    let share = |vis: bool| {
+        let world = two_rooms(vis);
+        let mut st = RenderStats::default();
+        let maps = photon_pass_measured(&world, &NoObserver, &NoProgress, &mut st, true);
+        maps.global.unwrap().visible_share.unwrap()
+    };
+    // A photon in the very corner of the wall and the back wall can slip past a sight line
+    // from the corner's other side (the test's own rounding, as in the render); otherwise none.
+    let (with, without) = (share(true), share(false));
+    eprintln!(
+        "share of lit-room photons seen from the dark room: {with} with the test, {without} without"
+    );
+    assert!(
+        with < 1e-4,
+        "lit-room photons seen from the dark room: {with}"
+    );
+    assert!(
+        without > 100.0 * with.max(1e-5),
+        "the balls reach through the wall: {without}"
+    );
+    let mut world = two_rooms(true);
+    let mut scene = world.scene.clone();
+    scene.settings.photon_tracing = PhotonTracing::Adaptive;
+    world = World::new(scene);
+    let opts = RenderOptions {
+        width: 40,
+        height: 30,
+        spp: 2,
+        component: Component::Indirect,
+    };
+    let (img, st) = render(&world, &opts, &NoObserver, &NoProgress);
+    let chain = st.tracing[0].chain.as_ref().expect("traced by the chain");
+    assert!(
+        chain.visible_fraction() < 1e-3,
+        "{}",
+        chain.visible_fraction()
+    );
+    let mean = img.mean();
+    assert!(mean < 1e-4, "the dark room stays (all but) black: {mean}");
+}

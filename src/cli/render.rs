@@ -46,6 +46,11 @@ pub struct RenderArgs {
     /// Override a scene `<default>`: -D name=value.
     #[arg(short = 'D', value_parser = parse_define, value_name = "NAME=VALUE")]
     pub define: Vec<(String, String)>,
+    /// Also find what the camera sees with uniform emission, so `--json` reports each map's
+    /// `visible_share` (adaptive tracing and SPPM always do): one more eye pass, one sample a
+    /// pixel, over empty maps.
+    #[arg(long)]
+    pub measure_visible: bool,
     /// The photon settings, overriding the scene's (one flag per setting of the schema).
     #[command(flatten)]
     pub settings: SettingFlags,
@@ -100,8 +105,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
     }
     // Report the radius the render used (the derived one with `--radius auto`).
     settings.global_lookup_radius = world.global_radius();
-    let Rendered { image, stats, sppm } =
-        pool.install(|| integrator.render(&world, &opts, &NoObserver, &bars));
+    let Rendered { image, stats, sppm } = pool.install(|| {
+        if a.measure_visible && world.scene.settings.sppm_passes == 0 {
+            measured_render(&world, &opts, &bars)
+        } else {
+            integrator.render(&world, &opts, &NoObserver, &bars)
+        }
+    });
     image.write(&a.output)?;
     let total_s = t0.elapsed().as_secs_f64();
     if a.json {
@@ -182,6 +192,19 @@ pub fn run(a: RenderArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Both passes of the photon mapper, the photon pass also finding what the camera sees.
+fn measured_render(world: &World, opts: &RenderOptions, bars: &Bars) -> Rendered {
+    use photon_core::integrator::photon_mapper::{eye_pass, photon_pass_measured};
+    let mut stats = RenderStats::default();
+    let maps = photon_pass_measured(world, &NoObserver, bars, &mut stats, true);
+    let image = eye_pass(world, &maps, opts, &NoObserver, bars, &mut stats);
+    Rendered {
+        image,
+        stats,
+        sppm: None,
+    }
 }
 
 /// Each map's `tracing` (uniform or adaptive), its `visible_share` (the share of its photons

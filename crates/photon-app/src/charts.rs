@@ -148,11 +148,64 @@ pub struct Charts {
     made_for: usize,
     power: Vec<(MapKind, Histogram)>,
     bounces: Vec<(MapKind, Vec<u64>)>,
+    /// Adaptive tracing's rounds per map: acceptance rate and mean mutation size.
+    chain: Vec<(MapKind, Vec<(f32, f32)>)>,
     radius: Option<[Histogram; 2]>,
     radius_job: Option<Receiver<[Histogram; 2]>>,
     sweep_input: String,
     sweep: Option<Sweep>,
     sweep_error: Option<String>,
+}
+
+/// Each adaptively traced map's rounds: the acceptance rate of its mutations and the mean
+/// mutation size at the round's end.
+pub fn chain_rounds(maps: &PhotonMaps) -> Vec<(MapKind, Vec<(f32, f32)>)> {
+    [&maps.global, &maps.caustic]
+        .into_iter()
+        .flatten()
+        .filter_map(|m| m.chain.as_ref().map(|c| (m.kind, c.rounds.clone())))
+        .collect()
+}
+
+/// Adaptive tracing over the pass: per round, the mutations' acceptance rate (solid) and the
+/// mutation size (dashed), which adapts toward the target rate (the grey line).
+fn chain_plot(ui: &mut egui::Ui, chain: &[(MapKind, Vec<(f32, f32)>)], h: f32) {
+    ui.strong("adaptive tracing: acceptance rate (solid) and mutation size (dashed) per round");
+    Plot::new("chain")
+        .height(h)
+        .legend(Legend::default())
+        .allow_scroll(false)
+        .x_axis_label("round of the photon pass")
+        .show(ui, |p| {
+            let n = chain.iter().map(|(_, r)| r.len()).max().unwrap_or(1);
+            let target = photon_core::photon::chain::TARGET_ACCEPTANCE as f64;
+            p.line(
+                Line::new(
+                    "target 0.234",
+                    PlotPoints::from(vec![[0.0, target], [n as f64, target]]),
+                )
+                .color(egui::Color32::GRAY),
+            );
+            for (kind, rounds) in chain {
+                let pts = |f: fn(&(f32, f32)) -> f32| -> PlotPoints {
+                    rounds
+                        .iter()
+                        .enumerate()
+                        .map(|(i, r)| [i as f64 + 1.0, f(r) as f64])
+                        .collect::<Vec<_>>()
+                        .into()
+                };
+                let name = kind.name();
+                p.line(
+                    Line::new(format!("{name} acceptance"), pts(|r| r.0)).color(map_color(*kind)),
+                );
+                p.line(
+                    Line::new(format!("{name} mutation size"), pts(|r| r.1))
+                        .color(map_color(*kind))
+                        .style(egui_plot::LineStyle::dashed_loose()),
+                );
+            }
+        });
 }
 
 fn map_color(m: MapKind) -> egui::Color32 {
@@ -180,6 +233,7 @@ impl Charts {
         self.made_for = key;
         self.power.clear();
         self.bounces.clear();
+        self.chain = chain_rounds(maps);
         for (kind, map) in [
             (MapKind::Global, &maps.global),
             (MapKind::Caustic, &maps.caustic),
@@ -220,6 +274,11 @@ impl Charts {
                 self.sweep_error = Some(format!("{file}: cannot read: {e}"));
             }
         }
+    }
+
+    /// Adaptive tracing's rounds per map (empty with uniform emission).
+    pub fn chain(&self) -> &[(MapKind, Vec<(f32, f32)>)] {
+        &self.chain
     }
 
     /// The radius histograms, once computed.
@@ -273,6 +332,9 @@ impl Charts {
                     p.bar_chart(BarChart::new(kind.name(), bars).color(map_color(*kind)));
                 }
             });
+        if !self.chain.is_empty() {
+            chain_plot(ui, &self.chain, h);
+        }
         ui.strong("gather radius over the image (one sample per pixel)");
         match &self.radius {
             None => {

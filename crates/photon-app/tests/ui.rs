@@ -660,3 +660,117 @@ fn the_sampler_menu_and_the_sampler_patterns_window() {
     );
     snapshot(&mut h, "sampler_patterns");
 }
+
+/// With adaptive photon tracing the stepper steps through the chain's proposals: stepping to
+/// the first mutation shows the acceptance draw the core itself drew for it (replayed here
+/// with the core's own function and a plain recorder, apart from the app), its visibility
+/// and its fate; the 3D view colours the chain's paths by what it decided, and the charts
+/// plot its acceptance rate and mutation size.
+#[test]
+fn stepping_one_mutation_shows_the_cores_acceptance_draw() {
+    use photon_app::stepper::draw_text;
+    use photon_core::photon::chain::{ChainStep, Proposal, replay_chain};
+    use photon_core::scene::PhotonTracing;
+    use std::sync::Mutex;
+    #[derive(Default)]
+    struct Steps(Mutex<Vec<ChainStep>>);
+    impl photon_core::observe::Observer for Steps {
+        fn chain_step(&self, _: MapKind, s: &ChainStep) {
+            self.0.lock().unwrap().push(*s);
+        }
+    }
+    let mut h = harness_with(None, |app| {
+        let scene = app.scene_mut().expect("the default scene loads");
+        scene.settings.global_photons = 50_000;
+        scene.settings.caustic_photons = 10_000;
+        scene.settings.photon_tracing = PhotonTracing::Adaptive;
+        scene.spp = 1;
+    });
+    wait(&mut h);
+    open_stepper(&mut h);
+    // Enough proposals that some uniform one misses what the camera sees and the chain mutates.
+    h.state_mut().stepper_mut().paths = 40;
+    h.state_mut().stepper_mut().rerecord();
+    h.run();
+    let (world, maps) = h.state().prepared().unwrap();
+    let (world, maps) = (world.clone(), maps.clone());
+    let guide = &maps
+        .visible
+        .as_ref()
+        .expect("the pass kept what the camera sees")
+        .global;
+    let core = Steps::default();
+    replay_chain(
+        &world,
+        MapKind::Global,
+        &world.scene.settings,
+        guide,
+        200,
+        &core,
+    );
+    let core = core.0.into_inner().unwrap();
+    let mut checked = false;
+    for _ in 0..h.state().stepper().len() {
+        let (phase, shown, text) = current(&h);
+        if text.starts_with("Adaptive tracing") {
+            assert_eq!(phase, Phase::Trace);
+            let Shown::Path { path, .. } = shown else {
+                panic!("a chain step shows {shown:?}")
+            };
+            let step = core[path];
+            if step.proposal == Proposal::Mutation {
+                assert!(text.contains(&draw_text(step.draw)), "{step:?}: {text}");
+                let fate = if step.accepted {
+                    "accepted"
+                } else {
+                    "rejected"
+                };
+                assert!(text.contains(fate), "{step:?}: {text}");
+                assert!(text.contains(&format!("d = {:.4}", step.size)), "{text}");
+                checked = true;
+                break;
+            }
+        }
+        h.get_by_label("step >").click();
+        h.run();
+    }
+    assert!(checked, "no mutation among the recorded proposals");
+    // The 3D view draws the chain's first proposals in the colours of what it decided.
+    h.get_by_label("photons").click();
+    h.state_mut().view3d_mut().paths_shown = 40;
+    h.run();
+    assert!(h.state().view3d().paths_are_chain);
+    let img = h.render().expect("a rendered frame");
+    let _ = img.save(std::env::temp_dir().join("photon-chain-paths.png"));
+    for (colour, seen) in [
+        (
+            palette::EXCHANGED,
+            core[..40]
+                .iter()
+                .any(|s| s.accepted && s.proposal == Proposal::Uniform),
+        ),
+        (
+            palette::MUTATED,
+            core[..40]
+                .iter()
+                .any(|s| s.accepted && s.proposal == Proposal::Mutation),
+        ),
+        (palette::REJECTED, core[..40].iter().any(|s| !s.accepted)),
+    ] {
+        assert_eq!(count_color(&img, colour) > 0, seen, "{colour:?}");
+    }
+    // The chain's acceptance rate and mutation size, per round, for the charts.
+    let chain = photon_app::charts::chain_rounds(&maps);
+    assert_eq!(
+        chain.len(),
+        2,
+        "the global and the caustic map were traced by chains"
+    );
+    let rounds = &chain[0].1;
+    assert!(
+        !rounds.is_empty()
+            && rounds
+                .iter()
+                .all(|(a, d)| (0.0..=1.0).contains(a) && *d > 0.0)
+    );
+}

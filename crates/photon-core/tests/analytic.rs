@@ -510,3 +510,149 @@ fn sppm_with_adaptive_tracing_converges_in_the_furnace() {
         "the error falls: {err:?}"
     );
 }
+
+/// The uniformly lit plane, traced: a directional light of irradiance E straight down onto a
+/// 10 × 10 plane alone in the scene (what it reflects leaves for good, so every photon stored
+/// is direct). Adaptive
+/// tracing is told the camera reads only nine small discs of it (4 % of the light's beam), so
+/// its chain keeps to the paths that land there; the irradiance each disc's estimate gives
+/// must still be E — the chain's normalisation, not the share of paths, sets the power.
+#[test]
+fn adaptive_tracing_keeps_the_uniformly_lit_planes_irradiance() {
+    use photon_core::photon::map::build_photon_maps_from;
+    use photon_core::photon::visible::{Visible, VisibleRegions, VisibleSet};
+    use photon_core::scene::{PhotonTracing, TriMesh};
+    let e = 3.0f32;
+    let mut scene = furnace_scene(0.5, 1.0);
+    scene.shapes = vec![Shape {
+        name: "plane".into(),
+        geometry: ShapeGeometry::Mesh(TriMesh {
+            positions: vec![
+                Vec3::new(-5.0, 0.0, -5.0),
+                Vec3::new(5.0, 0.0, -5.0),
+                Vec3::new(5.0, 0.0, 5.0),
+                Vec3::new(-5.0, 0.0, 5.0),
+            ],
+            normals: None,
+            uvs: None,
+            indices: vec![[0, 2, 1], [0, 3, 2]],
+        }),
+        bsdf: 0,
+        emission: None,
+        interior: None,
+        exterior: None,
+    }];
+    scene.lights = vec![Light::Directional {
+        direction: -Vec3::Y,
+        irradiance: Rgb::splat(e),
+    }];
+    scene.settings.global_photons = 60_000;
+    scene.settings.photon_tracing = PhotonTracing::Adaptive;
+    let world = World::new(scene);
+    let centres: Vec<Vec3> = (0..9)
+        .map(|i| {
+            Vec3::new(
+                -3.0 + 3.0 * (i % 3) as f32,
+                0.0,
+                -3.0 + 3.0 * (i / 3) as f32,
+            )
+        })
+        .collect();
+    let balls: Vec<(Vec3, f32)> = centres.iter().map(|&c| (c, 0.6)).collect();
+    let sight = VisibleRegions {
+        global: Visible {
+            surface: VisibleSet::new(&balls),
+            volume: None,
+            reads_direct: true,
+        },
+        caustic: Visible::default(),
+    };
+    let maps = build_photon_maps_from(
+        &world,
+        &world.scene.settings,
+        0,
+        Some(&sight),
+        &NoObserver,
+        &|_, _| {},
+    );
+    let map = maps.global.expect("a global map");
+    let chain = map.chain.as_ref().expect("traced by the chain");
+    assert!(
+        chain.visible_fraction() < 0.1,
+        "{}",
+        chain.visible_fraction()
+    );
+    assert_eq!(map.visible_share, Some(1.0));
+    let mut scratch = NearestPhotons::new(400);
+    let mut sum = 0.0;
+    for &c in &centres {
+        let q = GatherQuery {
+            p: c,
+            n: Vec3::Y,
+            wo: Vec3::Y,
+            k: 400,
+            max_d2: 0.25,
+            kind: None,
+            normal_cos: None,
+            filter: FilterKind::None,
+            shape: GatherShape::Sphere,
+            boundary: false,
+            adaptive: None,
+        };
+        let got = estimate_flux_density(&map, &q, &NoObserver, &mut scratch).x;
+        // 400 photons: about 5 % noise per disc (more where the chain repeats a path).
+        assert!((got / e - 1.0).abs() < 0.2, "at {c}: {got} vs {e}");
+        sum += got;
+    }
+    let mean = sum / 9.0;
+    assert!((mean / e - 1.0).abs() < 0.05, "mean {mean} vs {e}");
+}
+
+/// What the debugger replays is the pass itself: chain 0's decisions during a real (observed)
+/// photon pass are, one for one, those `replay_chain` makes alone; and observing changes
+/// nothing (the observed pass's map is the unobserved one's).
+#[test]
+fn the_replayed_chain_is_the_passs_chain_zero() {
+    use photon_core::integrator::photon_mapper::{photon_pass, visible_regions};
+    use photon_core::photon::chain::{ChainStep, replay_chain};
+    use photon_core::scene::PhotonTracing;
+    use std::sync::Mutex;
+    #[derive(Default)]
+    struct Chain0(Mutex<Vec<ChainStep>>);
+    impl photon_core::observe::Observer for Chain0 {
+        fn chain_step(&self, map: MapKind, s: &ChainStep) {
+            if map == MapKind::Global && s.chain == 0 {
+                self.0.lock().unwrap().push(*s);
+            }
+        }
+    }
+    let mut scene = furnace_scene(0.5, std::f32::consts::PI);
+    scene.settings.global_photons = 20_000;
+    scene.settings.photon_tracing = PhotonTracing::Adaptive;
+    let world = World::new(scene);
+    let seen = Chain0::default();
+    let observed = photon_pass(&world, &seen, &NoProgress, &mut RenderStats::default());
+    let plain = photon_pass(
+        &world,
+        &NoObserver,
+        &NoProgress,
+        &mut RenderStats::default(),
+    );
+    let (a, b) = (observed.global.unwrap(), plain.global.unwrap());
+    assert_eq!(a.len(), b.len());
+    assert_eq!(a.power_scale, b.power_scale);
+    let pass = seen.0.into_inner().unwrap();
+    assert!(pass.len() > 50, "{} proposals of chain 0", pass.len());
+    let replayed = Chain0::default();
+    let visible = visible_regions(&world);
+    let n = pass.last().unwrap().path - (1 << 40) + 1;
+    replay_chain(
+        &world,
+        MapKind::Global,
+        &world.scene.settings,
+        &visible.global,
+        n,
+        &replayed,
+    );
+    assert_eq!(replayed.0.into_inner().unwrap(), pass);
+}

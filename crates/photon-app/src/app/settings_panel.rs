@@ -103,6 +103,19 @@ impl PhotonApp {
             restart |=
                 controls::drag(ui, st, "caustic_photons", "caustic photons ", 1000.0).changed();
             restart |= controls::drag(ui, st, "seed", "seed ", 1.0).changed();
+            let tracing = photon_core::scene::schema::by_flag("photon-tracing");
+            egui::ComboBox::from_label("photon tracing")
+                .selected_text(st.photon_tracing.name())
+                .show_ui(ui, |ui| {
+                    use photon_core::scene::PhotonTracing;
+                    for t in [PhotonTracing::Uniform, PhotonTracing::Adaptive] {
+                        restart |= ui
+                            .selectable_value(&mut st.photon_tracing, t, t.name())
+                            .changed();
+                    }
+                })
+                .response
+                .on_hover_text(tracing.map_or("", |s| s.doc));
             ui.strong("estimate (no re-tracing)");
             restart |= controls::drag(ui, st, "lookup_size", "k ", 1.0).changed();
             restart |= radius_row(ui, st, area, &mut self.radius);

@@ -4,8 +4,10 @@
 //! [`record`] records (through the core's observer) what the steps show; [`Timeline`] turns the
 //! recording into steps; the app draws the current step in the 3D view and the step panel.
 
+mod chain;
 mod overlay;
 pub mod record;
+pub use chain::{chain_text, draw_text};
 pub mod ui;
 
 use glam::Vec3;
@@ -142,6 +144,16 @@ impl Timeline {
         let mut steps = Vec::new();
         for (p, events) in recording.paths.iter().enumerate() {
             path_steps(p, events, &mut steps);
+            if let Some(c) = recording.chain.get(p) {
+                steps.push(Step {
+                    phase: Phase::Trace,
+                    shown: Shown::Path {
+                        path: p,
+                        event: events.len().saturating_sub(1),
+                    },
+                    text: chain_text(c),
+                });
+            }
         }
         if let Some(b) = &recording.build {
             steps.push(Step {

@@ -16,10 +16,12 @@ use photon_core::estimate::{
 use photon_core::kdtree::{KdCell, KdTree, NearestPhotons};
 use photon_core::math::Rgb;
 use photon_core::observe::{BounceEvent, Decision, Observer, Rejection};
+use photon_core::photon::chain::{ChainStep, replay_chain};
 use photon_core::photon::map::{MapSampler, retrace_path_with};
+use photon_core::photon::visible::Visible;
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMaps};
 use photon_core::render::inspect::PixelInspection;
-use photon_core::scene::Component;
+use photon_core::scene::{Component, PhotonTracing};
 use std::collections::HashMap;
 use std::sync::Mutex;
 
@@ -117,6 +119,69 @@ pub fn record_path_with(
     let rec = PathRecorder::default();
     retrace_path_with(world, map, &world.scene.settings, sampler, path, &rec);
     rec.0.into_inner().unwrap()
+}
+
+/// One proposal of adaptive tracing's chain: its path's events and the decision on it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChainProposal {
+    /// The proposed path, event by event.
+    pub events: Vec<PathEvent>,
+    /// The proposal, its visibility and the acceptance draw, as the core decided.
+    pub step: ChainStep,
+}
+
+#[derive(Default)]
+struct ChainRecorder {
+    path: PathRecorder,
+    proposals: Mutex<Vec<ChainProposal>>,
+}
+
+impl Observer for ChainRecorder {
+    fn emit(&self, p: u64, light: usize, origin: Vec3, dir: Vec3, power: Rgb) {
+        self.path.emit(p, light, origin, dir, power);
+    }
+    fn decide(&self, p: u64, point: Vec3, decision: Decision) {
+        self.path.decide(p, point, decision);
+    }
+    fn bounce(&self, p: u64, point: Vec3, event: BounceEvent) {
+        self.path.bounce(p, point, event);
+    }
+    fn store(&self, p: u64, map: MapKind, photon: &Photon) {
+        self.path.store(p, map, photon);
+    }
+    fn chain_step(&self, _: MapKind, step: &ChainStep) {
+        let events = std::mem::take(&mut *self.path.0.lock().unwrap());
+        self.proposals.lock().unwrap().push(ChainProposal {
+            events,
+            step: *step,
+        });
+    }
+}
+
+/// The first `n` proposals of map `map`'s chain 0, replayed by the core exactly as the photon
+/// pass made them ([`replay_chain`]), with what the camera sees as the pass found it.
+pub fn record_chain(
+    world: &World,
+    map: MapKind,
+    visible: &Visible,
+    n: usize,
+) -> Vec<ChainProposal> {
+    let rec = ChainRecorder::default();
+    replay_chain(world, map, &world.scene.settings, visible, n as u64, &rec);
+    let mut out = rec.proposals.into_inner().unwrap();
+    out.truncate(n);
+    out
+}
+
+/// What the camera sees of map `map`'s paths, if adaptive tracing traced `maps`.
+pub fn chain_guide(world: &World, maps: &PhotonMaps, map: MapKind) -> Option<Visible> {
+    let adaptive = world.scene.settings.photon_tracing == PhotonTracing::Adaptive;
+    let traced = maps.get(map).is_some_and(|m| m.chain.is_some());
+    let v = maps.visible.as_ref().filter(|_| adaptive && traced)?;
+    Some(match map {
+        MapKind::Caustic | MapKind::VolumeCaustic => v.caustic.clone(),
+        MapKind::Global | MapKind::Volume => v.global.clone(),
+    })
 }
 
 /// One split of the kd-tree build, as the observer reported it.
@@ -323,8 +388,11 @@ pub struct PixelRecording {
 /// Everything the stepper steps through.
 #[derive(Clone, Debug, Default)]
 pub struct Recording {
-    /// The first paths of the global map, event by event.
+    /// The first paths of the global map, event by event (with adaptive tracing: the first
+    /// proposals of its chain 0).
     pub paths: Vec<Vec<PathEvent>>,
+    /// With adaptive tracing, the decision on each of `paths`.
+    pub chain: Vec<ChainStep>,
     /// The top of the build of the global map's indirect tree.
     pub build: Option<BuildRecording>,
     /// The selected pixel, if one is selected and shaded.
@@ -343,7 +411,10 @@ impl Recording {
         inspection: Option<&PixelInspection>,
     ) -> Self {
         let mut rec = Recording::default();
-        if maps.global.is_some() {
+        if let Some(guide) = chain_guide(world, maps, MapKind::Global) {
+            let proposals = record_chain(world, MapKind::Global, &guide, paths.min(MAX_PATHS));
+            (rec.paths, rec.chain) = proposals.into_iter().map(|p| (p.events, p.step)).unzip();
+        } else if maps.global.is_some() {
             let sampler = MapSampler::new(&world.scene.settings, MapKind::Global);
             rec.paths = (0..paths.min(MAX_PATHS) as u64)
                 .map(|p| record_path_with(world, MapKind::Global, &sampler, p))

@@ -123,7 +123,20 @@ impl View3d {
                     }
                 }
             }
-            if self.paths_shown > 0 {
+            if self.paths_shown > 0 && self.paths_are_chain {
+                ui.separator();
+                ui.label("chain proposals:");
+                for (colour, name) in [
+                    (palette::EXCHANGED, "exchanged in (visible uniform path)"),
+                    (palette::MUTATED, "mutated (accepted)"),
+                    (palette::REJECTED, "rejected"),
+                ] {
+                    swatch(ui, c(colour));
+                    ui.label(name);
+                }
+                swatch(ui, c(palette::STORE));
+                ui.label("photons (kept where the camera reads them)");
+            } else if self.paths_shown > 0 {
                 ui.separator();
                 ui.label("paths:");
                 for (e, name) in [

@@ -10,18 +10,17 @@ pub use controls::swatch;
 mod draw;
 mod fixtures;
 pub mod gpu;
+mod paths;
 
 use draw::rgb_bytes;
 pub(crate) use draw::{box_lines, cross, line, sphere_circles, split_plane};
 
-use crate::stepper::record::{PathEvent, record_path_with};
 use glam::{Mat4, Vec3};
 use gpu::{FlatVertex, Frame3d, FrameParams, Layer, LayerKind, PhotonVertex};
 use photon_core::World;
 use photon_core::estimate::{GatherSphere, Verdict};
 use photon_core::kdtree::KdTree;
 use photon_core::observe::BounceEvent;
-use photon_core::photon::map::MapSampler;
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMaps};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -132,6 +131,9 @@ pub struct View3d {
     photons: Option<Layer>,
     paths: Option<Layer>,
     paths_key: (usize, MapKind),
+    /// True if the paths drawn are adaptive tracing's proposals (coloured by the chain's
+    /// decision, not by event).
+    pub paths_are_chain: bool,
     kd: Option<Layer>,
     kd_key: (u32, usize, Option<Vec3>),
     sphere_layer: Option<Layer>,
@@ -171,6 +173,7 @@ impl Default for View3d {
             photons: None,
             paths: None,
             paths_key: (usize::MAX, MapKind::Global),
+            paths_are_chain: false,
             kd: None,
             kd_key: (u32::MAX, 0, None),
             sphere_layer: None,
@@ -384,61 +387,6 @@ impl View3d {
     /// Photons in the maps.
     pub fn photon_total(&self) -> usize {
         self.photon_total
-    }
-
-    fn update_paths(&mut self) {
-        let key = (self.paths_shown, self.paths_map);
-        if key == self.paths_key {
-            return;
-        }
-        self.paths_key = key;
-        let (Some(world), Some(maps)) = (&self.world, &self.maps) else {
-            return;
-        };
-        let built = maps.get(self.paths_map).is_some();
-        if self.paths_shown == 0 || !built {
-            self.paths = None;
-            return;
-        }
-        let mut v = Vec::new();
-        let far = self.scene_size * 0.3;
-        let mark = self.scene_size * 0.004;
-        let settings = &world.scene.settings;
-        let sampler = MapSampler::new(settings, self.paths_map);
-        for path in 0..self.paths_shown as u64 {
-            // The stepper's recording of the core's re-traced path: one recorder for both.
-            let events = record_path_with(world, self.paths_map, &sampler, path)
-                .into_iter()
-                .filter_map(|e| match e {
-                    PathEvent::Emit { origin, .. } => Some((origin, None, false)),
-                    PathEvent::Bounce { point, event } => Some((point, Some(event), false)),
-                    PathEvent::Store { photon, .. } => Some((photon.pos(), None, true)),
-                    PathEvent::Decide { .. } => None,
-                });
-            let mut last: Option<Vec3> = None;
-            for (p, event, stored) in events {
-                if stored {
-                    cross(&mut v, p, mark, palette::STORE);
-                    continue;
-                }
-                match (last, event) {
-                    (Some(a), Some(BounceEvent::Escape)) => {
-                        // The core reports a unit step along the ray; draw it out of the scene.
-                        let dir = (p - a).normalize_or_zero();
-                        line(
-                            &mut v,
-                            a,
-                            a + dir * far,
-                            palette::event(BounceEvent::Escape),
-                        );
-                    }
-                    (Some(a), Some(e)) => line(&mut v, a, p, palette::event(e)),
-                    _ => {}
-                }
-                last = Some(p);
-            }
-        }
-        self.paths = Some(layer("paths", LayerKind::Lines, &v));
     }
 
     fn tree(&self) -> Option<&KdTree> {

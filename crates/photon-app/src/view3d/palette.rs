@@ -2,6 +2,7 @@
 
 use photon_core::estimate::Verdict;
 use photon_core::observe::BounceEvent;
+use photon_core::photon::chain::{ChainStep, Proposal};
 use photon_core::photon::{MapKind, PathKind};
 
 /// A path segment's colour: the event at its end.
@@ -16,6 +17,23 @@ pub fn event(e: BounceEvent) -> [u8; 4] {
         BounceEvent::BackFace | BounceEvent::MaxDepth => [90, 90, 90, 255],
     }
 }
+
+/// An adaptive-tracing proposal's colour: exchanged in from the uniform chain, a mutation
+/// the chain moved to, or rejected (the chain stayed where it was).
+pub fn proposal(step: &ChainStep) -> [u8; 4] {
+    match (step.accepted, step.proposal) {
+        (true, Proposal::Uniform) => EXCHANGED,
+        (true, Proposal::Mutation) => MUTATED,
+        (false, _) => REJECTED,
+    }
+}
+
+/// A uniform proposal the visible chain took (an exchange).
+pub const EXCHANGED: [u8; 4] = [60, 235, 90, 255];
+/// A mutation the chain accepted.
+pub const MUTATED: [u8; 4] = [255, 190, 40, 255];
+/// A rejected proposal.
+pub const REJECTED: [u8; 4] = [200, 60, 60, 255];
 
 /// Where a path stored a photon.
 pub const STORE: [u8; 4] = [255, 230, 60, 255];

@@ -99,6 +99,21 @@ impl Blockers {
     pub fn sees(&self, geometry: &Geometry, q: &GatherQuery, ph: &Photon) -> bool {
         in_sight(geometry, &self.prims, (q.p, q.n), ph)
     }
+
+    /// A hash of which primitives these are (equal sets, equal keys).
+    pub fn key(&self) -> u64 {
+        let mut ids: Vec<u32> = self.prims.iter().map(|b| b.id).collect();
+        ids.sort_unstable();
+        ids.iter().fold(0x9e37_79b9_7f4a_7c15u64, |h, &i| {
+            (h ^ i as u64).wrapping_mul(0x1000_0000_01b3)
+        })
+    }
+
+    /// Whether the point `p` with normal `n` these blockers were found for sees `ph`.
+    #[inline]
+    pub fn sees_from(&self, geometry: &Geometry, (p, n): (Vec3, Vec3), ph: &Photon) -> bool {
+        in_sight(geometry, &self.prims, (p, n), ph)
+    }
 }
 
 /// The end points of the sight line from `q`'s point to `ph`, both lifted off their

@@ -4,10 +4,11 @@
 
 use super::{EachPass, Integrator, Job, Rendered};
 use crate::estimate::irradiance::IrradianceCache;
+use crate::estimate::sight::{Blockers, Sight};
 use crate::image::Image;
 use crate::observe::Observer;
 use crate::photon::map::build_photon_maps_with;
-use crate::photon::visible::{Visible, VisibleRegions, VisibleSet};
+use crate::photon::visible::{Ball, Visible, VisibleRegions, VisibleSet};
 use crate::photon::{MapKind, PhotonMaps};
 use crate::render::shade::{ShadeScratch, Shader};
 use crate::render::{
@@ -259,21 +260,35 @@ fn eye_pass_with<O: Observer, const MEDIA: bool>(
 
 /// Records where the eye pass reads the maps: every gather's point and largest radius, and
 /// the box around every stretch of media it marches.
-struct SightRecorder {
+struct SightRecorder<'a> {
     /// The camera's position and the angle one pixel spans (at most): each ball grows by two
     /// pixels' footprint at its distance, so the render's own samples, which fall between
     /// this pass's one per pixel, stay inside.
     eye: Vec3,
     pixel_angle: f32,
-    global: Mutex<Vec<(Vec3, f32)>>,
-    caustic: Mutex<Vec<(Vec3, f32)>>,
+    /// With the visibility test on, the geometry whose surfaces near each point could hide
+    /// photons from it: a photon hidden from every point that reaches it is read by none.
+    walls: Option<&'a crate::geometry::Geometry>,
+    global: Mutex<Vec<Ball>>,
+    caustic: Mutex<Vec<Ball>>,
     media: Mutex<Option<(Vec3, Vec3)>>,
 }
 
-impl Observer for SightRecorder {
+impl Observer for SightRecorder<'_> {
     fn gather_query(&self, map: MapKind, q: &crate::estimate::GatherQuery, _hint: f32) {
         let footprint = 2.0 * (q.p - self.eye).length() * self.pixel_angle;
-        let ball = (q.p, q.max_d2.sqrt() + footprint);
+        let radius = q.max_d2.sqrt() + footprint;
+        // Looked for a half farther than the ball reaches, so nearby balls can merge into it
+        // ([`VisibleSet::with_walls`]).
+        let walls = self.walls.map(|g| {
+            let reach = 1.5 * radius;
+            (q.n, Blockers::near(Sight::at(g, q.p, q.n), q, reach), reach)
+        });
+        let ball = Ball {
+            centre: q.p,
+            radius,
+            walls,
+        };
         let list = match map {
             MapKind::Caustic | MapKind::VolumeCaustic => &self.caustic,
             MapKind::Global | MapKind::Volume => &self.global,
@@ -331,17 +346,19 @@ pub fn visible_regions(world: &World) -> VisibleRegions {
         caustic: empty(caustic, MapKind::Caustic),
         volume: empty(global && world.has_media, MapKind::Volume),
         volume_caustic: empty(caustic && world.has_media, MapKind::VolumeCaustic),
+        visible: None,
     };
     let rec = SightRecorder {
         eye: world.scene.camera.to_world.w_axis.truncate(),
         pixel_angle: world.scene.camera.fov_deg.to_radians() / opts.width.min(opts.height) as f32,
+        walls: s.visibility_test.then_some(&world.geometry),
         global: Mutex::default(),
         caustic: Mutex::default(),
         media: Mutex::default(),
     };
     let mut stats = RenderStats::default();
     let seed = s.seed ^ 0x5197_0000;
-    eye_pass_with::<SightRecorder, true>(
+    eye_pass_with::<SightRecorder<'_>, true>(
         world,
         &maps,
         &opts,
@@ -352,9 +369,8 @@ pub fn visible_regions(world: &World) -> VisibleRegions {
     );
     let media = rec.media.into_inner().expect("no panics while held");
     let grown = |r: f32| media.map(|(lo, hi)| (lo - Vec3::splat(r), hi + Vec3::splat(r)));
-    let ball_set = |m: Mutex<Vec<(Vec3, f32)>>| {
-        VisibleSet::new(&m.into_inner().expect("no panics while held"))
-    };
+    let ball_set =
+        |m: Mutex<Vec<Ball>>| VisibleSet::with_walls(m.into_inner().expect("no panics while held"));
     VisibleRegions {
         global: Visible {
             surface: ball_set(rec.global),

@@ -21,7 +21,7 @@ use crate::math::{Frame, Rgb, Rng, luminance};
 use crate::observe::Observer;
 use crate::photon::chain::ChainStats;
 use crate::photon::map::build_photon_maps_from;
-use crate::photon::visible::{Visible, VisibleRegions, VisibleSet};
+use crate::photon::visible::{Ball, Visible, VisibleRegions, VisibleSet};
 use crate::photon::{MapKind, PathKind, PhotonMap, PhotonMaps};
 use crate::render::shade::Shader;
 use crate::render::{CameraRays, Progress, RenderOptions, RenderStats};
@@ -266,7 +266,7 @@ pub fn render_sppm<O: Observer>(
         // already counted that light); it is dropped before the next pass traces its own.
         // Adaptive tracing keeps to the paths whose photons this pass's visible points gather;
         // uniform emission reports the share of its photons they gather.
-        let sight = pass_sight(&pixels, &visible);
+        let sight = pass_sight(world, &pixels, &visible);
         let maps = pass_photons(world, pass, out.photons_emitted, &sight, obs);
         let t1 = Instant::now();
         if let Some(map) = &maps.global {
@@ -381,15 +381,34 @@ fn pass_photons<O: Observer>(
 
 /// What the camera sees this pass: every pixel's visible point with its current radius (SPPM
 /// reads no other map, and refuses media).
-fn pass_sight(pixels: &[PixelStats], visible: &[Option<VisiblePoint>]) -> VisibleRegions {
-    let balls: Vec<(Vec3, f32)> = pixels
-        .iter()
-        .zip(visible)
-        .filter_map(|(px, v)| v.as_ref().map(|v| (v.p, px.r2.sqrt())))
+fn pass_sight(
+    world: &World,
+    pixels: &[PixelStats],
+    visible: &[Option<VisiblePoint>],
+) -> VisibleRegions {
+    let s = &world.scene.settings;
+    let balls: Vec<Ball> = pixels
+        .par_iter()
+        .zip(visible.par_iter())
+        .filter_map(|(px, v)| {
+            let v = v.as_ref()?;
+            let r = px.r2.sqrt();
+            // The gather's own visibility test: photons hidden from every point are read by none.
+            let walls = s.visibility_test.then(|| {
+                let q = GatherQuery::with_settings(s, v.p, v.n, v.wo, None, r);
+                let sight = Sight::at(&world.geometry, v.p, v.n);
+                (v.n, Blockers::near(sight, &q, 1.5 * r), 1.5 * r)
+            });
+            Some(Ball {
+                centre: v.p,
+                radius: r,
+                walls,
+            })
+        })
         .collect();
     VisibleRegions {
         global: Visible {
-            surface: VisibleSet::new(&balls),
+            surface: VisibleSet::with_walls(balls),
             volume: None,
             reads_direct: false,
         },

@@ -31,6 +31,7 @@ use super::map::MapKind;
 use super::record::Photon;
 use super::trace::trace_with;
 use super::visible::Visible;
+use crate::geometry::Geometry;
 use crate::math::Rng;
 use crate::observe::Observer;
 use crate::sampler::PathNumbers;
@@ -273,12 +274,12 @@ impl Chain {
 
     /// Stores the current path's photons where an estimate reads them ([`Visible::keeps`]),
     /// with the power of the steps it was held for.
-    fn flush(&mut self, visible: &Visible, out: &mut RoundOut) {
+    fn flush(&mut self, (visible, geometry): (&Visible, &Geometry), out: &mut RoundOut) {
         if let Some(s) = &mut self.state
             && s.held > 0
         {
             let m = s.held as f32;
-            let kept = |v: bool| move |p: &&Photon| visible.keeps(p, v);
+            let kept = |v: bool| move |p: &&Photon| visible.keeps(geometry, p, v);
             out.photons
                 .extend(s.photons.iter().filter(kept(false)).map(|p| p.scaled(m)));
             out.volume
@@ -295,7 +296,9 @@ impl Chain {
         let mut fresh = PrimarySample::fresh(self.lazy_stream(seed, ctx.kind));
         let (path, photons, volume) = self.trace::<O, MEDIA>(ctx, &mut fresh);
         out.stats.uniform += 1;
-        let seen = ctx.visible.sees_path(&photons, &volume);
+        let seen = ctx
+            .visible
+            .sees_path(&ctx.world.geometry, &photons, &volume);
         // The exchange's acceptance, min(1, V(fresh) / V(current)), is 1 exactly when the fresh
         // path is visible (the current one always is): no number is drawn for it.
         observe!(ctx.obs.chain_step(
@@ -313,7 +316,7 @@ impl Chain {
         ));
         if seen {
             out.stats.uniform_visible += 1;
-            self.flush(ctx.visible, out);
+            self.flush((ctx.visible, &ctx.world.geometry), out);
             self.state = Some(State {
                 u: fresh.u,
                 photons,
@@ -325,7 +328,9 @@ impl Chain {
             let lazy = self.lazy_stream(seed, ctx.kind);
             let mut moved = PrimarySample::mutated(&current.u, self.size, &mut self.draws, lazy);
             let (path, photons, volume) = self.trace::<O, MEDIA>(ctx, &mut moved);
-            let seen = ctx.visible.sees_path(&photons, &volume);
+            let seen = ctx
+                .visible
+                .sees_path(&ctx.world.geometry, &photons, &volume);
             let acceptance = if seen { 1.0 } else { 0.0 };
             let draw = self.draws.next_f32();
             let accepted = draw < acceptance;
@@ -345,7 +350,7 @@ impl Chain {
             ));
             if accepted {
                 out.stats.accepted += 1;
-                self.flush(ctx.visible, out);
+                self.flush((ctx.visible, &ctx.world.geometry), out);
                 self.state = Some(State {
                     u: moved.u,
                     photons,
@@ -438,7 +443,7 @@ pub fn trace_adaptive<O: Observer, const MEDIA: bool>(
                 for _ in 0..steps {
                     c.step::<O, MEDIA>(&ctx, &mut r);
                 }
-                c.flush(visible, &mut r);
+                c.flush((visible, &world.geometry), &mut r);
                 r
             })
             .collect();
@@ -466,6 +471,35 @@ pub fn trace_adaptive<O: Observer, const MEDIA: bool>(
         progress(stored.min(target));
     }
     out
+}
+
+/// Chain 0 of map `kind`'s pass replayed on its own, exactly as the pass ran it (a chain's
+/// steps depend only on its own seed and history), until `proposals` proposals are traced:
+/// the observer sees each proposal's path events, then its [`Observer::chain_step`]. The
+/// debugger draws and steps through the chain with it.
+pub fn replay_chain<O: Observer>(
+    world: &World,
+    kind: MapKind,
+    settings: &PhotonSettings,
+    visible: &Visible,
+    proposals: u64,
+    obs: &O,
+) {
+    let ctx = Ctx {
+        world,
+        kind,
+        settings,
+        visible,
+        obs,
+    };
+    let mut chain = Chain::new(0, settings.seed, kind);
+    let mut out = RoundOut::default();
+    while chain.proposals < proposals {
+        chain.step::<O, true>(&ctx, &mut out);
+        // Nothing replayed is stored: only the decisions are wanted.
+        out.photons.clear();
+        out.volume.clear();
+    }
 }
 
 #[cfg(test)]

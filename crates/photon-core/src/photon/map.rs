@@ -158,6 +158,9 @@ pub struct PhotonMaps {
     pub volume: Option<PhotonMap>,
     /// The volume caustic map: L S+ V collisions on the caustic map's paths.
     pub volume_caustic: Option<PhotonMap>,
+    /// What the camera sees, when the pass found it (adaptive tracing's guide; the debugger
+    /// replays the chains with it).
+    pub visible: Option<std::sync::Arc<VisibleRegions>>,
 }
 
 impl PhotonMaps {
@@ -269,7 +272,7 @@ fn build_maps_of_pass_with<O: Observer, const MEDIA: bool>(
                 .parts
                 .iter()
                 .flat_map(|p| (0..p.tree.len()).map(|i| p.tree.photon(i)));
-            m.visible_share = Some(v.share(all, is_volume));
+            m.visible_share = Some(v.share(&world.geometry, all, is_volume));
         }
         m
     };
@@ -538,7 +541,10 @@ pub(crate) fn build_photon_maps_with<O: Observer, const MEDIA: bool>(
         .filter(|_| settings.final_gather == 0)
         .map(|v| (&v.global, adaptive));
     let caustic_sight = visible.map(|v| (&v.caustic, adaptive));
-    let mut maps = PhotonMaps::default();
+    let mut maps = PhotonMaps {
+        visible: visible.map(|v| std::sync::Arc::new(v.clone())),
+        ..PhotonMaps::default()
+    };
     if world.lights.total_luminance() <= 0.0 || !(world.has_diffuse() || MEDIA && world.has_media) {
         return maps;
     }

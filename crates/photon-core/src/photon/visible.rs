@@ -6,11 +6,27 @@
 //! photons that lie there ([`Visible::share`]).
 
 use super::record::{PathKind, Photon};
+use crate::estimate::sight::Blockers;
+use crate::geometry::Geometry;
 use glam::{Vec3, Vec4};
 
 /// The most cells a [`VisibleSet`]'s grid may have (4 M: 16 MiB of cell starts); beyond it
 /// the cells grow, which only lengthens each cell's list.
 const MAX_CELLS: u64 = 1 << 22;
+
+/// One ball of a [`VisibleSet`]: an estimate's point, the farthest its search reaches, and,
+/// where a surface near it could hide photons, the point's normal and those surfaces (the
+/// visibility test's, [`crate::estimate::sight`]).
+#[derive(Clone, Debug)]
+pub struct Ball {
+    /// The estimate's point.
+    pub centre: Vec3,
+    /// The largest radius its search may reach.
+    pub radius: f32,
+    /// The shading normal and the surfaces that could hide a photon from the point within
+    /// the radius they were looked for in (at least `radius`).
+    pub walls: Option<(Vec3, Blockers, f32)>,
+}
 
 /// Balls (centre, radius), found by position: is a point inside any of them?
 ///
@@ -26,25 +42,49 @@ pub struct VisibleSet {
     start: Vec<u32>,
     /// Centre and squared radius.
     balls: Vec<Vec4>,
+    /// Per ball, its index in `walls` (`u32::MAX`: nothing near it hides anything).
+    wall_of: Vec<u32>,
+    /// The normals and blockers of the balls that have some.
+    walls: Vec<(Vec3, Blockers)>,
 }
 
 impl VisibleSet {
-    /// The set of `balls` (centre, radius); non-finite ones and radius 0 are left out.
+    /// The set of `balls` (centre, radius), nothing hiding anything; non-finite ones and
+    /// radius 0 are left out.
     pub fn new(balls: &[(Vec3, f32)]) -> Self {
-        let balls: Vec<(Vec3, f32)> = balls
+        let balls: Vec<Ball> = balls
             .iter()
-            .copied()
-            .filter(|(c, r)| c.is_finite() && r.is_finite() && *r > 0.0)
+            .map(|&(centre, radius)| Ball {
+                centre,
+                radius,
+                walls: None,
+            })
+            .collect();
+        Self::with_walls(balls)
+    }
+
+    /// The set of `balls`, each with the surfaces that could hide photons from it.
+    ///
+    /// Balls near walls are merged where they lie within a quarter of the largest radius of
+    /// each other on the same plane with the same walls: one per pixel would make a photon
+    /// behind a wall pay one sight line per ball that reaches it (hundreds). The merged ball
+    /// is the first one's centre, grown to hold every ball it replaces, as far as its walls
+    /// were looked for (a ball it cannot hold so stays apart).
+    pub fn with_walls(balls: Vec<Ball>) -> Self {
+        let balls: Vec<Ball> = balls
+            .into_iter()
+            .filter(|b| b.centre.is_finite() && b.radius.is_finite() && b.radius > 0.0)
             .collect();
         if balls.is_empty() {
             return Self::default();
         }
+        let balls = merge_walled(balls);
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         let mut r_max = 0.0f32;
-        for &(c, r) in &balls {
-            lo = lo.min(c);
-            hi = hi.max(c);
-            r_max = r_max.max(r);
+        for b in &balls {
+            lo = lo.min(b.centre);
+            hi = hi.max(b.centre);
+            r_max = r_max.max(b.radius);
         }
         let extent = (hi - lo).max(Vec3::splat(r_max * 1e-3));
         let mut cell = r_max.max(extent.max_element() * 1e-6);
@@ -63,9 +103,11 @@ impl VisibleSet {
             dims,
             start: Vec::new(),
             balls: Vec::new(),
+            wall_of: Vec::new(),
+            walls: Vec::new(),
         };
         let cells = dims.iter().map(|&d| d as usize).product::<usize>();
-        let index: Vec<usize> = balls.iter().map(|(c, _)| set.cell_index(*c)).collect();
+        let index: Vec<usize> = balls.iter().map(|b| set.cell_index(b.centre)).collect();
         let mut start = vec![0u32; cells + 1];
         for &i in &index {
             start[i + 1] += 1;
@@ -75,12 +117,19 @@ impl VisibleSet {
         }
         let mut fill = start.clone();
         let mut out = vec![Vec4::ZERO; balls.len()];
-        for (&(c, r), &i) in balls.iter().zip(&index) {
-            out[fill[i] as usize] = c.extend(r * r);
+        let mut wall_of = vec![u32::MAX; balls.len()];
+        for (b, &i) in balls.into_iter().zip(&index) {
+            let at = fill[i] as usize;
+            out[at] = b.centre.extend(b.radius * b.radius);
+            if let Some((n, w, _)) = b.walls.filter(|(_, w, _)| !w.is_empty()) {
+                wall_of[at] = set.walls.len() as u32;
+                set.walls.push((n, w));
+            }
             fill[i] += 1;
         }
         set.start = start;
         set.balls = out;
+        set.wall_of = wall_of;
         set
     }
 
@@ -113,10 +162,32 @@ impl VisibleSet {
         self.balls.is_empty()
     }
 
-    /// True if `p` lies inside one of the balls (on its sphere counts).
-    // ANCHOR: sees
+    /// True if `p` lies inside one of the balls (on its sphere counts), whatever hides it.
     #[inline]
     pub fn contains(&self, p: Vec3) -> bool {
+        self.any_ball(p, |_| true)
+    }
+
+    /// True if photon `ph` lies inside a ball whose point sees it: no surface near the point
+    /// crosses the sight line (the visibility test's own, so a photon the test would hide
+    /// behind a wall from every estimate that reaches it does not count).
+    // ANCHOR: sees
+    #[inline]
+    pub fn sees(&self, geometry: &Geometry, ph: &Photon) -> bool {
+        self.any_ball(ph.pos(), |i| match self.wall_of[i] {
+            u32::MAX => true,
+            w => {
+                let (n, blockers) = &self.walls[w as usize];
+                let c = self.balls[i].truncate();
+                blockers.sees_from(geometry, (c, *n), ph)
+            }
+        })
+    }
+    // ANCHOR_END: sees
+
+    /// True if `p` lies inside a ball `accept(index)` takes.
+    #[inline]
+    fn any_ball(&self, p: Vec3, accept: impl Fn(usize) -> bool) -> bool {
         if self.balls.is_empty() || !p.is_finite() {
             return false;
         }
@@ -133,8 +204,9 @@ impl VisibleSet {
                     continue;
                 }
                 let (a, b) = (self.start[row + x0], self.start[row + x1 + 1]);
-                for ball in &self.balls[a as usize..b as usize] {
-                    if (ball.truncate() - p).length_squared() <= ball.w {
+                for i in a as usize..b as usize {
+                    let ball = self.balls[i];
+                    if (ball.truncate() - p).length_squared() <= ball.w && accept(i) {
                         return true;
                     }
                 }
@@ -142,7 +214,42 @@ impl VisibleSet {
         }
         false
     }
-    // ANCHOR_END: sees
+}
+
+/// [`VisibleSet::with_walls`]'s merging of nearby balls that have walls (those without are
+/// kept as they are: their test is one distance).
+fn merge_walled(balls: Vec<Ball>) -> Vec<Ball> {
+    use std::collections::HashMap;
+    let r_max = balls.iter().map(|b| b.radius).fold(0.0f32, f32::max);
+    let inv = 4.0 / r_max;
+    let mut out: Vec<Ball> = Vec::with_capacity(balls.len());
+    let mut group: HashMap<([i32; 3], [u8; 2], u64), usize> = HashMap::new();
+    for b in balls {
+        let Some((n, w, _)) = &b.walls else {
+            out.push(b);
+            continue;
+        };
+        let c = (b.centre * inv).floor();
+        let key = (
+            [c.x as i32, c.y as i32, c.z as i32],
+            super::record::encode_normal_code(*n),
+            w.key(),
+        );
+        if let Some(&i) = group.get(&key) {
+            let keep = &mut out[i];
+            let need = b.radius + (b.centre - keep.centre).length();
+            let found_for = keep.walls.as_ref().map_or(0.0, |w| w.2);
+            if need <= found_for {
+                keep.radius = keep.radius.max(need);
+                continue;
+            }
+            out.push(b);
+        } else {
+            group.insert(key, out.len());
+            out.push(b);
+        }
+    }
+    out
 }
 
 /// What the camera sees of one photon map's paths: the balls of the map's own estimates, and
@@ -164,8 +271,9 @@ impl Visible {
     /// path is visible. Direct photons count only where estimates read them
     /// ([`Visible::reads_direct`]; the eye pass takes direct light from shadow rays).
     // ANCHOR: sees_path
-    pub fn sees_path(&self, photons: &[Photon], volume: &[Photon]) -> bool {
-        photons.iter().any(|p| self.keeps(p, false)) || volume.iter().any(|p| self.keeps(p, true))
+    pub fn sees_path(&self, geometry: &Geometry, photons: &[Photon], volume: &[Photon]) -> bool {
+        photons.iter().any(|p| self.keeps(geometry, p, false))
+            || volume.iter().any(|p| self.keeps(geometry, p, true))
     }
     // ANCHOR_END: sees_path
 
@@ -177,12 +285,12 @@ impl Visible {
     }
 
     /// True if an estimate could read the photon `p` of a surface map (`volume` false) or a
-    /// volume map.
-    pub fn sees(&self, p: &Photon, volume: bool) -> bool {
+    /// volume map, hidden from it by no wall.
+    pub fn sees(&self, geometry: &Geometry, p: &Photon, volume: bool) -> bool {
         if volume {
             self.in_media(p.pos())
         } else {
-            self.surface.contains(p.pos())
+            self.surface.sees(geometry, p)
         }
     }
 
@@ -190,17 +298,22 @@ impl Visible {
     /// not a direct photon (shadow rays take direct light), and where the camera looks.
     /// Adaptive tracing stores only these: no estimate would read the others.
     #[inline]
-    pub fn keeps(&self, p: &Photon, volume: bool) -> bool {
-        (self.reads_direct || p.kind() != PathKind::Direct) && self.sees(p, volume)
+    pub fn keeps(&self, geometry: &Geometry, p: &Photon, volume: bool) -> bool {
+        (self.reads_direct || p.kind() != PathKind::Direct) && self.sees(geometry, p, volume)
     }
 
     /// The share of `photons` an estimate could read (0 for none), direct photons left out
     /// unless estimates read them.
-    pub fn share(&self, photons: impl Iterator<Item = Photon>, volume: bool) -> f64 {
+    pub fn share(
+        &self,
+        geometry: &Geometry,
+        photons: impl Iterator<Item = Photon>,
+        volume: bool,
+    ) -> f64 {
         let (mut seen, mut all) = (0u64, 0u64);
         for p in photons.filter(|p| self.reads_direct || p.kind() != PathKind::Direct) {
             all += 1;
-            seen += self.sees(&p, volume) as u64;
+            seen += self.sees(geometry, &p, volume) as u64;
         }
         if all == 0 {
             0.0
