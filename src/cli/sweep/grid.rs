@@ -167,6 +167,11 @@ impl Grid {
         self.radii[0]
     }
 
+    /// The first value of the photon-tracing axis: the SPPM series'.
+    pub fn first_tracing(&self) -> PhotonTracing {
+        self.tracings[0]
+    }
+
     /// How many runs the grid holds.
     pub fn len(&self) -> usize {
         self.photons.len()

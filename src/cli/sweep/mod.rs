@@ -169,7 +169,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         runs.extend(sweep.sppm(
             grid.first_photons(),
             passes,
-            (a.alpha, grid.first_radius()),
+            (a.alpha, grid.first_radius(), grid.first_tracing()),
             (a.every_pass, a.json),
         )?);
     }

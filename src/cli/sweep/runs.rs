@@ -14,7 +14,7 @@ use photon_core::math::{Rgb, luminance};
 use photon_core::observe::NoObserver;
 use photon_core::render::mask::corner_mask;
 use photon_core::render::{RenderOptions, RenderStats};
-use photon_core::scene::{Component, Scene};
+use photon_core::scene::{Component, PhotonTracing, Scene};
 use std::time::Instant;
 
 /// One run of the sweep.
@@ -252,15 +252,15 @@ impl Sweep<'_> {
         })
     }
 
-    /// SPPM over `passes` passes of `photons` photons each with α `alpha` and the radius
-    /// `radius` (adaptive: the adaptive schedule), measured after passes 1, 2, 4, … and the last,
+    /// SPPM over `passes` passes of `photons` photons each with α `alpha`, the radius
+    /// `radius` (adaptive: the adaptive schedule) and photon tracing `tracing`, measured after passes 1, 2, 4, … and the last,
     /// or after every pass with `every` (the time spent measuring is taken out of the clock);
     /// with `quiet` off, its memory is reported.
     pub fn sppm(
         &self,
         photons: usize,
         passes: u32,
-        (alpha, radius): (f32, RadiusChoice),
+        (alpha, radius, tracing): (f32, RadiusChoice, PhotonTracing),
         (every, quiet): (bool, bool),
     ) -> Result<Vec<Run>> {
         if passes == 0 {
@@ -270,6 +270,7 @@ impl Sweep<'_> {
         scene.settings.global_photons = photons;
         scene.settings.sppm_passes = passes;
         scene.settings.sppm_alpha = alpha;
+        scene.settings.photon_tracing = tracing;
         radius.apply(&mut scene.settings);
         let (w, h) = (self.base.film.width, self.base.film.height);
         crate::cli::check_limits(&scene, w, h, 1)?;
@@ -318,6 +319,7 @@ impl Sweep<'_> {
                     corner_rel_mse: corner,
                     mae,
                     mean_ratio: ratio,
+                    tracing: tracing.name(),
                     ..Run::other("sppm", pass)
                 }
             })
