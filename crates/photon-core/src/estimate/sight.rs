@@ -100,19 +100,17 @@ impl Blockers {
         in_sight(geometry, &self.prims, (q.p, q.n), ph)
     }
 
-    /// A hash of which primitives these are (equal sets, equal keys).
-    pub fn key(&self) -> u64 {
-        let mut ids: Vec<u32> = self.prims.iter().map(|b| b.id).collect();
-        ids.sort_unstable();
-        ids.iter().fold(0x9e37_79b9_7f4a_7c15u64, |h, &i| {
-            (h ^ i as u64).wrapping_mul(0x1000_0000_01b3)
-        })
-    }
-
-    /// Whether the point `p` with normal `n` these blockers were found for sees `ph`.
+    /// Whether the point `p` with normal `n` these blockers were found for sees a photon at
+    /// `at` whose normal `normal` gives (asked for only where a blocker may cross the line).
     #[inline]
-    pub fn sees_from(&self, geometry: &Geometry, (p, n): (Vec3, Vec3), ph: &Photon) -> bool {
-        in_sight(geometry, &self.prims, (p, n), ph)
+    pub fn sees_from(
+        &self,
+        geometry: &Geometry,
+        (p, n): (Vec3, Vec3),
+        at: Vec3,
+        normal: impl FnOnce() -> Vec3,
+    ) -> bool {
+        in_sight_of(geometry, &self.prims, (p, n), at, normal)
     }
 }
 
@@ -134,13 +132,24 @@ fn near(sight: Sight<'_>, q: &GatherQuery, r: f32, out: &mut Vec<Blocker>) {
 }
 
 /// True if no primitive of `prims` crosses the sight line from `p` (normal `n`) to `ph`.
-// ANCHOR: in_sight
 #[inline]
 fn in_sight(geometry: &Geometry, prims: &[Blocker], (p, n): (Vec3, Vec3), ph: &Photon) -> bool {
+    in_sight_of(geometry, prims, (p, n), ph.pos(), || ph.normal())
+}
+
+/// [`in_sight`] to a photon at `at` whose normal `normal` gives (decoded only if needed).
+// ANCHOR: in_sight
+#[inline]
+fn in_sight_of(
+    geometry: &Geometry,
+    prims: &[Blocker],
+    (p, n): (Vec3, Vec3),
+    at: Vec3,
+    normal: impl FnOnce() -> Vec3,
+) -> bool {
     if prims.is_empty() {
         return true;
     }
-    let at = ph.pos();
     let lift = LIFT * p.distance(at);
     let a = p + n * lift;
     // Most photons lie on the lifted point's side of every blocker's plane by more than the
@@ -152,7 +161,7 @@ fn in_sight(geometry: &Geometry, prims: &[Blocker], (p, n): (Vec3, Vec3), ph: &P
     });
     clear
         || geometry
-            .segment_blocked(prims, a, at + ph.normal() * lift)
+            .segment_blocked(prims, a, at + normal() * lift)
             .is_none()
 }
 // ANCHOR_END: in_sight

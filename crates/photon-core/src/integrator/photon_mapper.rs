@@ -278,10 +278,10 @@ impl Observer for SightRecorder<'_> {
     fn gather_query(&self, map: MapKind, q: &crate::estimate::GatherQuery, _hint: f32) {
         let footprint = 2.0 * (q.p - self.eye).length() * self.pixel_angle;
         let radius = q.max_d2.sqrt() + footprint;
-        // Looked for a half farther than the ball reaches, so nearby balls can merge into it
-        // ([`VisibleSet::with_walls`]).
+        // Looked for twice as far as the ball reaches, so the balls of its cell can share its
+        // sight lines ([`VisibleSet::with_walls`]).
         let walls = self.walls.map(|g| {
-            let reach = 1.5 * radius;
+            let reach = 2.0 * radius;
             (q.n, Blockers::near(Sight::at(g, q.p, q.n), q, reach), reach)
         });
         let ball = Ball {

@@ -397,7 +397,7 @@ fn pass_sight(
             let walls = s.visibility_test.then(|| {
                 let q = GatherQuery::with_settings(s, v.p, v.n, v.wo, None, r);
                 let sight = Sight::at(&world.geometry, v.p, v.n);
-                (v.n, Blockers::near(sight, &q, 1.5 * r), 1.5 * r)
+                (v.n, Blockers::near(sight, &q, 2.0 * r), 2.0 * r)
             });
             Some(Ball {
                 centre: v.p,

@@ -65,11 +65,12 @@ impl VisibleSet {
 
     /// The set of `balls`, each with the surfaces that could hide photons from it.
     ///
-    /// Balls near walls are merged where they lie within a quarter of the largest radius of
-    /// each other on the same plane with the same walls: one per pixel would make a photon
-    /// behind a wall pay one sight line per ball that reaches it (hundreds). The merged ball
-    /// is the first one's centre, grown to hold every ball it replaces, as far as its walls
-    /// were looked for (a ball it cannot hold so stays apart).
+    /// Balls near walls are merged where they lie in one cell half as wide as the largest
+    /// radius, on the same plane: one per pixel would make a photon behind a wall pay one
+    /// sight line per ball that reaches it (hundreds). The merged ball is the first one's
+    /// centre, grown to hold every ball it replaces, as far as its walls were looked for (a
+    /// ball it cannot hold so stays apart). Growing them makes the set a little larger than
+    /// the estimates' reach, never smaller: photons are only ever kept that need not be.
     pub fn with_walls(balls: Vec<Ball>) -> Self {
         let balls: Vec<Ball> = balls
             .into_iter()
@@ -170,24 +171,35 @@ impl VisibleSet {
 
     /// True if photon `ph` lies inside a ball whose point sees it: no surface near the point
     /// crosses the sight line (the visibility test's own, so a photon the test would hide
-    /// behind a wall from every estimate that reaches it does not count).
+    /// behind a wall from every estimate that reaches it does not count). Balls with no wall
+    /// near them answer first; the photon's normal is decoded once, if a sight line needs it.
     // ANCHOR: sees
-    #[inline]
     pub fn sees(&self, geometry: &Geometry, ph: &Photon) -> bool {
-        self.any_ball(ph.pos(), |i| match self.wall_of[i] {
-            u32::MAX => true,
-            w => {
-                let (n, blockers) = &self.walls[w as usize];
-                let c = self.balls[i].truncate();
-                blockers.sees_from(geometry, (c, *n), ph)
+        let at = ph.pos();
+        let mut walled: Vec<usize> = Vec::new();
+        if self.any_ball(at, |i| {
+            if self.wall_of[i] == u32::MAX {
+                return true;
             }
+            walled.push(i);
+            false
+        }) {
+            return true;
+        }
+        let mut normal = None;
+        walled.into_iter().any(|i| {
+            let (n, blockers) = &self.walls[self.wall_of[i] as usize];
+            let c = self.balls[i].truncate();
+            blockers.sees_from(geometry, (c, *n), at, || {
+                *normal.get_or_insert_with(|| ph.normal())
+            })
         })
     }
     // ANCHOR_END: sees
 
     /// True if `p` lies inside a ball `accept(index)` takes.
     #[inline]
-    fn any_ball(&self, p: Vec3, accept: impl Fn(usize) -> bool) -> bool {
+    fn any_ball(&self, p: Vec3, mut accept: impl FnMut(usize) -> bool) -> bool {
         if self.balls.is_empty() || !p.is_finite() {
             return false;
         }
@@ -221,11 +233,13 @@ impl VisibleSet {
 fn merge_walled(balls: Vec<Ball>) -> Vec<Ball> {
     use std::collections::HashMap;
     let r_max = balls.iter().map(|b| b.radius).fold(0.0f32, f32::max);
-    let inv = 4.0 / r_max;
+    let inv = 2.0 / r_max;
     let mut out: Vec<Ball> = Vec::with_capacity(balls.len());
-    let mut group: HashMap<([i32; 3], [u8; 2], u64), usize> = HashMap::new();
+    // The merged ball's sight lines all start at its own centre, and its walls were looked
+    // for as far as any line it draws: the balls it replaces need share only its plane.
+    let mut group: HashMap<([i32; 3], [u8; 2]), usize> = HashMap::new();
     for b in balls {
-        let Some((n, w, _)) = &b.walls else {
+        let Some((n, _, _)) = &b.walls else {
             out.push(b);
             continue;
         };
@@ -233,7 +247,6 @@ fn merge_walled(balls: Vec<Ball>) -> Vec<Ball> {
         let key = (
             [c.x as i32, c.y as i32, c.z as i32],
             super::record::encode_normal_code(*n),
-            w.key(),
         );
         if let Some(&i) = group.get(&key) {
             let keep = &mut out[i];
