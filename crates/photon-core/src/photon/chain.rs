@@ -288,6 +288,23 @@ impl Chain {
         }
     }
 
+    /// The visible chain moves to the path `(u, photons, volume)`: the one it leaves is
+    /// stored first, with the steps it was held for.
+    fn move_to<O: Observer>(
+        &mut self,
+        ctx: &Ctx<'_, O>,
+        out: &mut RoundOut,
+        (u, photons, volume): (Vec<f32>, Vec<Photon>, Vec<Photon>),
+    ) {
+        self.flush((ctx.visible, &ctx.world.geometry), out);
+        self.state = Some(State {
+            u,
+            photons,
+            volume,
+            held: 0,
+        });
+    }
+
     /// One step of both chains (see the module).
     // ANCHOR: chain_step
     fn step<O: Observer, const MEDIA: bool>(&mut self, ctx: &Ctx<'_, O>, out: &mut RoundOut) {
@@ -316,13 +333,7 @@ impl Chain {
         ));
         if seen {
             out.stats.uniform_visible += 1;
-            self.flush((ctx.visible, &ctx.world.geometry), out);
-            self.state = Some(State {
-                u: fresh.u,
-                photons,
-                volume,
-                held: 0,
-            });
+            self.move_to(ctx, out, (fresh.u, photons, volume));
         } else if let Some(current) = &self.state {
             // A mutation of the current path, kept if it is visible too.
             let lazy = self.lazy_stream(seed, ctx.kind);
@@ -350,13 +361,7 @@ impl Chain {
             ));
             if accepted {
                 out.stats.accepted += 1;
-                self.flush((ctx.visible, &ctx.world.geometry), out);
-                self.state = Some(State {
-                    u: moved.u,
-                    photons,
-                    volume,
-                    held: 0,
-                });
+                self.move_to(ctx, out, (moved.u, photons, volume));
             }
             // Toward the target acceptance, by steps that vanish.
             self.mutations += 1;

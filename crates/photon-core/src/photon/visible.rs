@@ -72,13 +72,19 @@ impl VisibleSet {
     /// ball it cannot hold so stays apart). Growing them makes the set a little larger than
     /// the estimates' reach, never smaller: photons are only ever kept that need not be.
     pub fn with_walls(balls: Vec<Ball>) -> Self {
-        let balls: Vec<Ball> = balls
+        let mut balls: Vec<Ball> = balls
             .into_iter()
             .filter(|b| b.centre.is_finite() && b.radius.is_finite() && b.radius > 0.0)
             .collect();
         if balls.is_empty() {
             return Self::default();
         }
+        // The eye pass records its gathers in whatever order its threads run: sorted, the
+        // merged balls (the first of a cell stands for it) are the same for any thread count.
+        balls.sort_by_key(|b| {
+            let c = b.centre.to_array().map(f32::to_bits);
+            (c, b.radius.to_bits())
+        });
         let balls = merge_walled(balls);
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         let mut r_max = 0.0f32;
