@@ -187,11 +187,30 @@ pub fn run(a: RenderArgs) -> Result<()> {
             },
             a.output.display()
         );
+        print_tracing(&stats);
         for kind in &stats.capped {
             eprintln!("warning: {}", cap_warning(*kind, &settings, &stats));
         }
     }
     Ok(())
+}
+
+/// One line per adaptively traced map: how many uniform paths were visible and how the
+/// chain's mutations went.
+fn print_tracing(stats: &RenderStats) {
+    for t in &stats.tracing {
+        if let Some(c) = &t.chain {
+            eprintln!(
+                "{} map: adaptive photon tracing, {:.1} % of {} uniform paths visible, {} mutations ({:.0} % accepted, size {:.3} at the end)",
+                t.kind.name(),
+                100.0 * c.visible_fraction(),
+                c.uniform,
+                c.mutations,
+                100.0 * c.acceptance(),
+                c.rounds.last().map_or(1.0, |r| r.1)
+            );
+        }
+    }
 }
 
 /// Both passes of the photon mapper, the photon pass also finding what the camera sees.
