@@ -15,6 +15,7 @@
 pub mod path_tracer;
 pub mod photon_mapper;
 pub mod sppm;
+mod sppm_photons;
 
 pub use path_tracer::PathTracer;
 pub use photon_mapper::PhotonMapper;

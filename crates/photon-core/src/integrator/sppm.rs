@@ -20,13 +20,11 @@ use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng, luminance};
 use crate::observe::Observer;
 use crate::photon::chain::ChainStats;
-use crate::photon::map::build_photon_maps_from;
-use crate::photon::visible::{Ball, Visible, VisibleRegions, VisibleSet};
 use crate::photon::{MapKind, PathKind, PhotonMap, PhotonMaps};
 use crate::render::shade::Shader;
 use crate::render::{CameraRays, Progress, RenderOptions, RenderStats};
-use crate::sampler::{PassSampler, Sampler, SamplerKind, dims};
-use crate::scene::{Component, PhotonTracing};
+use crate::sampler::{PassSampler, Sampler, dims};
+use crate::scene::Component;
 use crate::world::World;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -174,12 +172,12 @@ impl PixelStats {
 
 /// This pass's visible point of a pixel.
 #[derive(Clone, Copy, Debug)]
-struct VisiblePoint {
-    p: Vec3,
+pub(super) struct VisiblePoint {
+    pub(super) p: Vec3,
     /// Shading normal on the viewer's side.
-    n: Vec3,
+    pub(super) n: Vec3,
     /// Toward the eye, world space.
-    wo: Vec3,
+    pub(super) wo: Vec3,
     shape: u32,
     /// Surface coordinates, for the BSDF's textures.
     uv: glam::Vec2,
@@ -266,8 +264,8 @@ pub fn render_sppm<O: Observer>(
         // already counted that light); it is dropped before the next pass traces its own.
         // Adaptive tracing keeps to the paths whose photons this pass's visible points gather;
         // uniform emission reports the share of its photons they gather.
-        let sight = pass_sight(world, &pixels, &visible);
-        let maps = pass_photons(world, pass, out.photons_emitted, &sight, obs);
+        let sight = super::sppm_photons::pass_sight(world, &pixels, &visible);
+        let maps = super::sppm_photons::pass_photons(world, pass, out.photons_emitted, &sight, obs);
         let t1 = Instant::now();
         if let Some(map) = &maps.global {
             stats.emit_s += map.trace_s;
@@ -347,72 +345,6 @@ impl<O: Observer> EyePass<'_, O> {
                 }
             })
             .sum()
-    }
-}
-
-/// Pass `pass`'s photon map: global photons only. With independent numbers a fresh seed per
-/// pass; with a low-discrepancy sequence the same seed, this pass's paths continuing the
-/// sequence after the `emitted` paths of the earlier passes.
-fn pass_photons<O: Observer>(
-    world: &World,
-    pass: u32,
-    emitted: u64,
-    sight: &VisibleRegions,
-    obs: &O,
-) -> PhotonMaps {
-    let s = &world.scene.settings;
-    let mut ps = s.clone();
-    ps.caustic_photons = 0;
-    // Adaptive tracing's chains draw independent numbers whatever the sampler: a fresh seed
-    // per pass, or every pass would repeat the same chains.
-    let fresh_seed =
-        s.sampler == SamplerKind::Independent || s.photon_tracing == PhotonTracing::Adaptive;
-    let first_path = if fresh_seed {
-        ps.seed = s
-            .seed
-            .wrapping_mul(0x9e37_79b9_7f4a_7c15)
-            .wrapping_add(pass as u64 + 1);
-        0
-    } else {
-        emitted
-    };
-    build_photon_maps_from(world, &ps, first_path, Some(sight), obs, &|_, _| {})
-}
-
-/// What the camera sees this pass: every pixel's visible point with its current radius (SPPM
-/// reads no other map, and refuses media).
-fn pass_sight(
-    world: &World,
-    pixels: &[PixelStats],
-    visible: &[Option<VisiblePoint>],
-) -> VisibleRegions {
-    let s = &world.scene.settings;
-    let balls: Vec<Ball> = pixels
-        .par_iter()
-        .zip(visible.par_iter())
-        .filter_map(|(px, v)| {
-            let v = v.as_ref()?;
-            let r = px.r2.sqrt();
-            // The gather's own visibility test: photons hidden from every point are read by none.
-            let walls = s.visibility_test.then(|| {
-                let q = GatherQuery::with_settings(s, v.p, v.n, v.wo, None, r);
-                let sight = Sight::at(&world.geometry, v.p, v.n);
-                (v.n, Blockers::near(sight, &q, 2.0 * r), 2.0 * r)
-            });
-            Some(Ball {
-                centre: v.p,
-                radius: r,
-                walls,
-            })
-        })
-        .collect();
-    VisibleRegions {
-        global: Visible {
-            surface: VisibleSet::with_walls(balls),
-            volume: None,
-            reads_direct: false,
-        },
-        caustic: Visible::default(),
     }
 }
 

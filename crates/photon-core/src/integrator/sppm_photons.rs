@@ -1,0 +1,80 @@
+//! SPPM's photon side of a pass: each pass's fresh photon map, and what that pass's visible
+//! points see (adaptive tracing's guide, and the share of the photons they gather).
+
+use super::sppm::{PixelStats, VisiblePoint};
+use crate::estimate::GatherQuery;
+use crate::estimate::sight::{Blockers, Sight};
+use crate::observe::Observer;
+use crate::photon::PhotonMaps;
+use crate::photon::map::build_photon_maps_from;
+use crate::photon::visible::{Ball, Visible, VisibleRegions, VisibleSet};
+use crate::sampler::SamplerKind;
+use crate::scene::PhotonTracing;
+use crate::world::World;
+use rayon::prelude::*;
+
+/// Pass `pass`'s photon map: global photons only. With independent numbers a fresh seed per
+/// pass; with a low-discrepancy sequence the same seed, this pass's paths continuing the
+/// sequence after the `emitted` paths of the earlier passes.
+pub(super) fn pass_photons<O: Observer>(
+    world: &World,
+    pass: u32,
+    emitted: u64,
+    sight: &VisibleRegions,
+    obs: &O,
+) -> PhotonMaps {
+    let s = &world.scene.settings;
+    let mut ps = s.clone();
+    ps.caustic_photons = 0;
+    // Adaptive tracing's chains draw independent numbers whatever the sampler: a fresh seed
+    // per pass, or every pass would repeat the same chains.
+    let fresh_seed =
+        s.sampler == SamplerKind::Independent || s.photon_tracing == PhotonTracing::Adaptive;
+    let first_path = if fresh_seed {
+        ps.seed = s
+            .seed
+            .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+            .wrapping_add(pass as u64 + 1);
+        0
+    } else {
+        emitted
+    };
+    build_photon_maps_from(world, &ps, first_path, Some(sight), obs, &|_, _| {})
+}
+
+/// What the camera sees this pass: every pixel's visible point with its current radius (SPPM
+/// reads no other map, and refuses media).
+pub(super) fn pass_sight(
+    world: &World,
+    pixels: &[PixelStats],
+    visible: &[Option<VisiblePoint>],
+) -> VisibleRegions {
+    let s = &world.scene.settings;
+    let balls: Vec<Ball> = pixels
+        .par_iter()
+        .zip(visible.par_iter())
+        .filter_map(|(px, v)| {
+            let v = v.as_ref()?;
+            let r = px.r2.sqrt();
+            // The gather's own visibility test: photons hidden from every point are read by none.
+            let walls = s.visibility_test.then(|| {
+                let q = GatherQuery::with_settings(s, v.p, v.n, v.wo, None, r);
+                let sight = Sight::at(&world.geometry, v.p, v.n);
+                (v.n, Blockers::near(sight, &q, 2.0 * r), 2.0 * r)
+            });
+            Some(Ball {
+                centre: v.p,
+                radius: r,
+                walls,
+            })
+        })
+        .collect();
+    VisibleRegions {
+        global: Visible {
+            surface: VisibleSet::with_walls(balls),
+            volume: None,
+            reads_direct: false,
+        },
+        caustic: Visible::default(),
+    }
+}
