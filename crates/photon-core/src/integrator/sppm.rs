@@ -14,7 +14,7 @@
 use super::{EachPass, Integrator, Job, Rendered};
 use crate::bsdf::Mode;
 use crate::estimate::GatherQuery;
-use crate::estimate::sight::{Blockers, Sight};
+use crate::estimate::sight::Blockers;
 use crate::geometry::Ray;
 use crate::image::Image;
 use crate::math::{Frame, Rgb, Rng, luminance};
@@ -264,7 +264,7 @@ pub fn render_sppm<O: Observer>(
         // already counted that light); it is dropped before the next pass traces its own.
         // Adaptive tracing keeps to the paths whose photons this pass's visible points gather;
         // uniform emission reports the share of its photons they gather.
-        let sight = super::sppm_photons::pass_sight(world, &pixels, &visible);
+        let (sight, walls) = super::sppm_photons::pass_sight(world, &pixels, &visible);
         let maps = super::sppm_photons::pass_photons(world, pass, out.photons_emitted, &sight, obs);
         let t1 = Instant::now();
         if let Some(map) = &maps.global {
@@ -280,8 +280,10 @@ pub fn render_sppm<O: Observer>(
             out.max_pass_map_bytes = out.max_pass_map_bytes.max(map.bytes());
             pixels
                 .par_iter_mut()
-                .zip(visible.par_iter())
-                .for_each(|(px, vp)| gather_and_shrink(world, map, px, vp, pass + 1));
+                .zip(visible.par_iter().zip(walls.par_iter()))
+                .for_each(|(px, (vp, w))| {
+                    gather_and_shrink(world, map, px, (vp, w.as_ref()), pass + 1)
+                });
         }
         stats.render_s += t1.elapsed().as_secs_f64();
         let done = (pass + 1) as f32;
@@ -350,12 +352,13 @@ impl<O: Observer> EyePass<'_, O> {
 
 /// One pixel's photon gather at its visible point `vp` in this pass's `map` (the `passes`-th),
 /// and the update of its count, radius and flux; with the adaptive radius, α is the pixel's
-/// own ([`Learnt::alpha`]).
+/// own ([`Learnt::alpha`]). `walls`: the surfaces that could hide a photon from the point
+/// (the visibility test's, found by [`super::sppm_photons::pass_sight`]).
 fn gather_and_shrink(
     world: &World,
     map: &PhotonMap,
     px: &mut PixelStats,
-    vp: &Option<VisiblePoint>,
+    (vp, walls): (&Option<VisiblePoint>, Option<&Blockers>),
     passes: u32,
 ) {
     let s = &world.scene.settings;
@@ -367,12 +370,9 @@ fn gather_and_shrink(
     let frame = Frame::from_normal(v.n);
     let wo = frame.to_local(v.wo);
     // The visibility test, as the photon mapper's (no light through a thin wall from the room
-    // beside): the surfaces near enough to cross a sight line, once per pixel and pass.
+    // beside), against the surfaces the pass found near the point.
     let q = GatherQuery::with_settings(s, v.p, v.n, v.wo, None, px.r2.sqrt());
-    let walls = s
-        .visibility_test
-        .then(|| Blockers::near(Sight::at(&world.geometry, v.p, v.n), &q, px.r2.sqrt()))
-        .filter(|b| !b.is_empty());
+    let walls = walls.filter(|b| !b.is_empty());
     let mut phi = Rgb::ZERO;
     let mut m = 0u32;
     // Σ y, Σ y u, Σ y² for the adaptive schedule (y: luminance of f Φ, u = d²/r²).

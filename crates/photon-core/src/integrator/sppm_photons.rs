@@ -43,38 +43,49 @@ pub(super) fn pass_photons<O: Observer>(
 }
 
 /// What the camera sees this pass: every pixel's visible point with its current radius (SPPM
-/// reads no other map, and refuses media).
+/// reads no other map, and refuses media); and per pixel the surfaces that could hide a photon
+/// from its point, which the pass's gather tests its sight lines against too.
 pub(super) fn pass_sight(
     world: &World,
     pixels: &[PixelStats],
     visible: &[Option<VisiblePoint>],
-) -> VisibleRegions {
+) -> (VisibleRegions, Vec<Option<Blockers>>) {
     let s = &world.scene.settings;
-    let balls: Vec<Ball> = pixels
+    // The gather's own visibility test: photons hidden from every point are read by none.
+    // Found twice as far as the radius, so nearby balls can share them ([`VisibleSet::with_walls`]);
+    // a surface beyond the radius crosses no sight line of the gather, so it may use them too.
+    let walls: Vec<Option<Blockers>> = pixels
         .par_iter()
         .zip(visible.par_iter())
-        .filter_map(|(px, v)| {
+        .map(|(px, v)| {
+            let v = v.as_ref().filter(|_| s.visibility_test)?;
+            let r = px.r2.sqrt();
+            let q = GatherQuery::with_settings(s, v.p, v.n, v.wo, None, r);
+            let sight = Sight::at(&world.geometry, v.p, v.n);
+            Some(Blockers::near(sight, &q, 2.0 * r))
+        })
+        .collect();
+    let balls: Vec<Ball> = pixels
+        .iter()
+        .zip(visible)
+        .zip(&walls)
+        .filter_map(|((px, v), w)| {
             let v = v.as_ref()?;
             let r = px.r2.sqrt();
-            // The gather's own visibility test: photons hidden from every point are read by none.
-            let walls = s.visibility_test.then(|| {
-                let q = GatherQuery::with_settings(s, v.p, v.n, v.wo, None, r);
-                let sight = Sight::at(&world.geometry, v.p, v.n);
-                (v.n, Blockers::near(sight, &q, 2.0 * r), 2.0 * r)
-            });
             Some(Ball {
                 centre: v.p,
                 radius: r,
-                walls,
+                walls: w.clone().map(|w| (v.n, w, 2.0 * r)),
             })
         })
         .collect();
-    VisibleRegions {
+    let regions = VisibleRegions {
         global: Visible {
             surface: VisibleSet::with_walls(balls),
             volume: None,
             reads_direct: false,
         },
         caustic: Visible::default(),
-    }
+    };
+    (regions, walls)
 }
