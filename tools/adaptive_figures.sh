@@ -49,6 +49,10 @@ header="run,tracing,photons,total_s,rel_mse,mean_ratio,visible_share,visible_fra
     echo "$header"
     for n in 32 128; do run uniform 100000 "--sppm $n" $door $ref "sppm $n"; done
     for n in 8 32; do run adaptive 100000 "--sppm $n" $door $ref "sppm $n"; done
+    # Each at a first radius chosen by hand (the best of a few tried for each): what is left
+    # when the automatic radius, set for the mean photon density, is taken out of the match.
+    run uniform 400000 "--sppm 40 --radius 0.15" $door $ref "sppm 40 r0.15"
+    run adaptive 25000 "--sppm 32 --radius 0.1" $door $ref "sppm 32 r0.1"
 } > "$out/adaptive-door-sppm.csv"
 
 # Where light is everywhere: the Cornell scenes at their defaults, both ways.
@@ -61,7 +65,7 @@ header="run,tracing,photons,total_s,rel_mse,mean_ratio,visible_share,visible_fra
     done
 } > "$out/adaptive-cornell.csv"
 
-# The images side by side: the same budget (about 19 s on the machine that made them).
+# The images side by side: uniform at its plateau, adaptive at twice the time.
 "$photon" render $door -o "$tmp/u.png" --photons 12800000
 "$photon" render $door -o "$tmp/a.png" --photons 800000 --photon-tracing adaptive
 cp "$tmp/u.png" "$out/adaptive-door-uniform.png"

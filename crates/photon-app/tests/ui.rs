@@ -700,9 +700,10 @@ fn stepping_one_mutation_shows_the_cores_acceptance_draw() {
         .expect("the pass kept what the camera sees")
         .global;
     let core = Steps::default();
+    let pass = maps.global.as_ref().and_then(|m| m.chain.clone());
     replay_chain(
         &world,
-        MapKind::Global,
+        (MapKind::Global, &pass.expect("the pass ran chains")),
         &world.scene.settings,
         guide,
         200,

@@ -564,6 +564,7 @@ fn adaptive_tracing_keeps_the_uniformly_lit_planes_irradiance() {
             surface: VisibleSet::new(&balls),
             volume: None,
             reads_direct: true,
+            chain_size: None,
         },
         caustic: Visible::default(),
     };
@@ -648,7 +649,10 @@ fn the_replayed_chain_is_the_passs_chain_zero() {
     let n = pass.last().unwrap().path - (1 << 40) + 1;
     replay_chain(
         &world,
-        MapKind::Global,
+        (
+            MapKind::Global,
+            a.chain.as_ref().expect("the pass ran chains"),
+        ),
         &world.scene.settings,
         &visible.global,
         n,

@@ -16,7 +16,7 @@ use photon_core::estimate::{
 use photon_core::kdtree::{KdCell, KdTree, NearestPhotons};
 use photon_core::math::Rgb;
 use photon_core::observe::{BounceEvent, Decision, Observer, Rejection};
-use photon_core::photon::chain::{ChainStep, replay_chain};
+use photon_core::photon::chain::{ChainStats, ChainStep, replay_chain};
 use photon_core::photon::map::{MapSampler, retrace_path_with};
 use photon_core::photon::visible::Visible;
 use photon_core::photon::{MapKind, PathKind, Photon, PhotonMaps};
@@ -162,26 +162,39 @@ impl Observer for ChainRecorder {
 /// pass made them ([`replay_chain`]), with what the camera sees as the pass found it.
 pub fn record_chain(
     world: &World,
-    map: MapKind,
+    (map, pass): (MapKind, &ChainStats),
     visible: &Visible,
     n: usize,
 ) -> Vec<ChainProposal> {
     let rec = ChainRecorder::default();
-    replay_chain(world, map, &world.scene.settings, visible, n as u64, &rec);
+    replay_chain(
+        world,
+        (map, pass),
+        &world.scene.settings,
+        visible,
+        n as u64,
+        &rec,
+    );
     let mut out = rec.proposals.into_inner().unwrap();
     out.truncate(n);
     out
 }
 
-/// What the camera sees of map `map`'s paths, if adaptive tracing traced `maps`.
-pub fn chain_guide(world: &World, maps: &PhotonMaps, map: MapKind) -> Option<Visible> {
+/// What the camera sees of map `map`'s paths and what its chains did, if adaptive tracing
+/// traced `maps`.
+pub fn chain_guide(
+    world: &World,
+    maps: &PhotonMaps,
+    map: MapKind,
+) -> Option<(Visible, ChainStats)> {
     let adaptive = world.scene.settings.photon_tracing == PhotonTracing::Adaptive;
-    let traced = maps.get(map).is_some_and(|m| m.chain.is_some());
-    let v = maps.visible.as_ref().filter(|_| adaptive && traced)?;
-    Some(match map {
+    let pass = maps.get(map).and_then(|m| m.chain.clone())?;
+    let v = maps.visible.as_ref().filter(|_| adaptive)?;
+    let guide = match map {
         MapKind::Caustic | MapKind::VolumeCaustic => v.caustic.clone(),
         MapKind::Global | MapKind::Volume => v.global.clone(),
-    })
+    };
+    Some((guide, pass))
 }
 
 /// One split of the kd-tree build, as the observer reported it.
@@ -411,8 +424,9 @@ impl Recording {
         inspection: Option<&PixelInspection>,
     ) -> Self {
         let mut rec = Recording::default();
-        if let Some(guide) = chain_guide(world, maps, MapKind::Global) {
-            let proposals = record_chain(world, MapKind::Global, &guide, paths.min(MAX_PATHS));
+        if let Some((guide, pass)) = chain_guide(world, maps, MapKind::Global) {
+            let n = paths.min(MAX_PATHS);
+            let proposals = record_chain(world, (MapKind::Global, &pass), &guide, n);
             (rec.paths, rec.chain) = proposals.into_iter().map(|p| (p.events, p.step)).unzip();
         } else if maps.global.is_some() {
             let sampler = MapSampler::new(&world.scene.settings, MapKind::Global);

@@ -34,10 +34,12 @@ impl View3d {
         // The stepper's recordings of the core's own paths: one recorder for both.
         let paths: Vec<(Vec<PathEvent>, Option<[u8; 4]>)> =
             match chain_guide(world, maps, self.paths_map) {
-                Some(guide) => record_chain(world, self.paths_map, &guide, self.paths_shown)
-                    .into_iter()
-                    .map(|p| (p.events, Some(palette::proposal(&p.step))))
-                    .collect(),
+                Some((guide, pass)) => {
+                    record_chain(world, (self.paths_map, &pass), &guide, self.paths_shown)
+                        .into_iter()
+                        .map(|p| (p.events, Some(palette::proposal(&p.step))))
+                        .collect()
+                }
                 None => {
                     let sampler = MapSampler::new(&world.scene.settings, self.paths_map);
                     (0..self.paths_shown as u64)

@@ -376,11 +376,13 @@ pub fn visible_regions(world: &World) -> VisibleRegions {
             surface: ball_set(rec.global),
             volume: grown(world.volume_radius()),
             reads_direct: false,
+            chain_size: None,
         },
         caustic: Visible {
             surface: ball_set(rec.caustic),
             volume: grown(world.caustic_radius().max(world.volume_radius())),
             reads_direct: false,
+            chain_size: None,
         },
     }
 }

@@ -264,7 +264,9 @@ pub fn render_sppm<O: Observer>(
         // already counted that light); it is dropped before the next pass traces its own.
         // Adaptive tracing keeps to the paths whose photons this pass's visible points gather;
         // uniform emission reports the share of its photons they gather.
-        let (sight, walls) = super::sppm_photons::pass_sight(world, &pixels, &visible);
+        // The chains start at the mutation size the last pass's ended with: the view barely moves.
+        let size = out.chain.last().and_then(ChainStats::last_size);
+        let (sight, walls) = super::sppm_photons::pass_sight(world, &pixels, &visible, size);
         let maps = super::sppm_photons::pass_photons(world, pass, out.photons_emitted, &sight, obs);
         let t1 = Instant::now();
         if let Some(map) = &maps.global {

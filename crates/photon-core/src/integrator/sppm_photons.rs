@@ -44,11 +44,13 @@ pub(super) fn pass_photons<O: Observer>(
 
 /// What the camera sees this pass: every pixel's visible point with its current radius (SPPM
 /// reads no other map, and refuses media); and per pixel the surfaces that could hide a photon
-/// from its point, which the pass's gather tests its sight lines against too.
+/// from its point, which the pass's gather tests its sight lines against too. `chain_size`:
+/// where adaptive tracing's chains start their mutation size.
 pub(super) fn pass_sight(
     world: &World,
     pixels: &[PixelStats],
     visible: &[Option<VisiblePoint>],
+    chain_size: Option<f32>,
 ) -> (VisibleRegions, Vec<Option<Blockers>>) {
     let s = &world.scene.settings;
     // The gather's own visibility test: photons hidden from every point are read by none.
@@ -84,6 +86,7 @@ pub(super) fn pass_sight(
             surface: VisibleSet::with_walls(balls),
             volume: None,
             reads_direct: false,
+            chain_size,
         },
         caustic: Visible::default(),
     };

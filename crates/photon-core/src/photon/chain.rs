@@ -21,11 +21,17 @@
 //! take up the map. The map's power scale is then
 //! `(N_v / N_u) / N_steps` where uniform emission's is `1 / N_paths`: the estimate of
 //! `∫ V Φ du` splits into the visible volume times the mean power of visible paths, so the
-//! light's power stays exact. The mutation size `d` adapts toward the acceptance rate
-//! 0.234 with steps `1 / i` that vanish, which keeps the chain ergodic (Andrieu and Thoms).
+//! light's power stays exact.
 //!
 //! The chains are [`CHAINS`] independent pairs with fixed seeds, run in rounds of equal steps
-//! and concatenated in chain order: the map is the same for any number of threads.
+//! and concatenated in chain order: the map is the same for any number of threads. The
+//! mutation size `d` adapts toward the acceptance rate 0.234, as in the paper, but once a
+//! round and for all chains together, from the round's acceptance over all of them
+//! (`ln d ← ln d + 4 (a − 0.234)`); within a round every chain keeps it. The paper adapts
+//! each chain after each mutation with vanishing steps `1 / i`; that is exact only in the
+//! limit, and in chains a few hundred mutations long (an SPPM pass's) the size followed where
+//! each chain stood: door-ajar came out 5 % dark with it, within 1 % with a size fixed per
+//! round. SPPM starts each pass's chains at the size the last pass ended with.
 
 use super::map::MapKind;
 use super::record::Photon;
@@ -51,6 +57,14 @@ pub const TARGET_ACCEPTANCE: f32 = 0.234;
 
 /// The smallest mutation size: below it a chain would barely move.
 const MIN_SIZE: f32 = 1e-4;
+
+/// The next round's mutation size after a round at `size` accepted `rate` of its mutations:
+/// `ln d` moves by `4 (rate − 0.234)`, so from `d = 1`, where only about the visible share of
+/// mutations is accepted, a few rounds reach the target. Acceptance falls by about 0.2 for
+/// each factor e of `d` here, so the gain 4 settles without overshooting.
+fn next_size(size: f32, rate: f32) -> f32 {
+    (size * (4.0 * (rate - TARGET_ACCEPTANCE)).exp()).clamp(MIN_SIZE, 1.0)
+}
 
 /// One photon path's numbers as a point of the unit cube, coordinate `d` for dimension `d`;
 /// coordinates no decision has read yet are drawn when first read (from `rng`), so a path
@@ -147,8 +161,10 @@ pub struct ChainStats {
     pub mutations: u64,
     /// Mutations accepted.
     pub accepted: u64,
-    /// Per round: the acceptance rate of its mutations and the mean mutation size at its end.
+    /// Per round: the acceptance rate of its mutations and the mutation size it made them with.
     pub rounds: Vec<(f32, f32)>,
+    /// Per round, the steps each chain took.
+    pub round_steps: Vec<u32>,
 }
 
 impl ChainStats {
@@ -159,6 +175,12 @@ impl ChainStats {
         } else {
             self.uniform_visible as f64 / self.uniform as f64
         }
+    }
+
+    /// The mutation size the chains ended with: the next round's, had there been one.
+    pub fn last_size(&self) -> Option<f32> {
+        let &(rate, size) = self.rounds.last()?;
+        Some(next_size(size, rate))
     }
 
     /// The map's power scale: `(N_v / N_u) / N_steps` (0 while nothing visible was found).
@@ -200,11 +222,13 @@ struct Chain {
     /// The mutations' and acceptance draws' numbers.
     draws: Rng,
     state: Option<State>,
+    /// This round's mutation size (all chains share it).
     size: f32,
-    /// Mutations so far (the adaptation's step count).
-    mutations: u64,
     /// Proposals traced so far (their path numbers).
     proposals: u64,
+    /// Photon buffers of paths left behind, refilled by the next proposal: a chain traces
+    /// every step and most proposals are dropped, so their allocations are reused.
+    spare: (Vec<Photon>, Vec<Photon>),
 }
 
 /// What one chain produced in a round.
@@ -236,8 +260,8 @@ impl Chain {
             draws: Rng::stream(seed, domain(map), (index as u64) << 40),
             state: None,
             size: 1.0,
-            mutations: 0,
             proposals: 0,
+            spare: Default::default(),
         }
     }
 
@@ -249,7 +273,9 @@ impl Chain {
     ) -> (u64, Vec<Photon>, Vec<Photon>) {
         let path = ((self.index as u64 + 1) << 40) + self.proposals;
         self.proposals += 1;
-        let (mut photons, mut volume) = (Vec::new(), Vec::new());
+        let (mut photons, mut volume) = std::mem::take(&mut self.spare);
+        photons.clear();
+        volume.clear();
         trace_with::<O, MEDIA>(
             ctx.world,
             ctx.kind,
@@ -297,12 +323,15 @@ impl Chain {
         (u, photons, volume): (Vec<f32>, Vec<Photon>, Vec<Photon>),
     ) {
         self.flush((ctx.visible, &ctx.world.geometry), out);
-        self.state = Some(State {
+        let left = self.state.replace(State {
             u,
             photons,
             volume,
             held: 0,
         });
+        if let Some(left) = left {
+            self.spare = (left.photons, left.volume);
+        }
     }
 
     /// One step of both chains (see the module).
@@ -335,6 +364,7 @@ impl Chain {
             out.stats.uniform_visible += 1;
             self.move_to(ctx, out, (fresh.u, photons, volume));
         } else if let Some(current) = &self.state {
+            self.spare = (photons, volume);
             // A mutation of the current path, kept if it is visible too.
             let lazy = self.lazy_stream(seed, ctx.kind);
             let mut moved = PrimarySample::mutated(&current.u, self.size, &mut self.draws, lazy);
@@ -362,12 +392,9 @@ impl Chain {
             if accepted {
                 out.stats.accepted += 1;
                 self.move_to(ctx, out, (moved.u, photons, volume));
+            } else {
+                self.spare = (photons, volume);
             }
-            // Toward the target acceptance, by steps that vanish.
-            self.mutations += 1;
-            let a = if accepted { 1.0 } else { 0.0 };
-            self.size =
-                (self.size + (a - TARGET_ACCEPTANCE) / self.mutations as f32).clamp(MIN_SIZE, 1.0);
         }
         if let Some(s) = &mut self.state {
             s.held += 1;
@@ -419,6 +446,7 @@ pub fn trace_adaptive<O: Observer, const MEDIA: bool>(
         capped: false,
     };
     let mut stored = 0usize;
+    let mut size = visible.chain_size.unwrap_or(1.0).clamp(MIN_SIZE, 1.0);
     while stored < target {
         let traced = out.stats.traced();
         if traced >= max_paths {
@@ -426,8 +454,10 @@ pub fn trace_adaptive<O: Observer, const MEDIA: bool>(
             break;
         }
         // Steps per chain this round: what the photons stored per step so far say is left,
-        // at least 16 and at most 1024 (the first round: 64), so the last round overshoots
-        // the target by little and the rounds stay a whole function of the seed.
+        // at least 16 and at most 1024 (the first rounds fewer: 16, 32, 64, ..., so the size
+        // adapts early), so the last round overshoots the target by little and the rounds
+        // stay a whole function of the seed.
+        let most = 16u32 << out.stats.rounds.len().min(6);
         let per_step = if out.stats.steps > 0 {
             stored as f64 / out.stats.steps as f64
         } else {
@@ -437,13 +467,14 @@ pub fn trace_adaptive<O: Observer, const MEDIA: bool>(
         let steps = if per_step > 0.0 {
             (left / (per_step * CHAINS as f64))
                 .ceil()
-                .clamp(16.0, 1024.0) as u32
+                .clamp(16.0, most as f64) as u32
         } else {
-            64
+            most
         };
         let round: Vec<RoundOut> = chains
             .par_iter_mut()
             .map(|c| {
+                c.size = size;
                 let mut r = RoundOut::default();
                 for _ in 0..steps {
                     c.step::<O, MEDIA>(&ctx, &mut r);
@@ -466,25 +497,28 @@ pub fn trace_adaptive<O: Observer, const MEDIA: bool>(
             accepted += r.stats.accepted;
             mutations += r.stats.mutations;
         }
-        let size = chains.iter().map(|c| c.size).sum::<f32>() / CHAINS as f32;
         let rate = if mutations > 0 {
             accepted as f32 / mutations as f32
         } else {
-            0.0
+            // No chain has a visible path to mutate yet: keep the size.
+            TARGET_ACCEPTANCE
         };
         out.stats.rounds.push((rate, size));
+        out.stats.round_steps.push(steps);
+        size = next_size(size, rate);
         progress(stored.min(target));
     }
     out
 }
 
 /// Chain 0 of map `kind`'s pass replayed on its own, exactly as the pass ran it (a chain's
-/// steps depend only on its own seed and history), until `proposals` proposals are traced:
-/// the observer sees each proposal's path events, then its [`Observer::chain_step`]. The
-/// debugger draws and steps through the chain with it.
+/// steps depend only on its own seed and history, and on the rounds' sizes, which `pass`,
+/// the pass's tallies, holds), until `proposals` proposals are traced: the observer sees each
+/// proposal's path events, then its [`Observer::chain_step`]. The debugger draws and steps
+/// through the chain with it.
 pub fn replay_chain<O: Observer>(
     world: &World,
-    kind: MapKind,
+    (kind, pass): (MapKind, &ChainStats),
     settings: &PhotonSettings,
     visible: &Visible,
     proposals: u64,
@@ -499,11 +533,17 @@ pub fn replay_chain<O: Observer>(
     };
     let mut chain = Chain::new(0, settings.seed, kind);
     let mut out = RoundOut::default();
-    while chain.proposals < proposals {
-        chain.step::<O, true>(&ctx, &mut out);
-        // Nothing replayed is stored: only the decisions are wanted.
-        out.photons.clear();
-        out.volume.clear();
+    for (&(_, size), &steps) in pass.rounds.iter().zip(&pass.round_steps) {
+        chain.size = size;
+        for _ in 0..steps {
+            if chain.proposals >= proposals {
+                return;
+            }
+            chain.step::<O, true>(&ctx, &mut out);
+            // Nothing replayed is stored: only the decisions are wanted.
+            out.photons.clear();
+            out.volume.clear();
+        }
     }
 }
 

@@ -30,16 +30,19 @@ pub struct Ball {
 
 /// Balls (centre, radius), found by position: is a point inside any of them?
 ///
-/// A uniform grid whose cells are at least the largest radius wide, each listing the balls
-/// whose centre lies in it (compressed rows: one start index per cell), so a point's balls are
-/// among the 27 cells around its own.
+/// A uniform grid whose cells are about as wide as the median radius, each listing every ball
+/// that overlaps it (compressed rows: one start index per cell), those with no wall near
+/// them first: a point's balls are all in its own cell, and the cheap ones answer first.
+/// This runs for every photon of every path adaptive tracing proposes.
 #[derive(Clone, Debug, Default)]
 pub struct VisibleSet {
     lo: Vec3,
     inv_cell: f32,
     dims: [u32; 3],
-    /// Per cell, the index of its first ball in `balls` (one more entry closes the last).
+    /// Per cell, the index of its first entry in `entries` (one more closes the last).
     start: Vec<u32>,
+    /// The balls overlapping each cell, cell after cell, indices into `balls`.
+    entries: Vec<u32>,
     /// Centre and squared radius.
     balls: Vec<Vec4>,
     /// Per ball, its index in `walls` (`u32::MAX`: nothing near it hides anything).
@@ -87,76 +90,85 @@ impl VisibleSet {
         });
         let balls = merge_walled(balls);
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        let mut r_max = 0.0f32;
         for b in &balls {
-            lo = lo.min(b.centre);
-            hi = hi.max(b.centre);
-            r_max = r_max.max(b.radius);
+            lo = lo.min(b.centre - b.radius);
+            hi = hi.max(b.centre + b.radius);
         }
-        let extent = (hi - lo).max(Vec3::splat(r_max * 1e-3));
-        let mut cell = r_max.max(extent.max_element() * 1e-6);
-        let count = |cell: f32| -> [u32; 3] {
-            let d = (extent / cell).floor() + 1.0;
-            [d.x as u32, d.y as u32, d.z as u32]
-        };
-        let mut dims = count(cell);
-        while dims.iter().map(|&d| d as u64).product::<u64>() > MAX_CELLS {
+        let mut radii: Vec<f32> = balls.iter().map(|b| b.radius).collect();
+        let mid = radii.len() / 2;
+        let median = *radii.select_nth_unstable_by(mid, f32::total_cmp).1;
+        let extent = hi - lo;
+        // Cells of the median radius, wider while the grid has too many cells or the balls
+        // too many entries (a few balls far larger than the rest, the radius of pixels that
+        // found nothing, would otherwise each cover thousands of cells).
+        let mut cell = median.max(extent.max_element() * 1e-6);
+        let (mut dims, mut inv);
+        loop {
+            inv = 1.0 / cell;
+            let d = (extent * inv).floor() + 1.0;
+            dims = [d.x as u32, d.y as u32, d.z as u32];
+            let cells: u64 = dims.iter().map(|&d| d as u64).product();
+            let entries: u64 = balls
+                .iter()
+                .map(|b| {
+                    let [x, y, z] = span(lo, inv, dims, b);
+                    x.len() as u64 * y.len() as u64 * z.len() as u64
+                })
+                .sum();
+            if cells <= MAX_CELLS && entries <= MAX_ENTRIES_PER_BALL * balls.len() as u64 {
+                break;
+            }
             cell *= 1.25;
-            dims = count(cell);
         }
+        let cells = dims.iter().map(|&d| d as usize).product::<usize>();
         let mut set = Self {
             lo,
-            inv_cell: 1.0 / cell,
+            inv_cell: inv,
             dims,
-            start: Vec::new(),
-            balls: Vec::new(),
-            wall_of: Vec::new(),
-            walls: Vec::new(),
+            ..Self::default()
         };
-        let cells = dims.iter().map(|&d| d as usize).product::<usize>();
-        let index: Vec<usize> = balls.iter().map(|b| set.cell_index(b.centre)).collect();
+        // Wall-free balls enter their cells first, so they come first in every cell.
+        let order: Vec<usize> = (0..balls.len())
+            .filter(|&i| !has_walls(&balls[i]))
+            .chain((0..balls.len()).filter(|&i| has_walls(&balls[i])))
+            .collect();
+        let cells_of = |b: &Ball, visit: &mut dyn FnMut(usize)| {
+            let [xs, ys, zs] = span(lo, inv, dims, b);
+            for z in zs {
+                for y in ys.clone() {
+                    let row = (z as usize * dims[1] as usize + y as usize) * dims[0] as usize;
+                    for x in xs.clone() {
+                        visit(row + x as usize);
+                    }
+                }
+            }
+        };
         let mut start = vec![0u32; cells + 1];
-        for &i in &index {
-            start[i + 1] += 1;
+        for &i in &order {
+            cells_of(&balls[i], &mut |c| start[c + 1] += 1);
         }
         for i in 0..cells {
             start[i + 1] += start[i];
         }
         let mut fill = start.clone();
-        let mut out = vec![Vec4::ZERO; balls.len()];
-        let mut wall_of = vec![u32::MAX; balls.len()];
-        for (b, &i) in balls.into_iter().zip(&index) {
-            let at = fill[i] as usize;
-            out[at] = b.centre.extend(b.radius * b.radius);
+        let mut entries = vec![0u32; start[cells] as usize];
+        for &i in &order {
+            cells_of(&balls[i], &mut |c| {
+                entries[fill[c] as usize] = i as u32;
+                fill[c] += 1;
+            });
+        }
+        set.wall_of = vec![u32::MAX; balls.len()];
+        for (i, b) in balls.into_iter().enumerate() {
+            set.balls.push(b.centre.extend(b.radius * b.radius));
             if let Some((n, w, _)) = b.walls.filter(|(_, w, _)| !w.is_empty()) {
-                wall_of[at] = set.walls.len() as u32;
+                set.wall_of[i] = set.walls.len() as u32;
                 set.walls.push((n, w));
             }
-            fill[i] += 1;
         }
         set.start = start;
-        set.balls = out;
-        set.wall_of = wall_of;
+        set.entries = entries;
         set
-    }
-
-    /// The cell coordinates of `p` (may lie outside the grid).
-    #[inline]
-    fn coords(&self, p: Vec3) -> [i64; 3] {
-        let c = ((p - self.lo) * self.inv_cell).floor();
-        [c.x as i64, c.y as i64, c.z as i64]
-    }
-
-    /// The index of the cell holding centre `c` (inside the grid by construction).
-    fn cell_index(&self, c: Vec3) -> usize {
-        let [x, y, z] = self.coords(c);
-        let clamp = |v: i64, d: u32| v.clamp(0, d as i64 - 1) as usize;
-        let (x, y, z) = (
-            clamp(x, self.dims[0]),
-            clamp(y, self.dims[1]),
-            clamp(z, self.dims[2]),
-        );
-        (z * self.dims[1] as usize + y) * self.dims[0] as usize + x
     }
 
     /// Balls in the set.
@@ -182,19 +194,11 @@ impl VisibleSet {
     // ANCHOR: sees
     pub fn sees(&self, geometry: &Geometry, ph: &Photon) -> bool {
         let at = ph.pos();
-        let mut walled: Vec<usize> = Vec::new();
-        if self.any_ball(at, |i| {
-            if self.wall_of[i] == u32::MAX {
-                return true;
-            }
-            walled.push(i);
-            false
-        }) {
-            return true;
-        }
         let mut normal = None;
-        walled.into_iter().any(|i| {
-            let (n, blockers) = &self.walls[self.wall_of[i] as usize];
+        self.any_ball(at, |i| {
+            let Some((n, blockers)) = self.walls.get(self.wall_of[i] as usize) else {
+                return true;
+            };
             let c = self.balls[i].truncate();
             blockers.sees_from(geometry, (c, *n), at, || {
                 *normal.get_or_insert_with(|| ph.normal())
@@ -203,35 +207,55 @@ impl VisibleSet {
     }
     // ANCHOR_END: sees
 
-    /// True if `p` lies inside a ball `accept(index)` takes.
+    /// True if `p` lies inside a ball `accept(index)` takes, trying the balls of its cell in
+    /// order (those without walls first).
     #[inline]
     fn any_ball(&self, p: Vec3, mut accept: impl FnMut(usize) -> bool) -> bool {
         if self.balls.is_empty() || !p.is_finite() {
             return false;
         }
-        let [x, y, z] = self.coords(p);
+        // Truncation less one below zero: `floor` is a libm call on the baseline x86-64
+        // target. Outside the grid no ball reaches.
+        let c = (p - self.lo) * self.inv_cell;
+        let floor = |v: f32| {
+            let t = v as i64;
+            t - (v < t as f32) as i64
+        };
+        let [x, y, z] = [floor(c.x), floor(c.y), floor(c.z)];
         let [dx, dy, dz] = self.dims.map(|d| d as i64);
-        if x < -1 || y < -1 || z < -1 || x > dx || y > dy || z > dz {
+        if x < 0 || y < 0 || z < 0 || x >= dx || y >= dy || z >= dz {
             return false;
         }
-        for cz in (z - 1).max(0)..=(z + 1).min(dz - 1) {
-            for cy in (y - 1).max(0)..=(y + 1).min(dy - 1) {
-                let row = ((cz * dy + cy) * dx) as usize;
-                let (x0, x1) = ((x - 1).max(0) as usize, (x + 1).min(dx - 1) as usize);
-                if x0 > x1 {
-                    continue;
-                }
-                let (a, b) = (self.start[row + x0], self.start[row + x1 + 1]);
-                for i in a as usize..b as usize {
-                    let ball = self.balls[i];
-                    if (ball.truncate() - p).length_squared() <= ball.w && accept(i) {
-                        return true;
-                    }
-                }
-            }
-        }
-        false
+        let cell = ((z * dy + y) * dx + x) as usize;
+        let (a, b) = (self.start[cell] as usize, self.start[cell + 1] as usize);
+        self.entries[a..b].iter().any(|&i| {
+            let ball = self.balls[i as usize];
+            (ball.truncate() - p).length_squared() <= ball.w && accept(i as usize)
+        })
     }
+}
+
+/// The most grid entries per ball on average: cells widen until the balls fit within it.
+const MAX_ENTRIES_PER_BALL: u64 = 27;
+
+/// True if something near ball `b` could hide a photon from it.
+fn has_walls(b: &Ball) -> bool {
+    b.walls.as_ref().is_some_and(|(_, w, _)| !w.is_empty())
+}
+
+/// The cells (per axis, a range) that ball `b` overlaps in the grid at `lo` of `dims` cells
+/// `1 / inv` wide, clamped to the grid.
+fn span(lo: Vec3, inv: f32, dims: [u32; 3], b: &Ball) -> [std::ops::Range<u32>; 3] {
+    // A little wider than the ball: a point on its sphere must not round into the next cell.
+    let r = b.radius * (1.0 + 1e-5);
+    let a = ((b.centre - r - lo) * inv).floor().max(Vec3::ZERO);
+    let z = ((b.centre + r - lo) * inv).floor();
+    let r = |a: f32, z: f32, d: u32| (a as u32).min(d - 1)..(z as u32).min(d - 1) + 1;
+    [
+        r(a.x, z.x, dims[0]),
+        r(a.y, z.y, dims[1]),
+        r(a.z, z.z, dims[2]),
+    ]
 }
 
 /// [`VisibleSet::with_walls`]'s merging of nearby balls that have walls (those without are
@@ -283,6 +307,9 @@ pub struct Visible {
     /// Whether estimates read direct photons (the eye pass does not: shadow rays take direct
     /// light; a test of the map's power alone does).
     pub reads_direct: bool,
+    /// The mutation size adaptive tracing's chains start from: an earlier pass's last over
+    /// nearly the same view (SPPM), or none: 1, anywhere in the cube.
+    pub chain_size: Option<f32>,
 }
 
 impl Visible {
