@@ -265,7 +265,7 @@ pub fn render_sppm<O: Observer>(
         // Adaptive tracing keeps to the paths whose photons this pass's visible points gather;
         // uniform emission reports the share of its photons they gather.
         // The chains start at the mutation size the last pass's ended with: the view barely moves.
-        let size = out.chain.last().and_then(ChainStats::last_size);
+        let size = out.chain.last().and_then(|c| c.end_size);
         let (sight, walls) = super::sppm_photons::pass_sight(world, &pixels, &visible, size);
         let maps = super::sppm_photons::pass_photons(world, pass, out.photons_emitted, &sight, obs);
         let t1 = Instant::now();

@@ -30,8 +30,8 @@
 //! (`ln d ← ln d + 4 (a − 0.234)`); within a round every chain keeps it. The paper adapts
 //! each chain after each mutation with vanishing steps `1 / i`; that is exact only in the
 //! limit, and in chains a few hundred mutations long (an SPPM pass's) the size followed where
-//! each chain stood: door-ajar came out 5 % dark with it, within 1 % with a size fixed per
-//! round. SPPM starts each pass's chains at the size the last pass ended with.
+//! each chain stood: a door-ajar view came out 5 % dark with it, within 1 % with a size fixed
+//! per round. SPPM starts each pass's chains at the size the last pass ended with.
 
 use super::map::MapKind;
 use super::record::Photon;
@@ -165,6 +165,8 @@ pub struct ChainStats {
     pub rounds: Vec<(f32, f32)>,
     /// Per round, the steps each chain took.
     pub round_steps: Vec<u32>,
+    /// The mutation size the chains ended with: the next round's, had there been one.
+    pub end_size: Option<f32>,
 }
 
 impl ChainStats {
@@ -175,12 +177,6 @@ impl ChainStats {
         } else {
             self.uniform_visible as f64 / self.uniform as f64
         }
-    }
-
-    /// The mutation size the chains ended with: the next round's, had there been one.
-    pub fn last_size(&self) -> Option<f32> {
-        let &(rate, size) = self.rounds.last()?;
-        Some(next_size(size, rate))
     }
 
     /// The map's power scale: `(N_v / N_u) / N_steps` (0 while nothing visible was found).
@@ -497,15 +493,14 @@ pub fn trace_adaptive<O: Observer, const MEDIA: bool>(
             accepted += r.stats.accepted;
             mutations += r.stats.mutations;
         }
-        let rate = if mutations > 0 {
-            accepted as f32 / mutations as f32
-        } else {
-            // No chain has a visible path to mutate yet: keep the size.
-            TARGET_ACCEPTANCE
-        };
-        out.stats.rounds.push((rate, size));
+        let rate = (mutations > 0).then(|| accepted as f32 / mutations as f32);
+        out.stats.rounds.push((rate.unwrap_or(0.0), size));
         out.stats.round_steps.push(steps);
-        size = next_size(size, rate);
+        // While no chain has a visible path to mutate, the size stays.
+        if let Some(rate) = rate {
+            size = next_size(size, rate);
+        }
+        out.stats.end_size = Some(size);
         progress(stored.min(target));
     }
     out

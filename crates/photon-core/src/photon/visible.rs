@@ -161,7 +161,9 @@ impl VisibleSet {
         set.wall_of = vec![u32::MAX; balls.len()];
         for (i, b) in balls.into_iter().enumerate() {
             set.balls.push(b.centre.extend(b.radius * b.radius));
-            if let Some((n, w, _)) = b.walls.filter(|(_, w, _)| !w.is_empty()) {
+            if has_walls(&b)
+                && let Some((n, w, _)) = b.walls
+            {
                 set.wall_of[i] = set.walls.len() as u32;
                 set.walls.push((n, w));
             }
