@@ -196,18 +196,20 @@ pub fn run(a: RenderArgs) -> Result<()> {
 }
 
 /// One line per adaptively traced map: how many uniform paths were visible and how the
-/// chain's mutations went.
+/// chain's mutations and fresh tails went.
 fn print_tracing(stats: &RenderStats) {
     for t in &stats.tracing {
         if let Some(c) = &t.chain {
             eprintln!(
-                "{} map: adaptive photon tracing, {:.1} % of {} uniform paths visible, {} mutations ({:.0} % accepted, size {:.3} at the end)",
+                "{} map: adaptive photon tracing, {:.1} % of {} uniform paths visible, {} mutations ({:.0} % accepted, size {:.3} at the end), {} fresh tails ({:.0} % accepted)",
                 t.kind.name(),
                 100.0 * c.visible_fraction(),
                 c.uniform,
                 c.mutations,
                 100.0 * c.acceptance(),
-                c.rounds.last().map_or(1.0, |r| r.1)
+                c.rounds.last().map_or(1.0, |r| r.1),
+                c.tails,
+                100.0 * c.tail_acceptance()
             );
         }
     }
@@ -258,6 +260,8 @@ fn chain_json(c: &photon_core::photon::chain::ChainStats) -> serde_json::Value {
         "mutations": c.mutations,
         "acceptance": c.acceptance(),
         "mutation_size": c.rounds.last().map(|r| r.1),
+        "tails": c.tails,
+        "tail_acceptance": c.tail_acceptance(),
     })
 }
 

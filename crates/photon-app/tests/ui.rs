@@ -752,9 +752,9 @@ fn stepping_one_mutation_shows_the_cores_acceptance_draw() {
         ),
         (
             palette::MUTATED,
-            core[..40]
-                .iter()
-                .any(|s| s.accepted && s.proposal == Proposal::Mutation),
+            core[..40].iter().any(|s| {
+                s.accepted && matches!(s.proposal, Proposal::Mutation | Proposal::Tail { .. })
+            }),
         ),
         (palette::REJECTED, core[..40].iter().any(|s| !s.accepted)),
     ] {

@@ -456,6 +456,12 @@ fn adaptive_tracing_keeps_the_furnace_at_one() {
     // The cap is a small part of the sphere, and half the paths end at their first bounce.
     let f = chain.visible_fraction();
     assert!(f > 0.02 && f < 0.5, "visible fraction {f}");
+    // Fresh tails share their first photons with the path before: the image below checks
+    // that those are counted once per step, neither dropped nor stored twice.
+    assert!(
+        chain.tails > 0 && chain.tails_accepted > 0,
+        "the chain tried fresh tails: {chain:?}"
+    );
     assert_eq!(
         t.visible_share,
         Some(1.0),

@@ -27,6 +27,22 @@ pub fn chain_text(c: &ChainStep) -> String {
                 "It only counts toward N_u; the visible chain now mutates its own path instead."
             }
         ),
+        Proposal::Tail { bounce } => format!(
+            "Adaptive tracing, chain {}: that was a fresh tail of the visible chain's path, its \
+             numbers from bounce {bounce} on drawn anew and those before kept; {seen}. \
+             Acceptance a = min(1, V(new) / V(old)) = {:.0}; the draw {} {} a, so it is {}. A path \
+             that came through the gap before bounce {bounce} stays visible, so most tails are \
+             accepted and move the photons the camera sees far at once.",
+            c.chain,
+            c.acceptance,
+            draw_text(c.draw),
+            if c.draw < c.acceptance { "<" } else { "≥" },
+            if c.accepted {
+                "accepted: the chain moves to the new path"
+            } else {
+                "rejected: the chain stays, and its path counts once more"
+            }
+        ),
         Proposal::Mutation => format!(
             "Adaptive tracing, chain {}: that was a mutation of the visible chain's path, every \
              number moved by up to d = {:.4}; {seen}. Acceptance a = min(1, V(new) / V(old)) = \

@@ -23,7 +23,7 @@ pub fn event(e: BounceEvent) -> [u8; 4] {
 pub fn proposal(step: &ChainStep) -> [u8; 4] {
     match (step.accepted, step.proposal) {
         (true, Proposal::Uniform) => EXCHANGED,
-        (true, Proposal::Mutation) => MUTATED,
+        (true, Proposal::Mutation | Proposal::Tail { .. }) => MUTATED,
         (false, _) => REJECTED,
     }
 }

@@ -11,9 +11,21 @@
 //!   `N_v / N_u` estimates the volume of the visible paths, `∫ V(u) du`;
 //! * the **visible chain** walks among visible paths only (its stationary density is
 //!   `V(u) / ∫ V`). Each step it first offers to swap with the uniform chain (replica
-//!   exchange: accepted exactly when the uniform sample is visible), and otherwise proposes a
-//!   mutation `u' = u + d (2ξ − 1)` per coordinate (wrapped into [0, 1)), symmetric, so it
+//!   exchange: accepted exactly when the uniform sample is visible), and otherwise proposes,
+//!   half the time each, a mutation `u' = u + d (2ξ − 1)` per coordinate (wrapped into
+//!   [0, 1)) or a fresh **tail**: the numbers of bounce `b` on drawn anew, those before kept
+//!   (`b` uniform in 0 .. [`TAIL_BOUNCES`], whatever the path). Both are symmetric, so either
 //!   is accepted with probability `min(1, V(u') / V(u)) = V(u')`.
+//!
+//! The tail is not in the paper; it is what the door-ajar scenes asked for. Where the light
+//! reaches what the camera sees through a gap, the mutation size settles where a mutation of
+//! every number still threads the gap about a quarter of the time, a few thousandths of the
+//! cube: the chain then creeps. A path that has come through the gap stays visible whatever
+//! it does after, so a fresh tail from a later bounce is nearly always accepted and moves the
+//! photons the camera sees anywhere in its room at once. Its photons before bounce `b` are
+//! the old path's own, bit for bit: they are kept with their counts, not stored again, so a
+//! run of tails holds one copy of the shared photons (a k-nearest estimate would otherwise
+//! find one photon k times).
 //!
 //! Every step the visible chain's current path is recorded; the photons of a path held for
 //! `m` steps are stored once with `m` times their power, and only those an estimate can read
@@ -34,16 +46,15 @@
 //! per round. SPPM starts each pass's chains at the size the last pass ended with.
 
 use super::map::MapKind;
+pub use super::primary::PrimarySample;
 use super::record::Photon;
 use super::trace::trace_with;
 use super::visible::Visible;
 use crate::geometry::Geometry;
 use crate::math::Rng;
 use crate::observe::Observer;
-use crate::sampler::PathNumbers;
 use crate::scene::PhotonSettings;
 use crate::world::World;
-use glam::Vec2;
 use rayon::prelude::*;
 
 /// Independent chain pairs per map. Fixed (not the thread count), so the map is too; 64 keep
@@ -58,64 +69,20 @@ pub const TARGET_ACCEPTANCE: f32 = 0.234;
 /// The smallest mutation size: below it a chain would barely move.
 const MIN_SIZE: f32 = 1e-4;
 
+/// A fresh tail starts at a bounce drawn uniformly below this: visible paths seldom bounce
+/// more often before they reach what the camera sees, and one past the path's end only
+/// retraces it.
+pub const TAIL_BOUNCES: u32 = 8;
+
+/// The share of a chain's own proposals that are fresh tails rather than mutations.
+const TAIL_SHARE: f32 = 0.5;
+
 /// The next round's mutation size after a round at `size` accepted `rate` of its mutations:
 /// `ln d` moves by `4 (rate − 0.234)`, so from `d = 1`, where only about the visible share of
 /// mutations is accepted, a few rounds reach the target. Acceptance falls by about 0.2 for
 /// each factor e of `d` here, so the gain 4 settles without overshooting.
 fn next_size(size: f32, rate: f32) -> f32 {
     (size * (4.0 * (rate - TARGET_ACCEPTANCE)).exp()).clamp(MIN_SIZE, 1.0)
-}
-
-/// One photon path's numbers as a point of the unit cube, coordinate `d` for dimension `d`;
-/// coordinates no decision has read yet are drawn when first read (from `rng`), so a path
-/// only ever holds the numbers it used.
-#[derive(Clone, Debug)]
-pub struct PrimarySample {
-    /// The coordinates read so far.
-    pub u: Vec<f32>,
-    rng: Rng,
-}
-
-impl PrimarySample {
-    /// A point with no coordinate drawn yet: a uniform sample of the cube.
-    pub fn fresh(rng: Rng) -> Self {
-        Self { u: Vec::new(), rng }
-    }
-
-    /// `u` moved by up to `size` along every coordinate (uniformly, wrapped into [0, 1)),
-    /// with `draws` giving the moves and `rng` any coordinate not yet read.
-    pub fn mutated(u: &[f32], size: f32, draws: &mut Rng, rng: Rng) -> Self {
-        let u = u
-            .iter()
-            .map(|&x| {
-                let y = x + size * (2.0 * draws.next_f32() - 1.0);
-                let y = y - y.floor();
-                // `y - floor(y)` can round to 1.0 for a tiny negative y.
-                if y >= 1.0 { 0.0 } else { y }
-            })
-            .collect();
-        Self { u, rng }
-    }
-
-    #[inline]
-    fn at(&mut self, d: u32) -> f32 {
-        let d = d as usize;
-        while self.u.len() <= d {
-            self.u.push(self.rng.next_f32());
-        }
-        self.u[d]
-    }
-}
-
-impl PathNumbers for PrimarySample {
-    #[inline]
-    fn get_1d(&mut self, d: u32) -> f32 {
-        self.at(d)
-    }
-    #[inline]
-    fn get_2d(&mut self, d: u32) -> Vec2 {
-        Vec2::new(self.at(d), self.at(d + 1))
-    }
 }
 
 /// How a step's proposal came about.
@@ -125,6 +92,11 @@ pub enum Proposal {
     Uniform,
     /// A mutation of the visible chain's current path.
     Mutation,
+    /// The visible chain's path with its numbers from this bounce on drawn anew.
+    Tail {
+        /// The first bounce whose numbers are fresh (0: every bounce, only the emission kept).
+        bounce: u32,
+    },
 }
 
 /// One proposal of a chain, as the debugger's stepper shows it.
@@ -136,7 +108,8 @@ pub struct ChainStep {
     pub path: u64,
     /// Uniform sample or mutation.
     pub proposal: Proposal,
-    /// The mutation size it was made with (1 for a uniform sample: anywhere in the cube).
+    /// The mutation size it was made with (1 for a uniform sample or a fresh tail: anywhere
+    /// in the cube).
     pub size: f32,
     /// Whether one of its photons lies where an estimate reads (`V(u') = 1`).
     pub visible: bool,
@@ -161,6 +134,10 @@ pub struct ChainStats {
     pub mutations: u64,
     /// Mutations accepted.
     pub accepted: u64,
+    /// Fresh tails proposed.
+    pub tails: u64,
+    /// Fresh tails accepted.
+    pub tails_accepted: u64,
     /// Per round: the acceptance rate of its mutations and the mutation size it made them with.
     pub rounds: Vec<(f32, f32)>,
     /// Per round, the steps each chain took.
@@ -188,9 +165,18 @@ impl ChainStats {
         }
     }
 
-    /// Paths traced: every uniform sample and every mutation.
+    /// Paths traced: every uniform sample, mutation and fresh tail.
     pub fn traced(&self) -> u64 {
-        self.uniform + self.mutations
+        self.uniform + self.mutations + self.tails
+    }
+
+    /// The fresh tails' acceptance rate over the whole pass.
+    pub fn tail_acceptance(&self) -> f64 {
+        if self.tails == 0 {
+            0.0
+        } else {
+            self.tails_accepted as f64 / self.tails as f64
+        }
     }
 
     /// The mutations' acceptance rate over the whole pass.
@@ -208,8 +194,9 @@ struct State {
     u: Vec<f32>,
     photons: Vec<Photon>,
     volume: Vec<Photon>,
-    /// Steps recorded on it since its photons were last stored.
-    held: u32,
+    /// Per photon (surface, then volume), the steps recorded on it since it was last stored:
+    /// photons a fresh tail shares with the path before it have held longer than the rest.
+    held: Vec<u32>,
 }
 
 /// One pair of chains: the uniform one (only its random stream) and the visible one.
@@ -295,35 +282,61 @@ impl Chain {
     }
 
     /// Stores the current path's photons where an estimate reads them ([`Visible::keeps`]),
-    /// with the power of the steps it was held for.
-    fn flush(&mut self, (visible, geometry): (&Visible, &Geometry), out: &mut RoundOut) {
-        if let Some(s) = &mut self.state
-            && s.held > 0
-        {
-            let m = s.held as f32;
-            let kept = |v: bool| move |p: &&Photon| visible.keeps(geometry, p, v);
-            out.photons
-                .extend(s.photons.iter().filter(kept(false)).map(|p| p.scaled(m)));
-            out.volume
-                .extend(s.volume.iter().filter(kept(true)).map(|p| p.scaled(m)));
-            s.held = 0;
+    /// each with the power of the steps it was held for, except the first `shared` surface
+    /// and volume photons, which the path moved to has too (they keep their counts).
+    fn flush_from(
+        &mut self,
+        (visible, geometry): (&Visible, &Geometry),
+        out: &mut RoundOut,
+        shared: (usize, usize),
+    ) {
+        let Some(s) = &mut self.state else { return };
+        let surface = s.photons.len();
+        let (held_surface, held_volume) = s.held.split_at_mut(surface);
+        for (photons, held, skip, dest, vol) in [
+            (&s.photons, held_surface, shared.0, &mut out.photons, false),
+            (&s.volume, held_volume, shared.1, &mut out.volume, true),
+        ] {
+            for (p, h) in photons.iter().zip(held.iter_mut()).skip(skip) {
+                if *h > 0 && visible.keeps(geometry, p, vol) {
+                    dest.push(p.scaled(*h as f32));
+                }
+                *h = 0;
+            }
         }
     }
 
-    /// The visible chain moves to the path `(u, photons, volume)`: the one it leaves is
-    /// stored first, with the steps it was held for.
+    /// Stores every photon of the current path (see [`Chain::flush_from`]).
+    fn flush(&mut self, ctx: (&Visible, &Geometry), out: &mut RoundOut) {
+        self.flush_from(ctx, out, (0, 0));
+    }
+
+    /// The visible chain moves to the path `(u, photons, volume)`: the photons of the one it
+    /// leaves are stored, with the steps each was held for, except those the new path begins
+    /// with too (a fresh tail's shared first bounces), which carry their counts over.
     fn move_to<O: Observer>(
         &mut self,
         ctx: &Ctx<'_, O>,
         out: &mut RoundOut,
         (u, photons, volume): (Vec<f32>, Vec<Photon>, Vec<Photon>),
     ) {
-        self.flush((ctx.visible, &ctx.world.geometry), out);
+        let same = |a: &[Photon], b: &[Photon]| a.iter().zip(b).take_while(|(x, y)| x == y).count();
+        let shared = self.state.as_ref().map_or((0, 0), |s| {
+            (same(&s.photons, &photons), same(&s.volume, &volume))
+        });
+        self.flush_from((ctx.visible, &ctx.world.geometry), out, shared);
+        let mut held = vec![0; photons.len() + volume.len()];
+        if let Some(s) = &self.state {
+            let n = s.photons.len();
+            held[..shared.0].copy_from_slice(&s.held[..shared.0]);
+            let v = photons.len();
+            held[v..v + shared.1].copy_from_slice(&s.held[n..n + shared.1]);
+        }
         let left = self.state.replace(State {
             u,
             photons,
             volume,
-            held: 0,
+            held,
         });
         if let Some(left) = left {
             self.spare = (left.photons, left.volume);
@@ -361,9 +374,23 @@ impl Chain {
             self.move_to(ctx, out, (fresh.u, photons, volume));
         } else if let Some(current) = &self.state {
             self.spare = (photons, volume);
-            // A mutation of the current path, kept if it is visible too.
+            // A mutation or a fresh tail of the current path, kept if it is visible too.
             let lazy = self.lazy_stream(seed, ctx.kind);
-            let mut moved = PrimarySample::mutated(&current.u, self.size, &mut self.draws, lazy);
+            let pick = self.draws.next_f32();
+            let (proposal, mut moved) = if pick < TAIL_SHARE {
+                let bounce =
+                    ((pick / TAIL_SHARE * TAIL_BOUNCES as f32) as u32).min(TAIL_BOUNCES - 1);
+                (
+                    Proposal::Tail { bounce },
+                    PrimarySample::with_fresh_tail(&current.u, bounce, lazy),
+                )
+            } else {
+                (
+                    Proposal::Mutation,
+                    PrimarySample::mutated(&current.u, self.size, &mut self.draws, lazy),
+                )
+            };
+            let tail = proposal != Proposal::Mutation;
             let (path, photons, volume) = self.trace::<O, MEDIA>(ctx, &mut moved);
             let seen = ctx
                 .visible
@@ -371,14 +398,18 @@ impl Chain {
             let acceptance = if seen { 1.0 } else { 0.0 };
             let draw = self.draws.next_f32();
             let accepted = draw < acceptance;
-            out.stats.mutations += 1;
+            if tail {
+                out.stats.tails += 1;
+            } else {
+                out.stats.mutations += 1;
+            }
             observe!(ctx.obs.chain_step(
                 ctx.kind,
                 &ChainStep {
                     chain: self.index,
                     path,
-                    proposal: Proposal::Mutation,
-                    size: self.size,
+                    proposal,
+                    size: if tail { 1.0 } else { self.size },
                     visible: seen,
                     acceptance,
                     draw,
@@ -386,14 +417,18 @@ impl Chain {
                 }
             ));
             if accepted {
-                out.stats.accepted += 1;
+                if tail {
+                    out.stats.tails_accepted += 1;
+                } else {
+                    out.stats.accepted += 1;
+                }
                 self.move_to(ctx, out, (moved.u, photons, volume));
             } else {
                 self.spare = (photons, volume);
             }
         }
         if let Some(s) = &mut self.state {
-            s.held += 1;
+            s.held.iter_mut().for_each(|h| *h += 1);
             out.stats.steps += 1;
         }
     }
@@ -490,6 +525,8 @@ pub fn trace_adaptive<O: Observer, const MEDIA: bool>(
             s.steps += r.stats.steps;
             s.mutations += r.stats.mutations;
             s.accepted += r.stats.accepted;
+            s.tails += r.stats.tails;
+            s.tails_accepted += r.stats.tails_accepted;
             accepted += r.stats.accepted;
             mutations += r.stats.mutations;
         }
@@ -538,30 +575,6 @@ pub fn replay_chain<O: Observer>(
             // Nothing replayed is stored: only the decisions are wanted.
             out.photons.clear();
             out.volume.clear();
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A mutation stays in the cube, moves every coordinate by at most the size (wrapped), and
-    /// a fresh sample draws its coordinates when they are read, the same ones when read again.
-    #[test]
-    fn mutations_stay_in_the_cube_and_within_the_size() {
-        let mut fresh = PrimarySample::fresh(Rng::stream(1, 2, 3));
-        let a = fresh.get_2d(4);
-        assert_eq!(fresh.u.len(), 6);
-        assert_eq!(fresh.get_2d(4), a);
-        let mut draws = Rng::stream(5, 6, 7);
-        for size in [1e-4, 0.01, 0.3, 1.0] {
-            let m = PrimarySample::mutated(&fresh.u, size, &mut draws, Rng::stream(0, 0, 0));
-            for (x, y) in fresh.u.iter().zip(&m.u) {
-                assert!((0.0..1.0).contains(y), "{y}");
-                let d = (x - y).abs();
-                assert!(d.min(1.0 - d) <= size + 1e-6, "{x} -> {y} at size {size}");
-            }
         }
     }
 }

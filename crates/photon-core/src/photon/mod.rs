@@ -4,6 +4,7 @@
 pub mod chain;
 pub mod emit;
 pub mod map;
+pub mod primary;
 mod record;
 pub mod trace;
 pub mod visible;
