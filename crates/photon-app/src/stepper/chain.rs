@@ -7,6 +7,21 @@ pub fn draw_text(draw: f32) -> String {
     format!("ξ = {draw:.4}")
 }
 
+/// The acceptance test of one of the visible chain's own proposals, in words.
+fn verdict(c: &ChainStep) -> String {
+    format!(
+        "Acceptance a = min(1, V(new) / V(old)) = {:.0}; the draw {} {} a, so it is {}.",
+        c.acceptance,
+        draw_text(c.draw),
+        if c.draw < c.acceptance { "<" } else { "≥" },
+        if c.accepted {
+            "accepted: the chain moves to the new path"
+        } else {
+            "rejected: the chain stays, and its path counts once more"
+        }
+    )
+}
+
 /// What adaptive tracing's chain decided on a proposal, in words.
 pub fn chain_text(c: &ChainStep) -> String {
     let seen = if c.visible {
@@ -24,39 +39,25 @@ pub fn chain_text(c: &ChainStep) -> String {
                  accepted whenever the fresh path is visible), and it counts toward N_v / N_u, \
                  the share of all paths that are visible."
             } else {
-                "It only counts toward N_u; the visible chain now mutates its own path instead."
+                "It only counts toward N_u; the visible chain now mutates its own path or draws it \
+                 a fresh tail instead."
             }
         ),
         Proposal::Tail { bounce } => format!(
             "Adaptive tracing, chain {}: that was a fresh tail of the visible chain's path, its \
-             numbers from bounce {bounce} on drawn anew and those before kept; {seen}. \
-             Acceptance a = min(1, V(new) / V(old)) = {:.0}; the draw {} {} a, so it is {}. A path \
+             numbers from bounce {bounce} on drawn anew and those before kept; {seen}. {} A path \
              that came through the gap before bounce {bounce} stays visible, so most tails are \
              accepted and move the photons the camera sees far at once.",
             c.chain,
-            c.acceptance,
-            draw_text(c.draw),
-            if c.draw < c.acceptance { "<" } else { "≥" },
-            if c.accepted {
-                "accepted: the chain moves to the new path"
-            } else {
-                "rejected: the chain stays, and its path counts once more"
-            }
+            verdict(c)
         ),
         Proposal::Mutation => format!(
             "Adaptive tracing, chain {}: that was a mutation of the visible chain's path, every \
-             number moved by up to d = {:.4}; {seen}. Acceptance a = min(1, V(new) / V(old)) = \
-             {:.0}; the draw {} {} a, so it is {}. The size d adapts toward 23.4 % accepted.",
+             number moved by up to d = {:.4}; {seen}. {} The size d adapts toward 23.4 % \
+             accepted.",
             c.chain,
             c.size,
-            c.acceptance,
-            draw_text(c.draw),
-            if c.draw < c.acceptance { "<" } else { "≥" },
-            if c.accepted {
-                "accepted: the chain moves to the new path"
-            } else {
-                "rejected: the chain stays, and its path counts once more"
-            }
+            verdict(c)
         ),
     }
 }
