@@ -128,7 +128,7 @@ impl View3d {
                 ui.label("chain proposals:");
                 for (colour, name) in [
                     (palette::EXCHANGED, "exchanged in (visible uniform path)"),
-                    (palette::MUTATED, "mutated (accepted)"),
+                    (palette::MUTATED, "mutated or fresh tail (accepted)"),
                     (palette::REJECTED, "rejected"),
                 ] {
                     swatch(ui, c(colour));
