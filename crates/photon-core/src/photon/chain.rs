@@ -1,10 +1,11 @@
 //! Adaptive photon tracing: Hachisuka and Jensen's robust adaptive photon tracing (2011), a
 //! Markov chain over photon paths that spends its work on the paths the camera can see.
 //!
-//! A photon path is a point `u` of the unit cube of all its random numbers ([`PathNumbers`]:
-//! the light's point, the direction, every bounce's choices). Uniform emission draws `u`
-//! independently; most such paths may never come near what the camera sees (light in the next
-//! room). Let `V(u)` be 1 when one of the path's photons lies where an estimate could read it
+//! A photon path is a point `u` of the unit cube of all its random numbers
+//! ([`PrimarySample`], read as [`crate::sampler::PathNumbers`]: the light's point, the
+//! direction, every bounce's choices). Uniform emission draws `u` independently; most such
+//! paths may never come near what the camera sees (light in the next room). Let `V(u)` be 1
+//! when one of the path's photons lies where an estimate could read it
 //! ([`Visible::sees_path`]) and 0 else. Two chains run side by side:
 //!
 //! * the **uniform chain** draws a fresh `u` every step and counts how many are visible:
