@@ -82,7 +82,7 @@ href=tests/data/refs/door-ajar-hidden.exr
     for r in 0.05 0.07 0.1; do
         run uniform 400000 "--sppm 48 --radius $r" $hidden $href "sppm 48 r$r"
     done
-    run uniform 400000 "--sppm 64 --radius 0.07" $hidden $href "sppm 64 r0.07"
+    run uniform 400000 "--sppm 80 --radius 0.07" $hidden $href "sppm 80 r0.07"
     for r in 0.04 0.05; do
         run adaptive 20000 "--sppm 40 --radius $r" $hidden $href "sppm 40 r$r"
     done

@@ -45,9 +45,10 @@ pub fn chain_text(c: &ChainStep) -> String {
         ),
         Proposal::Tail { bounce } => format!(
             "Adaptive tracing, chain {}: that was a fresh tail of the visible chain's path, its \
-             numbers from bounce {bounce} on drawn anew and those before kept; {seen}. {} A path \
-             that came through the gap before bounce {bounce} stays visible, so most tails are \
-             accepted and move the photons the camera sees far at once.",
+             numbers from segment {bounce} (a bounce, or in a medium a stretch of flight) on drawn \
+             anew and those before kept; {seen}. {} A path that came through the gap before \
+             segment {bounce} stays visible, so such tails are accepted and move the photons the \
+             camera sees far at once.",
             c.chain,
             verdict(c)
         ),

@@ -18,8 +18,8 @@ pub fn event(e: BounceEvent) -> [u8; 4] {
     }
 }
 
-/// An adaptive-tracing proposal's colour: exchanged in from the uniform chain, a mutation
-/// the chain moved to, or rejected (the chain stayed where it was).
+/// An adaptive-tracing proposal's colour: exchanged in from the uniform chain, a mutation or
+/// fresh tail the chain moved to, or rejected (the chain stayed where it was).
 pub fn proposal(step: &ChainStep) -> [u8; 4] {
     match (step.accepted, step.proposal) {
         (true, Proposal::Uniform) => EXCHANGED,
@@ -30,7 +30,7 @@ pub fn proposal(step: &ChainStep) -> [u8; 4] {
 
 /// A uniform proposal the visible chain took (an exchange).
 pub const EXCHANGED: [u8; 4] = [60, 235, 90, 255];
-/// A mutation the chain accepted.
+/// A mutation or fresh tail the chain accepted.
 pub const MUTATED: [u8; 4] = [255, 190, 40, 255];
 /// A rejected proposal.
 pub const REJECTED: [u8; 4] = [200, 60, 60, 255];

@@ -14,8 +14,10 @@
 //!   `V(u) / ∫ V`). Each step it first offers to swap with the uniform chain (replica
 //!   exchange: accepted exactly when the uniform sample is visible), and otherwise proposes,
 //!   half the time each, a mutation `u' = u + d (2ξ − 1)` per coordinate (wrapped into
-//!   [0, 1)) or a fresh **tail**: the numbers of bounce `b` on drawn anew, those before kept
-//!   (`b` uniform in 0 .. [`TAIL_BOUNCES`], whatever the path). Both are symmetric, so either
+//!   [0, 1)) or a fresh **tail**: the numbers of segment `b` on drawn anew, those before kept
+//!   (`b` uniform in 0 .. [`TAIL_BOUNCES`], whatever the path; a segment is a bounce, or in a
+//!   medium a stretch of flight). A tail from past the path's last segment is the path itself:
+//!   the chain stays, untraced. Both are symmetric, so either
 //!   is accepted with probability `min(1, V(u') / V(u)) = V(u')`.
 //!
 //! The tail is not in the paper; it is what the door-ajar scenes asked for. Where the light
@@ -25,7 +27,7 @@
 //! it does after, so a fresh tail from a later bounce is nearly always accepted and moves the
 //! photons the camera sees anywhere in its room at once. Its photons before bounce `b` are
 //! the old path's own, bit for bit: they are kept with their counts, not stored again, so a
-//! run of tails holds one copy of the shared photons (a k-nearest estimate would otherwise
+//! run of tails holds one copy of the shared photons a round (a k-nearest estimate would otherwise
 //! find one photon k times).
 //!
 //! Every step the visible chain's current path is recorded; the photons of a path held for
@@ -93,9 +95,10 @@ pub enum Proposal {
     Uniform,
     /// A mutation of the visible chain's current path.
     Mutation,
-    /// The visible chain's path with its numbers from this bounce on drawn anew.
+    /// The visible chain's path with its numbers from this segment on drawn anew.
     Tail {
-        /// The first bounce whose numbers are fresh (0: every bounce, only the emission kept).
+        /// The first segment (a bounce, or in a medium a stretch of flight) whose numbers are
+        /// fresh (0: all of them, only the emission kept).
         bounce: u32,
     },
 }
@@ -107,10 +110,10 @@ pub struct ChainStep {
     pub chain: u32,
     /// The photon path number the proposal was traced as (its observer events carry it).
     pub path: u64,
-    /// Uniform sample or mutation.
+    /// Uniform sample, mutation or fresh tail.
     pub proposal: Proposal,
-    /// The mutation size it was made with (1 for a uniform sample or a fresh tail: anywhere
-    /// in the cube).
+    /// The mutation size it was made with (1 for a uniform sample, anywhere in the cube, and
+    /// for a fresh tail, whose new numbers may be anywhere).
     pub size: f32,
     /// Whether one of its photons lies where an estimate reads (`V(u') = 1`).
     pub visible: bool,
@@ -203,7 +206,8 @@ struct State {
 /// One pair of chains: the uniform one (only its random stream) and the visible one.
 struct Chain {
     index: u32,
-    /// The mutations' and acceptance draws' numbers.
+    /// The numbers of the choice between mutation and tail, the mutations and the acceptance
+    /// draws.
     draws: Rng,
     state: Option<State>,
     /// This round's mutation size (all chains share it).
@@ -344,8 +348,54 @@ impl Chain {
         }
     }
 
-    /// One step of both chains (see the module).
     // ANCHOR: chain_step
+    /// Traces the visible chain's own proposal `moved` and moves to it if it is visible
+    /// (acceptance `min(1, V(u') / V(u)) = V(u')`).
+    fn try_move<O: Observer, const MEDIA: bool>(
+        &mut self,
+        ctx: &Ctx<'_, O>,
+        out: &mut RoundOut,
+        (proposal, mut moved): (Proposal, PrimarySample),
+    ) {
+        let tail = proposal != Proposal::Mutation;
+        let (path, photons, volume) = self.trace::<O, MEDIA>(ctx, &mut moved);
+        let seen = ctx
+            .visible
+            .sees_path(&ctx.world.geometry, &photons, &volume);
+        let acceptance = if seen { 1.0 } else { 0.0 };
+        let draw = self.draws.next_f32();
+        let accepted = draw < acceptance;
+        if tail {
+            out.stats.tails += 1;
+        } else {
+            out.stats.mutations += 1;
+        }
+        observe!(ctx.obs.chain_step(
+            ctx.kind,
+            &ChainStep {
+                chain: self.index,
+                path,
+                proposal,
+                size: if tail { 1.0 } else { self.size },
+                visible: seen,
+                acceptance,
+                draw,
+                accepted,
+            }
+        ));
+        if accepted {
+            if tail {
+                out.stats.tails_accepted += 1;
+            } else {
+                out.stats.accepted += 1;
+            }
+            self.move_to(ctx, out, (moved.u, photons, volume));
+        } else {
+            self.spare = (photons, volume);
+        }
+    }
+
+    /// One step of both chains (see the module).
     fn step<O: Observer, const MEDIA: bool>(&mut self, ctx: &Ctx<'_, O>, out: &mut RoundOut) {
         let seed = ctx.settings.seed;
         // The uniform chain's fresh path, offered to the visible chain in exchange.
@@ -377,8 +427,9 @@ impl Chain {
             self.spare = (photons, volume);
             // A mutation or a fresh tail of the current path, kept if it is visible too.
             let lazy = self.lazy_stream(seed, ctx.kind);
+            let whole = current.u.len();
             let pick = self.draws.next_f32();
-            let (proposal, mut moved) = if pick < TAIL_SHARE {
+            let (proposal, moved) = if pick < TAIL_SHARE {
                 let bounce =
                     ((pick / TAIL_SHARE * TAIL_BOUNCES as f32) as u32).min(TAIL_BOUNCES - 1);
                 (
@@ -391,41 +442,9 @@ impl Chain {
                     PrimarySample::mutated(&current.u, self.size, &mut self.draws, lazy),
                 )
             };
-            let tail = proposal != Proposal::Mutation;
-            let (path, photons, volume) = self.trace::<O, MEDIA>(ctx, &mut moved);
-            let seen = ctx
-                .visible
-                .sees_path(&ctx.world.geometry, &photons, &volume);
-            let acceptance = if seen { 1.0 } else { 0.0 };
-            let draw = self.draws.next_f32();
-            let accepted = draw < acceptance;
-            if tail {
-                out.stats.tails += 1;
-            } else {
-                out.stats.mutations += 1;
-            }
-            observe!(ctx.obs.chain_step(
-                ctx.kind,
-                &ChainStep {
-                    chain: self.index,
-                    path,
-                    proposal,
-                    size: if tail { 1.0 } else { self.size },
-                    visible: seen,
-                    acceptance,
-                    draw,
-                    accepted,
-                }
-            ));
-            if accepted {
-                if tail {
-                    out.stats.tails_accepted += 1;
-                } else {
-                    out.stats.accepted += 1;
-                }
-                self.move_to(ctx, out, (moved.u, photons, volume));
-            } else {
-                self.spare = (photons, volume);
+            // A tail from past the path's last segment is the path itself: the chain stays.
+            if proposal == Proposal::Mutation || moved.u.len() < whole {
+                self.try_move::<O, MEDIA>(ctx, out, (proposal, moved));
             }
         }
         if let Some(s) = &mut self.state {
