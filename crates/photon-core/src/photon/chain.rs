@@ -17,18 +17,18 @@
 //!   [0, 1)) or a fresh **tail**: the numbers of segment `b` on drawn anew, those before kept
 //!   (`b` uniform in 0 .. [`TAIL_BOUNCES`], whatever the path; a segment is a bounce, or in a
 //!   medium a stretch of flight). A tail from past the path's last segment is the path itself:
-//!   the chain stays, untraced. Both are symmetric, so either
-//!   is accepted with probability `min(1, V(u') / V(u)) = V(u')`.
+//!   the chain stays, untraced. Both are symmetric, so either is accepted with probability
+//!   `min(1, V(u') / V(u)) = V(u')`.
 //!
 //! The tail is not in the paper; it is what the door-ajar scenes asked for. Where the light
 //! reaches what the camera sees through a gap, the mutation size settles where a mutation of
 //! every number still threads the gap about a quarter of the time, a few thousandths of the
 //! cube: the chain then creeps. A path that has come through the gap stays visible whatever
-//! it does after, so a fresh tail from a later bounce is nearly always accepted and moves the
-//! photons the camera sees anywhere in its room at once. Its photons before bounce `b` are
-//! the old path's own, bit for bit: they are kept with their counts, not stored again, so a
-//! run of tails holds one copy of the shared photons a round (a k-nearest estimate would otherwise
-//! find one photon k times).
+//! it does after, so a fresh tail from a later segment is accepted whenever the path came
+//! through before it, and moves the camera's photons anywhere in its room. Its photons
+//! before `b` are the old path's own, bit for bit: they keep their counts and are not stored
+//! again, so a run of tails holds one copy of the shared photons a round (a k-nearest estimate
+//! would otherwise find one photon k times).
 //!
 //! Every step the visible chain's current path is recorded; the photons of a path held for
 //! `m` steps are stored once with `m` times their power, and only those an estimate can read
@@ -72,9 +72,9 @@ pub const TARGET_ACCEPTANCE: f32 = 0.234;
 /// The smallest mutation size: below it a chain would barely move.
 const MIN_SIZE: f32 = 1e-4;
 
-/// A fresh tail starts at a bounce drawn uniformly below this: visible paths seldom bounce
-/// more often before they reach what the camera sees, and one past the path's end only
-/// retraces it.
+/// A fresh tail starts at a segment drawn uniformly below this: visible paths seldom bounce
+/// more often before they reach what the camera sees, and one past the path's end is the
+/// path itself (the chain stays).
 pub const TAIL_BOUNCES: u32 = 8;
 
 /// The share of a chain's own proposals that are fresh tails rather than mutations.
