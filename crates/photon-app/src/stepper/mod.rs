@@ -516,15 +516,29 @@ fn estimate_steps(px: &record::PixelRecording, steps: &mut Vec<Step>) {
         shown: Shown::Terms {
             count: e.terms.len() + 1,
         },
-        text: format!(
-            "L = f_r · Σ Φ w / (N_emitted · N_w · π r²) = {} · {} · {:.3e} / ({:.3} · π · {:.5}) = {}.",
-            rgb(e.brdf),
-            rgb(e.weighted_power),
-            e.power_scale,
-            e.normalization,
-            e.r2,
-            rgb(e.value)
-        ),
+        text: if e.cover == 1.0 {
+            format!(
+                "L = f_r · Σ Φ w / (N_emitted · N_w · π r²) = {} · {} · {:.3e} / ({:.3} · π · {:.5}) = {}.",
+                rgb(e.brdf),
+                rgb(e.weighted_power),
+                e.power_scale,
+                e.normalization,
+                e.r2,
+                rgb(e.value)
+            )
+        } else {
+            // The boundary correction divides by the part c of the disc the photons cover.
+            format!(
+                "L = f_r · Σ Φ w / (N_emitted · N_w · π r² · c) = {} · {} · {:.3e} / ({:.3} · π · {:.5} · {:.3}) = {} (c: the part of the disc the photons cover).",
+                rgb(e.brdf),
+                rgb(e.weighted_power),
+                e.power_scale,
+                e.normalization,
+                e.r2,
+                e.cover,
+                rgb(e.value)
+            )
+        },
     });
     for (i, (c, v)) in px.components.iter().enumerate().skip(1) {
         let what = match c {

@@ -45,11 +45,22 @@ pub(super) fn sector(x: f32, y: f32) -> usize {
 /// not capped at 1, so an open surface averages 1: capping made interiors 3 % bright. With a
 /// filter each wedge counts for its share of the filter's weight ([`filter::weight_within`]),
 /// not of the area: the photons the filter favours sit near the point.
+///
+/// Only photons the estimate `counts` outline the surface: one hidden behind a wall (the
+/// visibility test) or arriving from behind lies where this side's light cannot, so beside a
+/// thin wall the disc's far part is left out as at an edge. And a wedge can be empty only
+/// because few photons were found: of n photons spread over a whole disc, a wedge holds one
+/// with probability `1 − (31/32)^n`, so the open disc's expected coverage is that, not 1. The
+/// sum is divided by it, which keeps an open surface at 1 on average for every n; and below
+/// 64 counted photons the correction fades out (none below 32), where too few are found to
+/// show an edge (where the search's largest radius caught two photons, the coverage was a
+/// sixteenth: the estimate came out 16 × too bright, door-ajar's image 3.3 ×).
 pub fn covered_fraction(
     map: &PhotonMap,
     q: &GatherQuery,
     scratch: &NearestPhotons,
     r2: f32,
+    counts: impl Fn(&crate::photon::Photon) -> bool,
 ) -> f32 {
     let frame = Frame::from_normal(q.n);
     let mut count = [0u32; SECTORS];
@@ -57,12 +68,18 @@ pub fn covered_fraction(
     let mut off_plane = [false; SECTORS];
     let full = scratch.is_full();
     let mut skipped = false;
+    let mut used = 0i32;
     for found in &scratch.found_unsorted {
         if full && !skipped && found.d2 >= r2 {
             skipped = true;
             continue;
         }
-        let d = frame.to_local(map.photon(found.index).pos() - q.p);
+        let ph = map.photon(found.index);
+        if !counts(&ph) {
+            continue;
+        }
+        used += 1;
+        let d = frame.to_local(ph.pos() - q.p);
         let i = sector(d.x, d.y);
         count[i] += 1;
         far[i] = far[i].max(d.x * d.x + d.y * d.y);
@@ -82,7 +99,17 @@ pub fn covered_fraction(
             0.0
         };
     }
+    // Below a wedge's worth of photons per wedge the coverage says little of the surface and
+    // much of chance (an estimate divides by it: an open disc's 1 / coverage averages 1.07 at
+    // n = 8, 1.02 at 32, 1.01 at 64, simulated): the correction fades in from n = 32 to 64.
+    let trust = (used as f32 / SECTORS as f32 - 1.0).clamp(0.0, 1.0);
+    if trust == 0.0 {
+        return 1.0;
+    }
+    // What an open disc's `used` photons would cover on average (see above).
+    let open = 1.0 - (1.0 - 1.0 / SECTORS as f32).powi(used);
     // An estimate always has at least its own photons' wedge; a disc never more than twice
     // over (photons off the tangent plane of a curved surface may project beyond r).
-    (covered / SECTORS as f32).clamp(1.0 / SECTORS as f32, 2.0)
+    let cover = (covered / (SECTORS as f32 * open)).clamp(1.0 / SECTORS as f32, 2.0);
+    1.0 + (cover - 1.0) * trust
 }

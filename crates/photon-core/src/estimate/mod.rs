@@ -189,7 +189,7 @@ fn estimate_gathered_seen<O: Observer>(
         return Rgb::ZERO;
     }
     adapt(map, q, scratch);
-    let (value, r2) = radiance_of_gathered(map, bsdf, q, scratch, seen, |_, _, _| {});
+    let (value, r2, _) = radiance_of_gathered(map, bsdf, q, scratch, seen, |_, _, _| {});
     observe!(obs.estimate(map.kind, q.p, r2, scratch.len(), value));
     value
 }
@@ -197,7 +197,8 @@ fn estimate_gathered_seen<O: Observer>(
 /// The estimate over the photons `scratch` gathered: `Σ f_r Φ_p w_p / (N_w π r²)`, calling
 /// `each(found, photon, weight)` for every gathered photon (weight 0 for one arriving from
 /// behind, or one `seen` denies: hidden by a wall). [`estimate_radiance`] and [`explain_radiance`] share it, so the debugger's
-/// breakdown is the estimate's own arithmetic. Returns the value and r².
+/// breakdown is the estimate's own arithmetic. Returns the value, r² and the part of the disc
+/// counted (the boundary correction's coverage, else 1).
 // ANCHOR: radiance_estimate
 #[inline]
 fn radiance_of_gathered(
@@ -207,7 +208,7 @@ fn radiance_of_gathered(
     scratch: &NearestPhotons,
     seen: impl Fn(&Photon) -> bool,
     mut each: impl FnMut(&Nearest, &Photon, f32),
-) -> (Rgb, f32) {
+) -> (Rgb, f32, f32) {
     let r2 = scratch.gather_r2(q.max_d2);
     // Exact, so the value does not depend on the order the search found the photons in.
     let top = map.max_exponent();
@@ -228,11 +229,13 @@ fn radiance_of_gathered(
         weighted_sum(map, q, scratch, r2, &seen, each)
     };
     let cover = if q.boundary {
-        covered_fraction(map, q, scratch, r2)
+        covered_fraction(map, q, scratch, r2, |ph| {
+            ph.arrives_from_front(q.n) && seen(ph)
+        })
     } else {
         1.0
     };
-    (radiance_of_sum(map, bsdf, q, &sum, r2, cover), r2)
+    (radiance_of_sum(map, bsdf, q, &sum, r2, cover), r2, cover)
 }
 // ANCHOR_END: radiance_estimate
 
@@ -309,7 +312,10 @@ pub struct EstimateBreakdown {
     pub power_scale: f32,
     /// Σ Φ_p w_p over the terms.
     pub weighted_power: Rgb,
-    /// The estimate: brdf × weighted_power × power_scale / (N_w π r²), exactly
+    /// The part `c` of the disc πr² the estimate divides by: the boundary correction's
+    /// coverage ([`covered_fraction`]) where it is on, else 1.
+    pub cover: f32,
+    /// The estimate: brdf × weighted_power × power_scale / (N_w π r² c), exactly
     /// [`estimate_radiance`]'s value.
     pub value: Rgb,
 }
@@ -345,6 +351,7 @@ pub fn explain_radiance_in_sight(
         brdf: bsdf.eval_diffuse(frame.to_local(q.wo), glam::Vec3::Z),
         normalization: filter::normalization(q.filter),
         power_scale: map.power_scale,
+        cover: 1.0,
         ..Default::default()
     };
     if scratch.is_empty() {
@@ -352,7 +359,7 @@ pub fn explain_radiance_in_sight(
         return out;
     }
     let mut terms = Vec::with_capacity(scratch.len());
-    let (value, r2) = radiance_of_gathered(map, bsdf, q, &scratch, seen, |f, ph, w| {
+    let (value, r2, cover) = radiance_of_gathered(map, bsdf, q, &scratch, seen, |f, ph, w| {
         terms.push(Term {
             index: f.index,
             d2: f.d2,
@@ -364,6 +371,7 @@ pub fn explain_radiance_in_sight(
     terms.sort_by(|a, b| a.d2.total_cmp(&b.d2).then(a.index.cmp(&b.index)));
     out.terms = terms;
     out.r2 = r2;
+    out.cover = cover;
     out.value = value;
     out
 }
@@ -567,7 +575,7 @@ pub fn estimate_flux_density<O: Observer>(
     }
     let sum = sum.value();
     let cover = if q.boundary {
-        covered_fraction(map, q, scratch, r2)
+        covered_fraction(map, q, scratch, r2, |ph| ph.arrives_from_front(q.n))
     } else {
         1.0
     };

@@ -115,7 +115,7 @@ fn coverage_follows_edges_and_corners() {
                 gather(&map, &q, &NoObserver, &mut scratch);
                 let r2 = scratch.gather_r2(1.0);
                 let (c, e) = (
-                    covered_fraction(&map, &q, &scratch, r2),
+                    covered_fraction(&map, &q, &scratch, r2, |_| true),
                     exact(corner, px, py, r2.sqrt()),
                 );
                 got += c;
@@ -147,6 +147,107 @@ fn coverage_follows_edges_and_corners() {
     assert!(
         wedge_error < 0.5 * hull_error,
         "{wedge_error} vs {hull_error}"
+    );
+}
+
+/// In the open, the boundary-corrected density is the plain one on average at every photon
+/// count: where the search's largest radius holds only a few photons (a dim room), most of
+/// the 32 wedges are empty by chance, not by an edge. Dividing by that coverage made such an
+/// estimate about 32 / n times too bright (door-ajar's image 3.3 ×); at k = 120 (a full
+/// search, 119 photons outlining the disc) the open disc's expected coverage is 0.977, and
+/// 2 % bright. Each count is averaged over many independent photon layouts.
+#[test]
+fn boundary_correction_leaves_open_surfaces_alone_at_any_density() {
+    use crate::observe::NoObserver;
+    for (mean_found, k) in [
+        (4.0f32, 1000usize),
+        (12.0, 1000),
+        (48.0, 1000),
+        (400.0, 120),
+    ] {
+        let mut rng = Rng::stream(11, 12, mean_found as u64);
+        // A 4 × 4 plane whose photons number `mean_found` in the unit disc on average.
+        let density = mean_found / PI;
+        let (mut plain, mut corrected) = (0.0f64, 0.0f64);
+        for _ in 0..400 {
+            let n = (density * 16.0) as usize;
+            let photons = (0..n)
+                .map(|_| Vec3::new(rng.next_f32() * 4.0 - 2.0, rng.next_f32() * 4.0 - 2.0, 0.0))
+                .map(|p| Photon::new(p, Rgb::ONE, Vec3::Z, Vec3::Z, PathKind::Indirect, 1))
+                .collect();
+            let map = map_of(photons);
+            for boundary in [false, true] {
+                let q = GatherQuery {
+                    p: Vec3::ZERO,
+                    n: Vec3::Z,
+                    wo: Vec3::Z,
+                    k,
+                    max_d2: 1.0,
+                    kind: None,
+                    normal_cos: None,
+                    filter: FilterKind::None,
+                    shape: GatherShape::Sphere,
+                    boundary,
+                    adaptive: None,
+                };
+                let mut scratch = NearestPhotons::new(k);
+                let v = estimate_flux_density(&map, &q, &NoObserver, &mut scratch).x as f64;
+                if boundary {
+                    corrected += v;
+                } else {
+                    plain += v;
+                }
+            }
+        }
+        let ratio = corrected / plain;
+        println!("{mean_found} photons in reach, k = {k}: corrected / plain {ratio:.4}");
+        assert!(
+            (ratio - 1.0).abs() < 0.02,
+            "{mean_found} photons in reach, k = {k}: corrected / plain {ratio:.4}"
+        );
+    }
+}
+
+/// The debugger's breakdown multiplies out to the estimate with the boundary correction on:
+/// beside an edge it divides by the part `cover` of the disc, and shows it.
+#[test]
+fn the_breakdown_shows_the_covered_part_of_the_disc() {
+    use crate::bsdf::Bsdf;
+    use crate::observe::NoObserver;
+    let mut rng = Rng::stream(13, 14, 15);
+    // A half plane x < 0 of evenly spread photons; the point on its edge.
+    let photons = (0..20_000)
+        .map(|_| Vec3::new(-rng.next_f32() * 2.0, rng.next_f32() * 4.0 - 2.0, 0.0))
+        .map(|p| Photon::new(p, Rgb::ONE, Vec3::Z, Vec3::Z, PathKind::Indirect, 1))
+        .collect();
+    let map = map_of(photons);
+    let bsdf = Bsdf::diffuse(Rgb::splat(0.5));
+    let q = GatherQuery {
+        p: Vec3::ZERO,
+        n: Vec3::Z,
+        wo: Vec3::Z,
+        k: 200,
+        max_d2: 1.0,
+        kind: None,
+        normal_cos: None,
+        filter: FilterKind::None,
+        shape: GatherShape::Sphere,
+        boundary: true,
+        adaptive: None,
+    };
+    let e = explain_radiance(&map, &bsdf, &q);
+    assert!(
+        (e.cover - 0.5).abs() < 0.1,
+        "an edge covers half: {}",
+        e.cover
+    );
+    let mut scratch = NearestPhotons::new(q.k);
+    let value = estimate_radiance(&map, &bsdf, &q, &NoObserver, &mut scratch, &mut 0.0);
+    assert_eq!(e.value, value);
+    let shown = e.brdf * e.weighted_power * e.power_scale / (e.normalization * PI * e.r2 * e.cover);
+    assert!(
+        (shown - value).abs().max_element() <= 1e-4 * value.max_element(),
+        "{shown:?} vs {value:?}"
     );
 }
 
