@@ -183,6 +183,10 @@ fn the_full_corner_fix_halves_the_corner_error() {
         s.settings.normal_exclusion = fix.is_some();
         s.settings.normal_threshold = fix.unwrap_or(0.9);
         s.settings.boundary_correction = boundary;
+        // The corner remedies alone, as the seed paper has them: the visibility test corrects
+        // the cube's convex edges on its own (the area its hidden photons lay on), which would
+        // make the naive estimate part-fixed (tests/walls.rs tests that).
+        s.settings.visibility_test = false;
         let (img, st) = render(&World::new(s), &opts, &NoObserver, &NoProgress);
         assert_eq!(st.nan_count, 0);
         let (mut e, mut n) = (0.0f64, 0usize);

@@ -266,3 +266,93 @@ fn what_the_camera_sees_stops_at_the_wall() {
     let mean = img.mean();
     assert!(mean < 1e-4, "the dark room stays (all but) black: {mean}");
 }
+
+/// A wall that hides photons hides the floor they lie on too: beside the two rooms' wall an
+/// evenly lit floor must read what it reads in the open. The gather disc of a point beside
+/// the wall reaches under it into the next room, whose photons are hidden; dividing the near
+/// side's photons by the whole disc read the floor within a third of a radius of it 0.58 of its value.
+/// The estimate divides by the part of the disc its counted photons cover instead.
+#[test]
+fn an_evenly_lit_floor_reads_the_same_beside_the_wall() {
+    use photon_core::bsdf::Bsdf;
+    use photon_core::estimate::reuse::GatherCache;
+    use photon_core::estimate::sight::{Walls, estimate_radiance_in_sight};
+    use photon_core::kdtree::{KdTree, NearestPhotons};
+    use photon_core::photon::map::MapPart;
+    use photon_core::photon::{MapKind, PhotonMap};
+    let world = two_rooms(true);
+    let mut rng = Rng::stream(21, 22, 23);
+    // 20 000 photons on the floor of both rooms, none under the wall (|x| < 0.04): with
+    // k = 120 the gather radius is about 0.12, wider than the wall.
+    let (n, area) = (20_000usize, 4.0 * 2.0 - 0.08 * 2.0);
+    let mut photons = Vec::with_capacity(n);
+    while photons.len() < n {
+        let p = Vec3::new(rng.next_f32() * 4.0 - 2.0, 0.0, rng.next_f32() * 2.0 - 1.0);
+        if p.x.abs() > 0.04 {
+            photons.push(Photon::new(
+                p,
+                Rgb::ONE,
+                Vec3::Y,
+                Vec3::Y,
+                PathKind::Indirect,
+                1,
+            ));
+        }
+    }
+    let map = PhotonMap {
+        kind: MapKind::Global,
+        parts: vec![MapPart {
+            kind: PathKind::Indirect,
+            tree: KdTree::balance(photons, &NoObserver),
+            offset: 0,
+        }],
+        emitted: 1,
+        power_scale: 1.0,
+        trace_s: 0.0,
+        build_s: 0.0,
+        hit_emission_cap: false,
+        chain: None,
+        visible_share: None,
+    };
+    let bsdf = Bsdf::diffuse(Rgb::splat(0.8));
+    // L = f_r E = (0.8 / π) (n / area).
+    let exact = 0.8 / std::f32::consts::PI * n as f32 / area;
+    let settings = &world.scene.settings;
+    let mean_at = |x: f32| {
+        let mut sum = 0.0;
+        let mut near = Vec::new();
+        for i in 0..60 {
+            let p = Vec3::new(x, 0.0, -0.6 + i as f32 * 0.02);
+            let q = GatherQuery::with_settings(settings, p, Vec3::Y, Vec3::Y, None, 1.0);
+            let walls = Walls {
+                sight: Sight {
+                    geometry: &world.geometry,
+                    ng: Vec3::Y,
+                },
+                near: &mut near,
+            };
+            let mut scratch = NearestPhotons::new(q.k);
+            let v = estimate_radiance_in_sight(
+                Some(walls),
+                &map,
+                &bsdf,
+                &q,
+                &NoObserver,
+                &mut scratch,
+                &mut 0.0,
+                &mut GatherCache::new(),
+            );
+            sum += luminance(v);
+        }
+        sum / 60.0 / exact
+    };
+    let open = mean_at(1.0);
+    assert!((open - 1.0).abs() < 0.06, "the open floor reads {open}");
+    // Within a third of a gather radius of the wall's face (x = 0.04).
+    let beside = (mean_at(0.045) + mean_at(0.06) + mean_at(0.08)) / 3.0;
+    eprintln!("evenly lit floor over the exact value: open {open:.3}, beside the wall {beside:.3}");
+    assert!(
+        (beside - 1.0).abs() < 0.06,
+        "beside the wall the floor reads {beside} of its value"
+    );
+}

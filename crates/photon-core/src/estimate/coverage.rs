@@ -46,7 +46,7 @@ pub(super) fn sector(x: f32, y: f32) -> usize {
 /// filter each wedge counts for its share of the filter's weight ([`filter::weight_within`]),
 /// not of the area: the photons the filter favours sit near the point.
 ///
-/// Only photons the estimate `counts` outline the surface: one hidden behind a wall (the
+/// Only photons the estimate `counts` (by their index among those found) outline the surface: one hidden behind a wall (the
 /// visibility test) or arriving from behind lies where this side's light cannot, so beside a
 /// thin wall the disc's far part is left out as at an edge. And a wedge can be empty only
 /// because few photons were found: of n photons spread over a whole disc, a wedge holds one
@@ -60,7 +60,7 @@ pub fn covered_fraction(
     q: &GatherQuery,
     scratch: &NearestPhotons,
     r2: f32,
-    counts: impl Fn(&crate::photon::Photon) -> bool,
+    counts: impl Fn(usize, &crate::photon::Photon) -> bool,
 ) -> f32 {
     let frame = Frame::from_normal(q.n);
     let mut count = [0u32; SECTORS];
@@ -69,13 +69,13 @@ pub fn covered_fraction(
     let full = scratch.is_full();
     let mut skipped = false;
     let mut used = 0i32;
-    for found in &scratch.found_unsorted {
+    for (i, found) in scratch.found_unsorted.iter().enumerate() {
         if full && !skipped && found.d2 >= r2 {
             skipped = true;
             continue;
         }
         let ph = map.photon(found.index);
-        if !counts(&ph) {
+        if !counts(i, &ph) {
             continue;
         }
         used += 1;

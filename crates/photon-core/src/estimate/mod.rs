@@ -13,6 +13,7 @@ pub mod irradiance;
 pub mod reuse;
 pub mod sight;
 pub mod sum;
+mod verdict;
 pub mod volume;
 
 use crate::bsdf::Bsdf;
@@ -29,6 +30,7 @@ pub use gather::{gather, gather_with_hint};
 use glam::Vec3;
 use std::f32::consts::PI;
 use sum::{PowerSum, UnitSum};
+pub use verdict::{GatherSphere, SpherePhoton, Verdict, classify_gather, classify_gather_in_sight};
 
 /// One radiance estimate's question: where, seen from where, and which photons count.
 #[derive(Clone, Copy, Debug)]
@@ -194,6 +196,10 @@ fn estimate_gathered_seen<O: Observer>(
     value
 }
 
+/// Found photons whose counting [`radiance_of_gathered`] remembers for the coverage (k is 120
+/// by default; beyond this many the rest are asked again).
+const COUNTED: usize = 1024;
+
 /// The estimate over the photons `scratch` gathered: `Σ f_r Φ_p w_p / (N_w π r²)`, calling
 /// `each(found, photon, weight)` for every gathered photon (weight 0 for one arriving from
 /// behind, or one `seen` denies: hidden by a wall). [`estimate_radiance`] and [`explain_radiance`] share it, so the debugger's
@@ -210,27 +216,61 @@ fn radiance_of_gathered(
     mut each: impl FnMut(&Nearest, &Photon, f32),
 ) -> (Rgb, f32, f32) {
     let r2 = scratch.gather_r2(q.max_d2);
+    // Whether the visibility test hid a photon that arrived from the front: a wall cuts the
+    // disc (`seen` is asked only of those).
+    let hidden = std::cell::Cell::new(false);
+    let seen_here = |ph: &Photon| {
+        let sees = seen(ph);
+        hidden.set(hidden.get() | !sees);
+        sees
+    };
+    // Which of the first `COUNTED` found photons count, so the coverage below asks no sight
+    // line twice (a bit each, on the stack: most estimates never read it).
+    let mut counted = [0u64; COUNTED / 64];
+    let mut mark = |i: usize, yes: bool| {
+        if yes && i < COUNTED {
+            counted[i / 64] |= 1 << (i % 64);
+        }
+    };
     // Exact, so the value does not depend on the order the search found the photons in.
     let top = map.max_exponent();
     let sum = if q.filter == FilterKind::None {
         // Every weight is 1: the cheaper exact sum, the same total (`UnitSum`).
         let mut unit = UnitSum::new(top);
-        for found in &scratch.found_unsorted {
+        for (i, found) in scratch.found_unsorted.iter().enumerate() {
             let ph = map.photon(found.index);
-            let front = ph.arrives_from_front(q.n) && seen(&ph);
+            let front = ph.arrives_from_front(q.n) && seen_here(&ph);
             if front {
                 unit.add(&ph);
             }
+            mark(i, front);
             each(found, &ph, if front { 1.0 } else { 0.0 });
         }
         unit.exact()
-            .unwrap_or_else(|| weighted_sum(map, q, scratch, r2, &seen, |_, _, _| {}))
+            .unwrap_or_else(|| weighted_sum(map, q, scratch, r2, seen_here, |_, _, _| {}))
     } else {
-        weighted_sum(map, q, scratch, r2, &seen, each)
+        // A counted photon's weight is positive, but at r, where only the k-th lies (which the
+        // coverage leaves out).
+        let mut i = 0;
+        weighted_sum(map, q, scratch, r2, seen_here, |f, ph, w| {
+            mark(i, w > 0.0);
+            i += 1;
+            each(f, ph, w);
+        })
     };
-    let cover = if q.boundary {
-        covered_fraction(map, q, scratch, r2, |ph| {
-            ph.arrives_from_front(q.n) && seen(ph)
+    // Where a wall hides photons it also hides the area they lie on (beside a thin wall the
+    // disc's far part; around a box's convex edge the part of the tangent disc past the edge,
+    // where only the next face's hidden photons were): dividing by all of πr² darkened both
+    // (the cube's edges in `scenes/corner.xml` at k = 800: relMSE 0.00257 without the test,
+    // 0.00446 with it). The boundary correction's coverage of the counted photons measures
+    // the part left, whether or not it is switched on.
+    let cover = if q.boundary || hidden.get() {
+        covered_fraction(map, q, scratch, r2, |i, ph| {
+            if i < COUNTED {
+                counted[i / 64] & (1 << (i % 64)) != 0
+            } else {
+                ph.arrives_from_front(q.n) && seen(ph)
+            }
         })
     } else {
         1.0
@@ -376,155 +416,6 @@ pub fn explain_radiance_in_sight(
     out
 }
 
-/// What an estimate made of one photon near the query point: the gather sphere's colours.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Verdict {
-    /// Among the k nearest admitted photons and arriving from the front: its power counts.
-    Used,
-    /// Among the k nearest but arriving from behind the surface: counted in k, adds nothing.
-    WrongSide,
-    /// Among the k nearest, but a surface crosses the line from the point to it (the
-    /// visibility test, [`sight`]): light from beyond a wall, counted in k, adds nothing.
-    BehindWall,
-    /// Inside the search radius, but its stored normal disagrees (rejected by the corner fix).
-    NormalDisagrees,
-    /// Of a path kind this estimate does not use (direct photons, for the indirect estimate).
-    OtherKind,
-    /// Admitted, but farther than the k-th nearest: outside the gather radius.
-    OutsideRadius,
-}
-
-impl Verdict {
-    /// Every verdict, in the order the debugger lists them.
-    pub const ALL: [Verdict; 6] = [
-        Verdict::Used,
-        Verdict::WrongSide,
-        Verdict::BehindWall,
-        Verdict::NormalDisagrees,
-        Verdict::OtherKind,
-        Verdict::OutsideRadius,
-    ];
-
-    /// A short label.
-    pub fn name(self) -> &'static str {
-        match self {
-            Verdict::Used => "used",
-            Verdict::WrongSide => "wrong side",
-            Verdict::BehindWall => "behind a wall",
-            Verdict::NormalDisagrees => "normal disagrees",
-            Verdict::OtherKind => "other path kind",
-            Verdict::OutsideRadius => "outside radius",
-        }
-    }
-}
-
-/// One photon near a query and what the estimate made of it.
-#[derive(Clone, Copy, Debug)]
-pub struct SpherePhoton {
-    /// Where it is stored.
-    pub position: Vec3,
-    /// Its index in the map (see [`PhotonMap::photon`]).
-    pub index: u32,
-    /// Squared distance to the query point.
-    pub d2: f32,
-    /// Why it was or was not used.
-    pub verdict: Verdict,
-}
-
-/// The gather sphere of one estimate, photon by photon, with the estimate's own rules.
-#[derive(Clone, Debug, Default)]
-pub struct GatherSphere {
-    /// The query point.
-    pub center: Vec3,
-    /// The query normal.
-    pub normal: Vec3,
-    /// The gather radius: distance to the k-th nearest admitted photon, or the largest radius
-    /// when fewer than k were found.
-    pub radius: f32,
-    /// The largest radius the search may use.
-    pub max_radius: f32,
-    /// Every photon within `extent` of the query point, with its verdict.
-    pub photons: Vec<SpherePhoton>,
-    /// How far around the query point photons were listed.
-    pub extent: f32,
-}
-
-impl GatherSphere {
-    /// How many photons got verdict `v`.
-    pub fn count(&self, v: Verdict) -> usize {
-        self.photons.iter().filter(|p| p.verdict == v).count()
-    }
-}
-
-/// Classifies every photon within `extent_d2` of `q.p`: the same gather as
-/// [`estimate_radiance`] (the k nearest admitted photons of the wanted kind), then each nearby
-/// photon's verdict by the same rules the estimate applies.
-pub fn classify_gather(map: &PhotonMap, q: &GatherQuery, extent_d2: f32) -> GatherSphere {
-    classify_gather_in_sight(map, q, extent_d2, None)
-}
-
-/// [`classify_gather`] with the visibility test made where `sight` is given, as the eye pass
-/// makes it ([`sight::estimate_radiance_in_sight`]): used photons it hides are
-/// [`Verdict::BehindWall`].
-pub fn classify_gather_in_sight(
-    map: &PhotonMap,
-    q: &GatherQuery,
-    extent_d2: f32,
-    sight: Option<sight::Sight<'_>>,
-) -> GatherSphere {
-    let mut scratch = NearestPhotons::new(q.k);
-    gather_adapted(map, q, &mut scratch);
-    let r2 = if scratch.is_empty() {
-        q.max_d2
-    } else {
-        scratch.gather_r2(q.max_d2)
-    };
-    let walls = sight.map(|s| (s, sight::Blockers::near(s, q, r2.sqrt())));
-    let mut used: Vec<u32> = scratch.found_unsorted.iter().map(|f| f.index).collect();
-    used.sort_unstable();
-    let code = encode_normal_code(q.n);
-    let mut photons = Vec::new();
-    for part in &map.parts {
-        part.tree.locate_in_radius(q.p, extent_d2, |i, d2| {
-            let ph = part.tree.photon(i as usize);
-            let index = part.offset + i;
-            // ANCHOR: verdict
-            let verdict = if q.kind.is_some_and(|k| k != part.kind) {
-                Verdict::OtherKind
-            } else if q.admit_coded(&ph, code).is_err() {
-                Verdict::NormalDisagrees
-            } else if used.binary_search(&index).is_err() {
-                Verdict::OutsideRadius
-            } else if !ph.arrives_from_front(q.n) {
-                Verdict::WrongSide
-            } else if walls
-                .as_ref()
-                .is_some_and(|(s, b)| !b.sees(s.geometry, q, &ph))
-            {
-                Verdict::BehindWall
-            } else {
-                Verdict::Used
-            };
-            // ANCHOR_END: verdict
-            photons.push(SpherePhoton {
-                position: ph.pos(),
-                index,
-                d2,
-                verdict,
-            });
-        });
-    }
-    photons.sort_by(|a, b| a.d2.total_cmp(&b.d2).then(a.index.cmp(&b.index)));
-    GatherSphere {
-        center: q.p,
-        normal: q.n,
-        radius: r2.sqrt(),
-        max_radius: q.max_d2.sqrt(),
-        photons,
-        extent: extent_d2.sqrt(),
-    }
-}
-
 /// What the adaptive radius chose for query `q` (`None` for a fixed-k query, or where too few
 /// photons were found to choose): the same gather and choice as [`estimate_radiance`].
 pub fn adaptive_choice(map: &PhotonMap, q: &GatherQuery) -> Option<adaptive::Choice> {
@@ -575,7 +466,7 @@ pub fn estimate_flux_density<O: Observer>(
     }
     let sum = sum.value();
     let cover = if q.boundary {
-        covered_fraction(map, q, scratch, r2, |ph| ph.arrives_from_front(q.n))
+        covered_fraction(map, q, scratch, r2, |_, ph| ph.arrives_from_front(q.n))
     } else {
         1.0
     };

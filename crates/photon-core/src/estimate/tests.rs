@@ -115,7 +115,7 @@ fn coverage_follows_edges_and_corners() {
                 gather(&map, &q, &NoObserver, &mut scratch);
                 let r2 = scratch.gather_r2(1.0);
                 let (c, e) = (
-                    covered_fraction(&map, &q, &scratch, r2, |_| true),
+                    covered_fraction(&map, &q, &scratch, r2, |_, _| true),
                     exact(corner, px, py, r2.sqrt()),
                 );
                 got += c;
