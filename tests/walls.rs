@@ -277,8 +277,7 @@ fn an_evenly_lit_floor_reads_the_same_beside_the_wall() {
     use photon_core::bsdf::Bsdf;
     use photon_core::estimate::reuse::GatherCache;
     use photon_core::estimate::sight::{Walls, estimate_radiance_in_sight};
-    use photon_core::kdtree::{KdTree, NearestPhotons};
-    use photon_core::photon::map::MapPart;
+    use photon_core::kdtree::NearestPhotons;
     use photon_core::photon::{MapKind, PhotonMap};
     let world = two_rooms(true);
     let mut rng = Rng::stream(21, 22, 23);
@@ -299,21 +298,7 @@ fn an_evenly_lit_floor_reads_the_same_beside_the_wall() {
             ));
         }
     }
-    let map = PhotonMap {
-        kind: MapKind::Global,
-        parts: vec![MapPart {
-            kind: PathKind::Indirect,
-            tree: KdTree::balance(photons, &NoObserver),
-            offset: 0,
-        }],
-        emitted: 1,
-        power_scale: 1.0,
-        trace_s: 0.0,
-        build_s: 0.0,
-        hit_emission_cap: false,
-        chain: None,
-        visible_share: None,
-    };
+    let map = PhotonMap::of_photons(MapKind::Global, photons, 1);
     let bsdf = Bsdf::diffuse(Rgb::splat(0.8));
     // L = f_r E = (0.8 / π) (n / area).
     let exact = 0.8 / std::f32::consts::PI * n as f32 / area;

@@ -5,10 +5,10 @@ use photon_core::World;
 use photon_core::bsdf::Bsdf;
 use photon_core::estimate::{GatherQuery, estimate_flux_density};
 use photon_core::integrator::photon_mapper::render;
-use photon_core::kdtree::{KdTree, NearestPhotons};
+use photon_core::kdtree::NearestPhotons;
 use photon_core::math::{Rgb, Rng};
 use photon_core::observe::NoObserver;
-use photon_core::photon::{MapKind, PathKind, Photon, PhotonMap, map::MapPart};
+use photon_core::photon::{MapKind, PathKind, Photon, PhotonMap};
 use photon_core::render::{NoProgress, RenderOptions, RenderStats};
 use photon_core::scene::{
     Camera, Component, Film, FilterKind, FovAxis, GatherShape, Light, PhotonSettings, PixelFilter,
@@ -248,21 +248,7 @@ fn uniformly_lit_plane() {
             )
         })
         .collect();
-    let map = PhotonMap {
-        kind: MapKind::Global,
-        parts: vec![MapPart {
-            kind: PathKind::Indirect,
-            tree: KdTree::balance(photons, &NoObserver),
-            offset: 0,
-        }],
-        emitted: n,
-        power_scale: 1.0 / n as f32,
-        trace_s: 0.0,
-        build_s: 0.0,
-        hit_emission_cap: false,
-        chain: None,
-        visible_share: None,
-    };
+    let map = PhotonMap::of_photons(MapKind::Global, photons, n);
     let exact = total_power / 100.0;
     for shape in [GatherShape::Sphere, GatherShape::Disc] {
         for filter in [

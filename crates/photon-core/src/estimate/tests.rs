@@ -32,6 +32,24 @@ pub(super) fn map_of_emitted(photons: Vec<Photon>, emitted: u64) -> PhotonMap {
 }
 use crate::math::{Rng, sample_uniform_sphere};
 
+/// A query at `p` on the plane z = 0 (normal +z, seen from above) for the k nearest photons of
+/// any kind within radius 1, plain sphere and no filter, the boundary correction as given.
+fn plane_query(p: Vec3, k: usize, boundary: bool) -> GatherQuery {
+    GatherQuery {
+        p,
+        n: Vec3::Z,
+        wo: Vec3::Z,
+        k,
+        max_d2: 1.0,
+        kind: None,
+        normal_cos: None,
+        filter: FilterKind::None,
+        shape: GatherShape::Sphere,
+        boundary,
+        adaptive: None,
+    }
+}
+
 /// The wedges are 11.25° each: equally many of evenly spread angles fall in every one.
 #[test]
 fn sectors_are_equal_wedges() {
@@ -98,19 +116,7 @@ fn coverage_follows_edges_and_corners() {
                 } else {
                     (-t * r_open, -1.0 + j as f32 * 0.08)
                 };
-                let q = GatherQuery {
-                    p: Vec3::new(px, py, 0.0),
-                    n: Vec3::Z,
-                    wo: Vec3::Z,
-                    k: K,
-                    max_d2: 1.0,
-                    kind: None,
-                    normal_cos: None,
-                    filter: FilterKind::None,
-                    shape: GatherShape::Sphere,
-                    boundary: true,
-                    adaptive: None,
-                };
+                let q = plane_query(Vec3::new(px, py, 0.0), K, true);
                 let mut scratch = NearestPhotons::new(K);
                 gather(&map, &q, &NoObserver, &mut scratch);
                 let r2 = scratch.gather_r2(1.0);
@@ -177,19 +183,7 @@ fn boundary_correction_leaves_open_surfaces_alone_at_any_density() {
                 .collect();
             let map = map_of(photons);
             for boundary in [false, true] {
-                let q = GatherQuery {
-                    p: Vec3::ZERO,
-                    n: Vec3::Z,
-                    wo: Vec3::Z,
-                    k,
-                    max_d2: 1.0,
-                    kind: None,
-                    normal_cos: None,
-                    filter: FilterKind::None,
-                    shape: GatherShape::Sphere,
-                    boundary,
-                    adaptive: None,
-                };
+                let q = plane_query(Vec3::ZERO, k, boundary);
                 let mut scratch = NearestPhotons::new(k);
                 let v = estimate_flux_density(&map, &q, &NoObserver, &mut scratch).x as f64;
                 if boundary {
@@ -222,19 +216,7 @@ fn the_breakdown_shows_the_covered_part_of_the_disc() {
         .collect();
     let map = map_of(photons);
     let bsdf = Bsdf::diffuse(Rgb::splat(0.5));
-    let q = GatherQuery {
-        p: Vec3::ZERO,
-        n: Vec3::Z,
-        wo: Vec3::Z,
-        k: 200,
-        max_d2: 1.0,
-        kind: None,
-        normal_cos: None,
-        filter: FilterKind::None,
-        shape: GatherShape::Sphere,
-        boundary: true,
-        adaptive: None,
-    };
+    let q = plane_query(Vec3::ZERO, 200, true);
     let e = explain_radiance(&map, &bsdf, &q);
     assert!(
         (e.cover - 0.5).abs() < 0.1,

@@ -99,6 +99,12 @@ impl PhotonMap {
         balanced(kind, Vec::new(), 0, &crate::observe::NoObserver)
     }
 
+    /// A map of kind `kind` holding `photons` (one balanced tree per path kind) with power
+    /// scale `1 / emitted`: for tests and tools that make their photons themselves.
+    pub fn of_photons(kind: MapKind, photons: Vec<Photon>, emitted: u64) -> Self {
+        balanced(kind, photons, emitted, &crate::observe::NoObserver)
+    }
+
     /// Photons stored, all parts.
     pub fn len(&self) -> usize {
         self.parts.iter().map(|p| p.tree.len()).sum()
