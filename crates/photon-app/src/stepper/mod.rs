@@ -527,7 +527,8 @@ fn estimate_steps(px: &record::PixelRecording, steps: &mut Vec<Step>) {
                 rgb(e.value)
             )
         } else {
-            // The boundary correction divides by the part c of the disc the photons cover.
+            // The boundary correction, or a wall that hid photons, divides by the part c of the
+            // disc the counted photons cover.
             format!(
                 "L = f_r · Σ Φ w / (N_emitted · N_w · π r² · c) = {} · {} · {:.3e} / ({:.3} · π · {:.5} · {:.3}) = {} (c: the part of the disc the photons cover).",
                 rgb(e.brdf),

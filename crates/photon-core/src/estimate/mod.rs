@@ -53,8 +53,9 @@ pub struct GatherQuery {
     pub filter: FilterKind,
     /// Sphere or disc.
     pub shape: GatherShape,
-    /// Boundary correction: divide by the part of the disc πr² the found photons actually
-    /// cover (see [`covered_fraction`]) instead of all of it.
+    /// Boundary correction: divide by the part of the disc πr² the counted photons actually
+    /// cover (see [`covered_fraction`]) instead of all of it (made anyway wherever the
+    /// visibility test hides a photon).
     pub boundary: bool,
     /// The adaptive radius ([`adaptive`]): `Some(k0)` with the setting's k0, `k` then being the
     /// widest candidate the query gathers; each estimate keeps the prefix of the nearest photons
@@ -177,7 +178,8 @@ fn estimate_gathered<O: Observer>(
 }
 
 /// [`estimate_gathered`] where a photon `seen` denies ([`sight`]) counts as found but adds
-/// nothing, like one arriving from behind.
+/// nothing, like one arriving from behind; unlike one from behind, it also takes the area it
+/// lies on out of the disc (see [`radiance_of_gathered`]).
 fn estimate_gathered_seen<O: Observer>(
     map: &PhotonMap,
     bsdf: &Bsdf,
@@ -200,11 +202,12 @@ fn estimate_gathered_seen<O: Observer>(
 /// by default; beyond this many the rest are asked again).
 const COUNTED: usize = 1024;
 
-/// The estimate over the photons `scratch` gathered: `Σ f_r Φ_p w_p / (N_w π r²)`, calling
+/// The estimate over the photons `scratch` gathered: `Σ f_r Φ_p w_p / (N_w π r² c)`, calling
 /// `each(found, photon, weight)` for every gathered photon (weight 0 for one arriving from
 /// behind, or one `seen` denies: hidden by a wall). [`estimate_radiance`] and [`explain_radiance`] share it, so the debugger's
-/// breakdown is the estimate's own arithmetic. Returns the value, r² and the part of the disc
-/// counted (the boundary correction's coverage, else 1).
+/// breakdown is the estimate's own arithmetic. Returns the value, r² and `c`, the part of the
+/// disc counted: the counted photons' coverage ([`covered_fraction`]) where the boundary
+/// correction is on or `seen` denied a photon, else 1.
 // ANCHOR: radiance_estimate
 #[inline]
 fn radiance_of_gathered(
@@ -352,8 +355,9 @@ pub struct EstimateBreakdown {
     pub power_scale: f32,
     /// Σ Φ_p w_p over the terms.
     pub weighted_power: Rgb,
-    /// The part `c` of the disc πr² the estimate divides by: the boundary correction's
-    /// coverage ([`covered_fraction`]) where it is on, else 1.
+    /// The part `c` of the disc πr² the estimate divides by: the counted photons' coverage
+    /// ([`covered_fraction`]) where the boundary correction is on or a photon was hidden
+    /// behind a wall, else 1.
     pub cover: f32,
     /// The estimate: brdf × weighted_power × power_scale / (N_w π r² c), exactly
     /// [`estimate_radiance`]'s value.

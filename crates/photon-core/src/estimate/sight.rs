@@ -10,9 +10,11 @@
 //! photon arriving from behind the surface adds nothing. So the test changes only which photons
 //! count, never the search: the cost is the sight lines alone, and where the room beyond is far
 //! brighter (its photons far denser) the radius stays as small as the density there makes it,
-//! instead of growing through thousands of hidden photons in search of k visible ones. (Around
-//! a box's convex edge the next face's photons are hidden too, and the estimate beside the edge
-//! counts the folded-away area as empty: the corner fix's darkening, at convex edges.)
+//! instead of growing through thousands of hidden photons in search of k visible ones. A wall that
+//! hides photons hides the area they lie on too (beside a thin wall, the disc's far part; around
+//! a box's convex edge, the tangent disc past the edge, where only the next face's hidden
+//! photons were): wherever a photon is hidden, the estimate divides by the part of the disc its
+//! counted photons cover ([`super::covered_fraction`]), not by all of πr².
 //!
 //! Both ends are lifted off their surfaces by a quarter of the photon's distance `d`, each along
 //! its own normal (the point's toward the viewer, the photon's on the side it arrived from): on
