@@ -46,9 +46,10 @@ pub(super) fn sector(x: f32, y: f32) -> usize {
 /// filter each wedge counts for its share of the filter's weight ([`filter::weight_within`]),
 /// not of the area: the photons the filter favours sit near the point.
 ///
-/// Only photons the estimate `counts` (by their index among those found) outline the surface: one hidden behind a wall (the
-/// visibility test) or arriving from behind lies where this side's light cannot, so beside a
-/// thin wall the disc's far part is left out as at an edge. And a wedge can be empty only
+/// Only photons the estimate `counts` (by their index among those found) outline the
+/// surface: one hidden behind a wall (the visibility test) or arriving from behind lies where
+/// this side's light cannot, so beside a thin wall the disc's far part is left out as at an
+/// edge. And a wedge can be empty only
 /// because few photons were found: of n photons spread over a whole disc, a wedge holds one
 /// with probability `1 − (31/32)^n`, so the open disc's expected coverage is that, not 1. The
 /// sum is divided by it, which keeps an open surface at 1 on average for every n; and below
